@@ -1,0 +1,17 @@
+# mmrel::core: deterministic math (kinematics, calibration, scenario, analytic reliability); no sampling.
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/examples/paper-section-4.json
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp -DSYMBOL=kDefaultScenarioJson
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/examples/paper-section-4.json ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding the default scenario")
+
+file(GLOB MMREL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(mmrel_core ${MMREL_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp)
+add_library(mmrel::core ALIAS mmrel_core)
+set_target_properties(mmrel_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mmrel_core)
+target_include_directories(mmrel_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(mmrel_core PUBLIC Eigen3::Eigen Boost::headers PRIVATE nlohmann_json::nlohmann_json
+                                        $<BUILD_INTERFACE:mmrel_warnings>)

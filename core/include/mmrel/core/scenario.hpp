@@ -1,0 +1,82 @@
+#pragma once
+// A whole multi-manipulator system as read from a scenario file (JSON; format in README.md), validated
+// on load: every error names the JSON path of the field and its value.
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mmrel/core/arm.hpp"
+#include "mmrel/core/pose.hpp"
+#include "mmrel/core/random_model.hpp"
+
+namespace mmrel {
+
+/// A robot type: DH chain, random model and tool. Angles in radians, lengths in mm.
+struct RobotSpec {
+  std::string name;
+  std::vector<DhLink> links;
+  RandomModel random;
+  Pose6 tool{};  ///< mm and degrees, as in the file
+  ArmModel model() const { return ArmModel(links, transformFromPose(tool)); }
+};
+
+/// One arm of the system: a robot type placed in its own base frame at a desired configuration.
+struct ArmSpec {
+  std::string name;
+  std::string robot;
+  Eigen::VectorXd q;  ///< desired joint angles, radians
+};
+
+struct CorrelationSpec {
+  enum class Kind { kCommon, kMatrix, kDerived };
+  Kind kind = Kind::kDerived;
+  double rho = 0.0;             ///< kCommon: every pair
+  Eigen::MatrixXd matrix;       ///< kMatrix: m x m, in arm order
+  double input_coupling = 0.0;  ///< common-cause weight c in [0, 1) of the sampled model
+};
+
+/// One calibration: measured point pairs, or a given pose T_first^second.
+struct CalibrationSpec {
+  std::string first, second;
+  std::vector<Eigen::Vector3d> points_in_first, points_in_second;
+  std::optional<Pose6> pose;
+  /// "two-point" (the paper's projection method, the default for 2 pairs), "least-squares" (rotation
+  /// about z, the default for more pairs) or "umeyama" (full 6-DOF, >= 3 pairs).
+  std::string method;
+};
+
+struct LeaderSpec {
+  std::string arm;
+  Eigen::VectorXd q_actual;  ///< radians
+};
+
+struct Scenario {
+  std::string name;
+  double delta = 0.0;  ///< radius of the permissible region, mm (Eq. 6)
+  std::map<std::string, RobotSpec> robots;
+  std::vector<ArmSpec> arms;
+  CorrelationSpec correlation;
+  std::vector<CalibrationSpec> calibration;
+  std::optional<LeaderSpec> leader;
+  std::map<std::string, Pose6> contacts;  ///< follower name -> printed T_p1^pi
+
+  const RobotSpec& robotOf(const ArmSpec& arm) const { return robots.at(arm.robot); }
+  /// Index of the arm with that name, or -1.
+  int armIndex(const std::string& name) const;
+  bool hasLeaderFollower() const { return leader.has_value(); }
+};
+
+/// Parses and validates scenario JSON text. `source` names the text in error messages.
+/// Throws InputError("<source>: <json path>: <what is wrong>, got <value>").
+Scenario parseScenario(std::string_view json_text, const std::string& source = "scenario");
+/// Reads and parses a scenario file.
+Scenario loadScenarioFile(const std::string& path);
+/// The paper's Section 4 example, embedded in the library (also examples/paper-section-4.json).
+std::string_view defaultScenarioText();
+Scenario defaultScenario();
+
+}  // namespace mmrel

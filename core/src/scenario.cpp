@@ -1,0 +1,387 @@
+#include "mmrel/core/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel {
+
+extern const std::string_view kDefaultScenarioJson;  // generated from examples/paper-section-4.json
+
+namespace {
+
+using nlohmann::json;
+
+// A JSON value with its JSON-pointer path, so that every error names where it is.
+class Node {
+ public:
+  Node(const json& value, std::string path, const std::string& source)
+      : value_(&value), path_(std::move(path)), source_(&source) {}
+
+  const json& raw() const { return *value_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(*source_ + ": " + (path_.empty() ? "/" : path_) + ": " + what + ", got " + shown());
+  }
+  std::string shown() const {
+    std::string s = value_->dump();
+    if (s.size() > 80) s = s.substr(0, 77) + "...";
+    return s;
+  }
+
+  bool has(const std::string& key) const { return value_->is_object() && value_->contains(key); }
+  Node at(const std::string& key) const {
+    requireObject();
+    if (!value_->contains(key)) {
+      throw InputError(*source_ + ": " + path_ + "/" + key + ": required field is missing");
+    }
+    return Node((*value_)[key], path_ + "/" + key, *source_);
+  }
+  Node at(std::size_t index) const {
+    return Node((*value_)[index], path_ + "/" + std::to_string(index), *source_);
+  }
+
+  void requireObject() const {
+    if (!value_->is_object()) fail("expected an object");
+  }
+  std::size_t arraySize() const {
+    if (!value_->is_array()) fail("expected an array");
+    return value_->size();
+  }
+  void requireArraySize(std::size_t n) const {
+    if (arraySize() != n) fail("expected an array of " + std::to_string(n) + " elements");
+  }
+  // Rejects keys not in `allowed` (keys starting with '_' are comments), so that a typo is not ignored.
+  void allowOnly(std::initializer_list<const char*> allowed) const {
+    requireObject();
+    const std::set<std::string> keys(allowed.begin(), allowed.end());
+    for (const auto& item : value_->items()) {
+      if (!item.key().empty() && item.key()[0] == '_') continue;
+      if (!keys.count(item.key())) {
+        std::string list;
+        for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
+        throw InputError(*source_ + ": " + path_ + "/" + item.key() + ": unknown field (allowed: " + list +
+                         ")");
+      }
+    }
+  }
+
+  double number() const {
+    // nlohmann parses NaN/Infinity literals as errors already; a string "NaN" lands here.
+    if (!value_->is_number()) fail("expected a number");
+    const double v = value_->get<double>();
+    if (!std::isfinite(v)) fail("expected a finite number");
+    return v;
+  }
+  double nonNegative() const {
+    const double v = number();
+    if (v < 0.0) fail("expected a number >= 0");
+    return v;
+  }
+  double positive() const {
+    const double v = number();
+    if (!(v > 0.0)) fail("expected a number > 0");
+    return v;
+  }
+  std::string string() const {
+    if (!value_->is_string()) fail("expected a string");
+    return value_->get<std::string>();
+  }
+  std::vector<double> numbers(std::size_t n) const {
+    requireArraySize(n);
+    std::vector<double> out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = at(i).number();
+    return out;
+  }
+  Pose6 pose() const {
+    const std::vector<double> v = numbers(6);
+    Pose6 p;
+    std::copy(v.begin(), v.end(), p.begin());
+    return p;
+  }
+  Eigen::Vector3d point() const {
+    const std::vector<double> v = numbers(3);
+    return {v[0], v[1], v[2]};
+  }
+
+ private:
+  const json* value_;
+  std::string path_;
+  const std::string* source_;
+};
+
+Eigen::VectorXd degreesToRadians(const std::vector<double>& deg) {
+  Eigen::VectorXd r(static_cast<Eigen::Index>(deg.size()));
+  for (std::size_t i = 0; i < deg.size(); ++i) r[static_cast<Eigen::Index>(i)] = degToRad(deg[i]);
+  return r;
+}
+
+// A sigma given as one number for every joint or as an array of one per joint, all >= 0.
+Eigen::VectorXd perJointNonNegative(const Node& node, std::size_t n) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(n));
+  if (node.raw().is_number()) {
+    out.setConstant(node.nonNegative());
+    return out;
+  }
+  node.requireArraySize(n);
+  for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = node.at(i).nonNegative();
+  return out;
+}
+
+RobotSpec parseRobot(const Node& node, const std::string& name) {
+  node.allowOnly({"dh", "sigma", "clearance_sigma", "tool"});
+  RobotSpec robot;
+  robot.name = name;
+  const Node dh = node.at("dh");
+  const std::size_t n = dh.arraySize();
+  if (n == 0) dh.fail("expected at least one DH row");
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node row = dh.at(i);
+    row.allowOnly({"a", "d", "alpha", "offset"});
+    DhLink link;
+    link.a = row.at("a").number();
+    link.d = row.at("d").number();
+    link.alpha = degToRad(row.at("alpha").number());
+    link.offset = row.has("offset") ? degToRad(row.at("offset").number()) : 0.0;
+    robot.links.push_back(link);
+  }
+  robot.random.sigma_a = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  robot.random.sigma_d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  robot.random.sigma_clearance = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  if (node.has("sigma")) {
+    const Node sigma = node.at("sigma");
+    sigma.allowOnly({"a", "d"});
+    if (sigma.has("a")) robot.random.sigma_a = perJointNonNegative(sigma.at("a"), n);
+    if (sigma.has("d")) robot.random.sigma_d = perJointNonNegative(sigma.at("d"), n);
+  }
+  if (node.has("clearance_sigma")) {
+    robot.random.sigma_clearance = perJointNonNegative(node.at("clearance_sigma"), n) * (kPi / 180.0);
+  }
+  robot.tool = node.has("tool") ? node.at("tool").pose() : Pose6{};
+  return robot;
+}
+
+CorrelationSpec parseCorrelation(const Node& node, std::size_t arm_count) {
+  node.allowOnly({"rho", "input_coupling"});
+  CorrelationSpec c;
+  if (node.has("input_coupling")) {
+    const Node coupling = node.at("input_coupling");
+    c.input_coupling = coupling.number();
+    if (c.input_coupling < 0.0 || c.input_coupling >= 1.0) coupling.fail("expected a coupling in [0, 1)");
+  }
+  if (!node.has("rho")) return c;  // derived from the coupling
+  const Node rho = node.at("rho");
+  if (rho.raw().is_string()) {
+    if (rho.string() != "derived") rho.fail("expected a number in [-1, 1], a matrix, or \"derived\"");
+    c.kind = CorrelationSpec::Kind::kDerived;
+  } else if (rho.raw().is_number()) {
+    c.kind = CorrelationSpec::Kind::kCommon;
+    c.rho = rho.number();
+    if (c.rho < -1.0 || c.rho > 1.0) rho.fail("expected a correlation in [-1, 1]");
+  } else if (rho.raw().is_array()) {
+    c.kind = CorrelationSpec::Kind::kMatrix;
+    rho.requireArraySize(arm_count);
+    const Eigen::Index m = static_cast<Eigen::Index>(arm_count);
+    c.matrix.resize(m, m);
+    for (std::size_t i = 0; i < arm_count; ++i) {
+      const std::vector<double> row = rho.at(i).numbers(arm_count);
+      for (std::size_t j = 0; j < arm_count; ++j) {
+        const double v = row[j];
+        if (v < -1.0 || v > 1.0) rho.at(i).at(j).fail("expected a correlation in [-1, 1]");
+        if (i == j && v != 1.0) rho.at(i).at(j).fail("expected 1 on the diagonal");
+        c.matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
+      }
+    }
+    for (Eigen::Index i = 0; i < m; ++i) {
+      for (Eigen::Index j = 0; j < i; ++j) {
+        if (c.matrix(i, j) != c.matrix(j, i)) {
+          rho.at(static_cast<std::size_t>(i))
+              .at(static_cast<std::size_t>(j))
+              .fail("expected a symmetric matrix");
+        }
+      }
+    }
+  } else {
+    rho.fail("expected a number in [-1, 1], a matrix, or \"derived\"");
+  }
+  return c;
+}
+
+std::vector<Eigen::Vector3d> parsePoints(const Node& node) {
+  const std::size_t n = node.arraySize();
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < n; ++i) points.push_back(node.at(i).point());
+  return points;
+}
+
+CalibrationSpec parseCalibration(const Node& node, const Scenario& s) {
+  node.allowOnly({"frames", "points_in_first", "points_in_second", "pose", "method"});
+  CalibrationSpec c;
+  const Node frames = node.at("frames");
+  frames.requireArraySize(2);
+  c.first = frames.at(0).string();
+  c.second = frames.at(1).string();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string& name = i == 0 ? c.first : c.second;
+    if (s.armIndex(name) < 0) frames.at(i).fail("unknown arm");
+  }
+  if (c.first == c.second) frames.fail("expected two different arms");
+  const bool has_points = node.has("points_in_first") || node.has("points_in_second");
+  if (node.has("pose") == has_points) {
+    node.fail("expected either \"pose\" or both \"points_in_first\" and \"points_in_second\"");
+  }
+  if (node.has("pose")) {
+    c.pose = node.at("pose").pose();
+    if (node.has("method")) node.at("method").fail("a given pose takes no method");
+    return c;
+  }
+  c.points_in_first = parsePoints(node.at("points_in_first"));
+  c.points_in_second = parsePoints(node.at("points_in_second"));
+  if (c.points_in_first.size() != c.points_in_second.size()) {
+    node.at("points_in_second")
+        .fail("expected as many points as points_in_first (" + std::to_string(c.points_in_first.size()) +
+              ")");
+  }
+  if (c.points_in_first.size() < 2) node.at("points_in_first").fail("expected at least 2 points");
+  c.method = c.points_in_first.size() == 2 ? "two-point" : "least-squares";
+  if (node.has("method")) {
+    const Node method = node.at("method");
+    c.method = method.string();
+    if (c.method != "two-point" && c.method != "least-squares" && c.method != "umeyama") {
+      method.fail("expected \"two-point\", \"least-squares\" or \"umeyama\"");
+    }
+    if (c.method == "two-point" && c.points_in_first.size() != 2)
+      method.fail("two-point takes exactly 2 point pairs");
+    if (c.method == "umeyama" && c.points_in_first.size() < 3)
+      method.fail("umeyama needs at least 3 point pairs");
+  }
+  return c;
+}
+
+Scenario parseRoot(const Node& root) {
+  root.allowOnly({"name", "delta", "robots", "arms", "correlation", "calibration", "leader", "contacts"});
+  Scenario s;
+  s.name = root.has("name") ? root.at("name").string() : "unnamed";
+  s.delta = root.at("delta").positive();
+
+  const Node robots = root.at("robots");
+  robots.requireObject();
+  if (robots.raw().empty()) robots.fail("expected at least one robot");
+  for (const auto& item : robots.raw().items()) {
+    s.robots.emplace(item.key(), parseRobot(robots.at(item.key()), item.key()));
+  }
+
+  const Node arms = root.at("arms");
+  const std::size_t m = arms.arraySize();
+  if (m == 0) arms.fail("expected at least one arm");
+  for (std::size_t i = 0; i < m; ++i) {
+    const Node arm = arms.at(i);
+    arm.allowOnly({"name", "robot", "q"});
+    ArmSpec spec;
+    spec.name = arm.at("name").string();
+    if (spec.name.empty()) arm.at("name").fail("expected a non-empty name");
+    if (s.armIndex(spec.name) >= 0) arm.at("name").fail("duplicate arm name");
+    spec.robot = arm.at("robot").string();
+    const auto robot = s.robots.find(spec.robot);
+    if (robot == s.robots.end()) arm.at("robot").fail("unknown robot (not a key of /robots)");
+    spec.q = degreesToRadians(arm.at("q").numbers(robot->second.links.size()));
+    s.arms.push_back(spec);
+  }
+
+  if (root.has("correlation")) s.correlation = parseCorrelation(root.at("correlation"), m);
+
+  if (root.has("calibration")) {
+    const Node cal = root.at("calibration");
+    for (std::size_t i = 0; i < cal.arraySize(); ++i) s.calibration.push_back(parseCalibration(cal.at(i), s));
+  }
+
+  if (root.has("leader")) {
+    const Node leader = root.at("leader");
+    leader.allowOnly({"arm", "q_actual"});
+    LeaderSpec spec;
+    spec.arm = leader.at("arm").string();
+    const int index = s.armIndex(spec.arm);
+    if (index < 0) leader.at("arm").fail("unknown arm");
+    const ArmSpec& arm = s.arms[static_cast<std::size_t>(index)];
+    spec.q_actual = leader.has("q_actual")
+                        ? degreesToRadians(leader.at("q_actual").numbers(s.robotOf(arm).links.size()))
+                        : arm.q;
+    s.leader = spec;
+  }
+  if (root.has("contacts")) {
+    const Node contacts = root.at("contacts");
+    contacts.requireObject();
+    for (const auto& item : contacts.raw().items()) {
+      const Node c = contacts.at(item.key());
+      const int index = s.armIndex(item.key());
+      if (index < 0) {
+        throw InputError(c.path() + ": unknown arm \"" + item.key() + "\"");
+      }
+      if (s.leader && item.key() == s.leader->arm)
+        throw InputError(c.path() + ": the leader takes no contact offset");
+      s.contacts.emplace(item.key(), c.pose());
+    }
+  }
+  if (s.leader) {
+    // Every follower needs a contact offset and a calibration chain to the leader.
+    for (const ArmSpec& arm : s.arms) {
+      if (arm.name == s.leader->arm) continue;
+      if (!s.contacts.count(arm.name)) {
+        throw InputError("/contacts/" + arm.name + ": required field is missing (follower of leader \"" +
+                         s.leader->arm + "\")");
+      }
+    }
+  } else if (!s.contacts.empty()) {
+    throw InputError("/contacts: contact offsets given but no /leader");
+  }
+  return s;
+}
+
+}  // namespace
+
+int Scenario::armIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < arms.size(); ++i) {
+    if (arms[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Scenario parseScenario(std::string_view json_text, const std::string& source) {
+  json document;
+  try {
+    document = json::parse(json_text.begin(), json_text.end());
+  } catch (const json::parse_error& e) {
+    throw InputError(source + ": malformed JSON: " + e.what());
+  }
+  try {
+    return parseRoot(Node(document, "", source));
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.rfind(source + ":", 0) == 0) throw;
+    throw InputError(source + ": " + what);
+  }
+}
+
+Scenario loadScenarioFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str(), path);
+}
+
+std::string_view defaultScenarioText() {
+  return kDefaultScenarioJson;
+}
+
+Scenario defaultScenario() {
+  return parseScenario(kDefaultScenarioJson, "embedded paper-section-4");
+}
+
+}  // namespace mmrel

@@ -1,0 +1,23 @@
+# mmrel::mc: the Monte Carlo verification engine (sampler and estimators); depends on mmrel::core.
+file(GLOB MMREL_MC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(MMREL_MC_SOURCES)
+  add_library(mmrel_mc ${MMREL_MC_SOURCES})
+  target_link_libraries(mmrel_mc PUBLIC mmrel_core TBB::tbb PRIVATE $<BUILD_INTERFACE:mmrel_warnings>)
+  set(MMREL_MC_SCOPE PUBLIC)
+else()
+  add_library(mmrel_mc INTERFACE)  # the sampler lands with the Monte Carlo issue
+  target_link_libraries(mmrel_mc INTERFACE mmrel_core TBB::tbb)
+  set(MMREL_MC_SCOPE INTERFACE)
+endif()
+add_library(mmrel::mc ALIAS mmrel_mc)
+set_target_properties(mmrel_mc PROPERTIES EXPORT_NAME mc)
+target_include_directories(mmrel_mc ${MMREL_MC_SCOPE} $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+# The `mmrel` command line: the front of the verification engine. It holds no math.
+file(GLOB MMREL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(mmrel ${MMREL_CLI_SOURCES})
+target_link_libraries(mmrel PRIVATE mmrel_mc nlohmann_json::nlohmann_json CLI11::CLI11 mmrel_warnings)
+target_compile_definitions(mmrel PRIVATE MMREL_VERSION="${PROJECT_VERSION}")
+set_target_properties(mmrel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS mmrel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,136 @@
+#include "geometry_report.hpp"
+
+#include "output.hpp"
+
+namespace mmrel::cli {
+
+using nlohmann::json;
+
+json calibrationJson(const std::vector<CalibrationOutcome>& calibrations) {
+  json list = json::array();
+  for (const CalibrationOutcome& c : calibrations) {
+    json entry = {{"frames", {c.first, c.second}},
+                  {"method", c.method},
+                  {"pose", poseJson(c.transform)},
+                  {"residual_rms_mm", c.residual_rms_mm}};
+    if (c.two_point) {
+      const TwoPointCalibration& t = *c.two_point;
+      entry["table6"] = {{"AO1", t.AO1},
+                         {"BO1", t.BO1},
+                         {"angle1_deg", t.angle1},
+                         {"angle2_deg", t.angle2},
+                         {"angle_BO1A_deg", t.angle_BO1A},
+                         {"AB", t.AB},
+                         {"angle3_deg", t.angle3},
+                         {"AO2", t.AO2},
+                         {"BO2", t.BO2},
+                         {"angle4_deg", t.angle4},
+                         {"angle_O1BO2_deg", t.angle_O1BO2},
+                         {"O1O2", t.O1O2},
+                         {"angle5_deg", t.angle5},
+                         {"angle_BCO2_deg", t.angle_BCO2},
+                         {"angle_BCO1_deg", t.angle_BCO1},
+                         {"theta_deg", t.theta},
+                         {"angle_BO1O2_deg", t.angle_BO1O2},
+                         {"angle_CO1O2_deg", t.angle_CO1O2},
+                         {"dx", t.dx},
+                         {"dy", t.dy},
+                         {"dz", t.dz},
+                         {"length_mismatch_mm", t.length_mismatch_mm},
+                         {"dz_mismatch_mm", t.dz_mismatch_mm}};
+    }
+    list.push_back(entry);
+  }
+  return list;
+}
+
+void printCalibrations(std::ostream& out, const std::vector<CalibrationOutcome>& calibrations) {
+  out << "Base-frame calibration (T_first^second: pose of the second base in the first)\n";
+  if (calibrations.empty()) out << "  none\n";
+  for (const CalibrationOutcome& c : calibrations) {
+    out << "  " << c.first << " <- " << c.second << "  " << c.method << "  " << poseText(c.transform);
+    if (c.method != "given") out << "  rms residual " << fixed(c.residual_rms_mm, 4) << " mm";
+    out << "\n";
+    if (c.two_point) {
+      const TwoPointCalibration& t = *c.two_point;
+      out << "    Table 6: |AO1| " << fixed(t.AO1, 4) << "  |BO1| " << fixed(t.BO1, 4) << "  |AB| "
+          << fixed(t.AB, 4) << "  |AO2| " << fixed(t.AO2, 4) << "  |BO2| " << fixed(t.BO2, 4) << "  |O1O2| "
+          << fixed(t.O1O2, 4) << "\n             angle1 " << fixed(t.angle1, 4) << "  angle2 "
+          << fixed(t.angle2, 4) << "  angle3 " << fixed(t.angle3, 4) << "  angle4 " << fixed(t.angle4, 4)
+          << "  angle5 " << fixed(t.angle5, 4) << "  theta " << fixed(t.theta, 4) << "  dx " << fixed(t.dx, 2)
+          << "  dy " << fixed(t.dy, 2) << "  dz " << fixed(t.dz, 2) << "\n";
+    }
+  }
+}
+
+void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometry& g) {
+  json arms = json::array();
+  for (std::size_t i = 0; i < g.arms.size(); ++i) {
+    arms.push_back({{"name", g.arms[i].name},
+                    {"robot", scenario.arms[i].robot},
+                    {"q", degreesJson(scenario.arms[i].q)},
+                    {"tool_pose", poseJson(g.arms[i].tool_pose)}});
+  }
+  report["arms"] = arms;
+  report["calibration"] = calibrationJson(g.calibrations);
+  if (g.leader) {
+    json bases = json::object();
+    for (const ArmSpec& arm : scenario.arms) {
+      if (g.tree.connected(g.leader->arm, arm.name))
+        bases[arm.name] = poseJson(g.tree.transform(g.leader->arm, arm.name));
+    }
+    report["base_frames"] = {{"relative_to", g.leader->arm}, {"poses", bases}};
+    report["leader"] = {{"arm", g.leader->arm},
+                        {"q_actual", degreesJson(g.leader->q_actual)},
+                        {"pose", poseJson(g.leader->tool_pose)}};
+    json followers = json::array();
+    for (const FollowerSolution& f : g.followers) {
+      const ArmSpec& arm = scenario.arms[static_cast<std::size_t>(scenario.armIndex(f.name))];
+      json solutions = json::array();
+      for (const IkSolution& s : f.ik.solutions) solutions.push_back(degreesJson(s.q));
+      followers.push_back({{"name", f.name},
+                           {"target_pose", poseJson(f.target_pose)},
+                           {"q", degreesJson(f.ik.best().q)},
+                           {"q_desired", degreesJson(arm.q)},
+                           {"distance_from_desired_deg", radToDeg(jointDistance(f.ik.best().q, arm.q))},
+                           {"ik_method", toString(f.ik.method)},
+                           {"ik_residual_mm", f.ik.best().residual.position_mm},
+                           {"ik_solutions", solutions}});
+    }
+    report["followers"] = followers;
+  }
+}
+
+void printGeometry(std::ostream& out, const Scenario& scenario, const SystemGeometry& g) {
+  out << "Nominal tool poses at the desired configurations (own base; x y z mm, a b c deg, R = Rx(a) Ry(b) "
+         "Rz(c))\n";
+  for (std::size_t i = 0; i < g.arms.size(); ++i) {
+    out << "  " << g.arms[i].name << "  q " << degreesText(scenario.arms[i].q) << "\n      pose "
+        << poseText(g.arms[i].tool_pose) << "\n";
+  }
+  out << "\n";
+  printCalibrations(out, g.calibrations);
+  if (!g.leader) {
+    out << "\nNo leader given: only the series system is analysed.\n";
+    return;
+  }
+  out << "\nBase frames relative to the leader " << g.leader->arm << " (Eq. 23)\n";
+  for (const ArmSpec& arm : scenario.arms) {
+    if (arm.name == g.leader->arm || !g.tree.connected(g.leader->arm, arm.name)) continue;
+    out << "  T_" << g.leader->arm << "^" << arm.name << "  "
+        << poseText(g.tree.transform(g.leader->arm, arm.name)) << "\n";
+  }
+  out << "\nLeader " << g.leader->arm << ": actual q " << degreesText(g.leader->q_actual) << "\n  pose "
+      << poseText(g.leader->tool_pose) << "\n";
+  out << "\nFollowers (target pose by Eq. 30, joint angles by IK nearest the desired configuration, Eq. "
+         "31)\n";
+  for (const FollowerSolution& f : g.followers) {
+    const ArmSpec& arm = scenario.arms[static_cast<std::size_t>(scenario.armIndex(f.name))];
+    out << "  " << f.name << "  target " << poseText(f.target_pose) << "\n      q "
+        << degreesText(f.ik.best().q) << "  (" << f.ik.solutions.size() << " " << toString(f.ik.method)
+        << " solutions; " << fixed(radToDeg(jointDistance(f.ik.best().q, arm.q)), 2)
+        << " deg from desired)\n";
+  }
+}
+
+}  // namespace mmrel::cli

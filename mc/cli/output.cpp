@@ -1,0 +1,65 @@
+#include "output.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel::cli {
+
+nlohmann::json poseJson(const Transform& t) {
+  const Pose6 p = poseFromTransform(t);
+  return nlohmann::json(std::vector<double>(p.begin(), p.end()));
+}
+
+nlohmann::json degreesJson(const Eigen::VectorXd& radians) {
+  std::vector<double> v(static_cast<std::size_t>(radians.size()));
+  for (Eigen::Index i = 0; i < radians.size(); ++i) v[static_cast<std::size_t>(i)] = radToDeg(radians[i]);
+  return v;
+}
+
+std::string fixed(double v, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
+}
+
+std::string scientific(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*e", digits, v);
+  return buffer;
+}
+
+namespace {
+std::string listText(const double* values, std::size_t n, int decimals) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fixed(values[i], decimals);
+  return s + "]";
+}
+}  // namespace
+
+std::string poseText(const Transform& t, int decimals) {
+  const Pose6 p = poseFromTransform(t);
+  return listText(p.data(), p.size(), decimals);
+}
+
+std::string degreesText(const Eigen::VectorXd& radians, int decimals) {
+  std::vector<double> v(static_cast<std::size_t>(radians.size()));
+  for (Eigen::Index i = 0; i < radians.size(); ++i) v[static_cast<std::size_t>(i)] = radToDeg(radians[i]);
+  return listText(v.data(), v.size(), decimals);
+}
+
+void writeJson(const nlohmann::json& document, const std::string& target) {
+  const std::string text = document.dump(2) + "\n";
+  if (target == "-") {
+    std::cout << text << std::flush;
+    return;
+  }
+  std::ofstream out(target, std::ios::binary);
+  if (!out) throw InputError("--json: cannot open \"" + target + "\" for writing");
+  out << text;
+  if (!out) throw InputError("--json: failed to write \"" + target + "\"");
+}
+
+}  // namespace mmrel::cli

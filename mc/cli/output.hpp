@@ -1,0 +1,25 @@
+#pragma once
+// Shared helpers of the command line: JSON conversions and text formatting.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/pose.hpp"
+
+namespace mmrel::cli {
+
+nlohmann::json poseJson(const Transform& t);
+nlohmann::json degreesJson(const Eigen::VectorXd& radians);
+
+/// "[x, y, z, a, b, c]" with `decimals` decimals.
+std::string poseText(const Transform& t, int decimals = 2);
+std::string degreesText(const Eigen::VectorXd& radians, int decimals = 2);
+std::string fixed(double v, int decimals);
+std::string scientific(double v, int digits = 4);
+
+/// Writes JSON to `target`: "-" for stdout, else a file path. Throws InputError if it cannot.
+void writeJson(const nlohmann::json& document, const std::string& target);
+
+}  // namespace mmrel::cli

@@ -4,6 +4,10 @@ if(MMREL_MC_SOURCES)
   add_library(mmrel_mc ${MMREL_MC_SOURCES})
   target_link_libraries(mmrel_mc PUBLIC mmrel_core TBB::tbb PRIVATE $<BUILD_INTERFACE:mmrel_warnings>)
   set(MMREL_MC_SCOPE PUBLIC)
+  # The kernel's results must not depend on the instruction set: no floating-point contraction
+  # beyond the explicit std::fma calls; sqrt without errno so that it vectorizes.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernel.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 else()
   add_library(mmrel_mc INTERFACE)  # the sampler lands with the Monte Carlo issue
   target_link_libraries(mmrel_mc INTERFACE mmrel_core TBB::tbb)

@@ -39,7 +39,7 @@ TEST(Cli, VersionAndHelp) {
   const Outcome v = run("--version");
   EXPECT_EQ(v.status, 0);
   EXPECT_NE(v.out.find("mmrel "), std::string::npos);
-  for (const char* sub : {"run", "calibrate"}) {
+  for (const char* sub : {"run", "calibrate", "bounds", "paper"}) {
     const Outcome h = run(std::string(sub) + " --help");
     EXPECT_EQ(h.status, 0) << sub;
     EXPECT_NE(h.out.find("--json"), std::string::npos) << sub;
@@ -47,7 +47,7 @@ TEST(Cli, VersionAndHelp) {
 }
 
 TEST(Cli, RunDefaultPrintsTheKinematicReport) {
-  const Outcome o = run("run");
+  const Outcome o = run("run --samples 200000");
   ASSERT_EQ(o.status, 0) << o.out;
   EXPECT_NE(o.out.find("paper-section-4"), std::string::npos);
   EXPECT_NE(o.out.find("[610.32, 99.99, 2.92"), std::string::npos) << o.out;
@@ -55,7 +55,7 @@ TEST(Cli, RunDefaultPrintsTheKinematicReport) {
 }
 
 TEST(Cli, RunJsonHasTheContractKeys) {
-  const Outcome o = run("run --json -", /*merge_stderr=*/false);
+  const Outcome o = run("run --samples 200000 --json -", /*merge_stderr=*/false);
   ASSERT_EQ(o.status, 0);
   const nlohmann::json j = nlohmann::json::parse(o.out);
   EXPECT_EQ(j["scenario"]["name"], "paper-section-4");
@@ -91,6 +91,108 @@ TEST(Cli, BadScenarioExitsOneNamingTheField) {
   const Outcome malformed = run("run " + writeTemp("broken.json", "{\"delta\": "));
   EXPECT_EQ(malformed.status, 1);
   EXPECT_NE(malformed.out.find("malformed JSON"), std::string::npos) << malformed.out;
+}
+
+TEST(Cli, RunJsonHasTheReliabilityKeys) {
+  const Outcome o = run("run --samples 200000 --json -", /*merge_stderr=*/false);
+  ASSERT_EQ(o.status, 0);
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  for (const auto& arm : j["arms"]) {
+    EXPECT_TRUE(arm["fosm"]["beta"].is_number());
+    EXPECT_TRUE(arm["fosm"]["pf"].is_number());
+    EXPECT_TRUE(arm["linear_exact"]["pf"].is_number());
+  }
+  ASSERT_EQ(j["pairs"].size(), 3u);
+  EXPECT_EQ(j["pairs"][0]["arms"], nlohmann::json({"R1", "R2"}));
+  EXPECT_TRUE(j["pairs"][0]["pf"].is_number());
+  for (const char* key : {"wide", "narrow", "narrow_best_order"})
+    EXPECT_EQ(j["series"][key].size(), 2u) << key;
+  EXPECT_TRUE(j["followers"][0]["fosm"]["beta"].is_number());
+  EXPECT_TRUE(j["followers"][1]["fosm"]["pf"].is_number());
+  EXPECT_EQ(j["parallel"]["wide"].size(), 2u);
+  EXPECT_EQ(j["parallel"]["narrow"].size(), 2u);
+  EXPECT_TRUE(j["metrics"]["eta"]["series"].is_number());
+  EXPECT_TRUE(j["metrics"]["lambda"]["narrow"].is_number());
+  EXPECT_LE(j["series"]["wide"][0].get<double>(), j["series"]["wide"][1].get<double>());
+}
+
+TEST(Cli, BoundsReproducesSection41) {
+  const Outcome o = run("bounds --beta 3.0564,3.1241,3.0124 --rho 0.8 --json -", false);
+  ASSERT_EQ(o.status, 0);
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_NEAR(j["pf"][2].get<double>(), 1.2959e-3, 1.3e-7);
+  EXPECT_NEAR(j["pf_pair"][0][1].get<double>(), 2.6255e-4, 2.7e-8);
+  EXPECT_NEAR(j["series"]["wide"][1].get<double>(), 3.3042e-3, 3.4e-7);
+  EXPECT_NEAR(j["series"]["narrow"][0].get<double>(), 2.4350e-3, 2.5e-7);
+  EXPECT_NEAR(j["parallel"]["wide"][0].get<double>(), 1.120e-3 * 0.8917e-3 * 1.2959e-3, 1e-12);
+  EXPECT_EQ(j["parallel"]["narrow"].size(), 2u);
+  const std::string matrix = writeTemp("rho.json", "[[1, 0.8], [0.8, 1]]");
+  const Outcome m = run("bounds --beta 3.1534,3.0426 --rho-matrix " + matrix + " --json -", false);
+  ASSERT_EQ(m.status, 0);
+  EXPECT_NEAR(nlohmann::json::parse(m.out)["parallel"]["narrow"][1].get<double>(), 2.5329e-4, 2.6e-8);
+}
+
+TEST(Cli, BoundsRejectsBadInput) {
+  EXPECT_EQ(run("bounds --beta 3,3 --rho 1.5").status, 1);
+  const Outcome nan = run("bounds --beta 3,nan --rho 0.5");
+  EXPECT_NE(nan.status, 0);
+  const std::string bad = writeTemp("indefinite.json", "[[1, 0.9, -0.9], [0.9, 1, 0.9], [-0.9, 0.9, 1]]");
+  const Outcome o = run("bounds --beta 3,3,3 --rho-matrix " + bad);
+  EXPECT_EQ(o.status, 1);
+  EXPECT_NE(o.out.find("positive semi-definite"), std::string::npos) << o.out;
+  EXPECT_EQ(run("bounds --beta 3,3").status, 2);  // neither --rho nor --rho-matrix
+}
+
+TEST(Cli, PaperExitsZeroWhenEverythingReproduces) {
+  const Outcome o = run("paper");
+  EXPECT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("All reproducible values match."), std::string::npos);
+  EXPECT_NE(o.out.find("Misprints"), std::string::npos);
+}
+
+TEST(Cli, RunJsonHasTheMonteCarloKeys) {
+  const Outcome o = run("run --samples 100000 --seed 3 --threads 1 --json -", false);
+  ASSERT_EQ(o.status, 0);
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  for (const auto& arm : j["arms"]) {
+    EXPECT_TRUE(arm["mc"]["pf"].is_number());
+    EXPECT_EQ(arm["mc"]["ci"].size(), 2u);
+    EXPECT_TRUE(arm["verdict"]["linear_exact"].is_string());
+  }
+  EXPECT_TRUE(j["pairs"][0]["mc"]["pf"].is_number());
+  EXPECT_TRUE(j["pairs"][0]["mc"].contains("rho_implied"));
+  EXPECT_TRUE(j["series"]["mc"]["p"].is_number());
+  EXPECT_EQ(j["series"]["mc"]["ci"].size(), 2u);
+  for (const char* s : {"wide", "narrow"}) {
+    const std::string v = j["series"]["verdict"][s];
+    EXPECT_TRUE(v == "inside" || v == "outside" || v == "undecided") << v;
+    EXPECT_TRUE(j["parallel"]["verdict"][s].is_string());
+  }
+  EXPECT_TRUE(j["parallel"]["mc"]["p"].is_number());
+  EXPECT_EQ(j["parallel"]["mc"]["ci"].size(), 2u);
+  EXPECT_EQ(j["run"]["samples"], 100000);
+  EXPECT_EQ(j["run"]["seed"], 3);
+  EXPECT_EQ(j["run"]["threads_used"], 1);
+  EXPECT_TRUE(j["run"]["seconds"].is_number());
+  EXPECT_TRUE(j["run"]["samples_per_second"].is_number());
+  // Same seed, other thread count: the same numbers.
+  const Outcome again = run("run --samples 100000 --seed 3 --threads 2 --json -", false);
+  const nlohmann::json k = nlohmann::json::parse(again.out);
+  EXPECT_EQ(j["series"]["mc"], k["series"]["mc"]);
+  EXPECT_EQ(j["pairs"], k["pairs"]);
+}
+
+TEST(Cli, BadSamplerOptionsAreUsageErrors) {
+  for (const char* bad : {"--samples 0", "--confidence 1", "--confidence 0", "--confidence nan",
+                          "--threads -1", "--target-rel-halfwidth -0.1"}) {
+    const Outcome o = run(std::string("run ") + bad);
+    EXPECT_EQ(o.status, 2) << bad << ": " << o.out;
+    EXPECT_NE(o.out.find(std::string(bad).substr(2, std::string(bad).find(' ') - 2)), std::string::npos)
+        << o.out;
+  }
+  const Outcome target = run("run --samples 1000 --target-rel-halfwidth 0.1 --target R9");
+  EXPECT_EQ(target.status, 1);
+  EXPECT_NE(target.out.find("R9"), std::string::npos) << target.out;
 }
 
 TEST(Cli, BadUsageExitsTwo) {

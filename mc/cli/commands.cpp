@@ -1,17 +1,33 @@
 #include "commands.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+#include <optional>
+#include <vector>
+
 #include "geometry_report.hpp"
+#include "mc_report.hpp"
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/paper.hpp"
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_reliability.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/system.hpp"
 #include "output.hpp"
+#include "progress.hpp"
+#include "reliability_report.hpp"
 
 namespace mmrel::cli {
 
@@ -22,6 +38,13 @@ using nlohmann::json;
 struct CommonOptions {
   std::string scenario_path;  // empty: the embedded default
   std::string json_target;    // empty: no JSON; "-": stdout
+};
+
+struct RunOptions {
+  CommonOptions common;
+  mc::SamplerOptions sampler;
+  bool analytic_only = false;
+  bool quiet = false;
 };
 
 struct LoadedScenario {
@@ -52,18 +75,35 @@ void addJsonOption(CLI::App* sub, CommonOptions& o) {
       ->type_name("FILE|-");
 }
 
-int runCommand(const CommonOptions& o) {
+int runCommand(const RunOptions& run) {
+  const CommonOptions& o = run.common;
+  const std::string invalid = run.sampler.validationError();
+  if (!invalid.empty()) throw InputError("--" + invalid);
   const LoadedScenario loaded = load(o);
   const SystemGeometry geometry = computeSystemGeometry(loaded.scenario);
+  const SystemReliability reliability = analyzeSystemReliability(loaded.scenario, geometry);
   std::ostream& out = *textStream(o);
   out << "mmrel " << MMREL_VERSION << "  scenario \"" << loaded.scenario.name << "\" (" << loaded.source
       << ")  delta " << loaded.scenario.delta << " mm, " << loaded.scenario.arms.size() << " arms\n\n";
   printGeometry(out, loaded.scenario, geometry);
+  printReliability(out, reliability);
+  std::optional<mc::SamplerSummary> summary;
+  const mc::VerificationSystem system = mc::makeVerificationSystem(loaded.scenario, geometry);
+  if (!run.analytic_only) {
+    mc::SamplerOptions options = run.sampler;
+    ProgressBar bar(!run.quiet);
+    if (bar.enabled()) options.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
+    summary = mc::runSampler(system, options);
+    bar.finish();
+    printMonteCarlo(out, reliability, system, *summary);
+  }
   if (!o.json_target.empty()) {
     json report;
     report["mmrel_version"] = MMREL_VERSION;
     report["scenario"] = scenarioJson(loaded);
     addGeometryJson(report, loaded.scenario, geometry);
+    addReliabilityJson(report, reliability);
+    if (summary) addMonteCarloJson(report, reliability, system, *summary);
     writeJson(report, o.json_target);
   }
   return 0;
@@ -82,6 +122,71 @@ int calibrateCommand(const CommonOptions& o) {
   return 0;
 }
 
+struct BoundsOptions {
+  std::vector<double> beta;
+  std::optional<double> rho;
+  std::string rho_matrix_path;
+  std::string json_target;
+};
+
+Eigen::MatrixXd readRhoMatrix(const std::string& path, std::size_t m) {
+  std::ifstream in(path);
+  if (!in) throw InputError("--rho-matrix: cannot open \"" + path + "\"");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError("--rho-matrix " + path + ": malformed JSON: " + e.what());
+  }
+  if (!j.is_array() || j.size() != m) {
+    throw InputError("--rho-matrix " + path + ": expected an array of " + std::to_string(m) + " rows, got " +
+                     j.dump().substr(0, 60));
+  }
+  Eigen::MatrixXd r(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!j[i].is_array() || j[i].size() != m) {
+      throw InputError("--rho-matrix " + path + ": row " + std::to_string(i) + " must have " +
+                       std::to_string(m) + " numbers, got " + j[i].dump().substr(0, 60));
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      if (!j[i][k].is_number()) {
+        throw InputError("--rho-matrix " + path + ": entry [" + std::to_string(i) + "][" + std::to_string(k) +
+                         "] must be a number, got " + j[i][k].dump());
+      }
+      r(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = j[i][k].get<double>();
+    }
+  }
+  return r;
+}
+
+int boundsCommand(const BoundsOptions& o) {
+  const Eigen::Index m = static_cast<Eigen::Index>(o.beta.size());
+  Eigen::VectorXd beta(m);
+  for (Eigen::Index i = 0; i < m; ++i) beta[i] = o.beta[static_cast<std::size_t>(i)];
+  Eigen::MatrixXd rho;
+  if (!o.rho_matrix_path.empty()) {
+    rho = readRhoMatrix(o.rho_matrix_path, o.beta.size());
+  } else {
+    if (!std::isfinite(*o.rho) || *o.rho < -1.0 || *o.rho > 1.0) {
+      throw InputError("--rho: a correlation must lie in [-1, 1], got " + formatValue(*o.rho));
+    }
+    rho = commonCorrelation(static_cast<int>(m), *o.rho);
+  }
+  const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
+  const SeriesBounds s = seriesBounds(p);
+  const ParallelBounds b = parallelBounds(p);
+  if (o.json_target != "-") printBounds(std::cout, p, s, b);
+  if (!o.json_target.empty()) writeJson(boundsJson(p, s, b), o.json_target);
+  return 0;
+}
+
+int paperCommand(const std::string& json_target) {
+  const std::vector<PaperValue> values = paperValues();
+  if (json_target != "-") printPaper(std::cout, values);
+  if (!json_target.empty()) writeJson(paperJson(values), json_target);
+  return allReproducibleMatch(values) ? 0 : 1;
+}
+
 // Options live as long as the app; each subcommand's runner is looked up by name after parsing.
 std::map<std::string, std::function<int()>>& runners() {
   static std::map<std::string, std::function<int()>> table;
@@ -91,14 +196,47 @@ std::map<std::string, std::function<int()>>& runners() {
 }  // namespace
 
 void registerCommands(CLI::App& app) {
-  static CommonOptions run_options, calibrate_options;
+  static CommonOptions calibrate_options;
+  static RunOptions run_options;
 
-  CLI::App* run =
-      app.add_subcommand("run", "Run the whole pipeline on a scenario (default: the paper's example)");
-  run->add_option("scenario", run_options.scenario_path,
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run the whole pipeline on a scenario (default: the paper's example): kinematics, analytic bounds, "
+      "Monte Carlo verification");
+  run->add_option("scenario", run_options.common.scenario_path,
                   "Scenario JSON file (default: embedded paper-section-4)")
       ->check(CLI::ExistingFile);
-  addJsonOption(run, run_options);
+  addJsonOption(run, run_options.common);
+  run->add_option("--samples", run_options.sampler.samples, "Monte Carlo samples (the maximum with a target)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
+  run->add_option("--seed", run_options.sampler.seed, "Seed of the counter-based random stream")
+      ->capture_default_str();
+  run->add_option("--threads", run_options.sampler.threads, "Worker threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--confidence", run_options.sampler.confidence,
+                  "Confidence level of the intervals, in (0, 1)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            const double v = std::strtod(text.c_str(), nullptr);
+            return v > 0.0 && v < 1.0 ? std::string() : "must lie in (0, 1), got " + text;
+          },
+          "(0, 1)"));
+  run->add_option(
+         "--target-rel-halfwidth", run_options.sampler.target_rel_halfwidth,
+         "Stop when the interval half-width of the target quantity, relative to its estimate, is at most X "
+         "(checked at block boundaries; 0: off)")
+      ->type_name("X")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option(
+         "--target", run_options.sampler.target_quantity,
+         "The quantity the target applies to: series, parallel, or an arm (R2' for follower R2); default: "
+         "parallel if there is one, else series")
+      ->type_name("QUANTITY");
+  run->add_flag("--analytic-only", run_options.analytic_only, "Skip the Monte Carlo verification");
+  run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
   runners()["run"] = [] { return runCommand(run_options); };
 
   CLI::App* calibrate = app.add_subcommand("calibrate", "Only the base-frame calibration of a scenario");
@@ -107,6 +245,37 @@ void registerCommands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   addJsonOption(calibrate, calibrate_options);
   runners()["calibrate"] = [] { return calibrateCommand(calibrate_options); };
+
+  static BoundsOptions bounds_options;
+  CLI::App* bounds = app.add_subcommand(
+      "bounds", "Series and parallel bounds for given reliability indices and correlation");
+  bounds->add_option("--beta", bounds_options.beta, "Reliability indices, comma separated")
+      ->required()
+      ->delimiter(',')
+      ->type_name("B1,B2,...");
+  auto* rho =
+      bounds->add_option("--rho", bounds_options.rho, "Common correlation of every pair")->type_name("R");
+  auto* matrix = bounds
+                     ->add_option("--rho-matrix", bounds_options.rho_matrix_path,
+                                  "JSON file with the correlation matrix, an array of rows")
+                     ->check(CLI::ExistingFile)
+                     ->type_name("FILE");
+  rho->excludes(matrix);
+  bounds->callback([rho, matrix] {
+    if (rho->count() == 0 && matrix->count() == 0) throw CLI::RequiredError("--rho or --rho-matrix");
+  });
+  bounds
+      ->add_option("--json", bounds_options.json_target,
+                   "Write the result as JSON to FILE, or to stdout with '-'")
+      ->type_name("FILE|-");
+  runners()["bounds"] = [] { return boundsCommand(bounds_options); };
+
+  static std::string paper_json;
+  CLI::App* paper = app.add_subcommand(
+      "paper", "Every reproducible number of the paper beside mmrel's; exit 0 only if all match");
+  paper->add_option("--json", paper_json, "Write the table as JSON to FILE, or to stdout with '-'")
+      ->type_name("FILE|-");
+  runners()["paper"] = [] { return paperCommand(paper_json); };
 }
 
 int runSelected(CLI::App& app) {

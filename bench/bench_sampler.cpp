@@ -1,0 +1,82 @@
+// The production kernel against the straightforward scalar path, on the paper's 6-axis arm (R1 at its
+// desired configuration), and the sampler on 1 and 2 threads. Items are arm-samples.
+#include <benchmark/benchmark.h>
+
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/mc/kernel.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/scalar_reference.hpp"
+
+namespace {
+
+using namespace mmrel;
+
+mc::VerificationSystem oneArm() {
+  const Scenario s = defaultScenario();
+  mc::VerificationSystem system;
+  system.delta = s.delta;
+  const RobotSpec& robot = s.robotOf(s.arms[0]);
+  system.arms.push_back({"R1", robot.model(), robot.random});
+  system.components.push_back({"R1", 0, s.arms[0].q});
+  system.series = {0};
+  return system;
+}
+
+// One core: the kernel on consecutive blocks.
+void BM_ProductionKernel(benchmark::State& state) {
+  const mc::VerificationSystem system = oneArm();
+  const mc::BatchedKernel kernel(system, 42);
+  mc::KernelWorkspace workspace(kernel);
+  mc::Tally tally;
+  const std::uint64_t block = 1 << 16;
+  std::uint64_t first = 0;
+  for (auto _ : state) {
+    kernel.evaluate(first, block, workspace, tally);
+    first += block;
+    benchmark::DoNotOptimize(tally.component_failures.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * block));
+}
+BENCHMARK(BM_ProductionKernel)->Unit(benchmark::kMillisecond);
+
+// One core: std::mt19937_64 + std::normal_distribution + Eigen 4x4 products per joint.
+void BM_ScalarReference(benchmark::State& state) {
+  const Scenario s = defaultScenario();
+  const RobotSpec& robot = s.robotOf(s.arms[0]);
+  const ArmModel model = robot.model();
+  const std::uint64_t samples = 1 << 16;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        mc::scalarReferenceFailures(model, robot.random, s.arms[0].q, s.delta, samples, seed++));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * samples));
+}
+BENCHMARK(BM_ScalarReference)->Unit(benchmark::kMillisecond);
+
+// The whole sampler (TBB, block reduction) on the one-arm system, by thread count.
+void BM_SamplerThreads(benchmark::State& state) {
+  const mc::VerificationSystem system = oneArm();
+  mc::SamplerOptions options;
+  options.samples = 1 << 25;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.series_failures);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * options.samples));
+}
+BENCHMARK(BM_SamplerThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The default scenario: 3 arms at their desired configurations and 2 followers (5 components).
+void BM_SamplerPaperSystem(benchmark::State& state) {
+  const Scenario s = defaultScenario();
+  const mc::VerificationSystem system = mc::makeVerificationSystem(s, computeSystemGeometry(s));
+  mc::SamplerOptions options;
+  options.samples = 1 << 23;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.series_failures);
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
+}
+BENCHMARK(BM_SamplerPaperSystem)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,65 @@
+#pragma once
+// Reliability of one arm at a configuration (Section 2.2): the performance function g = delta - eps
+// (Eq. 5, 6) with the position error eps = |e| under the first-order error model
+// e = J (X - mu) ~ N(0, C), C = J Sigma J^T (J: randomInputJacobian, Sigma: the random model).
+//
+//  - fosm: the paper's method (Eq. 7-9) made well defined. Linearizing the norm at the mean is
+//    degenerate (eps = 0 there, no gradient), so mu_rho = delta - E[eps] and sigma_rho = sd(eps) are
+//    the exact moments of eps under the first-order model; beta = mu_rho / sigma_rho, Pf = Phi(-beta).
+//  - linear_exact: Pf = P(|e| > delta) exactly for e ~ N(0, C), a weighted sum of chi-squares with
+//    the eigenvalues of C as weights; beta is the generalized index -Phi^-1(Pf).
+#include <string>
+
+#include <Eigen/Core>
+
+#include "mmrel/core/arm.hpp"
+#include "mmrel/core/random_model.hpp"
+
+namespace mmrel {
+
+/// The first-order position error of an arm: its covariance and that covariance's eigenvalues.
+struct FirstOrderError {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian;  ///< randomInputJacobian at the configuration
+  Eigen::Matrix<double, 3, Eigen::Dynamic>
+      scaled_jacobian;  ///< J diag(sigma): e = scaled_jacobian * u, u ~ N(0, I)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();   ///< C = J Sigma J^T, mm^2
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< of C, ascending, clamped at 0
+};
+
+FirstOrderError firstOrderError(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q);
+
+/// E|e| for e ~ N(0, diag(eigenvalues)): (1 / (2 sqrt(pi))) int_0^inf (1 - prod (1 + 2 l_i t)^-1/2) t^-3/2
+/// dt, evaluated with t = s^2 by adaptive Gauss-Kronrod; relative error about 1e-13.
+double expectedErrorNorm(const Eigen::Vector3d& eigenvalues);
+
+/// P(|e| > delta) for e ~ N(0, diag(eigenvalues)), by the spherical decomposition
+/// P = E_u[ Q_chi2_3(delta^2 / u' L u) ] over directions u (a 2-D adaptive Gauss-Kronrod integral of a
+/// positive integrand, so relative accuracy holds far into the tail).
+double errorNormExceedance(const Eigen::Vector3d& eigenvalues, double delta);
+
+/// The same probability by an independent (cylindrical) decomposition: conditioning on the component
+/// of the largest eigenvalue, P(l1 z1^2 + l2 z2^2 > c) = (2/pi) int_0^{pi/2} exp(-c / (2 (l1 cos^2 + l2
+/// sin^2))). Used to cross-check errorNormExceedance.
+double errorNormExceedanceCylindrical(const Eigen::Vector3d& eigenvalues, double delta);
+
+struct ReliabilityEstimate {
+  double mu_rho = 0.0;     ///< mean of g = delta - eps, mm
+  double sigma_rho = 0.0;  ///< standard deviation of g, mm
+  double beta = 0.0;       ///< reliability index
+  double pf = 0.0;         ///< failure probability
+};
+
+struct ArmReliability {
+  FirstOrderError error;
+  double delta = 0.0;
+  double mean_error_mm = 0.0;  ///< E[eps]
+  ReliabilityEstimate fosm;
+  ReliabilityEstimate linear_exact;
+};
+
+/// Both estimates for one arm at configuration q (radians). Throws InputError for delta <= 0 or a bad
+/// random model.
+ArmReliability analyzeArmReliability(const ArmModel& model, const RandomModel& random,
+                                     const Eigen::VectorXd& q, double delta);
+
+}  // namespace mmrel

@@ -1,0 +1,61 @@
+#pragma once
+// The analytic part of the paper's pipeline on a scenario: each arm's fosm and linear-exact results
+// at its desired configuration, the pairwise joint failure probabilities, the series intervals; after
+// the leader-follower conversion (the leader's failure probability is 0), the followers at their IK
+// configurations and the parallel intervals; eta (Eq. 32) and lambda (Eq. 33).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mmrel/core/arm_reliability.hpp"
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/system_geometry.hpp"
+
+namespace mmrel {
+
+struct ComponentReliability {
+  std::string name;
+  Eigen::VectorXd q;  ///< configuration analysed, radians
+  ArmReliability reliability;
+};
+
+struct PairFailure {
+  int first = 0, second = 0;  ///< component indices
+  double rho = 0.0;
+  double pf = 0.0;  ///< P(E_i E_j), Eq. 28
+};
+
+/// One system (series of arms, or parallel of followers) with its bounds from the FOSM indices.
+struct SystemAnalysis {
+  std::vector<ComponentReliability> components;
+  Eigen::MatrixXd rho;
+  std::vector<PairFailure> pairs;
+  ComponentProbabilities probabilities;
+};
+
+struct PercentMetric {
+  double full = 0.0;     ///< at full precision
+  double rounded = 0.0;  ///< from interval lengths rounded to 3 significant digits (Table 5's form)
+};
+
+struct ReliabilityMetrics {
+  PercentMetric eta_series, eta_parallel;    ///< Eq. 32: narrow vs wide
+  PercentMetric lambda_wide, lambda_narrow;  ///< Eq. 33: parallel vs series
+};
+
+struct SystemReliability {
+  std::string rho_source;  ///< "given" (a number), "matrix", "derived" (from input_coupling)
+  SystemAnalysis series_system;
+  SeriesBounds series;
+  std::optional<SystemAnalysis> parallel_system;
+  std::optional<ParallelBounds> parallel;
+  std::optional<ReliabilityMetrics> metrics;
+};
+
+/// Throws InputError (bad correlation) like the functions it calls.
+SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry);
+
+}  // namespace mmrel

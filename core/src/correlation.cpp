@@ -1,0 +1,54 @@
+#include "mmrel/core/correlation.hpp"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <boost/random/sobol.hpp>
+
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/normal.hpp"
+
+namespace mmrel {
+
+double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling) {
+  if (!std::isfinite(coupling) || coupling < 0.0 || coupling >= 1.0) {
+    throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(coupling));
+  }
+  if (coupling == 0.0) return 0.0;  // independent inputs: independent errors
+  const Eigen::Index shared = std::min(a.scaled_jacobian.cols(), b.scaled_jacobian.cols());
+  Eigen::Matrix<double, 6, 6> cov;
+  cov.topLeftCorner<3, 3>() = a.covariance;
+  cov.bottomRightCorner<3, 3>() = b.covariance;
+  const Eigen::Matrix3d cross =
+      coupling * a.scaled_jacobian.leftCols(shared) * b.scaled_jacobian.leftCols(shared).transpose();
+  cov.topRightCorner<3, 3>() = cross;
+  cov.bottomLeftCorner<3, 3>() = cross.transpose();
+  // Symmetric square root (robust to rank deficiency): cov = S S^T with S = V sqrt(D) V^T.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(cov);
+  const Eigen::Matrix<double, 6, 6> root = eig.eigenvectors() *
+                                           eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+                                           eig.eigenvectors().transpose();
+
+  boost::random::sobol sequence(6);
+  double s1 = 0, s2 = 0, s11 = 0, s22 = 0, s12 = 0;
+  Eigen::Matrix<double, 6, 1> z;
+  for (int n = 0; n < kDerivedCorrelationPoints; ++n) {
+    for (int d = 0; d < 6; ++d) {
+      const double u = (static_cast<double>(sequence() >> 11) + 0.5) * 0x1.0p-53;  // 64-bit points, in (0, 1)
+      z[d] = -normalSfQuantile(u);
+    }
+    const Eigen::Matrix<double, 6, 1> e = root * z;
+    const double x = e.head<3>().norm(), y = e.tail<3>().norm();
+    s1 += x;
+    s2 += y;
+    s11 += x * x;
+    s22 += y * y;
+    s12 += x * y;
+  }
+  const double n = kDerivedCorrelationPoints;
+  const double var_x = s11 / n - (s1 / n) * (s1 / n), var_y = s22 / n - (s2 / n) * (s2 / n);
+  if (!(var_x > 0.0) || !(var_y > 0.0)) return 0.0;  // a deterministic arm is uncorrelated with anything
+  return (s12 / n - (s1 / n) * (s2 / n)) / std::sqrt(var_x * var_y);
+}
+
+}  // namespace mmrel

@@ -1,0 +1,104 @@
+#pragma once
+// The production kernel: structure-of-arrays batches of samples, counter-based uniforms, Box-Muller
+// normals and position-only forward kinematics (backward recursion of the tool point, the DH twists
+// of 0 and +-90 degrees and zero-sigma inputs exploited), vectorized by the compiler for the CPU it
+// runs on (AVX-512, AVX2 or baseline clones chosen at run time). Every operation is an IEEE basic
+// operation or an fma evaluated in a fixed order, so the results are bit-identical on every
+// instruction set and for any thread count. The distributions are exact: normals by Box-Muller from
+// 52-bit uniforms (the tail is cut at 8.49 sigma, probability 2e-17), sin/cos/log accurate to about
+// 1 ulp.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "mmrel/mc/system.hpp"
+
+namespace mmrel::mc {
+
+inline constexpr int kBatchSize = 64;  ///< samples per SoA batch
+inline constexpr int kLanes = 8;       ///< fixed accumulator lanes of the floating-point sums
+
+/// Counts and sums of one range of samples. Integer counts are exact; the floating-point sums are
+/// accumulated in a fixed order (kLanes lanes, folded in order), so they are reproducible.
+struct Tally {
+  std::uint64_t samples = 0;
+  std::vector<std::uint64_t> component_failures;
+  std::vector<std::uint64_t> pair_failures;
+  std::uint64_t series_failures = 0;
+  std::uint64_t parallel_failures = 0;
+  /// Sums of g = delta - eps per component, of g^2, and of g_a g_b per pair (for sample correlations).
+  std::vector<double> sum_g, sum_g2, sum_gg;
+
+  void reset(std::size_t components, std::size_t pairs);
+  /// Adds another tally (the caller adds blocks in block order).
+  void add(const Tally& other);
+};
+
+class BatchedKernel;
+
+/// Per-thread workspace of the kernel: allocated once, reused for every block.
+struct KernelWorkspace {
+  explicit KernelWorkspace(const BatchedKernel& kernel);
+  std::vector<double> normals;     ///< [slot][sample]
+  std::vector<double> inputs;      ///< [slot][sample], after the common-cause combination
+  std::vector<double> g;           ///< [component][sample]
+  std::vector<std::uint8_t> fail;  ///< [component][sample]
+  std::vector<double> lane_sums;   ///< [sum][lane]
+};
+
+/// The kernel for one system and seed: immutable after construction, shared by all threads.
+class BatchedKernel {
+ public:
+  BatchedKernel(const VerificationSystem& system, std::uint64_t seed);
+
+  /// Evaluates the samples [first, first + count) into `tally` (overwritten). Allocation-free.
+  void evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) const;
+
+  std::size_t componentCount() const { return components_.size(); }
+  std::size_t pairCount() const { return pairs_.size(); }
+  std::size_t slotCount() const { return slot_count_; }
+  /// Random dimensions per sample (the stream's counter stride).
+  std::uint64_t dimensions() const { return dimensions_; }
+  /// Nominal tool position of a component as the kernel computes it (all deviations zero).
+  std::array<double, 3> nominalPosition(std::size_t component) const;
+
+  struct Joint {
+    enum class Twist { kZero, kPlus90, kMinus90, kGeneral };
+    Twist twist = Twist::kGeneral;
+    double cos_alpha = 1.0, sin_alpha = 0.0;
+    double theta0 = 0.0, a0 = 0.0, d0 = 0.0;
+    double sin_theta0 = 0.0, cos_theta0 = 1.0;  ///< used when the clearance has no randomness
+    double sigma_a = 0.0, sigma_d = 0.0, sigma_clearance = 0.0;
+    int slot_a = -1, slot_d = -1, slot_clearance = -1;  ///< input slots, -1 when the sigma is 0
+  };
+  struct PreparedComponent {
+    std::vector<Joint> joints;
+    double tool[3] = {0, 0, 0};
+    double nominal[3] = {0, 0, 0};
+  };
+  /// One Box-Muller pair: two stream dimensions and the two normal slots they fill (slot_b may be -1).
+  struct Draw {
+    std::uint64_t dimension_a = 0, dimension_b = 0;
+    int slot_a = -1, slot_b = -1;
+  };
+  /// A private input slot and the shared slot of the same input index (common-cause model).
+  struct Coupling {
+    int private_slot = 0, shared_slot = 0;
+  };
+
+ private:
+  std::vector<PreparedComponent> components_;
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<int> series_, parallel_;
+  std::vector<Draw> draws_;
+  std::vector<Coupling> couplings_;
+  std::vector<int> private_slots_;
+  std::size_t slot_count_ = 0;
+  std::uint64_t dimensions_ = 0;
+  std::uint64_t stream_offset_ = 0;
+  double delta_ = 0.0, delta2_ = 0.0, coupling_ = 0.0;
+
+  friend struct KernelAccess;
+};
+
+}  // namespace mmrel::mc

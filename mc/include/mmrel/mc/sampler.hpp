@@ -1,0 +1,83 @@
+#pragma once
+// The Monte Carlo verification engine: options in, summary out.
+//
+// Samples are processed in blocks of a fixed size; block b holds the samples
+// [b * block_size, (b + 1) * block_size), and every random number is a pure function of
+// (seed, sample, dimension) (see stream.hpp). Blocks run in parallel on TBB; their tallies are
+// reduced in block order, in waves of a fixed number of blocks, so the summary is bit-identical for
+// any thread count and memory does not grow with the sample count. Stopping rules are checked at
+// block boundaries only.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mmrel/mc/estimators.hpp"
+#include "mmrel/mc/kernel.hpp"
+#include "mmrel/mc/system.hpp"
+
+namespace mmrel::mc {
+
+struct SamplerProgress {
+  std::uint64_t samples_done = 0;
+  std::uint64_t samples_planned = 0;
+  double seconds = 0.0;
+};
+
+struct SamplerOptions {
+  std::uint64_t samples = 50'000'000;  ///< the sample count (the maximum with a target)
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+  double confidence = 0.95;
+  /// Stop at the first block boundary where the Clopper-Pearson half-width of `target_quantity`
+  /// relative to its estimate is <= this (0: off).
+  double target_rel_halfwidth = 0.0;
+  /// "series", "parallel", or a component name ("R1", "R2'" for a follower). Empty: "parallel" if
+  /// the system has one, else "series".
+  std::string target_quantity;
+  /// Part of the reproducibility contract: the same seed and block size give the same numbers.
+  std::uint64_t block_size = 1u << 16;
+  /// Called after every wave from the calling thread.
+  std::function<void(const SamplerProgress&)> progress;
+
+  /// Empty if valid, else the violated constraint, naming the option and the value.
+  std::string validationError() const;
+  bool isValid() const { return validationError().empty(); }
+};
+
+struct ComponentEstimate {
+  std::string name;
+  ProportionEstimate pf;
+  double mean_g = 0.0, sd_g = 0.0;  ///< sample moments of g = delta - eps
+};
+
+struct PairEstimate {
+  int first = 0, second = 0;  ///< component indices
+  ProportionEstimate pf;
+  double rho_implied = 0.0;    ///< from Phi2(-beta_i, -beta_j; rho) = P_ij with the sampled marginals
+  double g_correlation = 0.0;  ///< sample correlation of g_i and g_j
+};
+
+struct SamplerSummary {
+  SamplerOptions options;     ///< as asked
+  std::uint64_t samples = 0;  ///< used
+  std::uint64_t blocks = 0;
+  int threads_given = 0;  ///< the option
+  int threads_used = 0;   ///< the worker count that ran
+  double seconds = 0.0;
+  double samples_per_second = 0.0;
+  double arm_samples_per_second = 0.0;  ///< samples x components per second
+  std::string stop_reason;              ///< "samples" or "target"
+  std::string target_quantity;          ///< the quantity the target applied to, if any
+  Tally tally;
+  std::vector<ComponentEstimate> components;
+  std::vector<PairEstimate> pairs;
+  ProportionEstimate series;
+  bool has_parallel = false;
+  ProportionEstimate parallel;
+};
+
+/// Runs the sampler. Throws InputError for invalid options or system.
+SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options);
+
+}  // namespace mmrel::mc

@@ -1,0 +1,100 @@
+#include "mmrel/mc/estimators.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/special_functions/beta.hpp>
+
+#include "mmrel/core/bivariate_normal.hpp"
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/normal.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+void checkConfidence(double confidence) {
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
+    throw InputError("confidence: must lie in (0, 1), got " + formatValue(confidence));
+  }
+}
+}  // namespace
+
+double ProportionEstimate::relativeHalfWidth() const {
+  if (!(p > 0.0)) return std::numeric_limits<double>::infinity();
+  return 0.5 * clopper_pearson.length() / p;
+}
+
+Interval clopperPearson(std::uint64_t k, std::uint64_t n, double confidence) {
+  checkConfidence(confidence);
+  if (n == 0) throw InputError("samples: must be > 0, got 0");
+  if (k > n) throw InputError("failures: cannot exceed the samples");
+  const double alpha = 1.0 - confidence;
+  const double kd = static_cast<double>(k), nd = static_cast<double>(n);
+  Interval i;
+  i.lower = k == 0 ? 0.0 : boost::math::ibeta_inv(kd, nd - kd + 1.0, alpha / 2.0);
+  i.upper = k == n ? 1.0 : boost::math::ibetac_inv(kd + 1.0, nd - kd, alpha / 2.0);
+  return i;
+}
+
+Interval wilsonInterval(std::uint64_t k, std::uint64_t n, double confidence) {
+  checkConfidence(confidence);
+  if (n == 0) throw InputError("samples: must be > 0, got 0");
+  const double z = normalSfQuantile((1.0 - confidence) / 2.0);
+  const double nd = static_cast<double>(n), p = static_cast<double>(k) / nd;
+  const double denom = 1.0 + z * z / nd;
+  const double centre = (p + z * z / (2.0 * nd)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nd + z * z / (4.0 * nd * nd)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+ProportionEstimate estimateProportion(std::uint64_t k, std::uint64_t n, double confidence) {
+  ProportionEstimate e;
+  e.clopper_pearson = clopperPearson(k, n, confidence);
+  e.wilson = wilsonInterval(k, n, confidence);
+  e.failures = k;
+  e.samples = n;
+  e.confidence = confidence;
+  e.p = static_cast<double>(k) / static_cast<double>(n);
+  e.standard_error = std::sqrt(e.p * (1.0 - e.p) / static_cast<double>(n));
+  return e;
+}
+
+const char* toString(Verdict v) {
+  switch (v) {
+    case Verdict::kInside:
+      return "inside";
+    case Verdict::kOutside:
+      return "outside";
+    case Verdict::kUndecided:
+      return "undecided";
+  }
+  return "undecided";
+}
+
+Verdict verdictOf(const Interval& estimate, const Interval& analytic) {
+  if (analytic.lower <= estimate.lower && estimate.upper <= analytic.upper) return Verdict::kInside;
+  if (estimate.upper < analytic.lower || estimate.lower > analytic.upper) return Verdict::kOutside;
+  return Verdict::kUndecided;
+}
+
+double impliedCorrelation(double p_i, double p_j, double p_ij) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(p_i > 0.0 && p_i < 1.0 && p_j > 0.0 && p_j < 1.0)) return nan;
+  const double h = -normalSfQuantile(p_i), k = -normalSfQuantile(p_j);  // Phi^-1(p)
+  const double low = bivariateNormalCdf(h, k, -1.0), high = bivariateNormalCdf(h, k, 1.0);
+  if (!(p_ij >= low && p_ij <= high)) return nan;
+  // Phi2 is increasing in rho: bisection to full precision.
+  double a = -1.0, b = 1.0;
+  for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
+    const double mid = 0.5 * (a + b);
+    if (bivariateNormalCdf(h, k, mid) < p_ij) {
+      a = mid;
+    } else {
+      b = mid;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace mmrel::mc

@@ -1,0 +1,395 @@
+// The production kernel. This translation unit is compiled with -ffp-contract=off -fno-math-errno
+// (see mc/CMakeLists.txt): no contraction the compiler might do differently per instruction set, and
+// sqrt without errno so that it vectorizes.
+#include "mmrel/mc/kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "kernel_math.hpp"
+#include "mmrel/core/error.hpp"
+#include "mmrel/mc/stream.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+
+constexpr int B = kBatchSize;
+using Joint = BatchedKernel::Joint;
+using Twist = Joint::Twist;
+
+// u in (0, 1] from 64 random bits: 2 - [1, 2) with 52 random mantissa bits (exact, vectorizes).
+MMREL_ALWAYS_INLINE double uniformOpenClosed(std::uint64_t bits) {
+  return 2.0 - std::bit_cast<double>((bits >> 12) | 0x3FF0000000000000ULL);
+}
+
+Twist classifyTwist(double alpha) {
+  constexpr double tol = 1e-15;
+  if (std::abs(alpha) < tol) return Twist::kZero;
+  if (std::abs(alpha - kPi / 2) < tol) return Twist::kPlus90;
+  if (std::abs(alpha + kPi / 2) < tol) return Twist::kMinus90;
+  return Twist::kGeneral;
+}
+
+}  // namespace
+
+void Tally::reset(std::size_t components, std::size_t pairs) {
+  samples = series_failures = parallel_failures = 0;
+  component_failures.assign(components, 0);
+  pair_failures.assign(pairs, 0);
+  sum_g.assign(components, 0.0);
+  sum_g2.assign(components, 0.0);
+  sum_gg.assign(pairs, 0.0);
+}
+
+void Tally::add(const Tally& o) {
+  samples += o.samples;
+  series_failures += o.series_failures;
+  parallel_failures += o.parallel_failures;
+  for (std::size_t i = 0; i < component_failures.size(); ++i) {
+    component_failures[i] += o.component_failures[i];
+    sum_g[i] += o.sum_g[i];
+    sum_g2[i] += o.sum_g2[i];
+  }
+  for (std::size_t i = 0; i < pair_failures.size(); ++i) {
+    pair_failures[i] += o.pair_failures[i];
+    sum_gg[i] += o.sum_gg[i];
+  }
+}
+
+KernelWorkspace::KernelWorkspace(const BatchedKernel& kernel)
+    : normals((kernel.slotCount() + 1) * B, 0.0),
+      inputs((kernel.slotCount() + 1) * B, 0.0),
+      g(kernel.componentCount() * B, 0.0),
+      fail(kernel.componentCount() * B, 0),
+      lane_sums((2 * kernel.componentCount() + kernel.pairCount()) * kLanes, 0.0) {}
+
+BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t seed) {
+  system.validate();
+  delta_ = system.delta;
+  delta2_ = system.delta * system.delta;
+  coupling_ = system.input_coupling;
+  pairs_ = system.pairs;
+  series_ = system.series;
+  parallel_ = system.parallel;
+
+  // Input slots: one per (arm, input) with a non-zero sigma, and with coupling one shared slot per
+  // input index used by any arm. Stream dimensions: arm i input k -> i * K + k, shared k -> m * K + k,
+  // and one spare dimension (m + 1) * K for the partner of an odd last draw.
+  std::size_t max_inputs = 0;
+  for (const SampledArm& arm : system.arms)
+    max_inputs = std::max<std::size_t>(max_inputs, arm.model.randomInputCount());
+  const std::size_t m = system.arms.size();
+  dimensions_ = (m + 1) * max_inputs + 1;
+  std::vector<std::vector<int>> slot_of(m, std::vector<int>(max_inputs, -1));
+  std::vector<int> shared_slot(max_inputs, -1);
+  std::vector<std::pair<std::uint64_t, int>> wanted;  // (dimension, slot)
+  for (std::size_t i = 0; i < m; ++i) {
+    const Eigen::VectorXd sigma = system.arms[i].random.stackedSigma();
+    for (Eigen::Index k = 0; k < sigma.size(); ++k) {
+      if (sigma[k] > 0.0) {
+        slot_of[i][static_cast<std::size_t>(k)] = static_cast<int>(slot_count_);
+        private_slots_.push_back(static_cast<int>(slot_count_));
+        wanted.emplace_back(i * max_inputs + static_cast<std::size_t>(k), static_cast<int>(slot_count_++));
+      }
+    }
+  }
+  if (coupling_ > 0.0) {
+    for (std::size_t i = 0; i < m; ++i) {
+      for (std::size_t k = 0; k < max_inputs; ++k) {
+        if (slot_of[i][k] < 0) continue;
+        if (shared_slot[k] < 0) {
+          shared_slot[k] = static_cast<int>(slot_count_);
+          wanted.emplace_back(m * max_inputs + k, static_cast<int>(slot_count_++));
+        }
+        couplings_.push_back({slot_of[i][k], shared_slot[k]});
+      }
+    }
+  }
+  for (std::size_t w = 0; w < wanted.size(); w += 2) {
+    Draw d;
+    d.dimension_a = wanted[w].first;
+    d.slot_a = wanted[w].second;
+    if (w + 1 < wanted.size()) {
+      d.dimension_b = wanted[w + 1].first;
+      d.slot_b = wanted[w + 1].second;
+    } else {
+      d.dimension_b = dimensions_ - 1;
+    }
+    draws_.push_back(d);
+  }
+  stream_offset_ = CounterStream(seed, dimensions_).offset();
+
+  for (const Component& c : system.components) {
+    const SampledArm& arm = system.arms[static_cast<std::size_t>(c.arm)];
+    const int n = arm.model.dof();
+    PreparedComponent p;
+    for (int j = 0; j < n; ++j) {
+      const DhLink& l = arm.model.link(j);
+      Joint joint;
+      joint.twist = classifyTwist(l.alpha);
+      joint.cos_alpha = std::cos(l.alpha);
+      joint.sin_alpha = std::sin(l.alpha);
+      joint.theta0 = c.q[j] + l.offset;
+      detail::sincos(joint.theta0, joint.sin_theta0, joint.cos_theta0);
+      joint.a0 = l.a;
+      joint.d0 = l.d;
+      joint.sigma_a = arm.random.sigma_a[j];
+      joint.sigma_d = arm.random.sigma_d[j];
+      joint.sigma_clearance = arm.random.sigma_clearance[j];
+      const std::size_t arm_index = static_cast<std::size_t>(c.arm);
+      joint.slot_a = slot_of[arm_index][static_cast<std::size_t>(j)];
+      joint.slot_d = slot_of[arm_index][static_cast<std::size_t>(n + j)];
+      joint.slot_clearance = slot_of[arm_index][static_cast<std::size_t>(2 * n + j)];
+      p.joints.push_back(joint);
+    }
+    const Eigen::Vector3d t = arm.model.tool().translation();
+    for (int k = 0; k < 3; ++k) p.tool[k] = t[k];
+    components_.push_back(p);
+  }
+  // Nominal positions by the kernel's own arithmetic, so that zero deviations give an error of exactly 0.
+  for (std::size_t c = 0; c < components_.size(); ++c) {
+    PreparedComponent& p = components_[c];
+    double x = p.tool[0], y = p.tool[1], z = p.tool[2];
+    for (auto it = p.joints.rbegin(); it != p.joints.rend(); ++it) {
+      double wy = y, wz = z;
+      switch (it->twist) {
+        case Twist::kZero:
+          break;
+        case Twist::kPlus90:
+          wy = -z;
+          wz = y;
+          break;
+        case Twist::kMinus90:
+          wy = z;
+          wz = -y;
+          break;
+        case Twist::kGeneral:
+          wy = it->cos_alpha * y - it->sin_alpha * z;
+          wz = it->sin_alpha * y + it->cos_alpha * z;
+          break;
+      }
+      const double wx = x + it->a0;
+      x = it->cos_theta0 * wx - it->sin_theta0 * wy;
+      y = it->sin_theta0 * wx + it->cos_theta0 * wy;
+      z = wz + it->d0;
+    }
+    p.nominal[0] = x;
+    p.nominal[1] = y;
+    p.nominal[2] = z;
+  }
+}
+
+std::array<double, 3> BatchedKernel::nominalPosition(std::size_t component) const {
+  const PreparedComponent& p = components_.at(component);
+  return {p.nominal[0], p.nominal[1], p.nominal[2]};
+}
+
+struct KernelAccess {
+  // Normals of one batch: Box-Muller pairs from the counter stream.
+  MMREL_ALWAYS_INLINE static void fillNormals(const BatchedKernel& k, std::uint64_t first, double* normals) {
+    const std::uint64_t step = k.dimensions_ * kGoldenGamma;
+    double* spare = normals + k.slot_count_ * B;
+    for (const BatchedKernel::Draw& d : k.draws_) {
+      const std::uint64_t base_a = k.stream_offset_ + (first * k.dimensions_ + d.dimension_a) * kGoldenGamma;
+      const std::uint64_t base_b = k.stream_offset_ + (first * k.dimensions_ + d.dimension_b) * kGoldenGamma;
+      double* __restrict za = normals + static_cast<std::size_t>(d.slot_a) * B;
+      double* __restrict zb = d.slot_b >= 0 ? normals + static_cast<std::size_t>(d.slot_b) * B : spare;
+      for (int s = 0; s < B; ++s) {
+        const std::uint64_t offset = static_cast<std::uint64_t>(s) * step;
+        const double u1 = uniformOpenClosed(splitMix64Mix(base_a + offset));
+        const double u2 = uniformOpenClosed(splitMix64Mix(base_b + offset));
+        detail::boxMuller(u1, u2, za[s], zb[s]);
+      }
+    }
+  }
+
+  // Position of the tool point of one component for the batch (backward recursion of Eq. 1-2 on
+  // the point only), then the failure flag and g = delta - eps.
+  MMREL_ALWAYS_INLINE static void evaluateComponent(const BatchedKernel& k,
+                                                    const BatchedKernel::PreparedComponent& p,
+                                                    const double* inputs, double* __restrict g,
+                                                    std::uint8_t* __restrict fail) {
+    alignas(64) double x[B], y[B], z[B];
+    for (int s = 0; s < B; ++s) {
+      x[s] = p.tool[0];
+      y[s] = p.tool[1];
+      z[s] = p.tool[2];
+    }
+    for (auto it = p.joints.rbegin(); it != p.joints.rend(); ++it) {
+      const Joint& j = *it;
+      alignas(64) double wy[B], wz[B];
+      switch (j.twist) {  // Rx(alpha) applied to the point
+        case Twist::kZero:
+          for (int s = 0; s < B; ++s) {
+            wy[s] = y[s];
+            wz[s] = z[s];
+          }
+          break;
+        case Twist::kPlus90:
+          for (int s = 0; s < B; ++s) {
+            wy[s] = -z[s];
+            wz[s] = y[s];
+          }
+          break;
+        case Twist::kMinus90:
+          for (int s = 0; s < B; ++s) {
+            wy[s] = z[s];
+            wz[s] = -y[s];
+          }
+          break;
+        case Twist::kGeneral:
+          for (int s = 0; s < B; ++s) {
+            wy[s] = j.cos_alpha * y[s] - j.sin_alpha * z[s];
+            wz[s] = j.sin_alpha * y[s] + j.cos_alpha * z[s];
+          }
+          break;
+      }
+      // Tx(a): x + a, with a = a0 + sigma_a u.
+      if (j.slot_a >= 0) {
+        const double* ua = inputs + static_cast<std::size_t>(j.slot_a) * B;
+        for (int s = 0; s < B; ++s) x[s] = x[s] + (j.a0 + j.sigma_a * ua[s]);
+      } else {
+        for (int s = 0; s < B; ++s) x[s] = x[s] + j.a0;
+      }
+      // Rz(theta), theta = theta0 + zeta (Eq. 3).
+      if (j.slot_clearance >= 0) {
+        const double* uc = inputs + static_cast<std::size_t>(j.slot_clearance) * B;
+        for (int s = 0; s < B; ++s) {
+          double sn, cs;
+          detail::sincos(j.theta0 + j.sigma_clearance * uc[s], sn, cs);
+          const double wx = x[s];
+          x[s] = cs * wx - sn * wy[s];
+          y[s] = sn * wx + cs * wy[s];
+        }
+      } else {
+        for (int s = 0; s < B; ++s) {
+          const double wx = x[s];
+          x[s] = j.cos_theta0 * wx - j.sin_theta0 * wy[s];
+          y[s] = j.sin_theta0 * wx + j.cos_theta0 * wy[s];
+        }
+      }
+      // Tz(d): z + d, with d = d0 + sigma_d u.
+      if (j.slot_d >= 0) {
+        const double* ud = inputs + static_cast<std::size_t>(j.slot_d) * B;
+        for (int s = 0; s < B; ++s) z[s] = wz[s] + (j.d0 + j.sigma_d * ud[s]);
+      } else {
+        for (int s = 0; s < B; ++s) z[s] = wz[s] + j.d0;
+      }
+    }
+    const double delta = k.delta_, delta2 = k.delta2_;
+    for (int s = 0; s < B; ++s) {
+      const double ex = x[s] - p.nominal[0], ey = y[s] - p.nominal[1], ez = z[s] - p.nominal[2];
+      const double eps2 = ex * ex + ey * ey + ez * ez;
+      fail[s] = eps2 > delta2 ? 1 : 0;  // Eq. 6: failure when eps > delta
+      g[s] = delta - std::sqrt(eps2);
+    }
+  }
+
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) static void evaluateBatch(
+      const BatchedKernel& k, std::uint64_t first, int count, KernelWorkspace& w, Tally& tally) {
+    double* normals = w.normals.data();
+    fillNormals(k, first, normals);
+    const double* inputs = normals;
+    if (!k.couplings_.empty()) {
+      // Common cause: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik.
+      const double own = std::sqrt(1.0 - k.coupling_), common = std::sqrt(k.coupling_);
+      double* combined = w.inputs.data();
+      for (const BatchedKernel::Coupling& c : k.couplings_) {
+        const double* zp = normals + static_cast<std::size_t>(c.private_slot) * B;
+        const double* zs = normals + static_cast<std::size_t>(c.shared_slot) * B;
+        double* out = combined + static_cast<std::size_t>(c.private_slot) * B;
+        for (int s = 0; s < B; ++s) out[s] = own * zp[s] + common * zs[s];
+      }
+      inputs = combined;
+    }
+    const std::size_t nc = k.components_.size();
+    for (std::size_t c = 0; c < nc; ++c) {
+      double* g = w.g.data() + c * B;
+      std::uint8_t* fail = w.fail.data() + c * B;
+      evaluateComponent(k, k.components_[c], inputs, g, fail);
+      for (int s = count; s < B; ++s) {  // a partial last batch: the extra samples count for nothing
+        g[s] = 0.0;
+        fail[s] = 0;
+      }
+    }
+    // Failure counts (Eq. 10 for the series system, Eq. 24 for the parallel system).
+    for (std::size_t c = 0; c < nc; ++c) {
+      const std::uint8_t* fail = w.fail.data() + c * B;
+      std::uint64_t n = 0;
+      for (int s = 0; s < B; ++s) n += fail[s];
+      tally.component_failures[c] += n;
+    }
+    for (std::size_t p = 0; p < k.pairs_.size(); ++p) {
+      const std::uint8_t* fa = w.fail.data() + static_cast<std::size_t>(k.pairs_[p].first) * B;
+      const std::uint8_t* fb = w.fail.data() + static_cast<std::size_t>(k.pairs_[p].second) * B;
+      std::uint64_t n = 0;
+      for (int s = 0; s < B; ++s) n += fa[s] & fb[s];
+      tally.pair_failures[p] += n;
+    }
+    {
+      std::uint64_t any = 0;
+      for (int s = 0; s < count; ++s) {
+        std::uint8_t f = 0;
+        for (int c : k.series_) f |= w.fail[static_cast<std::size_t>(c) * B + static_cast<std::size_t>(s)];
+        any += f;
+      }
+      tally.series_failures += any;
+    }
+    if (!k.parallel_.empty()) {
+      std::uint64_t all = 0;
+      for (int s = 0; s < count; ++s) {
+        std::uint8_t f = 1;
+        for (int c : k.parallel_) f &= w.fail[static_cast<std::size_t>(c) * B + static_cast<std::size_t>(s)];
+        all += f;
+      }
+      tally.parallel_failures += all;
+    }
+    // Sums for the sample correlations, in kLanes fixed lanes (reproducible on every ISA).
+    double* lanes = w.lane_sums.data();
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double* g = w.g.data() + c * B;
+      double* sg = lanes + (2 * c) * kLanes;
+      double* sg2 = lanes + (2 * c + 1) * kLanes;
+      for (int s = 0; s < B; s += kLanes) {
+        for (int l = 0; l < kLanes; ++l) {
+          sg[l] += g[s + l];
+          sg2[l] += g[s + l] * g[s + l];
+        }
+      }
+    }
+    for (std::size_t p = 0; p < k.pairs_.size(); ++p) {
+      const double* ga = w.g.data() + static_cast<std::size_t>(k.pairs_[p].first) * B;
+      const double* gb = w.g.data() + static_cast<std::size_t>(k.pairs_[p].second) * B;
+      double* sgg = lanes + (2 * nc + p) * kLanes;
+      for (int s = 0; s < B; s += kLanes) {
+        for (int l = 0; l < kLanes; ++l) sgg[l] += ga[s + l] * gb[s + l];
+      }
+    }
+  }
+};
+
+void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& w,
+                             Tally& tally) const {
+  tally.reset(components_.size(), pairs_.size());
+  std::fill(w.lane_sums.begin(), w.lane_sums.end(), 0.0);
+  for (std::uint64_t done = 0; done < count; done += B) {
+    const int n = static_cast<int>(std::min<std::uint64_t>(B, count - done));
+    KernelAccess::evaluateBatch(*this, first + done, n, w, tally);
+  }
+  tally.samples = count;
+  const std::size_t nc = components_.size();
+  auto fold = [&](std::size_t row) {
+    double sum = 0.0;
+    for (int l = 0; l < kLanes; ++l) sum += w.lane_sums[row * kLanes + static_cast<std::size_t>(l)];
+    return sum;
+  };
+  for (std::size_t c = 0; c < nc; ++c) {
+    tally.sum_g[c] = fold(2 * c);
+    tally.sum_g2[c] = fold(2 * c + 1);
+  }
+  for (std::size_t p = 0; p < pairs_.size(); ++p) tally.sum_gg[p] = fold(2 * nc + p);
+}
+
+}  // namespace mmrel::mc

@@ -1,0 +1,155 @@
+#include "mmrel/mc/sampler.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+
+constexpr std::uint64_t kBlocksPerWave = 64;  // fixed: part of the deterministic reduction order
+
+ProportionEstimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
+  return estimateProportion(k, n, confidence);
+}
+
+}  // namespace
+
+std::string SamplerOptions::validationError() const {
+  if (samples == 0) return "samples: must be >= 1, got 0";
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
+    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+  }
+  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+  if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0) {
+    return "target_rel_halfwidth: must be >= 0 (0: off), got " + formatValue(target_rel_halfwidth);
+  }
+  if (block_size == 0 || block_size % kBatchSize != 0) {
+    return "block_size: must be a positive multiple of " + std::to_string(kBatchSize) + ", got " +
+           std::to_string(block_size);
+  }
+  return "";
+}
+
+SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
+  const std::string error = options.validationError();
+  if (!error.empty()) throw InputError(error);
+  system.validate();
+
+  // The quantity a relative-half-width target applies to.
+  std::string target = options.target_quantity;
+  if (target.empty()) target = system.parallel.empty() ? "series" : "parallel";
+  int target_component = -1;
+  if (target != "series" && target != "parallel") {
+    for (std::size_t c = 0; c < system.components.size(); ++c) {
+      if (system.components[c].name == target) target_component = static_cast<int>(c);
+    }
+    if (target_component < 0) throw InputError("target_quantity: no such quantity \"" + target + "\"");
+  }
+  if (target == "parallel" && system.parallel.empty()) {
+    throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
+  }
+
+  const BatchedKernel kernel(system, options.seed);
+  const int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  tbb::task_arena arena(std::max(1, threads));
+  tbb::enumerable_thread_specific<KernelWorkspace> workspaces([&] { return KernelWorkspace(kernel); });
+
+  SamplerSummary summary;
+  summary.options = options;
+  summary.threads_given = options.threads;
+  summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target : "";
+  summary.tally.reset(kernel.componentCount(), kernel.pairCount());
+
+  const std::uint64_t block_size = options.block_size;
+  const std::uint64_t total_blocks = (options.samples + block_size - 1) / block_size;
+  std::vector<Tally> wave(kBlocksPerWave);
+  const auto start = std::chrono::steady_clock::now();
+  std::uint64_t next_block = 0;
+  bool target_reached = false;
+  int max_workers = 1;
+  while (next_block < total_blocks && !target_reached) {
+    const std::uint64_t wave_blocks = std::min(kBlocksPerWave, total_blocks - next_block);
+    arena.execute([&] {
+      tbb::parallel_for(std::uint64_t{0}, wave_blocks, [&](std::uint64_t w) {
+        const std::uint64_t block = next_block + w;
+        const std::uint64_t first = block * block_size;
+        const std::uint64_t count = std::min(block_size, options.samples - first);
+        kernel.evaluate(first, count, workspaces.local(), wave[w]);
+      });
+    });
+    max_workers = std::max(max_workers, static_cast<int>(workspaces.size()));
+    // Reduce in block order; check the target at each block boundary.
+    for (std::uint64_t w = 0; w < wave_blocks; ++w) {
+      summary.tally.add(wave[w]);
+      ++summary.blocks;
+      if (options.target_rel_halfwidth > 0.0) {
+        const std::uint64_t k =
+            target == "series" ? summary.tally.series_failures
+            : target == "parallel"
+                ? summary.tally.parallel_failures
+                : summary.tally.component_failures[static_cast<std::size_t>(target_component)];
+        if (k > 0) {
+          const Interval ci = clopperPearson(k, summary.tally.samples, options.confidence);
+          const double p = static_cast<double>(k) / static_cast<double>(summary.tally.samples);
+          if (0.5 * ci.length() / p <= options.target_rel_halfwidth) {
+            target_reached = true;
+            break;
+          }
+        }
+      }
+    }
+    next_block += wave_blocks;
+    if (options.progress) {
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      options.progress({summary.tally.samples, options.samples, seconds});
+    }
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.samples = summary.tally.samples;
+  summary.threads_used = std::min<int>(max_workers, std::max(1, threads));
+  summary.stop_reason = target_reached ? "target" : "samples";
+  summary.samples_per_second =
+      summary.seconds > 0 ? static_cast<double>(summary.samples) / summary.seconds : 0.0;
+  summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
+
+  // Estimates.
+  const Tally& t = summary.tally;
+  const double n = static_cast<double>(t.samples);
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    ComponentEstimate e;
+    e.name = system.components[c].name;
+    e.pf = estimateOf(t.component_failures[c], t.samples, options.confidence);
+    e.mean_g = t.sum_g[c] / n;
+    e.sd_g = std::sqrt(std::max(0.0, t.sum_g2[c] / n - e.mean_g * e.mean_g));
+    summary.components.push_back(e);
+  }
+  for (std::size_t p = 0; p < system.pairs.size(); ++p) {
+    PairEstimate e;
+    e.first = system.pairs[p].first;
+    e.second = system.pairs[p].second;
+    e.pf = estimateOf(t.pair_failures[p], t.samples, options.confidence);
+    const ComponentEstimate& a = summary.components[static_cast<std::size_t>(e.first)];
+    const ComponentEstimate& b = summary.components[static_cast<std::size_t>(e.second)];
+    e.rho_implied = impliedCorrelation(a.pf.p, b.pf.p, e.pf.p);
+    const double cov = t.sum_gg[p] / n - a.mean_g * b.mean_g;
+    e.g_correlation = a.sd_g > 0 && b.sd_g > 0 ? cov / (a.sd_g * b.sd_g) : std::nan("");
+    summary.pairs.push_back(e);
+  }
+  summary.series = estimateOf(t.series_failures, t.samples, options.confidence);
+  summary.has_parallel = !system.parallel.empty();
+  if (summary.has_parallel) summary.parallel = estimateOf(t.parallel_failures, t.samples, options.confidence);
+  return summary;
+}
+
+}  // namespace mmrel::mc

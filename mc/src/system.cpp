@@ -1,0 +1,69 @@
+#include "mmrel/mc/system.hpp"
+
+#include <cmath>
+
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/pose.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+// The kernel's argument reduction is exact for |theta| < 2^20 pi/2; far inside it.
+constexpr double kMaxClearanceSigmaRad = kPi / 2.0;
+}  // namespace
+
+void VerificationSystem::validate() const {
+  if (!std::isfinite(delta) || !(delta > 0.0))
+    throw InputError("delta: must be finite and > 0, got " + formatValue(delta));
+  if (!std::isfinite(input_coupling) || input_coupling < 0.0 || input_coupling >= 1.0) {
+    throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(input_coupling));
+  }
+  if (components.empty() || series.empty()) throw InputError("system: no component to sample");
+  for (const SampledArm& arm : arms) {
+    arm.random.validate(arm.model.dof());
+    for (int j = 0; j < arm.model.dof(); ++j) {
+      if (arm.random.sigma_clearance[j] > kMaxClearanceSigmaRad) {
+        throw InputError("arm \"" + arm.name + "\" clearance_sigma[" + std::to_string(j) +
+                         "]: " + formatValue(radToDeg(arm.random.sigma_clearance[j])) +
+                         " deg is beyond the sampler's range (<= 90 deg)");
+      }
+    }
+  }
+  for (const Component& c : components) {
+    if (c.arm < 0 || c.arm >= static_cast<int>(arms.size()))
+      throw InputError("component \"" + c.name + "\": bad arm");
+    if (c.q.size() != arms[static_cast<std::size_t>(c.arm)].model.dof()) {
+      throw InputError("component \"" + c.name + "\": q has the wrong length");
+    }
+    for (Eigen::Index i = 0; i < c.q.size(); ++i) {
+      if (!std::isfinite(c.q[i])) throw InputError("component \"" + c.name + "\": q is not finite");
+    }
+  }
+}
+
+VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry) {
+  VerificationSystem s;
+  s.delta = scenario.delta;
+  s.input_coupling = scenario.correlation.input_coupling;
+  for (const ArmSpec& arm : scenario.arms) {
+    const RobotSpec& robot = scenario.robotOf(arm);
+    s.arms.push_back({arm.name, robot.model(), robot.random});
+  }
+  for (std::size_t i = 0; i < scenario.arms.size(); ++i) {
+    s.series.push_back(static_cast<int>(s.components.size()));
+    s.components.push_back({scenario.arms[i].name, static_cast<int>(i), scenario.arms[i].q});
+  }
+  for (const FollowerSolution& f : geometry.followers) {
+    s.parallel.push_back(static_cast<int>(s.components.size()));
+    s.components.push_back({f.name + "'", scenario.armIndex(f.name), f.ik.best().q});
+  }
+  for (const std::vector<int>* group : {&s.series, &s.parallel}) {
+    for (std::size_t a = 0; a < group->size(); ++a) {
+      for (std::size_t b = a + 1; b < group->size(); ++b) s.pairs.emplace_back((*group)[a], (*group)[b]);
+    }
+  }
+  s.validate();
+  return s;
+}
+
+}  // namespace mmrel::mc

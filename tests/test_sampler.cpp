@@ -1,0 +1,260 @@
+// The Monte Carlo engine: estimates against exact values within 4 standard errors (fixed seeds),
+// determinism across thread counts, interval coverage, option validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mmrel/core/arm_reliability.hpp"
+#include "mmrel/core/bivariate_normal.hpp"
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/normal.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/scalar_reference.hpp"
+#include "paper_fixture.hpp"
+
+namespace mmrel::mc {
+namespace {
+
+// A one-joint arm: a link of length L rotating about z with clearance sigma (and optionally a
+// random length). Its error has closed forms.
+SampledArm oneJointArm(const std::string& name, double length, double clearance_sigma_rad,
+                       double sigma_a = 0.0) {
+  RandomModel r;
+  r.sigma_a = Eigen::VectorXd::Constant(1, sigma_a);
+  r.sigma_d = Eigen::VectorXd::Zero(1);
+  r.sigma_clearance = Eigen::VectorXd::Constant(1, clearance_sigma_rad);
+  return {name, ArmModel({DhLink{length, 0.0, 0.0, 0.0}}, Transform::Identity()), r};
+}
+
+// eps = 2 L |sin(zeta / 2)| > delta  <=>  |zeta| > 2 asin(delta / (2 L)).
+double oneJointPf(double length, double sigma, double delta) {
+  return 2.0 * normalCdf(-2.0 * std::asin(delta / (2.0 * length)) / sigma);
+}
+
+void expectWithin4Se(const ProportionEstimate& e, double exact, const std::string& what) {
+  const double se = std::sqrt(exact * (1.0 - exact) / static_cast<double>(e.samples));
+  EXPECT_NEAR(e.p, exact, 4.0 * se) << what << ": " << e.failures << " / " << e.samples;
+}
+
+VerificationSystem twoIndependentOneJointArms(double coupling = 0.0) {
+  VerificationSystem s;
+  s.delta = 10.0;
+  s.input_coupling = coupling;
+  s.arms = {oneJointArm("A", 500.0, 0.02), oneJointArm("B", 300.0, 0.03)};
+  Eigen::VectorXd q0(1), q1(1);
+  q0 << 0.0;
+  q1 << 1.0;
+  // Series at q = 0, parallel at q = 1: a one-joint arm's Pf does not depend on q.
+  s.components = {{"A", 0, q0}, {"B", 1, q0}, {"A'", 0, q1}, {"B'", 1, q1}};
+  s.series = {0, 1};
+  s.parallel = {2, 3};
+  s.pairs = {{0, 1}, {2, 3}};
+  return s;
+}
+
+TEST(Sampler, OneJointArmMatchesTheClosedForm) {
+  const VerificationSystem s = twoIndependentOneJointArms();
+  SamplerOptions o;
+  o.samples = 4'000'000;
+  o.seed = 11;
+  const SamplerSummary r = runSampler(s, o);
+  const double pa = oneJointPf(500, 0.02, 10), pb = oneJointPf(300, 0.03, 10);
+  expectWithin4Se(r.components[0].pf, pa, "A");
+  expectWithin4Se(r.components[1].pf, pb, "B");
+  expectWithin4Se(r.components[2].pf, pa, "A'");
+  // Independent arms: series and parallel are products.
+  expectWithin4Se(r.series, 1 - (1 - pa) * (1 - pb), "series");
+  expectWithin4Se(r.parallel, pa * pb, "parallel");
+  expectWithin4Se(r.pairs[0].pf, pa * pb, "pair");
+  EXPECT_EQ(r.samples, o.samples);
+  EXPECT_EQ(r.stop_reason, "samples");
+}
+
+TEST(Sampler, RandomLinkLengthClosedForm) {
+  VerificationSystem s;
+  s.delta = 0.5;
+  s.arms = {oneJointArm("L", 200.0, 0.0, 0.25)};
+  s.components = {{"L", 0, Eigen::VectorXd::Zero(1)}};
+  s.series = {0};
+  SamplerOptions o;
+  o.samples = 2'000'000;
+  o.seed = 3;
+  const SamplerSummary r = runSampler(s, o);
+  expectWithin4Se(r.components[0].pf, 2.0 * normalCdf(-0.5 / 0.25), "eps = |delta a|");
+}
+
+TEST(Sampler, CommonCauseCouplingGivesTheBivariateJointProbability) {
+  // Clearance-only one-joint arms: E_i = {|zeta_i| > t_i}, and the coupling makes corr(zeta_A, zeta_B) = c.
+  const double c = 0.6;
+  const VerificationSystem s = twoIndependentOneJointArms(c);
+  SamplerOptions o;
+  o.samples = 4'000'000;
+  o.seed = 5;
+  const SamplerSummary r = runSampler(s, o);
+  const double ta = 2 * std::asin(10.0 / 1000.0) / 0.02, tb = 2 * std::asin(10.0 / 600.0) / 0.03;
+  // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)].
+  const double joint = 2 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
+  expectWithin4Se(r.pairs[0].pf, joint, "coupled pair");
+  expectWithin4Se(r.parallel, joint, "coupled parallel");
+  expectWithin4Se(r.components[0].pf, oneJointPf(500, 0.02, 10), "marginal unchanged");
+  EXPECT_GT(r.pairs[0].rho_implied, 0.1);
+  EXPECT_GT(r.pairs[0].g_correlation, 0.1);
+}
+
+TEST(Sampler, PaperArmWithSmallErrorsMatchesLinearExact) {
+  // Small clearances and link deviations: the nonlinearity is below 1e-4 of the error, so the
+  // exact probability of the first-order model is the true one to that precision.
+  const Scenario& scenario = test::paperScenario();
+  RobotSpec robot = scenario.robots.at("six-axis");
+  robot.random.sigma_clearance.setConstant(degToRad(0.002));
+  robot.random.sigma_a *= 0.05;
+  robot.random.sigma_d *= 0.05;
+  const ArmModel model = robot.model();
+  const double delta = 0.05;
+  const ArmReliability exact = analyzeArmReliability(model, robot.random, scenario.arms[0].q, delta);
+  ASSERT_GT(exact.linear_exact.pf, 0.01);
+  ASSERT_LT(exact.linear_exact.pf, 0.5);
+  VerificationSystem s;
+  s.delta = delta;
+  s.arms = {{"R1", model, robot.random}};
+  s.components = {{"R1", 0, scenario.arms[0].q}};
+  s.series = {0};
+  SamplerOptions o;
+  o.samples = 2'000'000;
+  o.seed = 2024;
+  const SamplerSummary r = runSampler(s, o);
+  expectWithin4Se(r.components[0].pf, exact.linear_exact.pf, "linear-exact");
+  // The scalar reference path samples the same model.
+  const ScalarReferenceCount ref =
+      scalarReferenceFailures(model, robot.random, scenario.arms[0].q, delta, 400'000, 9);
+  const double p_ref = static_cast<double>(ref.failures) / static_cast<double>(ref.samples);
+  EXPECT_NEAR(p_ref, exact.linear_exact.pf,
+              4 * std::sqrt(p_ref * (1 - p_ref) / static_cast<double>(ref.samples)));
+}
+
+TEST(Sampler, KernelNominalPositionIsForwardKinematics) {
+  const Scenario& scenario = test::paperScenario();
+  const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  const BatchedKernel kernel(s, 1);
+  for (std::size_t c = 0; c < s.components.size(); ++c) {
+    const SampledArm& arm = s.arms[static_cast<std::size_t>(s.components[c].arm)];
+    const Eigen::Vector3d p = toolPose(arm.model, s.components[c].q).translation();
+    const auto k = kernel.nominalPosition(c);
+    EXPECT_LT((p - Eigen::Vector3d(k[0], k[1], k[2])).norm(), 1e-10) << s.components[c].name;
+  }
+}
+
+bool sameTally(const Tally& a, const Tally& b) {
+  return a.samples == b.samples && a.component_failures == b.component_failures &&
+         a.pair_failures == b.pair_failures && a.series_failures == b.series_failures &&
+         a.parallel_failures == b.parallel_failures && a.sum_g == b.sum_g && a.sum_g2 == b.sum_g2 &&
+         a.sum_gg == b.sum_gg;
+}
+
+TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
+  const Scenario& scenario = test::paperScenario();
+  VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  s.input_coupling = 0.3;  // exercise the shared factors too
+  SamplerOptions o;
+  o.samples = 3 * (1 << 16) + 1000;  // a partial last block and batch
+  o.seed = 77;
+  o.threads = 1;
+  const SamplerSummary one = runSampler(s, o);
+  for (int threads : {2, 16, 1}) {
+    o.threads = threads;
+    const SamplerSummary other = runSampler(s, o);
+    EXPECT_TRUE(sameTally(one.tally, other.tally)) << threads << " threads";
+    EXPECT_EQ(one.series.clopper_pearson.upper, other.series.clopper_pearson.upper);
+    EXPECT_EQ(one.pairs[0].g_correlation, other.pairs[0].g_correlation);
+  }
+  o.seed = 78;
+  const SamplerSummary reseeded = runSampler(s, o);
+  EXPECT_NE(one.tally.component_failures, reseeded.tally.component_failures);
+  EXPECT_NE(one.tally.sum_g, reseeded.tally.sum_g);
+}
+
+TEST(Sampler, ResultsDoNotDependOnWhereARunStops) {
+  // A shorter run is a prefix of a longer one: the first blocks are the same samples.
+  const VerificationSystem s = twoIndependentOneJointArms();
+  SamplerOptions o;
+  o.block_size = 1024;
+  o.samples = 1024 * 10;
+  const SamplerSummary shorter = runSampler(s, o);
+  const BatchedKernel kernel(s, o.seed);
+  KernelWorkspace w(kernel);
+  Tally total, block;
+  total.reset(kernel.componentCount(), kernel.pairCount());
+  for (int b = 0; b < 10; ++b) {
+    kernel.evaluate(static_cast<std::uint64_t>(b) * 1024, 1024, w, block);
+    total.add(block);
+  }
+  EXPECT_TRUE(sameTally(shorter.tally, total));
+}
+
+TEST(Sampler, TargetRelativeHalfWidthStopsAtABlockBoundary) {
+  const VerificationSystem s = twoIndependentOneJointArms();
+  SamplerOptions o;
+  o.samples = 100'000'000;
+  o.block_size = 1 << 14;
+  o.target_rel_halfwidth = 0.05;
+  o.target_quantity = "A";
+  const SamplerSummary r = runSampler(s, o);
+  EXPECT_EQ(r.stop_reason, "target");
+  EXPECT_EQ(r.samples % o.block_size, 0u);
+  EXPECT_LT(r.samples, o.samples);
+  EXPECT_LE(r.components[0].pf.relativeHalfWidth(), 0.05);
+  EXPECT_EQ(r.target_quantity, "A");
+}
+
+TEST(Sampler, ClopperPearsonCoversInAtLeast93PercentOfRuns) {
+  const VerificationSystem s = twoIndependentOneJointArms();
+  const double pa = oneJointPf(500, 0.02, 10);
+  SamplerOptions o;
+  o.samples = 4096;
+  o.block_size = 4096;
+  o.threads = 1;
+  int covered = 0;
+  const int runs = 500;
+  for (int run = 0; run < runs; ++run) {
+    o.seed = 1000 + static_cast<std::uint64_t>(run);
+    const SamplerSummary r = runSampler(s, o);
+    covered += r.components[0].pf.clopper_pearson.contains(pa);
+  }
+  EXPECT_GE(covered, runs * 93 / 100) << covered << " of " << runs;
+}
+
+TEST(Sampler, ZeroFailuresGiveAValidUpperLimit) {
+  VerificationSystem s = twoIndependentOneJointArms();
+  s.delta = 400.0;  // 20 sigma: never fails
+  SamplerOptions o;
+  o.samples = 10000;
+  const SamplerSummary r = runSampler(s, o);
+  EXPECT_EQ(r.components[0].pf.failures, 0u);
+  EXPECT_EQ(r.components[0].pf.clopper_pearson.lower, 0.0);
+  EXPECT_NEAR(r.components[0].pf.clopper_pearson.upper, 1 - std::pow(0.025, 1.0 / 10000), 1e-12);
+  EXPECT_GT(r.components[0].pf.wilson.upper, 0.0);
+}
+
+TEST(Sampler, BadOptionsAreClearErrors) {
+  const VerificationSystem s = twoIndependentOneJointArms();
+  SamplerOptions o;
+  o.samples = 0;
+  EXPECT_NE(o.validationError().find("samples"), std::string::npos);
+  EXPECT_THROW(runSampler(s, o), InputError);
+  o = SamplerOptions{};
+  o.confidence = 1.0;
+  EXPECT_NE(o.validationError().find("confidence"), std::string::npos);
+  o.confidence = 0.0;
+  EXPECT_FALSE(o.isValid());
+  o = SamplerOptions{};
+  o.threads = -1;
+  EXPECT_NE(o.validationError().find("threads"), std::string::npos);
+  EXPECT_THROW(runSampler(s, o), InputError);
+  o = SamplerOptions{};
+  o.target_quantity = "nope";
+  o.target_rel_halfwidth = 0.1;
+  EXPECT_THROW(runSampler(s, o), InputError);
+}
+
+}  // namespace
+}  // namespace mmrel::mc

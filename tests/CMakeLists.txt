@@ -10,3 +10,10 @@ foreach(source ${MMREL_TEST_SOURCES})
   add_dependencies(${name} mmrel)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Research code links an installed mmrel with find_package(mmrel): install into the build tree, build
+# examples/consumer against that prefix, and run it.
+add_test(NAME Package.ConsumerFindPackage
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+set_tests_properties(Package.ConsumerFindPackage PROPERTIES TIMEOUT 600)

@@ -258,3 +258,52 @@ TEST(Sampler, BadOptionsAreClearErrors) {
 
 }  // namespace
 }  // namespace mmrel::mc
+
+namespace mmrel::mc {
+namespace {
+
+TEST(Estimators, ClopperPearsonAndWilsonKnownValues) {
+  // k = 0: the upper limit solves (1 - p)^n = alpha / 2.
+  const Interval zero = clopperPearson(0, 200, 0.95);
+  EXPECT_EQ(zero.lower, 0.0);
+  EXPECT_NEAR(zero.upper, 1 - std::pow(0.025, 1.0 / 200), 1e-14);
+  // k = n mirrors it.
+  const Interval all = clopperPearson(200, 200, 0.95);
+  EXPECT_EQ(all.upper, 1.0);
+  EXPECT_NEAR(all.lower, std::pow(0.025, 1.0 / 200), 1e-14);
+  // The interval's ends are where the binomial tails equal alpha / 2 (k = 7, n = 50).
+  const Interval mid = clopperPearson(7, 50, 0.9);
+  auto tail_at_least = [](int k, int n, double p) {
+    double sum = 0;
+    for (int j = k; j <= n; ++j)
+      sum += std::exp(std::lgamma(n + 1) - std::lgamma(j + 1) - std::lgamma(n - j + 1) + j * std::log(p) +
+                      (n - j) * std::log1p(-p));
+    return sum;
+  };
+  EXPECT_NEAR(tail_at_least(7, 50, mid.lower), 0.05, 1e-10);
+  EXPECT_NEAR(1 - tail_at_least(8, 50, mid.upper), 0.05, 1e-10);
+  const Interval w = wilsonInterval(7, 50, 0.9);
+  EXPECT_LT(w.lower, 0.14);
+  EXPECT_GT(w.upper, 0.14);
+  EXPECT_THROW(clopperPearson(1, 0, 0.95), InputError);
+  EXPECT_THROW(estimateProportion(1, 10, 1.5), InputError);
+}
+
+TEST(Estimators, Verdicts) {
+  EXPECT_EQ(verdictOf({0.2, 0.3}, {0.1, 0.4}), Verdict::kInside);
+  EXPECT_EQ(verdictOf({0.2, 0.3}, {0.35, 0.4}), Verdict::kOutside);
+  EXPECT_EQ(verdictOf({0.2, 0.3}, {0.25, 0.4}), Verdict::kUndecided);
+}
+
+TEST(Estimators, ImpliedCorrelationInvertsPhi2) {
+  for (double rho : {-0.5, 0.0, 0.3, 0.8, 0.95}) {
+    const double pi = normalCdf(-2.0), pj = normalCdf(-2.5);
+    const double pij = bivariateNormalCdf(-2.0, -2.5, rho);
+    EXPECT_NEAR(impliedCorrelation(pi, pj, pij), rho, 1e-9) << rho;
+  }
+  EXPECT_TRUE(std::isnan(impliedCorrelation(0.01, 0.02, 0.0)));  // no joint failure: only a bound
+  EXPECT_TRUE(std::isnan(impliedCorrelation(0.0, 0.02, 0.0)));
+}
+
+}  // namespace
+}  // namespace mmrel::mc

@@ -12,6 +12,10 @@ using nlohmann::json;
 
 namespace {
 
+std::string intervalText3(const Interval& i) {
+  return intervalText(i, 3);
+}
+
 // A point value checked against the estimate's interval: inside when the interval contains it.
 mc::Verdict pointVerdict(double analytic, const Interval& ci) {
   return ci.contains(analytic) ? mc::Verdict::kInside : mc::Verdict::kOutside;
@@ -66,15 +70,11 @@ void mergePairs(json& list, const SystemAnalysis& analytic, const std::vector<in
   }
 }
 
-std::string ciText(const Interval& i) {
-  return "[" + scientific(i.lower, 3) + ", " + scientific(i.upper, 3) + "]";
-}
-
 void row(std::ostream& out, const std::string& quantity, const std::string& analytic,
          const mc::ProportionEstimate& e, mc::Verdict verdict) {
   char line[400];
   std::snprintf(line, sizeof line, "  %-26s %-28s %-11s %-24s %s\n", quantity.c_str(), analytic.c_str(),
-                scientific(e.p, 4).c_str(), ciText(e.clopper_pearson).c_str(), mc::toString(verdict));
+                scientific(e.p, 4).c_str(), intervalText3(e.clopper_pearson).c_str(), mc::toString(verdict));
   out << line;
 }
 
@@ -106,7 +106,7 @@ void pairRows(std::ostream& out, const SystemAnalysis& analytic, const std::vect
       if (system.pairs[p].first != a || system.pairs[p].second != b) continue;
       const mc::PairEstimate& e = summary.pairs[p];
       row(out,
-          "P(E_" + system.components[static_cast<std::size_t>(a)].name + " E_" +
+          std::string("P(E_") + system.components[static_cast<std::size_t>(a)].name + " E_" +
               system.components[static_cast<std::size_t>(b)].name + ")",
           scientific(pf.pf, 4) + " (rho " + fixed(pf.rho, 2) + ")", e.pf,
           pointVerdict(pf.pf, e.pf.clopper_pearson));
@@ -170,18 +170,18 @@ void printMonteCarlo(std::ostream& out, const SystemReliability& analytic,
   header(out, summary.options.confidence);
   componentRows(out, analytic.series_system, system.series, summary);
   pairRows(out, analytic.series_system, system.series, system, summary);
-  row(out, "P(series), wide", ciText(analytic.series.wide), summary.series,
+  row(out, "P(series), wide", intervalText3(analytic.series.wide), summary.series,
       mc::verdictOf(summary.series.clopper_pearson, analytic.series.wide));
-  row(out, "P(series), narrow", ciText(analytic.series.narrow), summary.series,
+  row(out, "P(series), narrow", intervalText3(analytic.series.narrow), summary.series,
       mc::verdictOf(summary.series.clopper_pearson, analytic.series.narrow));
   if (summary.has_parallel && analytic.parallel_system) {
     out << "\nParallel system (followers)\n";
     header(out, summary.options.confidence);
     componentRows(out, *analytic.parallel_system, system.parallel, summary);
     pairRows(out, *analytic.parallel_system, system.parallel, system, summary);
-    row(out, "P(parallel), wide", ciText(analytic.parallel->wide), summary.parallel,
+    row(out, "P(parallel), wide", intervalText3(analytic.parallel->wide), summary.parallel,
         mc::verdictOf(summary.parallel.clopper_pearson, analytic.parallel->wide));
-    row(out, "P(parallel), narrow", ciText(analytic.parallel->narrow), summary.parallel,
+    row(out, "P(parallel), narrow", intervalText3(analytic.parallel->narrow), summary.parallel,
         mc::verdictOf(summary.parallel.clopper_pearson, analytic.parallel->narrow));
   }
 }

@@ -31,6 +31,16 @@ std::string scientific(double v, int digits) {
   return buffer;
 }
 
+std::string intervalText(const Interval& interval, int digits) {
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+  std::string s = "[";
+  s += scientific(interval.lower, digits);
+  s += ", ";
+  s += scientific(interval.upper, digits);
+  s += "]";
+  return s;
+}
+
 namespace {
 std::string listText(const double* values, std::size_t n, int decimals) {
   std::string s = "[";

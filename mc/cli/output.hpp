@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/pose.hpp"
+#include "mmrel/core/system_bounds.hpp"
 
 namespace mmrel::cli {
 
@@ -18,6 +19,8 @@ std::string poseText(const Transform& t, int decimals = 2);
 std::string degreesText(const Eigen::VectorXd& radians, int decimals = 2);
 std::string fixed(double v, int decimals);
 std::string scientific(double v, int digits = 4);
+/// "[lower, upper]" in scientific notation.
+std::string intervalText(const Interval& interval, int digits = 4);
 
 /// Writes JSON to `target`: "-" for stdout, else a file path. Throws InputError if it cannot.
 void writeJson(const nlohmann::json& document, const std::string& target);

@@ -57,10 +57,6 @@ void mergeComponents(json& list, const SystemAnalysis& a) {
   }
 }
 
-std::string intervalText(const Interval& i) {
-  return "[" + scientific(i.lower) + ", " + scientific(i.upper) + "]";
-}
-
 void printComponents(std::ostream& out, const SystemAnalysis& a) {
   out << "  arm    E[eps] mm   mu_rho    sigma_rho   fosm beta   fosm Pf       linear-exact Pf   (beta)\n";
   for (const ComponentReliability& c : a.components) {

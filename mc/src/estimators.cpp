@@ -83,7 +83,9 @@ double impliedCorrelation(double p_i, double p_j, double p_ij) {
   if (!(p_i > 0.0 && p_i < 1.0 && p_j > 0.0 && p_j < 1.0)) return nan;
   const double h = -normalSfQuantile(p_i), k = -normalSfQuantile(p_j);  // Phi^-1(p)
   const double low = bivariateNormalCdf(h, k, -1.0), high = bivariateNormalCdf(h, k, 1.0);
-  if (!(p_ij >= low && p_ij <= high)) return nan;
+  // At the ends of the attainable range (no joint failure seen, or every failure joint) only a bound on
+  // rho is known, not a value.
+  if (!(p_ij > low && p_ij < high)) return nan;
   // Phi2 is increasing in rho: bisection to full precision.
   double a = -1.0, b = 1.0;
   for (int it = 0; it < 200 && b - a > 1e-15; ++it) {

@@ -1,0 +1,8 @@
+# A research program that uses an installed mmrel through find_package (built and run by the test suite).
+cmake_minimum_required(VERSION 3.22)
+project(mmrel_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(mmrel REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE mmrel::mc)

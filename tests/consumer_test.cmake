@@ -1,0 +1,15 @@
+# Run by CTest: install mmrel, build examples/consumer with find_package(mmrel), run it.
+set(prefix "${BUILD_DIR}/consumer-prefix")
+set(build "${BUILD_DIR}/consumer-build")
+file(REMOVE_RECURSE "${prefix}" "${build}")
+function(step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result)
+  if(NOT result EQUAL 0)
+    message(FATAL_ERROR "step failed (${result}): ${ARGN}")
+  endif()
+endfunction()
+step(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+step(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${build}" -G "${GENERATOR}"
+     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+step(${CMAKE_COMMAND} --build "${build}")
+step("${build}/consumer")

@@ -15,5 +15,33 @@ endforeach()
 # examples/consumer against that prefix, and run it.
 add_test(NAME Package.ConsumerFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+                 -DGENERATOR=${CMAKE_GENERATOR} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(Package.ConsumerFindPackage PROPERTIES TIMEOUT 600)
+
+# The kernel gives the same bits on every instruction set: the run-time dispatched library against
+# single-target builds of the kernel for AVX2 (x86-64-v3) and for the x86-64 baseline (no FMA
+# instructions: std::fma in software), compared by a fingerprint of a fixed run.
+add_executable(kernel_fingerprint kernel_fingerprint.cpp)
+target_link_libraries(kernel_fingerprint PRIVATE mmrel_mc)
+set(MMREL_FINGERPRINTS $<TARGET_FILE:kernel_fingerprint>)
+set(MMREL_FINGERPRINT_ARCHS x86-64)
+if(EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo MMREL_CPUINFO)
+  if(MMREL_CPUINFO MATCHES " avx2 " AND MMREL_CPUINFO MATCHES " fma ")
+    list(APPEND MMREL_FINGERPRINT_ARCHS x86-64-v3)  # only where the build machine can run it
+  endif()
+endif()
+foreach(arch ${MMREL_FINGERPRINT_ARCHS})
+  string(REPLACE "-" "_" suffix ${arch})
+  add_executable(kernel_fingerprint_${suffix} kernel_fingerprint.cpp ${PROJECT_SOURCE_DIR}/mc/src/kernel.cpp
+                                              ${PROJECT_SOURCE_DIR}/mc/src/system.cpp)
+  target_include_directories(kernel_fingerprint_${suffix} PRIVATE ${PROJECT_SOURCE_DIR}/mc/include)
+  target_compile_definitions(kernel_fingerprint_${suffix} PRIVATE MMREL_KERNEL_SINGLE_TARGET)
+  target_compile_options(kernel_fingerprint_${suffix} PRIVATE -march=${arch} -ffp-contract=off -fno-math-errno)
+  target_link_libraries(kernel_fingerprint_${suffix} PRIVATE mmrel_core TBB::tbb)
+  list(APPEND MMREL_FINGERPRINTS $<TARGET_FILE:kernel_fingerprint_${suffix}>)
+endforeach()
+string(REPLACE ";" "|" MMREL_FINGERPRINT_LIST "${MMREL_FINGERPRINTS}")
+add_test(NAME Kernel.SameBitsOnEveryInstructionSet
+         COMMAND ${CMAKE_COMMAND} "-DPROGRAMS=${MMREL_FINGERPRINT_LIST}" -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)

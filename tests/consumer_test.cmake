@@ -10,6 +10,8 @@ function(step)
 endfunction()
 step(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 step(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${build}" -G "${GENERATOR}"
-     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+     # the same instrumentation as the libraries (the asan preset)
+     "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 step(${CMAKE_COMMAND} --build "${build}")
 step("${build}/consumer")

@@ -195,6 +195,16 @@ TEST(Cli, BadSamplerOptionsAreUsageErrors) {
   EXPECT_NE(target.out.find("R9"), std::string::npos) << target.out;
 }
 
+TEST(Cli, ScenarioWithAnIndefiniteRhoMatrixIsRejected) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/paper-section-4.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["correlation"]["rho"] = {{1, 0.9, -0.9}, {0.9, 1, 0.9}, {-0.9, 0.9, 1}};
+  const Outcome o = run("run --analytic-only " + writeTemp("indefinite-scenario.json", j.dump()));
+  EXPECT_EQ(o.status, 1);
+  EXPECT_NE(o.out.find("/correlation/rho"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("positive semi-definite"), std::string::npos) << o.out;
+}
+
 TEST(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(run("").status, 2);
   EXPECT_EQ(run("frobnicate").status, 2);

@@ -11,6 +11,15 @@
 #include "mmrel/core/error.hpp"
 #include "mmrel/mc/stream.hpp"
 
+// One build holds AVX-512, AVX2 and baseline clones of the batch function, chosen at run time. The
+// test suite also builds the kernel for a single target (MMREL_KERNEL_SINGLE_TARGET) to check that
+// every instruction set gives the same bits.
+#ifdef MMREL_KERNEL_SINGLE_TARGET
+#define MMREL_KERNEL_CLONES
+#else
+#define MMREL_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+
 namespace mmrel::mc {
 
 namespace {
@@ -287,8 +296,8 @@ struct KernelAccess {
     }
   }
 
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) static void evaluateBatch(
-      const BatchedKernel& k, std::uint64_t first, int count, KernelWorkspace& w, Tally& tally) {
+  MMREL_KERNEL_CLONES static void evaluateBatch(const BatchedKernel& k, std::uint64_t first, int count,
+                                                KernelWorkspace& w, Tally& tally) {
     double* normals = w.normals.data();
     fillNormals(k, first, normals);
     const double* inputs = normals;

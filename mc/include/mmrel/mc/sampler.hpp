@@ -25,7 +25,7 @@ struct SamplerProgress {
 };
 
 struct SamplerOptions {
-  std::uint64_t samples = 50'000'000;  ///< the sample count (the maximum with a target)
+  std::uint64_t samples = 200'000'000;  ///< the sample count (the maximum with a target)
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
   double confidence = 0.95;

@@ -23,6 +23,8 @@ find_package(TBB REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(GLPK REQUIRED)  # LP bounds; Debian libglpk-dev ships no CMake package, see cmake/FindGLPK.cmake
 
 add_library(mmrel_warnings INTERFACE)
 target_compile_options(mmrel_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -55,4 +57,5 @@ configure_package_config_file(cmake/mmrelConfig.cmake.in ${CMAKE_CURRENT_BINARY_
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mmrelConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mmrelConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mmrelConfigVersion.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindGLPK.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)

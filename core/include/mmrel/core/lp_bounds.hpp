@@ -1,0 +1,47 @@
+#pragma once
+// Linear-programming bounds (Song and Der Kiureghian, 2003): the probabilities of the 2^m basic
+// events (which components fail) are the variables; the known marginal, pairwise and optionally
+// trivariate probabilities are equality constraints; the minimum and maximum of the system event's
+// probability are the narrowest bounds the information allows, for any system (series, parallel,
+// k-out-of-n, cut sets, link sets). Solved with GLPK.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mmrel/core/system_bounds.hpp"
+
+namespace mmrel {
+
+inline constexpr int kMaxLpComponents = 16;
+
+/// Whether the system fails when exactly the components in the bitmask fail (bit i: component i).
+using SystemFailure = std::function<bool(std::uint32_t failed)>;
+
+SystemFailure seriesFailure();
+SystemFailure parallelFailure(int m);
+/// A k-out-of-n:G system: it works while at least k of its n components work.
+SystemFailure kOutOfNFailure(int k, int n);
+/// Fails when every component of some cut set fails.
+SystemFailure cutSetFailure(const std::vector<std::vector<int>>& cut_sets);
+/// Fails when every link (path) set has a failed component.
+SystemFailure linkSetFailure(const std::vector<std::vector<int>>& link_sets);
+
+/// P(E_i E_j E_k) for i < j < k, in lexicographic order of (i, j, k).
+struct TripleProbabilities {
+  std::vector<double> values;
+  static std::size_t index(int m, int i, int j, int k);
+};
+
+struct LpBoundsResult {
+  Interval bounds;
+  int variables = 0, constraints = 0;
+  bool used_triples = false;
+};
+
+/// Throws InputError for m > kMaxLpComponents or inconsistent information (infeasible LP), and
+/// std::runtime_error if GLPK fails.
+LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
+                        const TripleProbabilities* triples = nullptr);
+
+}  // namespace mmrel

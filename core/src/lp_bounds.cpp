@@ -1,0 +1,243 @@
+#include "mmrel/core/lp_bounds.hpp"
+
+#include <glpk.h>
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel {
+
+SystemFailure seriesFailure() {
+  return [](std::uint32_t failed) { return failed != 0; };
+}
+
+SystemFailure parallelFailure(int m) {
+  const std::uint32_t all = m >= 32 ? ~0u : (1u << m) - 1u;
+  return [all](std::uint32_t failed) { return (failed & all) == all; };
+}
+
+SystemFailure kOutOfNFailure(int k, int n) {
+  return [k, n](std::uint32_t failed) { return n - std::popcount(failed) < k; };
+}
+
+namespace {
+std::uint32_t maskOf(const std::vector<int>& set) {
+  std::uint32_t mask = 0;
+  for (int i : set) mask |= 1u << i;
+  return mask;
+}
+}  // namespace
+
+SystemFailure cutSetFailure(const std::vector<std::vector<int>>& cut_sets) {
+  std::vector<std::uint32_t> masks;
+  for (const auto& c : cut_sets) masks.push_back(maskOf(c));
+  return [masks](std::uint32_t failed) {
+    for (std::uint32_t m : masks) {
+      if ((failed & m) == m) return true;
+    }
+    return false;
+  };
+}
+
+SystemFailure linkSetFailure(const std::vector<std::vector<int>>& link_sets) {
+  std::vector<std::uint32_t> masks;
+  for (const auto& l : link_sets) masks.push_back(maskOf(l));
+  return [masks](std::uint32_t failed) {
+    for (std::uint32_t m : masks) {
+      if ((failed & m) == 0) return false;  // this path works
+    }
+    return true;
+  };
+}
+
+std::size_t TripleProbabilities::index(int m, int i, int j, int k) {
+  std::size_t n = 0;
+  for (int a = 0; a < m; ++a) {
+    for (int b = a + 1; b < m; ++b) {
+      for (int c = b + 1; c < m; ++c) {
+        if (a == i && b == j && c == k) return n;
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
+namespace {
+
+struct GlpDeleter {
+  void operator()(glp_prob* p) const { glp_delete_prob(p); }
+};
+
+// The objective at the optimal basis, recomputed to full precision: GLPK's own primal values satisfy
+// the equality constraints only to about 1e-11, so the basic variables are solved again from the
+// basis equations in long double. Row r reads sum_c a_rc x_c = aux_r; non-basic columns sit at 0 and
+// non-basic auxiliaries at their bound; the unknowns are the basic columns and basic auxiliaries.
+double basisObjective(glp_prob* lp) {
+  const int rows = glp_get_num_rows(lp), cols = glp_get_num_cols(lp);
+  using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using VectorL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  MatrixL a = MatrixL::Zero(rows, rows);
+  VectorL rhs = VectorL::Zero(rows);
+  std::vector<int> basic_cols;
+  std::vector<int> ind(static_cast<std::size_t>(rows) + 1);
+  std::vector<double> val(static_cast<std::size_t>(rows) + 1);
+  int unknown = 0;
+  for (int c = 1; c <= cols; ++c) {
+    if (glp_get_col_stat(lp, c) != GLP_BS) continue;
+    const int len = glp_get_mat_col(lp, c, ind.data(), val.data());
+    for (int k = 1; k <= len; ++k)
+      a(ind[static_cast<std::size_t>(k)] - 1, unknown) = val[static_cast<std::size_t>(k)];
+    basic_cols.push_back(c);
+    ++unknown;
+  }
+  for (int r = 1; r <= rows; ++r) {
+    if (glp_get_row_stat(lp, r) == GLP_BS) {
+      if (unknown >= rows) return glp_get_obj_val(lp);  // not a proper basis: keep GLPK's value
+      a(r - 1, unknown++) = -1.0L;
+    } else {
+      const int type = glp_get_row_type(lp, r);
+      rhs[r - 1] = type == GLP_UP ? glp_get_row_ub(lp, r) : glp_get_row_lb(lp, r);
+    }
+  }
+  if (unknown != rows) return glp_get_obj_val(lp);
+  const VectorL x = a.fullPivLu().solve(rhs);
+  long double objective = glp_get_obj_coef(lp, 0);
+  for (std::size_t k = 0; k < basic_cols.size(); ++k) {
+    objective +=
+        static_cast<long double>(glp_get_obj_coef(lp, basic_cols[k])) * x[static_cast<Eigen::Index>(k)];
+  }
+  return static_cast<double>(objective);
+}
+
+// Solves one direction. Variables q_s = p_s / scale for the 2^m - 1 basic events with at least one
+// failure (p_0 = 1 - sum is implied); scaling by the largest P_i keeps GLPK's absolute tolerances
+// relative to the data. The simplex result is then polished by GLPK's exact (rational) simplex.
+double solve(glp_prob* lp, int direction) {
+  glp_set_obj_dir(lp, direction);
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.presolve = GLP_OFF;
+  int status = glp_simplex(lp, &parm);
+  if (status != 0 || glp_get_status(lp) != GLP_OPT) {
+    parm.presolve = GLP_ON;  // a fresh start if the warm one failed
+    status = glp_simplex(lp, &parm);
+  }
+  if (status == GLP_ENOPFS || (status == 0 && glp_get_status(lp) == GLP_NOFEAS)) {
+    throw InputError("lp bounds: the given probabilities are inconsistent (no joint distribution has them)");
+  }
+  if (status != 0 || glp_get_status(lp) != GLP_OPT)
+    throw std::runtime_error("lp bounds: GLPK did not find an optimum");
+  glp_smcp exact;
+  glp_init_smcp(&exact);
+  exact.msg_lev = GLP_MSG_OFF;
+  if (glp_exact(lp, &exact) != 0 || glp_get_status(lp) != GLP_OPT) {
+    throw std::runtime_error("lp bounds: GLPK's exact simplex did not confirm the optimum");
+  }
+  return basisObjective(lp);
+}
+
+}  // namespace
+
+LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
+                        const TripleProbabilities* triples) {
+  p.validate();
+  const int m = static_cast<int>(p.pf.size());
+  if (m > kMaxLpComponents) {
+    throw InputError("lp bounds: 2^m basic events; m = " + std::to_string(m) + " is beyond the limit of " +
+                     std::to_string(kMaxLpComponents));
+  }
+  const double scale = std::max(p.pf.maxCoeff(), 1e-300);
+  const std::uint32_t events = 1u << m;
+  std::unique_ptr<glp_prob, GlpDeleter> lp(glp_create_prob());
+  glp_term_out(GLP_OFF);
+
+  // Rows: marginals, pairs, triples (optional), and sum_{s != 0} q_s <= 1 / scale.
+  std::vector<std::vector<int>> row_of_subset;  // built implicitly below
+  int rows = 0;
+  auto addRow = [&](double rhs) {
+    const int r = glp_add_rows(lp.get(), 1);
+    glp_set_row_bnds(lp.get(), r, GLP_FX, rhs / scale, rhs / scale);
+    ++rows;
+    return r;
+  };
+  std::vector<int> marginal_row(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) marginal_row[static_cast<std::size_t>(i)] = addRow(p.pf[i]);
+  std::vector<int> pair_row(static_cast<std::size_t>(m * m), 0);
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) pair_row[static_cast<std::size_t>(i * m + j)] = addRow(p.pf_pair(i, j));
+  }
+  std::vector<int> triple_row;
+  if (triples != nullptr) {
+    std::size_t n = 0;
+    for (int i = 0; i < m; ++i) {
+      for (int j = i + 1; j < m; ++j) {
+        for (int k = j + 1; k < m; ++k) triple_row.push_back(addRow(triples->values.at(n++)));
+      }
+    }
+  }
+  const int total_row = glp_add_rows(lp.get(), 1);
+  glp_set_row_bnds(lp.get(), total_row, GLP_UP, 0.0, 1.0 / scale);
+  ++rows;
+
+  const bool fails_when_none_fail = fails(0);
+  glp_add_cols(lp.get(), static_cast<int>(events - 1));
+  std::vector<int> index(1, 0);
+  std::vector<double> value(1, 0.0);
+  for (std::uint32_t s = 1; s < events; ++s) {
+    const int col = static_cast<int>(s);
+    glp_set_col_bnds(lp.get(), col, GLP_LO, 0.0, 0.0);
+    // Objective: P(system fails) = [fails(0)] p_0 + sum_s fails(s) p_s with p_0 = 1 - sum_s p_s.
+    glp_set_obj_coef(lp.get(), col, (fails(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0));
+    index.resize(1);
+    value.resize(1);
+    std::vector<int> members;
+    for (int i = 0; i < m; ++i) {
+      if (s & (1u << i)) members.push_back(i);
+    }
+    for (int i : members) {
+      index.push_back(marginal_row[static_cast<std::size_t>(i)]);
+      value.push_back(1.0);
+    }
+    for (std::size_t a = 0; a < members.size(); ++a) {
+      for (std::size_t b = a + 1; b < members.size(); ++b) {
+        index.push_back(pair_row[static_cast<std::size_t>(members[a] * m + members[b])]);
+        value.push_back(1.0);
+      }
+    }
+    if (triples != nullptr) {
+      for (std::size_t a = 0; a < members.size(); ++a) {
+        for (std::size_t b = a + 1; b < members.size(); ++b) {
+          for (std::size_t c = b + 1; c < members.size(); ++c) {
+            index.push_back(triple_row[TripleProbabilities::index(m, members[a], members[b], members[c])]);
+            value.push_back(1.0);
+          }
+        }
+      }
+    }
+    index.push_back(total_row);
+    value.push_back(1.0);
+    glp_set_mat_col(lp.get(), col, static_cast<int>(index.size() - 1), index.data(), value.data());
+  }
+  glp_set_obj_coef(lp.get(), 0, fails_when_none_fail ? 1.0 / scale : 0.0);
+
+  LpBoundsResult r;
+  r.variables = static_cast<int>(events);
+  r.constraints = rows;
+  r.used_triples = triples != nullptr;
+  const double lower = solve(lp.get(), GLP_MIN) * scale;
+  const double upper = solve(lp.get(), GLP_MAX) * scale;
+  r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
+  return r;
+}
+
+}  // namespace mmrel

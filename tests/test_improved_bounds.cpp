@@ -1,0 +1,200 @@
+// Ditlevsen's best order, Kounias, Hunter and the LP bounds: validity against exact or sampled
+// probabilities of the Gaussian model, and the ordering of their widths.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include <Eigen/Cholesky>
+
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/improved_bounds.hpp"
+#include "mmrel/core/lp_bounds.hpp"
+#include "mmrel/core/normal.hpp"
+
+namespace mmrel {
+namespace {
+
+constexpr double kTol = 1e-12;
+
+ComponentProbabilities paperSeries() {
+  Eigen::VectorXd beta(3);
+  beta << 3.0564, 3.1241, 3.0124;
+  return normalComponentProbabilities(beta, commonCorrelation(3, 0.8));
+}
+
+// A random valid correlation matrix with entries in about [-0.9, 0.95]: normalized random loadings.
+Eigen::MatrixXd randomCorrelation(std::mt19937_64& rng, int m) {
+  std::normal_distribution<double> z;
+  Eigen::MatrixXd loadings(m, 3);
+  for (int i = 0; i < m; ++i) {
+    for (int k = 0; k < 3; ++k) loadings(i, k) = z(rng) + (k == 0 ? 1.0 : 0.0);
+    loadings.row(i).normalize();
+  }
+  Eigen::MatrixXd r = 0.95 * loadings * loadings.transpose();
+  r.diagonal().setOnes();
+  return r;
+}
+
+struct Sampled {
+  double series = 0, parallel = 0, n = 0;
+};
+
+// P(union) and P(intersection) of {Z_i <= -beta_i} for Z ~ N(0, rho), by a fixed-seed sample.
+Sampled sampleGaussian(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho, int n, std::uint64_t seed) {
+  const Eigen::MatrixXd l = rho.llt().matrixL();
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z;
+  const int m = static_cast<int>(beta.size());
+  Sampled s;
+  s.n = n;
+  Eigen::VectorXd u(m);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < m; ++i) u[i] = z(rng);
+    const Eigen::VectorXd x = l * u;
+    int failed = 0;
+    for (int i = 0; i < m; ++i) failed += x[i] <= -beta[i];
+    s.series += failed > 0;
+    s.parallel += failed == m;
+  }
+  s.series /= n;
+  s.parallel /= n;
+  return s;
+}
+
+void expectContains(const Interval& i, double p, double se, const std::string& what) {
+  EXPECT_LE(i.lower, p + 4 * se + kTol) << what;
+  EXPECT_GE(i.upper, p - 4 * se - kTol) << what;
+}
+
+TEST(ImprovedBounds, PaperExampleAndTheOrderOfWidths) {
+  const ComponentProbabilities p = paperSeries();
+  const SeriesBounds classic = seriesBounds(p);
+  const SeriesMethodBounds improved = seriesMethodBounds(p);
+  const Interval lp = lpBounds(p, seriesFailure()).bounds;
+  EXPECT_GE(improved.narrow_best_order.lower, classic.narrow.lower - kTol);
+  EXPECT_LE(improved.hunter.upper, classic.narrow.upper + kTol);
+  for (const Interval& other :
+       {classic.wide, classic.narrow, improved.narrow_best_order, improved.kounias, improved.hunter}) {
+    EXPECT_GE(lp.lower, other.lower - 1e-12) << "LP is never wider";
+    EXPECT_LE(lp.upper, other.upper + 1e-12) << "LP is never wider";
+  }
+  EXPECT_LT(lp.lower, lp.upper);
+}
+
+TEST(ImprovedBounds, TwoComponentsCollapseToTheExactValue) {
+  Eigen::VectorXd beta(2);
+  beta << 2.2, 2.9;
+  for (double rho : {-0.6, 0.0, 0.7}) {
+    const ComponentProbabilities p = normalComponentProbabilities(beta, commonCorrelation(2, rho));
+    const double union_p = p.pf[0] + p.pf[1] - p.pf_pair(0, 1);
+    const Interval series = lpBounds(p, seriesFailure()).bounds;
+    const Interval parallel = lpBounds(p, parallelFailure(2)).bounds;
+    EXPECT_NEAR(series.lower, union_p, 1e-13 * union_p);
+    EXPECT_NEAR(series.upper, union_p, 1e-13 * union_p);
+    EXPECT_NEAR(parallel.lower, p.pf_pair(0, 1), 1e-12 * p.pf_pair(0, 1) + 1e-18);
+    EXPECT_NEAR(parallel.upper, p.pf_pair(0, 1), 1e-12 * p.pf_pair(0, 1) + 1e-18);
+  }
+}
+
+TEST(ImprovedBounds, EveryBoundContainsTheSampledProbability) {
+  std::mt19937_64 rng(404);
+  std::uniform_real_distribution<double> beta_range(0.8, 2.2);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int m = 3 + trial % 4;
+    Eigen::VectorXd beta(m);
+    for (int i = 0; i < m; ++i) beta[i] = beta_range(rng);
+    const Eigen::MatrixXd rho = randomCorrelation(rng, m);
+    const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
+    const Sampled s = sampleGaussian(beta, rho, 400000, 1000 + static_cast<std::uint64_t>(trial));
+    const double se_s = std::sqrt(s.series * (1 - s.series) / s.n) + 1e-6;
+    const double se_p = std::sqrt(s.parallel * (1 - s.parallel) / s.n) + 1e-6;
+    const SeriesBounds classic = seriesBounds(p);
+    const SeriesMethodBounds improved = seriesMethodBounds(p);
+    const Interval lp_series = lpBounds(p, seriesFailure()).bounds;
+    for (const auto& [name, interval] :
+         std::vector<std::pair<std::string, Interval>>{{"wide", classic.wide},
+                                                       {"narrow", classic.narrow},
+                                                       {"best order", improved.narrow_best_order},
+                                                       {"kounias", improved.kounias},
+                                                       {"hunter", improved.hunter},
+                                                       {"lp", lp_series}}) {
+      expectContains(interval, s.series, se_s, "series " + name + " m=" + std::to_string(m));
+      if (name != "lp") {
+        EXPECT_GE(lp_series.lower, interval.lower - 1e-12) << name << " " << lp_series.lower - interval.lower;
+        EXPECT_LE(lp_series.upper, interval.upper + 1e-12) << name << " " << lp_series.upper - interval.upper;
+      }
+    }
+    const ParallelBounds eq27 = parallelBounds(p);
+    const ParallelMethodBounds pm = parallelMethodBounds(p);
+    const Interval lp_parallel = lpBounds(p, parallelFailure(m)).bounds;
+    for (const auto& [name, interval] :
+         std::vector<std::pair<std::string, Interval>>{{"wide", eq27.wide},
+                                                       {"narrow", eq27.narrow},
+                                                       {"best order", pm.narrow_best_order},
+                                                       {"kounias", pm.kounias},
+                                                       {"hunter", pm.hunter},
+                                                       {"lp", lp_parallel}}) {
+      expectContains(interval, s.parallel, se_p, "parallel " + name + " m=" + std::to_string(m));
+    }
+    // Hunter's spanning tree is never worse than Ditlevsen's upper bound in any order.
+    std::vector<int> order(static_cast<std::size_t>(m));
+    std::iota(order.begin(), order.end(), 0);
+    for (int k = 0; k < 20; ++k) {
+      std::shuffle(order.begin(), order.end(), rng);
+      EXPECT_LE(hunterUpper(p), ditlevsenUpper(p, order) + kTol);
+      EXPECT_GE(improved.best.value, ditlevsenLower(p, order) - kTol);
+    }
+  }
+}
+
+TEST(ImprovedBounds, GeneralSystems) {
+  std::mt19937_64 rng(7);
+  Eigen::VectorXd beta(3);
+  beta << 1.1, 1.4, 1.7;
+  const Eigen::MatrixXd rho = randomCorrelation(rng, 3);
+  const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
+  // 2-out-of-3:G fails when two or more fail; cut sets {0}, {1, 2}; link sets {0, 1}, {0, 2}.
+  const Interval two_of_three = lpBounds(p, kOutOfNFailure(2, 3)).bounds;
+  const Interval cuts = lpBounds(p, cutSetFailure({{0}, {1, 2}})).bounds;
+  const Interval links = lpBounds(p, linkSetFailure({{0, 1}, {0, 2}})).bounds;
+  // {0} or {1,2} failing is the same event as every path {0,1}, {0,2} broken.
+  EXPECT_NEAR(cuts.lower, links.lower, 1e-12);
+  EXPECT_NEAR(cuts.upper, links.upper, 1e-12);
+  // Sampled truth.
+  const Eigen::MatrixXd l = rho.llt().matrixL();
+  std::normal_distribution<double> z;
+  double hits_2of3 = 0, hits_cut = 0;
+  const int n = 400000;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d x = l * Eigen::Vector3d(z(rng), z(rng), z(rng));
+    const bool f0 = x[0] <= -beta[0], f1 = x[1] <= -beta[1], f2 = x[2] <= -beta[2];
+    hits_2of3 += (f0 + f1 + f2) >= 2;
+    hits_cut += f0 || (f1 && f2);
+  }
+  for (const auto& [interval, hits] : {std::pair{two_of_three, hits_2of3}, std::pair{cuts, hits_cut}}) {
+    const double q = hits / n, se = std::sqrt(q * (1 - q) / n) + 1e-6;
+    expectContains(interval, q, se, "general system");
+  }
+}
+
+TEST(ImprovedBounds, LimitsAndBadInput) {
+  Eigen::VectorXd beta = Eigen::VectorXd::Constant(17, 3.0);
+  const ComponentProbabilities p = normalComponentProbabilities(beta, commonCorrelation(17, 0.5));
+  EXPECT_THROW(lpBounds(p, seriesFailure()), InputError);
+  // Inconsistent information: P_12 larger than P_1.
+  ComponentProbabilities bad = paperSeries();
+  bad.pf_pair(0, 1) = bad.pf_pair(1, 0) = 2 * bad.pf[0];
+  EXPECT_THROW(lpBounds(bad, seriesFailure()), InputError);
+  // More than 8 components: the heuristic order, still valid.
+  const Eigen::VectorXd b10 = Eigen::VectorXd::LinSpaced(10, 2.0, 3.0);
+  const ComponentProbabilities p10 = normalComponentProbabilities(b10, commonCorrelation(10, 0.6));
+  const OrderedBound best = ditlevsenLowerBestOrder(p10);
+  EXPECT_FALSE(best.exhaustive);
+  EXPECT_GE(best.value, seriesBounds(p10).narrow_best_order.lower - kTol);
+}
+
+}  // namespace
+}  // namespace mmrel

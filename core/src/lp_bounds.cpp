@@ -121,7 +121,7 @@ double basisObjective(glp_prob* lp) {
 // Solves one direction. Variables q_s = p_s / scale for the 2^m - 1 basic events with at least one
 // failure (p_0 = 1 - sum is implied); scaling by the largest P_i keeps GLPK's absolute tolerances
 // relative to the data. The simplex result is then polished by GLPK's exact (rational) simplex.
-double solve(glp_prob* lp, int direction) {
+double solve(glp_prob* lp, int direction, bool exact_polish) {
   glp_set_obj_dir(lp, direction);
   glp_smcp parm;
   glp_init_smcp(&parm);
@@ -148,6 +148,35 @@ double solve(glp_prob* lp, int direction) {
 
 }  // namespace
 
+namespace {
+
+// Reduced-cost pricing over every basic event: val(s) = sum of the duals of the rows event s enters.
+// Built over subsets by removing the lowest bit: val(s) = val(t) + y_i + sum_{j in t} y_ij (+ triples).
+void priceAll(int m, const std::vector<double>& y_marginal, const std::vector<double>& y_pair,
+              const std::vector<double>* y_triple, double y_total, std::vector<double>& val) {
+  const std::uint32_t events = 1u << m;
+  val.assign(events, 0.0);
+  for (std::uint32_t s = 1; s < events; ++s) {
+    const int i = std::countr_zero(s);
+    const std::uint32_t t = s & (s - 1);
+    double v = val[t] + y_marginal[static_cast<std::size_t>(i)];
+    for (std::uint32_t rest = t; rest != 0; rest &= rest - 1) {
+      const int j = std::countr_zero(rest);
+      v += y_pair[static_cast<std::size_t>(i * m + j)];
+      if (y_triple != nullptr) {
+        for (std::uint32_t rest2 = rest & (rest - 1); rest2 != 0; rest2 &= rest2 - 1) {
+          const int k = std::countr_zero(rest2);
+          v += (*y_triple)[TripleProbabilities::index(m, i, j, k)];
+        }
+      }
+    }
+    val[s] = v;
+  }
+  for (std::uint32_t s = 1; s < events; ++s) val[s] += y_total;
+}
+
+}  // namespace
+
 LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
                         const TripleProbabilities* triples) {
   p.validate();
@@ -161,12 +190,13 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
   std::unique_ptr<glp_prob, GlpDeleter> lp(glp_create_prob());
   glp_term_out(GLP_OFF);
 
-  // Rows: marginals, pairs, triples (optional), and sum_{s != 0} q_s <= 1 / scale.
-  std::vector<std::vector<int>> row_of_subset;  // built implicitly below
+  // Rows: marginals, pairs, triples (optional), and sum_{s != 0} q_s <= 1 / scale (p_0 >= 0).
   int rows = 0;
-  auto addRow = [&](double rhs) {
+  std::vector<double> rhs;
+  auto addRow = [&](double value) {
     const int r = glp_add_rows(lp.get(), 1);
-    glp_set_row_bnds(lp.get(), r, GLP_FX, rhs / scale, rhs / scale);
+    glp_set_row_bnds(lp.get(), r, GLP_FX, value / scale, value / scale);
+    rhs.push_back(value / scale);
     ++rows;
     return r;
   };
@@ -174,7 +204,10 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
   for (int i = 0; i < m; ++i) marginal_row[static_cast<std::size_t>(i)] = addRow(p.pf[i]);
   std::vector<int> pair_row(static_cast<std::size_t>(m * m), 0);
   for (int i = 0; i < m; ++i) {
-    for (int j = i + 1; j < m; ++j) pair_row[static_cast<std::size_t>(i * m + j)] = addRow(p.pf_pair(i, j));
+    for (int j = i + 1; j < m; ++j) {
+      pair_row[static_cast<std::size_t>(i * m + j)] = pair_row[static_cast<std::size_t>(j * m + i)] =
+          addRow(p.pf_pair(i, j));
+    }
   }
   std::vector<int> triple_row;
   if (triples != nullptr) {
@@ -185,58 +218,120 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
       }
     }
   }
+  const int equality_rows = rows;
   const int total_row = glp_add_rows(lp.get(), 1);
   glp_set_row_bnds(lp.get(), total_row, GLP_UP, 0.0, 1.0 / scale);
   ++rows;
 
   const bool fails_when_none_fail = fails(0);
-  glp_add_cols(lp.get(), static_cast<int>(events - 1));
+  std::vector<double> cost(events, 0.0);
+  for (std::uint32_t s = 1; s < events; ++s)
+    cost[s] = (fails(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0);
+  glp_set_obj_coef(lp.get(), 0, fails_when_none_fail ? 1.0 / scale : 0.0);
+
+  // Column generation: the master problem holds the columns added so far; the pricing step scans
+  // all 2^m - 1 basic events exactly (no column is missed), so the final optimum is the full LP's.
+  std::vector<int> column_of(events, 0);
   std::vector<int> index(1, 0);
   std::vector<double> value(1, 0.0);
-  for (std::uint32_t s = 1; s < events; ++s) {
-    const int col = static_cast<int>(s);
+  auto addColumn = [&](std::uint32_t s) {
+    const int col = glp_add_cols(lp.get(), 1);
+    column_of[s] = col;
     glp_set_col_bnds(lp.get(), col, GLP_LO, 0.0, 0.0);
-    // Objective: P(system fails) = [fails(0)] p_0 + sum_s fails(s) p_s with p_0 = 1 - sum_s p_s.
-    glp_set_obj_coef(lp.get(), col, (fails(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0));
+    glp_set_obj_coef(lp.get(), col, cost[s]);
     index.resize(1);
     value.resize(1);
-    std::vector<int> members;
-    for (int i = 0; i < m; ++i) {
-      if (s & (1u << i)) members.push_back(i);
-    }
-    for (int i : members) {
+    for (std::uint32_t a = s; a != 0; a &= a - 1) {
+      const int i = std::countr_zero(a);
       index.push_back(marginal_row[static_cast<std::size_t>(i)]);
-      value.push_back(1.0);
-    }
-    for (std::size_t a = 0; a < members.size(); ++a) {
-      for (std::size_t b = a + 1; b < members.size(); ++b) {
-        index.push_back(pair_row[static_cast<std::size_t>(members[a] * m + members[b])]);
-        value.push_back(1.0);
-      }
-    }
-    if (triples != nullptr) {
-      for (std::size_t a = 0; a < members.size(); ++a) {
-        for (std::size_t b = a + 1; b < members.size(); ++b) {
-          for (std::size_t c = b + 1; c < members.size(); ++c) {
-            index.push_back(triple_row[TripleProbabilities::index(m, members[a], members[b], members[c])]);
-            value.push_back(1.0);
+      for (std::uint32_t b = a & (a - 1); b != 0; b &= b - 1) {
+        const int j = std::countr_zero(b);
+        index.push_back(pair_row[static_cast<std::size_t>(i * m + j)]);
+        if (triples != nullptr) {
+          for (std::uint32_t c = b & (b - 1); c != 0; c &= c - 1) {
+            index.push_back(triple_row[TripleProbabilities::index(m, i, j, std::countr_zero(c))]);
           }
         }
       }
     }
     index.push_back(total_row);
-    value.push_back(1.0);
+    value.assign(index.size(), 1.0);
+    value[0] = 0.0;
     glp_set_mat_col(lp.get(), col, static_cast<int>(index.size() - 1), index.data(), value.data());
+  };
+  // Artificial columns make every master problem feasible; a large penalty drives them to 0 when the
+  // information is consistent.
+  constexpr double kPenalty = 1e6;
+  std::vector<int> artificial;
+  for (int r = 1; r <= equality_rows; ++r) {
+    for (double sign : {1.0, -1.0}) {
+      const int col = glp_add_cols(lp.get(), 1);
+      glp_set_col_bnds(lp.get(), col, GLP_LO, 0.0, 0.0);
+      int ind[2] = {0, r};
+      double val[2] = {0.0, sign};
+      glp_set_mat_col(lp.get(), col, 1, ind, val);
+      artificial.push_back(col);
+    }
   }
-  glp_set_obj_coef(lp.get(), 0, fails_when_none_fail ? 1.0 / scale : 0.0);
+  for (int i = 0; i < m; ++i) addColumn(1u << i);
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) addColumn((1u << i) | (1u << j));
+  }
+  if (events - 1 > static_cast<std::uint32_t>(m + m * (m - 1) / 2)) addColumn(events - 1);
+
+  std::vector<double> y_marginal(static_cast<std::size_t>(m)), y_pair(static_cast<std::size_t>(m * m));
+  std::vector<double> y_triple(triple_row.size());
+  std::vector<double> priced;
+  auto optimize = [&](int direction) {
+    const double sign = direction == GLP_MAX ? 1.0 : -1.0;
+    for (int col : artificial) glp_set_obj_coef(lp.get(), col, -sign * kPenalty);
+    glp_set_obj_dir(lp.get(), direction);
+    for (int round = 0; round < 10000; ++round) {
+      solve(lp.get(), direction, /*exact=*/false);
+      for (int i = 0; i < m; ++i)
+        y_marginal[static_cast<std::size_t>(i)] =
+            glp_get_row_dual(lp.get(), marginal_row[static_cast<std::size_t>(i)]);
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j < m; ++j) {
+          y_pair[static_cast<std::size_t>(i * m + j)] =
+              i == j ? 0.0 : glp_get_row_dual(lp.get(), pair_row[static_cast<std::size_t>(i * m + j)]);
+        }
+      }
+      for (std::size_t t = 0; t < triple_row.size(); ++t)
+        y_triple[t] = glp_get_row_dual(lp.get(), triple_row[t]);
+      priceAll(m, y_marginal, y_pair, triples != nullptr ? &y_triple : nullptr,
+               glp_get_row_dual(lp.get(), total_row), priced);
+      // Reduced cost c_s - y' a_s; improving: > 0 when maximizing, < 0 when minimizing.
+      std::vector<std::pair<double, std::uint32_t>> candidates;
+      for (std::uint32_t s = 1; s < events; ++s) {
+        if (column_of[s] != 0) continue;
+        const double reduced = sign * (cost[s] - priced[s]);
+        if (reduced > 1e-12) candidates.emplace_back(reduced, s);
+      }
+      if (candidates.empty()) break;
+      const std::size_t take = std::min<std::size_t>(candidates.size(), 512);
+      std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take),
+                        candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      for (std::size_t k = 0; k < take; ++k) addColumn(candidates[k].second);
+    }
+    const double objective = solve(lp.get(), direction, /*exact=*/true);
+    double artificial_mass = 0.0;
+    for (int col : artificial) artificial_mass += glp_get_col_prim(lp.get(), col);
+    if (artificial_mass > 1e-9) {
+      throw InputError(
+          "lp bounds: the given probabilities are inconsistent (no joint distribution has them)");
+    }
+    return objective;
+  };
 
   LpBoundsResult r;
   r.variables = static_cast<int>(events);
   r.constraints = rows;
   r.used_triples = triples != nullptr;
-  const double lower = solve(lp.get(), GLP_MIN) * scale;
-  const double upper = solve(lp.get(), GLP_MAX) * scale;
+  const double lower = optimize(GLP_MIN) * scale;
+  const double upper = optimize(GLP_MAX) * scale;
   r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
+  (void)rhs;
   return r;
 }
 

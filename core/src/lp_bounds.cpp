@@ -137,6 +137,7 @@ double solve(glp_prob* lp, int direction, bool exact_polish) {
   }
   if (status != 0 || glp_get_status(lp) != GLP_OPT)
     throw std::runtime_error("lp bounds: GLPK did not find an optimum");
+  if (!exact_polish) return glp_get_obj_val(lp);  // a column-generation round: the duals are enough
   glp_smcp exact;
   glp_init_smcp(&exact);
   exact.msg_lev = GLP_MSG_OFF;
@@ -273,11 +274,11 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
       artificial.push_back(col);
     }
   }
-  for (int i = 0; i < m; ++i) addColumn(1u << i);
-  for (int i = 0; i < m; ++i) {
-    for (int j = i + 1; j < m; ++j) addColumn((1u << i) | (1u << j));
+  // Initial columns: every basic event of up to three failures, where the optimal mass mostly sits.
+  for (std::uint32_t s = 1; s < events; ++s) {
+    if (std::popcount(s) <= 3) addColumn(s);
   }
-  if (events - 1 > static_cast<std::uint32_t>(m + m * (m - 1) / 2)) addColumn(events - 1);
+  if (column_of[events - 1] == 0) addColumn(events - 1);
 
   std::vector<double> y_marginal(static_cast<std::size_t>(m)), y_pair(static_cast<std::size_t>(m * m));
   std::vector<double> y_triple(triple_row.size());
@@ -309,7 +310,7 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
         if (reduced > 1e-12) candidates.emplace_back(reduced, s);
       }
       if (candidates.empty()) break;
-      const std::size_t take = std::min<std::size_t>(candidates.size(), 512);
+      const std::size_t take = std::min<std::size_t>(candidates.size(), 64);
       std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take),
                         candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       for (std::size_t k = 0; k < take; ++k) addColumn(candidates[k].second);

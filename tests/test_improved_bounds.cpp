@@ -74,10 +74,11 @@ TEST(ImprovedBounds, PaperExampleAndTheOrderOfWidths) {
   const SeriesBounds classic = seriesBounds(p);
   const SeriesMethodBounds improved = seriesMethodBounds(p);
   const Interval lp = lpBounds(p, seriesFailure()).bounds;
-  EXPECT_GE(improved.narrow_best_order.lower, classic.narrow.lower - kTol);
+  EXPECT_GE(classic.narrow_best_order.lower, classic.narrow.lower - kTol);
+  EXPECT_GE(classic.narrow_best_order.lower, classic.narrow_decreasing_pf.lower - kTol);
   EXPECT_LE(improved.hunter.upper, classic.narrow.upper + kTol);
   for (const Interval& other :
-       {classic.wide, classic.narrow, improved.narrow_best_order, improved.kounias, improved.hunter}) {
+       {classic.wide, classic.narrow, classic.narrow_best_order, improved.kounias, improved.hunter}) {
     EXPECT_GE(lp.lower, other.lower - 1e-12) << "LP is never wider";
     EXPECT_LE(lp.upper, other.upper + 1e-12) << "LP is never wider";
   }
@@ -117,7 +118,7 @@ TEST(ImprovedBounds, EveryBoundContainsTheSampledProbability) {
     for (const auto& [name, interval] :
          std::vector<std::pair<std::string, Interval>>{{"wide", classic.wide},
                                                        {"narrow", classic.narrow},
-                                                       {"best order", improved.narrow_best_order},
+                                                       {"best order", classic.narrow_best_order},
                                                        {"kounias", improved.kounias},
                                                        {"hunter", improved.hunter},
                                                        {"lp", lp_series}}) {
@@ -145,7 +146,8 @@ TEST(ImprovedBounds, EveryBoundContainsTheSampledProbability) {
     for (int k = 0; k < 20; ++k) {
       std::shuffle(order.begin(), order.end(), rng);
       EXPECT_LE(hunterUpper(p), ditlevsenUpper(p, order) + kTol);
-      EXPECT_GE(improved.best.value, ditlevsenLower(p, order) - kTol);
+      EXPECT_GE(classic.narrow_best_order.lower, ditlevsenLower(p, order) - kTol);
+      EXPECT_LE(classic.narrow_best_order.upper, ditlevsenUpper(p, order) + kTol);
     }
   }
 }
@@ -191,9 +193,10 @@ TEST(ImprovedBounds, LimitsAndBadInput) {
   // More than 8 components: the heuristic order, still valid.
   const Eigen::VectorXd b10 = Eigen::VectorXd::LinSpaced(10, 2.0, 3.0);
   const ComponentProbabilities p10 = normalComponentProbabilities(b10, commonCorrelation(10, 0.6));
-  const OrderedBound best = ditlevsenLowerBestOrder(p10);
-  EXPECT_FALSE(best.exhaustive);
-  EXPECT_GE(best.value, seriesBounds(p10).narrow_best_order.lower - kTol);
+  const SeriesBounds s10 = seriesBounds(p10);
+  EXPECT_FALSE(s10.best_order_exhaustive);
+  EXPECT_GE(s10.narrow_best_order.lower, s10.narrow_decreasing_pf.lower - kTol);
+  EXPECT_LE(s10.narrow_best_order.upper, s10.narrow_decreasing_pf.upper + kTol);
 }
 
 }  // namespace

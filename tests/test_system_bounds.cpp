@@ -39,10 +39,16 @@ TEST(SystemBounds, Section41) {
   EXPECT_PAPER(s.narrow.lower, 2.4350e-3);
   EXPECT_PAPER(s.narrow.upper, 2.7192e-3);
   EXPECT_TRUE(s.wide_uses_product);
-  // The decreasing-Pf order is R3, R1, R2; its interval also brackets the wide one's inside.
-  EXPECT_EQ(s.best_order, (std::vector<int>{2, 0, 1}));
-  EXPECT_GE(s.narrow_best_order.lower, s.wide.lower);
-  EXPECT_LE(s.narrow_best_order.upper, s.wide.upper);
+  // The decreasing-Pf order is R3, R1, R2; every ordering's interval lies inside the wide one, and the
+  // best ordering's inside the given and the decreasing-Pf ones.
+  EXPECT_EQ(s.decreasing_order, (std::vector<int>{2, 0, 1}));
+  EXPECT_GE(s.narrow_decreasing_pf.lower, s.wide.lower);
+  EXPECT_LE(s.narrow_decreasing_pf.upper, s.wide.upper);
+  EXPECT_TRUE(s.best_order_exhaustive);
+  for (const Interval& other : {s.narrow, s.narrow_decreasing_pf}) {
+    EXPECT_GE(s.narrow_best_order.lower, other.lower);
+    EXPECT_LE(s.narrow_best_order.upper, other.upper);
+  }
 }
 
 TEST(SystemBounds, Section43) {
@@ -87,7 +93,7 @@ TEST(SystemBounds, BoundsContainTheExactProbability) {
     const double union_p = p.pf[0] + p.pf[1] - p.pf_pair(0, 1);
     const SeriesBounds s = seriesBounds(p);
     const ParallelBounds b = parallelBounds(p);
-    for (const Interval& i : {s.wide, s.narrow, s.narrow_best_order}) {
+    for (const Interval& i : {s.wide, s.narrow, s.narrow_decreasing_pf, s.narrow_best_order}) {
       EXPECT_LE(i.lower, union_p * (1 + 1e-12)) << rho;
       EXPECT_GE(i.upper, union_p * (1 - 1e-12)) << rho;
     }

@@ -7,62 +7,6 @@
 
 namespace mmrel {
 
-namespace {
-
-constexpr int kExhaustiveLimit = 8;
-
-std::vector<int> decreasingOrder(const ComponentProbabilities& p) {
-  std::vector<int> order(static_cast<std::size_t>(p.pf.size()));
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return p.pf[a] > p.pf[b]; });
-  return order;
-}
-
-}  // namespace
-
-OrderedBound ditlevsenLowerBestOrder(const ComponentProbabilities& p) {
-  p.validate();
-  const int m = static_cast<int>(p.pf.size());
-  OrderedBound best;
-  best.order = decreasingOrder(p);
-  best.value = ditlevsenLower(p, best.order);
-  if (m <= kExhaustiveLimit) {
-    std::vector<int> order(static_cast<std::size_t>(m));
-    std::iota(order.begin(), order.end(), 0);
-    do {
-      const double v = ditlevsenLower(p, order);
-      if (v > best.value) {
-        best.value = v;
-        best.order = order;
-      }
-    } while (std::next_permutation(order.begin(), order.end()));
-    return best;
-  }
-  // Heuristic: from the decreasing order, move one component to another position whenever that
-  // raises the bound; stop when no single move does (or after m^2 rounds).
-  best.exhaustive = false;
-  for (int round = 0; round < m * m; ++round) {
-    bool improved = false;
-    for (int from = 0; from < m && !improved; ++from) {
-      for (int to = 0; to < m && !improved; ++to) {
-        if (from == to) continue;
-        std::vector<int> trial = best.order;
-        const int moved = trial[static_cast<std::size_t>(from)];
-        trial.erase(trial.begin() + from);
-        trial.insert(trial.begin() + to, moved);
-        const double v = ditlevsenLower(p, trial);
-        if (v > best.value * (1.0 + 1e-15)) {
-          best.value = v;
-          best.order = trial;
-          improved = true;
-        }
-      }
-    }
-    if (!improved) break;
-  }
-  return best;
-}
-
 double kouniasUpper(const ComponentProbabilities& p) {
   p.validate();
   const Eigen::Index m = p.pf.size();
@@ -123,9 +67,9 @@ ComponentProbabilities complementProbabilities(const ComponentProbabilities& p) 
 
 SeriesMethodBounds seriesMethodBounds(const ComponentProbabilities& p) {
   SeriesMethodBounds s;
-  s.best = ditlevsenLowerBestOrder(p);
-  s.narrow_best_order = {s.best.value, ditlevsenUpper(p, s.best.order)};
-  const double lower = p.pf.maxCoeff();
+  // Kounias and Hunter bound the union from above; the best lower bound of the same information
+  // (Ditlevsen over orderings) completes each interval.
+  const double lower = ditlevsenBestOrder(p).bounds.lower;
   s.kounias = {lower, std::max(lower, kouniasUpper(p))};
   s.hunter = {lower, std::max(lower, hunterUpper(p))};
   return s;
@@ -140,11 +84,11 @@ ParallelMethodBounds parallelMethodBounds(const ComponentProbabilities& p) {
     if (i.lower > i.upper) i.lower = i.upper;  // round-off of the complements
     return i;
   };
-  const OrderedBound best = ditlevsenLowerBestOrder(c);
+  const DitlevsenOrdering best = ditlevsenBestOrder(c);
   ParallelMethodBounds b;
-  b.narrow_best_order = clip(1.0 - ditlevsenUpper(c, best.order), 1.0 - best.value);
-  b.kounias = clip(1.0 - kouniasUpper(c), 1.0 - c.pf.maxCoeff());
-  b.hunter = clip(1.0 - hunterUpper(c), 1.0 - c.pf.maxCoeff());
+  b.narrow_best_order = clip(1.0 - best.bounds.upper, 1.0 - best.bounds.lower);
+  b.kounias = clip(1.0 - kouniasUpper(c), 1.0 - best.bounds.lower);
+  b.hunter = clip(1.0 - hunterUpper(c), 1.0 - best.bounds.lower);
   return b;
 }
 

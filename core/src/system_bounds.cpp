@@ -124,6 +124,60 @@ double ditlevsenUpper(const ComponentProbabilities& p, const std::vector<int>& o
   return clamp01(sum);
 }
 
+DitlevsenOrdering ditlevsenBestOrder(const ComponentProbabilities& p) {
+  p.validate();
+  const int m = static_cast<int>(p.pf.size());
+  constexpr int kExhaustiveLimit = 8;
+  DitlevsenOrdering best;
+  std::vector<int> order = identityOrder(m);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return p.pf[a] > p.pf[b]; });
+  best.lower_order = best.upper_order = order;
+  best.bounds = {ditlevsenLower(p, order), ditlevsenUpper(p, order)};
+  auto consider = [&](const std::vector<int>& o) {
+    bool improved = false;
+    const double lower = ditlevsenLower(p, o), upper = ditlevsenUpper(p, o);
+    if (lower > best.bounds.lower) {
+      best.bounds.lower = lower;
+      best.lower_order = o;
+      improved = true;
+    }
+    if (upper < best.bounds.upper) {
+      best.bounds.upper = upper;
+      best.upper_order = o;
+      improved = true;
+    }
+    return improved;
+  };
+  if (m <= kExhaustiveLimit) {
+    std::vector<int> o = identityOrder(m);
+    do {
+      consider(o);
+    } while (std::next_permutation(o.begin(), o.end()));
+    return best;
+  }
+  best.exhaustive = false;
+  for (std::vector<int>* current : {&best.lower_order, &best.upper_order}) {
+    for (int round = 0; round < m * m; ++round) {
+      bool improved = false;
+      for (int from = 0; from < m && !improved; ++from) {
+        for (int to = 0; to < m && !improved; ++to) {
+          if (from == to) continue;
+          std::vector<int> trial = *current;
+          const int moved = trial[static_cast<std::size_t>(from)];
+          trial.erase(trial.begin() + from);
+          trial.insert(trial.begin() + to, moved);
+          const double before_lower = best.bounds.lower, before_upper = best.bounds.upper;
+          consider(trial);
+          improved = current == &best.lower_order ? best.bounds.lower > before_lower * (1.0 + 1e-15)
+                                                  : best.bounds.upper < before_upper * (1.0 - 1e-15);
+        }
+      }
+      if (!improved) break;
+    }
+  }
+  return best;
+}
+
 SeriesBounds seriesBounds(const ComponentProbabilities& p) {
   p.validate();
   const int m = static_cast<int>(p.pf.size());
@@ -141,9 +195,14 @@ SeriesBounds seriesBounds(const ComponentProbabilities& p) {
   }
   const std::vector<int> given = identityOrder(m);
   s.narrow = {ditlevsenLower(p, given), ditlevsenUpper(p, given)};
-  s.best_order = given;
-  std::stable_sort(s.best_order.begin(), s.best_order.end(), [&](int a, int b) { return p.pf[a] > p.pf[b]; });
-  s.narrow_best_order = {ditlevsenLower(p, s.best_order), ditlevsenUpper(p, s.best_order)};
+  s.decreasing_order = given;
+  std::stable_sort(s.decreasing_order.begin(), s.decreasing_order.end(),
+                   [&](int a, int b) { return p.pf[a] > p.pf[b]; });
+  s.narrow_decreasing_pf = {ditlevsenLower(p, s.decreasing_order), ditlevsenUpper(p, s.decreasing_order)};
+  const DitlevsenOrdering best = ditlevsenBestOrder(p);
+  s.narrow_best_order = best.bounds;
+  s.best_order = best.lower_order;
+  s.best_order_exhaustive = best.exhaustive;
   return s;
 }
 

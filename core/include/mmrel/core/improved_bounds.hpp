@@ -1,22 +1,13 @@
 #pragma once
 // Narrower bounds from the same marginal and pairwise information (Section 3 of the paper uses only
-// Cornell's and Ditlevsen's): Ditlevsen's lower bound maximized over orderings, Kounias' and Hunter's
-// upper bounds, and the same bounds for intersections by De Morgan.
+// Cornell's and Ditlevsen's): Kounias' and Hunter's upper bounds, and Ditlevsen's (best ordering),
+// Kounias' and Hunter's bounds for intersections by De Morgan. Ditlevsen's best ordering for the
+// series system is in system_bounds.hpp.
 #include <vector>
 
 #include "mmrel/core/system_bounds.hpp"
 
 namespace mmrel {
-
-struct OrderedBound {
-  double value = 0.0;
-  std::vector<int> order;
-  bool exhaustive = true;  ///< every ordering tried (m <= 8), else the documented heuristic
-};
-
-/// Eq. 17 maximized over component orderings: exhaustive for m <= 8; beyond, the decreasing-P_i order
-/// improved by moving single components to other positions while that raises the bound.
-OrderedBound ditlevsenLowerBestOrder(const ComponentProbabilities& p);
 
 /// Kounias (1968): P(union) <= sum P_i - max_j sum_{i != j} P_ij.
 double kouniasUpper(const ComponentProbabilities& p);
@@ -32,11 +23,8 @@ ComponentProbabilities complementProbabilities(const ComponentProbabilities& p);
 
 /// Series bounds by method, [lower, upper].
 struct SeriesMethodBounds {
-  Interval
-      narrow_best_order;  ///< Ditlevsen with the best ordering found (lower), Eq. 18 in that order (upper)
-  OrderedBound best;
-  Interval kounias;  ///< [max P_i, Kounias]
-  Interval hunter;   ///< [max P_i, Hunter]
+  Interval kounias;  ///< [best Ditlevsen lower, Kounias]
+  Interval hunter;   ///< [best Ditlevsen lower, Hunter]
 };
 SeriesMethodBounds seriesMethodBounds(const ComponentProbabilities& p);
 

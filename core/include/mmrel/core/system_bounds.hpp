@@ -34,11 +34,23 @@ Eigen::MatrixXd commonCorrelation(int m, double rho);
 /// Throws InputError naming the entry if rho is not a valid correlation matrix.
 void validateCorrelationMatrix(const Eigen::MatrixXd& rho, const std::string& name = "rho");
 
+/// Ditlevsen's bounds over component orderings: the largest Eq. 17 lower bound and the smallest Eq. 18
+/// upper bound, each with its ordering. Exhaustive for m <= 8; beyond, the decreasing-P_i order improved
+/// by moving single components to other positions while that helps (at most m^2 rounds).
+struct DitlevsenOrdering {
+  Interval bounds;
+  std::vector<int> lower_order, upper_order;
+  bool exhaustive = true;
+};
+
 struct SeriesBounds {
   Interval wide;                  ///< Eq. 15 (Cornell); product form of Eq. 13 only for rho >= 0
   Interval narrow;                ///< Eq. 17 and Eq. 18 (Ditlevsen) in the given order
-  Interval narrow_best_order;     ///< the same in the order of decreasing P_i
-  std::vector<int> best_order;    ///< that order (component indices)
+  Interval narrow_decreasing_pf;  ///< the same in the order of decreasing P_i
+  std::vector<int> decreasing_order;
+  Interval narrow_best_order;   ///< Eq. 17 maximized and Eq. 18 minimized over orderings
+  std::vector<int> best_order;  ///< the ordering of the lower bound (component indices)
+  bool best_order_exhaustive = true;
   bool wide_uses_product = true;  ///< false when some rho < 0: upper bound min(1, sum P_i) instead
   std::string note;
 };
@@ -58,6 +70,7 @@ double ditlevsenLower(const ComponentProbabilities& p, const std::vector<int>& o
 /// Eq. 18 read with max over j < i (the reading that reproduces the paper's number).
 double ditlevsenUpper(const ComponentProbabilities& p, const std::vector<int>& order);
 
+DitlevsenOrdering ditlevsenBestOrder(const ComponentProbabilities& p);
 SeriesBounds seriesBounds(const ComponentProbabilities& p);
 ParallelBounds parallelBounds(const ComponentProbabilities& p);
 

@@ -15,9 +15,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def panel(ax, system, title):
-    methods = [("wide", "wide bound (Cornell)", "tab:blue"), ("narrow", "narrow bound (Ditlevsen)", "tab:orange")]
-    if "narrow_best_order" in system:
-        methods.append(("narrow_best_order", "narrow, decreasing-Pf order", "tab:green"))
+    candidates = [("wide", "wide bound (Cornell)", "tab:blue"), ("narrow", "narrow bound (Ditlevsen)", "tab:orange"),
+                  ("narrow_best_order", "narrow, best ordering", "tab:green"), ("hunter", "Hunter", "tab:purple"),
+                  ("lp", "LP (Song & Der Kiureghian)", "tab:red")]
+    methods = [m for m in candidates if m[0] in system]
     for k, (key, label, colour) in enumerate(methods):
         lower, upper = system[key]
         ax.plot([k, k], [lower, upper], color=colour, linewidth=6, solid_capstyle="butt", label=label)

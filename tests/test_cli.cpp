@@ -132,6 +132,29 @@ TEST(Cli, BoundsReproducesSection41) {
   EXPECT_NEAR(nlohmann::json::parse(m.out)["parallel"]["narrow"][1].get<double>(), 2.5329e-4, 2.6e-8);
 }
 
+TEST(Cli, BoundsMethodAllGivesEveryMethodWithEta) {
+  const Outcome o = run("bounds --beta 3.0564,3.1241,3.0124 --rho 0.8 --method all --json -", false);
+  ASSERT_EQ(o.status, 0);
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  for (const char* system : {"series", "parallel"}) {
+    for (const char* method : {"wide", "narrow", "narrow_best_order", "kounias", "hunter", "lp"}) {
+      ASSERT_EQ(j[system][method].size(), 2u) << system << " " << method;
+      EXPECT_LE(j[system][method][0].get<double>(), j[system][method][1].get<double>())
+          << system << " " << method;
+      EXPECT_TRUE(j[system]["eta"][method].is_number()) << system << " " << method;
+    }
+    EXPECT_TRUE(j[system]["tightest"].is_string());
+  }
+  // The LP is the narrowest series interval of this information.
+  const double lp_length = j["series"]["lp"][1].get<double>() - j["series"]["lp"][0].get<double>();
+  for (const char* method : {"wide", "narrow", "narrow_best_order", "kounias", "hunter"}) {
+    EXPECT_LE(lp_length, j["series"][method][1].get<double>() - j["series"][method][0].get<double>() + 1e-15);
+  }
+  const Outcome text = run("bounds --beta 3.0564,3.1241,3.0124 --rho 0.8 --method all");
+  EXPECT_NE(text.out.find("Every method"), std::string::npos);
+  EXPECT_EQ(run("bounds --beta 3,3 --rho 0.5 --method best").status, 2);
+}
+
 TEST(Cli, BoundsRejectsBadInput) {
   EXPECT_EQ(run("bounds --beta 3,3 --rho 1.5").status, 1);
   const Outcome nan = run("bounds --beta 3,nan --rho 0.5");
@@ -163,7 +186,7 @@ TEST(Cli, RunJsonHasTheMonteCarloKeys) {
   EXPECT_TRUE(j["pairs"][0]["mc"].contains("rho_implied"));
   EXPECT_TRUE(j["series"]["mc"]["p"].is_number());
   EXPECT_EQ(j["series"]["mc"]["ci"].size(), 2u);
-  for (const char* s : {"wide", "narrow"}) {
+  for (const char* s : {"wide", "narrow", "narrow_best_order", "kounias", "hunter", "lp"}) {
     const std::string v = j["series"]["verdict"][s];
     EXPECT_TRUE(v == "inside" || v == "outside" || v == "undecided") << v;
     EXPECT_TRUE(j["parallel"]["verdict"][s].is_string());

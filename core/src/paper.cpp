@@ -219,6 +219,14 @@ std::vector<PaperValue> paperValues() {
   return out;
 }
 
+PaperBounds paperBoundsByEveryMethod() {
+  Eigen::VectorXd beta(3), beta_p(2);
+  beta << 3.0564, 3.1241, 3.0124;
+  beta_p << 3.1534, 3.0426;
+  return {allBounds(normalComponentProbabilities(beta, commonCorrelation(3, 0.8))),
+          allBounds(normalComponentProbabilities(beta_p, commonCorrelation(2, 0.8)))};
+}
+
 bool allReproducibleMatch(const std::vector<PaperValue>& values) {
   for (const PaperValue& v : values) {
     if (v.reproducible && !v.matches) return false;

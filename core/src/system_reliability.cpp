@@ -85,6 +85,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   }
   r.series_system = analyzeComponents(s, all, desired);
   r.series = seriesBounds(r.series_system.probabilities);
+  r.series_methods = allBounds(r.series_system.probabilities).series;
 
   if (!g.leader || g.followers.empty()) return r;
   std::vector<int> followers;
@@ -95,6 +96,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   }
   r.parallel_system = analyzeComponents(s, followers, adjusted);
   r.parallel = parallelBounds(r.parallel_system->probabilities);
+  r.parallel_methods = allBounds(r.parallel_system->probabilities).parallel;
   ReliabilityMetrics m;
   m.eta_series = percent(r.series.wide, r.series.narrow);
   m.eta_parallel = percent(r.parallel->wide, r.parallel->narrow);

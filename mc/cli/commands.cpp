@@ -17,6 +17,7 @@
 
 #include "geometry_report.hpp"
 #include "mc_report.hpp"
+#include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/scenario.hpp"
@@ -123,6 +124,7 @@ int calibrateCommand(const CommonOptions& o) {
 }
 
 struct BoundsOptions {
+  std::string method = "classic";
   std::vector<double> beta;
   std::optional<double> rho;
   std::string rho_matrix_path;
@@ -175,15 +177,33 @@ int boundsCommand(const BoundsOptions& o) {
   const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
   const SeriesBounds s = seriesBounds(p);
   const ParallelBounds b = parallelBounds(p);
-  if (o.json_target != "-") printBounds(std::cout, p, s, b);
-  if (!o.json_target.empty()) writeJson(boundsJson(p, s, b), o.json_target);
+  std::optional<AllBounds> all;
+  if (o.method == "all") all = allBounds(p);
+  if (o.json_target != "-") printBounds(std::cout, p, s, b, all ? &*all : nullptr);
+  if (!o.json_target.empty()) writeJson(boundsJson(p, s, b, all ? &*all : nullptr), o.json_target);
   return 0;
 }
 
 int paperCommand(const std::string& json_target) {
   const std::vector<PaperValue> values = paperValues();
-  if (json_target != "-") printPaper(std::cout, values);
-  if (!json_target.empty()) writeJson(paperJson(values), json_target);
+  const PaperBounds bounds = paperBoundsByEveryMethod();
+  if (json_target != "-") {
+    printPaper(std::cout, values);
+    std::cout
+        << "\nThe paper's example by every method (mmrel, not in the paper): series from the printed beta,\n"
+           "parallel from the printed beta', rho = 0.8\n";
+    AllBounds table;
+    table.series = bounds.series_system.series;
+    table.parallel = bounds.parallel_system.parallel;
+    printAllBounds(std::cout, table);
+  }
+  if (!json_target.empty()) {
+    json report = paperJson(values);
+    report["every_method"] = json::object();
+    addMethodsJson(report["every_method"]["series"], bounds.series_system.series);
+    addMethodsJson(report["every_method"]["parallel"], bounds.parallel_system.parallel);
+    writeJson(report, json_target);
+  }
   return allReproducibleMatch(values) ? 0 : 1;
 }
 
@@ -268,6 +288,13 @@ void registerCommands(CLI::App& app) {
       ->add_option("--json", bounds_options.json_target,
                    "Write the result as JSON to FILE, or to stdout with '-'")
       ->type_name("FILE|-");
+  bounds
+      ->add_option(
+          "--method", bounds_options.method,
+          "classic: the paper's wide and narrow bounds (with Ditlevsen over orderings); all: also Kounias, "
+          "Hunter and the LP bounds, with eta of each")
+      ->check(CLI::IsMember({"classic", "all"}))
+      ->capture_default_str();
   runners()["bounds"] = [] { return boundsCommand(bounds_options); };
 
   static std::string paper_json;

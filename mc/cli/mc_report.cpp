@@ -73,14 +73,14 @@ void mergePairs(json& list, const SystemAnalysis& analytic, const std::vector<in
 void row(std::ostream& out, const std::string& quantity, const std::string& analytic,
          const mc::ProportionEstimate& e, mc::Verdict verdict) {
   char line[400];
-  std::snprintf(line, sizeof line, "  %-26s %-28s %-11s %-24s %s\n", quantity.c_str(), analytic.c_str(),
+  std::snprintf(line, sizeof line, "  %-32s %-28s %-11s %-24s %s\n", quantity.c_str(), analytic.c_str(),
                 scientific(e.p, 4).c_str(), intervalText3(e.clopper_pearson).c_str(), mc::toString(verdict));
   out << line;
 }
 
 void header(std::ostream& out, double confidence) {
   char line[300];
-  std::snprintf(line, sizeof line, "  %-26s %-28s %-11s %-24s %s\n", "quantity", "analytic", "sampled",
+  std::snprintf(line, sizeof line, "  %-32s %-28s %-11s %-24s %s\n", "quantity", "analytic", "sampled",
                 (fixed(confidence * 100, 0) + "% CI (Clopper-Pearson)").c_str(), "verdict");
   out << line;
 }
@@ -124,18 +124,20 @@ void addMonteCarloJson(json& report, const SystemReliability& analytic, const mc
   mergeComponents(report["arms"], analytic.series_system, system.series, summary);
   mergePairs(report["pairs"], analytic.series_system, system.series, system, summary);
   report["series"]["mc"] = estimateJson(summary.series);
-  report["series"]["verdict"] = {
-      {"wide", mc::toString(mc::verdictOf(summary.series.clopper_pearson, analytic.series.wide))},
-      {"narrow", mc::toString(mc::verdictOf(summary.series.clopper_pearson, analytic.series.narrow))},
-      {"narrow_best_order",
-       mc::toString(mc::verdictOf(summary.series.clopper_pearson, analytic.series.narrow_best_order))}};
+  json series_verdicts = json::object();
+  for (const NamedInterval& n : analytic.series_methods) {
+    series_verdicts[n.method] = mc::toString(mc::verdictOf(summary.series.clopper_pearson, n.interval));
+  }
+  report["series"]["verdict"] = series_verdicts;
   if (summary.has_parallel && analytic.parallel_system) {
     mergeComponents(report["followers"], *analytic.parallel_system, system.parallel, summary);
     mergePairs(report["follower_pairs"], *analytic.parallel_system, system.parallel, system, summary);
     report["parallel"]["mc"] = estimateJson(summary.parallel);
-    report["parallel"]["verdict"] = {
-        {"wide", mc::toString(mc::verdictOf(summary.parallel.clopper_pearson, analytic.parallel->wide))},
-        {"narrow", mc::toString(mc::verdictOf(summary.parallel.clopper_pearson, analytic.parallel->narrow))}};
+    json parallel_verdicts = json::object();
+    for (const NamedInterval& n : analytic.parallel_methods) {
+      parallel_verdicts[n.method] = mc::toString(mc::verdictOf(summary.parallel.clopper_pearson, n.interval));
+    }
+    report["parallel"]["verdict"] = parallel_verdicts;
   }
   report["correlation"]["assumed_by_bounds"] = analytic.rho_source;
   report["correlation"]["sampled_input_coupling"] = system.input_coupling;
@@ -170,19 +172,19 @@ void printMonteCarlo(std::ostream& out, const SystemReliability& analytic,
   header(out, summary.options.confidence);
   componentRows(out, analytic.series_system, system.series, summary);
   pairRows(out, analytic.series_system, system.series, system, summary);
-  row(out, "P(series), wide", intervalText3(analytic.series.wide), summary.series,
-      mc::verdictOf(summary.series.clopper_pearson, analytic.series.wide));
-  row(out, "P(series), narrow", intervalText3(analytic.series.narrow), summary.series,
-      mc::verdictOf(summary.series.clopper_pearson, analytic.series.narrow));
+  for (const NamedInterval& n : analytic.series_methods) {
+    row(out, std::string("P(series), ") + n.method, intervalText3(n.interval), summary.series,
+        mc::verdictOf(summary.series.clopper_pearson, n.interval));
+  }
   if (summary.has_parallel && analytic.parallel_system) {
     out << "\nParallel system (followers)\n";
     header(out, summary.options.confidence);
     componentRows(out, *analytic.parallel_system, system.parallel, summary);
     pairRows(out, *analytic.parallel_system, system.parallel, system, summary);
-    row(out, "P(parallel), wide", intervalText3(analytic.parallel->wide), summary.parallel,
-        mc::verdictOf(summary.parallel.clopper_pearson, analytic.parallel->wide));
-    row(out, "P(parallel), narrow", intervalText3(analytic.parallel->narrow), summary.parallel,
-        mc::verdictOf(summary.parallel.clopper_pearson, analytic.parallel->narrow));
+    for (const NamedInterval& n : analytic.parallel_methods) {
+      row(out, std::string("P(parallel), ") + n.method, intervalText3(n.interval), summary.parallel,
+          mc::verdictOf(summary.parallel.clopper_pearson, n.interval));
+    }
   }
 }
 

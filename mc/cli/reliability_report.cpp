@@ -1,7 +1,9 @@
 #include "reliability_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "output.hpp"
 
@@ -77,7 +79,9 @@ void printComponents(std::ostream& out, const SystemAnalysis& a) {
 void printSeries(std::ostream& out, const SeriesBounds& s) {
   out << "  wide   (Eq. 15)            " << intervalText(s.wide) << "\n";
   out << "  narrow (Eq. 17, 18)        " << intervalText(s.narrow) << "   given order\n";
-  out << "  narrow, decreasing Pf      " << intervalText(s.narrow_best_order) << "\n";
+  out << "  narrow, decreasing Pf      " << intervalText(s.narrow_decreasing_pf) << "\n";
+  out << "  narrow, best ordering      " << intervalText(s.narrow_best_order)
+      << (s.best_order_exhaustive ? "   (every ordering tried)" : "   (heuristic search)") << "\n";
   if (!s.note.empty()) out << "  note: " << s.note << "\n";
 }
 
@@ -97,12 +101,13 @@ json intervalJson(const Interval& i) {
 }
 
 json seriesJson(const SeriesBounds& s) {
-  json order = json::array();
-  for (int i : s.best_order) order.push_back(i);
   json j = {{"wide", intervalJson(s.wide)},
             {"narrow", intervalJson(s.narrow)},
             {"narrow_best_order", intervalJson(s.narrow_best_order)},
-            {"best_order", order},
+            {"best_order", s.best_order},
+            {"best_order_exhaustive", s.best_order_exhaustive},
+            {"narrow_decreasing_pf", intervalJson(s.narrow_decreasing_pf)},
+            {"decreasing_order", s.decreasing_order},
             {"wide_uses_product", s.wide_uses_product}};
   if (!s.note.empty()) j["note"] = s.note;
   return j;
@@ -123,10 +128,12 @@ void addReliabilityJson(json& report, const SystemReliability& r) {
   report["correlation"] = {{"source", r.rho_source}};
   report["pairs"] = pairsJson(r.series_system);
   report["series"] = seriesJson(r.series);
+  addMethodsJson(report["series"], r.series_methods);
   if (r.parallel_system) {
     mergeComponents(report["followers"], *r.parallel_system);
     report["follower_pairs"] = pairsJson(*r.parallel_system);
     report["parallel"] = parallelJson(*r.parallel);
+    addMethodsJson(report["parallel"], r.parallel_methods);
   }
   if (r.metrics) {
     const ReliabilityMetrics& m = *r.metrics;
@@ -159,7 +166,55 @@ void printReliability(std::ostream& out, const SystemReliability& r) {
   }
 }
 
-json boundsJson(const ComponentProbabilities& p, const SeriesBounds& s, const ParallelBounds& b) {
+void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {
+  json eta = json::object();
+  for (const NamedInterval& n : methods) {
+    system[n.method] = intervalJson(n.interval);
+    eta[n.method] = n.eta;
+  }
+  system["eta"] = eta;
+}
+
+void addAllBoundsJson(json& report, const AllBounds& all) {
+  for (const auto& [key, list, tightest] : {std::tuple{"series", &all.series, &all.tightestSeries()},
+                                            std::tuple{"parallel", &all.parallel, &all.tightestParallel()}}) {
+    addMethodsJson(report[key], *list);
+    report[key]["tightest"] = tightest->method;
+  }
+}
+
+void printAllBounds(std::ostream& out, const AllBounds& all) {
+  out << "Every method (eta: Eq. 32, the interval length's reduction against the wide bounds)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-22s %-26s %10s   %-26s %10s\n", "method", "series", "eta %",
+                "parallel", "eta %");
+  out << line;
+  std::vector<std::string> methods;
+  for (const NamedInterval& n : all.series) methods.push_back(n.method);
+  for (const NamedInterval& n : all.parallel) {
+    if (std::find(methods.begin(), methods.end(), n.method) == methods.end()) methods.push_back(n.method);
+  }
+  // The interval and eta of a method, or "-" where the system has no such method.
+  auto cell = [](const std::vector<NamedInterval>& list, const std::string& method) {
+    for (const NamedInterval& n : list) {
+      if (n.method == method)
+        return std::pair<std::string, std::string>(intervalText(n.interval), fixed(n.eta, 4));
+    }
+    return std::pair<std::string, std::string>(std::string(1, '-'), std::string(1, '-'));
+  };
+  for (const std::string& m : methods) {
+    const auto [si, se] = cell(all.series, m);
+    const auto [pi, pe] = cell(all.parallel, m);
+    std::snprintf(line, sizeof line, "  %-22s %-26s %10s   %-26s %10s\n", m.c_str(), si.c_str(), se.c_str(),
+                  pi.c_str(), pe.c_str());
+    out << line;
+  }
+  out << "  tightest: series " << all.tightestSeries().method << ", parallel "
+      << all.tightestParallel().method << "\n";
+}
+
+json boundsJson(const ComponentProbabilities& p, const SeriesBounds& s, const ParallelBounds& b,
+                const AllBounds* all) {
   json pf = json::array(), pair = json::array();
   for (Eigen::Index i = 0; i < p.pf.size(); ++i) {
     pf.push_back(p.pf[i]);
@@ -167,18 +222,20 @@ json boundsJson(const ComponentProbabilities& p, const SeriesBounds& s, const Pa
     for (Eigen::Index j = 0; j < p.pf.size(); ++j) row.push_back(p.pf_pair(i, j));
     pair.push_back(row);
   }
-  return {{"pf", pf},
-          {"pf_pair", pair},
-          {"series", seriesJson(s)},
-          {"parallel", parallelJson(b)},
-          {"metrics",
-           {{"eta",
-             {{"series", lengthReductionPercent(s.wide, s.narrow)},
-              {"parallel", lengthReductionPercent(b.wide, b.narrow)}}}}}};
+  json report = {{"pf", pf},
+                 {"pf_pair", pair},
+                 {"series", seriesJson(s)},
+                 {"parallel", parallelJson(b)},
+                 {"metrics",
+                  {{"eta",
+                    {{"series", lengthReductionPercent(s.wide, s.narrow)},
+                     {"parallel", lengthReductionPercent(b.wide, b.narrow)}}}}}};
+  if (all != nullptr) addAllBoundsJson(report, *all);
+  return report;
 }
 
 void printBounds(std::ostream& out, const ComponentProbabilities& p, const SeriesBounds& s,
-                 const ParallelBounds& b) {
+                 const ParallelBounds& b, const AllBounds* all) {
   out << "Components: Pf_i = Phi(-beta_i)\n";
   for (Eigen::Index i = 0; i < p.pf.size(); ++i)
     out << "  P_" << i + 1 << " = " << scientific(p.pf[i]) << "\n";
@@ -193,6 +250,7 @@ void printBounds(std::ostream& out, const ComponentProbabilities& p, const Serie
   printParallel(out, b);
   out << "eta: series " << fixed(lengthReductionPercent(s.wide, s.narrow), 4) << " %, parallel "
       << fixed(lengthReductionPercent(b.wide, b.narrow), 4) << " %\n";
+  if (all != nullptr) printAllBounds(out, *all);
 }
 
 json paperJson(const std::vector<PaperValue>& values) {
@@ -237,10 +295,12 @@ void printPaper(std::ostream& out, const std::vector<PaperValue>& values) {
                   v.quantity.c_str(), v.printed, v.computed);
     out << line << "      " << v.reason << "\n";
   }
-  out << "\n"
-      << (failures == 0 ? "All reproducible values match."
-                        : std::to_string(failures) + " reproducible value(s) do NOT match.")
-      << "\n";
+  out << "\n";
+  if (failures == 0) {
+    out << "All reproducible values match.\n";
+  } else {
+    out << failures << " reproducible value(s) do NOT match.\n";
+  }
 }
 
 }  // namespace mmrel::cli

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mmrel/core/bound_methods.hpp"
+
 namespace mmrel {
 
 struct PaperValue {
@@ -20,6 +22,13 @@ struct PaperValue {
 
 /// Every number of REPRODUCTION.md, computed by mmrel's library functions.
 std::vector<PaperValue> paperValues();
+
+/// Every bounding method on the paper's example (not in the paper): the series system from the printed
+/// beta = [3.0564, 3.1241, 3.0124], the parallel system from beta' = [3.1534, 3.0426], rho = 0.8.
+struct PaperBounds {
+  AllBounds series_system, parallel_system;
+};
+PaperBounds paperBoundsByEveryMethod();
 
 /// True if every reproducible value matches.
 bool allReproducibleMatch(const std::vector<PaperValue>& values);

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/arm_reliability.hpp"
+#include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
@@ -50,8 +51,10 @@ struct SystemReliability {
   std::string rho_source;  ///< "given" (a number), "matrix", "derived" (from input_coupling)
   SystemAnalysis series_system;
   SeriesBounds series;
+  std::vector<NamedInterval> series_methods;  ///< every method's interval (bound_methods.hpp)
   std::optional<SystemAnalysis> parallel_system;
   std::optional<ParallelBounds> parallel;
+  std::vector<NamedInterval> parallel_methods;
   std::optional<ReliabilityMetrics> metrics;
 };
 

@@ -1,0 +1,66 @@
+#include "mmrel/core/bound_methods.hpp"
+
+#include <algorithm>
+
+#include "mmrel/core/improved_bounds.hpp"
+
+namespace mmrel {
+
+namespace {
+
+void finish(std::vector<NamedInterval>& list) {
+  const Interval wide = list.front().interval;
+  for (NamedInterval& n : list) n.eta = lengthReductionPercent(wide, n.interval);
+}
+
+// The narrowest interval; among equally narrow ones the last listed (the LP, which is the narrowest
+// possible for its information, comes last).
+const NamedInterval& tightest(const std::vector<NamedInterval>& list) {
+  const NamedInterval* best = &list.front();
+  for (const NamedInterval& n : list) {
+    if (n.interval.length() <= best->interval.length() * (1.0 + 1e-12) + 1e-300) best = &n;
+  }
+  return *best;
+}
+
+}  // namespace
+
+const NamedInterval& AllBounds::tightestSeries() const {
+  return tightest(series);
+}
+const NamedInterval& AllBounds::tightestParallel() const {
+  return tightest(parallel);
+}
+
+AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples) {
+  AllBounds all;
+  const SeriesBounds s = seriesBounds(p);
+  const SeriesMethodBounds sm = seriesMethodBounds(p);
+  all.series = {{"wide", s.wide, 0.0},
+                {"narrow", s.narrow, 0.0},
+                {"narrow_decreasing_pf", s.narrow_decreasing_pf, 0.0},
+                {"narrow_best_order", s.narrow_best_order, 0.0},
+                {"kounias", sm.kounias, 0.0},
+                {"hunter", sm.hunter, 0.0}};
+  const ParallelBounds b = parallelBounds(p);
+  const ParallelMethodBounds pm = parallelMethodBounds(p);
+  all.parallel = {{"wide", b.wide, 0.0},
+                  {"narrow", b.narrow, 0.0},
+                  {"narrow_best_order", pm.narrow_best_order, 0.0},
+                  {"kounias", pm.kounias, 0.0},
+                  {"hunter", pm.hunter, 0.0}};
+  const int m = static_cast<int>(p.pf.size());
+  if (m <= kMaxLpComponents) {
+    all.series.push_back({"lp", lpBounds(p, seriesFailure()).bounds, 0.0});
+    all.parallel.push_back({"lp", lpBounds(p, parallelFailure(m)).bounds, 0.0});
+    if (triples != nullptr) {
+      all.series.push_back({"lp3", lpBounds(p, seriesFailure(), triples).bounds, 0.0});
+      all.parallel.push_back({"lp3", lpBounds(p, parallelFailure(m), triples).bounds, 0.0});
+    }
+  }
+  finish(all.series);
+  finish(all.parallel);
+  return all;
+}
+
+}  // namespace mmrel

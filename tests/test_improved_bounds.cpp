@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/improved_bounds.hpp"
 #include "mmrel/core/lp_bounds.hpp"
@@ -149,6 +150,56 @@ TEST(ImprovedBounds, EveryBoundContainsTheSampledProbability) {
       EXPECT_GE(classic.narrow_best_order.lower, ditlevsenLower(p, order) - kTol);
       EXPECT_LE(classic.narrow_best_order.upper, ditlevsenUpper(p, order) + kTol);
     }
+  }
+}
+
+// With three components the trivariate probability fixes every basic event: lp3 is the exact value
+// P(union) = sum P_i - sum P_ij + P_123 (by the trivariate normal, an independent high-accuracy
+// integration), and every other bound contains it.
+TEST(ImprovedBounds, ThreeComponentsExactByTrivariateIntegration) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> beta_range(0.5, 3.5);
+  for (int trial = 0; trial < 25; ++trial) {
+    Eigen::VectorXd beta(3);
+    for (int i = 0; i < 3; ++i) beta[i] = beta_range(rng);
+    const Eigen::MatrixXd rho = randomCorrelation(rng, 3);
+    const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
+    const TripleProbabilities t = normalTripleProbabilities(beta, rho);
+    const double p123 = t.values[0];
+    const double exact_union = p.pf.sum() - p.pf_pair(0, 1) - p.pf_pair(0, 2) - p.pf_pair(1, 2) + p123;
+    const AllBounds all = allBounds(p, &t);
+    for (const NamedInterval& n : all.series) {
+      EXPECT_LE(n.interval.lower, exact_union * (1 + 1e-9) + 1e-15)
+          << "series " << n.method << " trial " << trial;
+      EXPECT_GE(n.interval.upper, exact_union * (1 - 1e-9) - 1e-15)
+          << "series " << n.method << " trial " << trial;
+      if (n.method == "lp3") {
+        EXPECT_NEAR(n.interval.lower, exact_union, 1e-9 * exact_union + 1e-15);
+        EXPECT_NEAR(n.interval.upper, exact_union, 1e-9 * exact_union + 1e-15);
+      }
+    }
+    for (const NamedInterval& n : all.parallel) {
+      // Eq. 27's product lower bound assumes rho >= 0; skip it where some rho is negative.
+      const bool product_assumed = n.method == "wide" || n.method == "narrow" ||
+                                   n.method == "narrow_best_order" || n.method == "kounias" ||
+                                   n.method == "hunter";
+      if (!(product_assumed && !p.nonnegative_correlation)) {
+        EXPECT_LE(n.interval.lower, p123 * (1 + 1e-9) + 1e-15)
+            << "parallel " << n.method << " trial " << trial;
+      }
+      EXPECT_GE(n.interval.upper, p123 * (1 - 1e-9) - 1e-15) << "parallel " << n.method << " trial " << trial;
+      if (n.method == "lp3") {
+        EXPECT_NEAR(n.interval.lower, p123, 1e-9 * p123 + 1e-15) << "trial " << trial;
+      }
+    }
+    // lp3 is never wider than lp.
+    const auto find = [](const std::vector<NamedInterval>& list, const std::string& m) {
+      for (const NamedInterval& n : list) {
+        if (n.method == m) return n.interval;
+      }
+      return Interval{};
+    };
+    EXPECT_LE(find(all.series, "lp3").length(), find(all.series, "lp").length() + 1e-12);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "mmrel/core/improved_bounds.hpp"
+#include "mmrel/core/trivariate_normal.hpp"
 
 namespace mmrel {
 
@@ -30,6 +31,20 @@ const NamedInterval& AllBounds::tightestSeries() const {
 }
 const NamedInterval& AllBounds::tightestParallel() const {
   return tightest(parallel);
+}
+
+TripleProbabilities normalTripleProbabilities(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho) {
+  const Eigen::Index m = beta.size();
+  TripleProbabilities t;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    for (Eigen::Index j = i + 1; j < m; ++j) {
+      for (Eigen::Index k = j + 1; k < m; ++k) {
+        t.values.push_back(
+            trivariateNormalCdf(-beta[i], -beta[j], -beta[k], rho(i, j), rho(i, k), rho(j, k)));
+      }
+    }
+  }
+  return t;
 }
 
 AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples) {

@@ -315,9 +315,13 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
                         candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       for (std::size_t k = 0; k < take; ++k) addColumn(candidates[k].second);
     }
-    const double objective = solve(lp.get(), direction, /*exact=*/true);
+    solve(lp.get(), direction, /*exact=*/true);
     double artificial_mass = 0.0;
     for (int col : artificial) artificial_mass += glp_get_col_prim(lp.get(), col);
+    // The system's probability at the optimal basis, without the artificial columns' penalty (round-off
+    // in the data can leave them at ~1e-18, which the penalty would magnify).
+    for (int col : artificial) glp_set_obj_coef(lp.get(), col, 0.0);
+    const double objective = basisObjective(lp.get());
     if (artificial_mass > 1e-9) {
       throw InputError(
           "lp bounds: the given probabilities are inconsistent (no joint distribution has them)");

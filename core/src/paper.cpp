@@ -223,7 +223,8 @@ PaperBounds paperBoundsByEveryMethod() {
   Eigen::VectorXd beta(3), beta_p(2);
   beta << 3.0564, 3.1241, 3.0124;
   beta_p << 3.1534, 3.0426;
-  return {allBounds(normalComponentProbabilities(beta, commonCorrelation(3, 0.8))),
+  const TripleProbabilities triples = normalTripleProbabilities(beta, commonCorrelation(3, 0.8));
+  return {allBounds(normalComponentProbabilities(beta, commonCorrelation(3, 0.8)), &triples),
           allBounds(normalComponentProbabilities(beta_p, commonCorrelation(2, 0.8)))};
 }
 

@@ -1,5 +1,7 @@
 #include "mmrel/core/system_reliability.hpp"
 
+#include <optional>
+
 #include "mmrel/core/correlation.hpp"
 #include "mmrel/core/error.hpp"
 
@@ -66,6 +68,20 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
   return a;
 }
 
+// Every bounding method; with three or more components also lp3 from the trivariate probabilities.
+std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
+  const Eigen::Index m = a.probabilities.pf.size();
+  std::optional<TripleProbabilities> triples;
+  if (m >= 3 && m <= kMaxLpComponents) {
+    Eigen::VectorXd beta(m);
+    for (Eigen::Index i = 0; i < m; ++i)
+      beta[i] = a.components[static_cast<std::size_t>(i)].reliability.fosm.beta;
+    triples = normalTripleProbabilities(beta, a.rho);
+  }
+  const AllBounds all = allBounds(a.probabilities, triples ? &*triples : nullptr);
+  return series ? all.series : all.parallel;
+}
+
 PercentMetric percent(const Interval& reference, const Interval& other) {
   return {lengthReductionPercent(reference, other), lengthReductionPercentRounded(reference, other)};
 }
@@ -85,7 +101,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   }
   r.series_system = analyzeComponents(s, all, desired);
   r.series = seriesBounds(r.series_system.probabilities);
-  r.series_methods = allBounds(r.series_system.probabilities).series;
+  r.series_methods = methodsOf(r.series_system, /*series=*/true);
 
   if (!g.leader || g.followers.empty()) return r;
   std::vector<int> followers;
@@ -96,7 +112,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   }
   r.parallel_system = analyzeComponents(s, followers, adjusted);
   r.parallel = parallelBounds(r.parallel_system->probabilities);
-  r.parallel_methods = allBounds(r.parallel_system->probabilities).parallel;
+  r.parallel_methods = methodsOf(*r.parallel_system, /*series=*/false);
   ReliabilityMetrics m;
   m.eta_series = percent(r.series.wide, r.series.narrow);
   m.eta_parallel = percent(r.parallel->wide, r.parallel->narrow);

@@ -178,7 +178,10 @@ int boundsCommand(const BoundsOptions& o) {
   const SeriesBounds s = seriesBounds(p);
   const ParallelBounds b = parallelBounds(p);
   std::optional<AllBounds> all;
-  if (o.method == "all") all = allBounds(p);
+  if (o.method == "all") {
+    const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
+    all = allBounds(p, m >= 3 && m <= kMaxLpComponents ? &triples : nullptr);
+  }
   if (o.json_target != "-") printBounds(std::cout, p, s, b, all ? &*all : nullptr);
   if (!o.json_target.empty()) writeJson(boundsJson(p, s, b, all ? &*all : nullptr), o.json_target);
   return 0;

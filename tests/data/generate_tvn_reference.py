@@ -4,10 +4,10 @@
     Phi3(h1, h2, h3; r12, r13, r23) = P(X1 <= h1, X2 <= h2, X3 <= h3)
 
 for standard normals with the correlations r12, r13, r23, for tests/test_trivariate_normal.cpp. Run it
-with `python3 tests/data/generate_tvn_reference.py` (needs only mpmath, Debian python3-mpmath; a few
-minutes on one core).
+with `python3 tests/data/generate_tvn_reference.py` (needs only mpmath, Debian python3-mpmath; about
+10 minutes on one core).
 
-Everything is computed with mpmath, at mp.dps = 40 or more, by two methods of different character:
+Everything is computed with mpmath, by two methods of different character:
 
 A. Plackett's identity in three dimensions (the reduction Genz, Statistics and Computing 14, 2004,
    uses), worked out in closed form rather than by Genz's code. The variables are labelled so that
@@ -19,13 +19,17 @@ A. Plackett's identity in three dimensions (the reduction Genz, Statistics and C
    other two at their limits. The integrand is elementary; Phi2 at the start is Plackett's identity
    in two dimensions over the correlation angle (as generate_bvn_reference.py does). With negative
    correlations the integrand is negative and digits cancel when the result is much smaller than the
-   start: the working precision is raised by the number of digits that cancel. This is the value
-   written out.
-B. On a subset (every 8th row, the paper's rows and the far-tail rows), the conditional form
+   start: the working precision, mp.dps = 40, is raised by the number of digits that cancel (some 200
+   for the smallest value, 1.9e-241). The integral is Gauss-Legendre quadrature over pieces of [0, 1]
+   that crowd towards t = 1. This is the value written out.
+B. On a subset (every 10th row, the paper's rows and the far-tail rows with negative correlations),
+   the conditional form
        Phi3 = int_{-inf}^{h1} phi(x) Phi2((h2 - r12 x) / s2, (h3 - r13 x) / s3; rho) dx,
    s_j = sqrt(1 - r1j^2), rho = (r23 - r12 r13) / (s2 s3), conditioned on the variable least
-   correlated with the others, with Phi2 again by Plackett's identity in two dimensions: a positive
-   integrand, no cancellation. The script stops unless A and B agree to 1e-22 relative.
+   correlated with the others (the C++ code conditions on the most correlated one), with Phi2 again
+   by Plackett's identity in two dimensions: a positive integrand, no cancellation (at mp.dps = 32,
+   with Gauss-Legendre rather than tanh-sinh quadrature).
+   The script stops unless A and B agree to 1e-22 relative.
 
 The C++ code computes the conditional form by Gauss-Kronrod quadrature in double precision over a
 double-precision Phi2 (Genz's Drezner-Wesolowsky formula, or its own conditional integral); method A,
@@ -43,14 +47,18 @@ from mpmath import acos, asin, cos, exp, log10, mp, mpf, ncdf, npdf, pi, quad, s
 BASE_DPS = 40
 AGREEMENT = mpf("1e-22")
 
+PLACKETT_LEVELS = 4
+BVN_LEVELS = 2
+PLACKETT_METHOD = "gauss-legendre"
+CONDITIONING_DPS = 32
 H_GRID = [-6.0, -3.0, -1.5, -0.5, 0.0, 1.0, 2.5]
 PAPER_BETAS = (3.0564, 3.1241, 3.0124)
 
 
 # ---------------------------------------------------------------------------------------------------
-# Quadrature: tanh-sinh over pieces, halving any piece whose error estimate is not negligible.
+# Quadrature: mpmath.quad over pieces, halving any piece whose error estimate is not negligible.
 
-def integrate(f, points, rel_tol):
+def integrate(f, points, rel_tol, method="tanh-sinh"):
     """Sum of mpmath.quad over consecutive points (ascending), refined until every finite piece's
     error estimate is below rel_tol times the absolute integral. The integrand is scaled by its
     largest absolute value at the inner points and midpoints first (mpmath's error estimates have an
@@ -65,7 +73,7 @@ def integrate(f, points, rel_tol):
     g = lambda x: f(x) / scale  # noqa: E731
     results = []
     for a, b in pieces:
-        v, e = quad(g, [a, b], error=True)
+        v, e = quad(g, [a, b], error=True, method=method)
         results.append((a, b, v, e))
     for _ in range(40):
         size = sum(abs(v) for _, _, v, _ in results)
@@ -78,7 +86,7 @@ def integrate(f, points, rel_tol):
             a, b = r[0], r[1]
             mid = (a + b) / 2
             for lo, hi in ((a, mid), (mid, b)):
-                v, e = quad(g, [lo, hi], error=True)
+                v, e = quad(g, [lo, hi], error=True, method=method)
                 results.append((lo, hi, v, e))
     raise RuntimeError("quadrature did not converge")
 
@@ -97,7 +105,7 @@ def approaching(target, span, lo, hi, levels):
 # ---------------------------------------------------------------------------------------------------
 # The bivariate CDF by Plackett's identity over the correlation angle (positive integrands).
 
-def bvn(h, k, rho):
+def bvn(h, k, rho, levels=8, method="tanh-sinh"):
     """Phi2(h, k; rho) = base + int phi2 dr, from rho0 = 0 (rho >= 0) or rho0 = -1 (rho < 0), with
     r = sin t; relatively accurate also far in the tails."""
     if h == mp.inf:
@@ -125,10 +133,11 @@ def bvn(h, k, rho):
             return exp(-((h + k) ** 2 - 4 * h * k * sin(u / 2) ** 2) / (2 * sin(u) ** 2))
     if top == 0:
         return base
-    points = [mpf(0), top] + approaching(top, top, 0, top, 8) + approaching(mpf(0), top, 0, top, 8)
+    points = [mpf(0), top] + approaching(top, top, 0, top, levels)
+    points += approaching(mpf(0), top, 0, top, levels)
     if peak is not None and 0 < peak < top:
-        points += [peak] + approaching(peak, top, 0, top, 8)
-    value, _ = integrate(f, sorted(set(points)), tol)
+        points += [peak] + approaching(peak, top, 0, top, levels)
+    value, _ = integrate(f, sorted(set(points)), tol, method)
     return base + value / (2 * pi)
 
 
@@ -144,7 +153,7 @@ def by_plackett(h, r):
     i = 3 - j - k
     h1, h2, h3 = h[i], h[j], h[k]
     r12, r13, r23 = r[tuple(sorted((i, j)))], r[tuple(sorted((i, k)))], r[(j, k)]
-    base = ncdf(h1) * bvn(h2, h3, r23)
+    base = ncdf(h1) * bvn(h2, h3, r23, BVN_LEVELS, PLACKETT_METHOD)
     if r12 == 0 and r13 == 0:
         return base, base
 
@@ -168,9 +177,9 @@ def by_plackett(h, r):
             total += r13 * phi2(h1, h3, c13) * ncdf((h2 - m2) / s2)
         return total
 
-    points = [mpf(0), mpf(1)] + approaching(mpf(1), mpf(1), 0, 1, 20) + [mpf(k) / 16 for k in range(1, 16)]
+    points = [mpf(0), mpf(1)] + approaching(mpf(1), mpf(1), 0, 1, PLACKETT_LEVELS)
     tol = mpf(10) ** (-(mp.dps - 6))
-    value, size = integrate(f, sorted(set(points)), tol)
+    value, size = integrate(f, sorted(set(points)), tol, PLACKETT_METHOD)
     return base + value, base + size
 
 
@@ -208,19 +217,19 @@ def by_conditioning(h, r):
     rho = (r23 - r12 * r13) / (s2 * s3)
 
     def f(x):
-        return npdf(x) * bvn((h2 - r12 * x) / s2, (h3 - r13 * x) / s3, rho)
+        return npdf(x) * bvn((h2 - r12 * x) / s2, (h3 - r13 * x) / s3, rho, 1, "gauss-legendre")
 
-    points = [-mp.inf, h1] + [h1 - mpf(2) ** e for e in range(-6, 5)]
+    points = [-mp.inf, h1] + [h1 - mpf(2) ** e for e in range(-2, 4)]
     for hj, rj, sj in ((h2, r12, s2), (h3, r13, s3)):
         if rj != 0:  # Phi((hj - rj x) / sj) switches at hj / rj over sj / |rj|
-            points += [hj / rj] + approaching(hj / rj, 8 * sj / abs(rj), -mp.inf, h1, 4)
+            points += [hj / rj] + approaching(hj / rj, 4 * sj / abs(rj), -mp.inf, h1, 1)
     points = sorted(set(p for p in points if p <= h1))
-    value, _ = integrate(f, points, mpf(10) ** (-(mp.dps - 8)))
+    value, _ = integrate(f, points, mpf(10) ** (-(mp.dps - 8)), "gauss-legendre")
     return value
 
 
 def conditioning_reference(h, r):
-    with mp.workdps(BASE_DPS):
+    with mp.workdps(CONDITIONING_DPS):
         return by_conditioning(tuple(mpf(x) for x in h), {p: mpf(v) for p, v in r.items()})
 
 
@@ -243,6 +252,9 @@ def cases():
     # A few at independence, at 0.8 and near the singular -0.5.
     for rho, n in ((0.0, 10), (0.8, 20), (-0.45, 12)):
         out += [(t, (rho, rho, rho)) for t in rng.sample(sorted_triples, n)]
+    # Far tails with negative correlations: values down to 1e-241.
+    out += [((-6.0, -6.0, -6.0), (-0.45, -0.45, -0.45)), ((-6.0, -6.0, 1.0), (-0.45, -0.45, -0.45)),
+            ((-3.0, -3.0, -3.0), (-0.45, -0.45, -0.45)), ((-6.0, -3.0, 1.0), (-0.45, -0.45, -0.45))]
     # The paper's three arms at the assumed rho = 0.8: P(E1 E2 E3) = Phi3(-beta; 0.8).
     b1, b2, b3 = PAPER_BETAS
     out.append(((-b1, -b2, -b3), (0.8, 0.8, 0.8)))
@@ -252,7 +264,7 @@ def cases():
     out.append(((-b1, -b2, -b3), (0.0, 0.0, 0.0)))
     # Mixed signs and strengths, on ordered triples (the value is not symmetric).
     for corr in ((0.8, -0.4, -0.5), (0.3, -0.6, 0.2), (0.9, 0.6, 0.3), (-0.7, 0.2, 0.5),
-                 (0.95, 0.0, 0.0), (0.0, -0.5, 0.95), (0.999, 0.5, 0.5), (-0.9, 0.9, -0.85)):
+                 (0.95, 0.0, 0.0), (0.0, -0.3, 0.95), (0.999, 0.5, 0.5), (-0.9, 0.9, -0.85)):
         assert det3(*corr) > 0, corr
         out += [(t, corr) for t in rng.sample(all_triples, 16)]
     # Random valid matrices: r = D^-1/2 A A^T D^-1/2 for a random 3 x 3 A (fixed seed).
@@ -276,8 +288,8 @@ def main():
         corr = tuple(float(x) for x in corr)
         r = {(0, 1): corr[0], (0, 2): corr[1], (1, 2): corr[2]}
         value = plackett_reference(h, r)
-        tail = min(h) <= -6.0 and min(corr) < 0.0
-        if count % 8 == 0 or tail or h[0] == -PAPER_BETAS[0]:
+        far_tail = h.count(-6.0) >= 2 and min(corr) <= -0.45  # where method A cancels most
+        if count % 10 == 0 or far_tail or h[0] == -PAPER_BETAS[0]:
             other = conditioning_reference(h, r)
             if not (value > 0 and abs(value - other) <= AGREEMENT * value):
                 raise AssertionError(f"methods disagree at h={h} r={corr}: {mp.nstr(value, 30)} vs "

@@ -22,6 +22,9 @@ struct AllBounds {
   const NamedInterval& tightestParallel() const;
 };
 
+/// P(E_i E_j E_k) = Phi3(-beta_i, -beta_j, -beta_k; rho) for i < j < k (the third-order information of lp3).
+TripleProbabilities normalTripleProbabilities(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho);
+
 /// Every method; `lp3` only when trivariate probabilities are given; the LP only for m <= 16.
 AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples = nullptr);
 

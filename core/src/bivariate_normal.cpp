@@ -7,8 +7,7 @@
 #include <string>
 #include <utility>
 
-#include <boost/math/quadrature/gauss_kronrod.hpp>
-
+#include "adaptive_kronrod.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 
@@ -118,47 +117,9 @@ double genzUpperOrthant(double dh, double dk, double r) {
 // ---------------------------------------------------------------------------------------------------
 // The conditional form (relative accuracy).
 
-// Adaptive Gauss-Kronrod quadrature. Each piece is mapped onto [-1, 1] before Boost's 21-point rule is
-// applied to it, so the error estimate max(|K21 - G10|, 2 eps |K21|) refers to the piece itself; the
-// piece with the largest estimate is halved until the estimates add up to rel_tol of the total.
-struct Piece {
-  double a = 0.0, b = 0.0, value = 0.0, error = 0.0;
-};
-
-template <class F>
-Piece kronrodPiece(const F& f, double a, double b) {
-  using Kronrod = boost::math::quadrature::gauss_kronrod<double, 21>;
-  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  double error = 0.0;
-  const double value =
-      Kronrod::integrate([&](double t) { return f(mid + half * t); }, -1.0, 1.0, 0, 0.0, &error);
-  return {a, b, half * value, half * error};
-}
-
-// Integral of f over [points[0], points.back()], the points ascending (equal neighbours are skipped).
-template <class F>
-double adaptiveKronrod(const F& f, std::span<const double> points, double rel_tol) {
-  constexpr std::size_t kMaxPieces = 64;  // 1344 evaluations at most; typical use needs 2 to 12 pieces
-  std::array<Piece, kMaxPieces> pieces;
-  std::size_t count = 0;
-  for (std::size_t i = 1; i < points.size(); ++i) {
-    if (points[i] > points[i - 1]) pieces[count++] = kronrodPiece(f, points[i - 1], points[i]);
-  }
-  while (true) {
-    double total = 0.0, error = 0.0;
-    std::size_t worst = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-      total += pieces[i].value;
-      error += pieces[i].error;
-      if (pieces[i].error > pieces[worst].error) worst = i;
-    }
-    if (error <= rel_tol * std::fabs(total) || count == kMaxPieces) return total;
-    const Piece split = pieces[worst];
-    const double mid = 0.5 * (split.a + split.b);
-    pieces[worst] = kronrodPiece(f, split.a, mid);
-    pieces[count++] = kronrodPiece(f, mid, split.b);
-  }
-}
+// Pieces of the adaptive quadrature (adaptive_kronrod.hpp): 1344 evaluations at most; typical use needs 2 to
+// 12 pieces.
+constexpr std::size_t kMaxKronrodPieces = 64;
 
 // Relative tolerance on the Kronrod error estimates: above the rounding noise of the integrands (1e-14),
 // and as |K21 - G10| overstates the error of K21 by orders of magnitude, the results are ~1e-15.
@@ -305,8 +266,8 @@ double conditionalIntegral(double m, double n, double rho) {
     const double p = step_at + c * step_length;
     if (p > left && p < right) add(p);
   }
-  const double integral =
-      adaptiveKronrod(relative, std::span<const double>(points.data(), count), kQuadratureTolerance);
+  const double integral = detail::adaptiveKronrod<kMaxKronrodPieces>(
+      relative, std::span<const double>(points.data(), count), kQuadratureTolerance);
   return normalPdf(x0) * phi_z0 * integral;
 }
 
@@ -321,7 +282,7 @@ double intervalProbability(double lo, double hi) {
   const double c = lo > 0.0 ? lo : (hi < 0.0 ? hi : 0.0);
   auto relative = [c](double d) { return std::exp(-0.5 * d * (2.0 * c + d)); };  // phi(c + d) / phi(c)
   const std::array<double, 2> points{lo - c, hi - c};
-  return normalPdf(c) * adaptiveKronrod(relative, points, kQuadratureTolerance);
+  return normalPdf(c) * detail::adaptiveKronrod<kMaxKronrodPieces>(relative, points, kQuadratureTolerance);
 }
 
 void requireNotNan(double value, const char* name) {

@@ -13,8 +13,8 @@
 #include <utility>
 
 #include <Eigen/Eigenvalues>
-#include <boost/math/quadrature/gauss_kronrod.hpp>
 
+#include "adaptive_kronrod.hpp"
 #include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
@@ -43,49 +43,9 @@ constexpr double kAbsoluteEnough = 10.0;
 constexpr double kQuadratureTolerance = 1e-12;
 
 // ---------------------------------------------------------------------------------------------------
-// Adaptive Gauss-Kronrod quadrature (as in bivariate_normal.cpp). Each piece is mapped onto [-1, 1]
-// before Boost's 21-point rule is applied to it, so the error estimate max(|K21 - G10|, 2 eps |K21|)
-// refers to the piece itself; the piece with the largest estimate is halved until the estimates add up
-// to rel_tol of the total. The number of pieces is bounded, so is the work.
-struct Piece {
-  double a = 0.0, b = 0.0, value = 0.0, error = 0.0;
-};
-
-template <class F>
-Piece kronrodPiece(const F& f, double a, double b) {
-  using Kronrod = boost::math::quadrature::gauss_kronrod<double, 21>;
-  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  double error = 0.0;
-  const double value =
-      Kronrod::integrate([&](double t) { return f(mid + half * t); }, -1.0, 1.0, 0, 0.0, &error);
-  return {a, b, half * value, half * error};
-}
-
-// Integral of f over [points[0], points.back()], the points ascending (equal neighbours are skipped).
-template <class F>
-double adaptiveKronrod(const F& f, std::span<const double> points, double rel_tol) {
-  constexpr std::size_t kMaxPieces = 96;  // 2016 evaluations at most; typical use needs 4 to 20 pieces
-  std::array<Piece, kMaxPieces> pieces;
-  std::size_t count = 0;
-  for (std::size_t i = 1; i < points.size() && count < kMaxPieces; ++i) {
-    if (points[i] > points[i - 1]) pieces[count++] = kronrodPiece(f, points[i - 1], points[i]);
-  }
-  while (true) {
-    double total = 0.0, error = 0.0;
-    std::size_t worst = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-      total += pieces[i].value;
-      error += pieces[i].error;
-      if (pieces[i].error > pieces[worst].error) worst = i;
-    }
-    if (error <= rel_tol * std::fabs(total) || count == kMaxPieces) return total;
-    const Piece split = pieces[worst];
-    const double mid = 0.5 * (split.a + split.b);
-    if (!(mid > split.a && mid < split.b)) return total;  // the piece is as short as a double allows
-    pieces[worst] = kronrodPiece(f, split.a, mid);
-    pieces[count++] = kronrodPiece(f, mid, split.b);
-  }
-}
+// Pieces of the adaptive quadrature (adaptive_kronrod.hpp): 2016 evaluations at most; typical use needs 4 to
+// 20 pieces.
+constexpr std::size_t kMaxKronrodPieces = 96;
 
 // ---------------------------------------------------------------------------------------------------
 // The conditional integrand phi(x) G(x), G(x) = Phi2(a(x), b(x); rho) or, with one factor, Phi(a(x)).
@@ -336,8 +296,8 @@ double integrateConditional(const Conditional& f, double lo, double hi) {
     }
   });
   std::sort(points.begin(), points.begin() + count);
-  const double integral =
-      adaptiveKronrod(relative, std::span<const double>(points.data(), count), kQuadratureTolerance);
+  const double integral = detail::adaptiveKronrod<kMaxKronrodPieces>(
+      relative, std::span<const double>(points.data(), count), kQuadratureTolerance);
   return normalPdf(x0) * integral * g0;
 }
 

@@ -13,29 +13,15 @@
 #include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
+#include "test_support.hpp"
 
 namespace mmrel {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-double relativeError(double value, double reference) {
-  return std::fabs(value - reference) / std::fabs(reference);
-}
-
-// Expects `call` to throw InputError whose message contains every one of `parts`.
-template <class F>
-void expectInputError(F call, const std::vector<std::string>& parts) {
-  try {
-    call();
-    ADD_FAILURE() << "no InputError thrown";
-  } catch (const InputError& e) {
-    for (const std::string& part : parts) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what() << " lacks " << part;
-    }
-  }
-}
+using test::expectInputError;
+using test::kInf;
+using test::kNan;
+using test::relativeError;
 
 // ---------------------------------------------------------------------------------------------------
 // Univariate. References: mpmath at 40 digits, at the exact double arguments.

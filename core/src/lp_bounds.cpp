@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -127,6 +130,7 @@ double solve(glp_prob* lp, int direction, bool exact_polish) {
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
   parm.presolve = GLP_OFF;
+  parm.tol_dj = 1e-10;  // below the column-generation pricing tolerance
   int status = glp_simplex(lp, &parm);
   if (status != 0 || glp_get_status(lp) != GLP_OPT) {
     parm.presolve = GLP_ON;  // a fresh start if the warm one failed
@@ -233,11 +237,14 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
   // Column generation: the master problem holds the columns added so far; the pricing step scans
   // all 2^m - 1 basic events exactly (no column is missed), so the final optimum is the full LP's.
   std::vector<int> column_of(events, 0);
+  std::vector<std::uint32_t> event_of_column(1, 0);  // GLPK column -> basic event; 0 for artificial
   std::vector<int> index(1, 0);
   std::vector<double> value(1, 0.0);
   auto addColumn = [&](std::uint32_t s) {
     const int col = glp_add_cols(lp.get(), 1);
     column_of[s] = col;
+    event_of_column.resize(static_cast<std::size_t>(col) + 1, 0);
+    event_of_column[static_cast<std::size_t>(col)] = s;
     glp_set_col_bnds(lp.get(), col, GLP_LO, 0.0, 0.0);
     glp_set_obj_coef(lp.get(), col, cost[s]);
     index.resize(1);
@@ -263,6 +270,8 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
   // Artificial columns make every master problem feasible; a large penalty drives them to 0 when the
   // information is consistent.
   constexpr double kPenalty = 1e6;
+  constexpr std::size_t kColumnsPerRound = 64;
+  constexpr double kFloatingPricingTolerance = 1e-9, kExactPricingTolerance = 1e-12;
   std::vector<int> artificial;
   for (int r = 1; r <= equality_rows; ++r) {
     for (double sign : {1.0, -1.0}) {
@@ -272,50 +281,104 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
       double val[2] = {0.0, sign};
       glp_set_mat_col(lp.get(), col, 1, ind, val);
       artificial.push_back(col);
+      event_of_column.push_back(0);
     }
   }
-  // Initial columns: every basic event of up to three failures, where the optimal mass mostly sits.
-  for (std::uint32_t s = 1; s < events; ++s) {
-    if (std::popcount(s) <= 3) addColumn(s);
-  }
-  if (column_of[events - 1] == 0) addColumn(events - 1);
+  // Initial columns of each direction: every basic event of up to three failures, where the optimal
+  // mass mostly sits, and the event that all fail.
+  auto addInitialColumns = [&] {
+    for (std::uint32_t s = 1; s < events; ++s) {
+      if (column_of[s] == 0 && (std::popcount(s) <= 3 || s == events - 1)) addColumn(s);
+    }
+  };
 
   std::vector<double> y_marginal(static_cast<std::size_t>(m)), y_pair(static_cast<std::size_t>(m * m));
   std::vector<double> y_triple(triple_row.size());
   std::vector<double> priced;
+  // Column management: GLPK's pricing cost grows with the master's width, so once the master holds
+  // more than a few bases' worth of columns, the non-basic ones whose reduced cost is clearly
+  // unfavourable leave it (exact pricing brings any of them back if they become attractive again).
+  // Only in the first rounds, so that a degenerate cycle of dropping and re-adding cannot go on.
+  int drops_left = 200;
+  std::vector<int> doomed(1, 0);
+  auto dropUnpromisingColumns = [&](double sign) {
+    const int cols = glp_get_num_cols(lp.get());
+    if (drops_left == 0 || cols - static_cast<int>(artificial.size()) < 4 * rows) return;
+    --drops_left;
+    doomed.resize(1);
+    for (int col = 1; col <= cols; ++col) {
+      const std::uint32_t s = event_of_column[static_cast<std::size_t>(col)];
+      if (s == 0 || glp_get_col_stat(lp.get(), col) == GLP_BS) continue;
+      if (sign * (cost[s] - priced[s]) < -1e-9) doomed.push_back(col);
+    }
+    if (doomed.size() == 1) return;
+    glp_del_cols(lp.get(), static_cast<int>(doomed.size() - 1), doomed.data());
+    // GLPK renumbers the remaining columns in their old order.
+    std::vector<std::uint32_t> kept(1, 0);
+    std::size_t next_doomed = 1;
+    for (int col = 1; col <= cols; ++col) {
+      const std::uint32_t s = event_of_column[static_cast<std::size_t>(col)];
+      if (next_doomed < doomed.size() && doomed[next_doomed] == col) {
+        column_of[s] = 0;
+        ++next_doomed;
+        continue;
+      }
+      if (s != 0) column_of[s] = static_cast<int>(kept.size());
+      kept.push_back(s);
+    }
+    event_of_column.swap(kept);
+  };
+  // Reduced cost c_s - y'a_s of every basic event outside the master, from the current duals;
+  // improving ones (> threshold after the sign: > 0 when maximizing, < 0 when minimizing), best first.
+  std::vector<std::pair<double, std::uint32_t>> candidates;
+  auto priceCandidates = [&](double sign, double threshold) {
+    for (int i = 0; i < m; ++i)
+      y_marginal[static_cast<std::size_t>(i)] =
+          glp_get_row_dual(lp.get(), marginal_row[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) {
+        y_pair[static_cast<std::size_t>(i * m + j)] =
+            i == j ? 0.0 : glp_get_row_dual(lp.get(), pair_row[static_cast<std::size_t>(i * m + j)]);
+      }
+    }
+    for (std::size_t t = 0; t < triple_row.size(); ++t)
+      y_triple[t] = glp_get_row_dual(lp.get(), triple_row[t]);
+    priceAll(m, y_marginal, y_pair, triples != nullptr ? &y_triple : nullptr,
+             glp_get_row_dual(lp.get(), total_row), priced);
+    candidates.clear();
+    for (std::uint32_t s = 1; s < events; ++s) {
+      if (column_of[s] != 0) continue;
+      const double reduced = sign * (cost[s] - priced[s]);
+      if (reduced > threshold) candidates.emplace_back(reduced, s);
+    }
+    const std::size_t take = std::min<std::size_t>(candidates.size(), kColumnsPerRound);
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take),
+                      candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    candidates.resize(take);
+  };
   auto optimize = [&](int direction) {
     const double sign = direction == GLP_MAX ? 1.0 : -1.0;
     for (int col : artificial) glp_set_obj_coef(lp.get(), col, -sign * kPenalty);
     glp_set_obj_dir(lp.get(), direction);
+    drops_left = 200;
+    addInitialColumns();
+    // Floating-point rounds down to GLPK's own optimality tolerance: pricing finer than the simplex
+    // would only add columns it will not pivot in.
     for (int round = 0; round < 10000; ++round) {
       solve(lp.get(), direction, /*exact=*/false);
-      for (int i = 0; i < m; ++i)
-        y_marginal[static_cast<std::size_t>(i)] =
-            glp_get_row_dual(lp.get(), marginal_row[static_cast<std::size_t>(i)]);
-      for (int i = 0; i < m; ++i) {
-        for (int j = 0; j < m; ++j) {
-          y_pair[static_cast<std::size_t>(i * m + j)] =
-              i == j ? 0.0 : glp_get_row_dual(lp.get(), pair_row[static_cast<std::size_t>(i * m + j)]);
-        }
-      }
-      for (std::size_t t = 0; t < triple_row.size(); ++t)
-        y_triple[t] = glp_get_row_dual(lp.get(), triple_row[t]);
-      priceAll(m, y_marginal, y_pair, triples != nullptr ? &y_triple : nullptr,
-               glp_get_row_dual(lp.get(), total_row), priced);
-      // Reduced cost c_s - y' a_s; improving: > 0 when maximizing, < 0 when minimizing.
-      std::vector<std::pair<double, std::uint32_t>> candidates;
-      for (std::uint32_t s = 1; s < events; ++s) {
-        if (column_of[s] != 0) continue;
-        const double reduced = sign * (cost[s] - priced[s]);
-        if (reduced > 1e-12) candidates.emplace_back(reduced, s);
-      }
+      priceCandidates(sign, kFloatingPricingTolerance);
       if (candidates.empty()) break;
-      const std::size_t take = std::min<std::size_t>(candidates.size(), 64);
-      std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take),
-                        candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      for (std::size_t k = 0; k < take; ++k) addColumn(candidates[k].second);
+      dropUnpromisingColumns(sign);
+      for (const auto& c : candidates) addColumn(c.second);
     }
-    solve(lp.get(), direction, /*exact=*/true);
+    // Exact rounds: the rational simplex on the master, then pricing from its duals at a fine
+    // tolerance, until no basic event outside the master improves the objective.
+    for (int round = 0; round < 1000; ++round) {
+      solve(lp.get(), direction, /*exact=*/true);
+      priceCandidates(sign, kExactPricingTolerance);
+      if (candidates.empty()) break;
+      for (const auto& c : candidates) addColumn(c.second);
+    }
     double artificial_mass = 0.0;
     for (int col : artificial) artificial_mass += glp_get_col_prim(lp.get(), col);
     // The system's probability at the optimal basis, without the artificial columns' penalty (round-off

@@ -237,3 +237,30 @@ TEST(Cli, BadUsageExitsTwo) {
 }
 
 }  // namespace
+
+TEST(Cli, GeneralSystemFromTheScenarioFile) {
+  const Outcome o =
+      run(std::string("run ") + MMREL_SOURCE_DIR + "/examples/two-out-of-three.json --samples 65536 --json -",
+          false);
+  ASSERT_EQ(o.status, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  const nlohmann::json& s = j["system"];
+  EXPECT_EQ(s["kind"], "k_out_of_n");
+  EXPECT_EQ(s["k"], 2);
+  EXPECT_EQ(s["components"], nlohmann::json::array({"R1", "R2", "R3"}));
+  for (const char* method : {"first_order", "lp", "lp3"}) {
+    ASSERT_EQ(s[method].size(), 2u) << method;
+    EXPECT_LE(s[method][0].get<double>(), s[method][1].get<double>());
+    EXPECT_TRUE(s["verdict"][method].is_string());
+  }
+  EXPECT_EQ(s["mc"]["samples"], 65536);
+  EXPECT_GT(s["eta"]["lp"].get<double>(), 0.0);
+  const Outcome targeted = run(std::string("run ") + MMREL_SOURCE_DIR +
+                                   "/examples/two-out-of-three.json --target system --target-rel-halfwidth "
+                                   "0.1 --samples 65536 --json -",
+                               false);
+  EXPECT_EQ(targeted.status, 0);
+  const Outcome none = run("run --target system --target-rel-halfwidth 0.1 --samples 65536");
+  EXPECT_EQ(none.status, 1) << none.out;
+  EXPECT_NE(none.out.find("no general system"), std::string::npos) << none.out;
+}

@@ -182,8 +182,10 @@ void priceAll(int m, const std::vector<double>& y_marginal, const std::vector<do
 
 }  // namespace
 
-LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
-                        const TripleProbabilities* triples) {
+namespace {
+
+LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailure& fails, bool use_pairs,
+                             const TripleProbabilities* triples) {
   p.validate();
   const int m = static_cast<int>(p.pf.size());
   if (m > kMaxLpComponents) {
@@ -208,7 +210,7 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
   std::vector<int> marginal_row(static_cast<std::size_t>(m));
   for (int i = 0; i < m; ++i) marginal_row[static_cast<std::size_t>(i)] = addRow(p.pf[i]);
   std::vector<int> pair_row(static_cast<std::size_t>(m * m), 0);
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; use_pairs && i < m; ++i) {
     for (int j = i + 1; j < m; ++j) {
       pair_row[static_cast<std::size_t>(i * m + j)] = pair_row[static_cast<std::size_t>(j * m + i)] =
           addRow(p.pf_pair(i, j));
@@ -252,7 +254,7 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
     for (std::uint32_t a = s; a != 0; a &= a - 1) {
       const int i = std::countr_zero(a);
       index.push_back(marginal_row[static_cast<std::size_t>(i)]);
-      for (std::uint32_t b = a & (a - 1); b != 0; b &= b - 1) {
+      for (std::uint32_t b = use_pairs ? a & (a - 1) : 0; b != 0; b &= b - 1) {
         const int j = std::countr_zero(b);
         index.push_back(pair_row[static_cast<std::size_t>(i * m + j)]);
         if (triples != nullptr) {
@@ -338,7 +340,8 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
     for (int i = 0; i < m; ++i) {
       for (int j = 0; j < m; ++j) {
         y_pair[static_cast<std::size_t>(i * m + j)] =
-            i == j ? 0.0 : glp_get_row_dual(lp.get(), pair_row[static_cast<std::size_t>(i * m + j)]);
+            i == j || !use_pairs ? 0.0
+                                 : glp_get_row_dual(lp.get(), pair_row[static_cast<std::size_t>(i * m + j)]);
       }
     }
     for (std::size_t t = 0; t < triple_row.size(); ++t)
@@ -401,6 +404,17 @@ LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fa
   r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
   (void)rhs;
   return r;
+}
+
+}  // namespace
+
+LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
+                        const TripleProbabilities* triples) {
+  return solveLpBounds(p, fails, /*use_pairs=*/true, triples);
+}
+
+LpBoundsResult lpBoundsMarginalsOnly(const ComponentProbabilities& p, const SystemFailure& fails) {
+  return solveLpBounds(p, fails, /*use_pairs=*/false, nullptr);
 }
 
 }  // namespace mmrel

@@ -1,5 +1,6 @@
 #include "mmrel/core/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -264,8 +265,80 @@ CalibrationSpec parseCalibration(const Node& node, const Scenario& s) {
   return c;
 }
 
+// The general system: exactly one of cut_sets, link_sets or k_out_of_n, over arm names ("R1") or
+// follower names ("R2'", with a leader), not both kinds.
+SystemSpec parseSystem(const Node& node, const Scenario& s) {
+  node.allowOnly({"name", "cut_sets", "link_sets", "k_out_of_n"});
+  SystemSpec spec;
+  spec.name = node.has("name") ? node.at("name").string() : "system";
+  const int given = static_cast<int>(node.has("cut_sets")) + static_cast<int>(node.has("link_sets")) +
+                    static_cast<int>(node.has("k_out_of_n"));
+  if (given != 1) node.fail("expected exactly one of cut_sets, link_sets, k_out_of_n");
+  bool kind_known = false;
+  auto componentIndex = [&](const Node& name_node) {
+    const std::string name = name_node.string();
+    const bool follower = !name.empty() && name.back() == '\'';
+    const std::string arm = follower ? name.substr(0, name.size() - 1) : name;
+    if (s.armIndex(arm) < 0) name_node.fail("unknown arm");
+    if (follower) {
+      if (!s.leader) name_node.fail("a follower (\"" + arm + "'\") needs a /leader");
+      if (arm == s.leader->arm) name_node.fail("the leader is not a follower component");
+    }
+    if (kind_known && follower != spec.followers) {
+      name_node.fail("mixes arms at their desired configurations and followers (\"R2'\"); use one kind");
+    }
+    spec.followers = follower;
+    kind_known = true;
+    const auto found = std::find(spec.component_names.begin(), spec.component_names.end(), name);
+    if (found != spec.component_names.end()) return static_cast<int>(found - spec.component_names.begin());
+    spec.component_names.push_back(name);
+    return static_cast<int>(spec.component_names.size() - 1);
+  };
+  auto parseNames = [&](const Node& list) {
+    std::vector<int> set;
+    const std::size_t n = list.arraySize();
+    if (n == 0) list.fail("expected at least one component name");
+    for (std::size_t i = 0; i < n; ++i) {
+      const int c = componentIndex(list.at(i));
+      if (std::find(set.begin(), set.end(), c) != set.end()) list.at(i).fail("duplicate in this set");
+      set.push_back(c);
+    }
+    return set;
+  };
+  if (node.has("k_out_of_n")) {
+    const Node kn = node.at("k_out_of_n");
+    kn.allowOnly({"k", "of"});
+    spec.structure.kind = SystemStructure::Kind::kKOutOfN;
+    if (kn.has("of")) {
+      parseNames(kn.at("of"));
+    } else {
+      for (const ArmSpec& arm : s.arms) spec.component_names.push_back(arm.name);
+    }
+    const Node k = kn.at("k");
+    const double value = k.number();
+    const int n = static_cast<int>(spec.component_names.size());
+    if (value != std::floor(value) || value < 1 || value > n)
+      k.fail("expected an integer in [1, " + std::to_string(n) + "] (the components that must work)");
+    spec.structure.k = static_cast<int>(value);
+  } else {
+    const bool cuts = node.has("cut_sets");
+    const Node sets = node.at(cuts ? "cut_sets" : "link_sets");
+    spec.structure.kind = cuts ? SystemStructure::Kind::kCutSets : SystemStructure::Kind::kLinkSets;
+    const std::size_t count = sets.arraySize();
+    if (count == 0) sets.fail("expected at least one set");
+    for (std::size_t i = 0; i < count; ++i) spec.structure.sets.push_back(parseNames(sets.at(i)));
+  }
+  spec.structure.components = static_cast<int>(spec.component_names.size());
+  if (spec.structure.components > kMaxLpComponents) {
+    node.fail("more than " + std::to_string(kMaxLpComponents) + " components (the LP bounds' limit)");
+  }
+  spec.structure.validate();
+  return spec;
+}
+
 Scenario parseRoot(const Node& root) {
-  root.allowOnly({"name", "delta", "robots", "arms", "correlation", "calibration", "leader", "contacts"});
+  root.allowOnly(
+      {"name", "delta", "robots", "arms", "correlation", "calibration", "leader", "contacts", "system"});
   Scenario s;
   s.name = root.has("name") ? root.at("name").string() : "unnamed";
   s.delta = root.at("delta").positive();
@@ -340,6 +413,7 @@ Scenario parseRoot(const Node& root) {
   } else if (!s.contacts.empty()) {
     throw InputError("/contacts: contact offsets given but no /leader");
   }
+  if (root.has("system")) s.system = parseSystem(root.at("system"), s);
   return s;
 }
 

@@ -103,6 +103,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = methodsOf(r.series_system, /*series=*/true);
 
+  if (s.system && !s.system->followers) r.general_system = analyzeGeneralSystem(*s.system, r.series_system);
   if (!g.leader || g.followers.empty()) return r;
   std::vector<int> followers;
   std::vector<Eigen::VectorXd> adjusted;
@@ -119,7 +120,45 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   m.lambda_wide = percent(r.series.wide, r.parallel->wide);
   m.lambda_narrow = percent(r.series.narrow, r.parallel->narrow);
   r.metrics = m;
+  if (s.system && s.system->followers) r.general_system = analyzeGeneralSystem(*s.system, *r.parallel_system);
   return r;
+}
+
+GeneralSystemAnalysis analyzeGeneralSystem(const SystemSpec& spec, const SystemAnalysis& host) {
+  GeneralSystemAnalysis g;
+  g.name = spec.name;
+  g.structure = spec.structure;
+  g.component_names = spec.component_names;
+  g.followers = spec.followers;
+  for (const std::string& name : spec.component_names) {
+    const std::string arm = spec.followers ? name.substr(0, name.size() - 1) : name;
+    int index = -1;
+    for (std::size_t c = 0; c < host.components.size(); ++c) {
+      if (host.components[c].name == arm) index = static_cast<int>(c);
+    }
+    if (index < 0) throw InputError("system: component \"" + name + "\" is not part of the analysed system");
+    g.components.push_back(index);
+  }
+  const auto m = static_cast<Eigen::Index>(g.components.size());
+  Eigen::VectorXd beta(m);
+  Eigen::MatrixXd rho(m, m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const int a = g.components[static_cast<std::size_t>(i)];
+    beta[i] = host.components[static_cast<std::size_t>(a)].reliability.fosm.beta;
+    for (Eigen::Index j = 0; j < m; ++j) rho(i, j) = host.rho(a, g.components[static_cast<std::size_t>(j)]);
+  }
+  g.probabilities = normalComponentProbabilities(beta, rho);
+  const SystemFailure fails = spec.structure.failure();
+  const Interval first = lpBoundsMarginalsOnly(g.probabilities, fails).bounds;
+  g.methods.push_back({"first_order", first, 0.0});
+  const Interval second = lpBounds(g.probabilities, fails).bounds;
+  g.methods.push_back({"lp", second, lengthReductionPercent(first, second)});
+  if (m >= 3) {
+    const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
+    const Interval third = lpBounds(g.probabilities, fails, &triples).bounds;
+    g.methods.push_back({"lp3", third, lengthReductionPercent(first, third)});
+  }
+  return g;
 }
 
 }  // namespace mmrel

@@ -139,6 +139,14 @@ void addMonteCarloJson(json& report, const SystemReliability& analytic, const mc
     }
     report["parallel"]["verdict"] = parallel_verdicts;
   }
+  if (summary.has_general && analytic.general_system) {
+    report["system"]["mc"] = estimateJson(summary.general);
+    json verdicts = json::object();
+    for (const NamedInterval& n : analytic.general_system->methods) {
+      verdicts[n.method] = mc::toString(mc::verdictOf(summary.general.clopper_pearson, n.interval));
+    }
+    report["system"]["verdict"] = verdicts;
+  }
   report["correlation"]["assumed_by_bounds"] = analytic.rho_source;
   report["correlation"]["sampled_input_coupling"] = system.input_coupling;
   report["run"] = {{"samples", summary.samples},
@@ -184,6 +192,15 @@ void printMonteCarlo(std::ostream& out, const SystemReliability& analytic,
     for (const NamedInterval& n : analytic.parallel_methods) {
       row(out, std::string("P(parallel), ") + n.method, intervalText3(n.interval), summary.parallel,
           mc::verdictOf(summary.parallel.clopper_pearson, n.interval));
+    }
+  }
+  if (summary.has_general && analytic.general_system) {
+    out << "\nSystem \"" << analytic.general_system->name << "\" ("
+        << analytic.general_system->structure.kindName() << ")\n";
+    header(out, summary.options.confidence);
+    for (const NamedInterval& n : analytic.general_system->methods) {
+      row(out, std::string("P(system), ") + n.method, intervalText3(n.interval), summary.general,
+          mc::verdictOf(summary.general.clopper_pearson, n.interval));
     }
   }
 }

@@ -94,7 +94,60 @@ void printParallel(std::ostream& out, const ParallelBounds& b) {
   if (!b.note.empty()) out << "  note: " << b.note << "\n";
 }
 
+// "R1 or (R2 and R3)"-style description of a general system.
+std::string structureText(const GeneralSystemAnalysis& g) {
+  const SystemStructure& s = g.structure;
+  auto name = [&](int c) { return g.component_names[static_cast<std::size_t>(c)]; };
+  if (s.kind == SystemStructure::Kind::kKOutOfN) {
+    std::string list;
+    for (const std::string& n : g.component_names) list += (list.empty() ? "" : ", ") + n;
+    return "works while " + std::to_string(s.k) + " of {" + list + "} work";
+  }
+  const bool cuts = s.kind == SystemStructure::Kind::kCutSets;
+  std::string text = cuts ? "fails when " : "fails when each link set has a failure: ";
+  for (std::size_t i = 0; i < s.sets.size(); ++i) {
+    std::string set;
+    for (int c : s.sets[i]) set += (set.empty() ? "" : cuts ? " and " : " or ") + name(c);
+    text += (i == 0 ? "" : cuts ? " or " : ", ") + ("(" + set + ")");
+  }
+  return cuts ? text + " fail" : text;
+}
+
 }  // namespace
+
+json generalSystemJson(const GeneralSystemAnalysis& g) {
+  json j = {{"name", g.name},
+            {"kind", g.structure.kindName()},
+            {"components", g.component_names},
+            {"followers", g.followers},
+            {"description", structureText(g)}};
+  if (g.structure.kind == SystemStructure::Kind::kKOutOfN) {
+    j["k"] = g.structure.k;
+  } else {
+    json sets = json::array();
+    for (const auto& set : g.structure.sets) {
+      json names = json::array();
+      for (int c : set) names.push_back(g.component_names[static_cast<std::size_t>(c)]);
+      sets.push_back(names);
+    }
+    j[g.structure.kindName()] = sets;
+  }
+  addMethodsJson(j, g.methods);
+  return j;
+}
+
+void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
+  out << "\nSystem \"" << g.name << "\" (" << g.structure.kindName() << "): " << structureText(g) << "\n";
+  for (const NamedInterval& n : g.methods) {
+    char label[64];
+    std::snprintf(label, sizeof label, "  %-12s", n.method.c_str());
+    out << label << intervalText(n.interval) << "   eta " << fixed(n.eta, 2) << " %"
+        << (n.method == "first_order" ? "   (marginals only: the reference of eta)"
+            : n.method == "lp"        ? "   (with the pairs)"
+                                      : "   (with the triples)")
+        << "\n";
+  }
+}
 
 json intervalJson(const Interval& i) {
   return json::array({i.lower, i.upper});
@@ -135,6 +188,7 @@ void addReliabilityJson(json& report, const SystemReliability& r) {
     report["parallel"] = parallelJson(*r.parallel);
     addMethodsJson(report["parallel"], r.parallel_methods);
   }
+  if (r.general_system) report["system"] = generalSystemJson(*r.general_system);
   if (r.metrics) {
     const ReliabilityMetrics& m = *r.metrics;
     report["metrics"] = {
@@ -164,6 +218,7 @@ void printReliability(std::ostream& out, const SystemReliability& r) {
         << ")   narrow   " << fixed(m.lambda_narrow.full, 4) << " % (" << fixed(m.lambda_narrow.rounded, 2)
         << ")\n";
   }
+  if (r.general_system) printGeneralSystem(out, *r.general_system);
 }
 
 void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {

@@ -15,6 +15,8 @@ namespace mmrel::cli {
 nlohmann::json intervalJson(const Interval& interval);
 nlohmann::json seriesJson(const SeriesBounds& series);
 nlohmann::json parallelJson(const ParallelBounds& parallel);
+nlohmann::json generalSystemJson(const GeneralSystemAnalysis& system);
+void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& system);
 
 /// Adds fosm / linear_exact to arms[] and followers[], and pairs, series, parallel, metrics.
 void addReliabilityJson(nlohmann::json& report, const SystemReliability& reliability);

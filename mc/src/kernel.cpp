@@ -44,7 +44,7 @@ Twist classifyTwist(double alpha) {
 }  // namespace
 
 void Tally::reset(std::size_t components, std::size_t pairs) {
-  samples = series_failures = parallel_failures = 0;
+  samples = series_failures = parallel_failures = general_failures = 0;
   component_failures.assign(components, 0);
   pair_failures.assign(pairs, 0);
   sum_g.assign(components, 0.0);
@@ -56,6 +56,7 @@ void Tally::add(const Tally& o) {
   samples += o.samples;
   series_failures += o.series_failures;
   parallel_failures += o.parallel_failures;
+  general_failures += o.general_failures;
   for (std::size_t i = 0; i < component_failures.size(); ++i) {
     component_failures[i] += o.component_failures[i];
     sum_g[i] += o.sum_g[i];
@@ -82,6 +83,13 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   pairs_ = system.pairs;
   series_ = system.series;
   parallel_ = system.parallel;
+  if (system.general) {
+    // The structure function as a table over the failure masks of its components.
+    general_components_ = system.general->components;
+    general_fails_.resize(std::size_t{1} << general_components_.size());
+    for (std::uint32_t mask = 0; mask < general_fails_.size(); ++mask)
+      general_fails_[mask] = system.general->structure.failsWhen(mask) ? 1 : 0;
+  }
 
   // Input slots: one per (arm, input) with a non-zero sigma, and with coupling one shared slot per
   // input index used by any arm. Stream dimensions: arm i input k -> i * K + k, shared k -> m * K + k,
@@ -354,6 +362,19 @@ struct KernelAccess {
         all += f;
       }
       tally.parallel_failures += all;
+    }
+    if (!k.general_components_.empty()) {
+      std::uint64_t failed = 0;
+      for (int s = 0; s < count; ++s) {
+        std::uint32_t mask = 0;
+        for (std::size_t j = 0; j < k.general_components_.size(); ++j) {
+          mask |= static_cast<std::uint32_t>(w.fail[static_cast<std::size_t>(k.general_components_[j]) * B +
+                                                    static_cast<std::size_t>(s)])
+                  << j;
+        }
+        failed += k.general_fails_[mask];
+      }
+      tally.general_failures += failed;
     }
     // Sums for the sample correlations, in kLanes fixed lanes (reproducible on every ISA).
     double* lanes = w.lane_sums.data();

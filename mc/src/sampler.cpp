@@ -49,7 +49,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   std::string target = options.target_quantity;
   if (target.empty()) target = system.parallel.empty() ? "series" : "parallel";
   int target_component = -1;
-  if (target != "series" && target != "parallel") {
+  if (target != "series" && target != "parallel" && target != "system") {
     for (std::size_t c = 0; c < system.components.size(); ++c) {
       if (system.components[c].name == target) target_component = static_cast<int>(c);
     }
@@ -57,6 +57,9 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   }
   if (target == "parallel" && system.parallel.empty()) {
     throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
+  }
+  if (target == "system" && !system.general) {
+    throw InputError("target_quantity: \"system\" but the scenario defines no general system");
   }
 
   const BatchedKernel kernel(system, options.seed);
@@ -95,9 +98,10 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
       ++summary.blocks;
       if (options.target_rel_halfwidth > 0.0) {
         const std::uint64_t k =
-            target == "series" ? summary.tally.series_failures
-            : target == "parallel"
-                ? summary.tally.parallel_failures
+            target == "series"     ? summary.tally.series_failures
+            : target == "parallel" ? summary.tally.parallel_failures
+            : target == "system"
+                ? summary.tally.general_failures
                 : summary.tally.component_failures[static_cast<std::size_t>(target_component)];
         if (k > 0) {
           const Interval ci = clopperPearson(k, summary.tally.samples, options.confidence);
@@ -149,6 +153,8 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.series = estimateOf(t.series_failures, t.samples, options.confidence);
   summary.has_parallel = !system.parallel.empty();
   if (summary.has_parallel) summary.parallel = estimateOf(t.parallel_failures, t.samples, options.confidence);
+  summary.has_general = system.general.has_value();
+  if (summary.has_general) summary.general = estimateOf(t.general_failures, t.samples, options.confidence);
   return summary;
 }
 

@@ -39,6 +39,20 @@ void VerificationSystem::validate() const {
       if (!std::isfinite(c.q[i])) throw InputError("component \"" + c.name + "\": q is not finite");
     }
   }
+  if (general) {
+    general->structure.validate();
+    if (general->structure.components != static_cast<int>(general->components.size()) ||
+        general->components.size() > kMaxGeneralComponents) {
+      throw InputError("system \"" + general->name + "\": must have 1 to " +
+                       std::to_string(kMaxGeneralComponents) + " components, got " +
+                       std::to_string(general->components.size()));
+    }
+    for (int c : general->components) {
+      if (c < 0 || c >= static_cast<int>(components.size()))
+        throw InputError("system \"" + general->name + "\": component index " + std::to_string(c) +
+                         " out of range");
+    }
+  }
 }
 
 VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry) {
@@ -61,6 +75,16 @@ VerificationSystem makeVerificationSystem(const Scenario& scenario, const System
     for (std::size_t a = 0; a < group->size(); ++a) {
       for (std::size_t b = a + 1; b < group->size(); ++b) s.pairs.emplace_back((*group)[a], (*group)[b]);
     }
+  }
+  if (scenario.system) {
+    SampledGeneralSystem general{scenario.system->name, scenario.system->structure, {}};
+    for (const std::string& name : scenario.system->component_names) {
+      for (std::size_t c = 0; c < s.components.size(); ++c) {
+        // Arms are the first components, followers ("R2'") after them: names are unique.
+        if (s.components[c].name == name) general.components.push_back(static_cast<int>(c));
+      }
+    }
+    s.general = general;
   }
   s.validate();
   return s;

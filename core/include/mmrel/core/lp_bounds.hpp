@@ -43,5 +43,9 @@ struct LpBoundsResult {
 /// std::runtime_error if GLPK fails.
 LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
                         const TripleProbabilities* triples = nullptr);
+/// The same LP with the marginals only (first-order information): the widest bounds of the system
+/// that every method improves on; for a series system exactly Cornell's wide bounds (Eq. 11), for a
+/// parallel system [max(0, sum P_i - (m - 1)), min P_i]. The reference of eta for general systems.
+LpBoundsResult lpBoundsMarginalsOnly(const ComponentProbabilities& p, const SystemFailure& fails);
 
 }  // namespace mmrel

@@ -12,6 +12,7 @@
 #include "mmrel/core/arm.hpp"
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/random_model.hpp"
+#include "mmrel/core/system_structure.hpp"
 
 namespace mmrel {
 
@@ -54,6 +55,15 @@ struct LeaderSpec {
   Eigen::VectorXd q_actual;  ///< radians
 };
 
+/// A general system over named components (README, "system"): arms at their desired configurations
+/// ("R1") or, with a leader, followers at their IK configurations ("R2'"), not a mix of both.
+struct SystemSpec {
+  std::string name;
+  std::vector<std::string> component_names;  ///< distinct, in order of first appearance
+  SystemStructure structure;                 ///< over indices into component_names
+  bool followers = false;                    ///< the names are followers ("R2'")
+};
+
 struct Scenario {
   std::string name;
   double delta = 0.0;  ///< radius of the permissible region, mm (Eq. 6)
@@ -63,6 +73,7 @@ struct Scenario {
   std::vector<CalibrationSpec> calibration;
   std::optional<LeaderSpec> leader;
   std::map<std::string, Pose6> contacts;  ///< follower name -> printed T_p1^pi
+  std::optional<SystemSpec> system;       ///< a general system besides the series and parallel ones
 
   const RobotSpec& robotOf(const ArmSpec& arm) const { return robots.at(arm.robot); }
   /// Index of the arm with that name, or -1.

@@ -47,6 +47,19 @@ struct ReliabilityMetrics {
   PercentMetric lambda_wide, lambda_narrow;  ///< Eq. 33: parallel vs series
 };
 
+/// The scenario's general system (cut sets, link sets or k-out-of-n) with its LP bounds: `first_order`
+/// (the marginals only, the wide-bounds analogue and eta's reference), `lp` (with the pairs) and `lp3`
+/// (with the triples, for 3 or more components; exact for 3).
+struct GeneralSystemAnalysis {
+  std::string name;
+  SystemStructure structure;
+  std::vector<std::string> component_names;
+  std::vector<int> components;  ///< indices into the series (or, for followers, the parallel) system
+  bool followers = false;
+  ComponentProbabilities probabilities;
+  std::vector<NamedInterval> methods;
+};
+
 struct SystemReliability {
   std::string rho_source;  ///< "given" (a number), "matrix", "derived" (from input_coupling)
   SystemAnalysis series_system;
@@ -56,7 +69,12 @@ struct SystemReliability {
   std::optional<ParallelBounds> parallel;
   std::vector<NamedInterval> parallel_methods;
   std::optional<ReliabilityMetrics> metrics;
+  std::optional<GeneralSystemAnalysis> general_system;
 };
+
+/// The LP bounds of a general system from the probabilities (and FOSM indices, for the triples) of
+/// its components.
+GeneralSystemAnalysis analyzeGeneralSystem(const SystemSpec& spec, const SystemAnalysis& host);
 
 /// Throws InputError (bad correlation) like the functions it calls.
 SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry);

@@ -26,6 +26,7 @@ struct Tally {
   std::vector<std::uint64_t> pair_failures;
   std::uint64_t series_failures = 0;
   std::uint64_t parallel_failures = 0;
+  std::uint64_t general_failures = 0;  ///< of the general system, if any
   /// Sums of g = delta - eps per component, of g^2, and of g_a g_b per pair (for sample correlations).
   std::vector<double> sum_g, sum_g2, sum_gg;
 
@@ -90,6 +91,8 @@ class BatchedKernel {
   std::vector<PreparedComponent> components_;
   std::vector<std::pair<int, int>> pairs_;
   std::vector<int> series_, parallel_;
+  std::vector<int> general_components_;
+  std::vector<std::uint8_t> general_fails_;  ///< [failure mask over general_components_]
   std::vector<Draw> draws_;
   std::vector<Coupling> couplings_;
   std::vector<int> private_slots_;

@@ -32,8 +32,8 @@ struct SamplerOptions {
   /// Stop at the first block boundary where the Clopper-Pearson half-width of `target_quantity`
   /// relative to its estimate is <= this (0: off).
   double target_rel_halfwidth = 0.0;
-  /// "series", "parallel", or a component name ("R1", "R2'" for a follower). Empty: "parallel" if
-  /// the system has one, else "series".
+  /// "series", "parallel", "system" (the general system), or a component name ("R1", "R2'" for a follower).
+  /// Empty: "parallel" if the system has one, else "series".
   std::string target_quantity;
   /// Part of the reproducibility contract: the same seed and block size give the same numbers.
   std::uint64_t block_size = 1u << 16;
@@ -75,6 +75,8 @@ struct SamplerSummary {
   ProportionEstimate series;
   bool has_parallel = false;
   ProportionEstimate parallel;
+  bool has_general = false;  ///< the scenario's general system ("system")
+  ProportionEstimate general;
 };
 
 /// Runs the sampler. Throws InputError for invalid options or system.

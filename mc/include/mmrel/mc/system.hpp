@@ -2,6 +2,7 @@
 // What the sampler samples: the arms with their random inputs, and the components (an arm at a
 // configuration) that form the series system (every arm at its desired configuration) and the
 // parallel system (the followers at their IK configurations after the leader-follower conversion).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "mmrel/core/random_model.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_structure.hpp"
 
 namespace mmrel::mc {
 
@@ -28,6 +30,15 @@ struct Component {
   Eigen::VectorXd q;  ///< radians
 };
 
+/// The scenario's general system (cut sets, link sets, k-out-of-n) over some components.
+struct SampledGeneralSystem {
+  std::string name;
+  SystemStructure structure;    ///< over positions in `components`
+  std::vector<int> components;  ///< component indices
+};
+
+inline constexpr std::size_t kMaxGeneralComponents = 16;
+
 struct VerificationSystem {
   double delta = 0.0;           ///< mm
   double input_coupling = 0.0;  ///< c: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik
@@ -38,6 +49,7 @@ struct VerificationSystem {
   /// Component pairs whose joint failures are counted: every pair within the series and within the
   /// parallel system.
   std::vector<std::pair<int, int>> pairs;
+  std::optional<SampledGeneralSystem> general;
 
   /// Throws InputError naming the violated constraint.
   void validate() const;

@@ -1,0 +1,35 @@
+#pragma once
+// A general system of components, beyond series and parallel: given by its minimal cut sets (it fails
+// when every component of some cut set fails), its link (path) sets (it fails when every link set
+// has a failed component), or as k-out-of-n:G (it works while at least k of its n components work).
+// Series is the cut sets {1}, ..., {n} or 1 link set; parallel is 1 cut set or n singleton link sets.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mmrel/core/lp_bounds.hpp"
+
+namespace mmrel {
+
+struct SystemStructure {
+  enum class Kind { kCutSets, kLinkSets, kKOutOfN };
+  Kind kind = Kind::kCutSets;
+  int components = 0;                  ///< n, the components are 0 .. n-1
+  std::vector<std::vector<int>> sets;  ///< cut or link sets (component indices)
+  int k = 0;                           ///< kKOutOfN: the system works while >= k components work
+
+  /// Throws InputError naming the violated constraint (a set empty or out of range, k outside [1, n]).
+  void validate() const;
+  /// Whether the system fails when exactly the components in the bitmask fail (n <= 32).
+  bool failsWhen(std::uint32_t failed) const;
+  SystemFailure failure() const;
+  /// A performance function of the system from the components' g (failure when <= 0), for the
+  /// rare-event estimators: min over cut sets of the max over its members; max over link sets of
+  /// the min over its members; for k-out-of-n the (n - k + 1)-th smallest g.
+  double performance(std::span<const double> g) const;
+  /// "cut_sets", "link_sets" or "k_out_of_n".
+  const char* kindName() const;
+};
+
+}  // namespace mmrel

@@ -1,0 +1,110 @@
+#include "mmrel/core/system_structure.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <limits>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel {
+
+void SystemStructure::validate() const {
+  if (components < 1 || components > 32)
+    throw InputError("system: must have 1 to 32 components, got " + std::to_string(components));
+  if (kind == Kind::kKOutOfN) {
+    if (k < 1 || k > components) {
+      throw InputError("system k_out_of_n k: must lie in [1, " + std::to_string(components) + "], got " +
+                       std::to_string(k));
+    }
+    return;
+  }
+  const std::string what = kind == Kind::kCutSets ? "cut_sets" : "link_sets";
+  if (sets.empty()) throw InputError("system " + what + ": expected at least one set");
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    if (sets[s].empty()) throw InputError("system " + what + "[" + std::to_string(s) + "]: is empty");
+    for (int c : sets[s]) {
+      if (c < 0 || c >= components) {
+        throw InputError("system " + what + "[" + std::to_string(s) + "]: component index " +
+                         std::to_string(c) + " outside [0, " + std::to_string(components) + ")");
+      }
+    }
+  }
+}
+
+bool SystemStructure::failsWhen(std::uint32_t failed) const {
+  switch (kind) {
+    case Kind::kKOutOfN:
+      return components - std::popcount(failed) < k;
+    case Kind::kCutSets:
+      for (const auto& set : sets) {
+        if (std::all_of(set.begin(), set.end(), [&](int c) { return (failed >> c) & 1u; })) return true;
+      }
+      return false;
+    case Kind::kLinkSets:
+      for (const auto& set : sets) {
+        if (std::none_of(set.begin(), set.end(), [&](int c) { return (failed >> c) & 1u; })) return false;
+      }
+      return true;
+  }
+  return false;
+}
+
+SystemFailure SystemStructure::failure() const {
+  switch (kind) {
+    case Kind::kKOutOfN:
+      return kOutOfNFailure(k, components);
+    case Kind::kCutSets:
+      return cutSetFailure(sets);
+    case Kind::kLinkSets:
+      return linkSetFailure(sets);
+  }
+  return cutSetFailure(sets);
+}
+
+double SystemStructure::performance(std::span<const double> g) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  switch (kind) {
+    case Kind::kKOutOfN: {
+      // It fails when more than n - k fail: when the (n - k + 1)-th smallest g is <= 0.
+      std::array<double, 32> sorted{};
+      std::copy(g.begin(), g.begin() + components, sorted.begin());
+      const auto nth = sorted.begin() + (components - k);
+      std::nth_element(sorted.begin(), nth, sorted.begin() + components);
+      return *nth;
+    }
+    case Kind::kCutSets: {
+      double system = kInf;
+      for (const auto& set : sets) {
+        double cut = -kInf;
+        for (int c : set) cut = std::max(cut, g[static_cast<std::size_t>(c)]);
+        system = std::min(system, cut);
+      }
+      return system;
+    }
+    case Kind::kLinkSets: {
+      double system = -kInf;
+      for (const auto& set : sets) {
+        double link = kInf;
+        for (int c : set) link = std::min(link, g[static_cast<std::size_t>(c)]);
+        system = std::max(system, link);
+      }
+      return system;
+    }
+  }
+  return kInf;
+}
+
+const char* SystemStructure::kindName() const {
+  switch (kind) {
+    case Kind::kCutSets:
+      return "cut_sets";
+    case Kind::kLinkSets:
+      return "link_sets";
+    case Kind::kKOutOfN:
+      return "k_out_of_n";
+  }
+  return "?";
+}
+
+}  // namespace mmrel

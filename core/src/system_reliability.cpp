@@ -72,7 +72,7 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
 std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
   const Eigen::Index m = a.probabilities.pf.size();
   std::optional<TripleProbabilities> triples;
-  if (m >= 3 && m <= kMaxLpComponents) {
+  if (m >= 3 && m <= kMaxLp3ReportComponents) {
     Eigen::VectorXd beta(m);
     for (Eigen::Index i = 0; i < m; ++i)
       beta[i] = a.components[static_cast<std::size_t>(i)].reliability.fosm.beta;
@@ -153,7 +153,7 @@ GeneralSystemAnalysis analyzeGeneralSystem(const SystemSpec& spec, const SystemA
   g.methods.push_back({"first_order", first, 0.0});
   const Interval second = lpBounds(g.probabilities, fails).bounds;
   g.methods.push_back({"lp", second, lengthReductionPercent(first, second)});
-  if (m >= 3) {
+  if (m >= 3 && m <= kMaxLp3ReportComponents) {
     const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
     const Interval third = lpBounds(g.probabilities, fails, &triples).bounds;
     g.methods.push_back({"lp3", third, lengthReductionPercent(first, third)});

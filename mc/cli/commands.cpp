@@ -180,7 +180,7 @@ int boundsCommand(const BoundsOptions& o) {
   std::optional<AllBounds> all;
   if (o.method == "all") {
     const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
-    all = allBounds(p, m >= 3 && m <= kMaxLpComponents ? &triples : nullptr);
+    all = allBounds(p, m >= 3 && m <= kMaxLp3ReportComponents ? &triples : nullptr);
   }
   if (o.json_target != "-") printBounds(std::cout, p, s, b, all ? &*all : nullptr);
   if (!o.json_target.empty()) writeJson(boundsJson(p, s, b, all ? &*all : nullptr), o.json_target);

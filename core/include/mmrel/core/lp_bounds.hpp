@@ -14,6 +14,9 @@
 namespace mmrel {
 
 inline constexpr int kMaxLpComponents = 16;
+/// The reports compute lp3 (third-order information, m(m-1)(m-2)/6 more rows) up to this m: 2.4 s at
+/// m = 12 here, about two minutes at m = 16. lpBounds itself accepts triples up to kMaxLpComponents.
+inline constexpr int kMaxLp3ReportComponents = 12;
 
 /// Whether the system fails when exactly the components in the bitmask fail (bit i: component i).
 using SystemFailure = std::function<bool(std::uint32_t failed)>;

@@ -228,3 +228,18 @@ TEST(SystemStructure, SamplerCountsTheGeneralSystem) {
 }  // namespace
 }  // namespace mc
 }  // namespace mmrel
+
+namespace mmrel {
+namespace {
+
+TEST(SystemStructure, MinimalCutSets) {
+  const SystemStructure two_of_three = {SystemStructure::Kind::kKOutOfN, 3, {}, 2};
+  EXPECT_EQ(two_of_three.minimalCutSets(), (std::vector<std::vector<int>>{{0, 1}, {0, 2}, {1, 2}}));
+  const SystemStructure links = {SystemStructure::Kind::kLinkSets, 3, {{0, 1}, {0, 2}}, 0};
+  EXPECT_EQ(links.minimalCutSets(), (std::vector<std::vector<int>>{{0}, {1, 2}}));
+  const SystemStructure redundant = {SystemStructure::Kind::kCutSets, 3, {{0, 1}, {0}, {1, 2, 0}}, 0};
+  EXPECT_EQ(redundant.minimalCutSets(), (std::vector<std::vector<int>>{{0}}));
+}
+
+}  // namespace
+}  // namespace mmrel

@@ -95,6 +95,32 @@ double SystemStructure::performance(std::span<const double> g) const {
   return kInf;
 }
 
+std::vector<std::vector<int>> SystemStructure::minimalCutSets() const {
+  if (components > 16)
+    throw InputError("system: minimal cut sets need n <= 16, got " + std::to_string(components));
+  // Cut, link and k-out-of-n structures are coherent (monotone), so a failing set is a minimal cut
+  // exactly when removing any one of its components makes the system work.
+  std::vector<std::uint32_t> minimal;
+  const std::uint32_t states = 1u << components;
+  for (std::uint32_t failed = 1; failed < states; ++failed) {
+    if (!failsWhen(failed)) continue;
+    bool is_minimal = true;
+    for (std::uint32_t rest = failed; rest != 0 && is_minimal; rest &= rest - 1)
+      is_minimal = !failsWhen(failed & ~(rest & (~rest + 1)));
+    if (is_minimal) minimal.push_back(failed);
+  }
+  std::stable_sort(minimal.begin(), minimal.end(),
+                   [](std::uint32_t a, std::uint32_t b) { return std::popcount(a) < std::popcount(b); });
+  std::vector<std::vector<int>> sets;
+  for (std::uint32_t m : minimal) {
+    sets.emplace_back();
+    for (int c = 0; c < components; ++c) {
+      if ((m >> c) & 1u) sets.back().push_back(c);
+    }
+  }
+  return sets;
+}
+
 const char* SystemStructure::kindName() const {
   switch (kind) {
     case Kind::kCutSets:

@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include <chrono>
+
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -24,10 +26,12 @@
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/system_reliability.hpp"
+#include "mmrel/mc/rare_event.hpp"
 #include "mmrel/mc/sampler.hpp"
 #include "mmrel/mc/system.hpp"
 #include "output.hpp"
 #include "progress.hpp"
+#include "rare_event_report.hpp"
 #include "reliability_report.hpp"
 
 namespace mmrel::cli {
@@ -46,7 +50,22 @@ struct RunOptions {
   mc::SamplerOptions sampler;
   bool analytic_only = false;
   bool quiet = false;
+  std::string estimator = "auto";  // crude | is | subset | auto
+  std::optional<double> target_cov;
+  bool control_variate = false;
+  bool samples_given = false;
 };
+
+// `auto`: crude Monte Carlo if its samples reach the smallest first-order probability of every figure
+// with a small CoV, else importance sampling.
+std::string chooseEstimator(const RunOptions& run, const mc::VerificationSystem& system,
+                            const std::vector<mc::ComponentFormAnalysis>& forms, double& smallest) {
+  smallest = 1.0;
+  for (const mc::Figure& f : mc::figuresOf(system))
+    smallest = std::min(smallest, mc::firstOrderEstimate(f, forms));
+  if (run.estimator != "auto") return run.estimator;
+  return smallest >= mc::kCrudeFloorProbability ? "crude" : "is";
+}
 
 struct LoadedScenario {
   Scenario scenario;
@@ -90,7 +109,34 @@ int runCommand(const RunOptions& run) {
   printReliability(out, reliability);
   std::optional<mc::SamplerSummary> summary;
   const mc::VerificationSystem system = mc::makeVerificationSystem(loaded.scenario, geometry);
-  if (!run.analytic_only) {
+  const std::vector<mc::ComponentFormAnalysis> forms = mc::analyzeComponentForms(system);
+  printForm(out, system, forms);
+  double smallest = 1.0;
+  const std::string estimator = chooseEstimator(run, system, forms, smallest);
+  std::vector<mc::FigureEstimate> estimates;
+  mc::RareEventOptions rare;
+  double rare_seconds = 0.0;
+  if (!run.analytic_only && estimator != "crude") {
+    rare.estimator = estimator;
+    rare.seed = run.sampler.seed;
+    rare.threads = run.sampler.threads;
+    rare.confidence = run.sampler.confidence;
+    rare.control_variate = run.control_variate;
+    rare.target_cov = run.target_cov.value_or(estimator == "is" ? 0.02 : 0.05);
+    if (run.samples_given) rare.max_samples = run.sampler.samples;
+    const std::string rare_invalid = rare.validationError();
+    if (!rare_invalid.empty()) throw InputError("--" + rare_invalid);
+    if (run.estimator == "auto") {
+      out << "\nestimator auto: the smallest first-order probability to verify is " << scientific(smallest)
+          << " < " << scientific(mc::kCrudeFloorProbability) << ", so " << estimator << "\n";
+    }
+    const auto started = std::chrono::steady_clock::now();
+    for (const mc::Figure& f : mc::figuresOf(system))
+      estimates.push_back(mc::estimateFigure(system, f, forms, rare));
+    rare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    printRareEvent(out, reliability, system, forms, estimates, rare, rare_seconds);
+  }
+  if (!run.analytic_only && estimator == "crude") {
     mc::SamplerOptions options = run.sampler;
     ProgressBar bar(!run.quiet);
     if (bar.enabled()) options.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
@@ -104,7 +150,11 @@ int runCommand(const RunOptions& run) {
     report["scenario"] = scenarioJson(loaded);
     addGeometryJson(report, loaded.scenario, geometry);
     addReliabilityJson(report, reliability);
+    addFormJson(report, system, forms);
     if (summary) addMonteCarloJson(report, reliability, system, *summary);
+    if (!estimates.empty())
+      addRareEventJson(report, reliability, system, forms, estimates, rare, rare_seconds);
+    if (!run.analytic_only) report["run"]["estimator"] = estimator;
     writeJson(report, o.json_target);
   }
   return 0;
@@ -230,7 +280,9 @@ void registerCommands(CLI::App& app) {
                   "Scenario JSON file (default: embedded paper-section-4)")
       ->check(CLI::ExistingFile);
   addJsonOption(run, run_options.common);
-  run->add_option("--samples", run_options.sampler.samples, "Monte Carlo samples (the maximum with a target)")
+  run->add_option("--samples", run_options.sampler.samples,
+                  "Monte Carlo samples (the maximum with a target); for is / subset the maximum per figure "
+                  "(default 4e6)")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
   run->add_option("--seed", run_options.sampler.seed, "Seed of the counter-based random stream")
@@ -258,9 +310,28 @@ void registerCommands(CLI::App& app) {
          "The quantity the target applies to: series, parallel, or an arm (R2' for follower R2); default: "
          "parallel if there is one, else series")
       ->type_name("QUANTITY");
+  run->add_option(
+         "--estimator", run_options.estimator,
+         "crude: the batched kernel; is: importance sampling at the design points; subset: subset "
+         "simulation; auto: crude unless the smallest first-order probability to verify is below 1e-5, "
+         "then is")
+      ->check(CLI::IsMember({"crude", "is", "subset", "auto"}))
+      ->capture_default_str();
+  run->add_option("--target-cov", run_options.target_cov,
+                  "is / subset: stop each figure at this coefficient of variation (default 0.02 for is, 0.05 "
+                  "for subset; 0: run to the sample limit)")
+      ->type_name("X")
+      ->check(CLI::NonNegativeNumber);
+  run->add_flag(
+      "--control-variate", run_options.control_variate,
+      "is: make the control-variate estimate (linearized failure, known mean from linear-exact) the "
+      "headline where it is reliable");
   run->add_flag("--analytic-only", run_options.analytic_only, "Skip the Monte Carlo verification");
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
-  runners()["run"] = [] { return runCommand(run_options); };
+  runners()["run"] = [run] {
+    run_options.samples_given = run->get_option("--samples")->count() > 0;
+    return runCommand(run_options);
+  };
 
   CLI::App* calibrate = app.add_subcommand("calibrate", "Only the base-frame calibration of a scenario");
   calibrate->add_option("scenario", calibrate_options.scenario_path, "Scenario JSON file")

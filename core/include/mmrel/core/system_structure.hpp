@@ -28,6 +28,9 @@ struct SystemStructure {
   /// rare-event estimators: min over cut sets of the max over its members; max over link sets of
   /// the min over its members; for k-out-of-n the (n - k + 1)-th smallest g.
   double performance(std::span<const double> g) const;
+  /// The minimal cut sets (failing component sets none of whose proper subsets fails), by enumerating
+  /// the 2^n failure states (n <= 16), smallest first.
+  std::vector<std::vector<int>> minimalCutSets() const;
   /// "cut_sets", "link_sets" or "k_out_of_n".
   const char* kindName() const;
 };

@@ -1,0 +1,151 @@
+#include "mmrel/core/arm_limit_state.hpp"
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <Eigen/SVD>
+
+#include "mmrel/core/arm_reliability.hpp"
+#include "mmrel/core/error.hpp"
+
+namespace mmrel {
+
+namespace {
+
+// A singular value of J diag(sigma) at most this fraction of the largest counts as zero: its first-order
+// stationary point (delta / s_k) v_k lies beyond any region of non-negligible probability.
+constexpr double kSingularValueCutoff = 1e-12;
+
+void checkDelta(double delta) {
+  if (!std::isfinite(delta) || !(delta > 0.0))
+    throw InputError("delta: must be finite and > 0, got " + formatValue(delta));
+}
+
+void checkConfiguration(const ArmModel& model, const Eigen::VectorXd& q) {
+  if (q.size() != model.dof()) {
+    throw InputError("q: expected " + std::to_string(model.dof()) + " joint angles, got " +
+                     std::to_string(q.size()));
+  }
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    if (!std::isfinite(q[i]))
+      throw InputError("q[" + std::to_string(i) + "]: must be finite, got " + formatValue(q[i]));
+  }
+}
+
+}  // namespace
+
+ArmLimitState::ArmLimitState(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q,
+                             double delta)
+    : model_(model), random_(random), q_(q), delta_(delta) {
+  random_.validate(model_.dof());
+  checkConfiguration(model_, q_);
+  checkDelta(delta_);
+  const Eigen::VectorXd sigma = random_.stackedSigma();
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+    if (sigma[i] > 0.0) active_inputs_.push_back(static_cast<int>(i));
+  }
+  if (active_inputs_.empty()) {
+    throw InputError("random: no input has a standard deviation > 0 (got " + std::to_string(sigma.size()) +
+                     " zeros), so the arm never fails");
+  }
+  active_sigma_.resize(dimension());
+  for (int k = 0; k < dimension(); ++k) active_sigma_[k] = sigma[active_inputs_[static_cast<std::size_t>(k)]];
+  ArmData data(model_);
+  forwardKinematics(model_, data, q_);
+  nominal_position_ = data.tool_pose.translation();
+}
+
+void ArmLimitState::checkSize(const Eigen::VectorXd& u) const {
+  if (u.size() != dimension()) {
+    throw InputError("u: expected " + std::to_string(dimension()) +
+                     " standard coordinates (one per active input), got " + std::to_string(u.size()));
+  }
+}
+
+ArmDeviation ArmLimitState::deviation(const Eigen::VectorXd& u) const {
+  checkSize(u);
+  const int n = model_.dof();
+  ArmDeviation dev{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+  for (int k = 0; k < dimension(); ++k) {
+    const int input = active_inputs_[static_cast<std::size_t>(k)];
+    const double shift = active_sigma_[k] * u[k];  // X - mu = sigma u
+    if (input < n) {
+      dev.delta_a[input] = shift;
+    } else if (input < 2 * n) {
+      dev.delta_d[input - n] = shift;
+    } else {
+      dev.clearance[input - 2 * n] = shift;
+    }
+  }
+  return dev;
+}
+
+Eigen::Vector3d ArmLimitState::positionError(const Eigen::VectorXd& u, ArmData& data) const {
+  const ArmDeviation dev = deviation(u);
+  forwardKinematics(model_, data, q_, &dev);
+  return data.tool_pose.translation() - nominal_position_;
+}
+
+double ArmLimitState::value(const Eigen::VectorXd& u, ArmData& data) const {
+  return delta_ - positionError(u, data).norm();  // Eq. 5 with the exact position error
+}
+
+Eigen::VectorXd ArmLimitState::gradient(const Eigen::VectorXd& u, ArmData& data) const {
+  const Eigen::Vector3d e = positionError(u, data);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian = randomInputJacobian(model_, data);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> scaled(3, dimension());
+  for (int k = 0; k < dimension(); ++k) {
+    scaled.col(k) = jacobian.col(active_inputs_[static_cast<std::size_t>(k)]) * active_sigma_[k];
+  }
+  const double error_norm = e.norm();
+  if (error_norm > 0.0) return -(scaled.transpose() * (e / error_norm));
+  // |e| has a cone point here: take the steepest of its directional derivatives, s_1 along v_1.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(scaled), Eigen::ComputeThinV);
+  return -svd.singularValues()[0] * svd.matrixV().col(0);
+}
+
+StandardLimitState ArmLimitState::standard() const {
+  auto self = std::make_shared<const ArmLimitState>(*this);
+  auto data = std::make_shared<ArmData>(self->model_);
+  StandardLimitState s;
+  s.dimension = dimension();
+  s.value = [self, data](const Eigen::VectorXd& u) { return self->value(u, *data); };
+  s.gradient = [self, data](const Eigen::VectorXd& u) { return self->gradient(u, *data); };
+  return s;
+}
+
+ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q,
+                               double delta, const FormOptions& options) {
+  const std::string option_error = options.validationError();
+  if (!option_error.empty()) throw InputError(option_error);
+  const ArmLimitState limit_state(model, random, q, delta);
+  ArmFormAnalysis analysis;
+  analysis.active_inputs = limit_state.activeInputs();
+
+  // Under the first-order model e = J diag(sigma) u the limit surface |e| = delta is an elliptic
+  // cylinder whose stationary points of |u| are +-(delta / s_k) v_k: near those of the exact surface.
+  const FirstOrderError first_order = firstOrderError(model, random, q);
+  Eigen::MatrixXd scaled(3, limit_state.dimension());
+  for (int k = 0; k < limit_state.dimension(); ++k) {
+    scaled.col(k) = first_order.scaled_jacobian.col(analysis.active_inputs[static_cast<std::size_t>(k)]);
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeThinV);
+  analysis.singular_values = svd.singularValues();
+  const double largest = analysis.singular_values.size() > 0 ? analysis.singular_values[0] : 0.0;
+  for (Eigen::Index k = 0; k < analysis.singular_values.size(); ++k) {
+    const double s = analysis.singular_values[k];
+    if (!(s > kSingularValueCutoff * largest)) continue;
+    const Eigen::VectorXd point = (delta / s) * svd.matrixV().col(k);
+    analysis.starts.push_back(point);
+    analysis.starts.push_back(-point);
+  }
+  if (analysis.starts.empty()) {
+    throw InputError("random: the position error has no first-order variance at q (largest singular value " +
+                     formatValue(largest) + ")");
+  }
+  analysis.form = form(limit_state.standard(), analysis.starts, options);
+  return analysis;
+}
+
+}  // namespace mmrel

@@ -1,0 +1,174 @@
+#include "mmrel/mc/system_limit_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+
+SystemStructure cutSetsOf(int n, std::vector<std::vector<int>> sets) {
+  return {SystemStructure::Kind::kCutSets, n, std::move(sets), 0};
+}
+
+// Per thread: the standardized inputs, deviations and FK frames of every block, and the components' g.
+struct Workspace final : LimitStateWorkspace {
+  std::vector<Eigen::VectorXd> arm_u;  ///< per block, the standardized active inputs
+  std::vector<ArmDeviation> deviation;
+  std::vector<ArmData> data;  ///< per figure component
+  std::vector<double> g;
+};
+
+}  // namespace
+
+std::vector<Figure> figuresOf(const VerificationSystem& system) {
+  std::vector<Figure> figures;
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    figures.push_back({system.components[c].name, "component", {static_cast<int>(c)}, cutSetsOf(1, {{0}})});
+  }
+  for (const auto& [a, b] : system.pairs) {
+    figures.push_back({"P(" + system.components[static_cast<std::size_t>(a)].name + " " +
+                           system.components[static_cast<std::size_t>(b)].name + ")",
+                       "pair",
+                       {a, b},
+                       cutSetsOf(2, {{0, 1}})});
+  }
+  auto group = [&](const std::string& name, const std::vector<int>& members, bool series) {
+    const int n = static_cast<int>(members.size());
+    std::vector<std::vector<int>> sets;
+    if (series) {
+      for (int i = 0; i < n; ++i) sets.push_back({i});
+    } else {
+      sets.emplace_back();
+      for (int i = 0; i < n; ++i) sets.back().push_back(i);
+    }
+    figures.push_back({name, name, members, cutSetsOf(n, sets)});
+  };
+  group("series", system.series, true);
+  if (!system.parallel.empty()) group("parallel", system.parallel, false);
+  if (system.general) {
+    figures.push_back(
+        {system.general->name, "system", system.general->components, system.general->structure});
+  }
+  return figures;
+}
+
+SystemLimitState::SystemLimitState(const VerificationSystem& system, const Figure& figure)
+    : system_(&system), figure_(figure), coupling_(system.input_coupling) {
+  std::vector<int> shared_inputs;  // stacked input indices that some involved arm draws
+  for (int c : figure_.components) {
+    const int arm = system.components[static_cast<std::size_t>(c)].arm;
+    auto found =
+        std::find_if(blocks_.begin(), blocks_.end(), [&](const ArmBlock& b) { return b.arm == arm; });
+    if (found == blocks_.end()) {
+      ArmBlock block;
+      block.arm = arm;
+      const Eigen::VectorXd sigma = system.arms[static_cast<std::size_t>(arm)].random.stackedSigma();
+      for (Eigen::Index k = 0; k < sigma.size(); ++k) {
+        if (sigma[k] > 0.0) block.active_inputs.push_back(static_cast<int>(k));
+      }
+      if (block.active_inputs.empty()) {
+        throw InputError("arm \"" + system.arms[static_cast<std::size_t>(arm)].name +
+                         "\": no random input (every sigma is 0), so it never fails");
+      }
+      block.size = static_cast<int>(block.active_inputs.size());
+      block.active_sigma.resize(block.size);
+      for (int j = 0; j < block.size; ++j)
+        block.active_sigma[j] = sigma[block.active_inputs[static_cast<std::size_t>(j)]];
+      block.offset = dimension_;
+      dimension_ += block.size;
+      for (int k : block.active_inputs) {
+        if (std::find(shared_inputs.begin(), shared_inputs.end(), k) == shared_inputs.end())
+          shared_inputs.push_back(k);
+      }
+      blocks_.push_back(std::move(block));
+      found = blocks_.end() - 1;
+    }
+    component_block_.push_back(static_cast<int>(found - blocks_.begin()));
+    const Component& component = system.components[static_cast<std::size_t>(c)];
+    ArmData data(system.arms[static_cast<std::size_t>(arm)].model);
+    forwardKinematics(system.arms[static_cast<std::size_t>(arm)].model, data, component.q);
+    nominal_.push_back(data.tool_pose.translation());
+  }
+  if (coupling_ > 0.0) {
+    std::sort(shared_inputs.begin(), shared_inputs.end());
+    shared_offset_ = dimension_;
+    shared_size_ = static_cast<int>(shared_inputs.size());
+    dimension_ += shared_size_;
+    for (ArmBlock& b : blocks_) {
+      for (int k : b.active_inputs) {
+        b.shared_position.push_back(static_cast<int>(
+            std::lower_bound(shared_inputs.begin(), shared_inputs.end(), k) - shared_inputs.begin()));
+      }
+    }
+  }
+}
+
+std::unique_ptr<LimitStateWorkspace> SystemLimitState::makeWorkspace() const {
+  auto w = std::make_unique<Workspace>();
+  for (const ArmBlock& b : blocks_) {
+    const int dof = system_->arms[static_cast<std::size_t>(b.arm)].model.dof();
+    w->arm_u.emplace_back(Eigen::VectorXd::Zero(b.size));
+    w->deviation.push_back(
+        {Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof)});
+  }
+  for (int c : figure_.components) {
+    const int arm = system_->components[static_cast<std::size_t>(c)].arm;
+    w->data.emplace_back(system_->arms[static_cast<std::size_t>(arm)].model);
+  }
+  w->g.assign(figure_.components.size(), 0.0);
+  return w;
+}
+
+void SystemLimitState::componentValues(std::span<const double> u, LimitStateWorkspace& workspace,
+                                       std::span<double> g) const {
+  auto& w = static_cast<Workspace&>(workspace);
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const ArmBlock& block = blocks_[b];
+    ArmDeviation& dev = w.deviation[b];
+    const int dof = static_cast<int>(dev.delta_a.size());
+    Eigen::VectorXd& z = w.arm_u[b];
+    armInputs(u, static_cast<int>(b), std::span<double>(z.data(), static_cast<std::size_t>(z.size())));
+    for (int j = 0; j < block.size; ++j) {
+      const int k = block.active_inputs[static_cast<std::size_t>(j)];
+      const double x = block.active_sigma[j] * z[j];
+      if (k < dof) {
+        dev.delta_a[k] = x;
+      } else if (k < 2 * dof) {
+        dev.delta_d[k - dof] = x;
+      } else {
+        dev.clearance[k - 2 * dof] = x;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < figure_.components.size(); ++i) {
+    const Component& component = system_->components[static_cast<std::size_t>(figure_.components[i])];
+    const ArmModel& model = system_->arms[static_cast<std::size_t>(component.arm)].model;
+    forwardKinematics(model, w.data[i], component.q,
+                      &w.deviation[static_cast<std::size_t>(component_block_[i])]);
+    g[i] = system_->delta - (w.data[i].tool_pose.translation() - nominal_[i]).norm();
+  }
+}
+
+void SystemLimitState::armInputs(std::span<const double> u, int block_index, std::span<double> out) const {
+  const ArmBlock& block = blocks_[static_cast<std::size_t>(block_index)];
+  const double own = std::sqrt(1.0 - coupling_), common = std::sqrt(coupling_);
+  for (int j = 0; j < block.size; ++j) {
+    double z = u[static_cast<std::size_t>(block.offset + j)];
+    if (shared_size_ > 0) {
+      z = own * z + common * u[static_cast<std::size_t>(shared_offset_ +
+                                                        block.shared_position[static_cast<std::size_t>(j)])];
+    }
+    out[static_cast<std::size_t>(j)] = z;
+  }
+}
+
+double SystemLimitState::value(std::span<const double> u, LimitStateWorkspace& workspace) const {
+  auto& w = static_cast<Workspace&>(workspace);
+  componentValues(u, workspace, w.g);
+  return figure_.structure.performance(w.g);
+}
+
+}  // namespace mmrel::mc

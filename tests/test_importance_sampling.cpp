@@ -1,0 +1,188 @@
+// Rare-event estimators on the system limit state: importance sampling at the design points and
+// subset simulation against closed forms (one-joint arms) and against crude Monte Carlo where it is
+// feasible (the paper's arm with a 0.05 deg clearance, Pf ~ 4e-5), within stated numbers of standard
+// errors with fixed seeds; the control variate; determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mmrel/core/normal.hpp"
+#include "mmrel/mc/importance_sampling.hpp"
+#include "mmrel/mc/rare_event.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "paper_fixture.hpp"
+#include "test_support.hpp"
+
+namespace mmrel::mc {
+namespace {
+
+SampledArm oneJointArm(const std::string& name, double length, double clearance_sigma_rad) {
+  RandomModel r;
+  r.sigma_a = Eigen::VectorXd::Zero(1);
+  r.sigma_d = Eigen::VectorXd::Zero(1);
+  r.sigma_clearance = Eigen::VectorXd::Constant(1, clearance_sigma_rad);
+  return {name, ArmModel({DhLink{length, 0.0, 0.0, 0.0}}, Transform::Identity()), r};
+}
+
+// eps = 2 L |sin(zeta / 2)| > delta  <=>  |zeta| > 2 asin(delta / (2 L)).
+double oneJointPf(double length, double sigma, double delta) {
+  return 2.0 * normalSf(2.0 * std::asin(delta / (2.0 * length)) / sigma);
+}
+
+// Two one-joint arms in series (q = 0) and in parallel (q = 1), independent.
+VerificationSystem twoOneJointArms(double sigma_a, double sigma_b) {
+  VerificationSystem s;
+  s.delta = 10.0;
+  s.arms = {oneJointArm("A", 500.0, sigma_a), oneJointArm("B", 300.0, sigma_b)};
+  Eigen::VectorXd q0(1), q1(1);
+  q0 << 0.0;
+  q1 << 1.0;
+  s.components = {{"A", 0, q0}, {"B", 1, q0}, {"A'", 0, q1}, {"B'", 1, q1}};
+  s.series = {0, 1};
+  s.parallel = {2, 3};
+  s.pairs = {{0, 1}, {2, 3}};
+  return s;
+}
+
+const Figure& figureNamed(const std::vector<Figure>& figures, const std::string& name) {
+  for (const Figure& f : figures) {
+    if (f.name == name) return f;
+  }
+  throw std::runtime_error("no figure " + name);
+}
+
+TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
+  // beta = 2 asin(delta / 2L) / sigma = 5.0 and 5.5: Pf_A = 5.7e-7, Pf_B = 7.6e-8, parallel 4.4e-14.
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 5.0, sb = 2.0 * std::asin(10.0 / 600.0) / 5.5;
+  const VerificationSystem s = twoOneJointArms(sa, sb);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
+  RareEventOptions o;
+  o.seed = 3;
+  const std::vector<Figure> figures = figuresOf(s);
+  struct Case {
+    std::string figure;
+    double exact;
+  };
+  for (const Case& c :
+       {Case{"A", pa}, Case{"B'", pb}, Case{"series", pa + pb - pa * pb}, Case{"parallel", pa * pb}}) {
+    const FigureEstimate e = estimateFigure(s, figureNamed(figures, c.figure), forms, o);
+    EXPECT_NEAR(e.pf, c.exact, 3.0 * e.standard_error) << c.figure;
+    EXPECT_LE(e.cov, o.target_cov) << c.figure;
+    EXPECT_GT(e.ess, 100.0) << c.figure;
+    EXPECT_LE(e.ci_lower, c.exact) << c.figure;
+    EXPECT_GE(e.ci_upper, c.exact) << c.figure;
+  }
+}
+
+TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.5, sb = 2.0 * std::asin(10.0 / 600.0) / 4.0;
+  const VerificationSystem s = twoOneJointArms(sa, sb);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  RareEventOptions o;
+  o.estimator = "subset";
+  o.target_cov = 0.1;
+  o.seed = 8;
+  const double exact = oneJointPf(500.0, sa, 10.0) * oneJointPf(300.0, sb, 10.0);  // 4.3e-10
+  const std::vector<Figure> figures = figuresOf(s);
+  const FigureEstimate e = estimateFigure(s, figureNamed(figures, "parallel"), forms, o);
+  EXPECT_NEAR(e.pf, exact, 3.0 * e.standard_error);
+  EXPECT_LE(e.cov, 0.1);
+  EXPECT_TRUE(std::isnan(e.ess));
+}
+
+TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance) {
+  // A short link (L = 20 mm, delta = 10 mm): the exact threshold 2 asin(delta / 2L) / sigma is 1 %
+  // beyond the linearized delta / (L sigma), so the two indicators disagree on a thin shell.
+  const double length = 20.0, sigma = 0.5 / 3.0;
+  VerificationSystem s;
+  s.delta = 10.0;
+  s.arms = {oneJointArm("A", length, sigma)};
+  s.components = {{"A", 0, Eigen::VectorXd::Zero(1)}};
+  s.series = {0};
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  const SystemLimitState g(s, figureNamed(figures, "A"));
+  const std::optional<LinearControl> control = linearControl(g, forms);
+  ASSERT_TRUE(control.has_value());
+  // The control's mean is the linear-exact Pf: for one joint P(|L sigma u| > delta) = 2 Phi(-3).
+  EXPECT_NEAR(control->mean, 2.0 * normalSf(3.0), 1e-9 * control->mean);
+  ImportanceOptions o;
+  o.seed = 5;
+  o.max_samples = 400'000;
+  o.target_cov = 0.0;
+  o.use_control_variate = true;
+  // Crude sampling (no centres) with the control.
+  const ImportanceSummary r = runImportanceSampling(g, ImportanceProposal{}, &*control, o);
+  const double exact = oneJointPf(length, sigma, 10.0);
+  EXPECT_TRUE(r.control_used);
+  EXPECT_GE(r.control_discordant, 30u);
+  EXPECT_NEAR(r.pf, exact, 3.0 * r.standard_error);
+  EXPECT_GT(r.variance_reduction, 5.0);
+  EXPECT_NEAR(r.pf_plain, exact, 4.0 * r.standard_error_plain);
+}
+
+TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
+  // The paper's system with clearance_sigma 0.05 deg; the arm R1 (Pf ~ 4.4e-5) and the series system.
+  Scenario scenario = test::paperScenario();
+  scenario.robots.at("six-axis").random.sigma_clearance *= 0.1;
+  const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  SamplerOptions crude_options;
+  crude_options.samples = std::uint64_t{1} << 24;
+  crude_options.seed = 21;
+  const SamplerSummary crude = runSampler(s, crude_options);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  for (const std::string estimator : {"is", "subset"}) {
+    RareEventOptions o;
+    o.estimator = estimator;
+    o.seed = 4;
+    o.target_cov = estimator == "is" ? 0.02 : 0.08;
+    for (const auto& [name, reference] : {std::pair{std::string("R1"), crude.components[0].pf},
+                                          std::pair{std::string("series"), crude.series}}) {
+      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
+      const double combined = std::hypot(e.standard_error, reference.standard_error);
+      EXPECT_NEAR(e.pf, reference.p, 4.0 * combined) << estimator << " " << name;
+    }
+  }
+}
+
+TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.0;
+  const VerificationSystem s = twoOneJointArms(sa, sa);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  const Figure& figure = figureNamed(figures, "parallel");
+  RareEventOptions o;
+  o.seed = 9;
+  o.threads = 1;
+  const FigureEstimate one = estimateFigure(s, figure, forms, o);
+  for (int threads : {2, 16}) {
+    o.threads = threads;
+    const FigureEstimate other = estimateFigure(s, figure, forms, o);
+    EXPECT_EQ(other.pf, one.pf);
+    EXPECT_EQ(other.standard_error, one.standard_error);
+    EXPECT_EQ(other.evaluations, one.evaluations);
+  }
+}
+
+TEST(ImportanceSampling, BadInputIsAClearError) {
+  const VerificationSystem s = twoOneJointArms(0.01, 0.01);
+  const std::vector<Figure> figures = figuresOf(s);
+  const SystemLimitState g(s, figures[0]);
+  ImportanceProposal bad;
+  bad.defensive_weight = 0.5;
+  test::expectInputError([&] { runImportanceSampling(g, bad, nullptr, ImportanceOptions{}); },
+                         {"weights must sum to 1", "0.5"});
+  ImportanceOptions o;
+  o.target_cov = -1.0;
+  test::expectInputError([&] { runImportanceSampling(g, ImportanceProposal{}, nullptr, o); },
+                         {"target_cov", "-1"});
+  RareEventOptions r;
+  r.estimator = "magic";
+  EXPECT_NE(r.validationError().find("estimator"), std::string::npos);
+  EXPECT_NE(r.validationError().find("magic"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mmrel::mc

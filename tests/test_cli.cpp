@@ -264,3 +264,49 @@ TEST(Cli, GeneralSystemFromTheScenarioFile) {
   EXPECT_EQ(none.status, 1) << none.out;
   EXPECT_NE(none.out.find("no general system"), std::string::npos) << none.out;
 }
+
+TEST(Cli, RareEventEstimatorsReportEstimatorCovAndEss) {
+  const std::string scenario = std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json";
+  const Outcome o = run("run " + scenario + " --estimator is --threads 2 --json -", false);
+  ASSERT_EQ(o.status, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["run"]["estimator"], "is");
+  for (const auto& arm : j["arms"]) {
+    EXPECT_EQ(arm["mc"]["estimator"], "is");
+    EXPECT_LE(arm["mc"]["cov"].get<double>(), 0.02);
+    EXPECT_GT(arm["mc"]["ess"].get<double>(), 100.0);
+    EXPECT_TRUE(arm["verdict"]["linear_exact"].is_string());
+    EXPECT_TRUE(arm["verdict"]["form_multi"].is_string());
+    EXPECT_GT(arm["form"]["pf_multi"].get<double>(), arm["form"]["pf_single"].get<double>());
+    EXPECT_GE(arm["form"]["design_points"].size(), 2u);
+  }
+  const nlohmann::json& parallel = j["parallel"]["mc"];
+  EXPECT_LT(parallel["pf"].get<double>(), 1e-8);
+  EXPECT_LE(parallel["cov"].get<double>(), 0.02);
+  // The verdicts never say inside unless the estimate's interval lies in the analytic one.
+  const double lower = parallel["ci"][0], upper = parallel["ci"][1];
+  for (const auto& [method, verdict] : j["parallel"]["verdict"].items()) {
+    if (verdict != "inside" || method == "first_order") continue;
+    EXPECT_LE(j["parallel"][method][0].get<double>(), lower) << method;
+    EXPECT_GE(j["parallel"][method][1].get<double>(), upper) << method;
+  }
+  const Outcome subset = run("run " + scenario + " --estimator subset --target-cov 0.3 --json -", false);
+  ASSERT_EQ(subset.status, 0) << subset.out;
+  const nlohmann::json k = nlohmann::json::parse(subset.out);
+  EXPECT_EQ(k["parallel"]["mc"]["estimator"], "subset");
+  EXPECT_LE(k["parallel"]["mc"]["cov"].get<double>(), 0.3);
+  EXPECT_TRUE(k["parallel"]["mc"]["ess"].is_null());
+}
+
+TEST(Cli, AutoPicksCrudeOrImportanceSamplingByTheSmallestProbability) {
+  const Outcome crude = run("run --samples 65536 --json -", false);
+  ASSERT_EQ(crude.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(crude.out)["run"]["estimator"], "crude");
+  const Outcome is =
+      run(std::string("run ") + MMREL_SOURCE_DIR + "/examples/clearance-0.05.json --target-cov 0.1 --json -",
+          false);
+  ASSERT_EQ(is.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(is.out)["run"]["estimator"], "is");
+  EXPECT_EQ(run("run --estimator magic").status, 2);
+  EXPECT_EQ(run("run --target-cov -1").status, 2);
+}

@@ -116,13 +116,15 @@ int runCommand(const RunOptions& run) {
   std::vector<mc::FigureEstimate> estimates;
   mc::RareEventOptions rare;
   double rare_seconds = 0.0;
-  if (!run.analytic_only && estimator != "crude") {
+  // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
+  const bool rare_path = estimator != "crude" || run.control_variate;
+  if (!run.analytic_only && rare_path) {
     rare.estimator = estimator;
     rare.seed = run.sampler.seed;
     rare.threads = run.sampler.threads;
     rare.confidence = run.sampler.confidence;
     rare.control_variate = run.control_variate;
-    rare.target_cov = run.target_cov.value_or(estimator == "is" ? 0.02 : 0.05);
+    rare.target_cov = run.target_cov.value_or(estimator == "subset" ? 0.05 : 0.02);
     if (run.samples_given) rare.max_samples = run.sampler.samples;
     const std::string rare_invalid = rare.validationError();
     if (!rare_invalid.empty()) throw InputError("--" + rare_invalid);
@@ -136,7 +138,7 @@ int runCommand(const RunOptions& run) {
     rare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     printRareEvent(out, reliability, system, forms, estimates, rare, rare_seconds);
   }
-  if (!run.analytic_only && estimator == "crude") {
+  if (!run.analytic_only && !rare_path) {
     mc::SamplerOptions options = run.sampler;
     ProgressBar bar(!run.quiet);
     if (bar.enabled()) options.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };

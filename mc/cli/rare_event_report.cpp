@@ -149,7 +149,9 @@ void addFormJson(json& report, const mc::VerificationSystem& system,
     const FormResult& form = forms[c].form.form;
     json points = json::array();
     for (const DesignPoint& p : form.design_points) {
+      std::vector<double> alpha(p.alpha.data(), p.alpha.data() + p.alpha.size());
       points.push_back({{"beta", p.beta},
+                        {"alpha", alpha},
                         {"local_minimum", p.local_minimum},
                         {"pf_form", p.pf_form},
                         {"sorm_breitung", finiteOrNull(p.sorm.breitung)},
@@ -228,14 +230,15 @@ void printRareEvent(std::ostream& out, const SystemReliability& analytic,
                     const mc::VerificationSystem& system, const std::vector<mc::ComponentFormAnalysis>& forms,
                     const std::vector<mc::FigureEstimate>& estimates, const mc::RareEventOptions& options,
                     double seconds) {
-  const std::string name = options.estimator == "is"
-                               ? "importance sampling at the design points"
+  const std::string name = options.estimator == "is" ? "importance sampling at the design points"
+                           : options.estimator == "crude"
+                               ? "crude Monte Carlo on the scalar path"
                                : "subset simulation (Au-Beck, conditional-normal moves)";
   out << "\nRare-event verification: " << name << ", target CoV " << options.target_cov << ", seed "
       << options.seed << ", " << fixed(seconds, 2) << " s\n";
   out << "  exact nonlinear forward kinematics; CI: " << fixed(options.confidence * 100, 0)
-      << (options.estimator == "is"
-              ? "% normal interval of the IS estimate"
+      << (options.estimator != "subset"
+              ? "% normal interval of the estimate"
               : "% interval p (1 +- z cov), cov = Au-Beck's bound with correlated levels")
       << "\n";
   char line[400];

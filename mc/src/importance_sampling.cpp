@@ -248,7 +248,8 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     r.variance_reduction = e.var_cv > 0.0 ? e.var_plain / e.var_cv : 1.0;
   }
   r.control_discordant = total_sums.discordant;
-  const bool cv = options.use_control_variate && r.has_control && total_sums.discordant >= kMinDiscordantSamples;
+  const bool cv =
+      options.use_control_variate && r.has_control && total_sums.discordant >= kMinDiscordantSamples;
   r.control_used = cv;
   r.pf = cv ? r.pf_control : r.pf_plain;
   r.standard_error = cv ? r.standard_error_control : r.standard_error_plain;

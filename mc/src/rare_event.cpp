@@ -152,8 +152,8 @@ double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormA
 }
 
 std::string RareEventOptions::validationError() const {
-  if (estimator != "is" && estimator != "subset")
-    return "estimator: must be \"is\" or \"subset\", got \"" + estimator + "\"";
+  if (estimator != "is" && estimator != "subset" && estimator != "crude")
+    return "estimator: must be \"is\", \"subset\" or \"crude\", got \"" + estimator + "\"";
   if (!std::isfinite(target_cov) || target_cov < 0.0)
     return "target_cov: must be >= 0 (0: off), got " + formatValue(target_cov);
   if (max_samples < 100) return "max_samples: must be >= 100, got " + std::to_string(max_samples);
@@ -177,8 +177,10 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   e.estimator = options.estimator;
   e.first_order_pf = firstOrderEstimate(figure, forms);
   const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
-  if (options.estimator == "is") {
-    const ImportanceProposal proposal = designPointProposal(g, forms);
+  if (options.estimator == "is" || options.estimator == "crude") {
+    // "crude": the same estimator with no centres (every weight 1), for the control variate.
+    const ImportanceProposal proposal =
+        options.estimator == "is" ? designPointProposal(g, forms) : ImportanceProposal{};
     const std::optional<LinearControl> control = linearControl(g, forms);
     ImportanceOptions o;
     o.max_samples = options.max_samples;

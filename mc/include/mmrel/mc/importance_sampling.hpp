@@ -66,8 +66,8 @@ struct ImportanceSummary {
   double pf_plain = 0.0, standard_error_plain = 0.0;  ///< without the control variate
   bool has_control = false;
   double pf_control = 0.0, standard_error_control = 0.0;
-  double control_coefficient = 0.0;       ///< b
-  double variance_reduction = 1.0;        ///< Var(plain) / Var(control variate)
+  double control_coefficient = 0.0;  ///< b
+  double variance_reduction = 1.0;   ///< Var(plain) / Var(control variate)
   /// Samples where the exact and the linearized failure disagree; the control-variate estimate is the
   /// headline only with use_control_variate and at least 30 of them (its variance comes from them).
   std::uint64_t control_discordant = 0;

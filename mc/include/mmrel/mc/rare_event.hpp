@@ -47,7 +47,9 @@ std::optional<LinearControl> linearControl(const SystemLimitState& limit_state,
                                            const std::vector<ComponentFormAnalysis>& forms);
 
 struct RareEventOptions {
-  std::string estimator = "is";  ///< "is" or "subset"
+  /// "is", "subset", or "crude" (scalar crude sampling, for its control variate; the batched kernel is
+  /// runSampler's)
+  std::string estimator = "is";
   double target_cov = 0.02;
   std::uint64_t max_samples = 4'000'000;  ///< per figure: IS samples, or subset samples per level
   std::uint64_t seed = 1;

@@ -10,38 +10,18 @@
 #include "mmrel/mc/importance_sampling.hpp"
 #include "mmrel/mc/rare_event.hpp"
 #include "mmrel/mc/sampler.hpp"
+#include "one_joint_arm.hpp"
 #include "paper_fixture.hpp"
 #include "test_support.hpp"
 
 namespace mmrel::mc {
 namespace {
 
-SampledArm oneJointArm(const std::string& name, double length, double clearance_sigma_rad) {
-  RandomModel r;
-  r.sigma_a = Eigen::VectorXd::Zero(1);
-  r.sigma_d = Eigen::VectorXd::Zero(1);
-  r.sigma_clearance = Eigen::VectorXd::Constant(1, clearance_sigma_rad);
-  return {name, ArmModel({DhLink{length, 0.0, 0.0, 0.0}}, Transform::Identity()), r};
-}
+using mmrel::test::oneJointArm;
+using mmrel::test::oneJointPf;
 
-// eps = 2 L |sin(zeta / 2)| > delta  <=>  |zeta| > 2 asin(delta / (2 L)).
-double oneJointPf(double length, double sigma, double delta) {
-  return 2.0 * normalSf(2.0 * std::asin(delta / (2.0 * length)) / sigma);
-}
-
-// Two one-joint arms in series (q = 0) and in parallel (q = 1), independent.
 VerificationSystem twoOneJointArms(double sigma_a, double sigma_b) {
-  VerificationSystem s;
-  s.delta = 10.0;
-  s.arms = {oneJointArm("A", 500.0, sigma_a), oneJointArm("B", 300.0, sigma_b)};
-  Eigen::VectorXd q0(1), q1(1);
-  q0 << 0.0;
-  q1 << 1.0;
-  s.components = {{"A", 0, q0}, {"B", 1, q0}, {"A'", 0, q1}, {"B'", 1, q1}};
-  s.series = {0, 1};
-  s.parallel = {2, 3};
-  s.pairs = {{0, 1}, {2, 3}};
-  return s;
+  return mmrel::test::twoOneJointArms(sigma_a, sigma_b);
 }
 
 const Figure& figureNamed(const std::vector<Figure>& figures, const std::string& name) {

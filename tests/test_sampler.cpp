@@ -10,26 +10,14 @@
 #include "mmrel/core/normal.hpp"
 #include "mmrel/mc/sampler.hpp"
 #include "mmrel/mc/scalar_reference.hpp"
+#include "one_joint_arm.hpp"
 #include "paper_fixture.hpp"
 
 namespace mmrel::mc {
 namespace {
 
-// A one-joint arm: a link of length L rotating about z with clearance sigma (and optionally a
-// random length). Its error has closed forms.
-SampledArm oneJointArm(const std::string& name, double length, double clearance_sigma_rad,
-                       double sigma_a = 0.0) {
-  RandomModel r;
-  r.sigma_a = Eigen::VectorXd::Constant(1, sigma_a);
-  r.sigma_d = Eigen::VectorXd::Zero(1);
-  r.sigma_clearance = Eigen::VectorXd::Constant(1, clearance_sigma_rad);
-  return {name, ArmModel({DhLink{length, 0.0, 0.0, 0.0}}, Transform::Identity()), r};
-}
-
-// eps = 2 L |sin(zeta / 2)| > delta  <=>  |zeta| > 2 asin(delta / (2 L)).
-double oneJointPf(double length, double sigma, double delta) {
-  return 2.0 * normalCdf(-2.0 * std::asin(delta / (2.0 * length)) / sigma);
-}
+using mmrel::test::oneJointArm;
+using mmrel::test::oneJointPf;
 
 void expectWithin4Se(const ProportionEstimate& e, double exact, const std::string& what) {
   const double se = std::sqrt(exact * (1.0 - exact) / static_cast<double>(e.samples));
@@ -37,19 +25,7 @@ void expectWithin4Se(const ProportionEstimate& e, double exact, const std::strin
 }
 
 VerificationSystem twoIndependentOneJointArms(double coupling = 0.0) {
-  VerificationSystem s;
-  s.delta = 10.0;
-  s.input_coupling = coupling;
-  s.arms = {oneJointArm("A", 500.0, 0.02), oneJointArm("B", 300.0, 0.03)};
-  Eigen::VectorXd q0(1), q1(1);
-  q0 << 0.0;
-  q1 << 1.0;
-  // Series at q = 0, parallel at q = 1: a one-joint arm's Pf does not depend on q.
-  s.components = {{"A", 0, q0}, {"B", 1, q0}, {"A'", 0, q1}, {"B'", 1, q1}};
-  s.series = {0, 1};
-  s.parallel = {2, 3};
-  s.pairs = {{0, 1}, {2, 3}};
-  return s;
+  return mmrel::test::twoOneJointArms(0.02, 0.03, coupling);
 }
 
 TEST(Sampler, OneJointArmMatchesTheClosedForm) {

@@ -126,12 +126,26 @@ int runCommand(const RunOptions& run) {
     rare.control_variate = run.control_variate;
     rare.target_cov = run.target_cov.value_or(estimator == "subset" ? 0.05 : 0.02);
     if (run.samples_given) rare.max_samples = run.sampler.samples;
-    const std::string rare_invalid = rare.validationError();
-    if (!rare_invalid.empty()) throw InputError("--" + rare_invalid);
-    if (run.estimator == "auto") {
+    if (rare.max_samples < 100) {
+      throw InputError("--samples: must be >= 100 with --estimator " + estimator + ", got " +
+                       std::to_string(rare.max_samples));
+    }
+    const std::string rare_invalid = rare.validationError();  // the rest map to CLI names one to one
+    if (!rare_invalid.empty()) {
+      std::string message = "--" + rare_invalid;
+      const auto underscore = message.find('_');
+      if (underscore != std::string::npos && underscore < message.find(':')) message[underscore] = '-';
+      throw InputError(message);
+    }
+    if (run.estimator == "auto" && estimator != "crude") {
       out << "\nestimator auto: the smallest first-order probability to verify is " << scientific(smallest)
           << " < " << scientific(mc::kCrudeFloorProbability) << ", so " << estimator << "\n";
     }
+    if (run.sampler.target_rel_halfwidth > 0.0 || !run.sampler.target_quantity.empty())
+      out << "note: --target-rel-halfwidth and --target apply to the batched crude sampler only; here "
+             "--target-cov stops each figure\n";
+    if (run.control_variate && estimator == "subset")
+      out << "note: --control-variate does not apply to subset\n";
     const auto started = std::chrono::steady_clock::now();
     for (const mc::Figure& f : mc::figuresOf(system))
       estimates.push_back(mc::estimateFigure(system, f, forms, rare));

@@ -62,6 +62,7 @@ std::vector<std::pair<std::string, Interval>> analyticValues(
 // The estimate's interval against an analytic one; for a point, inside when the interval contains it.
 mc::Verdict verdictOf(const mc::FigureEstimate& e, const Interval& analytic) {
   const Interval ci{e.ci_lower, e.ci_upper};
+  if (!e.interval_reliable) return mc::Verdict::kUndecided;
   if (!std::isfinite(analytic.lower) || !std::isfinite(analytic.upper)) return mc::Verdict::kUndecided;
   if (analytic.lower == analytic.upper)
     return ci.contains(analytic.lower) ? mc::Verdict::kInside : mc::Verdict::kOutside;
@@ -84,7 +85,8 @@ json estimateJson(const mc::FigureEstimate& e, double confidence) {
             {"evaluations", e.evaluations},
             {"seconds", e.seconds},
             {"stop_reason", e.stop_reason},
-            {"first_order_pf", e.first_order_pf}};
+            {"first_order_pf", e.first_order_pf},
+            {"interval_reliable", e.interval_reliable}};
   if (e.importance) {
     const mc::ImportanceSummary& s = *e.importance;
     j["samples"] = s.samples;

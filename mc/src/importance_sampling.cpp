@@ -7,7 +7,7 @@
 #include <thread>
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <boost/math/distributions/normal.hpp>
@@ -111,21 +111,30 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   const auto started = std::chrono::steady_clock::now();
   const int n = g.dimension();
   const std::size_t nc = g.figure().components.size();
-  const CounterStream stream(options.seed, static_cast<std::uint64_t>(n) + 1);
+  // Dimension 0 picks the mixture component, 1..n feed Box-Muller pairs; an odd n needs one spare
+  // dimension so that the last pair does not read the next sample's dimension 0.
+  const CounterStream stream(options.seed,
+                             static_cast<std::uint64_t>(n) + 1 + static_cast<std::uint64_t>(n & 1));
   // Cumulative mixture weights and the centres' log normalizers -|mu|^2 / 2.
-  std::vector<double> cumulative, half_norm;
+  // log w_m - |mu_m|^2 / 2 of each centre, and the range of coordinates where its mean is non-zero
+  // (the blocks of its cut set), over which alone the dot product mu_m . u runs.
+  std::vector<double> cumulative, log_offset;
+  std::vector<std::pair<int, int>> support;
   double running = proposal.defensive_weight;
   for (const MixtureCentre& m : proposal.centres) {
     running += m.weight;
     cumulative.push_back(running);
-    half_norm.push_back(-0.5 * m.mean.squaredNorm());
+    log_offset.push_back(std::log(m.weight) - 0.5 * m.mean.squaredNorm());
+    int first = 0, last = n;
+    while (first < n && m.mean[first] == 0.0) ++first;
+    while (last > first && m.mean[last - 1] == 0.0) --last;
+    support.emplace_back(first, last);
   }
   int max_block = 0;
   for (const auto& b : g.blocks()) max_block = std::max(max_block, b.size);
 
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = options.threads > 0 ? options.threads : hardware;
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   tbb::task_arena arena(threads);
   tbb::enumerable_thread_specific<Scratch> scratch([&] {
     Scratch s;
@@ -164,8 +173,9 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
         for (std::size_t m = 0; m < proposal.centres.size(); ++m) {
           const Eigen::VectorXd& mean = proposal.centres[m].mean;
           double dot = 0.0;
-          for (int d = 0; d < n; ++d) dot += mean[d] * s.u[static_cast<std::size_t>(d)];
-          s.log_terms[t] = std::log(proposal.centres[m].weight) + dot + half_norm[m];
+          for (int d = support[m].first; d < support[m].second; ++d)
+            dot += mean[d] * s.u[static_cast<std::size_t>(d)];
+          s.log_terms[t] = log_offset[m] + dot;
           largest = std::max(largest, s.log_terms[t++]);
         }
         double sum = 0.0;
@@ -208,7 +218,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   ImportanceSummary r;
   r.options = options;
   r.threads_given = options.threads;
-  r.threads_used = threads;
+  r.threads_used = std::min(arena.max_concurrency(), tbb::info::default_concurrency());
   const std::uint64_t blocks = (options.max_samples + options.block_size - 1) / options.block_size;
   BlockSums total_sums;
   r.stop_reason = "max_samples";

@@ -84,24 +84,40 @@ ImportanceProposal designPointProposal(const SystemLimitState& g,
     for (int position : cut)
       choices.push_back(centresOf(formOf(g, forms, static_cast<std::size_t>(position))));
     if (std::any_of(choices.begin(), choices.end(), [](const auto& c) { return c.empty(); })) continue;
-    // Every combination of one point per member (an odometer over the choices).
-    std::vector<std::size_t> pick(cut.size(), 0);
-    while (true) {
-      MixtureCentre centre{Eigen::VectorXd::Zero(g.dimension()), 1.0};
+    // The heaviest combinations of one point per member, by a beam over the members: at most
+    // max_centres partial products are kept at each step, so the count stays bounded for any cut set.
+    struct Partial {
+      double weight;
+      std::vector<std::size_t> pick;
+    };
+    std::vector<Partial> beam{{1.0, {}}};
+    for (std::size_t k = 0; k < cut.size(); ++k) {
+      std::vector<Partial> next;
+      for (const Partial& partial : beam) {
+        for (std::size_t c = 0; c < choices[k].size(); ++c) {
+          Partial extended = partial;
+          extended.weight *= choices[k][c].weight;
+          extended.pick.push_back(c);
+          next.push_back(std::move(extended));
+        }
+      }
+      std::stable_sort(next.begin(), next.end(),
+                       [](const Partial& a, const Partial& b) { return a.weight > b.weight; });
+      if (next.size() > max_centres) next.resize(max_centres);
+      beam = std::move(next);
+    }
+    for (const Partial& partial : beam) {
+      MixtureCentre centre{Eigen::VectorXd::Zero(g.dimension()), partial.weight};
       for (std::size_t k = 0; k < cut.size(); ++k) {
-        const CentrePoint& p = choices[k][pick[k]];
+        const CentrePoint& p = choices[k][partial.pick[k]];
         const auto& block =
             g.blocks()[static_cast<std::size_t>(g.componentBlock()[static_cast<std::size_t>(cut[k])])];
         centre.mean.segment(block.offset, block.size) += own * p.u;
         for (int j = 0; j < block.size && g.sharedSize() > 0; ++j)
           centre.mean[g.sharedOffset() + block.shared_position[static_cast<std::size_t>(j)]] +=
               common * p.u[j];
-        centre.weight *= p.weight;
       }
       centres.push_back(std::move(centre));
-      std::size_t k = 0;
-      while (k < cut.size() && ++pick[k] == choices[k].size()) pick[k++] = 0;
-      if (k == cut.size()) break;
     }
   }
   std::stable_sort(centres.begin(), centres.end(),
@@ -128,6 +144,16 @@ std::optional<LinearControl> linearControl(const SystemLimitState& g,
   const bool singletons = std::all_of(control.cut_sets.begin(), control.cut_sets.end(),
                                       [](const std::vector<int>& c) { return c.size() == 1; });
   if (g.coupling() > 0.0 && !singletons) return std::nullopt;  // E[C] not known in closed form
+  // The product of the members' Pf is E[prod] only for members on distinct (independent) arms.
+  for (const std::vector<int>& cut : control.cut_sets) {
+    for (std::size_t a = 0; a < cut.size(); ++a) {
+      for (std::size_t b = a + 1; b < cut.size(); ++b) {
+        if (g.componentBlock()[static_cast<std::size_t>(cut[a])] ==
+            g.componentBlock()[static_cast<std::size_t>(cut[b])])
+          return std::nullopt;
+      }
+    }
+  }
   for (std::size_t i = 0; i < g.figure().components.size(); ++i)
     control.scaled_jacobians.push_back(formOf(g, forms, i).scaled_jacobian);
   control.mean = 0.0;
@@ -200,12 +226,14 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
     e.seconds = s.seconds;
     e.stop_reason = s.stop_reason;
     e.importance = s;
+    e.interval_reliable = s.failures >= kMinFailuresForVerdict && s.pf > 0.0 && s.standard_error > 0.0 &&
+                          std::isfinite(s.standard_error);
     return e;
   }
   // Subset simulation: a first run at subset_initial_samples per level; if its CoV misses the target,
   // one more run sized by CoV ~ 1 / sqrt(N) (its result alone is reported, not a mix of both).
   SubsetOptions o;
-  o.samples_per_level = options.subset_initial_samples;
+  o.samples_per_level = std::min(options.subset_initial_samples, options.max_samples / 10 * 10);
   o.seed = options.seed;
   o.threads = options.threads;
   SubsetSummary s = runSubsetSimulation(g, o);
@@ -227,8 +255,9 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   e.cov = s.cov_upper;
   e.standard_error = s.pf * s.cov_upper;
   e.ess = std::numeric_limits<double>::quiet_NaN();
-  e.ci_lower = std::max(0.0, s.pf * (1.0 - z * s.cov_upper));
-  e.ci_upper = std::min(1.0, s.pf * (1.0 + z * s.cov_upper));
+  e.interval_reliable = s.pf > 0.0 && std::isfinite(s.cov_upper) && s.cov_upper > 0.0;
+  e.ci_lower = e.interval_reliable ? std::max(0.0, s.pf * (1.0 - z * s.cov_upper)) : 0.0;
+  e.ci_upper = e.interval_reliable ? std::min(1.0, s.pf * (1.0 + z * s.cov_upper)) : 1.0;
   e.evaluations = evaluations;
   e.seconds = seconds;
   e.stop_reason = s.stop_reason;

@@ -11,6 +11,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -295,7 +296,8 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
   summary.pf = pf;
   summary.cov = std::sqrt(sum_delta_squared);
   summary.cov_upper = sum_delta;
-  summary.threads_used = std::min<int>(static_cast<int>(scratch.size()), std::max(1, threads));
+  // The arena's size capped by the machine's, not the workers that happened to run: reproducible.
+  summary.threads_used = std::min(arena.max_concurrency(), tbb::info::default_concurrency());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -72,7 +72,13 @@ struct FigureEstimate {
   std::optional<ImportanceSummary> importance;
   std::optional<SubsetSummary> subset;
   double first_order_pf = 0.0;  ///< the analytic first-order estimate that `auto` looks at
+  /// Whether the interval can carry a verdict: false with no failure, a zero or non-finite standard
+  /// error, or (IS) fewer than kMinFailuresForVerdict samples in the failure domain, where the normal
+  /// interval of a handful of weighted failures understates the error. Verdicts are then `undecided`.
+  bool interval_reliable = false;
 };
+
+inline constexpr std::uint64_t kMinFailuresForVerdict = 30;
 
 /// The first-order estimate of a figure: sum over minimal cut sets of the product of the members'
 /// linear-exact Pf (exact for the linearized model with independent arms).

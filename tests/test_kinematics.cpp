@@ -37,6 +37,25 @@ TEST(Kinematics, ForwardKinematicsIsTheProductOfEq1) {
   }
 }
 
+TEST(Kinematics, ToolPointRecursionEqualsForwardKinematics) {
+  const ArmModel model = paperArm();
+  ArmData data(model);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal;
+  ArmDeviation deviation{Eigen::VectorXd(6), Eigen::VectorXd(6), Eigen::VectorXd(6)};
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(rng, 6);
+    for (int i = 0; i < 6; ++i) {
+      deviation.delta_a[i] = normal(rng);
+      deviation.delta_d[i] = normal(rng);
+      deviation.clearance[i] = 0.01 * normal(rng);
+    }
+    forwardKinematics(model, data, q, &deviation);
+    EXPECT_LT((toolPoint(model, q, &deviation) - data.tool_pose.translation()).norm(), 1e-10);
+    EXPECT_LT((toolPoint(model, q) - toolPose(model, q).translation()).norm(), 1e-10);
+  }
+}
+
 TEST(Kinematics, LeaderPoseOfSection43) {
   // REPRODUCTION.md: FK of theta_R1 gives [371.36, 30.88, 511.38, 172.85, -78.55, 11.75] (the paper's
   // printed x = 168.95 is a typo, so x is checked against the recomputed value).

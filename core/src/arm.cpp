@@ -33,6 +33,10 @@ ArmModel::ArmModel(std::vector<DhLink> links, const Transform& tool) : links_(st
     }
   }
   if (!tool_.matrix().allFinite()) throw InputError("tool: the tool transform must be finite");
+  for (const DhLink& l : links_) {
+    cos_alpha_.push_back(std::cos(l.alpha));
+    sin_alpha_.push_back(std::sin(l.alpha));
+  }
 }
 
 ArmData::ArmData(const ArmModel& model)
@@ -57,6 +61,31 @@ void forwardKinematics(const ArmModel& model, ArmData& data, const Eigen::Ref<co
         data.frames[static_cast<std::size_t>(i)] * dhTransform(theta, d, a, l.alpha);
   }
   data.tool_pose = data.frames.back() * model.tool();
+}
+
+Eigen::Vector3d toolPoint(const ArmModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const ArmDeviation* deviation) {
+  const int n = model.dof();
+  if (q.size() != n) {
+    throw InputError("q: expected " + std::to_string(n) + " joint angles, got " + std::to_string(q.size()));
+  }
+  Eigen::Vector3d p = model.tool().translation();
+  for (int i = n - 1; i >= 0; --i) {
+    const DhLink& l = model.link(i);
+    double theta = q[i] + l.offset, d = l.d, a = l.a;
+    if (deviation != nullptr) {
+      a += deviation->delta_a[i];
+      d += deviation->delta_d[i];
+      theta += deviation->clearance[i];
+    }
+    // Rx(alpha) p + a x
+    const double ca = model.cosAlpha(i), sa = model.sinAlpha(i);
+    const double x = p.x() + a, y = ca * p.y() - sa * p.z(), z = sa * p.y() + ca * p.z();
+    // Rz(theta) (...) + d z
+    const double ct = std::cos(theta), st = std::sin(theta);
+    p = Eigen::Vector3d(ct * x - st * y, st * x + ct * y, z + d);
+  }
+  return p;
 }
 
 Transform toolPose(const ArmModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {

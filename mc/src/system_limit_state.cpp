@@ -17,7 +17,6 @@ SystemStructure cutSetsOf(int n, std::vector<std::vector<int>> sets) {
 struct Workspace final : LimitStateWorkspace {
   std::vector<Eigen::VectorXd> arm_u;  ///< per block, the standardized active inputs
   std::vector<ArmDeviation> deviation;
-  std::vector<ArmData> data;  ///< per figure component
   std::vector<double> g;
 };
 
@@ -88,9 +87,7 @@ SystemLimitState::SystemLimitState(const VerificationSystem& system, const Figur
     }
     component_block_.push_back(static_cast<int>(found - blocks_.begin()));
     const Component& component = system.components[static_cast<std::size_t>(c)];
-    ArmData data(system.arms[static_cast<std::size_t>(arm)].model);
-    forwardKinematics(system.arms[static_cast<std::size_t>(arm)].model, data, component.q);
-    nominal_.push_back(data.tool_pose.translation());
+    nominal_.push_back(toolPoint(system.arms[static_cast<std::size_t>(arm)].model, component.q));
   }
   if (coupling_ > 0.0) {
     std::sort(shared_inputs.begin(), shared_inputs.end());
@@ -113,10 +110,6 @@ std::unique_ptr<LimitStateWorkspace> SystemLimitState::makeWorkspace() const {
     w->arm_u.emplace_back(Eigen::VectorXd::Zero(b.size));
     w->deviation.push_back(
         {Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof)});
-  }
-  for (int c : figure_.components) {
-    const int arm = system_->components[static_cast<std::size_t>(c)].arm;
-    w->data.emplace_back(system_->arms[static_cast<std::size_t>(arm)].model);
   }
   w->g.assign(figure_.components.size(), 0.0);
   return w;
@@ -146,9 +139,9 @@ void SystemLimitState::componentValues(std::span<const double> u, LimitStateWork
   for (std::size_t i = 0; i < figure_.components.size(); ++i) {
     const Component& component = system_->components[static_cast<std::size_t>(figure_.components[i])];
     const ArmModel& model = system_->arms[static_cast<std::size_t>(component.arm)].model;
-    forwardKinematics(model, w.data[i], component.q,
-                      &w.deviation[static_cast<std::size_t>(component_block_[i])]);
-    g[i] = system_->delta - (w.data[i].tool_pose.translation() - nominal_[i]).norm();
+    const Eigen::Vector3d p =
+        toolPoint(model, component.q, &w.deviation[static_cast<std::size_t>(component_block_[i])]);
+    g[i] = system_->delta - (p - nominal_[i]).norm();
   }
 }
 

@@ -38,10 +38,14 @@ class ArmModel {
   const Transform& tool() const { return tool_; }
   /// The number of random inputs of the arm: a, d and a clearance per joint (3 n).
   int randomInputCount() const { return 3 * dof(); }
+  /// cos and sin of the twist alpha_i, computed once.
+  double cosAlpha(int i) const { return cos_alpha_[static_cast<std::size_t>(i)]; }
+  double sinAlpha(int i) const { return sin_alpha_[static_cast<std::size_t>(i)]; }
 
  private:
   std::vector<DhLink> links_;
   Transform tool_;
+  std::vector<double> cos_alpha_, sin_alpha_;
 };
 
 /// Workspace of one arm: frames of the last forward-kinematics call. Allocated once per model;
@@ -59,6 +63,11 @@ struct ArmData {
 void forwardKinematics(const ArmModel& model, ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const ArmDeviation* deviation = nullptr);
 
+/// The tool point's position only (Eq. 2 applied to the tool origin), by the backward recursion
+/// p <- Rz(theta_i) (Rx(alpha_i) p + a_i x) + d_i z from the tool point in the flange frame: no frames,
+/// no allocation, about 3x cheaper than forwardKinematics. For the rare-event estimators' hot path.
+Eigen::Vector3d toolPoint(const ArmModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const ArmDeviation* deviation = nullptr);
 /// Convenience: the tool pose for joint angles q (allocates a workspace; not for hot loops).
 Transform toolPose(const ArmModel& model, const Eigen::Ref<const Eigen::VectorXd>& q);
 

@@ -186,6 +186,10 @@ TEST(Cli, RunJsonHasTheMonteCarloKeys) {
   EXPECT_TRUE(j["pairs"][0]["mc"].contains("rho_implied"));
   EXPECT_TRUE(j["series"]["mc"]["p"].is_number());
   EXPECT_EQ(j["series"]["mc"]["ci"].size(), 2u);
+  EXPECT_EQ(j["series"]["mc"]["estimator"], "crude");
+  EXPECT_NEAR(j["series"]["mc"]["cov"].get<double>(),
+              j["series"]["mc"]["standard_error"].get<double>() / j["series"]["mc"]["p"].get<double>(),
+              1e-15);
   for (const char* s : {"wide", "narrow", "narrow_best_order", "kounias", "hunter", "lp"}) {
     const std::string v = j["series"]["verdict"][s];
     EXPECT_TRUE(v == "inside" || v == "outside" || v == "undecided") << v;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "output.hpp"
 #include "reliability_report.hpp"
@@ -22,7 +23,11 @@ mc::Verdict pointVerdict(double analytic, const Interval& ci) {
 }
 
 json estimateJson(const mc::ProportionEstimate& e) {
-  return {{"p", e.p},
+  const double cov = e.p > 0.0 ? e.standard_error / e.p : std::numeric_limits<double>::infinity();
+  return {{"estimator", "crude"},
+          {"cov", std::isfinite(cov) ? nlohmann::json(cov) : nlohmann::json(nullptr)},
+          {"ess", e.samples},
+          {"p", e.p},
           {"pf", e.p},
           {"failures", e.failures},
           {"samples", e.samples},

@@ -42,6 +42,26 @@ ArmModel::ArmModel(std::vector<DhLink> links, const Transform& tool) : links_(st
 ArmData::ArmData(const ArmModel& model)
     : frames(static_cast<std::size_t>(model.dof()) + 1, Transform::Identity()) {}
 
+namespace {
+
+// theta_i = q_i + offset_i (+ clearance), d_i and a_i (+ deviations) of joint i (Eq. 1, Eq. 3).
+struct JointParameters {
+  double theta, d, a;
+};
+JointParameters jointParameters(const ArmModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const ArmDeviation* deviation, int i) {
+  const DhLink& l = model.link(i);
+  JointParameters j{q[i] + l.offset, l.d, l.a};
+  if (deviation != nullptr) {
+    j.a += deviation->delta_a[i];
+    j.d += deviation->delta_d[i];
+    j.theta += deviation->clearance[i];
+  }
+  return j;
+}
+
+}  // namespace
+
 void forwardKinematics(const ArmModel& model, ArmData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const ArmDeviation* deviation) {
   const int n = model.dof();
@@ -51,12 +71,8 @@ void forwardKinematics(const ArmModel& model, ArmData& data, const Eigen::Ref<co
   data.frames[0] = Transform::Identity();
   for (int i = 0; i < n; ++i) {
     const DhLink& l = model.link(i);
-    double theta = q[i] + l.offset, d = l.d, a = l.a;
-    if (deviation != nullptr) {
-      a += deviation->delta_a[i];
-      d += deviation->delta_d[i];
-      theta += deviation->clearance[i];
-    }
+    const JointParameters j = jointParameters(model, q, deviation, i);
+    const double theta = j.theta, d = j.d, a = j.a;
     data.frames[static_cast<std::size_t>(i) + 1] =
         data.frames[static_cast<std::size_t>(i)] * dhTransform(theta, d, a, l.alpha);
   }
@@ -71,13 +87,8 @@ Eigen::Vector3d toolPoint(const ArmModel& model, const Eigen::Ref<const Eigen::V
   }
   Eigen::Vector3d p = model.tool().translation();
   for (int i = n - 1; i >= 0; --i) {
-    const DhLink& l = model.link(i);
-    double theta = q[i] + l.offset, d = l.d, a = l.a;
-    if (deviation != nullptr) {
-      a += deviation->delta_a[i];
-      d += deviation->delta_d[i];
-      theta += deviation->clearance[i];
-    }
+    const JointParameters j = jointParameters(model, q, deviation, i);
+    const double theta = j.theta, d = j.d, a = j.a;
     // Rx(alpha) p + a x
     const double ca = model.cosAlpha(i), sa = model.sinAlpha(i);
     const double x = p.x() + a, y = ca * p.y() - sa * p.z(), z = sa * p.y() + ca * p.z();

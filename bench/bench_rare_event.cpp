@@ -42,7 +42,8 @@ void run(benchmark::State& state, const std::string& name, const std::string& es
   o.max_samples = 100'000'000;
   double cov = 0.0, pf = 0.0, evaluations = 0.0;
   for (auto _ : state) {
-    const mmrel::mc::FigureEstimate e = mmrel::mc::estimateFigure(setup().system, figure(name), setup().forms, o);
+    const mmrel::mc::FigureEstimate e =
+        mmrel::mc::estimateFigure(setup().system, figure(name), setup().forms, o);
     cov = e.cov;
     pf = e.pf;
     evaluations = static_cast<double>(e.evaluations);

@@ -130,22 +130,11 @@ struct Reference {
 };
 
 std::vector<Reference> readReferenceTable() {
-  std::ifstream in(MMREL_SOURCE_DIR "/tests/data/bvn_reference.csv");
-  EXPECT_TRUE(in.good()) << "run tests/data/generate_bvn_reference.py";
   std::vector<Reference> rows;
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "h,k,rho,value");
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream fields(line);
-    std::string cell;
-    double v[4];
-    for (double& x : v) {
-      std::getline(fields, cell, ',');
-      x = std::strtod(cell.c_str(), nullptr);  // strtod: values below the subnormals read as 0
-    }
-    rows.push_back({v[0], v[1], v[2], v[3]});
+  for (const std::vector<double>& v :
+       test::readReferenceCsv("bvn_reference.csv", "h,k,rho,value", "generate_bvn_reference.py")) {
+    EXPECT_EQ(v.size(), 4u);
+    if (v.size() == 4) rows.push_back({v[0], v[1], v[2], v[3]});
   }
   return rows;
 }

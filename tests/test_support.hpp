@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +32,27 @@ void expectInputError(F call, const std::vector<std::string>& parts) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what() << " lacks " << part;
     }
   }
+}
+
+// The rows of a committed numeric reference table (tests/data/<name>): checks the header, skips empty
+// lines; strtod reads values below the subnormals as 0.
+inline std::vector<std::vector<double>> readReferenceCsv(const std::string& name, const std::string& header,
+                                                         const std::string& generator) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/tests/data/" + name);
+  EXPECT_TRUE(in.good()) << "run tests/data/" << generator;
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, header);
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::stringstream fields(line);
+    std::string cell;
+    std::vector<double> row;
+    while (std::getline(fields, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 }  // namespace mmrel::test

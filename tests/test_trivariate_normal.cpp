@@ -33,22 +33,11 @@ struct Reference {
 };
 
 std::vector<Reference> readReferenceTable() {
-  std::ifstream in(MMREL_SOURCE_DIR "/tests/data/tvn_reference.csv");
-  EXPECT_TRUE(in.good()) << "run tests/data/generate_tvn_reference.py";
   std::vector<Reference> rows;
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "h1,h2,h3,r12,r13,r23,value");
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::stringstream fields(line);
-    std::string cell;
-    double v[7];
-    for (double& x : v) {
-      std::getline(fields, cell, ',');
-      x = std::strtod(cell.c_str(), nullptr);
-    }
-    rows.push_back({{v[0], v[1], v[2]}, v[3], v[4], v[5], v[6]});
+  for (const std::vector<double>& v : test::readReferenceCsv(
+           "tvn_reference.csv", "h1,h2,h3,r12,r13,r23,value", "generate_tvn_reference.py")) {
+    EXPECT_EQ(v.size(), 7u);
+    if (v.size() == 7) rows.push_back({{v[0], v[1], v[2]}, v[3], v[4], v[5], v[6]});
   }
   return rows;
 }

@@ -68,15 +68,7 @@ ArmDeviation ArmLimitState::deviation(const Eigen::VectorXd& u) const {
   const int n = model_.dof();
   ArmDeviation dev{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   for (int k = 0; k < dimension(); ++k) {
-    const int input = active_inputs_[static_cast<std::size_t>(k)];
-    const double shift = active_sigma_[k] * u[k];  // X - mu = sigma u
-    if (input < n) {
-      dev.delta_a[input] = shift;
-    } else if (input < 2 * n) {
-      dev.delta_d[input - n] = shift;
-    } else {
-      dev.clearance[input - 2 * n] = shift;
-    }
+    dev.setStacked(active_inputs_[static_cast<std::size_t>(k)], active_sigma_[k] * u[k]);  // X - mu = sigma u
   }
   return dev;
 }

@@ -199,11 +199,9 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailur
 
   // Rows: marginals, pairs, triples (optional), and sum_{s != 0} q_s <= 1 / scale (p_0 >= 0).
   int rows = 0;
-  std::vector<double> rhs;
   auto addRow = [&](double value) {
     const int r = glp_add_rows(lp.get(), 1);
     glp_set_row_bnds(lp.get(), r, GLP_FX, value / scale, value / scale);
-    rhs.push_back(value / scale);
     ++rows;
     return r;
   };
@@ -402,7 +400,6 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailur
   const double lower = optimize(GLP_MIN) * scale;
   const double upper = optimize(GLP_MAX) * scale;
   r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
-  (void)rhs;
   return r;
 }
 

@@ -23,9 +23,10 @@ mc::Verdict pointVerdict(double analytic, const Interval& ci) {
 }
 
 json estimateJson(const mc::ProportionEstimate& e) {
+  // At p = 0 the CoV is infinite, which the JSON writer emits as null like every non-finite number.
   const double cov = e.p > 0.0 ? e.standard_error / e.p : std::numeric_limits<double>::infinity();
   return {{"estimator", "crude"},
-          {"cov", std::isfinite(cov) ? nlohmann::json(cov) : nlohmann::json(nullptr)},
+          {"cov", cov},
           {"ess", e.samples},
           {"p", e.p},
           {"pf", e.p},

@@ -13,6 +13,25 @@ using nlohmann::json;
 
 namespace {
 
+// Whether component c is a follower at its IK configuration (one of the parallel system's).
+bool isFollower(const mc::VerificationSystem& system, int c) {
+  return std::find(system.parallel.begin(), system.parallel.end(), c) != system.parallel.end();
+}
+
+// The name of component c's arm: how arms[], followers[] and pairs[] entries are keyed.
+const std::string& armName(const mc::VerificationSystem& system, int c) {
+  return system.arms[static_cast<std::size_t>(system.components[static_cast<std::size_t>(c)].arm)].name;
+}
+
+// The analytic system that holds component c, and c's position in it.
+std::pair<const SystemAnalysis*, int> hostOf(const SystemReliability& analytic,
+                                             const mc::VerificationSystem& system, int c) {
+  const bool follower = isFollower(system, c) && analytic.parallel_system;
+  const std::vector<int>& members = follower ? system.parallel : system.series;
+  const int position = static_cast<int>(std::find(members.begin(), members.end(), c) - members.begin());
+  return {follower ? &*analytic.parallel_system : &analytic.series_system, position};
+}
+
 // The analytic values a figure is checked against: (label, interval); a point value has lower = upper.
 std::vector<std::pair<std::string, Interval>> analyticValues(
     const mc::FigureEstimate& e, const SystemReliability& analytic, const mc::VerificationSystem& system,
@@ -22,13 +41,9 @@ std::vector<std::pair<std::string, Interval>> analyticValues(
   const mc::Figure& f = e.figure;
   if (f.kind == "component") {
     const int c = f.components[0];
-    const bool follower =
-        std::find(system.parallel.begin(), system.parallel.end(), c) != system.parallel.end();
-    const SystemAnalysis& host = follower ? *analytic.parallel_system : analytic.series_system;
-    const std::vector<int>& members = follower ? system.parallel : system.series;
-    const auto k = static_cast<std::size_t>(std::find(members.begin(), members.end(), c) - members.begin());
-    point("fosm", host.components[k].reliability.fosm.pf);
-    point("linear_exact", host.components[k].reliability.linear_exact.pf);
+    const auto [host, k] = hostOf(analytic, system, c);
+    point("fosm", host->components[static_cast<std::size_t>(k)].reliability.fosm.pf);
+    point("linear_exact", host->components[static_cast<std::size_t>(k)].reliability.linear_exact.pf);
     const FormResult& form = forms[static_cast<std::size_t>(c)].form.form;
     point("form_single", form.pf_single);
     point("form_multi", form.pf_multi);
@@ -36,17 +51,9 @@ std::vector<std::pair<std::string, Interval>> analyticValues(
     point("sorm_hohenbichler", form.sorm_multi_hohenbichler);
     point("sorm_tvedt", form.sorm_multi_tvedt);
   } else if (f.kind == "pair") {
-    const bool follower = !analytic.parallel_system
-                              ? false
-                              : std::find(system.parallel.begin(), system.parallel.end(), f.components[0]) !=
-                                    system.parallel.end();
-    const SystemAnalysis& host = follower ? *analytic.parallel_system : analytic.series_system;
-    const std::vector<int>& members = follower ? system.parallel : system.series;
-    const int a =
-        static_cast<int>(std::find(members.begin(), members.end(), f.components[0]) - members.begin());
-    const int b =
-        static_cast<int>(std::find(members.begin(), members.end(), f.components[1]) - members.begin());
-    for (const PairFailure& p : host.pairs) {
+    const auto [host, a] = hostOf(analytic, system, f.components[0]);
+    const int b = hostOf(analytic, system, f.components[1]).second;
+    for (const PairFailure& p : host->pairs) {
       if (p.first == a && p.second == b) point("eq28", p.pf);
     }
   } else {
@@ -69,17 +76,13 @@ mc::Verdict verdictOf(const mc::FigureEstimate& e, const Interval& analytic) {
   return mc::verdictOf(ci, analytic);
 }
 
-json finiteOrNull(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 json estimateJson(const mc::FigureEstimate& e, double confidence) {
   json j = {{"estimator", e.estimator},
             {"pf", e.pf},
             {"p", e.pf},
             {"standard_error", e.standard_error},
-            {"cov", finiteOrNull(e.cov)},
-            {"ess", finiteOrNull(e.ess)},
+            {"cov", e.cov},
+            {"ess", e.ess},
             {"ci", json::array({e.ci_lower, e.ci_upper})},
             {"confidence", confidence},
             {"evaluations", e.evaluations},
@@ -106,8 +109,8 @@ json estimateJson(const mc::FigureEstimate& e, double confidence) {
     const mc::SubsetSummary& s = *e.subset;
     j["samples_per_level"] = s.options.samples_per_level;
     j["levels"] = s.levels.size();
-    j["cov_au_beck"] = finiteOrNull(s.cov);
-    j["cov_upper"] = finiteOrNull(s.cov_upper);
+    j["cov_au_beck"] = s.cov;
+    j["cov_upper"] = s.cov_upper;
   }
   return j;
 }
@@ -122,21 +125,15 @@ json* entryFor(json& report, const mc::FigureEstimate& e, const mc::Verification
     return nullptr;
   };
   if (f.kind == "component") {
-    const std::string& name = system.components[static_cast<std::size_t>(f.components[0])].name;
-    json* entry = byName(report["arms"], name);
-    if (entry == nullptr && !name.empty() && name.back() == '\'')
-      entry = byName(report["followers"], name.substr(0, name.size() - 1));
-    return entry;
+    const int c = f.components[0];
+    return byName(report[isFollower(system, c) ? "followers" : "arms"], armName(system, c));
   }
   if (f.kind == "pair") {
-    const std::string a = system.components[static_cast<std::size_t>(f.components[0])].name;
-    const std::string b = system.components[static_cast<std::size_t>(f.components[1])].name;
-    const bool followers = a.back() == '\'';
-    json& list = report[followers ? "follower_pairs" : "pairs"];
-    const std::string plain_a = followers ? a.substr(0, a.size() - 1) : a;
-    const std::string plain_b = followers ? b.substr(0, b.size() - 1) : b;
+    json& list = report[isFollower(system, f.components[0]) ? "follower_pairs" : "pairs"];
     for (json& entry : list) {
-      if (entry["arms"][0] == plain_a && entry["arms"][1] == plain_b) return &entry;
+      if (entry["arms"][0] == armName(system, f.components[0]) &&
+          entry["arms"][1] == armName(system, f.components[1]))
+        return &entry;
     }
     return nullptr;
   }
@@ -156,23 +153,20 @@ void addFormJson(json& report, const mc::VerificationSystem& system,
                         {"alpha", alpha},
                         {"local_minimum", p.local_minimum},
                         {"pf_form", p.pf_form},
-                        {"sorm_breitung", finiteOrNull(p.sorm.breitung)},
-                        {"sorm_tvedt", finiteOrNull(p.sorm.tvedt)}});
+                        {"sorm_breitung", p.sorm.breitung},
+                        {"sorm_tvedt", p.sorm.tvedt}});
     }
     json j = {{"design_points", points},
-              {"pf_single", finiteOrNull(form.pf_single)},
-              {"pf_multi", finiteOrNull(form.pf_multi)},
+              {"pf_single", form.pf_single},
+              {"pf_multi", form.pf_multi},
               {"multi_is_upper_bound", form.multi_is_upper_bound},
-              {"sorm_breitung", finiteOrNull(form.sorm_multi_breitung)},
-              {"sorm_hohenbichler", finiteOrNull(form.sorm_multi_hohenbichler)},
-              {"sorm_tvedt", finiteOrNull(form.sorm_multi_tvedt)},
+              {"sorm_breitung", form.sorm_multi_breitung},
+              {"sorm_hohenbichler", form.sorm_multi_hohenbichler},
+              {"sorm_tvedt", form.sorm_multi_tvedt},
               {"searches", form.searches}};
-    const std::string& name = system.components[c].name;
-    const bool follower = !name.empty() && name.back() == '\'';
-    json& list = report[follower ? "followers" : "arms"];
-    const std::string plain = follower ? name.substr(0, name.size() - 1) : name;
-    for (json& entry : list) {
-      if (entry.value("name", "") == plain) entry["form"] = j;
+    const int component = static_cast<int>(c);
+    for (json& entry : report[isFollower(system, component) ? "followers" : "arms"]) {
+      if (entry.value("name", "") == armName(system, component)) entry["form"] = j;
     }
   }
 }

@@ -21,12 +21,13 @@ std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSyste
     ComponentFormAnalysis f;
     f.name = c.name;
     f.form = analyzeArmForm(arm.model, arm.random, c.q, system.delta);
-    const ArmReliability r = analyzeArmReliability(arm.model, arm.random, c.q, system.delta);
-    f.linear_exact_pf = r.linear_exact.pf;
+    // Only the first-order error and its exceedance (linear-exact) are needed, not the FOSM moments.
+    const FirstOrderError error = firstOrderError(arm.model, arm.random, c.q);
+    f.linear_exact_pf = errorNormExceedance(error.eigenvalues, system.delta);
     f.scaled_jacobian.resize(3, static_cast<Eigen::Index>(f.form.active_inputs.size()));
     for (std::size_t j = 0; j < f.form.active_inputs.size(); ++j)
       f.scaled_jacobian.col(static_cast<Eigen::Index>(j)) =
-          r.error.scaled_jacobian.col(f.form.active_inputs[j]);
+          error.scaled_jacobian.col(f.form.active_inputs[j]);
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(f.scaled_jacobian), Eigen::ComputeThinV);
     const Eigen::Index rank = std::min<Eigen::Index>(3, svd.singularValues().size());
     for (int a = -1; a <= 1; ++a) {
@@ -79,7 +80,7 @@ ImportanceProposal designPointProposal(const SystemLimitState& g,
     throw InputError("defensive_weight: must lie in (0, 1], got " + formatValue(defensive_weight));
   const double own = std::sqrt(1.0 - g.coupling()), common = std::sqrt(g.coupling());
   std::vector<MixtureCentre> centres;
-  for (const std::vector<int>& cut : g.figure().structure.minimalCutSets()) {
+  for (const std::vector<int>& cut : g.minimalCutSets()) {
     std::vector<std::vector<CentrePoint>> choices;
     for (int position : cut)
       choices.push_back(centresOf(formOf(g, forms, static_cast<std::size_t>(position))));
@@ -140,7 +141,7 @@ ImportanceProposal designPointProposal(const SystemLimitState& g,
 std::optional<LinearControl> linearControl(const SystemLimitState& g,
                                            const std::vector<ComponentFormAnalysis>& forms) {
   LinearControl control;
-  control.cut_sets = g.figure().structure.minimalCutSets();
+  control.cut_sets = g.minimalCutSets();
   const bool singletons = std::all_of(control.cut_sets.begin(), control.cut_sets.end(),
                                       [](const std::vector<int>& c) { return c.size() == 1; });
   if (g.coupling() > 0.0 && !singletons) return std::nullopt;  // E[C] not known in closed form

@@ -55,7 +55,10 @@ std::vector<Figure> figuresOf(const VerificationSystem& system) {
 }
 
 SystemLimitState::SystemLimitState(const VerificationSystem& system, const Figure& figure)
-    : system_(&system), figure_(figure), coupling_(system.input_coupling) {
+    : system_(&system),
+      figure_(figure),
+      minimal_cut_sets_(figure.structure.minimalCutSets()),
+      coupling_(system.input_coupling) {
   std::vector<int> shared_inputs;  // stacked input indices that some involved arm draws
   for (int c : figure_.components) {
     const int arm = system.components[static_cast<std::size_t>(c)].arm;
@@ -121,20 +124,10 @@ void SystemLimitState::componentValues(std::span<const double> u, LimitStateWork
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const ArmBlock& block = blocks_[b];
     ArmDeviation& dev = w.deviation[b];
-    const int dof = static_cast<int>(dev.delta_a.size());
     Eigen::VectorXd& z = w.arm_u[b];
     armInputs(u, static_cast<int>(b), std::span<double>(z.data(), static_cast<std::size_t>(z.size())));
-    for (int j = 0; j < block.size; ++j) {
-      const int k = block.active_inputs[static_cast<std::size_t>(j)];
-      const double x = block.active_sigma[j] * z[j];
-      if (k < dof) {
-        dev.delta_a[k] = x;
-      } else if (k < 2 * dof) {
-        dev.delta_d[k - dof] = x;
-      } else {
-        dev.clearance[k - 2 * dof] = x;
-      }
-    }
+    for (int j = 0; j < block.size; ++j)
+      dev.setStacked(block.active_inputs[static_cast<std::size_t>(j)], block.active_sigma[j] * z[j]);
   }
   for (std::size_t i = 0; i < figure_.components.size(); ++i) {
     const Component& component = system_->components[static_cast<std::size_t>(figure_.components[i])];

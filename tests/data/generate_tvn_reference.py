@@ -42,7 +42,9 @@ import pathlib
 import random
 import sys
 
-from mpmath import acos, asin, cos, exp, log10, mp, mpf, ncdf, npdf, pi, quad, sin, sqrt
+from mpmath import exp, log10, mp, mpf, ncdf, npdf, pi, quad, sqrt
+
+from mp_normal import approaching, correlation_angle_form
 
 BASE_DPS = 40
 AGREEMENT = mpf("1e-22")
@@ -91,17 +93,6 @@ def integrate(f, points, rel_tol, method="tanh-sinh"):
     raise RuntimeError("quadrature did not converge")
 
 
-def approaching(target, span, lo, hi, levels):
-    """Points target +- span * 2^-j, j = 0..levels, strictly inside (lo, hi)."""
-    out = []
-    for j in range(levels + 1):
-        for sign in (-1, 1):
-            p = target + sign * span * mpf(2) ** (-j)
-            if lo < p < hi:
-                out.append(p)
-    return out
-
-
 # ---------------------------------------------------------------------------------------------------
 # The bivariate CDF by Plackett's identity over the correlation angle (positive integrands).
 
@@ -113,24 +104,7 @@ def bvn(h, k, rho, levels=8, method="tanh-sinh"):
     if k == mp.inf:
         return ncdf(h)
     tol = mpf(10) ** (-(mp.dps - 6))
-    if h * k != 0:
-        peak_r = (1 if h * k > 0 else -1) * min(abs(h), abs(k)) / max(abs(h), abs(k))
-    else:
-        peak_r = None
-    if rho >= 0:
-        base, top = ncdf(h) * ncdf(k), asin(rho)
-        peak = asin(peak_r) if peak_r is not None else None
-
-        def f(t):
-            return exp(-(h * h - 2 * h * k * sin(t) + k * k) / (2 * cos(t) ** 2))
-    else:
-        with mp.workdps(2 * mp.dps):
-            base = max(mpf(0), ncdf(h) - ncdf(-k))
-        top = acos(-rho)
-        peak = acos(-peak_r) if peak_r is not None else None
-
-        def f(u):
-            return exp(-((h + k) ** 2 - 4 * h * k * sin(u / 2) ** 2) / (2 * sin(u) ** 2))
+    base, top, peak, f = correlation_angle_form(h, k, rho)
     if top == 0:
         return base
     points = [mpf(0), top] + approaching(top, top, 0, top, levels)

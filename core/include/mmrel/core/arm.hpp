@@ -24,6 +24,12 @@ struct ArmDeviation {
   Eigen::VectorXd delta_a;
   Eigen::VectorXd delta_d;
   Eigen::VectorXd clearance;
+  /// Sets random input k in the stacked order of randomInputJacobian and RandomModel::stackedSigma:
+  /// [a_1..a_n, d_1..d_n, zeta_1..zeta_n].
+  void setStacked(int k, double value) {
+    const int n = static_cast<int>(delta_a.size());
+    (k < n ? delta_a[k] : k < 2 * n ? delta_d[k - n] : clearance[k - 2 * n]) = value;
+  }
 };
 
 /// A serial arm: its DH links and the tool transform after the last link. Immutable once built.

@@ -56,6 +56,8 @@ class SystemLimitState final : public LimitState {
   void armInputs(std::span<const double> u, int block, std::span<double> out) const;
 
   const Figure& figure() const { return figure_; }
+  /// The figure's minimal cut sets (over figure positions), enumerated once.
+  const std::vector<std::vector<int>>& minimalCutSets() const { return minimal_cut_sets_; }
   const std::vector<ArmBlock>& blocks() const { return blocks_; }
   /// The block of each figure component (index into blocks()).
   const std::vector<int>& componentBlock() const { return component_block_; }
@@ -67,6 +69,7 @@ class SystemLimitState final : public LimitState {
  private:
   const VerificationSystem* system_;
   Figure figure_;
+  std::vector<std::vector<int>> minimal_cut_sets_;
   std::vector<ArmBlock> blocks_;
   std::vector<int> component_block_;
   std::vector<Eigen::Vector3d> nominal_;  ///< per figure component

@@ -2,6 +2,7 @@
 // (best-order Ditlevsen, Kounias, Hunter) and the LP bounds (GLPK, 2^m variables).
 #include <benchmark/benchmark.h>
 
+#include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/improved_bounds.hpp"
 #include "mmrel/core/lp_bounds.hpp"
 #include "mmrel/core/system_bounds.hpp"
@@ -43,5 +44,16 @@ void BM_LpParallelBounds(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::parallelFailure(m)));
 }
 BENCHMARK(BM_LpParallelBounds)->Arg(3)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+
+// lp3: the LP with the m(m-1)(m-2)/6 trivariate probabilities as well (computed once, outside the loop).
+void BM_Lp3SeriesBounds(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0));
+  const mmrel::ComponentProbabilities p = components(m);
+  const Eigen::VectorXd beta = Eigen::VectorXd::LinSpaced(m, 2.8, 3.3);
+  const mmrel::TripleProbabilities triples =
+      mmrel::normalTripleProbabilities(beta, mmrel::commonCorrelation(m, 0.8));
+  for (auto _ : state) benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::seriesFailure(), &triples));
+}
+BENCHMARK(BM_Lp3SeriesBounds)->Arg(3)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -250,5 +250,21 @@ TEST(ImprovedBounds, LimitsAndBadInput) {
   EXPECT_LE(s10.narrow_best_order.upper, s10.narrow_decreasing_pf.upper + kTol);
 }
 
+// The O(1) triple index is the rank of (i, j, k) in the lexicographic enumeration of i < j < k < m.
+TEST(ImprovedBounds, TripleIndexIsTheLexicographicRank) {
+  for (int m = 3; m <= kMaxLpComponents; ++m) {
+    std::size_t rank = 0;
+    for (int i = 0; i < m; ++i) {
+      for (int j = i + 1; j < m; ++j) {
+        for (int k = j + 1; k < m; ++k) {
+          ASSERT_EQ(TripleProbabilities::index(m, i, j, k), rank) << m << " " << i << " " << j << " " << k;
+          ++rank;
+        }
+      }
+    }
+    EXPECT_EQ(rank, static_cast<std::size_t>(m * (m - 1) * (m - 2) / 6));
+  }
+}
+
 }  // namespace
 }  // namespace mmrel

@@ -61,17 +61,15 @@ SystemFailure linkSetFailure(const std::vector<std::vector<int>>& link_sets) {
   };
 }
 
+// The rank of (i, j, k) among the triples a < b < c < m in lexicographic order, in O(1): the triples
+// with a < i, then those with a = i and b < j, then those with (a, b) = (i, j) and c < k.
 std::size_t TripleProbabilities::index(int m, int i, int j, int k) {
-  std::size_t n = 0;
-  for (int a = 0; a < m; ++a) {
-    for (int b = a + 1; b < m; ++b) {
-      for (int c = b + 1; c < m; ++c) {
-        if (a == i && b == j && c == k) return n;
-        ++n;
-      }
-    }
-  }
-  return n;
+  auto choose2 = [](std::size_t n) { return n * (n - 1) / 2; };
+  auto choose3 = [](std::size_t n) { return n * (n - 1) * (n - 2) / 6; };
+  const auto n = static_cast<std::size_t>(m);
+  const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j),
+             c = static_cast<std::size_t>(k);
+  return choose3(n) - choose3(n - a) + choose2(n - a - 1) - choose2(n - b) + (c - b - 1);
 }
 
 namespace {

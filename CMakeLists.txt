@@ -35,6 +35,12 @@ endif()
 add_subdirectory(core)
 add_subdirectory(mc)
 
+# Validation-only code shared by the tests and the benchmarks (not part of the installed library).
+if(MMREL_BUILD_TESTS OR MMREL_BUILD_BENCH)
+  add_library(mmrel_validation STATIC tests/support/scalar_reference.cpp)
+  target_include_directories(mmrel_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/support)
+  target_link_libraries(mmrel_validation PUBLIC mmrel_core PRIVATE mmrel_warnings)
+endif()
 if(MMREL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

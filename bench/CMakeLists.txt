@@ -2,5 +2,5 @@ file(GLOB MMREL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benc
 foreach(source ${MMREL_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE mmrel_mc benchmark::benchmark benchmark::benchmark_main mmrel_warnings)
+  target_link_libraries(${name} PRIVATE mmrel_mc mmrel_validation benchmark::benchmark benchmark::benchmark_main mmrel_warnings)
 endforeach()

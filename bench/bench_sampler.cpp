@@ -6,7 +6,7 @@
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/mc/kernel.hpp"
 #include "mmrel/mc/sampler.hpp"
-#include "mmrel/mc/scalar_reference.hpp"
+#include "scalar_reference.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@ file(GLOB MMREL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_
 foreach(source ${MMREL_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE mmrel_mc nlohmann_json::nlohmann_json GTest::gtest_main mmrel_warnings)
+  target_link_libraries(${name} PRIVATE mmrel_mc mmrel_validation nlohmann_json::nlohmann_json GTest::gtest_main mmrel_warnings)
   target_compile_definitions(${name} PRIVATE MMREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MMREL_CLI="$<TARGET_FILE:mmrel>")
   add_dependencies(${name} mmrel)

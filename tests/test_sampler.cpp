@@ -9,7 +9,7 @@
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 #include "mmrel/mc/sampler.hpp"
-#include "mmrel/mc/scalar_reference.hpp"
+#include "scalar_reference.hpp"
 #include "one_joint_arm.hpp"
 #include "paper_fixture.hpp"
 

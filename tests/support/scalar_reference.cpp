@@ -1,6 +1,7 @@
-#include "mmrel/mc/scalar_reference.hpp"
+#include "scalar_reference.hpp"
 
-#include <random>
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/normal_distribution.hpp>
 
 namespace mmrel::mc {
 
@@ -12,8 +13,8 @@ ScalarReferenceCount scalarReferenceFailures(const ArmModel& model, const Random
   ArmData data(model);
   forwardKinematics(model, data, q);
   const Eigen::Vector3d nominal = data.tool_pose.translation();
-  std::mt19937_64 engine(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
+  boost::random::mt19937_64 engine(seed);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
   ArmDeviation deviation{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   ScalarReferenceCount count;
   for (std::uint64_t s = 0; s < samples; ++s) {

@@ -1,7 +1,8 @@
 #pragma once
-// The straightforward scalar path the production kernel is measured and checked against:
-// std::mt19937_64 with std::normal_distribution, and forward kinematics by Eigen 4x4 products per
-// joint (mmrel::forwardKinematics). Same model, no batching, no vectorization.
+// Validation only (tests and benchmarks, not the library): the straightforward scalar path the
+// production kernel is measured and checked against: Boost.Random's mt19937_64 and normal
+// distribution (the same numbers with every standard library), and forward kinematics by Eigen 4x4
+// products per joint (mmrel::forwardKinematics). Same model, no batching, no vectorization.
 #include <cstdint>
 
 #include <Eigen/Core>

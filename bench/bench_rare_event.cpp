@@ -35,7 +35,7 @@ const mmrel::mc::Figure& figure(const std::string& name) {
   throw std::runtime_error(name);
 }
 
-void run(benchmark::State& state, const std::string& name, const std::string& estimator, double target) {
+void run(benchmark::State& state, const std::string& name, mmrel::mc::Estimator estimator, double target) {
   mmrel::mc::RareEventOptions o;
   o.estimator = estimator;
   o.target_cov = target;
@@ -44,9 +44,9 @@ void run(benchmark::State& state, const std::string& name, const std::string& es
   for (auto _ : state) {
     const mmrel::mc::FigureEstimate e =
         mmrel::mc::estimateFigure(setup().system, figure(name), setup().forms, o);
-    cov = e.cov;
-    pf = e.pf;
-    evaluations = static_cast<double>(e.evaluations);
+    cov = e.estimate.cov;
+    pf = e.estimate.p;
+    evaluations = static_cast<double>(e.estimate.evaluations);
     ++o.seed;  // a fresh seed each repetition
   }
   state.counters["pf"] = pf;
@@ -60,22 +60,22 @@ void BM_FormEveryComponent(benchmark::State& state) {
 BENCHMARK(BM_FormEveryComponent)->Unit(benchmark::kMillisecond);
 
 void BM_ImportanceSamplingR1(benchmark::State& state) {
-  run(state, "R1", "is", 0.02);
+  run(state, "R1", mmrel::mc::Estimator::kImportanceSampling, 0.02);
 }
 BENCHMARK(BM_ImportanceSamplingR1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ImportanceSamplingParallel(benchmark::State& state) {
-  run(state, "parallel", "is", 0.05);
+  run(state, "parallel", mmrel::mc::Estimator::kImportanceSampling, 0.05);
 }
 BENCHMARK(BM_ImportanceSamplingParallel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_SubsetSimulationR1(benchmark::State& state) {
-  run(state, "R1", "subset", 0.05);
+  run(state, "R1", mmrel::mc::Estimator::kSubsetSimulation, 0.05);
 }
 BENCHMARK(BM_SubsetSimulationR1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 void BM_SubsetSimulationParallel(benchmark::State& state) {
-  run(state, "parallel", "subset", 0.05);
+  run(state, "parallel", mmrel::mc::Estimator::kSubsetSimulation, 0.05);
 }
 BENCHMARK(BM_SubsetSimulationParallel)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 

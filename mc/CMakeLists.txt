@@ -2,7 +2,9 @@
 file(GLOB MMREL_MC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 if(MMREL_MC_SOURCES)
   add_library(mmrel_mc ${MMREL_MC_SOURCES})
-  target_link_libraries(mmrel_mc PUBLIC mmrel_core TBB::tbb PRIVATE $<BUILD_INTERFACE:mmrel_warnings>)
+  target_link_libraries(mmrel_mc PUBLIC mmrel_core TBB::tbb PRIVATE nlohmann_json::nlohmann_json
+                                                                   $<BUILD_INTERFACE:mmrel_warnings>)
+  target_compile_definitions(mmrel_mc PRIVATE MMREL_VERSION="${PROJECT_VERSION}")
   set(MMREL_MC_SCOPE PUBLIC)
   # The kernel's results must not depend on the instruction set: no floating-point contraction
   # beyond the explicit std::fma calls; sqrt without errno so that it vectorizes.

@@ -47,11 +47,11 @@ TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
   for (const Case& c :
        {Case{"A", pa}, Case{"B'", pb}, Case{"series", pa + pb - pa * pb}, Case{"parallel", pa * pb}}) {
     const FigureEstimate e = estimateFigure(s, figureNamed(figures, c.figure), forms, o);
-    EXPECT_NEAR(e.pf, c.exact, 3.0 * e.standard_error) << c.figure;
-    EXPECT_LE(e.cov, o.target_cov) << c.figure;
-    EXPECT_GT(e.ess, 100.0) << c.figure;
-    EXPECT_LE(e.ci_lower, c.exact) << c.figure;
-    EXPECT_GE(e.ci_upper, c.exact) << c.figure;
+    EXPECT_NEAR(e.estimate.p, c.exact, 3.0 * e.estimate.standard_error) << c.figure;
+    EXPECT_LE(e.estimate.cov, o.target_cov) << c.figure;
+    EXPECT_GT(e.estimate.ess, 100.0) << c.figure;
+    EXPECT_LE(e.estimate.interval.lower, c.exact) << c.figure;
+    EXPECT_GE(e.estimate.interval.upper, c.exact) << c.figure;
   }
 }
 
@@ -60,15 +60,15 @@ TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
   const VerificationSystem s = twoOneJointArms(sa, sb);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
   RareEventOptions o;
-  o.estimator = "subset";
+  o.estimator = Estimator::kSubsetSimulation;
   o.target_cov = 0.1;
   o.seed = 8;
   const double exact = oneJointPf(500.0, sa, 10.0) * oneJointPf(300.0, sb, 10.0);  // 4.3e-10
   const std::vector<Figure> figures = figuresOf(s);
   const FigureEstimate e = estimateFigure(s, figureNamed(figures, "parallel"), forms, o);
-  EXPECT_NEAR(e.pf, exact, 3.0 * e.standard_error);
-  EXPECT_LE(e.cov, 0.1);
-  EXPECT_TRUE(std::isnan(e.ess));
+  EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error);
+  EXPECT_LE(e.estimate.cov, 0.1);
+  EXPECT_TRUE(std::isnan(e.estimate.ess));
 }
 
 TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance) {
@@ -113,16 +113,16 @@ TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
   const SamplerSummary crude = runSampler(s, crude_options);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
   const std::vector<Figure> figures = figuresOf(s);
-  for (const std::string estimator : {"is", "subset"}) {
+  for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     RareEventOptions o;
     o.estimator = estimator;
     o.seed = 4;
-    o.target_cov = estimator == "is" ? 0.02 : 0.08;
+    o.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
     for (const auto& [name, reference] : {std::pair{std::string("R1"), crude.components[0].pf},
                                           std::pair{std::string("series"), crude.series}}) {
       const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
-      const double combined = std::hypot(e.standard_error, reference.standard_error);
-      EXPECT_NEAR(e.pf, reference.p, 4.0 * combined) << estimator << " " << name;
+      const double combined = std::hypot(e.estimate.standard_error, reference.standard_error);
+      EXPECT_NEAR(e.estimate.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;
     }
   }
 }
@@ -140,9 +140,9 @@ TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
   for (int threads : {2, 16}) {
     o.threads = threads;
     const FigureEstimate other = estimateFigure(s, figure, forms, o);
-    EXPECT_EQ(other.pf, one.pf);
-    EXPECT_EQ(other.standard_error, one.standard_error);
-    EXPECT_EQ(other.evaluations, one.evaluations);
+    EXPECT_EQ(other.estimate.p, one.estimate.p);
+    EXPECT_EQ(other.estimate.standard_error, one.estimate.standard_error);
+    EXPECT_EQ(other.estimate.evaluations, one.estimate.evaluations);
   }
 }
 
@@ -159,9 +159,9 @@ TEST(ImportanceSampling, BadInputIsAClearError) {
   test::expectInputError([&] { runImportanceSampling(g, ImportanceProposal{}, nullptr, o); },
                          {"target_cov", "-1"});
   RareEventOptions r;
-  r.estimator = "magic";
-  EXPECT_NE(r.validationError().find("estimator"), std::string::npos);
-  EXPECT_NE(r.validationError().find("magic"), std::string::npos);
+  r.max_samples = 50;
+  EXPECT_NE(r.validationError().find("max_samples"), std::string::npos);
+  EXPECT_NE(r.validationError().find("50"), std::string::npos);
 }
 
 }  // namespace

@@ -9,9 +9,9 @@
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 #include "mmrel/mc/sampler.hpp"
-#include "scalar_reference.hpp"
 #include "one_joint_arm.hpp"
 #include "paper_fixture.hpp"
+#include "scalar_reference.hpp"
 
 namespace mmrel::mc {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 using mmrel::test::oneJointArm;
 using mmrel::test::oneJointPf;
 
-void expectWithin4Se(const ProportionEstimate& e, double exact, const std::string& what) {
+void expectWithin4Se(const Estimate& e, double exact, const std::string& what) {
   const double se = std::sqrt(exact * (1.0 - exact) / static_cast<double>(e.samples));
   EXPECT_NEAR(e.p, exact, 4.0 * se) << what << ": " << e.failures << " / " << e.samples;
 }
@@ -140,7 +140,7 @@ TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
     o.threads = threads;
     const SamplerSummary other = runSampler(s, o);
     EXPECT_TRUE(sameTally(one.tally, other.tally)) << threads << " threads";
-    EXPECT_EQ(one.series.clopper_pearson.upper, other.series.clopper_pearson.upper);
+    EXPECT_EQ(one.series.interval.upper, other.series.interval.upper);
     EXPECT_EQ(one.pairs[0].g_correlation, other.pairs[0].g_correlation);
   }
   o.seed = 78;
@@ -194,7 +194,7 @@ TEST(Sampler, ClopperPearsonCoversInAtLeast93PercentOfRuns) {
   for (int run = 0; run < runs; ++run) {
     o.seed = 1000 + static_cast<std::uint64_t>(run);
     const SamplerSummary r = runSampler(s, o);
-    covered += r.components[0].pf.clopper_pearson.contains(pa);
+    covered += r.components[0].pf.interval.contains(pa);
   }
   EXPECT_GE(covered, runs * 93 / 100) << covered << " of " << runs;
 }
@@ -206,9 +206,9 @@ TEST(Sampler, ZeroFailuresGiveAValidUpperLimit) {
   o.samples = 10000;
   const SamplerSummary r = runSampler(s, o);
   EXPECT_EQ(r.components[0].pf.failures, 0u);
-  EXPECT_EQ(r.components[0].pf.clopper_pearson.lower, 0.0);
-  EXPECT_NEAR(r.components[0].pf.clopper_pearson.upper, 1 - std::pow(0.025, 1.0 / 10000), 1e-12);
-  EXPECT_GT(r.components[0].pf.wilson.upper, 0.0);
+  EXPECT_EQ(r.components[0].pf.interval.lower, 0.0);
+  EXPECT_NEAR(r.components[0].pf.interval.upper, 1 - std::pow(0.025, 1.0 / 10000), 1e-12);
+  EXPECT_GT(r.components[0].pf.wilson->upper, 0.0);
 }
 
 TEST(Sampler, BadOptionsAreClearErrors) {
@@ -262,13 +262,34 @@ TEST(Estimators, ClopperPearsonAndWilsonKnownValues) {
   EXPECT_LT(w.lower, 0.14);
   EXPECT_GT(w.upper, 0.14);
   EXPECT_THROW(clopperPearson(1, 0, 0.95), InputError);
-  EXPECT_THROW(estimateProportion(1, 10, 1.5), InputError);
+  EXPECT_THROW(crudeEstimate(1, 10, 1.5), InputError);
 }
 
 TEST(Estimators, Verdicts) {
-  EXPECT_EQ(verdictOf({0.2, 0.3}, {0.1, 0.4}), Verdict::kInside);
-  EXPECT_EQ(verdictOf({0.2, 0.3}, {0.35, 0.4}), Verdict::kOutside);
-  EXPECT_EQ(verdictOf({0.2, 0.3}, {0.25, 0.4}), Verdict::kUndecided);
+  Estimate e;
+  e.interval = {0.2, 0.3};
+  e.reliable = true;
+  EXPECT_EQ(verdictOf(e, {0.1, 0.4}), Verdict::kInside);
+  EXPECT_EQ(verdictOf(e, {0.35, 0.4}), Verdict::kOutside);
+  EXPECT_EQ(verdictOf(e, {0.25, 0.4}), Verdict::kUndecided);
+  // A single value: inside when the interval contains it, else outside.
+  EXPECT_EQ(verdictOf(e, {0.25, 0.25}), Verdict::kInside);
+  EXPECT_EQ(verdictOf(e, {0.35, 0.35}), Verdict::kOutside);
+  // No verdict without a reliable interval or a finite analytic value.
+  EXPECT_EQ(verdictOf(e, {std::nan(""), 0.4}), Verdict::kUndecided);
+  e.reliable = false;
+  EXPECT_EQ(verdictOf(e, {0.1, 0.4}), Verdict::kUndecided);
+  // A crude estimate's exact interval is always reliable, with no failure too.
+  const Estimate none = crudeEstimate(0, 1000, 0.95);
+  EXPECT_TRUE(none.reliable);
+  EXPECT_EQ(verdictOf(none, {1e-4, 1e-4}), Verdict::kInside);
+  EXPECT_EQ(verdictOf(none, {0.01, 0.01}), Verdict::kOutside);
+}
+
+TEST(Estimators, EstimatorNames) {
+  for (Estimator e : {Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation})
+    EXPECT_EQ(parseEstimator(toString(e)), e);
+  EXPECT_FALSE(parseEstimator("magic").has_value());
 }
 
 TEST(Estimators, ImpliedCorrelationInvertsPhi2) {

@@ -78,4 +78,30 @@ AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* 
   return all;
 }
 
+const char* toString(BoundsMethods methods) {
+  return methods == BoundsMethods::kAll ? "all" : "classic";
+}
+
+std::optional<BoundsMethods> parseBoundsMethods(std::string_view name) {
+  for (BoundsMethods m : {BoundsMethods::kClassic, BoundsMethods::kAll}) {
+    if (name == toString(m)) return m;
+  }
+  return std::nullopt;
+}
+
+BoundsReport computeBounds(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho, BoundsMethods methods) {
+  BoundsReport r;
+  r.methods = methods;
+  r.probabilities = normalComponentProbabilities(beta, rho);
+  r.series = seriesBounds(r.probabilities);
+  r.parallel = parallelBounds(r.probabilities);
+  if (methods == BoundsMethods::kAll) {
+    const Eigen::Index m = beta.size();
+    std::optional<TripleProbabilities> triples;
+    if (m >= 3 && m <= kMaxLp3ReportComponents) triples = normalTripleProbabilities(beta, rho);
+    r.every_method = allBounds(r.probabilities, triples ? &*triples : nullptr);
+  }
+  return r;
+}
+
 }  // namespace mmrel

@@ -434,7 +434,9 @@ Scenario parseScenario(std::string_view json_text, const std::string& source) {
     throw InputError(source + ": malformed JSON: " + e.what());
   }
   try {
-    return parseRoot(Node(document, "", source));
+    Scenario scenario = parseRoot(Node(document, "", source));
+    scenario.source = source;
+    return scenario;
   } catch (const InputError& e) {
     const std::string what = e.what();
     if (what.rfind(source + ":", 0) == 0) throw;
@@ -455,7 +457,9 @@ std::string_view defaultScenarioText() {
 }
 
 Scenario defaultScenario() {
-  return parseScenario(kDefaultScenarioJson, "embedded paper-section-4");
+  Scenario scenario = parseScenario(kDefaultScenarioJson, "embedded paper-section-4");
+  scenario.source = "embedded:paper-section-4";  // how reports name it
+  return scenario;
 }
 
 }  // namespace mmrel

@@ -21,7 +21,7 @@ int main() {
 
   std::printf("series: analytic narrow [%.4e, %.4e], sampled %.4e [%.4e, %.4e], %llu samples on %d threads\n",
               analytic.series.narrow.lower, analytic.series.narrow.upper, summary.series.p,
-              summary.series.clopper_pearson.lower, summary.series.clopper_pearson.upper,
+              summary.series.interval.lower, summary.series.interval.upper,
               static_cast<unsigned long long>(summary.samples), summary.threads_used);
   const bool ok = summary.samples == options.samples && summary.series.p >= 0.0 && summary.series.p <= 1.0;
   return ok ? 0 : 1;

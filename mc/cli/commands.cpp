@@ -1,21 +1,16 @@
 #include "commands.hpp"
 
-#include <chrono>
-
 #include <cmath>
-#include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
-#include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
-
-#include <fstream>
-#include <optional>
-#include <vector>
 
 #include "geometry_report.hpp"
 #include "mc_report.hpp"
@@ -23,15 +18,11 @@
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
-#include "mmrel/core/system_reliability.hpp"
-#include "mmrel/mc/rare_event.hpp"
-#include "mmrel/mc/sampler.hpp"
-#include "mmrel/mc/system.hpp"
+#include "mmrel/mc/report_json.hpp"
+#include "mmrel/mc/verify.hpp"
 #include "output.hpp"
 #include "progress.hpp"
-#include "rare_event_report.hpp"
 #include "reliability_report.hpp"
 
 namespace mmrel::cli {
@@ -47,41 +38,14 @@ struct CommonOptions {
 
 struct RunOptions {
   CommonOptions common;
-  mc::SamplerOptions sampler;
-  bool analytic_only = false;
-  bool quiet = false;
+  mc::VerifyOptions verify;
+  std::uint64_t samples = mc::kDefaultCrudeSamples;
   std::string estimator = "auto";  // crude | is | subset | auto
-  std::optional<double> target_cov;
-  bool control_variate = false;
-  bool samples_given = false;
+  bool quiet = false;
 };
 
-// `auto`: crude Monte Carlo if its samples reach the smallest first-order probability of every figure
-// with a small CoV, else importance sampling.
-std::string chooseEstimator(const RunOptions& run, const mc::VerificationSystem& system,
-                            const std::vector<mc::ComponentFormAnalysis>& forms, double& smallest) {
-  smallest = 1.0;
-  for (const mc::Figure& f : mc::figuresOf(system))
-    smallest = std::min(smallest, mc::firstOrderEstimate(f, forms));
-  if (run.estimator != "auto") return run.estimator;
-  return smallest >= mc::kCrudeFloorProbability ? "crude" : "is";
-}
-
-struct LoadedScenario {
-  Scenario scenario;
-  std::string source;
-};
-
-LoadedScenario load(const CommonOptions& o) {
-  if (o.scenario_path.empty()) return {defaultScenario(), "embedded:paper-section-4"};
-  return {loadScenarioFile(o.scenario_path), o.scenario_path};
-}
-
-json scenarioJson(const LoadedScenario& s) {
-  return {{"name", s.scenario.name},
-          {"source", s.source},
-          {"delta", s.scenario.delta},
-          {"arm_count", s.scenario.arms.size()}};
+Scenario load(const CommonOptions& o) {
+  return o.scenario_path.empty() ? defaultScenario() : loadScenarioFile(o.scenario_path);
 }
 
 // Text goes to stdout unless the JSON does.
@@ -95,97 +59,49 @@ void addJsonOption(CLI::App* sub, CommonOptions& o) {
       ->type_name("FILE|-");
 }
 
-int runCommand(const RunOptions& run) {
+// A library option error ("target_cov: ...") in the command line's terms ("--target-cov: ...").
+InputError optionError(const std::string& message) {
+  std::string text = "--" + message;
+  const std::size_t colon = text.find(':');
+  for (std::size_t i = 0; i < colon && i < text.size(); ++i) {
+    if (text[i] == '_') text[i] = '-';
+  }
+  return InputError(text);
+}
+
+int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
-  const std::string invalid = run.sampler.validationError();
-  if (!invalid.empty()) throw InputError("--" + invalid);
-  const LoadedScenario loaded = load(o);
-  const SystemGeometry geometry = computeSystemGeometry(loaded.scenario);
-  const SystemReliability reliability = analyzeSystemReliability(loaded.scenario, geometry);
+  run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the name
+  const std::string invalid = run.verify.validationError();
+  if (!invalid.empty()) throw optionError(invalid);
+  const Scenario scenario = load(o);
+  ProgressBar bar(!run.quiet && !run.verify.analytic_only);
+  if (bar.enabled()) run.verify.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
+  const mc::VerificationReport report = mc::verify(scenario, run.verify);
+  bar.finish();
   std::ostream& out = *textStream(o);
-  out << "mmrel " << MMREL_VERSION << "  scenario \"" << loaded.scenario.name << "\" (" << loaded.source
-      << ")  delta " << loaded.scenario.delta << " mm, " << loaded.scenario.arms.size() << " arms\n\n";
-  printGeometry(out, loaded.scenario, geometry);
-  printReliability(out, reliability);
-  std::optional<mc::SamplerSummary> summary;
-  const mc::VerificationSystem system = mc::makeVerificationSystem(loaded.scenario, geometry);
-  const std::vector<mc::ComponentFormAnalysis> forms = mc::analyzeComponentForms(system);
-  printForm(out, system, forms);
-  double smallest = 1.0;
-  const std::string estimator = chooseEstimator(run, system, forms, smallest);
-  std::vector<mc::FigureEstimate> estimates;
-  mc::RareEventOptions rare;
-  double rare_seconds = 0.0;
-  // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
-  const bool rare_path = estimator != "crude" || run.control_variate;
-  if (!run.analytic_only && rare_path) {
-    rare.estimator = estimator;
-    rare.seed = run.sampler.seed;
-    rare.threads = run.sampler.threads;
-    rare.confidence = run.sampler.confidence;
-    rare.control_variate = run.control_variate;
-    rare.target_cov = run.target_cov.value_or(estimator == "subset" ? 0.05 : 0.02);
-    if (run.samples_given) rare.max_samples = run.sampler.samples;
-    if (rare.max_samples < 100) {
-      throw InputError("--samples: must be >= 100 with --estimator " + estimator + ", got " +
-                       std::to_string(rare.max_samples));
+  out << "mmrel " << mc::mmrelVersion() << "  scenario \"" << scenario.name << "\" (" << scenario.source
+      << ")  delta " << scenario.delta << " mm, " << scenario.arms.size() << " arms\n\n";
+  printGeometry(out, scenario, report.geometry);
+  printReliability(out, report.analytic);
+  printForm(out, report);
+  if (!run.verify.analytic_only) {
+    for (const std::string& note : report.notes) out << "\nnote: " << note << "\n";
+    if (report.batched()) {
+      printMonteCarlo(out, report);
+    } else {
+      printRareEvent(out, report);
     }
-    const std::string rare_invalid = rare.validationError();  // the rest map to CLI names one to one
-    if (!rare_invalid.empty()) {
-      std::string message = "--" + rare_invalid;
-      const auto underscore = message.find('_');
-      if (underscore != std::string::npos && underscore < message.find(':')) message[underscore] = '-';
-      throw InputError(message);
-    }
-    if (run.estimator == "auto" && estimator != "crude") {
-      out << "\nestimator auto: the smallest first-order probability to verify is " << scientific(smallest)
-          << " < " << scientific(mc::kCrudeFloorProbability) << ", so " << estimator << "\n";
-    }
-    if (run.sampler.target_rel_halfwidth > 0.0 || !run.sampler.target_quantity.empty())
-      out << "note: --target-rel-halfwidth and --target apply to the batched crude sampler only; here "
-             "--target-cov stops each figure\n";
-    if (run.control_variate && estimator == "subset")
-      out << "note: --control-variate does not apply to subset\n";
-    const auto started = std::chrono::steady_clock::now();
-    for (const mc::Figure& f : mc::figuresOf(system))
-      estimates.push_back(mc::estimateFigure(system, f, forms, rare));
-    rare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    printRareEvent(out, reliability, system, forms, estimates, rare, rare_seconds);
   }
-  if (!run.analytic_only && !rare_path) {
-    mc::SamplerOptions options = run.sampler;
-    ProgressBar bar(!run.quiet);
-    if (bar.enabled()) options.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
-    summary = mc::runSampler(system, options);
-    bar.finish();
-    printMonteCarlo(out, reliability, system, *summary);
-  }
-  if (!o.json_target.empty()) {
-    json report;
-    report["mmrel_version"] = MMREL_VERSION;
-    report["scenario"] = scenarioJson(loaded);
-    addGeometryJson(report, loaded.scenario, geometry);
-    addReliabilityJson(report, reliability);
-    addFormJson(report, system, forms);
-    if (summary) addMonteCarloJson(report, reliability, system, *summary);
-    if (!estimates.empty())
-      addRareEventJson(report, reliability, system, forms, estimates, rare, rare_seconds);
-    if (!run.analytic_only) report["run"]["estimator"] = estimator;
-    writeJson(report, o.json_target);
-  }
+  if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
   return 0;
 }
 
 int calibrateCommand(const CommonOptions& o) {
-  const LoadedScenario loaded = load(o);
-  const std::vector<CalibrationOutcome> calibrations = computeCalibrations(loaded.scenario);
+  const Scenario scenario = load(o);
+  const std::vector<CalibrationOutcome> calibrations = computeCalibrations(scenario);
   printCalibrations(*textStream(o), calibrations);
-  if (!o.json_target.empty()) {
-    json report = {{"mmrel_version", MMREL_VERSION},
-                   {"scenario", scenarioJson(loaded)},
-                   {"calibration", calibrationJson(calibrations)}};
-    writeJson(report, o.json_target);
-  }
+  if (!o.json_target.empty()) writeJson(mc::calibrationReportJson(scenario, calibrations), o.json_target);
   return 0;
 }
 
@@ -240,16 +156,9 @@ int boundsCommand(const BoundsOptions& o) {
     }
     rho = commonCorrelation(static_cast<int>(m), *o.rho);
   }
-  const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
-  const SeriesBounds s = seriesBounds(p);
-  const ParallelBounds b = parallelBounds(p);
-  std::optional<AllBounds> all;
-  if (o.method == "all") {
-    const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
-    all = allBounds(p, m >= 3 && m <= kMaxLp3ReportComponents ? &triples : nullptr);
-  }
-  if (o.json_target != "-") printBounds(std::cout, p, s, b, all ? &*all : nullptr);
-  if (!o.json_target.empty()) writeJson(boundsJson(p, s, b, all ? &*all : nullptr), o.json_target);
+  const BoundsReport report = computeBounds(beta, rho, *parseBoundsMethods(o.method));
+  if (o.json_target != "-") printBounds(std::cout, report);
+  if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
   return 0;
 }
 
@@ -266,13 +175,7 @@ int paperCommand(const std::string& json_target) {
     table.parallel = bounds.parallel_system.parallel;
     printAllBounds(std::cout, table);
   }
-  if (!json_target.empty()) {
-    json report = paperJson(values);
-    report["every_method"] = json::object();
-    addMethodsJson(report["every_method"]["series"], bounds.series_system.series);
-    addMethodsJson(report["every_method"]["parallel"], bounds.parallel_system.parallel);
-    writeJson(report, json_target);
-  }
+  if (!json_target.empty()) writeJson(mc::paperReportJson(values, bounds), json_target);
   return allReproducibleMatch(values) ? 0 : 1;
 }
 
@@ -296,17 +199,17 @@ void registerCommands(CLI::App& app) {
                   "Scenario JSON file (default: embedded paper-section-4)")
       ->check(CLI::ExistingFile);
   addJsonOption(run, run_options.common);
-  run->add_option("--samples", run_options.sampler.samples,
+  run->add_option("--samples", run_options.samples,
                   "Monte Carlo samples (the maximum with a target); for is / subset the maximum per figure "
                   "(default 4e6)")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
-  run->add_option("--seed", run_options.sampler.seed, "Seed of the counter-based random stream")
+  run->add_option("--seed", run_options.verify.seed, "Seed of the counter-based random stream")
       ->capture_default_str();
-  run->add_option("--threads", run_options.sampler.threads, "Worker threads (0: all cores)")
+  run->add_option("--threads", run_options.verify.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  run->add_option("--confidence", run_options.sampler.confidence,
+  run->add_option("--confidence", run_options.verify.confidence,
                   "Confidence level of the intervals, in (0, 1)")
       ->capture_default_str()
       ->check(CLI::Validator(
@@ -316,13 +219,13 @@ void registerCommands(CLI::App& app) {
           },
           "(0, 1)"));
   run->add_option(
-         "--target-rel-halfwidth", run_options.sampler.target_rel_halfwidth,
+         "--target-rel-halfwidth", run_options.verify.target_rel_halfwidth,
          "Stop when the interval half-width of the target quantity, relative to its estimate, is at most X "
          "(checked at block boundaries; 0: off)")
       ->type_name("X")
       ->check(CLI::NonNegativeNumber);
   run->add_option(
-         "--target", run_options.sampler.target_quantity,
+         "--target", run_options.verify.target,
          "The quantity the target applies to: series, parallel, or an arm (R2' for follower R2); default: "
          "parallel if there is one, else series")
       ->type_name("QUANTITY");
@@ -333,19 +236,19 @@ void registerCommands(CLI::App& app) {
          "then is")
       ->check(CLI::IsMember({"crude", "is", "subset", "auto"}))
       ->capture_default_str();
-  run->add_option("--target-cov", run_options.target_cov,
+  run->add_option("--target-cov", run_options.verify.target_cov,
                   "is / subset: stop each figure at this coefficient of variation (default 0.02 for is, 0.05 "
                   "for subset; 0: run to the sample limit)")
       ->type_name("X")
       ->check(CLI::NonNegativeNumber);
   run->add_flag(
-      "--control-variate", run_options.control_variate,
+      "--control-variate", run_options.verify.control_variate,
       "is: make the control-variate estimate (linearized failure, known mean from linear-exact) the "
       "headline where it is reliable");
-  run->add_flag("--analytic-only", run_options.analytic_only, "Skip the Monte Carlo verification");
+  run->add_flag("--analytic-only", run_options.verify.analytic_only, "Skip the Monte Carlo verification");
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
   runners()["run"] = [run] {
-    run_options.samples_given = run->get_option("--samples")->count() > 0;
+    if (run->get_option("--samples")->count() > 0) run_options.verify.samples = run_options.samples;
     return runCommand(run_options);
   };
 

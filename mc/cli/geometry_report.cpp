@@ -4,46 +4,6 @@
 
 namespace mmrel::cli {
 
-using nlohmann::json;
-
-json calibrationJson(const std::vector<CalibrationOutcome>& calibrations) {
-  json list = json::array();
-  for (const CalibrationOutcome& c : calibrations) {
-    json entry = {{"frames", {c.first, c.second}},
-                  {"method", c.method},
-                  {"pose", poseJson(c.transform)},
-                  {"residual_rms_mm", c.residual_rms_mm}};
-    if (c.two_point) {
-      const TwoPointCalibration& t = *c.two_point;
-      entry["table6"] = {{"AO1", t.AO1},
-                         {"BO1", t.BO1},
-                         {"angle1_deg", t.angle1},
-                         {"angle2_deg", t.angle2},
-                         {"angle_BO1A_deg", t.angle_BO1A},
-                         {"AB", t.AB},
-                         {"angle3_deg", t.angle3},
-                         {"AO2", t.AO2},
-                         {"BO2", t.BO2},
-                         {"angle4_deg", t.angle4},
-                         {"angle_O1BO2_deg", t.angle_O1BO2},
-                         {"O1O2", t.O1O2},
-                         {"angle5_deg", t.angle5},
-                         {"angle_BCO2_deg", t.angle_BCO2},
-                         {"angle_BCO1_deg", t.angle_BCO1},
-                         {"theta_deg", t.theta},
-                         {"angle_BO1O2_deg", t.angle_BO1O2},
-                         {"angle_CO1O2_deg", t.angle_CO1O2},
-                         {"dx", t.dx},
-                         {"dy", t.dy},
-                         {"dz", t.dz},
-                         {"length_mismatch_mm", t.length_mismatch_mm},
-                         {"dz_mismatch_mm", t.dz_mismatch_mm}};
-    }
-    list.push_back(entry);
-  }
-  return list;
-}
-
 void printCalibrations(std::ostream& out, const std::vector<CalibrationOutcome>& calibrations) {
   out << "Base-frame calibration (T_first^second: pose of the second base in the first)\n";
   if (calibrations.empty()) out << "  none\n";
@@ -60,44 +20,6 @@ void printCalibrations(std::ostream& out, const std::vector<CalibrationOutcome>&
           << "  angle5 " << fixed(t.angle5, 4) << "  theta " << fixed(t.theta, 4) << "  dx " << fixed(t.dx, 2)
           << "  dy " << fixed(t.dy, 2) << "  dz " << fixed(t.dz, 2) << "\n";
     }
-  }
-}
-
-void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometry& g) {
-  json arms = json::array();
-  for (std::size_t i = 0; i < g.arms.size(); ++i) {
-    arms.push_back({{"name", g.arms[i].name},
-                    {"robot", scenario.arms[i].robot},
-                    {"q", degreesJson(scenario.arms[i].q)},
-                    {"tool_pose", poseJson(g.arms[i].tool_pose)}});
-  }
-  report["arms"] = arms;
-  report["calibration"] = calibrationJson(g.calibrations);
-  if (g.leader) {
-    json bases = json::object();
-    for (const ArmSpec& arm : scenario.arms) {
-      if (g.tree.connected(g.leader->arm, arm.name))
-        bases[arm.name] = poseJson(g.tree.transform(g.leader->arm, arm.name));
-    }
-    report["base_frames"] = {{"relative_to", g.leader->arm}, {"poses", bases}};
-    report["leader"] = {{"arm", g.leader->arm},
-                        {"q_actual", degreesJson(g.leader->q_actual)},
-                        {"pose", poseJson(g.leader->tool_pose)}};
-    json followers = json::array();
-    for (const FollowerSolution& f : g.followers) {
-      const ArmSpec& arm = scenario.arms[static_cast<std::size_t>(scenario.armIndex(f.name))];
-      json solutions = json::array();
-      for (const IkSolution& s : f.ik.solutions) solutions.push_back(degreesJson(s.q));
-      followers.push_back({{"name", f.name},
-                           {"target_pose", poseJson(f.target_pose)},
-                           {"q", degreesJson(f.ik.best().q)},
-                           {"q_desired", degreesJson(arm.q)},
-                           {"distance_from_desired_deg", radToDeg(jointDistance(f.ik.best().q, arm.q))},
-                           {"ik_method", toString(f.ik.method)},
-                           {"ik_residual_mm", f.ik.best().residual.position_mm},
-                           {"ik_solutions", solutions}});
-    }
-    report["followers"] = followers;
   }
 }
 

@@ -2,85 +2,23 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
+#include <string>
 
 #include "output.hpp"
-#include "reliability_report.hpp"
 
 namespace mmrel::cli {
 
-using nlohmann::json;
-
 namespace {
 
-std::string intervalText3(const Interval& i) {
-  return intervalText(i, 3);
-}
+using mc::AnalyticCheck;
+using mc::FigureKind;
+using mc::FigureVerification;
 
-// A point value checked against the estimate's interval: inside when the interval contains it.
-mc::Verdict pointVerdict(double analytic, const Interval& ci) {
-  return ci.contains(analytic) ? mc::Verdict::kInside : mc::Verdict::kOutside;
-}
-
-json estimateJson(const mc::ProportionEstimate& e) {
-  // At p = 0 the CoV is infinite, which the JSON writer emits as null like every non-finite number.
-  const double cov = e.p > 0.0 ? e.standard_error / e.p : std::numeric_limits<double>::infinity();
-  return {{"estimator", "crude"},
-          {"cov", cov},
-          {"ess", e.samples},
-          {"p", e.p},
-          {"pf", e.p},
-          {"failures", e.failures},
-          {"samples", e.samples},
-          {"standard_error", e.standard_error},
-          {"ci", intervalJson(e.clopper_pearson)},
-          {"wilson", intervalJson(e.wilson)},
-          {"confidence", e.confidence}};
-}
-
-json componentMc(const mc::ComponentEstimate& c) {
-  json j = estimateJson(c.pf);
-  j["mean_g"] = c.mean_g;
-  j["sd_g"] = c.sd_g;
-  return j;
-}
-
-// Adds .mc and .verdict to the entries of `list` (arms[] or followers[]) from the sampled components.
-void mergeComponents(json& list, const SystemAnalysis& analytic, const std::vector<int>& indices,
-                     const mc::SamplerSummary& summary) {
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const mc::ComponentEstimate& e = summary.components[static_cast<std::size_t>(indices[k])];
-    const ArmReliability& r = analytic.components[k].reliability;
-    json& entry = list[k];
-    entry["mc"] = componentMc(e);
-    entry["verdict"] = {
-        {"fosm", mc::toString(pointVerdict(r.fosm.pf, e.pf.clopper_pearson))},
-        {"linear_exact", mc::toString(pointVerdict(r.linear_exact.pf, e.pf.clopper_pearson))}};
-  }
-}
-
-void mergePairs(json& list, const SystemAnalysis& analytic, const std::vector<int>& indices,
-                const mc::VerificationSystem& system, const mc::SamplerSummary& summary) {
-  for (std::size_t k = 0; k < analytic.pairs.size(); ++k) {
-    const int a = indices[static_cast<std::size_t>(analytic.pairs[k].first)];
-    const int b = indices[static_cast<std::size_t>(analytic.pairs[k].second)];
-    for (std::size_t p = 0; p < system.pairs.size(); ++p) {
-      if (system.pairs[p].first != a || system.pairs[p].second != b) continue;
-      const mc::PairEstimate& e = summary.pairs[p];
-      json mc = estimateJson(e.pf);
-      mc["rho_implied"] = e.rho_implied;
-      mc["g_correlation"] = e.g_correlation;
-      list[k]["mc"] = mc;
-      list[k]["verdict"] = mc::toString(pointVerdict(analytic.pairs[k].pf, e.pf.clopper_pearson));
-    }
-  }
-}
-
-void row(std::ostream& out, const std::string& quantity, const std::string& analytic,
-         const mc::ProportionEstimate& e, mc::Verdict verdict) {
+void row(std::ostream& out, const std::string& quantity, const std::string& analytic, const mc::Estimate& e,
+         mc::Verdict verdict) {
   char line[400];
   std::snprintf(line, sizeof line, "  %-32s %-28s %-11s %-24s %s\n", quantity.c_str(), analytic.c_str(),
-                scientific(e.p, 4).c_str(), intervalText3(e.clopper_pearson).c_str(), mc::toString(verdict));
+                scientific(e.p, 4).c_str(), intervalText(e.interval, 3).c_str(), mc::toString(verdict));
   out << line;
 }
 
@@ -91,123 +29,132 @@ void header(std::ostream& out, double confidence) {
   out << line;
 }
 
-void componentRows(std::ostream& out, const SystemAnalysis& analytic, const std::vector<int>& indices,
-                   const mc::SamplerSummary& summary) {
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const mc::ComponentEstimate& e = summary.components[static_cast<std::size_t>(indices[k])];
-    const ArmReliability& r = analytic.components[k].reliability;
-    row(out, e.name + " Pf, fosm", scientific(r.fosm.pf, 4), e.pf,
-        pointVerdict(r.fosm.pf, e.pf.clopper_pearson));
-    row(out, e.name + " Pf, linear-exact", scientific(r.linear_exact.pf, 4), e.pf,
-        pointVerdict(r.linear_exact.pf, e.pf.clopper_pearson));
+const std::string& componentName(const mc::VerificationReport& r, int c) {
+  return r.system.components[static_cast<std::size_t>(c)].name;
+}
+
+void figureRows(std::ostream& out, const mc::VerificationReport& r, const FigureVerification& f,
+                const std::string& system_label) {
+  switch (f.figure.kind) {
+    case FigureKind::kComponent: {
+      const std::string& name = componentName(r, f.figure.components[0]);
+      for (const AnalyticCheck& c : f.checks) {
+        row(out, name + (c.method == "fosm" ? " Pf, fosm" : " Pf, linear-exact"),
+            scientific(c.value.lower, 4), f.estimate, c.verdict);
+      }
+      break;
+    }
+    case FigureKind::kPair:
+      for (const AnalyticCheck& c : f.checks) {
+        row(out,
+            "P(E_" + componentName(r, f.figure.components[0]) + " E_" +
+                componentName(r, f.figure.components[1]) + ")",
+            scientific(c.value.lower, 4) + " (rho " + fixed(f.rho_assumed, 2) + ")", f.estimate, c.verdict);
+        out << "      sampled: rho implied by Phi2 "
+            << (std::isnan(f.rho_implied) ? "n/a" : fixed(f.rho_implied, 4)) << ", correlation of g "
+            << (std::isnan(f.g_correlation) ? "n/a" : fixed(f.g_correlation, 4)) << "\n";
+      }
+      break;
+    default:
+      for (const AnalyticCheck& c : f.checks)
+        row(out, "P(" + system_label + "), " + c.method, intervalText(c.value, 3), f.estimate, c.verdict);
   }
 }
 
-void pairRows(std::ostream& out, const SystemAnalysis& analytic, const std::vector<int>& indices,
-              const mc::VerificationSystem& system, const mc::SamplerSummary& summary) {
-  for (const PairFailure& pf : analytic.pairs) {
-    const int a = indices[static_cast<std::size_t>(pf.first)],
-              b = indices[static_cast<std::size_t>(pf.second)];
-    for (std::size_t p = 0; p < system.pairs.size(); ++p) {
-      if (system.pairs[p].first != a || system.pairs[p].second != b) continue;
-      const mc::PairEstimate& e = summary.pairs[p];
-      row(out,
-          std::string("P(E_") + system.components[static_cast<std::size_t>(a)].name + " E_" +
-              system.components[static_cast<std::size_t>(b)].name + ")",
-          scientific(pf.pf, 4) + " (rho " + fixed(pf.rho, 2) + ")", e.pf,
-          pointVerdict(pf.pf, e.pf.clopper_pearson));
-      out << "      sampled: rho implied by Phi2 "
-          << (std::isnan(e.rho_implied) ? "n/a" : fixed(e.rho_implied, 4)) << ", correlation of g "
-          << (std::isnan(e.g_correlation) ? "n/a" : fixed(e.g_correlation, 4)) << "\n";
-    }
+// One table: the figures of the series system (arms at their desired configurations), of the
+// parallel system (the followers), or the general system.
+void table(std::ostream& out, const mc::VerificationReport& r, bool followers, FigureKind system_kind,
+           const std::string& system_label) {
+  header(out, r.options.confidence);
+  for (const FigureVerification& f : r.figures) {
+    const bool member = f.figure.kind == FigureKind::kComponent || f.figure.kind == FigureKind::kPair;
+    if (member && system_kind != FigureKind::kSystem &&
+        r.system.isFollower(f.figure.components[0]) == followers)
+      figureRows(out, r, f, system_label);
+  }
+  for (const FigureVerification& f : r.figures) {
+    if (f.figure.kind == system_kind) figureRows(out, r, f, system_label);
   }
 }
 
 }  // namespace
 
-void addMonteCarloJson(json& report, const SystemReliability& analytic, const mc::VerificationSystem& system,
-                       const mc::SamplerSummary& summary) {
-  mergeComponents(report["arms"], analytic.series_system, system.series, summary);
-  mergePairs(report["pairs"], analytic.series_system, system.series, system, summary);
-  report["series"]["mc"] = estimateJson(summary.series);
-  json series_verdicts = json::object();
-  for (const NamedInterval& n : analytic.series_methods) {
-    series_verdicts[n.method] = mc::toString(mc::verdictOf(summary.series.clopper_pearson, n.interval));
-  }
-  report["series"]["verdict"] = series_verdicts;
-  if (summary.has_parallel && analytic.parallel_system) {
-    mergeComponents(report["followers"], *analytic.parallel_system, system.parallel, summary);
-    mergePairs(report["follower_pairs"], *analytic.parallel_system, system.parallel, system, summary);
-    report["parallel"]["mc"] = estimateJson(summary.parallel);
-    json parallel_verdicts = json::object();
-    for (const NamedInterval& n : analytic.parallel_methods) {
-      parallel_verdicts[n.method] = mc::toString(mc::verdictOf(summary.parallel.clopper_pearson, n.interval));
-    }
-    report["parallel"]["verdict"] = parallel_verdicts;
-  }
-  if (summary.has_general && analytic.general_system) {
-    report["system"]["mc"] = estimateJson(summary.general);
-    json verdicts = json::object();
-    for (const NamedInterval& n : analytic.general_system->methods) {
-      verdicts[n.method] = mc::toString(mc::verdictOf(summary.general.clopper_pearson, n.interval));
-    }
-    report["system"]["verdict"] = verdicts;
-  }
-  report["correlation"]["assumed_by_bounds"] = analytic.rho_source;
-  report["correlation"]["sampled_input_coupling"] = system.input_coupling;
-  report["run"] = {{"samples", summary.samples},
-                   {"samples_requested", summary.options.samples},
-                   {"seed", summary.options.seed},
-                   {"threads_given", summary.threads_given},
-                   {"threads_used", summary.threads_used},
-                   {"block_size", summary.options.block_size},
-                   {"blocks", summary.blocks},
-                   {"confidence", summary.options.confidence},
-                   {"stop_reason", summary.stop_reason},
-                   {"target_quantity", summary.target_quantity},
-                   {"target_rel_halfwidth", summary.options.target_rel_halfwidth},
-                   {"seconds", summary.seconds},
-                   {"samples_per_second", summary.samples_per_second},
-                   {"arm_samples_per_second", summary.arm_samples_per_second}};
-}
-
-void printMonteCarlo(std::ostream& out, const SystemReliability& analytic,
-                     const mc::VerificationSystem& system, const mc::SamplerSummary& summary) {
+void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
+  const mc::SamplerSummary& summary = *r.crude;
   out << "\nMonte Carlo verification: " << summary.samples << " samples, seed " << summary.options.seed
       << ", " << summary.threads_used << " thread(s), " << fixed(summary.seconds, 2) << " s ("
       << scientific(summary.arm_samples_per_second, 3) << " arm-samples/s)"
       << (summary.stop_reason == "target" ? ", stopped at the target half-width" : "") << "\n";
-  out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << system.input_coupling
-      << "; the bounds assume rho: " << analytic.rho_source << "\n";
+  out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling
+      << "; the bounds assume rho: " << r.analytic.rho_source << "\n";
   out << "  verdicts: inside = the confidence interval lies within the analytic interval (for a single "
          "value: the\n"
          "  interval contains it), outside = disjoint, undecided = overlapping\n";
   out << "\nSeries system\n";
-  header(out, summary.options.confidence);
-  componentRows(out, analytic.series_system, system.series, summary);
-  pairRows(out, analytic.series_system, system.series, system, summary);
-  for (const NamedInterval& n : analytic.series_methods) {
-    row(out, std::string("P(series), ") + n.method, intervalText3(n.interval), summary.series,
-        mc::verdictOf(summary.series.clopper_pearson, n.interval));
-  }
-  if (summary.has_parallel && analytic.parallel_system) {
+  table(out, r, /*followers=*/false, FigureKind::kSeries, "series");
+  if (r.analytic.parallel_system && !r.system.parallel.empty()) {
     out << "\nParallel system (followers)\n";
-    header(out, summary.options.confidence);
-    componentRows(out, *analytic.parallel_system, system.parallel, summary);
-    pairRows(out, *analytic.parallel_system, system.parallel, system, summary);
-    for (const NamedInterval& n : analytic.parallel_methods) {
-      row(out, std::string("P(parallel), ") + n.method, intervalText3(n.interval), summary.parallel,
-          mc::verdictOf(summary.parallel.clopper_pearson, n.interval));
-    }
+    table(out, r, /*followers=*/true, FigureKind::kParallel, "parallel");
   }
-  if (summary.has_general && analytic.general_system) {
-    out << "\nSystem \"" << analytic.general_system->name << "\" ("
-        << analytic.general_system->structure.kindName() << ")\n";
-    header(out, summary.options.confidence);
-    for (const NamedInterval& n : analytic.general_system->methods) {
-      row(out, std::string("P(system), ") + n.method, intervalText3(n.interval), summary.general,
-          mc::verdictOf(summary.general.clopper_pearson, n.interval));
+  if (r.analytic.general_system && r.system.general) {
+    out << "\nSystem \"" << r.analytic.general_system->name << "\" ("
+        << r.analytic.general_system->structure.kindName() << ")\n";
+    table(out, r, /*followers=*/false, FigureKind::kSystem, "system");
+  }
+}
+
+void printForm(std::ostream& out, const mc::VerificationReport& r) {
+  out << "\nFORM / SORM on the exact limit state (every design point; multi-point = union of their "
+         "half-spaces)\n";
+  out << "  arm    design points (beta)          FORM 1 point  FORM all     Breitung     "
+         "Hohenbichler  Tvedt        linear-exact\n";
+  for (std::size_t c = 0; c < r.system.components.size(); ++c) {
+    const FormResult& form = r.forms[c].form.form;
+    std::string betas;
+    for (const DesignPoint& p : form.design_points) {
+      if (!betas.empty()) betas.append(" ");
+      betas.append(fixed(p.beta, 3)).append(p.local_minimum ? "" : "s");
     }
+    char line[400];
+    std::snprintf(line, sizeof line, "  %-5s  %-28s  %-12s  %-11s  %-11s  %-12s  %-11s  %s\n",
+                  r.system.components[c].name.c_str(), betas.c_str(), scientific(form.pf_single).c_str(),
+                  scientific(form.pf_multi).c_str(), scientific(form.sorm_multi_breitung).c_str(),
+                  scientific(form.sorm_multi_hohenbichler).c_str(), scientific(form.sorm_multi_tvedt).c_str(),
+                  scientific(r.forms[c].linear_exact_pf).c_str());
+    out << line;
+  }
+  out << "  (s: a saddle point of the distance, kept for inspection, not in the multi-point union)\n";
+}
+
+void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {
+  const mc::RareEventOptions& options = *r.rare_options;
+  const std::string name =
+      options.estimator == mc::Estimator::kImportanceSampling ? "importance sampling at the design points"
+      : options.estimator == mc::Estimator::kCrude            ? "crude Monte Carlo on the scalar path"
+                                                   : "subset simulation (Au-Beck, conditional-normal moves)";
+  out << "\nRare-event verification: " << name << ", target CoV " << options.target_cov << ", seed "
+      << options.seed << ", " << fixed(r.rare_seconds, 2) << " s\n";
+  out << "  exact nonlinear forward kinematics; CI: " << fixed(options.confidence * 100, 0)
+      << (options.estimator != mc::Estimator::kSubsetSimulation
+              ? "% normal interval of the estimate"
+              : "% interval p (1 +- z cov), cov = Au-Beck's bound with correlated levels")
+      << "\n";
+  char line[400];
+  std::snprintf(line, sizeof line, "  %-16s %-7s %-11s %-24s %-7s %-8s %-9s %-7s  %s\n", "quantity", "estim.",
+                "estimate", "CI", "CoV", "ESS", "evals", "s", "verdicts (analytic value: verdict)");
+  out << line;
+  for (const FigureVerification& f : r.figures) {
+    const mc::Estimate& e = f.estimate;
+    std::string verdicts;
+    for (const AnalyticCheck& c : f.checks)
+      verdicts += (verdicts.empty() ? "" : ", ") + c.method + " " + mc::toString(c.verdict);
+    std::snprintf(
+        line, sizeof line, "  %-16s %-7s %-11s %-24s %-7s %-8s %-9llu %-7s  %s\n", f.figure.name.c_str(),
+        mc::toString(e.estimator), scientific(e.p, 4).c_str(), intervalText(e.interval, 3).c_str(),
+        std::isfinite(e.cov) ? fixed(e.cov * 100, 2).append("%").c_str() : "inf",
+        std::isfinite(e.ess) ? fixed(e.ess, 0).c_str() : "-", static_cast<unsigned long long>(e.evaluations),
+        fixed(f.rare->seconds, 3).c_str(), verdicts.c_str());
+    out << line;
   }
 }
 

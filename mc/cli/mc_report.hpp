@@ -1,18 +1,15 @@
 #pragma once
-// The Monte Carlo part of `mmrel run`: each analytic figure beside its sampled value and verdict.
+// The Monte Carlo part of `mmrel run`, as text: each analytic value beside the sampled estimate and
+// its verdict (the batched crude kernel), or every figure's rare-event estimate with its verdicts.
 #include <ostream>
 
-#include <nlohmann/json.hpp>
-
-#include "mmrel/core/system_reliability.hpp"
-#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/verify.hpp"
 
 namespace mmrel::cli {
 
-/// Adds arms[].mc, followers[].mc, pairs[].mc, series.mc / verdict, parallel.mc / verdict and run.
-void addMonteCarloJson(nlohmann::json& report, const SystemReliability& analytic,
-                       const mc::VerificationSystem& system, const mc::SamplerSummary& summary);
-void printMonteCarlo(std::ostream& out, const SystemReliability& analytic,
-                     const mc::VerificationSystem& system, const mc::SamplerSummary& summary);
+void printMonteCarlo(std::ostream& out, const mc::VerificationReport& report);
+void printRareEvent(std::ostream& out, const mc::VerificationReport& report);
+/// Every component's FORM / SORM values.
+void printForm(std::ostream& out, const mc::VerificationReport& report);
 
 }  // namespace mmrel::cli

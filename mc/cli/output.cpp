@@ -8,17 +8,6 @@
 
 namespace mmrel::cli {
 
-nlohmann::json poseJson(const Transform& t) {
-  const Pose6 p = poseFromTransform(t);
-  return nlohmann::json(std::vector<double>(p.begin(), p.end()));
-}
-
-nlohmann::json degreesJson(const Eigen::VectorXd& radians) {
-  std::vector<double> v(static_cast<std::size_t>(radians.size()));
-  for (Eigen::Index i = 0; i < radians.size(); ++i) v[static_cast<std::size_t>(i)] = radToDeg(radians[i]);
-  return v;
-}
-
 std::string fixed(double v, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
@@ -60,8 +49,8 @@ std::string degreesText(const Eigen::VectorXd& radians, int decimals) {
   return listText(v.data(), v.size(), decimals);
 }
 
-void writeJson(const nlohmann::json& document, const std::string& target) {
-  const std::string text = document.dump(2) + "\n";
+void writeJson(const std::string& document, const std::string& target) {
+  const std::string text = document + "\n";
   if (target == "-") {
     std::cout << text << std::flush;
     return;

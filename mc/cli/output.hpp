@@ -1,18 +1,14 @@
 #pragma once
-// Shared helpers of the command line: JSON conversions and text formatting.
+// Shared helpers of the command line: text formatting, and writing the JSON the library makes.
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/system_bounds.hpp"
 
 namespace mmrel::cli {
-
-nlohmann::json poseJson(const Transform& t);
-nlohmann::json degreesJson(const Eigen::VectorXd& radians);
 
 /// "[x, y, z, a, b, c]" with `decimals` decimals.
 std::string poseText(const Transform& t, int decimals = 2);
@@ -23,6 +19,6 @@ std::string scientific(double v, int digits = 4);
 std::string intervalText(const Interval& interval, int digits = 4);
 
 /// Writes JSON to `target`: "-" for stdout, else a file path. Throws InputError if it cannot.
-void writeJson(const nlohmann::json& document, const std::string& target);
+void writeJson(const std::string& document, const std::string& target);
 
 }  // namespace mmrel::cli

@@ -5,59 +5,12 @@
 #include <cstdio>
 #include <tuple>
 
+#include "mmrel/mc/report_json.hpp"
 #include "output.hpp"
 
 namespace mmrel::cli {
 
-using nlohmann::json;
-
 namespace {
-
-json estimateJson(const ReliabilityEstimate& e) {
-  return {{"mu_rho", e.mu_rho}, {"sigma_rho", e.sigma_rho}, {"beta", e.beta}, {"pf", e.pf}};
-}
-
-json componentJson(const ComponentReliability& c) {
-  const ArmReliability& r = c.reliability;
-  return {{"name", c.name},
-          {"q", degreesJson(c.q)},
-          {"mean_error_mm", r.mean_error_mm},
-          {"error_covariance_eigenvalues_mm2",
-           {r.error.eigenvalues[0], r.error.eigenvalues[1], r.error.eigenvalues[2]}},
-          {"fosm", estimateJson(r.fosm)},
-          {"linear_exact", estimateJson(r.linear_exact)}};
-}
-
-json pairsJson(const SystemAnalysis& a) {
-  json pairs = json::array();
-  for (const PairFailure& p : a.pairs) {
-    pairs.push_back({{"arms",
-                      {a.components[static_cast<std::size_t>(p.first)].name,
-                       a.components[static_cast<std::size_t>(p.second)].name}},
-                     {"rho", p.rho},
-                     {"pf", p.pf}});
-  }
-  return pairs;
-}
-
-// Merges per-component reliability into the existing arms[] / followers[] entries by name.
-void mergeComponents(json& list, const SystemAnalysis& a) {
-  if (!list.is_array()) list = json::array();
-  for (const ComponentReliability& c : a.components) {
-    json entry = componentJson(c);
-    bool merged = false;
-    for (json& existing : list) {
-      if (existing.value("name", "") == c.name) {
-        for (auto& item : entry.items()) {
-          if (item.key() != "q" || !existing.contains("q")) existing[item.key()] = item.value();
-        }
-        existing["q_analysed"] = entry["q"];
-        merged = true;
-      }
-    }
-    if (!merged) list.push_back(entry);
-  }
-}
 
 void printComponents(std::ostream& out, const SystemAnalysis& a) {
   out << "  arm    E[eps] mm   mu_rho    sigma_rho   fosm beta   fosm Pf       linear-exact Pf   (beta)\n";
@@ -94,50 +47,11 @@ void printParallel(std::ostream& out, const ParallelBounds& b) {
   if (!b.note.empty()) out << "  note: " << b.note << "\n";
 }
 
-// "R1 or (R2 and R3)"-style description of a general system.
-std::string structureText(const GeneralSystemAnalysis& g) {
-  const SystemStructure& s = g.structure;
-  auto name = [&](int c) { return g.component_names[static_cast<std::size_t>(c)]; };
-  if (s.kind == SystemStructure::Kind::kKOutOfN) {
-    std::string list;
-    for (const std::string& n : g.component_names) list += (list.empty() ? "" : ", ") + n;
-    return "works while " + std::to_string(s.k) + " of {" + list + "} work";
-  }
-  const bool cuts = s.kind == SystemStructure::Kind::kCutSets;
-  std::string text = cuts ? "fails when " : "fails when each link set has a failure: ";
-  for (std::size_t i = 0; i < s.sets.size(); ++i) {
-    std::string set;
-    for (int c : s.sets[i]) set += (set.empty() ? "" : cuts ? " and " : " or ") + name(c);
-    text += (i == 0 ? "" : cuts ? " or " : ", ") + ("(" + set + ")");
-  }
-  return cuts ? text + " fail" : text;
-}
-
 }  // namespace
 
-json generalSystemJson(const GeneralSystemAnalysis& g) {
-  json j = {{"name", g.name},
-            {"kind", g.structure.kindName()},
-            {"components", g.component_names},
-            {"followers", g.followers},
-            {"description", structureText(g)}};
-  if (g.structure.kind == SystemStructure::Kind::kKOutOfN) {
-    j["k"] = g.structure.k;
-  } else {
-    json sets = json::array();
-    for (const auto& set : g.structure.sets) {
-      json names = json::array();
-      for (int c : set) names.push_back(g.component_names[static_cast<std::size_t>(c)]);
-      sets.push_back(names);
-    }
-    j[g.structure.kindName()] = sets;
-  }
-  addMethodsJson(j, g.methods);
-  return j;
-}
-
 void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
-  out << "\nSystem \"" << g.name << "\" (" << g.structure.kindName() << "): " << structureText(g) << "\n";
+  out << "\nSystem \"" << g.name << "\" (" << g.structure.kindName() << "): " << mc::structureDescription(g)
+      << "\n";
   for (const NamedInterval& n : g.methods) {
     char label[64];
     std::snprintf(label, sizeof label, "  %-12s", n.method.c_str());
@@ -146,56 +60,6 @@ void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
             : n.method == "lp"        ? "   (with the pairs)"
                                       : "   (with the triples)")
         << "\n";
-  }
-}
-
-json intervalJson(const Interval& i) {
-  return json::array({i.lower, i.upper});
-}
-
-json seriesJson(const SeriesBounds& s) {
-  json j = {{"wide", intervalJson(s.wide)},
-            {"narrow", intervalJson(s.narrow)},
-            {"narrow_best_order", intervalJson(s.narrow_best_order)},
-            {"best_order", s.best_order},
-            {"best_order_exhaustive", s.best_order_exhaustive},
-            {"narrow_decreasing_pf", intervalJson(s.narrow_decreasing_pf)},
-            {"decreasing_order", s.decreasing_order},
-            {"wide_uses_product", s.wide_uses_product}};
-  if (!s.note.empty()) j["note"] = s.note;
-  return j;
-}
-
-json parallelJson(const ParallelBounds& b) {
-  json j = {{"wide", intervalJson(b.wide)},
-            {"narrow", intervalJson(b.narrow)},
-            {"lower_uses_product", b.lower_uses_product},
-            {"narrow_upper_is_exact", b.narrow_upper_is_exact}};
-  if (b.narrow_upper_is_exact) j["exact"] = b.exact;
-  if (!b.note.empty()) j["note"] = b.note;
-  return j;
-}
-
-void addReliabilityJson(json& report, const SystemReliability& r) {
-  mergeComponents(report["arms"], r.series_system);
-  report["correlation"] = {{"source", r.rho_source}};
-  report["pairs"] = pairsJson(r.series_system);
-  report["series"] = seriesJson(r.series);
-  addMethodsJson(report["series"], r.series_methods);
-  if (r.parallel_system) {
-    mergeComponents(report["followers"], *r.parallel_system);
-    report["follower_pairs"] = pairsJson(*r.parallel_system);
-    report["parallel"] = parallelJson(*r.parallel);
-    addMethodsJson(report["parallel"], r.parallel_methods);
-  }
-  if (r.general_system) report["system"] = generalSystemJson(*r.general_system);
-  if (r.metrics) {
-    const ReliabilityMetrics& m = *r.metrics;
-    report["metrics"] = {
-        {"eta", {{"series", m.eta_series.full}, {"parallel", m.eta_parallel.full}}},
-        {"lambda", {{"wide", m.lambda_wide.full}, {"narrow", m.lambda_narrow.full}}},
-        {"eta_rounded", {{"series", m.eta_series.rounded}, {"parallel", m.eta_parallel.rounded}}},
-        {"lambda_rounded", {{"wide", m.lambda_wide.rounded}, {"narrow", m.lambda_narrow.rounded}}}};
   }
 }
 
@@ -219,23 +83,6 @@ void printReliability(std::ostream& out, const SystemReliability& r) {
         << ")\n";
   }
   if (r.general_system) printGeneralSystem(out, *r.general_system);
-}
-
-void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {
-  json eta = json::object();
-  for (const NamedInterval& n : methods) {
-    system[n.method] = intervalJson(n.interval);
-    eta[n.method] = n.eta;
-  }
-  system["eta"] = eta;
-}
-
-void addAllBoundsJson(json& report, const AllBounds& all) {
-  for (const auto& [key, list, tightest] : {std::tuple{"series", &all.series, &all.tightestSeries()},
-                                            std::tuple{"parallel", &all.parallel, &all.tightestParallel()}}) {
-    addMethodsJson(report[key], *list);
-    report[key]["tightest"] = tightest->method;
-  }
 }
 
 void printAllBounds(std::ostream& out, const AllBounds& all) {
@@ -268,29 +115,10 @@ void printAllBounds(std::ostream& out, const AllBounds& all) {
       << all.tightestParallel().method << "\n";
 }
 
-json boundsJson(const ComponentProbabilities& p, const SeriesBounds& s, const ParallelBounds& b,
-                const AllBounds* all) {
-  json pf = json::array(), pair = json::array();
-  for (Eigen::Index i = 0; i < p.pf.size(); ++i) {
-    pf.push_back(p.pf[i]);
-    json row = json::array();
-    for (Eigen::Index j = 0; j < p.pf.size(); ++j) row.push_back(p.pf_pair(i, j));
-    pair.push_back(row);
-  }
-  json report = {{"pf", pf},
-                 {"pf_pair", pair},
-                 {"series", seriesJson(s)},
-                 {"parallel", parallelJson(b)},
-                 {"metrics",
-                  {{"eta",
-                    {{"series", lengthReductionPercent(s.wide, s.narrow)},
-                     {"parallel", lengthReductionPercent(b.wide, b.narrow)}}}}}};
-  if (all != nullptr) addAllBoundsJson(report, *all);
-  return report;
-}
-
-void printBounds(std::ostream& out, const ComponentProbabilities& p, const SeriesBounds& s,
-                 const ParallelBounds& b, const AllBounds* all) {
+void printBounds(std::ostream& out, const BoundsReport& report) {
+  const ComponentProbabilities& p = report.probabilities;
+  const SeriesBounds& s = report.series;
+  const ParallelBounds& b = report.parallel;
   out << "Components: Pf_i = Phi(-beta_i)\n";
   for (Eigen::Index i = 0; i < p.pf.size(); ++i)
     out << "  P_" << i + 1 << " = " << scientific(p.pf[i]) << "\n";
@@ -305,27 +133,7 @@ void printBounds(std::ostream& out, const ComponentProbabilities& p, const Serie
   printParallel(out, b);
   out << "eta: series " << fixed(lengthReductionPercent(s.wide, s.narrow), 4) << " %, parallel "
       << fixed(lengthReductionPercent(b.wide, b.narrow), 4) << " %\n";
-  if (all != nullptr) printAllBounds(out, *all);
-}
-
-json paperJson(const std::vector<PaperValue>& values) {
-  json list = json::array();
-  for (const PaperValue& v : values) {
-    json e = {{"section", v.section},
-              {"quantity", v.quantity},
-              {"printed", v.printed},
-              {"computed", v.computed},
-              {"relative_difference", v.relative_difference},
-              {"reproducible", v.reproducible}};
-    if (v.reproducible) {
-      e["matches"] = v.matches;
-      e["tolerance"] = v.tolerance;
-    } else {
-      e["reason"] = v.reason;
-    }
-    list.push_back(e);
-  }
-  return {{"values", list}, {"all_reproducible_match", allReproducibleMatch(values)}};
+  if (report.every_method) printAllBounds(out, *report.every_method);
 }
 
 void printPaper(std::ostream& out, const std::vector<PaperValue>& values) {

@@ -266,8 +266,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   r.cov = r.pf > 0.0 ? r.standard_error / r.pf : std::numeric_limits<double>::infinity();
   r.ess = total_sums.w2 > 0.0 ? total_sums.w * total_sums.w / total_sums.w2 : 0.0;
   const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
-  r.ci_lower = std::max(0.0, r.pf - z * r.standard_error);
-  r.ci_upper = std::min(1.0, r.pf + z * r.standard_error);
+  r.interval = {std::max(0.0, r.pf - z * r.standard_error), std::min(1.0, r.pf + z * r.standard_error)};
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
 }

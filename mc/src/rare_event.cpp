@@ -179,8 +179,6 @@ double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormA
 }
 
 std::string RareEventOptions::validationError() const {
-  if (estimator != "is" && estimator != "subset" && estimator != "crude")
-    return "estimator: must be \"is\", \"subset\" or \"crude\", got \"" + estimator + "\"";
   if (!std::isfinite(target_cov) || target_cov < 0.0)
     return "target_cov: must be >= 0 (0: off), got " + formatValue(target_cov);
   if (max_samples < 100) return "max_samples: must be >= 100, got " + std::to_string(max_samples);
@@ -201,13 +199,15 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   const SystemLimitState g(system, figure);
   FigureEstimate e;
   e.figure = figure;
-  e.estimator = options.estimator;
+  e.estimate.estimator = options.estimator;
+  e.estimate.confidence = options.confidence;
   e.first_order_pf = firstOrderEstimate(figure, forms);
   const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
-  if (options.estimator == "is" || options.estimator == "crude") {
-    // "crude": the same estimator with no centres (every weight 1), for the control variate.
-    const ImportanceProposal proposal =
-        options.estimator == "is" ? designPointProposal(g, forms) : ImportanceProposal{};
+  if (options.estimator != Estimator::kSubsetSimulation) {
+    // crude: the same estimator with no centres (every weight 1), for the control variate.
+    const ImportanceProposal proposal = options.estimator == Estimator::kImportanceSampling
+                                            ? designPointProposal(g, forms)
+                                            : ImportanceProposal{};
     const std::optional<LinearControl> control = linearControl(g, forms);
     ImportanceOptions o;
     o.max_samples = options.max_samples;
@@ -217,18 +217,20 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
     o.confidence = options.confidence;
     o.use_control_variate = options.control_variate && control.has_value();
     const ImportanceSummary s = runImportanceSampling(g, proposal, control ? &*control : nullptr, o);
-    e.pf = s.pf;
-    e.standard_error = s.standard_error;
-    e.cov = s.cov;
-    e.ess = s.ess;
-    e.ci_lower = s.ci_lower;
-    e.ci_upper = s.ci_upper;
-    e.evaluations = s.samples;
+    Estimate& est = e.estimate;
+    est.p = s.pf;
+    est.standard_error = s.standard_error;
+    est.cov = s.cov;
+    est.ess = s.ess;
+    est.interval = s.interval;
+    est.samples = s.samples;
+    est.failures = s.failures;
+    est.evaluations = s.samples;
+    est.reliable = s.failures >= kMinFailuresForVerdict && s.pf > 0.0 && s.standard_error > 0.0 &&
+                   std::isfinite(s.standard_error);
     e.seconds = s.seconds;
     e.stop_reason = s.stop_reason;
     e.importance = s;
-    e.interval_reliable = s.failures >= kMinFailuresForVerdict && s.pf > 0.0 && s.standard_error > 0.0 &&
-                          std::isfinite(s.standard_error);
     return e;
   }
   // Subset simulation: a first run at subset_initial_samples per level; if its CoV misses the target,
@@ -252,14 +254,17 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
       seconds += s.seconds;
     }
   }
-  e.pf = s.pf;
-  e.cov = s.cov_upper;
-  e.standard_error = s.pf * s.cov_upper;
-  e.ess = std::numeric_limits<double>::quiet_NaN();
-  e.interval_reliable = s.pf > 0.0 && std::isfinite(s.cov_upper) && s.cov_upper > 0.0;
-  e.ci_lower = e.interval_reliable ? std::max(0.0, s.pf * (1.0 - z * s.cov_upper)) : 0.0;
-  e.ci_upper = e.interval_reliable ? std::min(1.0, s.pf * (1.0 + z * s.cov_upper)) : 1.0;
-  e.evaluations = evaluations;
+  Estimate& est = e.estimate;
+  est.p = s.pf;
+  est.cov = s.cov_upper;
+  est.standard_error = s.pf * s.cov_upper;
+  est.ess = std::numeric_limits<double>::quiet_NaN();
+  est.reliable = s.pf > 0.0 && std::isfinite(s.cov_upper) && s.cov_upper > 0.0;
+  est.interval = est.reliable ? Interval{std::max(0.0, s.pf * (1.0 - z * s.cov_upper)),
+                                         std::min(1.0, s.pf * (1.0 + z * s.cov_upper))}
+                              : Interval{0.0, 1.0};
+  est.samples = evaluations;
+  est.evaluations = evaluations;
   e.seconds = seconds;
   e.stop_reason = s.stop_reason;
   e.subset = s;

@@ -18,8 +18,8 @@ namespace {
 
 constexpr std::uint64_t kBlocksPerWave = 64;  // fixed: part of the deterministic reduction order
 
-ProportionEstimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
-  return estimateProportion(k, n, confidence);
+Estimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
+  return crudeEstimate(k, n, confidence);
 }
 
 }  // namespace

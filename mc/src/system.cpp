@@ -1,5 +1,6 @@
 #include "mmrel/mc/system.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mmrel/core/error.hpp"
@@ -53,6 +54,14 @@ void VerificationSystem::validate() const {
                          " out of range");
     }
   }
+}
+
+bool VerificationSystem::isFollower(int component) const {
+  return std::find(parallel.begin(), parallel.end(), component) != parallel.end();
+}
+
+const std::string& VerificationSystem::armNameOf(int component) const {
+  return arms[static_cast<std::size_t>(components[static_cast<std::size_t>(component)].arm)].name;
 }
 
 VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry) {

@@ -25,16 +25,18 @@ struct Workspace final : LimitStateWorkspace {
 std::vector<Figure> figuresOf(const VerificationSystem& system) {
   std::vector<Figure> figures;
   for (std::size_t c = 0; c < system.components.size(); ++c) {
-    figures.push_back({system.components[c].name, "component", {static_cast<int>(c)}, cutSetsOf(1, {{0}})});
+    figures.push_back(
+        {system.components[c].name, FigureKind::kComponent, {static_cast<int>(c)}, cutSetsOf(1, {{0}})});
   }
   for (const auto& [a, b] : system.pairs) {
     figures.push_back({"P(" + system.components[static_cast<std::size_t>(a)].name + " " +
                            system.components[static_cast<std::size_t>(b)].name + ")",
-                       "pair",
+                       FigureKind::kPair,
                        {a, b},
                        cutSetsOf(2, {{0, 1}})});
   }
   auto group = [&](const std::string& name, const std::vector<int>& members, bool series) {
+    const FigureKind kind = series ? FigureKind::kSeries : FigureKind::kParallel;
     const int n = static_cast<int>(members.size());
     std::vector<std::vector<int>> sets;
     if (series) {
@@ -43,13 +45,13 @@ std::vector<Figure> figuresOf(const VerificationSystem& system) {
       sets.emplace_back();
       for (int i = 0; i < n; ++i) sets.back().push_back(i);
     }
-    figures.push_back({name, name, members, cutSetsOf(n, sets)});
+    figures.push_back({name, kind, members, cutSetsOf(n, sets)});
   };
   group("series", system.series, true);
   if (!system.parallel.empty()) group("parallel", system.parallel, false);
   if (system.general) {
     figures.push_back(
-        {system.general->name, "system", system.general->components, system.general->structure});
+        {system.general->name, FigureKind::kSystem, system.general->components, system.general->structure});
   }
   return figures;
 }

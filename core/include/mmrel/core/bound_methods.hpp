@@ -1,7 +1,9 @@
 #pragma once
 // Every bounding method's interval for the series and the parallel system, by name, with eta
 // (Eq. 32: the reduction of the interval length against the wide bounds).
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mmrel/core/lp_bounds.hpp"
@@ -27,5 +29,24 @@ TripleProbabilities normalTripleProbabilities(const Eigen::VectorXd& beta, const
 
 /// Every method; `lp3` only when trivariate probabilities are given; the LP only for m <= 16.
 AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples = nullptr);
+
+/// Which methods `computeBounds` runs: the paper's wide and narrow bounds (with Ditlevsen over
+/// orderings), or every method (Kounias, Hunter, LP; lp3 for 3 to kMaxLp3ReportComponents components).
+enum class BoundsMethods { kClassic, kAll };
+const char* toString(BoundsMethods methods);  ///< "classic", "all"
+std::optional<BoundsMethods> parseBoundsMethods(std::string_view name);
+
+/// The bounds of the series and the parallel system of components with these reliability indices
+/// and correlations, by the normal model (Pf_i = Phi(-beta_i), P_ij by Eq. 28).
+struct BoundsReport {
+  BoundsMethods methods = BoundsMethods::kClassic;
+  ComponentProbabilities probabilities;
+  SeriesBounds series;
+  ParallelBounds parallel;
+  std::optional<AllBounds> every_method;  ///< with kAll
+};
+
+/// Throws InputError for a bad index or correlation matrix (naming it).
+BoundsReport computeBounds(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho, BoundsMethods methods);
 
 }  // namespace mmrel

@@ -66,6 +66,7 @@ struct SystemSpec {
 
 struct Scenario {
   std::string name;
+  std::string source;  ///< where it was read from: the file path, or "embedded:paper-section-4"
   double delta = 0.0;  ///< radius of the permissible region, mm (Eq. 6)
   std::map<std::string, RobotSpec> robots;
   std::vector<ArmSpec> arms;

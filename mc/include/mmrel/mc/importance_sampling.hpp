@@ -72,8 +72,8 @@ struct ImportanceSummary {
   /// headline only with use_control_variate and at least 30 of them (its variance comes from them).
   std::uint64_t control_discordant = 0;
   bool control_used = false;
-  double ci_lower = 0.0, ci_upper = 0.0;  ///< normal-approximation interval of the headline estimate
-  std::string stop_reason;                ///< "target_cov" or "max_samples"
+  Interval interval;        ///< normal-approximation interval of the headline estimate
+  std::string stop_reason;  ///< "target_cov" or "max_samples"
   int threads_given = 0, threads_used = 0;
   double seconds = 0.0;
 };

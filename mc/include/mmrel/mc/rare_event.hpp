@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/arm_limit_state.hpp"
+#include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/importance_sampling.hpp"
 #include "mmrel/mc/subset_simulation.hpp"
 #include "mmrel/mc/system_limit_state.hpp"
@@ -47,9 +48,9 @@ std::optional<LinearControl> linearControl(const SystemLimitState& limit_state,
                                            const std::vector<ComponentFormAnalysis>& forms);
 
 struct RareEventOptions {
-  /// "is", "subset", or "crude" (scalar crude sampling, for its control variate; the batched kernel is
-  /// runSampler's)
-  std::string estimator = "is";
+  /// kImportanceSampling, kSubsetSimulation, or kCrude (scalar crude sampling, for its control variate;
+  /// the batched kernel is runSampler's)
+  Estimator estimator = Estimator::kImportanceSampling;
   double target_cov = 0.02;
   std::uint64_t max_samples = 4'000'000;  ///< per figure: IS samples, or subset samples per level
   std::uint64_t seed = 1;
@@ -60,25 +61,16 @@ struct RareEventOptions {
   std::string validationError() const;
 };
 
+/// One figure's rare-event estimate with the estimator's own summary.
 struct FigureEstimate {
   Figure figure;
-  std::string estimator;  ///< "is" or "subset"
-  double pf = 0.0, standard_error = 0.0, cov = 0.0;
-  double ess = 0.0;  ///< IS only (Kish); NaN for subset
-  double ci_lower = 0.0, ci_upper = 0.0;
-  std::uint64_t evaluations = 0;  ///< limit-state evaluations
+  Estimate estimate;
   double seconds = 0.0;
-  std::string stop_reason;
+  std::string stop_reason;  ///< the estimator's: "target_cov" or "max_samples" (is), subset's own
   std::optional<ImportanceSummary> importance;
   std::optional<SubsetSummary> subset;
   double first_order_pf = 0.0;  ///< the analytic first-order estimate that `auto` looks at
-  /// Whether the interval can carry a verdict: false with no failure, a zero or non-finite standard
-  /// error, or (IS) fewer than kMinFailuresForVerdict samples in the failure domain, where the normal
-  /// interval of a handful of weighted failures understates the error. Verdicts are then `undecided`.
-  bool interval_reliable = false;
 };
-
-inline constexpr std::uint64_t kMinFailuresForVerdict = 30;
 
 /// The first-order estimate of a figure: sum over minimal cut sets of the product of the members'
 /// linear-exact Pf (exact for the linearized model with independent arms).

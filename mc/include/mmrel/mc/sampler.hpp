@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "mmrel/mc/estimators.hpp"
+#include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/kernel.hpp"
 #include "mmrel/mc/system.hpp"
 
@@ -47,13 +47,13 @@ struct SamplerOptions {
 
 struct ComponentEstimate {
   std::string name;
-  ProportionEstimate pf;
+  Estimate pf;
   double mean_g = 0.0, sd_g = 0.0;  ///< sample moments of g = delta - eps
 };
 
 struct PairEstimate {
   int first = 0, second = 0;  ///< component indices
-  ProportionEstimate pf;
+  Estimate pf;
   double rho_implied = 0.0;    ///< from Phi2(-beta_i, -beta_j; rho) = P_ij with the sampled marginals
   double g_correlation = 0.0;  ///< sample correlation of g_i and g_j
 };
@@ -72,11 +72,11 @@ struct SamplerSummary {
   Tally tally;
   std::vector<ComponentEstimate> components;
   std::vector<PairEstimate> pairs;
-  ProportionEstimate series;
+  Estimate series;
   bool has_parallel = false;
-  ProportionEstimate parallel;
+  Estimate parallel;
   bool has_general = false;  ///< the scenario's general system ("system")
-  ProportionEstimate general;
+  Estimate general;
 };
 
 /// Runs the sampler. Throws InputError for invalid options or system.

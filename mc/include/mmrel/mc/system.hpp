@@ -53,6 +53,10 @@ struct VerificationSystem {
 
   /// Throws InputError naming the violated constraint.
   void validate() const;
+  /// Whether a component is a follower at its IK configuration (one of the parallel system's).
+  bool isFollower(int component) const;
+  /// The name of a component's arm ("R2" for both R2 and the follower R2').
+  const std::string& armNameOf(int component) const;
 };
 
 /// The series system of the scenario and, with a leader, the parallel system of its followers.

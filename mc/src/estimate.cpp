@@ -1,4 +1,4 @@
-#include "mmrel/mc/estimators.hpp"
+#include "mmrel/mc/estimate.hpp"
 
 #include <cmath>
 #include <limits>
@@ -20,9 +20,30 @@ void checkConfidence(double confidence) {
 }
 }  // namespace
 
-double ProportionEstimate::relativeHalfWidth() const {
+const char* toString(Estimator estimator) {
+  switch (estimator) {
+    case Estimator::kAuto:
+      return "auto";
+    case Estimator::kCrude:
+      return "crude";
+    case Estimator::kImportanceSampling:
+      return "is";
+    case Estimator::kSubsetSimulation:
+      return "subset";
+  }
+  return "crude";
+}
+
+std::optional<Estimator> parseEstimator(std::string_view name) {
+  for (Estimator e : {Estimator::kAuto, Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    if (name == toString(e)) return e;
+  }
+  return std::nullopt;
+}
+
+double Estimate::relativeHalfWidth() const {
   if (!(p > 0.0)) return std::numeric_limits<double>::infinity();
-  return 0.5 * clopper_pearson.length() / p;
+  return 0.5 * interval.length() / p;
 }
 
 Interval clopperPearson(std::uint64_t k, std::uint64_t n, double confidence) {
@@ -48,15 +69,21 @@ Interval wilsonInterval(std::uint64_t k, std::uint64_t n, double confidence) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-ProportionEstimate estimateProportion(std::uint64_t k, std::uint64_t n, double confidence) {
-  ProportionEstimate e;
-  e.clopper_pearson = clopperPearson(k, n, confidence);
+Estimate crudeEstimate(std::uint64_t k, std::uint64_t n, double confidence) {
+  Estimate e;
+  e.estimator = Estimator::kCrude;
+  e.interval = clopperPearson(k, n, confidence);
   e.wilson = wilsonInterval(k, n, confidence);
   e.failures = k;
   e.samples = n;
+  e.evaluations = n;
   e.confidence = confidence;
   e.p = static_cast<double>(k) / static_cast<double>(n);
   e.standard_error = std::sqrt(e.p * (1.0 - e.p) / static_cast<double>(n));
+  // At p = 0 the CoV is infinite (the JSON writes it as null, like every non-finite number).
+  e.cov = e.p > 0.0 ? e.standard_error / e.p : std::numeric_limits<double>::infinity();
+  e.ess = static_cast<double>(n);
+  e.reliable = true;
   return e;
 }
 
@@ -72,9 +99,13 @@ const char* toString(Verdict v) {
   return "undecided";
 }
 
-Verdict verdictOf(const Interval& estimate, const Interval& analytic) {
-  if (analytic.lower <= estimate.lower && estimate.upper <= analytic.upper) return Verdict::kInside;
-  if (estimate.upper < analytic.lower || estimate.lower > analytic.upper) return Verdict::kOutside;
+Verdict verdictOf(const Estimate& estimate, const Interval& analytic) {
+  const Interval& ci = estimate.interval;
+  if (!estimate.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper))
+    return Verdict::kUndecided;
+  if (analytic.lower == analytic.upper) return ci.contains(analytic.lower) ? Verdict::kInside : Verdict::kOutside;
+  if (analytic.lower <= ci.lower && ci.upper <= analytic.upper) return Verdict::kInside;
+  if (ci.upper < analytic.lower || ci.lower > analytic.upper) return Verdict::kOutside;
   return Verdict::kUndecided;
 }
 

@@ -1,0 +1,65 @@
+#pragma once
+// One estimate of a probability, whatever estimator made it (crude Monte Carlo, importance sampling,
+// subset simulation), and the one rule that checks it against an analytic value or interval.
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "mmrel/core/system_bounds.hpp"
+
+namespace mmrel::mc {
+
+/// kAuto is a choice, not an estimator: verify() resolves it (verify.hpp) and no estimate carries it.
+enum class Estimator { kAuto, kCrude, kImportanceSampling, kSubsetSimulation };
+/// "auto", "crude", "is", "subset": the names of the command line and the JSON.
+const char* toString(Estimator estimator);
+std::optional<Estimator> parseEstimator(std::string_view name);
+
+struct Estimate {
+  Estimator estimator = Estimator::kCrude;
+  double p = 0.0;
+  double standard_error = 0.0;
+  /// crude: Clopper-Pearson (exact, never zero width); is: the normal interval; subset:
+  /// p (1 +- z cov), cov = Au-Beck's bound with fully correlated levels.
+  Interval interval;
+  double confidence = 0.95;
+  std::uint64_t samples = 0;      ///< samples drawn (subset: every level's)
+  std::uint64_t failures = 0;     ///< samples in the failure domain (subset: of the last level)
+  std::uint64_t evaluations = 0;  ///< limit-state evaluations
+  double cov = 0.0;               ///< standard_error / p; infinite at p = 0
+  double ess = 0.0;               ///< effective sample size: crude the samples, is Kish's; NaN for subset
+  /// Whether the interval can carry a verdict. Crude: always (the interval is exact). is: at least
+  /// kMinFailuresForVerdict samples in the failure domain and a finite, positive standard error (the
+  /// normal interval of a handful of weighted failures understates the error); subset: p > 0 and a
+  /// finite, positive cov.
+  bool reliable = false;
+  std::optional<Interval> wilson;  ///< crude only
+
+  /// Half-width of the interval relative to p (infinite when p = 0).
+  double relativeHalfWidth() const;
+};
+
+inline constexpr std::uint64_t kMinFailuresForVerdict = 30;
+
+/// The crude estimate from a count. Throws InputError for samples = 0, failures > samples, or
+/// confidence outside (0, 1).
+Estimate crudeEstimate(std::uint64_t failures, std::uint64_t samples, double confidence);
+
+/// Exact two-sided Clopper-Pearson interval: [B(a/2; k, n-k+1), B(1-a/2; k+1, n-k)], with 0 / 1 at k = 0 / n.
+Interval clopperPearson(std::uint64_t failures, std::uint64_t samples, double confidence);
+Interval wilsonInterval(std::uint64_t failures, std::uint64_t samples, double confidence);
+
+enum class Verdict { kInside, kOutside, kUndecided };
+const char* toString(Verdict v);
+/// The estimate's interval against an analytic interval (a single value when lower == upper).
+/// undecided: the estimate is not reliable or the analytic value is not finite; for a single value,
+/// inside when the interval contains it, else outside; for an interval, inside when the estimate's
+/// interval lies within it, outside when they are disjoint, undecided when they overlap.
+Verdict verdictOf(const Estimate& estimate, const Interval& analytic);
+
+/// The rho with Phi2(-beta_i, -beta_j; rho) = p_ij where beta = -Phi^-1(p) of the marginals.
+/// NaN when a marginal is 0 or 1 or p_ij lies outside the attainable range [max(0, p_i + p_j - 1), min(p_i,
+/// p_j)].
+double impliedCorrelation(double p_i, double p_j, double p_ij);
+
+}  // namespace mmrel::mc

@@ -1,0 +1,121 @@
+#pragma once
+// mmrel as a library: from a scenario to every verdict in one call.
+//
+//   const mmrel::Scenario scenario = mmrel::loadScenarioFile("my-system.json");
+//   const mmrel::mc::VerificationReport report = mmrel::mc::verify(scenario, {});
+//   for (const mmrel::mc::FigureVerification& f : report.figures)
+//     for (const mmrel::mc::AnalyticCheck& c : f.checks) ... f.figure.name, c.method, c.verdict
+//
+// verify() runs the whole pipeline the command line runs: the geometry (calibration, leader-follower
+// conversion, IK), the analytic reliability (FOSM, linear-exact, every bound), FORM/SORM of every
+// component, the estimator choice (`auto`), the estimates of every figure and their verdicts against
+// every analytic value. toJson() (report_json.hpp) writes the command line's JSON report.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_reliability.hpp"
+#include "mmrel/mc/estimate.hpp"
+#include "mmrel/mc/rare_event.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/system.hpp"
+
+namespace mmrel::mc {
+
+/// Below this first-order probability of some figure, `auto` leaves crude Monte Carlo for importance
+/// sampling (kCrudeFloorProbability, rare_event.hpp).
+struct VerifyOptions {
+  Estimator estimator = Estimator::kAuto;
+  /// crude: the sample count (the maximum with a target), default kDefaultCrudeSamples; is / subset:
+  /// the maximum per figure (IS samples, subset samples per level), default 4e6, at least 100.
+  std::optional<std::uint64_t> samples;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+  double confidence = 0.95;
+  /// crude: stop at the first block boundary where the interval half-width of `target`, relative to
+  /// its estimate, is at most this (0: off).
+  double target_rel_halfwidth = 0.0;
+  /// crude: "series", "parallel", "system", or a component name ("R1", "R2'" for a follower); empty:
+  /// "parallel" if the system has one, else "series".
+  std::string target;
+  /// is / subset: stop each figure at this coefficient of variation (0: run to the sample limit);
+  /// default 0.02 for is, 0.05 for subset.
+  std::optional<double> target_cov;
+  /// is: the control-variate estimate is the headline where it is reliable; crude: sample on the
+  /// scalar path, which evaluates the linearized failure too.
+  bool control_variate = false;
+  bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
+  /// crude: called after every wave of blocks, from the calling thread.
+  std::function<void(const SamplerProgress&)> progress;
+
+  /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
+  std::string validationError() const;
+};
+
+inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;
+
+/// One analytic value a figure's estimate is checked against.
+struct AnalyticCheck {
+  /// fosm, linear_exact, form_single, form_multi, sorm_*, eq28 (a pair), a bounding method (wide,
+  /// narrow, ..., lp, lp3, first_order for general systems), or first_order (the rare-event paths'
+  /// product over minimal cut sets)
+  std::string method;
+  Interval value;  ///< a single value has lower == upper
+  Verdict verdict = Verdict::kUndecided;
+};
+
+/// A figure, its estimate and the verdict of every analytic value.
+struct FigureVerification {
+  Figure figure;
+  Estimate estimate;
+  std::vector<AnalyticCheck> checks;
+  /// crude, a component: sample moments of g = delta - eps; a pair: the rho implied by Phi2 with the
+  /// sampled marginals and the sample correlation of g (NaN elsewhere).
+  double mean_g = std::numeric_limits<double>::quiet_NaN(), sd_g = mean_g;
+  double rho_implied = mean_g, g_correlation = mean_g;
+  double rho_assumed = mean_g;  ///< a pair: the rho of its analytic value (Eq. 28)
+  /// is, subset, or crude on the scalar path: the estimator's own summary.
+  std::optional<FigureEstimate> rare;
+
+  /// The check of that method, or nullptr.
+  const AnalyticCheck* check(std::string_view method) const;
+};
+
+struct VerificationReport {
+  VerifyOptions options;  ///< as asked
+  Scenario scenario;
+  SystemGeometry geometry;
+  SystemReliability analytic;
+  VerificationSystem system;
+  std::vector<ComponentFormAnalysis> forms;
+  /// The estimator used (`auto` resolved); the smallest first-order probability `auto` looked at.
+  Estimator estimator = Estimator::kCrude;
+  double smallest_first_order_pf = 1.0;
+  /// What verify() chose and why, for people ("estimator auto: ...", options that did not apply).
+  std::vector<std::string> notes;
+  std::optional<SamplerSummary> crude;  ///< the batched kernel's run
+  std::optional<RareEventOptions> rare_options;
+  double rare_seconds = 0.0;
+  /// Every figure (figuresOf order) with its estimate and verdicts; empty with analytic_only.
+  std::vector<FigureVerification> figures;
+
+  /// Whether the sampled run is the batched crude kernel's (else is, subset or scalar crude).
+  bool batched() const { return crude.has_value(); }
+  /// The figure of that name ("R1", "R2'", "P(R1 R2)", "series", ...), or nullptr.
+  const FigureVerification* figure(std::string_view name) const;
+};
+
+/// `auto`: crude if its samples reach the smallest first-order probability of every figure with a
+/// small CoV, else importance sampling. Other choices are returned as they are.
+Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf);
+
+/// Throws InputError for invalid options (naming the option) or an invalid scenario, and
+/// UnreachablePoseError when a follower's target cannot be reached.
+VerificationReport verify(const Scenario& scenario, const VerifyOptions& options = {});
+
+}  // namespace mmrel::mc

@@ -1,0 +1,41 @@
+#pragma once
+// JSON conversions shared by the library's report writers (report_json.cpp, analytic_json.cpp).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/bound_methods.hpp"
+#include "mmrel/core/paper.hpp"
+#include "mmrel/core/pose.hpp"
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_reliability.hpp"
+#include "mmrel/mc/rare_event.hpp"
+#include "mmrel/mc/system.hpp"
+
+namespace mmrel::mc::json_detail {
+
+using nlohmann::json;
+
+json intervalJson(const Interval& interval);
+json poseJson(const Transform& t);
+json degreesJson(const Eigen::VectorXd& radians);
+
+json scenarioJson(const Scenario& scenario);
+json seriesJson(const SeriesBounds& series);
+json parallelJson(const ParallelBounds& parallel);
+json calibrationJson(const std::vector<CalibrationOutcome>& calibrations);
+/// Adds arms[].name/tool_pose, calibration[], base_frames, leader and followers[] to `report`.
+void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometry& geometry);
+/// Adds fosm / linear_exact to arms[] and followers[], and pairs, series, parallel, metrics.
+void addReliabilityJson(json& report, const SystemReliability& reliability);
+/// Adds arms[].form and followers[].form (single- and multi-point FORM, SORM).
+void addFormJson(json& report, const VerificationSystem& system,
+                 const std::vector<ComponentFormAnalysis>& forms);
+/// Adds <method> and eta.<method> for every method.
+void addMethodsJson(json& system, const std::vector<NamedInterval>& methods);
+
+}  // namespace mmrel::mc::json_detail

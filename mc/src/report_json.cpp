@@ -1,0 +1,244 @@
+#include "mmrel/mc/report_json.hpp"
+
+#include <tuple>
+
+#include "json_support.hpp"
+
+namespace mmrel::mc {
+
+using json_detail::json;
+
+namespace {
+
+// The estimate of a figure with what its estimator adds: the crude counts and Wilson interval, or
+// the rare-event estimator's evaluations, stop reason and summary.
+json estimateJson(const FigureVerification& f) {
+  const Estimate& e = f.estimate;
+  json j = {
+      {"estimator", toString(e.estimator)}, {"p", e.p},     {"pf", e.p},
+      {"standard_error", e.standard_error}, {"cov", e.cov}, {"ci", json_detail::intervalJson(e.interval)},
+      {"confidence", e.confidence}};
+  if (!f.rare) {  // the batched crude kernel
+    j["ess"] = e.samples;
+    j["failures"] = e.failures;
+    j["samples"] = e.samples;
+    if (e.wilson) j["wilson"] = json_detail::intervalJson(*e.wilson);
+    if (f.figure.kind == FigureKind::kComponent) {
+      j["mean_g"] = f.mean_g;
+      j["sd_g"] = f.sd_g;
+    } else if (f.figure.kind == FigureKind::kPair) {
+      j["rho_implied"] = f.rho_implied;
+      j["g_correlation"] = f.g_correlation;
+    }
+    return j;
+  }
+  const FigureEstimate& r = *f.rare;
+  j["ess"] = e.ess;
+  j["evaluations"] = e.evaluations;
+  j["seconds"] = r.seconds;
+  j["stop_reason"] = r.stop_reason;
+  j["first_order_pf"] = r.first_order_pf;
+  j["interval_reliable"] = e.reliable;
+  if (r.importance) {
+    const ImportanceSummary& s = *r.importance;
+    j["samples"] = s.samples;
+    j["failures"] = s.failures;
+    j["pf_plain"] = s.pf_plain;
+    j["standard_error_plain"] = s.standard_error_plain;
+    if (s.has_control) {
+      j["control_variate"] = {{"pf", s.pf_control},
+                              {"standard_error", s.standard_error_control},
+                              {"coefficient", s.control_coefficient},
+                              {"variance_reduction", s.variance_reduction},
+                              {"discordant_samples", s.control_discordant},
+                              {"used", s.control_used}};
+    }
+  }
+  if (r.subset) {
+    const SubsetSummary& s = *r.subset;
+    j["samples_per_level"] = s.options.samples_per_level;
+    j["levels"] = s.levels.size();
+    j["cov_au_beck"] = s.cov;
+    j["cov_upper"] = s.cov_upper;
+  }
+  return j;
+}
+
+// The report entry a figure's estimate and verdicts go to: arms[] / followers[] by arm name,
+// pairs[] / follower_pairs[] by the pair's arm names, or series / parallel / system.
+json* entryFor(json& report, const Figure& f, const VerificationSystem& system) {
+  auto byName = [](json& list, const std::string& name) -> json* {
+    if (!list.is_array()) return nullptr;
+    for (json& entry : list) {
+      if (entry.value("name", "") == name) return &entry;
+    }
+    return nullptr;
+  };
+  const bool follower = system.isFollower(f.components[0]);
+  switch (f.kind) {
+    case FigureKind::kComponent:
+      return byName(report[follower ? "followers" : "arms"], system.armNameOf(f.components[0]));
+    case FigureKind::kPair:
+      for (json& entry : report[follower ? "follower_pairs" : "pairs"]) {
+        if (entry["arms"][0] == system.armNameOf(f.components[0]) &&
+            entry["arms"][1] == system.armNameOf(f.components[1]))
+          return &entry;
+      }
+      return nullptr;
+    case FigureKind::kSeries:
+      return &report["series"];
+    case FigureKind::kParallel:
+      return &report["parallel"];
+    case FigureKind::kSystem:
+      return &report["system"];
+  }
+  return nullptr;
+}
+
+void addFigureJson(json& report, const VerificationReport& r) {
+  for (const FigureVerification& f : r.figures) {
+    json* entry = entryFor(report, f.figure, r.system);
+    if (entry == nullptr) continue;
+    (*entry)["mc"] = estimateJson(f);
+    json verdicts = json::object();
+    for (const AnalyticCheck& c : f.checks) verdicts[c.method] = toString(c.verdict);
+    // A pair has one analytic value, Eq. 28; its verdict is a single word.
+    (*entry)["verdict"] = f.figure.kind == FigureKind::kPair ? verdicts["eq28"] : verdicts;
+  }
+}
+
+json runJson(const VerificationReport& r) {
+  if (r.crude) {
+    const SamplerSummary& s = *r.crude;
+    return {{"samples", s.samples},
+            {"samples_requested", s.options.samples},
+            {"seed", s.options.seed},
+            {"threads_given", s.threads_given},
+            {"threads_used", s.threads_used},
+            {"block_size", s.options.block_size},
+            {"blocks", s.blocks},
+            {"confidence", s.options.confidence},
+            {"stop_reason", s.stop_reason},
+            {"target_quantity", s.target_quantity},
+            {"target_rel_halfwidth", s.options.target_rel_halfwidth},
+            {"seconds", s.seconds},
+            {"samples_per_second", s.samples_per_second},
+            {"arm_samples_per_second", s.arm_samples_per_second},
+            {"estimator", toString(r.estimator)}};
+  }
+  const RareEventOptions& o = *r.rare_options;
+  json run = {{"estimator", toString(o.estimator)},   {"target_cov", o.target_cov},
+              {"max_samples", o.max_samples},         {"seed", o.seed},
+              {"threads_given", o.threads},           {"confidence", o.confidence},
+              {"control_variate", o.control_variate}, {"seconds", r.rare_seconds}};
+  if (!r.figures.empty() && r.figures.front().rare) {
+    const FigureEstimate& first = *r.figures.front().rare;
+    if (first.importance) run["threads_used"] = first.importance->threads_used;
+    if (first.subset) run["threads_used"] = first.subset->threads_used;
+  }
+  return run;
+}
+
+}  // namespace
+
+const char* mmrelVersion() {
+  return MMREL_VERSION;
+}
+
+std::string toJson(const VerificationReport& r, int indent) {
+  json report;
+  report["mmrel_version"] = mmrelVersion();
+  report["scenario"] = json_detail::scenarioJson(r.scenario);
+  json_detail::addGeometryJson(report, r.scenario, r.geometry);
+  json_detail::addReliabilityJson(report, r.analytic);
+  json_detail::addFormJson(report, r.system, r.forms);
+  if (r.options.analytic_only) return report.dump(indent);
+  addFigureJson(report, r);
+  if (r.crude) {
+    report["correlation"]["assumed_by_bounds"] = r.analytic.rho_source;
+    report["correlation"]["sampled_input_coupling"] = r.system.input_coupling;
+  }
+  report["run"] = runJson(r);
+  return report.dump(indent);
+}
+
+std::string toJson(const BoundsReport& r, int indent) {
+  const ComponentProbabilities& p = r.probabilities;
+  json pf = json::array(), pair = json::array();
+  for (Eigen::Index i = 0; i < p.pf.size(); ++i) {
+    pf.push_back(p.pf[i]);
+    json row = json::array();
+    for (Eigen::Index j = 0; j < p.pf.size(); ++j) row.push_back(p.pf_pair(i, j));
+    pair.push_back(row);
+  }
+  json report = {{"pf", pf},
+                 {"pf_pair", pair},
+                 {"series", json_detail::seriesJson(r.series)},
+                 {"parallel", json_detail::parallelJson(r.parallel)},
+                 {"metrics",
+                  {{"eta",
+                    {{"series", lengthReductionPercent(r.series.wide, r.series.narrow)},
+                     {"parallel", lengthReductionPercent(r.parallel.wide, r.parallel.narrow)}}}}}};
+  if (r.every_method) {
+    const AllBounds& all = *r.every_method;
+    for (const auto& [key, list, tightest] :
+         {std::tuple{"series", &all.series, &all.tightestSeries()},
+          std::tuple{"parallel", &all.parallel, &all.tightestParallel()}}) {
+      json_detail::addMethodsJson(report[key], *list);
+      report[key]["tightest"] = tightest->method;
+    }
+  }
+  return report.dump(indent);
+}
+
+std::string calibrationReportJson(const Scenario& scenario,
+                                  const std::vector<CalibrationOutcome>& calibrations, int indent) {
+  const json report = {{"mmrel_version", mmrelVersion()},
+                       {"scenario", json_detail::scenarioJson(scenario)},
+                       {"calibration", json_detail::calibrationJson(calibrations)}};
+  return report.dump(indent);
+}
+
+std::string paperReportJson(const std::vector<PaperValue>& values, const PaperBounds& bounds, int indent) {
+  json list = json::array();
+  for (const PaperValue& v : values) {
+    json e = {{"section", v.section},
+              {"quantity", v.quantity},
+              {"printed", v.printed},
+              {"computed", v.computed},
+              {"relative_difference", v.relative_difference},
+              {"reproducible", v.reproducible}};
+    if (v.reproducible) {
+      e["matches"] = v.matches;
+      e["tolerance"] = v.tolerance;
+    } else {
+      e["reason"] = v.reason;
+    }
+    list.push_back(e);
+  }
+  json report = {{"values", list}, {"all_reproducible_match", allReproducibleMatch(values)}};
+  report["every_method"] = json::object();
+  json_detail::addMethodsJson(report["every_method"]["series"], bounds.series_system.series);
+  json_detail::addMethodsJson(report["every_method"]["parallel"], bounds.parallel_system.parallel);
+  return report.dump(indent);
+}
+
+std::string structureDescription(const GeneralSystemAnalysis& g) {
+  const SystemStructure& s = g.structure;
+  auto name = [&](int c) { return g.component_names[static_cast<std::size_t>(c)]; };
+  if (s.kind == SystemStructure::Kind::kKOutOfN) {
+    std::string list;
+    for (const std::string& n : g.component_names) list += (list.empty() ? "" : ", ") + n;
+    return "works while " + std::to_string(s.k) + " of {" + list + "} work";
+  }
+  const bool cuts = s.kind == SystemStructure::Kind::kCutSets;
+  std::string text = cuts ? "fails when " : "fails when each link set has a failure: ";
+  for (std::size_t i = 0; i < s.sets.size(); ++i) {
+    std::string set;
+    for (int c : s.sets[i]) set += (set.empty() ? "" : cuts ? " and " : " or ") + name(c);
+    text += (i == 0 ? "" : cuts ? " or " : ", ") + ("(" + set + ")");
+  }
+  return cuts ? text + " fail" : text;
+}
+
+}  // namespace mmrel::mc

@@ -1,0 +1,236 @@
+#include "mmrel/mc/verify.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "mmrel/core/error.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+
+constexpr std::uint64_t kMinRareEventSamples = 100;
+
+std::string scientificText(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4e", v);
+  return buffer;
+}
+
+// The analytic system that holds a component (the followers' parallel system, else the series
+// system) and the component's position in it.
+std::pair<const SystemAnalysis*, std::size_t> hostOf(const SystemReliability& analytic,
+                                                     const VerificationSystem& system, int component) {
+  const bool follower = system.isFollower(component) && analytic.parallel_system;
+  const std::vector<int>& members = follower ? system.parallel : system.series;
+  const auto position =
+      static_cast<std::size_t>(std::find(members.begin(), members.end(), component) - members.begin());
+  return {follower ? &*analytic.parallel_system : &analytic.series_system, position};
+}
+
+// The analytic values a figure is checked against, into f.checks (and a pair's rho). The rare-event
+// paths add the FORM / SORM values of a component and every figure's first-order estimate, which the
+// crude report does not list.
+void addAnalyticValues(const VerificationReport& report, FigureVerification& f) {
+  const Figure& figure = f.figure;
+  const FigureEstimate* rare = f.rare ? &*f.rare : nullptr;
+  std::vector<AnalyticCheck>& values = f.checks;
+  auto point = [&](const std::string& method, double v) { values.push_back({method, {v, v}, {}}); };
+  const SystemReliability& analytic = report.analytic;
+  switch (figure.kind) {
+    case FigureKind::kComponent: {
+      const int c = figure.components[0];
+      const auto [host, k] = hostOf(analytic, report.system, c);
+      point("fosm", host->components[k].reliability.fosm.pf);
+      point("linear_exact", host->components[k].reliability.linear_exact.pf);
+      if (rare == nullptr) break;
+      const FormResult& form = report.forms[static_cast<std::size_t>(c)].form.form;
+      point("form_single", form.pf_single);
+      point("form_multi", form.pf_multi);
+      point("sorm_breitung", form.sorm_multi_breitung);
+      point("sorm_hohenbichler", form.sorm_multi_hohenbichler);
+      point("sorm_tvedt", form.sorm_multi_tvedt);
+      break;
+    }
+    case FigureKind::kPair: {
+      const auto [host, a] = hostOf(analytic, report.system, figure.components[0]);
+      const std::size_t b = hostOf(analytic, report.system, figure.components[1]).second;
+      for (const PairFailure& p : host->pairs) {
+        if (static_cast<std::size_t>(p.first) != a || static_cast<std::size_t>(p.second) != b) continue;
+        point("eq28", p.pf);
+        f.rho_assumed = p.rho;
+      }
+      break;
+    }
+    case FigureKind::kSeries:
+    case FigureKind::kParallel:
+    case FigureKind::kSystem: {
+      const std::vector<NamedInterval>& methods = figure.kind == FigureKind::kSeries ? analytic.series_methods
+                                                  : figure.kind == FigureKind::kParallel
+                                                      ? analytic.parallel_methods
+                                                      : analytic.general_system->methods;
+      for (const NamedInterval& n : methods) values.push_back({n.method, n.interval, {}});
+      break;
+    }
+  }
+  if (rare != nullptr) point("first_order", rare->first_order_pf);
+  for (AnalyticCheck& c : values) c.verdict = verdictOf(f.estimate, c.value);
+}
+
+// The batched crude kernel's estimates of every figure.
+void verifyCrude(VerificationReport& report) {
+  SamplerOptions o;
+  o.samples = report.options.samples.value_or(kDefaultCrudeSamples);
+  o.seed = report.options.seed;
+  o.threads = report.options.threads;
+  o.confidence = report.options.confidence;
+  o.target_rel_halfwidth = report.options.target_rel_halfwidth;
+  o.target_quantity = report.options.target;
+  o.progress = report.options.progress;
+  report.crude = runSampler(report.system, o);
+  const SamplerSummary& s = *report.crude;
+  std::size_t pair = 0;
+  for (const Figure& figure : figuresOf(report.system)) {
+    FigureVerification f;
+    f.figure = figure;
+    switch (figure.kind) {
+      case FigureKind::kComponent: {
+        const ComponentEstimate& c = s.components[static_cast<std::size_t>(figure.components[0])];
+        f.estimate = c.pf;
+        f.mean_g = c.mean_g;
+        f.sd_g = c.sd_g;
+        break;
+      }
+      case FigureKind::kPair: {
+        const PairEstimate& p = s.pairs[pair++];
+        f.estimate = p.pf;
+        f.rho_implied = p.rho_implied;
+        f.g_correlation = p.g_correlation;
+        break;
+      }
+      case FigureKind::kSeries:
+        f.estimate = s.series;
+        break;
+      case FigureKind::kParallel:
+        f.estimate = s.parallel;
+        break;
+      case FigureKind::kSystem:
+        f.estimate = s.general;
+        break;
+    }
+    addAnalyticValues(report, f);
+    report.figures.push_back(std::move(f));
+  }
+}
+
+RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
+  RareEventOptions rare;
+  rare.estimator = estimator;
+  rare.seed = options.seed;
+  rare.threads = options.threads;
+  rare.confidence = options.confidence;
+  rare.control_variate = options.control_variate;
+  rare.target_cov = options.target_cov.value_or(estimator == Estimator::kSubsetSimulation ? 0.05 : 0.02);
+  if (options.samples) rare.max_samples = *options.samples;
+  return rare;
+}
+
+// Importance sampling, subset simulation or scalar crude sampling, figure by figure.
+void verifyRareEvent(VerificationReport& report) {
+  const VerifyOptions& options = report.options;
+  report.rare_options = rareEventOptions(options, report.estimator);
+  if (options.estimator == Estimator::kAuto && report.estimator != Estimator::kCrude) {
+    report.notes.push_back("estimator auto: the smallest first-order probability to verify is " +
+                           scientificText(report.smallest_first_order_pf) + " < " +
+                           scientificText(kCrudeFloorProbability) + ", so " + toString(report.estimator));
+  }
+  if (options.target_rel_halfwidth > 0.0 || !options.target.empty()) {
+    report.notes.push_back(
+        "the relative half-width target applies to the batched crude sampler only; here the target CoV "
+        "stops each figure");
+  }
+  if (options.control_variate && report.estimator == Estimator::kSubsetSimulation)
+    report.notes.push_back("the control variate does not apply to subset");
+  const auto started = std::chrono::steady_clock::now();
+  for (const Figure& figure : figuresOf(report.system)) {
+    FigureEstimate e = estimateFigure(report.system, figure, report.forms, *report.rare_options);
+    FigureVerification f;
+    f.figure = figure;
+    f.estimate = e.estimate;
+    f.rare = std::move(e);
+    addAnalyticValues(report, f);
+    report.figures.push_back(std::move(f));
+  }
+  report.rare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+}
+
+}  // namespace
+
+std::string VerifyOptions::validationError() const {
+  if (samples && *samples == 0) return "samples: must be >= 1, got 0";
+  const bool rare = estimator == Estimator::kImportanceSampling || estimator == Estimator::kSubsetSimulation;
+  if (samples && rare && *samples < kMinRareEventSamples) {
+    return "samples: must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " +
+           toString(estimator) + ", got " + std::to_string(*samples);
+  }
+  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
+    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+  if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0)
+    return "target_rel_halfwidth: must be >= 0 (0: off), got " + formatValue(target_rel_halfwidth);
+  if (target_cov && (!std::isfinite(*target_cov) || *target_cov < 0.0))
+    return "target_cov: must be >= 0 (0: off), got " + formatValue(*target_cov);
+  return "";
+}
+
+const AnalyticCheck* FigureVerification::check(std::string_view method) const {
+  for (const AnalyticCheck& c : checks) {
+    if (c.method == method) return &c;
+  }
+  return nullptr;
+}
+
+const FigureVerification* VerificationReport::figure(std::string_view name) const {
+  for (const FigureVerification& f : figures) {
+    if (f.figure.name == name) return &f;
+  }
+  return nullptr;
+}
+
+Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf) {
+  if (choice != Estimator::kAuto) return choice;
+  return smallest_first_order_pf >= kCrudeFloorProbability ? Estimator::kCrude
+                                                           : Estimator::kImportanceSampling;
+}
+
+VerificationReport verify(const Scenario& scenario, const VerifyOptions& options) {
+  const std::string invalid = options.validationError();
+  if (!invalid.empty()) throw InputError(invalid);
+  VerificationReport report;
+  report.options = options;
+  report.scenario = scenario;
+  report.geometry = computeSystemGeometry(scenario);
+  report.analytic = analyzeSystemReliability(scenario, report.geometry);
+  report.system = makeVerificationSystem(scenario, report.geometry);
+  report.forms = analyzeComponentForms(report.system);
+  for (const Figure& f : figuresOf(report.system))
+    report.smallest_first_order_pf =
+        std::min(report.smallest_first_order_pf, firstOrderEstimate(f, report.forms));
+  report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
+  if (options.analytic_only) return report;
+  // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
+  if (report.estimator == Estimator::kCrude && !options.control_variate) {
+    verifyCrude(report);
+    return report;
+  }
+  if (options.samples && *options.samples < kMinRareEventSamples) {  // also where `auto` chose is
+    throw InputError("samples: must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " +
+                     toString(report.estimator) + ", got " + std::to_string(*options.samples));
+  }
+  verifyRareEvent(report);
+  return report;
+}
+
+}  // namespace mmrel::mc

@@ -1,28 +1,18 @@
-// Uses mmrel as a library: the paper's system, the analytic bounds, and the sampler
-// (options in, summary out). Prints one line and exits 0 if the sampled series probability is a
-// probability and the run used the samples it was asked for.
+// Research code using an installed mmrel (find_package(mmrel)): from a scenario file to every verdict.
+// Usage: consumer [SCENARIO.json] (default: the paper's example). Exits 0 when every figure was estimated.
 #include <cstdio>
 
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_geometry.hpp"
-#include "mmrel/core/system_reliability.hpp"
-#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/verify.hpp"
 
-int main() {
-  const mmrel::Scenario scenario = mmrel::defaultScenario();
-  const mmrel::SystemGeometry geometry = mmrel::computeSystemGeometry(scenario);
-  const mmrel::SystemReliability analytic = mmrel::analyzeSystemReliability(scenario, geometry);
-
-  mmrel::mc::SamplerOptions options;
+int main(int argc, char** argv) {
+  const mmrel::Scenario scenario = argc > 1 ? mmrel::loadScenarioFile(argv[1]) : mmrel::defaultScenario();
+  mmrel::mc::VerifyOptions options;
   options.samples = 1 << 20;
-  options.seed = 2026;
-  const mmrel::mc::SamplerSummary summary =
-      mmrel::mc::runSampler(mmrel::mc::makeVerificationSystem(scenario, geometry), options);
-
-  std::printf("series: analytic narrow [%.4e, %.4e], sampled %.4e [%.4e, %.4e], %llu samples on %d threads\n",
-              analytic.series.narrow.lower, analytic.series.narrow.upper, summary.series.p,
-              summary.series.interval.lower, summary.series.interval.upper,
-              static_cast<unsigned long long>(summary.samples), summary.threads_used);
-  const bool ok = summary.samples == options.samples && summary.series.p >= 0.0 && summary.series.p <= 1.0;
-  return ok ? 0 : 1;
+  const mmrel::mc::VerificationReport report = mmrel::mc::verify(scenario, options);
+  for (const mmrel::mc::FigureVerification& f : report.figures) {
+    for (const mmrel::mc::AnalyticCheck& c : f.checks)
+      std::printf("%-12s %-20s %-10s p = %.4e\n", f.figure.name.c_str(), c.method.c_str(),
+                  mmrel::mc::toString(c.verdict), f.estimate.p);
+  }
+  return report.figures.empty() ? 1 : 0;
 }

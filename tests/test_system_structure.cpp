@@ -134,7 +134,8 @@ TEST(SystemStructure, ScenarioField) {
   Scenario s = parseScenario(j.dump());
   ASSERT_TRUE(s.system.has_value());
   EXPECT_EQ(s.system->name, "R1, or R2 and R3");
-  EXPECT_EQ(s.system->component_names, (std::vector<std::string>{"R1", "R2", "R3"}));
+  EXPECT_EQ(s.system->components, (std::vector<ComponentRef>{{0, false}, {1, false}, {2, false}}));
+  EXPECT_EQ(s.componentName(s.system->components[2]), "R3");
   EXPECT_EQ(s.system->structure.sets, (std::vector<std::vector<int>>{{0}, {1, 2}}));
   EXPECT_FALSE(s.system->followers);
 
@@ -142,7 +143,8 @@ TEST(SystemStructure, ScenarioField) {
   s = parseScenario(j.dump());
   EXPECT_TRUE(s.system->followers);
   EXPECT_EQ(s.system->structure.kind, SystemStructure::Kind::kKOutOfN);
-  EXPECT_EQ(s.system->component_names, (std::vector<std::string>{"R3'", "R2'"}));
+  EXPECT_EQ(s.system->components, (std::vector<ComponentRef>{{2, true}, {1, true}}));
+  EXPECT_EQ(s.componentName(s.system->components[0]), "R3'");
 
   j["system"] = {{"k_out_of_n", {{"k", 2}}}};  // default: every arm
   EXPECT_EQ(parseScenario(j.dump()).system->structure.components, 3);

@@ -289,10 +289,11 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
     }
     spec.followers = follower;
     kind_known = true;
-    const auto found = std::find(spec.component_names.begin(), spec.component_names.end(), name);
-    if (found != spec.component_names.end()) return static_cast<int>(found - spec.component_names.begin());
-    spec.component_names.push_back(name);
-    return static_cast<int>(spec.component_names.size() - 1);
+    const ComponentRef component{s.armIndex(arm), follower};
+    const auto found = std::find(spec.components.begin(), spec.components.end(), component);
+    if (found != spec.components.end()) return static_cast<int>(found - spec.components.begin());
+    spec.components.push_back(component);
+    return static_cast<int>(spec.components.size() - 1);
   };
   auto parseNames = [&](const Node& list) {
     std::vector<int> set;
@@ -312,11 +313,11 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
     if (kn.has("of")) {
       parseNames(kn.at("of"));
     } else {
-      for (const ArmSpec& arm : s.arms) spec.component_names.push_back(arm.name);
+      for (std::size_t a = 0; a < s.arms.size(); ++a) spec.components.push_back({static_cast<int>(a), false});
     }
     const Node k = kn.at("k");
     const double value = k.number();
-    const int n = static_cast<int>(spec.component_names.size());
+    const int n = static_cast<int>(spec.components.size());
     if (value != std::floor(value) || value < 1 || value > n)
       k.fail("expected an integer in [1, " + std::to_string(n) + "] (the components that must work)");
     spec.structure.k = static_cast<int>(value);
@@ -328,7 +329,7 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
     if (count == 0) sets.fail("expected at least one set");
     for (std::size_t i = 0; i < count; ++i) spec.structure.sets.push_back(parseNames(sets.at(i)));
   }
-  spec.structure.components = static_cast<int>(spec.component_names.size());
+  spec.structure.components = static_cast<int>(spec.components.size());
   if (spec.structure.components > kMaxLpComponents) {
     node.fail("more than " + std::to_string(kMaxLpComponents) + " components (the LP bounds' limit)");
   }
@@ -424,6 +425,11 @@ int Scenario::armIndex(const std::string& name) const {
     if (arms[i].name == name) return static_cast<int>(i);
   }
   return -1;
+}
+
+std::string Scenario::componentName(const ComponentRef& component) const {
+  const std::string& arm = arms.at(static_cast<std::size_t>(component.arm)).name;
+  return component.follower ? arm + "'" : arm;
 }
 
 Scenario parseScenario(std::string_view json_text, const std::string& source) {

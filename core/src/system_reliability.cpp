@@ -103,7 +103,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = methodsOf(r.series_system, /*series=*/true);
 
-  if (s.system && !s.system->followers) r.general_system = analyzeGeneralSystem(*s.system, r.series_system);
+  if (s.system && !s.system->followers) r.general_system = analyzeGeneralSystem(s, r.series_system);
   if (!g.leader || g.followers.empty()) return r;
   std::vector<int> followers;
   std::vector<Eigen::VectorXd> adjusted;
@@ -120,21 +120,23 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   m.lambda_wide = percent(r.series.wide, r.parallel->wide);
   m.lambda_narrow = percent(r.series.narrow, r.parallel->narrow);
   r.metrics = m;
-  if (s.system && s.system->followers) r.general_system = analyzeGeneralSystem(*s.system, *r.parallel_system);
+  if (s.system && s.system->followers) r.general_system = analyzeGeneralSystem(s, *r.parallel_system);
   return r;
 }
 
-GeneralSystemAnalysis analyzeGeneralSystem(const SystemSpec& spec, const SystemAnalysis& host) {
+GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host) {
+  const SystemSpec& spec = *scenario.system;
   GeneralSystemAnalysis g;
   g.name = spec.name;
   g.structure = spec.structure;
-  g.component_names = spec.component_names;
   g.followers = spec.followers;
-  for (const std::string& name : spec.component_names) {
-    const std::string arm = spec.followers ? name.substr(0, name.size() - 1) : name;
+  for (const ComponentRef& component : spec.components) {
+    const std::string name = scenario.componentName(component);
+    g.component_names.push_back(name);
     int index = -1;
     for (std::size_t c = 0; c < host.components.size(); ++c) {
-      if (host.components[c].name == arm) index = static_cast<int>(c);
+      if (host.components[c].name == scenario.arms[static_cast<std::size_t>(component.arm)].name)
+        index = static_cast<int>(c);
     }
     if (index < 0) throw InputError("system: component \"" + name + "\" is not part of the analysed system");
     g.components.push_back(index);

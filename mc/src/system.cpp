@@ -74,11 +74,13 @@ VerificationSystem makeVerificationSystem(const Scenario& scenario, const System
   }
   for (std::size_t i = 0; i < scenario.arms.size(); ++i) {
     s.series.push_back(static_cast<int>(s.components.size()));
-    s.components.push_back({scenario.arms[i].name, static_cast<int>(i), scenario.arms[i].q});
+    s.components.push_back(
+        {scenario.componentName({static_cast<int>(i), false}), static_cast<int>(i), scenario.arms[i].q});
   }
   for (const FollowerSolution& f : geometry.followers) {
+    const int arm = scenario.armIndex(f.name);
     s.parallel.push_back(static_cast<int>(s.components.size()));
-    s.components.push_back({f.name + "'", scenario.armIndex(f.name), f.ik.best().q});
+    s.components.push_back({scenario.componentName({arm, true}), arm, f.ik.best().q});
   }
   for (const std::vector<int>* group : {&s.series, &s.parallel}) {
     for (std::size_t a = 0; a < group->size(); ++a) {
@@ -87,10 +89,12 @@ VerificationSystem makeVerificationSystem(const Scenario& scenario, const System
   }
   if (scenario.system) {
     SampledGeneralSystem general{scenario.system->name, scenario.system->structure, {}};
-    for (const std::string& name : scenario.system->component_names) {
-      for (std::size_t c = 0; c < s.components.size(); ++c) {
-        // Arms are the first components, followers ("R2'") after them: names are unique.
-        if (s.components[c].name == name) general.components.push_back(static_cast<int>(c));
+    for (const ComponentRef& ref : scenario.system->components) {
+      // An arm at its desired configuration is series component `arm`; a follower is the parallel
+      // component of that arm.
+      const std::vector<int>& group = ref.follower ? s.parallel : s.series;
+      for (int c : group) {
+        if (s.components[static_cast<std::size_t>(c)].arm == ref.arm) general.components.push_back(c);
       }
     }
     s.general = general;

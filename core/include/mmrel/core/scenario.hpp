@@ -55,13 +55,21 @@ struct LeaderSpec {
   Eigen::VectorXd q_actual;  ///< radians
 };
 
-/// A general system over named components (README, "system"): arms at their desired configurations
-/// ("R1") or, with a leader, followers at their IK configurations ("R2'"), not a mix of both.
+/// A component of the system: an arm at its desired configuration, or (with a leader) a follower at
+/// its IK configuration after the leader-follower conversion.
+struct ComponentRef {
+  int arm = 0;  ///< index into Scenario::arms
+  bool follower = false;
+  bool operator==(const ComponentRef&) const = default;
+};
+
+/// A general system over components (docs/scenario.md, "system"): arms at their desired
+/// configurations or followers, not a mix of both.
 struct SystemSpec {
   std::string name;
-  std::vector<std::string> component_names;  ///< distinct, in order of first appearance
-  SystemStructure structure;                 ///< over indices into component_names
-  bool followers = false;                    ///< the names are followers ("R2'")
+  std::vector<ComponentRef> components;  ///< distinct, in order of first appearance
+  SystemStructure structure;             ///< over indices into components
+  bool followers = false;                ///< the components are followers
 };
 
 struct Scenario {
@@ -79,6 +87,9 @@ struct Scenario {
   const RobotSpec& robotOf(const ArmSpec& arm) const { return robots.at(arm.robot); }
   /// Index of the arm with that name, or -1.
   int armIndex(const std::string& name) const;
+  /// How scenario files and reports name a component: the arm's name ("R2"), with a prime for a
+  /// follower ("R2'"). The one place that writes the prime; parseScenario is the one that reads it.
+  std::string componentName(const ComponentRef& component) const;
   bool hasLeaderFollower() const { return leader.has_value(); }
 };
 

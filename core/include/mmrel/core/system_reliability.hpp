@@ -53,7 +53,7 @@ struct ReliabilityMetrics {
 struct GeneralSystemAnalysis {
   std::string name;
   SystemStructure structure;
-  std::vector<std::string> component_names;
+  std::vector<std::string> component_names;  ///< for people and JSON (Scenario::componentName)
   std::vector<int> components;  ///< indices into the series (or, for followers, the parallel) system
   bool followers = false;
   ComponentProbabilities probabilities;
@@ -72,9 +72,9 @@ struct SystemReliability {
   std::optional<GeneralSystemAnalysis> general_system;
 };
 
-/// The LP bounds of a general system from the probabilities (and FOSM indices, for the triples) of
-/// its components.
-GeneralSystemAnalysis analyzeGeneralSystem(const SystemSpec& spec, const SystemAnalysis& host);
+/// The LP bounds of the scenario's general system from the probabilities (and FOSM indices, for the
+/// triples) of its components in `host` (the series system, or the followers' parallel system).
+GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host);
 
 /// Throws InputError (bad correlation) like the functions it calls.
 SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry);

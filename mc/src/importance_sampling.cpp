@@ -6,13 +6,10 @@
 #include <limits>
 #include <thread>
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <boost/math/distributions/normal.hpp>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/mc/block_runner.hpp"
 #include "mmrel/mc/stream.hpp"
 #include "stream_normals.hpp"
 
@@ -133,10 +130,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   int max_block = 0;
   for (const auto& b : g.blocks()) max_block = std::max(max_block, b.size);
 
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = options.threads > 0 ? options.threads : hardware;
-  tbb::task_arena arena(threads);
-  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+  auto makeScratch = [&] {
     Scratch s;
     s.workspace = g.makeWorkspace();
     s.u.assign(static_cast<std::size_t>(n), 0.0);
@@ -145,13 +139,11 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     s.log_terms.assign(proposal.centres.size() + 1, 0.0);
     s.linear_fail.assign(nc, 0);
     return s;
-  });
+  };
 
-  auto evaluateBlock = [&](std::uint64_t block, BlockSums& sums) {
-    Scratch& s = scratch.local();
-    const std::uint64_t first = block * options.block_size;
-    const std::uint64_t last = std::min(first + options.block_size, options.max_samples);
-    for (std::uint64_t sample = first; sample < last; ++sample) {
+  auto evaluateBlock = [&](std::uint64_t first, std::uint64_t count, Scratch& s, BlockSums& sums) {
+    sums = BlockSums{};
+    for (std::uint64_t sample = first; sample < first + count; ++sample) {
       fillStreamNormals(stream, sample, 1, s.u);
       // The mixture component: dimension 0's uniform against the cumulative weights.
       const double pick = CounterStream::openClosedUniform(stream.bits(stream.counter(sample, 0)));
@@ -218,33 +210,21 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   ImportanceSummary r;
   r.options = options;
   r.threads_given = options.threads;
-  r.threads_used = std::min(arena.max_concurrency(), tbb::info::default_concurrency());
-  const std::uint64_t blocks = (options.max_samples + options.block_size - 1) / options.block_size;
+  const BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, options.threads};
+  r.threads_used = plan.workers();
   BlockSums total_sums;
-  r.stop_reason = "max_samples";
-  std::vector<BlockSums> wave(kBlocksPerWave);
-  bool stop = false;
-  for (std::uint64_t first = 0; first < blocks && !stop; first += kBlocksPerWave) {
-    const std::uint64_t count = std::min(kBlocksPerWave, blocks - first);
-    std::fill(wave.begin(), wave.end(), BlockSums{});
-    arena.execute([&] {
-      tbb::parallel_for(std::uint64_t{0}, count, [&](std::uint64_t k) { evaluateBlock(first + k, wave[k]); });
-    });
-    for (std::uint64_t k = 0; k < count; ++k) {
-      total_sums.add(wave[k]);
-      if (options.target_cov > 0.0 && total_sums.samples >= options.min_samples) {
-        const Estimates e = estimatesOf(total_sums, control);
-        const bool cv = options.use_control_variate && total_sums.discordant >= kMinDiscordantSamples;
-        const double p = cv ? e.pf_cv : e.pf_plain;
-        const double var = cv ? e.var_cv : e.var_plain;
-        if (p > 0.0 && std::sqrt(var) / p <= options.target_cov) {
-          r.stop_reason = "target_cov";
-          stop = true;
-          break;
-        }
-      }
-    }
-  }
+  // Stop at the first block boundary where the headline estimate's CoV reaches the target.
+  auto reduce = [&](const BlockSums& block) {
+    total_sums.add(block);
+    if (!(options.target_cov > 0.0) || total_sums.samples < options.min_samples) return false;
+    const Estimates e = estimatesOf(total_sums, control);
+    const bool cv = options.use_control_variate && total_sums.discordant >= kMinDiscordantSamples;
+    const double p = cv ? e.pf_cv : e.pf_plain;
+    const double var = cv ? e.var_cv : e.var_plain;
+    return p > 0.0 && std::sqrt(var) / p <= options.target_cov;
+  };
+  const BlockRun run = runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce);
+  r.stop_reason = run.stopped ? "target_cov" : "max_samples";
   const Estimates e = estimatesOf(total_sums, control);
   r.samples = total_sums.samples;
   r.failures = total_sums.failures;

@@ -5,12 +5,8 @@
 #include <cmath>
 #include <thread>
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "mmrel/core/error.hpp"
+#include "mmrel/mc/block_runner.hpp"
 
 namespace mmrel::mc {
 
@@ -63,66 +59,45 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   }
 
   const BatchedKernel kernel(system, options.seed);
-  const int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  tbb::task_arena arena(std::max(1, threads));
-  tbb::enumerable_thread_specific<KernelWorkspace> workspaces([&] { return KernelWorkspace(kernel); });
-
   SamplerSummary summary;
   summary.options = options;
   summary.threads_given = options.threads;
   summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target : "";
   summary.tally.reset(kernel.componentCount(), kernel.pairCount());
-
-  const std::uint64_t block_size = options.block_size;
-  const std::uint64_t total_blocks = (options.samples + block_size - 1) / block_size;
-  std::vector<Tally> wave(kBlocksPerWave);
+  const BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
+  // The failures the relative half-width target looks at.
+  auto targetFailures = [&](const Tally& t) {
+    return target == "series"     ? t.series_failures
+           : target == "parallel" ? t.parallel_failures
+           : target == "system"   ? t.general_failures
+                                  : t.component_failures[static_cast<std::size_t>(target_component)];
+  };
   const auto start = std::chrono::steady_clock::now();
-  std::uint64_t next_block = 0;
-  bool target_reached = false;
-  int max_workers = 1;
-  while (next_block < total_blocks && !target_reached) {
-    const std::uint64_t wave_blocks = std::min(kBlocksPerWave, total_blocks - next_block);
-    arena.execute([&] {
-      tbb::parallel_for(std::uint64_t{0}, wave_blocks, [&](std::uint64_t w) {
-        const std::uint64_t block = next_block + w;
-        const std::uint64_t first = block * block_size;
-        const std::uint64_t count = std::min(block_size, options.samples - first);
-        kernel.evaluate(first, count, workspaces.local(), wave[w]);
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const BlockRun run = runBlocks<Tally, KernelWorkspace>(
+      plan, [&] { return KernelWorkspace(kernel); },
+      [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) {
+        kernel.evaluate(first, count, workspace, tally);
+      },
+      [&](const Tally& block) {
+        summary.tally.add(block);
+        if (!(options.target_rel_halfwidth > 0.0)) return false;
+        const std::uint64_t k = targetFailures(summary.tally);
+        if (k == 0) return false;
+        const Interval ci = clopperPearson(k, summary.tally.samples, options.confidence);
+        const double p = static_cast<double>(k) / static_cast<double>(summary.tally.samples);
+        return 0.5 * ci.length() / p <= options.target_rel_halfwidth;
+      },
+      [&](std::uint64_t done) {
+        if (options.progress) options.progress({done, options.samples, seconds()});
       });
-    });
-    max_workers = std::max(max_workers, static_cast<int>(workspaces.size()));
-    // Reduce in block order; check the target at each block boundary.
-    for (std::uint64_t w = 0; w < wave_blocks; ++w) {
-      summary.tally.add(wave[w]);
-      ++summary.blocks;
-      if (options.target_rel_halfwidth > 0.0) {
-        const std::uint64_t k =
-            target == "series"     ? summary.tally.series_failures
-            : target == "parallel" ? summary.tally.parallel_failures
-            : target == "system"
-                ? summary.tally.general_failures
-                : summary.tally.component_failures[static_cast<std::size_t>(target_component)];
-        if (k > 0) {
-          const Interval ci = clopperPearson(k, summary.tally.samples, options.confidence);
-          const double p = static_cast<double>(k) / static_cast<double>(summary.tally.samples);
-          if (0.5 * ci.length() / p <= options.target_rel_halfwidth) {
-            target_reached = true;
-            break;
-          }
-        }
-      }
-    }
-    next_block += wave_blocks;
-    if (options.progress) {
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      options.progress({summary.tally.samples, options.samples, seconds});
-    }
-  }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.seconds = seconds();
   summary.samples = summary.tally.samples;
-  summary.threads_used = std::min<int>(max_workers, std::max(1, threads));
-  summary.stop_reason = target_reached ? "target" : "samples";
+  summary.blocks = run.blocks;
+  summary.threads_used = plan.workers();
+  summary.stop_reason = run.stopped ? "target" : "samples";
   summary.samples_per_second =
       summary.seconds > 0 ? static_cast<double>(summary.samples) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());

@@ -3,19 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <span>
-#include <thread>
-
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/mc/block_runner.hpp"
 #include "mmrel/mc/stream.hpp"
 #include "stream_normals.hpp"
 
@@ -37,6 +32,15 @@ std::uint64_t chainCount(const SubsetOptions& options) {
 
 /// The per-worker scratch space: the limit state's workspace and the candidate point, allocated once
 /// per worker so the chain loops do not allocate.
+// Level 0 samples per block, and blocks per wave (chains are one per block).
+constexpr std::uint64_t kLevelZeroBlock = 256;
+constexpr std::uint64_t kBlocksPerWave = 64;
+
+// The acceptance counts of a block of chains.
+struct ChainTally {
+  std::uint64_t accepted = 0, evaluations = 0;
+};
+
 struct WorkerScratch {
   std::unique_ptr<LimitStateWorkspace> workspace;
   std::vector<double> candidate;
@@ -139,12 +143,11 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
   // every (level, chain, step) owns its own counters.
   const CounterStream stream(options.seed, layout.slots);
 
-  const int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  tbb::task_arena arena(std::max(1, threads));
-  tbb::enumerable_thread_specific<WorkerScratch> scratch([&] {
+  const std::function<WorkerScratch()> makeScratch = [&] {
     return WorkerScratch{g.makeWorkspace(), std::vector<double>(n), std::vector<double>(n)};
-  });
+  };
+  const BlockPlan level_zero{samples, kLevelZeroBlock, kBlocksPerWave, options.threads};
+  const BlockPlan chain_plan{chains, 1, kBlocksPerWave, options.threads};
 
   SubsetSummary summary;
   summary.options = options;
@@ -156,20 +159,18 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
   std::vector<double> g_values(samples), next_g_values(samples);
   std::vector<std::uint64_t> order(samples);
   std::vector<unsigned char> indicator(samples);
-  std::vector<std::uint64_t> chain_accepted(chains), chain_evaluations(chains);
 
-  // Level 0: direct Monte Carlo.
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, samples, 256),
-                      [&](const tbb::blocked_range<std::uint64_t>& range) {
-                        WorkerScratch& local = scratch.local();
-                        for (std::uint64_t i = range.begin(); i != range.end(); ++i) {
-                          const std::span<double> row(u.data() + i * n, n);
-                          fillNormals(stream, i, row);
-                          g_values[i] = checkedValue(g, row, *local.workspace);
-                        }
-                      });
-  });
+  // Level 0: direct Monte Carlo; every sample writes its own row.
+  runBlocks<ChainTally, WorkerScratch>(
+      level_zero, makeScratch,
+      [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally&) {
+        for (std::uint64_t i = first; i < first + count; ++i) {
+          const std::span<double> row(u.data() + i * n, n);
+          fillNormals(stream, i, row);
+          g_values[i] = checkedValue(g, row, *local.workspace);
+        }
+      },
+      [](const ChainTally&) { return false; });
   summary.evaluations = samples;
   double acceptance_rate = 1.0;
 
@@ -232,62 +233,62 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
     }
     const double threshold = record.threshold;
     const std::uint64_t chain_level = static_cast<std::uint64_t>(level) + 1;
-    arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::uint64_t>(0, chains), [&](const tbb::blocked_range<std::uint64_t>& range) {
-            WorkerScratch& local = scratch.local();
-            const std::span<double> candidate(local.candidate);
-            const std::span<double> step(local.step);
-            for (std::uint64_t c = range.begin(); c != range.end(); ++c) {
-              std::uint64_t accepted = 0, evaluations = 0;
-              for (std::uint64_t s = 1; s < chain_length; ++s) {
-                const std::uint64_t row = c * chain_length + s;
-                const double* current = next_u.data() + (row - 1) * n;
-                double* next = next_u.data() + row * n;
-                const std::uint64_t sample = chain_level * samples + row;
-                fillNormals(stream, sample, step);
-                bool moved = true;
-                if (modified_metropolis) {
-                  // Au & Beck Sect. 4: component k moves to xi_k = u_k + s z_k with probability
-                  // min(1, phi(xi_k) / phi(u_k)); the candidate is the current point if none moves.
-                  moved = false;
-                  for (std::size_t d = 0; d < n; ++d) {
-                    const double proposed = current[d] + options.proposal_spread * step[d];
-                    const double ratio = std::exp(0.5 * (current[d] * current[d] - proposed * proposed));
-                    const double uniform = CounterStream::openClosedUniform(
-                        stream.bits(stream.counter(sample, layout.normal_slots + d)));
-                    const bool take = uniform <= ratio;
-                    candidate[d] = take ? proposed : current[d];
-                    moved = moved || take;
-                  }
-                } else {
-                  // Papaioannou et al. 2015: u' ~ N(r u, (1 - r^2) I) is reversible w.r.t. N(0, I).
-                  for (std::size_t d = 0; d < n; ++d)
-                    candidate[d] = r * current[d] + innovation_scale * step[d];
-                }
-                if (moved) {
-                  const double value = checkedValue(g, candidate, *local.workspace);
-                  ++evaluations;
-                  if (value <= threshold) {
-                    std::copy_n(candidate.data(), n, next);
-                    next_g_values[row] = value;
-                    ++accepted;
-                    continue;
-                  }
-                }
-                std::copy_n(current, n, next);
-                next_g_values[row] = next_g_values[row - 1];
-              }
-              chain_accepted[c] = accepted;
-              chain_evaluations[c] = evaluations;
-            }
-          });
-    });
+    // Every chain writes its own rows; the acceptance counts are reduced in chain order.
     std::uint64_t accepted_total = 0;
-    for (std::uint64_t c = 0; c < chains; ++c) {
-      accepted_total += chain_accepted[c];
-      summary.evaluations += chain_evaluations[c];
-    }
+    runBlocks<ChainTally, WorkerScratch>(
+        chain_plan, makeScratch,
+        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally& tally) {
+          const std::span<double> candidate(local.candidate);
+          const std::span<double> step(local.step);
+          tally = ChainTally{};
+          for (std::uint64_t c = first; c < first + count; ++c) {
+            std::uint64_t& accepted = tally.accepted;
+            std::uint64_t& evaluations = tally.evaluations;
+            for (std::uint64_t s = 1; s < chain_length; ++s) {
+              const std::uint64_t row = c * chain_length + s;
+              const double* current = next_u.data() + (row - 1) * n;
+              double* next = next_u.data() + row * n;
+              const std::uint64_t sample = chain_level * samples + row;
+              fillNormals(stream, sample, step);
+              bool moved = true;
+              if (modified_metropolis) {
+                // Au & Beck Sect. 4: component k moves to xi_k = u_k + s z_k with probability
+                // min(1, phi(xi_k) / phi(u_k)); the candidate is the current point if none moves.
+                moved = false;
+                for (std::size_t d = 0; d < n; ++d) {
+                  const double proposed = current[d] + options.proposal_spread * step[d];
+                  const double ratio = std::exp(0.5 * (current[d] * current[d] - proposed * proposed));
+                  const double uniform = CounterStream::openClosedUniform(
+                      stream.bits(stream.counter(sample, layout.normal_slots + d)));
+                  const bool take = uniform <= ratio;
+                  candidate[d] = take ? proposed : current[d];
+                  moved = moved || take;
+                }
+              } else {
+                // Papaioannou et al. 2015: u' ~ N(r u, (1 - r^2) I) is reversible w.r.t. N(0, I).
+                for (std::size_t d = 0; d < n; ++d)
+                  candidate[d] = r * current[d] + innovation_scale * step[d];
+              }
+              if (moved) {
+                const double value = checkedValue(g, candidate, *local.workspace);
+                ++evaluations;
+                if (value <= threshold) {
+                  std::copy_n(candidate.data(), n, next);
+                  next_g_values[row] = value;
+                  ++accepted;
+                  continue;
+                }
+              }
+              std::copy_n(current, n, next);
+              next_g_values[row] = next_g_values[row - 1];
+            }
+          }
+        },
+        [&](const ChainTally& tally) {
+          accepted_total += tally.accepted;
+          summary.evaluations += tally.evaluations;
+          return false;
+        });
     acceptance_rate = static_cast<double>(accepted_total) / static_cast<double>(chains * (chain_length - 1));
     u.swap(next_u);
     g_values.swap(next_g_values);
@@ -296,8 +297,7 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
   summary.pf = pf;
   summary.cov = std::sqrt(sum_delta_squared);
   summary.cov_upper = sum_delta;
-  // The arena's size capped by the machine's, not the workers that happened to run: reproducible.
-  summary.threads_used = std::min(arena.max_concurrency(), tbb::info::default_concurrency());
+  summary.threads_used = level_zero.workers();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -90,10 +90,11 @@ std::string ImportanceOptions::validationError() const {
   return "";
 }
 
-ImportanceSummary runImportanceSampling(const SystemLimitState& g, const ImportanceProposal& proposal,
-                                        const LinearControl* control, const ImportanceOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
+namespace {
+
+// Throws InputError for a proposal or control that does not fit the limit state.
+void validateProposal(const SystemLimitState& g, const ImportanceProposal& proposal,
+                      const LinearControl* control) {
   double total = proposal.defensive_weight;
   for (const MixtureCentre& m : proposal.centres) {
     if (!(m.weight >= 0.0) || m.mean.size() != g.dimension())
@@ -104,7 +105,117 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     throw InputError("importance proposal: the weights must sum to 1, got " + formatValue(total));
   if (control != nullptr && control->scaled_jacobians.size() != g.figure().components.size())
     throw InputError("control variate: one scaled Jacobian per figure component is needed");
+}
 
+// The defensive mixture q = w_0 phi(u) + sum_m w_m phi(u - mu_m), prepared for sampling: the
+// cumulative weights, log w_m - |mu_m|^2 / 2 of each centre, and the range of coordinates where its
+// mean is non-zero (the blocks of its cut set), over which alone the dot product mu_m . u runs.
+class Mixture {
+ public:
+  Mixture(const ImportanceProposal& proposal, int n) : proposal_(proposal) {
+    double running = proposal.defensive_weight;
+    for (const MixtureCentre& m : proposal.centres) {
+      running += m.weight;
+      cumulative_.push_back(running);
+      log_offset_.push_back(std::log(m.weight) - 0.5 * m.mean.squaredNorm());
+      int first = 0, last = n;
+      while (first < n && m.mean[first] == 0.0) ++first;
+      while (last > first && m.mean[last - 1] == 0.0) --last;
+      support_.emplace_back(first, last);
+    }
+  }
+
+  std::size_t centres() const { return proposal_.centres.size(); }
+
+  // Moves a standard-normal u to the centre that the uniform `pick` selects (none: defensive).
+  void shift(double pick, std::vector<double>& u) const {
+    if (!(pick > proposal_.defensive_weight)) return;
+    const auto m = static_cast<std::size_t>(std::lower_bound(cumulative_.begin(), cumulative_.end(), pick) -
+                                            cumulative_.begin());
+    const Eigen::VectorXd& mean = proposal_.centres[std::min(m, centres() - 1)].mean;
+    for (std::size_t d = 0; d < u.size(); ++d) u[d] += mean[static_cast<Eigen::Index>(d)];
+  }
+
+  // p/q = 1 / (w_0 + sum_m w_m exp(mu_m . u - |mu_m|^2 / 2)), by log-sum-exp.
+  double weight(const std::vector<double>& u, std::vector<double>& log_terms) const {
+    if (proposal_.centres.empty()) return 1.0;
+    double largest = -std::numeric_limits<double>::infinity();
+    std::size_t t = 0;
+    if (proposal_.defensive_weight > 0.0) {
+      log_terms[t] = std::log(proposal_.defensive_weight);
+      largest = log_terms[t++];
+    }
+    for (std::size_t m = 0; m < centres(); ++m) {
+      const Eigen::VectorXd& mean = proposal_.centres[m].mean;
+      double dot = 0.0;
+      for (int d = support_[m].first; d < support_[m].second; ++d)
+        dot += mean[d] * u[static_cast<std::size_t>(d)];
+      log_terms[t] = log_offset_[m] + dot;
+      largest = std::max(largest, log_terms[t++]);
+    }
+    double sum = 0.0;
+    for (std::size_t k = 0; k < t; ++k) sum += std::exp(log_terms[k] - largest);
+    return std::exp(-(largest + std::log(sum)));
+  }
+
+ private:
+  const ImportanceProposal& proposal_;
+  std::vector<double> cumulative_, log_offset_;
+  std::vector<std::pair<int, int>> support_;
+};
+
+// C(u): the sum over the control's minimal cut sets of the product of the linearized failures.
+double linearizedFailure(const SystemLimitState& g, const LinearControl& control, Scratch& s) {
+  const std::size_t nc = g.figure().components.size();
+  for (std::size_t i = 0; i < nc; ++i) {
+    const int b = g.componentBlock()[i];
+    const int size = g.blocks()[static_cast<std::size_t>(b)].size;
+    g.armInputs(s.u, b, std::span<double>(s.arm_u.data(), static_cast<std::size_t>(size)));
+    const Eigen::Map<const Eigen::VectorXd> z(s.arm_u.data(), size);
+    s.linear_fail[i] = (control.scaled_jacobians[i] * z).squaredNorm() > g.system().delta * g.system().delta;
+  }
+  double c = 0.0;
+  for (const auto& cut : control.cut_sets) {
+    bool all = true;
+    for (int i : cut) all = all && s.linear_fail[static_cast<std::size_t>(i)];
+    c += all ? 1.0 : 0.0;
+  }
+  return c;
+}
+
+// The headline estimate, its interval, and the plain and control-variate ones, from the sums.
+void summarize(const BlockSums& sums, const LinearControl* control, const ImportanceOptions& options,
+               ImportanceSummary& r) {
+  const Estimates e = estimatesOf(sums, control);
+  r.samples = sums.samples;
+  r.failures = sums.failures;
+  r.pf_plain = e.pf_plain;
+  r.standard_error_plain = std::sqrt(e.var_plain);
+  r.has_control = control != nullptr;
+  if (r.has_control) {
+    r.pf_control = e.pf_cv;
+    r.standard_error_control = std::sqrt(e.var_cv);
+    r.control_coefficient = e.b;
+    r.variance_reduction = e.var_cv > 0.0 ? e.var_plain / e.var_cv : 1.0;
+  }
+  r.control_discordant = sums.discordant;
+  const bool cv = options.use_control_variate && r.has_control && sums.discordant >= kMinDiscordantSamples;
+  r.control_used = cv;
+  r.pf = cv ? r.pf_control : r.pf_plain;
+  r.standard_error = cv ? r.standard_error_control : r.standard_error_plain;
+  r.cov = r.pf > 0.0 ? r.standard_error / r.pf : std::numeric_limits<double>::infinity();
+  r.ess = sums.w2 > 0.0 ? sums.w * sums.w / sums.w2 : 0.0;
+  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
+  r.interval = {std::max(0.0, r.pf - z * r.standard_error), std::min(1.0, r.pf + z * r.standard_error)};
+}
+
+}  // namespace
+
+ImportanceSummary runImportanceSampling(const SystemLimitState& g, const ImportanceProposal& proposal,
+                                        const LinearControl* control, const ImportanceOptions& options) {
+  const std::string error = options.validationError();
+  if (!error.empty()) throw InputError(error);
+  validateProposal(g, proposal, control);
   const auto started = std::chrono::steady_clock::now();
   const int n = g.dimension();
   const std::size_t nc = g.figure().components.size();
@@ -112,68 +223,26 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   // dimension so that the last pair does not read the next sample's dimension 0.
   const CounterStream stream(options.seed,
                              static_cast<std::uint64_t>(n) + 1 + static_cast<std::uint64_t>(n & 1));
-  // Cumulative mixture weights and the centres' log normalizers -|mu|^2 / 2.
-  // log w_m - |mu_m|^2 / 2 of each centre, and the range of coordinates where its mean is non-zero
-  // (the blocks of its cut set), over which alone the dot product mu_m . u runs.
-  std::vector<double> cumulative, log_offset;
-  std::vector<std::pair<int, int>> support;
-  double running = proposal.defensive_weight;
-  for (const MixtureCentre& m : proposal.centres) {
-    running += m.weight;
-    cumulative.push_back(running);
-    log_offset.push_back(std::log(m.weight) - 0.5 * m.mean.squaredNorm());
-    int first = 0, last = n;
-    while (first < n && m.mean[first] == 0.0) ++first;
-    while (last > first && m.mean[last - 1] == 0.0) --last;
-    support.emplace_back(first, last);
-  }
+  const Mixture mixture(proposal, n);
   int max_block = 0;
   for (const auto& b : g.blocks()) max_block = std::max(max_block, b.size);
-
   auto makeScratch = [&] {
     Scratch s;
     s.workspace = g.makeWorkspace();
     s.u.assign(static_cast<std::size_t>(n), 0.0);
     s.g.assign(nc, 0.0);
     s.arm_u.assign(static_cast<std::size_t>(max_block), 0.0);
-    s.log_terms.assign(proposal.centres.size() + 1, 0.0);
+    s.log_terms.assign(mixture.centres() + 1, 0.0);
     s.linear_fail.assign(nc, 0);
     return s;
   };
-
   auto evaluateBlock = [&](std::uint64_t first, std::uint64_t count, Scratch& s, BlockSums& sums) {
     sums = BlockSums{};
     for (std::uint64_t sample = first; sample < first + count; ++sample) {
       fillStreamNormals(stream, sample, 1, s.u);
       // The mixture component: dimension 0's uniform against the cumulative weights.
-      const double pick = CounterStream::openClosedUniform(stream.bits(stream.counter(sample, 0)));
-      if (pick > proposal.defensive_weight) {
-        const std::size_t m = static_cast<std::size_t>(
-            std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
-        const Eigen::VectorXd& mean = proposal.centres[std::min(m, proposal.centres.size() - 1)].mean;
-        for (int d = 0; d < n; ++d) s.u[static_cast<std::size_t>(d)] += mean[d];
-      }
-      // p/q = 1 / (w_0 + sum_m w_m exp(mu_m . u - |mu_m|^2 / 2)), by log-sum-exp.
-      double weight = 1.0;
-      if (!proposal.centres.empty()) {
-        double largest = -std::numeric_limits<double>::infinity();
-        std::size_t t = 0;
-        if (proposal.defensive_weight > 0.0) {
-          s.log_terms[t] = std::log(proposal.defensive_weight);
-          largest = s.log_terms[t++];
-        }
-        for (std::size_t m = 0; m < proposal.centres.size(); ++m) {
-          const Eigen::VectorXd& mean = proposal.centres[m].mean;
-          double dot = 0.0;
-          for (int d = support[m].first; d < support[m].second; ++d)
-            dot += mean[d] * s.u[static_cast<std::size_t>(d)];
-          s.log_terms[t] = log_offset[m] + dot;
-          largest = std::max(largest, s.log_terms[t++]);
-        }
-        double sum = 0.0;
-        for (std::size_t k = 0; k < t; ++k) sum += std::exp(s.log_terms[k] - largest);
-        weight = std::exp(-(largest + std::log(sum)));
-      }
+      mixture.shift(CounterStream::openClosedUniform(stream.bits(stream.counter(sample, 0))), s.u);
+      const double weight = mixture.weight(s.u, s.log_terms);
       g.componentValues(s.u, *s.workspace, s.g);
       const bool failed = g.figure().structure.performance(s.g) <= 0.0;
       const double y = failed ? weight : 0.0;
@@ -183,27 +252,13 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
       sums.w2 += weight * weight;
       sums.y += y;
       sums.y2 += y * y;
-      if (control != nullptr) {
-        for (std::size_t i = 0; i < nc; ++i) {
-          const int b = g.componentBlock()[i];
-          const int size = g.blocks()[static_cast<std::size_t>(b)].size;
-          g.armInputs(s.u, b, std::span<double>(s.arm_u.data(), static_cast<std::size_t>(size)));
-          const Eigen::Map<const Eigen::VectorXd> z(s.arm_u.data(), size);
-          s.linear_fail[i] =
-              (control->scaled_jacobians[i] * z).squaredNorm() > g.system().delta * g.system().delta;
-        }
-        double c = 0.0;
-        for (const auto& cut : control->cut_sets) {
-          bool all = true;
-          for (int i : cut) all = all && s.linear_fail[static_cast<std::size_t>(i)];
-          c += all ? 1.0 : 0.0;
-        }
-        sums.discordant += failed != (c > 0.0) ? 1 : 0;
-        const double wc = weight * c;
-        sums.c += wc;
-        sums.c2 += wc * wc;
-        sums.yc += y * wc;
-      }
+      if (control == nullptr) continue;
+      const double c = linearizedFailure(g, *control, s);
+      sums.discordant += failed != (c > 0.0) ? 1 : 0;
+      const double wc = weight * c;
+      sums.c += wc;
+      sums.c2 += wc * wc;
+      sums.yc += y * wc;
     }
   };
 
@@ -225,28 +280,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   };
   const BlockRun run = runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce);
   r.stop_reason = run.stopped ? "target_cov" : "max_samples";
-  const Estimates e = estimatesOf(total_sums, control);
-  r.samples = total_sums.samples;
-  r.failures = total_sums.failures;
-  r.pf_plain = e.pf_plain;
-  r.standard_error_plain = std::sqrt(e.var_plain);
-  r.has_control = control != nullptr;
-  if (r.has_control) {
-    r.pf_control = e.pf_cv;
-    r.standard_error_control = std::sqrt(e.var_cv);
-    r.control_coefficient = e.b;
-    r.variance_reduction = e.var_cv > 0.0 ? e.var_plain / e.var_cv : 1.0;
-  }
-  r.control_discordant = total_sums.discordant;
-  const bool cv =
-      options.use_control_variate && r.has_control && total_sums.discordant >= kMinDiscordantSamples;
-  r.control_used = cv;
-  r.pf = cv ? r.pf_control : r.pf_plain;
-  r.standard_error = cv ? r.standard_error_control : r.standard_error_plain;
-  r.cov = r.pf > 0.0 ? r.standard_error / r.pf : std::numeric_limits<double>::infinity();
-  r.ess = total_sums.w2 > 0.0 ? total_sums.w * total_sums.w / total_sums.w2 : 0.0;
-  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
-  r.interval = {std::max(0.0, r.pf - z * r.standard_error), std::min(1.0, r.pf + z * r.standard_error)};
+  summarize(total_sums, control, options, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
 }

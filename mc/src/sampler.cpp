@@ -36,42 +36,100 @@ std::string SamplerOptions::validationError() const {
   return "";
 }
 
+namespace {
+
+// The quantity a relative-half-width target applies to: a system, or one component.
+struct Target {
+  enum class Kind { kSeries, kParallel, kSystem, kComponent };
+  Kind kind = Kind::kSeries;
+  int component = -1;
+  std::string name;
+  std::uint64_t failures(const Tally& t) const {
+    switch (kind) {
+      case Kind::kSeries:
+        return t.series_failures;
+      case Kind::kParallel:
+        return t.parallel_failures;
+      case Kind::kSystem:
+        return t.general_failures;
+      case Kind::kComponent:
+        break;
+    }
+    return t.component_failures[static_cast<std::size_t>(component)];
+  }
+};
+
+// Throws InputError naming target_quantity when the system has no such quantity.
+Target resolveTarget(const VerificationSystem& system, const std::string& asked) {
+  Target t;
+  t.name = asked.empty() ? (system.parallel.empty() ? "series" : "parallel") : asked;
+  if (t.name == "series") return t;
+  if (t.name == "parallel") {
+    if (system.parallel.empty())
+      throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
+    t.kind = Target::Kind::kParallel;
+    return t;
+  }
+  if (t.name == "system") {
+    if (!system.general)
+      throw InputError("target_quantity: \"system\" but the scenario defines no general system");
+    t.kind = Target::Kind::kSystem;
+    return t;
+  }
+  t.kind = Target::Kind::kComponent;
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    if (system.components[c].name == t.name) t.component = static_cast<int>(c);
+  }
+  if (t.component < 0) throw InputError("target_quantity: no such quantity \"" + t.name + "\"");
+  return t;
+}
+
+// Every estimate of the summary from its reduced tally.
+void addEstimates(const VerificationSystem& system, double confidence, SamplerSummary& summary) {
+  const Tally& t = summary.tally;
+  const double n = static_cast<double>(t.samples);
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    ComponentEstimate e;
+    e.name = system.components[c].name;
+    e.pf = estimateOf(t.component_failures[c], t.samples, confidence);
+    e.mean_g = t.sum_g[c] / n;
+    e.sd_g = std::sqrt(std::max(0.0, t.sum_g2[c] / n - e.mean_g * e.mean_g));
+    summary.components.push_back(e);
+  }
+  for (std::size_t p = 0; p < system.pairs.size(); ++p) {
+    PairEstimate e;
+    e.first = system.pairs[p].first;
+    e.second = system.pairs[p].second;
+    e.pf = estimateOf(t.pair_failures[p], t.samples, confidence);
+    const ComponentEstimate& a = summary.components[static_cast<std::size_t>(e.first)];
+    const ComponentEstimate& b = summary.components[static_cast<std::size_t>(e.second)];
+    e.rho_implied = impliedCorrelation(a.pf.p, b.pf.p, e.pf.p);
+    const double cov = t.sum_gg[p] / n - a.mean_g * b.mean_g;
+    e.g_correlation = a.sd_g > 0 && b.sd_g > 0 ? cov / (a.sd_g * b.sd_g) : std::nan("");
+    summary.pairs.push_back(e);
+  }
+  summary.series = estimateOf(t.series_failures, t.samples, confidence);
+  summary.has_parallel = !system.parallel.empty();
+  if (summary.has_parallel) summary.parallel = estimateOf(t.parallel_failures, t.samples, confidence);
+  summary.has_general = system.general.has_value();
+  if (summary.has_general) summary.general = estimateOf(t.general_failures, t.samples, confidence);
+}
+
+}  // namespace
+
 SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
   const std::string error = options.validationError();
   if (!error.empty()) throw InputError(error);
   system.validate();
-
-  // The quantity a relative-half-width target applies to.
-  std::string target = options.target_quantity;
-  if (target.empty()) target = system.parallel.empty() ? "series" : "parallel";
-  int target_component = -1;
-  if (target != "series" && target != "parallel" && target != "system") {
-    for (std::size_t c = 0; c < system.components.size(); ++c) {
-      if (system.components[c].name == target) target_component = static_cast<int>(c);
-    }
-    if (target_component < 0) throw InputError("target_quantity: no such quantity \"" + target + "\"");
-  }
-  if (target == "parallel" && system.parallel.empty()) {
-    throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
-  }
-  if (target == "system" && !system.general) {
-    throw InputError("target_quantity: \"system\" but the scenario defines no general system");
-  }
+  const Target target = resolveTarget(system, options.target_quantity);
 
   const BatchedKernel kernel(system, options.seed);
   SamplerSummary summary;
   summary.options = options;
   summary.threads_given = options.threads;
-  summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target : "";
+  summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
   summary.tally.reset(kernel.componentCount(), kernel.pairCount());
   const BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
-  // The failures the relative half-width target looks at.
-  auto targetFailures = [&](const Tally& t) {
-    return target == "series"     ? t.series_failures
-           : target == "parallel" ? t.parallel_failures
-           : target == "system"   ? t.general_failures
-                                  : t.component_failures[static_cast<std::size_t>(target_component)];
-  };
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -81,11 +139,10 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
       [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) {
         kernel.evaluate(first, count, workspace, tally);
       },
-      [&](const Tally& block) {
+      [&](const Tally& block) {  // the target, checked at each block boundary
         summary.tally.add(block);
-        if (!(options.target_rel_halfwidth > 0.0)) return false;
-        const std::uint64_t k = targetFailures(summary.tally);
-        if (k == 0) return false;
+        const std::uint64_t k = target.failures(summary.tally);
+        if (!(options.target_rel_halfwidth > 0.0) || k == 0) return false;
         const Interval ci = clopperPearson(k, summary.tally.samples, options.confidence);
         const double p = static_cast<double>(k) / static_cast<double>(summary.tally.samples);
         return 0.5 * ci.length() / p <= options.target_rel_halfwidth;
@@ -101,35 +158,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.samples_per_second =
       summary.seconds > 0 ? static_cast<double>(summary.samples) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
-
-  // Estimates.
-  const Tally& t = summary.tally;
-  const double n = static_cast<double>(t.samples);
-  for (std::size_t c = 0; c < system.components.size(); ++c) {
-    ComponentEstimate e;
-    e.name = system.components[c].name;
-    e.pf = estimateOf(t.component_failures[c], t.samples, options.confidence);
-    e.mean_g = t.sum_g[c] / n;
-    e.sd_g = std::sqrt(std::max(0.0, t.sum_g2[c] / n - e.mean_g * e.mean_g));
-    summary.components.push_back(e);
-  }
-  for (std::size_t p = 0; p < system.pairs.size(); ++p) {
-    PairEstimate e;
-    e.first = system.pairs[p].first;
-    e.second = system.pairs[p].second;
-    e.pf = estimateOf(t.pair_failures[p], t.samples, options.confidence);
-    const ComponentEstimate& a = summary.components[static_cast<std::size_t>(e.first)];
-    const ComponentEstimate& b = summary.components[static_cast<std::size_t>(e.second)];
-    e.rho_implied = impliedCorrelation(a.pf.p, b.pf.p, e.pf.p);
-    const double cov = t.sum_gg[p] / n - a.mean_g * b.mean_g;
-    e.g_correlation = a.sd_g > 0 && b.sd_g > 0 ? cov / (a.sd_g * b.sd_g) : std::nan("");
-    summary.pairs.push_back(e);
-  }
-  summary.series = estimateOf(t.series_failures, t.samples, options.confidence);
-  summary.has_parallel = !system.parallel.empty();
-  if (summary.has_parallel) summary.parallel = estimateOf(t.parallel_failures, t.samples, options.confidence);
-  summary.has_general = system.general.has_value();
-  if (summary.has_general) summary.general = estimateOf(t.general_failures, t.samples, options.confidence);
+  addEstimates(system, options.confidence, summary);
   return summary;
 }
 

@@ -30,8 +30,6 @@ std::uint64_t chainCount(const SubsetOptions& options) {
   return static_cast<std::uint64_t>(rounded);
 }
 
-/// The per-worker scratch space: the limit state's workspace and the candidate point, allocated once
-/// per worker so the chain loops do not allocate.
 // Level 0 samples per block, and blocks per wave (chains are one per block).
 constexpr std::uint64_t kLevelZeroBlock = 256;
 constexpr std::uint64_t kBlocksPerWave = 64;
@@ -41,18 +39,12 @@ struct ChainTally {
   std::uint64_t accepted = 0, evaluations = 0;
 };
 
+/// The per-worker scratch space: the limit state's workspace and the candidate point, allocated once
+/// per worker so the chain loops do not allocate.
 struct WorkerScratch {
   std::unique_ptr<LimitStateWorkspace> workspace;
   std::vector<double> candidate;
   std::vector<double> step;
-};
-
-/// The random-number layout of one sample (a level-0 sample or one chain step): counters
-/// [0, normal_slots) feed Box-Muller pairs, [normal_slots, normal_slots + n) the component-wise
-/// acceptance uniforms of the modified Metropolis move.
-struct RandomLayout {
-  std::uint64_t normal_slots = 0;
-  std::uint64_t slots = 0;
 };
 
 /// Standard normals for dimensions [0, out.size()) of one sample.
@@ -121,98 +113,215 @@ std::string SubsetOptions::validationError() const {
   return "";
 }
 
-SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
-  const int dimension = g.dimension();
-  if (dimension < 1) throw InputError("g.dimension(): must be >= 1, got " + std::to_string(dimension));
+namespace {
 
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = static_cast<std::size_t>(dimension);
-  const std::uint64_t samples = options.samples_per_level;
-  const std::uint64_t chains = chainCount(options);
-  const std::uint64_t chain_length = samples / chains;
-  const bool modified_metropolis = options.proposal == kModifiedMetropolis;
-  const double r = options.proposal_correlation;
-  const double innovation_scale = std::sqrt(1.0 - r * r);
+// One subset simulation run: the levels' samples and the chains between them. Sample index (level,
+// chain, step) -> level N + chain L + step: level 0 sample i is index i, and every (level, chain,
+// step) owns its own counters.
+class SubsetRun {
+ public:
+  SubsetRun(const LimitState& g, const SubsetOptions& options)
+      : g_(g),
+        options_(options),
+        n_(static_cast<std::size_t>(g.dimension())),
+        samples_(options.samples_per_level),
+        chains_(chainCount(options)),
+        chain_length_(samples_ / chains_),
+        modified_metropolis_(options.proposal == kModifiedMetropolis),
+        normal_slots_((n_ + 1) / 2 * 2),
+        stream_(options.seed, normal_slots_ + (modified_metropolis_ ? n_ : 0)),
+        u_(samples_ * n_),
+        next_u_(samples_ * n_),
+        g_values_(samples_),
+        next_g_values_(samples_),
+        order_(samples_),
+        indicator_(samples_) {}
 
-  RandomLayout layout;
-  layout.normal_slots = (n + 1) / 2 * 2;
-  layout.slots = layout.normal_slots + (modified_metropolis ? n : 0);
-  // Sample index (level, chain, step) -> level N + chain L + step: level 0 sample i is index i, and
-  // every (level, chain, step) owns its own counters.
-  const CounterStream stream(options.seed, layout.slots);
-
-  const std::function<WorkerScratch()> makeScratch = [&] {
-    return WorkerScratch{g.makeWorkspace(), std::vector<double>(n), std::vector<double>(n)};
-  };
-  const BlockPlan level_zero{samples, kLevelZeroBlock, kBlocksPerWave, options.threads};
-  const BlockPlan chain_plan{chains, 1, kBlocksPerWave, options.threads};
-
-  SubsetSummary summary;
-  summary.options = options;
-  summary.threads_given = options.threads;
-  summary.chains_per_level = chains;
-
-  // The current level's samples (row i: u_i) and g values, and the next level's, swapped per level.
-  std::vector<double> u(samples * n), next_u(samples * n);
-  std::vector<double> g_values(samples), next_g_values(samples);
-  std::vector<std::uint64_t> order(samples);
-  std::vector<unsigned char> indicator(samples);
+  std::uint64_t chains() const { return chains_; }
+  int workers() const { return levelZeroPlan().workers(); }
 
   // Level 0: direct Monte Carlo; every sample writes its own row.
-  runBlocks<ChainTally, WorkerScratch>(
-      level_zero, makeScratch,
-      [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally&) {
-        for (std::uint64_t i = first; i < first + count; ++i) {
-          const std::span<double> row(u.data() + i * n, n);
-          fillNormals(stream, i, row);
-          g_values[i] = checkedValue(g, row, *local.workspace);
-        }
-      },
-      [](const ChainTally&) { return false; });
-  summary.evaluations = samples;
-  double acceptance_rate = 1.0;
+  void levelZero() {
+    runBlocks<ChainTally, WorkerScratch>(
+        levelZeroPlan(), scratchFactory(),
+        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally&) {
+          for (std::uint64_t i = first; i < first + count; ++i) {
+            const std::span<double> row(u_.data() + i * n_, n_);
+            fillNormals(stream_, i, row);
+            g_values_[i] = checkedValue(g_, row, *local.workspace);
+          }
+        },
+        [](const ChainTally&) { return false; });
+  }
 
-  double sum_delta_squared = 0.0, sum_delta = 0.0, pf = 1.0;
-  for (int level = 0;; ++level) {
+  // The level's threshold, failures and conditional probability, with F_{i+1} in indicator_ and, for
+  // an intermediate level, the chains' seeds first in order_.
+  SubsetLevel selectLevel(bool last) {
     SubsetLevel record;
-    record.acceptance_rate = acceptance_rate;
-    const auto failed = static_cast<std::uint64_t>(
-        std::count_if(g_values.begin(), g_values.end(), [](double value) { return value <= 0.0; }));
-    const bool failure_level = failed >= chains;
-    const bool last = failure_level || level + 1 == options.max_levels;
     if (last) {
       record.threshold = 0.0;
-      record.failures = failed;
-      for (std::uint64_t i = 0; i < samples; ++i) indicator[i] = g_values[i] <= 0.0 ? 1 : 0;
+      record.failures = failures();
+      for (std::uint64_t i = 0; i < samples_; ++i) indicator_[i] = g_values_[i] <= 0.0 ? 1 : 0;
     } else {
       // The (p0 N) smallest g values, ties broken by sample index so the selection is deterministic.
-      std::iota(order.begin(), order.end(), std::uint64_t{0});
-      std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(chains + 1), order.end(),
-                        [&](std::uint64_t a, std::uint64_t b) {
-                          return g_values[a] < g_values[b] || (g_values[a] == g_values[b] && a < b);
+      std::iota(order_.begin(), order_.end(), std::uint64_t{0});
+      std::partial_sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(chains_ + 1),
+                        order_.end(), [&](std::uint64_t a, std::uint64_t b) {
+                          return g_values_[a] < g_values_[b] || (g_values_[a] == g_values_[b] && a < b);
                         });
       // Au & Beck: b_{i+1} between the (p0 N)-th and (p0 N + 1)-th smallest values; both exceed 0
       // here (fewer than p0 N samples failed), so the difference cannot overflow.
-      const double below = g_values[order[chains - 1]];
-      const double above = g_values[order[chains]];
+      const double below = g_values_[order_[chains_ - 1]];
+      const double above = g_values_[order_[chains_]];
       record.threshold = std::isfinite(above) ? below + 0.5 * (above - below) : below;
       // P(F_{i+1} | F_i) = p0 exactly, with F_{i+1} the p0 N selected samples, even when copies of the
       // (p0 N)-th value (a chain that rejected its moves repeats its state) lie beyond position p0 N:
       // counting every copy, #{g <= b} / N, biased pf upwards (+15% +- 4% over 200 runs of
       // g = beta - |u_1|, n = 20, Pf = 2e-9, N = 2000, where acceptance falls to 5%), since the
       // threshold lands preferentially on heavily repeated values.
-      record.failures = chains;
-      std::fill(indicator.begin(), indicator.end(), 0);
-      for (std::uint64_t c = 0; c < chains; ++c) indicator[order[c]] = 1;
+      record.failures = chains_;
+      std::fill(indicator_.begin(), indicator_.end(), 0);
+      for (std::uint64_t c = 0; c < chains_; ++c) indicator_[order_[c]] = 1;
     }
-    const double p = static_cast<double>(record.failures) / static_cast<double>(samples);
-    record.conditional_probability = p;
-    record.gamma = level == 0 ? 0.0 : chainCorrelationFactor(indicator, chains, chain_length, p);
+    record.conditional_probability = static_cast<double>(record.failures) / static_cast<double>(samples_);
+    return record;
+  }
+
+  std::uint64_t failures() const {
+    return static_cast<std::uint64_t>(
+        std::count_if(g_values_.begin(), g_values_.end(), [](double value) { return value <= 0.0; }));
+  }
+  double chainCorrelation(double p) const {
+    return chainCorrelationFactor(indicator_, chains_, chain_length_, p);
+  }
+
+  // The chains of level `level` + 1 from the seeds selected at `level`, conditioned on g <= threshold.
+  // Returns the acceptance rate; adds the limit-state evaluations.
+  double runChains(int level, double threshold, std::uint64_t& evaluations) {
+    // Seeds: chain c starts at the c-th smallest sample; its step 0 is the seed itself.
+    for (std::uint64_t c = 0; c < chains_; ++c) {
+      const std::uint64_t seed_row = order_[c];
+      std::copy_n(u_.begin() + static_cast<std::ptrdiff_t>(seed_row * n_), n_,
+                  next_u_.begin() + static_cast<std::ptrdiff_t>(c * chain_length_ * n_));
+      next_g_values_[c * chain_length_] = g_values_[seed_row];
+    }
+    const std::uint64_t first_sample = (static_cast<std::uint64_t>(level) + 1) * samples_;
+    // Every chain writes its own rows; the acceptance counts are reduced in chain order.
+    std::uint64_t accepted = 0;
+    runBlocks<ChainTally, WorkerScratch>(
+        BlockPlan{chains_, 1, kBlocksPerWave, options_.threads}, scratchFactory(),
+        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally& tally) {
+          tally = ChainTally{};
+          for (std::uint64_t c = first; c < first + count; ++c)
+            advanceChain(c, first_sample, threshold, local, tally);
+        },
+        [&](const ChainTally& tally) {
+          accepted += tally.accepted;
+          evaluations += tally.evaluations;
+          return false;
+        });
+    u_.swap(next_u_);
+    g_values_.swap(next_g_values_);
+    return static_cast<double>(accepted) / static_cast<double>(chains_ * (chain_length_ - 1));
+  }
+
+ private:
+  BlockPlan levelZeroPlan() const { return {samples_, kLevelZeroBlock, kBlocksPerWave, options_.threads}; }
+  std::function<WorkerScratch()> scratchFactory() const {
+    return [this] {
+      return WorkerScratch{g_.makeWorkspace(), std::vector<double>(n_), std::vector<double>(n_)};
+    };
+  }
+
+  // The candidate of one chain step from `current`; false when the modified Metropolis move left
+  // every component where it was (no evaluation needed).
+  bool propose(const double* current, std::uint64_t sample, WorkerScratch& local) const {
+    const std::span<double> candidate(local.candidate), step(local.step);
+    fillNormals(stream_, sample, step);
+    if (!modified_metropolis_) {
+      // Papaioannou et al. 2015: u' ~ N(r u, (1 - r^2) I) is reversible w.r.t. N(0, I).
+      const double r = options_.proposal_correlation, innovation_scale = std::sqrt(1.0 - r * r);
+      for (std::size_t d = 0; d < n_; ++d) candidate[d] = r * current[d] + innovation_scale * step[d];
+      return true;
+    }
+    // Au & Beck Sect. 4: component k moves to xi_k = u_k + s z_k with probability
+    // min(1, phi(xi_k) / phi(u_k)); the candidate is the current point if none moves.
+    bool moved = false;
+    for (std::size_t d = 0; d < n_; ++d) {
+      const double proposed = current[d] + options_.proposal_spread * step[d];
+      const double ratio = std::exp(0.5 * (current[d] * current[d] - proposed * proposed));
+      const double uniform =
+          CounterStream::openClosedUniform(stream_.bits(stream_.counter(sample, normal_slots_ + d)));
+      const bool take = uniform <= ratio;
+      candidate[d] = take ? proposed : current[d];
+      moved = moved || take;
+    }
+    return moved;
+  }
+
+  void advanceChain(std::uint64_t c, std::uint64_t first_sample, double threshold, WorkerScratch& local,
+                    ChainTally& tally) {
+    for (std::uint64_t s = 1; s < chain_length_; ++s) {
+      const std::uint64_t row = c * chain_length_ + s;
+      const double* current = next_u_.data() + (row - 1) * n_;
+      double* next = next_u_.data() + row * n_;
+      if (propose(current, first_sample + row, local)) {
+        const double value = checkedValue(g_, local.candidate, *local.workspace);
+        ++tally.evaluations;
+        if (value <= threshold) {
+          std::copy_n(local.candidate.data(), n_, next);
+          next_g_values_[row] = value;
+          ++tally.accepted;
+          continue;
+        }
+      }
+      std::copy_n(current, n_, next);
+      next_g_values_[row] = next_g_values_[row - 1];
+    }
+  }
+
+  const LimitState& g_;
+  const SubsetOptions& options_;
+  const std::size_t n_;
+  const std::uint64_t samples_, chains_, chain_length_;
+  const bool modified_metropolis_;
+  // Counters [0, normal_slots_) of a sample feed Box-Muller pairs, [normal_slots_, normal_slots_ + n)
+  // the component-wise acceptance uniforms of the modified Metropolis move.
+  const std::uint64_t normal_slots_;
+  const CounterStream stream_;
+  // The current level's samples (row i: u_i) and g values, and the next level's, swapped per level.
+  std::vector<double> u_, next_u_, g_values_, next_g_values_;
+  std::vector<std::uint64_t> order_;
+  std::vector<unsigned char> indicator_;
+};
+
+}  // namespace
+
+SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options) {
+  const std::string error = options.validationError();
+  if (!error.empty()) throw InputError(error);
+  const int dimension = g.dimension();
+  if (dimension < 1) throw InputError("g.dimension(): must be >= 1, got " + std::to_string(dimension));
+  const auto start = std::chrono::steady_clock::now();
+  SubsetRun run(g, options);
+  SubsetSummary summary;
+  summary.options = options;
+  summary.threads_given = options.threads;
+  summary.chains_per_level = run.chains();
+  run.levelZero();
+  summary.evaluations = options.samples_per_level;
+  double acceptance_rate = 1.0, sum_delta_squared = 0.0, sum_delta = 0.0, pf = 1.0;
+  for (int level = 0;; ++level) {
+    const bool failure_level = run.failures() >= run.chains();
+    const bool last = failure_level || level + 1 == options.max_levels;
+    SubsetLevel record = run.selectLevel(last);
+    record.acceptance_rate = acceptance_rate;
+    const double p = record.conditional_probability;
+    record.gamma = level == 0 ? 0.0 : run.chainCorrelation(p);
     // Au & Beck Eq. 25 (level 0, independent samples) and Eq. 29 (chains).
     const double delta_squared =
-        p > 0.0 ? std::max(0.0, (1.0 - p) / (p * static_cast<double>(samples)) * (1.0 + record.gamma))
+        p > 0.0 ? std::max(0.0, (1.0 - p) / (p * static_cast<double>(options.samples_per_level)) *
+                                    (1.0 + record.gamma))
                 : std::numeric_limits<double>::infinity();
     record.cov = std::sqrt(delta_squared);
     sum_delta_squared += delta_squared;
@@ -223,81 +332,12 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
       summary.stop_reason = failure_level ? "failure level reached" : "max_levels";
       break;
     }
-
-    // Seeds: chain c starts at the c-th smallest sample; its step 0 is the seed itself.
-    for (std::uint64_t c = 0; c < chains; ++c) {
-      const std::uint64_t seed_row = order[c];
-      std::copy_n(u.begin() + static_cast<std::ptrdiff_t>(seed_row * n), n,
-                  next_u.begin() + static_cast<std::ptrdiff_t>(c * chain_length * n));
-      next_g_values[c * chain_length] = g_values[seed_row];
-    }
-    const double threshold = record.threshold;
-    const std::uint64_t chain_level = static_cast<std::uint64_t>(level) + 1;
-    // Every chain writes its own rows; the acceptance counts are reduced in chain order.
-    std::uint64_t accepted_total = 0;
-    runBlocks<ChainTally, WorkerScratch>(
-        chain_plan, makeScratch,
-        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally& tally) {
-          const std::span<double> candidate(local.candidate);
-          const std::span<double> step(local.step);
-          tally = ChainTally{};
-          for (std::uint64_t c = first; c < first + count; ++c) {
-            std::uint64_t& accepted = tally.accepted;
-            std::uint64_t& evaluations = tally.evaluations;
-            for (std::uint64_t s = 1; s < chain_length; ++s) {
-              const std::uint64_t row = c * chain_length + s;
-              const double* current = next_u.data() + (row - 1) * n;
-              double* next = next_u.data() + row * n;
-              const std::uint64_t sample = chain_level * samples + row;
-              fillNormals(stream, sample, step);
-              bool moved = true;
-              if (modified_metropolis) {
-                // Au & Beck Sect. 4: component k moves to xi_k = u_k + s z_k with probability
-                // min(1, phi(xi_k) / phi(u_k)); the candidate is the current point if none moves.
-                moved = false;
-                for (std::size_t d = 0; d < n; ++d) {
-                  const double proposed = current[d] + options.proposal_spread * step[d];
-                  const double ratio = std::exp(0.5 * (current[d] * current[d] - proposed * proposed));
-                  const double uniform = CounterStream::openClosedUniform(
-                      stream.bits(stream.counter(sample, layout.normal_slots + d)));
-                  const bool take = uniform <= ratio;
-                  candidate[d] = take ? proposed : current[d];
-                  moved = moved || take;
-                }
-              } else {
-                // Papaioannou et al. 2015: u' ~ N(r u, (1 - r^2) I) is reversible w.r.t. N(0, I).
-                for (std::size_t d = 0; d < n; ++d)
-                  candidate[d] = r * current[d] + innovation_scale * step[d];
-              }
-              if (moved) {
-                const double value = checkedValue(g, candidate, *local.workspace);
-                ++evaluations;
-                if (value <= threshold) {
-                  std::copy_n(candidate.data(), n, next);
-                  next_g_values[row] = value;
-                  ++accepted;
-                  continue;
-                }
-              }
-              std::copy_n(current, n, next);
-              next_g_values[row] = next_g_values[row - 1];
-            }
-          }
-        },
-        [&](const ChainTally& tally) {
-          accepted_total += tally.accepted;
-          summary.evaluations += tally.evaluations;
-          return false;
-        });
-    acceptance_rate = static_cast<double>(accepted_total) / static_cast<double>(chains * (chain_length - 1));
-    u.swap(next_u);
-    g_values.swap(next_g_values);
+    acceptance_rate = run.runChains(level, record.threshold, summary.evaluations);
   }
-
   summary.pf = pf;
   summary.cov = std::sqrt(sum_delta_squared);
   summary.cov_upper = sum_delta;
-  summary.threads_used = level_zero.workers();
+  summary.threads_used = run.workers();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -182,6 +182,236 @@ void priceAll(int m, const std::vector<double>& y_marginal, const std::vector<do
 
 namespace {
 
+// Artificial columns make every master problem feasible; a large penalty drives them to 0 when the
+// information is consistent.
+constexpr double kPenalty = 1e6;
+constexpr std::size_t kColumnsPerRound = 64;
+constexpr double kFloatingPricingTolerance = 1e-9, kExactPricingTolerance = 1e-12;
+
+// The LP over the 2^m - 1 basic events with at least one failure, by column generation: the master
+// problem holds the columns added so far; the pricing step scans every basic event exactly (no column
+// is missed), so the final optimum is the full LP's. Variables q_s = p_s / scale (p_0 = 1 - sum is
+// implied).
+class LpMaster {
+ public:
+  LpMaster(const ComponentProbabilities& p, const SystemFailure& fails, bool use_pairs,
+           const TripleProbabilities* triples)
+      : m_(static_cast<int>(p.pf.size())),
+        events_(1u << m_),
+        scale_(std::max(p.pf.maxCoeff(), 1e-300)),
+        use_pairs_(use_pairs),
+        triples_(triples),
+        lp_(glp_create_prob()) {
+    glp_term_out(GLP_OFF);
+    addRows(p);
+    const bool fails_when_none_fail = fails(0);
+    cost_.assign(events_, 0.0);
+    for (std::uint32_t s = 1; s < events_; ++s)
+      cost_[s] = (fails(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0);
+    glp_set_obj_coef(lp_.get(), 0, fails_when_none_fail ? 1.0 / scale_ : 0.0);
+    column_of_.assign(events_, 0);
+    for (int r = 1; r <= equality_rows_; ++r) {
+      for (double sign : {1.0, -1.0}) {
+        const int col = glp_add_cols(lp_.get(), 1);
+        glp_set_col_bnds(lp_.get(), col, GLP_LO, 0.0, 0.0);
+        int ind[2] = {0, r};
+        double val[2] = {0.0, sign};
+        glp_set_mat_col(lp_.get(), col, 1, ind, val);
+        artificial_.push_back(col);
+        event_of_column_.push_back(0);
+      }
+    }
+    y_marginal_.resize(static_cast<std::size_t>(m_));
+    y_pair_.resize(static_cast<std::size_t>(m_ * m_));
+    y_triple_.resize(triple_row_.size());
+  }
+
+  int rows() const { return rows_; }
+  double scale() const { return scale_; }
+
+  // The optimum of one direction (GLP_MIN or GLP_MAX), times 1 / scale.
+  double optimize(int direction) {
+    const double sign = direction == GLP_MAX ? 1.0 : -1.0;
+    for (int col : artificial_) glp_set_obj_coef(lp_.get(), col, -sign * kPenalty);
+    glp_set_obj_dir(lp_.get(), direction);
+    drops_left_ = 200;
+    addInitialColumns();
+    // Floating-point rounds down to GLPK's own optimality tolerance: pricing finer than the simplex
+    // would only add columns it will not pivot in.
+    for (int round = 0; round < 10000; ++round) {
+      solve(lp_.get(), direction, /*exact=*/false);
+      priceCandidates(sign, kFloatingPricingTolerance);
+      if (candidates_.empty()) break;
+      dropUnpromisingColumns(sign);
+      for (const auto& c : candidates_) addColumn(c.second);
+    }
+    // Exact rounds: the rational simplex on the master, then pricing from its duals at a fine
+    // tolerance, until no basic event outside the master improves the objective.
+    for (int round = 0; round < 1000; ++round) {
+      solve(lp_.get(), direction, /*exact=*/true);
+      priceCandidates(sign, kExactPricingTolerance);
+      if (candidates_.empty()) break;
+      for (const auto& c : candidates_) addColumn(c.second);
+    }
+    double artificial_mass = 0.0;
+    for (int col : artificial_) artificial_mass += glp_get_col_prim(lp_.get(), col);
+    // The system's probability at the optimal basis, without the artificial columns' penalty (round-off
+    // in the data can leave them at ~1e-18, which the penalty would magnify).
+    for (int col : artificial_) glp_set_obj_coef(lp_.get(), col, 0.0);
+    const double objective = basisObjective(lp_.get());
+    if (artificial_mass > 1e-9) {
+      throw InputError(
+          "lp bounds: the given probabilities are inconsistent (no joint distribution has them)");
+    }
+    return objective;
+  }
+
+ private:
+  int addRow(double value) {
+    const int r = glp_add_rows(lp_.get(), 1);
+    glp_set_row_bnds(lp_.get(), r, GLP_FX, value / scale_, value / scale_);
+    ++rows_;
+    return r;
+  }
+
+  // Rows: marginals, pairs, triples (optional), and sum_{s != 0} q_s <= 1 / scale (p_0 >= 0).
+  void addRows(const ComponentProbabilities& p) {
+    marginal_row_.resize(static_cast<std::size_t>(m_));
+    for (int i = 0; i < m_; ++i) marginal_row_[static_cast<std::size_t>(i)] = addRow(p.pf[i]);
+    pair_row_.assign(static_cast<std::size_t>(m_ * m_), 0);
+    for (int i = 0; use_pairs_ && i < m_; ++i) {
+      for (int j = i + 1; j < m_; ++j) {
+        pair_row_[static_cast<std::size_t>(i * m_ + j)] = pair_row_[static_cast<std::size_t>(j * m_ + i)] =
+            addRow(p.pf_pair(i, j));
+      }
+    }
+    if (triples_ != nullptr) {
+      std::size_t n = 0;
+      for (int i = 0; i < m_; ++i) {
+        for (int j = i + 1; j < m_; ++j) {
+          for (int k = j + 1; k < m_; ++k) triple_row_.push_back(addRow(triples_->values.at(n++)));
+        }
+      }
+    }
+    equality_rows_ = rows_;
+    total_row_ = glp_add_rows(lp_.get(), 1);
+    glp_set_row_bnds(lp_.get(), total_row_, GLP_UP, 0.0, 1.0 / scale_);
+    ++rows_;
+  }
+
+  void addColumn(std::uint32_t s) {
+    const int col = glp_add_cols(lp_.get(), 1);
+    column_of_[s] = col;
+    event_of_column_.resize(static_cast<std::size_t>(col) + 1, 0);
+    event_of_column_[static_cast<std::size_t>(col)] = s;
+    glp_set_col_bnds(lp_.get(), col, GLP_LO, 0.0, 0.0);
+    glp_set_obj_coef(lp_.get(), col, cost_[s]);
+    index_.resize(1);
+    for (std::uint32_t a = s; a != 0; a &= a - 1) {
+      const int i = std::countr_zero(a);
+      index_.push_back(marginal_row_[static_cast<std::size_t>(i)]);
+      for (std::uint32_t b = use_pairs_ ? a & (a - 1) : 0; b != 0; b &= b - 1) {
+        const int j = std::countr_zero(b);
+        index_.push_back(pair_row_[static_cast<std::size_t>(i * m_ + j)]);
+        if (triples_ == nullptr) continue;
+        for (std::uint32_t c = b & (b - 1); c != 0; c &= c - 1)
+          index_.push_back(triple_row_[TripleProbabilities::index(m_, i, j, std::countr_zero(c))]);
+      }
+    }
+    index_.push_back(total_row_);
+    value_.assign(index_.size(), 1.0);
+    value_[0] = 0.0;
+    glp_set_mat_col(lp_.get(), col, static_cast<int>(index_.size() - 1), index_.data(), value_.data());
+  }
+
+  // Initial columns of each direction: every basic event of up to three failures, where the optimal
+  // mass mostly sits, and the event that all fail.
+  void addInitialColumns() {
+    for (std::uint32_t s = 1; s < events_; ++s) {
+      if (column_of_[s] == 0 && (std::popcount(s) <= 3 || s == events_ - 1)) addColumn(s);
+    }
+  }
+
+  // Column management: GLPK's pricing cost grows with the master's width, so once the master holds
+  // more than a few bases' worth of columns, the non-basic ones whose reduced cost is clearly
+  // unfavourable leave it (exact pricing brings any of them back if they become attractive again).
+  // Only in the first rounds, so that a degenerate cycle of dropping and re-adding cannot go on.
+  void dropUnpromisingColumns(double sign) {
+    const int cols = glp_get_num_cols(lp_.get());
+    if (drops_left_ == 0 || cols - static_cast<int>(artificial_.size()) < 4 * rows_) return;
+    --drops_left_;
+    doomed_.resize(1);
+    for (int col = 1; col <= cols; ++col) {
+      const std::uint32_t s = event_of_column_[static_cast<std::size_t>(col)];
+      if (s == 0 || glp_get_col_stat(lp_.get(), col) == GLP_BS) continue;
+      if (sign * (cost_[s] - priced_[s]) < -1e-9) doomed_.push_back(col);
+    }
+    if (doomed_.size() == 1) return;
+    glp_del_cols(lp_.get(), static_cast<int>(doomed_.size() - 1), doomed_.data());
+    // GLPK renumbers the remaining columns in their old order.
+    std::vector<std::uint32_t> kept(1, 0);
+    std::size_t next_doomed = 1;
+    for (int col = 1; col <= cols; ++col) {
+      const std::uint32_t s = event_of_column_[static_cast<std::size_t>(col)];
+      if (next_doomed < doomed_.size() && doomed_[next_doomed] == col) {
+        column_of_[s] = 0;
+        ++next_doomed;
+        continue;
+      }
+      if (s != 0) column_of_[s] = static_cast<int>(kept.size());
+      kept.push_back(s);
+    }
+    event_of_column_.swap(kept);
+  }
+
+  // Reduced cost c_s - y'a_s of every basic event outside the master, from the current duals;
+  // improving ones (> threshold after the sign: > 0 when maximizing, < 0 when minimizing), best first.
+  void priceCandidates(double sign, double threshold) {
+    glp_prob* lp = lp_.get();
+    for (int i = 0; i < m_; ++i)
+      y_marginal_[static_cast<std::size_t>(i)] =
+          glp_get_row_dual(lp, marginal_row_[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < m_; ++i) {
+      for (int j = 0; j < m_; ++j) {
+        const auto k = static_cast<std::size_t>(i * m_ + j);
+        y_pair_[k] = i == j || !use_pairs_ ? 0.0 : glp_get_row_dual(lp, pair_row_[k]);
+      }
+    }
+    for (std::size_t t = 0; t < triple_row_.size(); ++t) y_triple_[t] = glp_get_row_dual(lp, triple_row_[t]);
+    priceAll(m_, y_marginal_, y_pair_, triples_ != nullptr ? &y_triple_ : nullptr,
+             glp_get_row_dual(lp, total_row_), priced_);
+    candidates_.clear();
+    for (std::uint32_t s = 1; s < events_; ++s) {
+      if (column_of_[s] != 0) continue;
+      const double reduced = sign * (cost_[s] - priced_[s]);
+      if (reduced > threshold) candidates_.emplace_back(reduced, s);
+    }
+    const std::size_t take = std::min<std::size_t>(candidates_.size(), kColumnsPerRound);
+    std::partial_sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(take),
+                      candidates_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    candidates_.resize(take);
+  }
+
+  const int m_;
+  const std::uint32_t events_;
+  const double scale_;
+  const bool use_pairs_;
+  const TripleProbabilities* triples_;
+  std::unique_ptr<glp_prob, GlpDeleter> lp_;
+  int rows_ = 0, equality_rows_ = 0, total_row_ = 0;
+  std::vector<int> marginal_row_, pair_row_, triple_row_;
+  std::vector<double> cost_;
+  std::vector<int> column_of_;
+  std::vector<std::uint32_t> event_of_column_ = std::vector<std::uint32_t>(1, 0);  // 0: artificial
+  std::vector<int> artificial_;
+  std::vector<int> index_ = std::vector<int>(1, 0);
+  std::vector<double> value_;
+  std::vector<double> y_marginal_, y_pair_, y_triple_, priced_;
+  std::vector<std::pair<double, std::uint32_t>> candidates_;
+  int drops_left_ = 200;
+  std::vector<int> doomed_ = std::vector<int>(1, 0);
+};
+
 LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailure& fails, bool use_pairs,
                              const TripleProbabilities* triples) {
   p.validate();
@@ -190,213 +420,13 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailur
     throw InputError("lp bounds: 2^m basic events; m = " + std::to_string(m) + " is beyond the limit of " +
                      std::to_string(kMaxLpComponents));
   }
-  const double scale = std::max(p.pf.maxCoeff(), 1e-300);
-  const std::uint32_t events = 1u << m;
-  std::unique_ptr<glp_prob, GlpDeleter> lp(glp_create_prob());
-  glp_term_out(GLP_OFF);
-
-  // Rows: marginals, pairs, triples (optional), and sum_{s != 0} q_s <= 1 / scale (p_0 >= 0).
-  int rows = 0;
-  auto addRow = [&](double value) {
-    const int r = glp_add_rows(lp.get(), 1);
-    glp_set_row_bnds(lp.get(), r, GLP_FX, value / scale, value / scale);
-    ++rows;
-    return r;
-  };
-  std::vector<int> marginal_row(static_cast<std::size_t>(m));
-  for (int i = 0; i < m; ++i) marginal_row[static_cast<std::size_t>(i)] = addRow(p.pf[i]);
-  std::vector<int> pair_row(static_cast<std::size_t>(m * m), 0);
-  for (int i = 0; use_pairs && i < m; ++i) {
-    for (int j = i + 1; j < m; ++j) {
-      pair_row[static_cast<std::size_t>(i * m + j)] = pair_row[static_cast<std::size_t>(j * m + i)] =
-          addRow(p.pf_pair(i, j));
-    }
-  }
-  std::vector<int> triple_row;
-  if (triples != nullptr) {
-    std::size_t n = 0;
-    for (int i = 0; i < m; ++i) {
-      for (int j = i + 1; j < m; ++j) {
-        for (int k = j + 1; k < m; ++k) triple_row.push_back(addRow(triples->values.at(n++)));
-      }
-    }
-  }
-  const int equality_rows = rows;
-  const int total_row = glp_add_rows(lp.get(), 1);
-  glp_set_row_bnds(lp.get(), total_row, GLP_UP, 0.0, 1.0 / scale);
-  ++rows;
-
-  const bool fails_when_none_fail = fails(0);
-  std::vector<double> cost(events, 0.0);
-  for (std::uint32_t s = 1; s < events; ++s)
-    cost[s] = (fails(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0);
-  glp_set_obj_coef(lp.get(), 0, fails_when_none_fail ? 1.0 / scale : 0.0);
-
-  // Column generation: the master problem holds the columns added so far; the pricing step scans
-  // all 2^m - 1 basic events exactly (no column is missed), so the final optimum is the full LP's.
-  std::vector<int> column_of(events, 0);
-  std::vector<std::uint32_t> event_of_column(1, 0);  // GLPK column -> basic event; 0 for artificial
-  std::vector<int> index(1, 0);
-  std::vector<double> value(1, 0.0);
-  auto addColumn = [&](std::uint32_t s) {
-    const int col = glp_add_cols(lp.get(), 1);
-    column_of[s] = col;
-    event_of_column.resize(static_cast<std::size_t>(col) + 1, 0);
-    event_of_column[static_cast<std::size_t>(col)] = s;
-    glp_set_col_bnds(lp.get(), col, GLP_LO, 0.0, 0.0);
-    glp_set_obj_coef(lp.get(), col, cost[s]);
-    index.resize(1);
-    value.resize(1);
-    for (std::uint32_t a = s; a != 0; a &= a - 1) {
-      const int i = std::countr_zero(a);
-      index.push_back(marginal_row[static_cast<std::size_t>(i)]);
-      for (std::uint32_t b = use_pairs ? a & (a - 1) : 0; b != 0; b &= b - 1) {
-        const int j = std::countr_zero(b);
-        index.push_back(pair_row[static_cast<std::size_t>(i * m + j)]);
-        if (triples != nullptr) {
-          for (std::uint32_t c = b & (b - 1); c != 0; c &= c - 1) {
-            index.push_back(triple_row[TripleProbabilities::index(m, i, j, std::countr_zero(c))]);
-          }
-        }
-      }
-    }
-    index.push_back(total_row);
-    value.assign(index.size(), 1.0);
-    value[0] = 0.0;
-    glp_set_mat_col(lp.get(), col, static_cast<int>(index.size() - 1), index.data(), value.data());
-  };
-  // Artificial columns make every master problem feasible; a large penalty drives them to 0 when the
-  // information is consistent.
-  constexpr double kPenalty = 1e6;
-  constexpr std::size_t kColumnsPerRound = 64;
-  constexpr double kFloatingPricingTolerance = 1e-9, kExactPricingTolerance = 1e-12;
-  std::vector<int> artificial;
-  for (int r = 1; r <= equality_rows; ++r) {
-    for (double sign : {1.0, -1.0}) {
-      const int col = glp_add_cols(lp.get(), 1);
-      glp_set_col_bnds(lp.get(), col, GLP_LO, 0.0, 0.0);
-      int ind[2] = {0, r};
-      double val[2] = {0.0, sign};
-      glp_set_mat_col(lp.get(), col, 1, ind, val);
-      artificial.push_back(col);
-      event_of_column.push_back(0);
-    }
-  }
-  // Initial columns of each direction: every basic event of up to three failures, where the optimal
-  // mass mostly sits, and the event that all fail.
-  auto addInitialColumns = [&] {
-    for (std::uint32_t s = 1; s < events; ++s) {
-      if (column_of[s] == 0 && (std::popcount(s) <= 3 || s == events - 1)) addColumn(s);
-    }
-  };
-
-  std::vector<double> y_marginal(static_cast<std::size_t>(m)), y_pair(static_cast<std::size_t>(m * m));
-  std::vector<double> y_triple(triple_row.size());
-  std::vector<double> priced;
-  // Column management: GLPK's pricing cost grows with the master's width, so once the master holds
-  // more than a few bases' worth of columns, the non-basic ones whose reduced cost is clearly
-  // unfavourable leave it (exact pricing brings any of them back if they become attractive again).
-  // Only in the first rounds, so that a degenerate cycle of dropping and re-adding cannot go on.
-  int drops_left = 200;
-  std::vector<int> doomed(1, 0);
-  auto dropUnpromisingColumns = [&](double sign) {
-    const int cols = glp_get_num_cols(lp.get());
-    if (drops_left == 0 || cols - static_cast<int>(artificial.size()) < 4 * rows) return;
-    --drops_left;
-    doomed.resize(1);
-    for (int col = 1; col <= cols; ++col) {
-      const std::uint32_t s = event_of_column[static_cast<std::size_t>(col)];
-      if (s == 0 || glp_get_col_stat(lp.get(), col) == GLP_BS) continue;
-      if (sign * (cost[s] - priced[s]) < -1e-9) doomed.push_back(col);
-    }
-    if (doomed.size() == 1) return;
-    glp_del_cols(lp.get(), static_cast<int>(doomed.size() - 1), doomed.data());
-    // GLPK renumbers the remaining columns in their old order.
-    std::vector<std::uint32_t> kept(1, 0);
-    std::size_t next_doomed = 1;
-    for (int col = 1; col <= cols; ++col) {
-      const std::uint32_t s = event_of_column[static_cast<std::size_t>(col)];
-      if (next_doomed < doomed.size() && doomed[next_doomed] == col) {
-        column_of[s] = 0;
-        ++next_doomed;
-        continue;
-      }
-      if (s != 0) column_of[s] = static_cast<int>(kept.size());
-      kept.push_back(s);
-    }
-    event_of_column.swap(kept);
-  };
-  // Reduced cost c_s - y'a_s of every basic event outside the master, from the current duals;
-  // improving ones (> threshold after the sign: > 0 when maximizing, < 0 when minimizing), best first.
-  std::vector<std::pair<double, std::uint32_t>> candidates;
-  auto priceCandidates = [&](double sign, double threshold) {
-    for (int i = 0; i < m; ++i)
-      y_marginal[static_cast<std::size_t>(i)] =
-          glp_get_row_dual(lp.get(), marginal_row[static_cast<std::size_t>(i)]);
-    for (int i = 0; i < m; ++i) {
-      for (int j = 0; j < m; ++j) {
-        y_pair[static_cast<std::size_t>(i * m + j)] =
-            i == j || !use_pairs ? 0.0
-                                 : glp_get_row_dual(lp.get(), pair_row[static_cast<std::size_t>(i * m + j)]);
-      }
-    }
-    for (std::size_t t = 0; t < triple_row.size(); ++t)
-      y_triple[t] = glp_get_row_dual(lp.get(), triple_row[t]);
-    priceAll(m, y_marginal, y_pair, triples != nullptr ? &y_triple : nullptr,
-             glp_get_row_dual(lp.get(), total_row), priced);
-    candidates.clear();
-    for (std::uint32_t s = 1; s < events; ++s) {
-      if (column_of[s] != 0) continue;
-      const double reduced = sign * (cost[s] - priced[s]);
-      if (reduced > threshold) candidates.emplace_back(reduced, s);
-    }
-    const std::size_t take = std::min<std::size_t>(candidates.size(), kColumnsPerRound);
-    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(take),
-                      candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    candidates.resize(take);
-  };
-  auto optimize = [&](int direction) {
-    const double sign = direction == GLP_MAX ? 1.0 : -1.0;
-    for (int col : artificial) glp_set_obj_coef(lp.get(), col, -sign * kPenalty);
-    glp_set_obj_dir(lp.get(), direction);
-    drops_left = 200;
-    addInitialColumns();
-    // Floating-point rounds down to GLPK's own optimality tolerance: pricing finer than the simplex
-    // would only add columns it will not pivot in.
-    for (int round = 0; round < 10000; ++round) {
-      solve(lp.get(), direction, /*exact=*/false);
-      priceCandidates(sign, kFloatingPricingTolerance);
-      if (candidates.empty()) break;
-      dropUnpromisingColumns(sign);
-      for (const auto& c : candidates) addColumn(c.second);
-    }
-    // Exact rounds: the rational simplex on the master, then pricing from its duals at a fine
-    // tolerance, until no basic event outside the master improves the objective.
-    for (int round = 0; round < 1000; ++round) {
-      solve(lp.get(), direction, /*exact=*/true);
-      priceCandidates(sign, kExactPricingTolerance);
-      if (candidates.empty()) break;
-      for (const auto& c : candidates) addColumn(c.second);
-    }
-    double artificial_mass = 0.0;
-    for (int col : artificial) artificial_mass += glp_get_col_prim(lp.get(), col);
-    // The system's probability at the optimal basis, without the artificial columns' penalty (round-off
-    // in the data can leave them at ~1e-18, which the penalty would magnify).
-    for (int col : artificial) glp_set_obj_coef(lp.get(), col, 0.0);
-    const double objective = basisObjective(lp.get());
-    if (artificial_mass > 1e-9) {
-      throw InputError(
-          "lp bounds: the given probabilities are inconsistent (no joint distribution has them)");
-    }
-    return objective;
-  };
-
+  LpMaster master(p, fails, use_pairs, triples);
   LpBoundsResult r;
-  r.variables = static_cast<int>(events);
-  r.constraints = rows;
+  r.variables = static_cast<int>(1u << m);
+  r.constraints = master.rows();
   r.used_triples = triples != nullptr;
-  const double lower = optimize(GLP_MIN) * scale;
-  const double upper = optimize(GLP_MAX) * scale;
+  const double lower = master.optimize(GLP_MIN) * master.scale();
+  const double upper = master.optimize(GLP_MAX) * master.scale();
   r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
   return r;
 }

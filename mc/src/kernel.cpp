@@ -75,6 +75,72 @@ KernelWorkspace::KernelWorkspace(const BatchedKernel& kernel)
       fail(kernel.componentCount() * B, 0),
       lane_sums((2 * kernel.componentCount() + kernel.pairCount()) * kLanes, 0.0) {}
 
+namespace {
+
+// The nominal tool position by the kernel's own arithmetic, so that zero deviations give an error of
+// exactly 0.
+void setNominalPosition(BatchedKernel::PreparedComponent& p) {
+  double x = p.tool[0], y = p.tool[1], z = p.tool[2];
+  for (auto it = p.joints.rbegin(); it != p.joints.rend(); ++it) {
+    double wy = y, wz = z;
+    switch (it->twist) {
+      case Twist::kZero:
+        break;
+      case Twist::kPlus90:
+        wy = -z;
+        wz = y;
+        break;
+      case Twist::kMinus90:
+        wy = z;
+        wz = -y;
+        break;
+      case Twist::kGeneral:
+        wy = it->cos_alpha * y - it->sin_alpha * z;
+        wz = it->sin_alpha * y + it->cos_alpha * z;
+        break;
+    }
+    const double wx = x + it->a0;
+    x = it->cos_theta0 * wx - it->sin_theta0 * wy;
+    y = it->sin_theta0 * wx + it->cos_theta0 * wy;
+    z = wz + it->d0;
+  }
+  p.nominal[0] = x;
+  p.nominal[1] = y;
+  p.nominal[2] = z;
+}
+
+// One component's joints with their nominal values, sigmas and input slots (slots: the arm's stacked
+// inputs a, d, clearance -> slot, -1 without randomness).
+BatchedKernel::PreparedComponent prepareComponent(const Component& c, const SampledArm& arm,
+                                                  const std::vector<int>& slots) {
+  const int n = arm.model.dof();
+  BatchedKernel::PreparedComponent p;
+  for (int j = 0; j < n; ++j) {
+    const DhLink& l = arm.model.link(j);
+    BatchedKernel::Joint joint;
+    joint.twist = classifyTwist(l.alpha);
+    joint.cos_alpha = std::cos(l.alpha);
+    joint.sin_alpha = std::sin(l.alpha);
+    joint.theta0 = c.q[j] + l.offset;
+    detail::sincos(joint.theta0, joint.sin_theta0, joint.cos_theta0);
+    joint.a0 = l.a;
+    joint.d0 = l.d;
+    joint.sigma_a = arm.random.sigma_a[j];
+    joint.sigma_d = arm.random.sigma_d[j];
+    joint.sigma_clearance = arm.random.sigma_clearance[j];
+    joint.slot_a = slots[static_cast<std::size_t>(j)];
+    joint.slot_d = slots[static_cast<std::size_t>(n + j)];
+    joint.slot_clearance = slots[static_cast<std::size_t>(2 * n + j)];
+    p.joints.push_back(joint);
+  }
+  const Eigen::Vector3d t = arm.model.tool().translation();
+  for (int k = 0; k < 3; ++k) p.tool[k] = t[k];
+  setNominalPosition(p);
+  return p;
+}
+
+}  // namespace
+
 BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t seed) {
   system.validate();
   delta_ = system.delta;
@@ -90,7 +156,15 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
     for (std::uint32_t mask = 0; mask < general_fails_.size(); ++mask)
       general_fails_[mask] = system.general->structure.failsWhen(mask) ? 1 : 0;
   }
+  const std::vector<std::vector<int>> slot_of = assignSlots(system);
+  stream_offset_ = CounterStream(seed, dimensions_).offset();
+  for (const Component& c : system.components) {
+    const auto arm = static_cast<std::size_t>(c.arm);
+    components_.push_back(prepareComponent(c, system.arms[arm], slot_of[arm]));
+  }
+}
 
+std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSystem& system) {
   // Input slots: one per (arm, input) with a non-zero sigma, and with coupling one shared slot per
   // input index used by any arm. Stream dimensions: arm i input k -> i * K + k, shared k -> m * K + k,
   // and one spare dimension (m + 1) * K for the partner of an odd last draw.
@@ -105,25 +179,23 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   for (std::size_t i = 0; i < m; ++i) {
     const Eigen::VectorXd sigma = system.arms[i].random.stackedSigma();
     for (Eigen::Index k = 0; k < sigma.size(); ++k) {
-      if (sigma[k] > 0.0) {
-        slot_of[i][static_cast<std::size_t>(k)] = static_cast<int>(slot_count_);
-        private_slots_.push_back(static_cast<int>(slot_count_));
-        wanted.emplace_back(i * max_inputs + static_cast<std::size_t>(k), static_cast<int>(slot_count_++));
-      }
+      if (!(sigma[k] > 0.0)) continue;
+      slot_of[i][static_cast<std::size_t>(k)] = static_cast<int>(slot_count_);
+      private_slots_.push_back(static_cast<int>(slot_count_));
+      wanted.emplace_back(i * max_inputs + static_cast<std::size_t>(k), static_cast<int>(slot_count_++));
     }
   }
-  if (coupling_ > 0.0) {
-    for (std::size_t i = 0; i < m; ++i) {
-      for (std::size_t k = 0; k < max_inputs; ++k) {
-        if (slot_of[i][k] < 0) continue;
-        if (shared_slot[k] < 0) {
-          shared_slot[k] = static_cast<int>(slot_count_);
-          wanted.emplace_back(m * max_inputs + k, static_cast<int>(slot_count_++));
-        }
-        couplings_.push_back({slot_of[i][k], shared_slot[k]});
+  for (std::size_t i = 0; coupling_ > 0.0 && i < m; ++i) {
+    for (std::size_t k = 0; k < max_inputs; ++k) {
+      if (slot_of[i][k] < 0) continue;
+      if (shared_slot[k] < 0) {
+        shared_slot[k] = static_cast<int>(slot_count_);
+        wanted.emplace_back(m * max_inputs + k, static_cast<int>(slot_count_++));
       }
+      couplings_.push_back({slot_of[i][k], shared_slot[k]});
     }
   }
+  // Box-Muller pairs over the wanted dimensions in order; an odd last one takes the spare dimension.
   for (std::size_t w = 0; w < wanted.size(); w += 2) {
     Draw d;
     d.dimension_a = wanted[w].first;
@@ -136,66 +208,7 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
     }
     draws_.push_back(d);
   }
-  stream_offset_ = CounterStream(seed, dimensions_).offset();
-
-  for (const Component& c : system.components) {
-    const SampledArm& arm = system.arms[static_cast<std::size_t>(c.arm)];
-    const int n = arm.model.dof();
-    PreparedComponent p;
-    for (int j = 0; j < n; ++j) {
-      const DhLink& l = arm.model.link(j);
-      Joint joint;
-      joint.twist = classifyTwist(l.alpha);
-      joint.cos_alpha = std::cos(l.alpha);
-      joint.sin_alpha = std::sin(l.alpha);
-      joint.theta0 = c.q[j] + l.offset;
-      detail::sincos(joint.theta0, joint.sin_theta0, joint.cos_theta0);
-      joint.a0 = l.a;
-      joint.d0 = l.d;
-      joint.sigma_a = arm.random.sigma_a[j];
-      joint.sigma_d = arm.random.sigma_d[j];
-      joint.sigma_clearance = arm.random.sigma_clearance[j];
-      const std::size_t arm_index = static_cast<std::size_t>(c.arm);
-      joint.slot_a = slot_of[arm_index][static_cast<std::size_t>(j)];
-      joint.slot_d = slot_of[arm_index][static_cast<std::size_t>(n + j)];
-      joint.slot_clearance = slot_of[arm_index][static_cast<std::size_t>(2 * n + j)];
-      p.joints.push_back(joint);
-    }
-    const Eigen::Vector3d t = arm.model.tool().translation();
-    for (int k = 0; k < 3; ++k) p.tool[k] = t[k];
-    components_.push_back(p);
-  }
-  // Nominal positions by the kernel's own arithmetic, so that zero deviations give an error of exactly 0.
-  for (std::size_t c = 0; c < components_.size(); ++c) {
-    PreparedComponent& p = components_[c];
-    double x = p.tool[0], y = p.tool[1], z = p.tool[2];
-    for (auto it = p.joints.rbegin(); it != p.joints.rend(); ++it) {
-      double wy = y, wz = z;
-      switch (it->twist) {
-        case Twist::kZero:
-          break;
-        case Twist::kPlus90:
-          wy = -z;
-          wz = y;
-          break;
-        case Twist::kMinus90:
-          wy = z;
-          wz = -y;
-          break;
-        case Twist::kGeneral:
-          wy = it->cos_alpha * y - it->sin_alpha * z;
-          wz = it->sin_alpha * y + it->cos_alpha * z;
-          break;
-      }
-      const double wx = x + it->a0;
-      x = it->cos_theta0 * wx - it->sin_theta0 * wy;
-      y = it->sin_theta0 * wx + it->cos_theta0 * wy;
-      z = wz + it->d0;
-    }
-    p.nominal[0] = x;
-    p.nominal[1] = y;
-    p.nominal[2] = z;
-  }
+  return slot_of;
 }
 
 std::array<double, 3> BatchedKernel::nominalPosition(std::size_t component) const {

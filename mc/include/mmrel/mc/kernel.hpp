@@ -88,6 +88,10 @@ class BatchedKernel {
   };
 
  private:
+  /// The input slots of every arm ([arm][stacked input] -> slot, -1 without randomness), the shared
+  /// slots of the coupling, the stream dimensions and the Box-Muller draws.
+  std::vector<std::vector<int>> assignSlots(const VerificationSystem& system);
+
   std::vector<PreparedComponent> components_;
   std::vector<std::pair<int, int>> pairs_;
   std::vector<int> series_, parallel_;

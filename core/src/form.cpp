@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -288,6 +289,82 @@ SormResult sormProbabilities(double beta, const Eigen::VectorXd& curvatures) {
   return r;
 }
 
+namespace {
+
+// HL-RF step from v: the point of the linearized surface g + grad g . (w - v) = 0 closest to the origin,
+// minus v.
+Eigen::VectorXd hlrfDirection(const Eigen::VectorXd& v, double g_v, const Eigen::VectorXd& grad) {
+  return Eigen::VectorXd((grad.dot(v) - g_v) / grad.squaredNorm() * grad - v);
+}
+
+// One HL-RF iterate and what the line search learnt about it.
+struct Iterate {
+  Eigen::VectorXd u;
+  double g = 0.0;
+  Eigen::VectorXd gradient;  ///< at u, when the line search needed it (else empty)
+};
+
+// Armijo line search along the HL-RF direction on the merit m(v) = |v|^2 / 2 + c |g(v)| with
+// c > |u| / |grad g|, on which the direction descends: grad m . d <= -|u_perp|^2 - |g| (c - |u| / |grad g|)
+// < 0 (Zhang and Der Kiureghian, "Two improved algorithms for reliability analysis", Proc. 6th IFIP
+// WG 7.5 Working Conference, 1995). Empty when no step decreases it.
+std::optional<Iterate> lineSearch(const StandardLimitState& limit_state, const FormOptions& options,
+                                  const Iterate& at, const Eigen::VectorXd& direction, double noise_floor) {
+  const Eigen::VectorXd& u = at.u;
+  const double g = at.g, gradient_norm = at.gradient.norm(), direction_norm = direction.norm();
+  const double weight = kMeritWeightFactor * (u.norm() + direction_norm) / gradient_norm;
+  const double gradient_along = at.gradient.dot(direction);
+  const double abs_g_slope = g > 0.0 ? gradient_along : g < 0.0 ? -gradient_along : std::fabs(gradient_along);
+  const double slope = u.dot(direction) + weight * abs_g_slope;
+  double step = 1.0;
+  for (int halving = 0; halving <= kMaxStepHalvings; ++halving, step *= 0.5) {
+    Iterate trial{u + step * direction, 0.0, {}};
+    trial.g = limit_state.value(trial.u);
+    if (!std::isfinite(trial.g)) continue;
+    if (std::fabs(g) <= noise_floor && std::fabs(trial.g) <= noise_floor) {
+      // On the surface to within the value tolerance, the noise of g (times c) can exceed the change
+      // of the merit left to detect (|u_perp|^2), either way. The trial is judged by the HL-RF residual
+      // instead, which the gradient gives accurately: it must shrink. (It does for a full step at a
+      // local minimum with |beta kappa_i| < 1, and for a short enough step wherever 1 + beta kappa_i > 0;
+      // it cannot at a maximum of |u|, which is unstable.)
+      Eigen::VectorXd trial_gradient = evaluateGradient(limit_state, trial.u, options);
+      if (trial_gradient.allFinite() && trial_gradient.norm() > 0.0 &&
+          hlrfDirection(trial.u, trial.g, trial_gradient).norm() < direction_norm) {
+        trial.gradient = std::move(trial_gradient);
+        return trial;
+      }
+    } else {
+      // m(trial) - m(u) as a difference, |u + s d|^2 - |u|^2 = s d . (2 u + s d): near convergence the
+      // decrease is far below the rounding of m itself.
+      const double merit_change = 0.5 * step * direction.dot(2.0 * u + step * direction) +
+                                  weight * (std::fabs(trial.g) - std::fabs(g));
+      if (merit_change <= kArmijoFraction * step * slope) return trial;
+    }
+  }
+  return std::nullopt;
+}
+
+// beta, alpha, the FORM probability and (converged) SORM of the point the search ended at.
+void finishDesignPoint(const StandardLimitState& limit_state, const FormOptions& options, DesignPoint& dp) {
+  const double gradient_norm = dp.gradient.norm();
+  dp.alpha = gradient_norm > 0.0 ? Eigen::VectorXd(-dp.gradient / gradient_norm)
+                                 : Eigen::VectorXd::Zero(limit_state.dimension);
+  // At convergence u = beta alpha, and alpha . u carries the sign (negative when the origin fails).
+  dp.beta = gradient_norm > 0.0 ? dp.alpha.dot(dp.u) : dp.u.norm();
+  dp.pf_form = normalSf(dp.beta);
+  if (dp.converged && options.compute_sorm) {
+    dp.sorm = sormProbabilities(dp.beta, principalCurvatures(limit_state, dp.u, dp.gradient, options));
+    // Second-order condition of min |u|^2 / 2 subject to g = 0: the tangential Hessian of the Lagrangian,
+    // I + beta K, is positive definite.
+    dp.local_minimum = ((1.0 + dp.beta * dp.sorm.curvatures.array()) > 0.0).all();
+  } else {
+    dp.sorm.breitung = dp.sorm.hohenbichler = dp.sorm.tvedt = kNan;
+    dp.sorm.note = dp.converged ? "SORM not requested" : "not converged: no SORM";
+  }
+}
+
+}  // namespace
+
 DesignPoint designPoint(const StandardLimitState& limit_state, const Eigen::VectorXd& start,
                         const FormOptions& options) {
   checkLimitState(limit_state);
@@ -296,33 +373,25 @@ DesignPoint designPoint(const StandardLimitState& limit_state, const Eigen::Vect
   const int n = limit_state.dimension;
   const double g_origin = limit_state.value(Eigen::VectorXd::Zero(n));
   const double value_scale = std::isfinite(g_origin) && g_origin != 0.0 ? std::fabs(g_origin) : 1.0;
+  const double noise_floor = options.value_tolerance * value_scale;
 
   DesignPoint dp;
-  Eigen::VectorXd u = start;
-  double g = limit_state.value(u);
-  Eigen::VectorXd gradient;
-  // HL-RF step from v: the point of the linearized surface g + grad g . (w - v) = 0 closest to the origin,
-  // minus v.
-  auto hlrfDirection = [](const Eigen::VectorXd& v, double g_v, const Eigen::VectorXd& grad) {
-    return Eigen::VectorXd((grad.dot(v) - g_v) / grad.squaredNorm() * grad - v);
-  };
-  const double noise_floor = options.value_tolerance * value_scale;
+  Iterate at{start, limit_state.value(start), {}};
   Eigen::VectorXd next_gradient;  // the gradient at the accepted trial, when the line search needed it
   for (dp.iterations = 0;; ++dp.iterations) {
-    gradient = next_gradient.size() == n ? next_gradient : evaluateGradient(limit_state, u, options);
+    at.gradient = next_gradient.size() == n ? next_gradient : evaluateGradient(limit_state, at.u, options);
     next_gradient.resize(0);
-    const double gradient_norm = gradient.norm();
-    if (!std::isfinite(g) || !gradient.allFinite()) {
+    if (!std::isfinite(at.g) || !at.gradient.allFinite()) {
       dp.note = "limit state or gradient not finite at iteration " + std::to_string(dp.iterations);
       break;
     }
-    if (!(gradient_norm > 0.0)) {
+    if (!(at.gradient.norm() > 0.0)) {
       dp.note = "zero gradient at iteration " + std::to_string(dp.iterations);
       break;
     }
-    const Eigen::VectorXd direction = hlrfDirection(u, g, gradient);
-    const double u_norm = u.norm(), direction_norm = direction.norm();
-    if (std::fabs(g) <= noise_floor && direction_norm <= options.step_tolerance * std::max(1.0, u_norm)) {
+    const Eigen::VectorXd direction = hlrfDirection(at.u, at.g, at.gradient);
+    if (std::fabs(at.g) <= noise_floor &&
+        direction.norm() <= options.step_tolerance * std::max(1.0, at.u.norm())) {
       dp.converged = true;
       break;
     }
@@ -330,74 +399,24 @@ DesignPoint designPoint(const StandardLimitState& limit_state, const Eigen::Vect
       dp.note = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
       break;
     }
-    // Merit m(v) = |v|^2 / 2 + c |g(v)| with c > |u| / |grad g|, on which the HL-RF direction descends:
-    // grad m . d <= -|u_perp|^2 - |g| (c - |u| / |grad g|) < 0 (Zhang and Der Kiureghian, "Two improved
-    // algorithms for reliability analysis", Proc. 6th IFIP WG 7.5 Working Conference, 1995).
-    const double weight = kMeritWeightFactor * (u_norm + direction_norm) / gradient_norm;
-    const double gradient_along = gradient.dot(direction);
-    const double abs_g_slope = g > 0.0   ? gradient_along
-                               : g < 0.0 ? -gradient_along
-                                         : std::fabs(gradient_along);
-    const double slope = u.dot(direction) + weight * abs_g_slope;
-    bool accepted = false;
-    Eigen::VectorXd trial;
-    double g_trial = 0.0;
-    double step = 1.0;
-    for (int halving = 0; halving <= kMaxStepHalvings && !accepted; ++halving, step *= 0.5) {
-      trial = u + step * direction;
-      g_trial = limit_state.value(trial);
-      if (!std::isfinite(g_trial)) continue;
-      if (std::fabs(g) <= noise_floor && std::fabs(g_trial) <= noise_floor) {
-        // On the surface to within the value tolerance, the noise of g (times c) can exceed the change
-        // of the merit left to detect (|u_perp|^2), either way. The trial is judged by the HL-RF residual
-        // instead, which the gradient gives accurately: it must shrink. (It does for a full step at a
-        // local minimum with |beta kappa_i| < 1, and for a short enough step wherever 1 + beta kappa_i > 0;
-        // it cannot at a maximum of |u|, which is unstable.)
-        Eigen::VectorXd trial_gradient = evaluateGradient(limit_state, trial, options);
-        if (trial_gradient.allFinite() && trial_gradient.norm() > 0.0 &&
-            hlrfDirection(trial, g_trial, trial_gradient).norm() < direction_norm) {
-          next_gradient = std::move(trial_gradient);
-          accepted = true;
-        }
-      } else {
-        // m(trial) - m(u) as a difference, |u + s d|^2 - |u|^2 = s d . (2 u + s d): near convergence the
-        // decrease is far below the rounding of m itself.
-        const double merit_change = 0.5 * step * direction.dot(2.0 * u + step * direction) +
-                                    weight * (std::fabs(g_trial) - std::fabs(g));
-        accepted = merit_change <= kArmijoFraction * step * slope;
-      }
-      if (accepted) break;
-    }
-    if (!accepted) {
+    std::optional<Iterate> trial = lineSearch(limit_state, options, at, direction, noise_floor);
+    if (!trial) {
       dp.note =
           "line search found no decrease of the merit function at iteration " + std::to_string(dp.iterations);
       break;
     }
-    u = trial;
-    g = g_trial;
-    if (u.norm() > kDivergedNorm) {
+    at.u = std::move(trial->u);
+    at.g = trial->g;
+    next_gradient = std::move(trial->gradient);
+    if (at.u.norm() > kDivergedNorm) {
       dp.note = "diverged: |u| > " + formatValue(kDivergedNorm);
       break;
     }
   }
-  dp.u = u;
-  dp.g_value = g;
-  if (gradient.size() != n) gradient = evaluateGradient(limit_state, u, options);
-  dp.gradient = gradient;
-  const double gradient_norm = gradient.norm();
-  dp.alpha = gradient_norm > 0.0 ? Eigen::VectorXd(-gradient / gradient_norm) : Eigen::VectorXd::Zero(n);
-  // At convergence u = beta alpha, and alpha . u carries the sign (negative when the origin fails).
-  dp.beta = gradient_norm > 0.0 ? dp.alpha.dot(u) : u.norm();
-  dp.pf_form = normalSf(dp.beta);
-  if (dp.converged && options.compute_sorm) {
-    dp.sorm = sormProbabilities(dp.beta, principalCurvatures(limit_state, u, gradient, options));
-    // Second-order condition of min |u|^2 / 2 subject to g = 0: the tangential Hessian of the Lagrangian,
-    // I + beta K, is positive definite.
-    dp.local_minimum = ((1.0 + dp.beta * dp.sorm.curvatures.array()) > 0.0).all();
-  } else {
-    dp.sorm.breitung = dp.sorm.hohenbichler = dp.sorm.tvedt = kNan;
-    dp.sorm.note = dp.converged ? "SORM not requested" : "not converged: no SORM";
-  }
+  dp.u = at.u;
+  dp.g_value = at.g;
+  dp.gradient = at.gradient.size() == n ? at.gradient : evaluateGradient(limit_state, at.u, options);
+  finishDesignPoint(limit_state, options, dp);
   return dp;
 }
 

@@ -185,12 +185,8 @@ std::map<std::string, std::function<int()>>& runners() {
   return table;
 }
 
-}  // namespace
-
-void registerCommands(CLI::App& app) {
-  static CommonOptions calibrate_options;
+void registerRun(CLI::App& app) {
   static RunOptions run_options;
-
   CLI::App* run = app.add_subcommand(
       "run",
       "Run the whole pipeline on a scenario (default: the paper's example): kinematics, analytic bounds, "
@@ -251,14 +247,28 @@ void registerCommands(CLI::App& app) {
     if (run->get_option("--samples")->count() > 0) run_options.verify.samples = run_options.samples;
     return runCommand(run_options);
   };
+}
 
+void registerCalibrate(CLI::App& app) {
+  static CommonOptions calibrate_options;
   CLI::App* calibrate = app.add_subcommand("calibrate", "Only the base-frame calibration of a scenario");
   calibrate->add_option("scenario", calibrate_options.scenario_path, "Scenario JSON file")
       ->required()
       ->check(CLI::ExistingFile);
   addJsonOption(calibrate, calibrate_options);
   runners()["calibrate"] = [] { return calibrateCommand(calibrate_options); };
+}
 
+void registerPaper(CLI::App& app) {
+  static std::string paper_json;
+  CLI::App* paper = app.add_subcommand(
+      "paper", "Every reproducible number of the paper beside mmrel's; exit 0 only if all match");
+  paper->add_option("--json", paper_json, "Write the table as JSON to FILE, or to stdout with '-'")
+      ->type_name("FILE|-");
+  runners()["paper"] = [] { return paperCommand(paper_json); };
+}
+
+void registerBounds(CLI::App& app) {
   static BoundsOptions bounds_options;
   CLI::App* bounds = app.add_subcommand(
       "bounds", "Series and parallel bounds for given reliability indices and correlation");
@@ -289,13 +299,15 @@ void registerCommands(CLI::App& app) {
       ->check(CLI::IsMember({"classic", "all"}))
       ->capture_default_str();
   runners()["bounds"] = [] { return boundsCommand(bounds_options); };
+}
 
-  static std::string paper_json;
-  CLI::App* paper = app.add_subcommand(
-      "paper", "Every reproducible number of the paper beside mmrel's; exit 0 only if all match");
-  paper->add_option("--json", paper_json, "Write the table as JSON to FILE, or to stdout with '-'")
-      ->type_name("FILE|-");
-  runners()["paper"] = [] { return paperCommand(paper_json); };
+}  // namespace
+
+void registerCommands(CLI::App& app) {
+  registerRun(app);
+  registerCalibrate(app);
+  registerBounds(app);
+  registerPaper(app);
 }
 
 int runSelected(CLI::App& app) {

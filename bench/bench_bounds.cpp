@@ -34,14 +34,16 @@ BENCHMARK(BM_ImprovedBounds)->Arg(3)->Arg(8)->Arg(16)->Unit(benchmark::kMillisec
 
 void BM_LpSeriesBounds(benchmark::State& state) {
   const mmrel::ComponentProbabilities p = components(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::seriesFailure()));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        mmrel::lpBounds(p, mmrel::SystemStructure::series(static_cast<int>(state.range(0)))));
 }
 BENCHMARK(BM_LpSeriesBounds)->Arg(3)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
 
 void BM_LpParallelBounds(benchmark::State& state) {
   const int m = static_cast<int>(state.range(0));
   const mmrel::ComponentProbabilities p = components(m);
-  for (auto _ : state) benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::parallelFailure(m)));
+  for (auto _ : state) benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::SystemStructure::parallel(m)));
 }
 BENCHMARK(BM_LpParallelBounds)->Arg(3)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
 
@@ -52,7 +54,8 @@ void BM_Lp3SeriesBounds(benchmark::State& state) {
   const Eigen::VectorXd beta = Eigen::VectorXd::LinSpaced(m, 2.8, 3.3);
   const mmrel::TripleProbabilities triples =
       mmrel::normalTripleProbabilities(beta, mmrel::commonCorrelation(m, 0.8));
-  for (auto _ : state) benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::seriesFailure(), &triples));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::SystemStructure::series(m), &triples));
 }
 BENCHMARK(BM_Lp3SeriesBounds)->Arg(3)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
 

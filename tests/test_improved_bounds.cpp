@@ -74,7 +74,7 @@ TEST(ImprovedBounds, PaperExampleAndTheOrderOfWidths) {
   const ComponentProbabilities p = paperSeries();
   const SeriesBounds classic = seriesBounds(p);
   const SeriesMethodBounds improved = seriesMethodBounds(p);
-  const Interval lp = lpBounds(p, seriesFailure()).bounds;
+  const Interval lp = lpBounds(p, SystemStructure::series(static_cast<int>(p.pf.size()))).bounds;
   EXPECT_GE(classic.narrow_best_order.lower, classic.narrow.lower - kTol);
   EXPECT_GE(classic.narrow_best_order.lower, classic.narrow_decreasing_pf.lower - kTol);
   EXPECT_LE(improved.hunter.upper, classic.narrow.upper + kTol);
@@ -92,8 +92,8 @@ TEST(ImprovedBounds, TwoComponentsCollapseToTheExactValue) {
   for (double rho : {-0.6, 0.0, 0.7}) {
     const ComponentProbabilities p = normalComponentProbabilities(beta, commonCorrelation(2, rho));
     const double union_p = p.pf[0] + p.pf[1] - p.pf_pair(0, 1);
-    const Interval series = lpBounds(p, seriesFailure()).bounds;
-    const Interval parallel = lpBounds(p, parallelFailure(2)).bounds;
+    const Interval series = lpBounds(p, SystemStructure::series(static_cast<int>(p.pf.size()))).bounds;
+    const Interval parallel = lpBounds(p, SystemStructure::parallel(2)).bounds;
     EXPECT_NEAR(series.lower, union_p, 1e-13 * union_p);
     EXPECT_NEAR(series.upper, union_p, 1e-13 * union_p);
     EXPECT_NEAR(parallel.lower, p.pf_pair(0, 1), 1e-12 * p.pf_pair(0, 1) + 1e-18);
@@ -115,7 +115,7 @@ TEST(ImprovedBounds, EveryBoundContainsTheSampledProbability) {
     const double se_p = std::sqrt(s.parallel * (1 - s.parallel) / s.n) + 1e-6;
     const SeriesBounds classic = seriesBounds(p);
     const SeriesMethodBounds improved = seriesMethodBounds(p);
-    const Interval lp_series = lpBounds(p, seriesFailure()).bounds;
+    const Interval lp_series = lpBounds(p, SystemStructure::series(static_cast<int>(p.pf.size()))).bounds;
     for (const auto& [name, interval] :
          std::vector<std::pair<std::string, Interval>>{{"wide", classic.wide},
                                                        {"narrow", classic.narrow},
@@ -131,7 +131,7 @@ TEST(ImprovedBounds, EveryBoundContainsTheSampledProbability) {
     }
     const ParallelBounds eq27 = parallelBounds(p);
     const ParallelMethodBounds pm = parallelMethodBounds(p);
-    const Interval lp_parallel = lpBounds(p, parallelFailure(m)).bounds;
+    const Interval lp_parallel = lpBounds(p, SystemStructure::parallel(m)).bounds;
     for (const auto& [name, interval] :
          std::vector<std::pair<std::string, Interval>>{{"wide", eq27.wide},
                                                        {"narrow", eq27.narrow},
@@ -170,32 +170,33 @@ TEST(ImprovedBounds, ThreeComponentsExactByTrivariateIntegration) {
     const AllBounds all = allBounds(p, &t);
     for (const NamedInterval& n : all.series) {
       EXPECT_LE(n.interval.lower, exact_union * (1 + 1e-9) + 1e-15)
-          << "series " << n.method << " trial " << trial;
+          << "series " << n.name() << " trial " << trial;
       EXPECT_GE(n.interval.upper, exact_union * (1 - 1e-9) - 1e-15)
-          << "series " << n.method << " trial " << trial;
-      if (n.method == "lp3") {
+          << "series " << n.name() << " trial " << trial;
+      if (n.method == BoundMethod::kLp3) {
         EXPECT_NEAR(n.interval.lower, exact_union, 1e-9 * exact_union + 1e-15);
         EXPECT_NEAR(n.interval.upper, exact_union, 1e-9 * exact_union + 1e-15);
       }
     }
     for (const NamedInterval& n : all.parallel) {
       // Eq. 27's product lower bound assumes rho >= 0; skip it where some rho is negative.
-      const bool product_assumed = n.method == "wide" || n.method == "narrow" ||
-                                   n.method == "narrow_best_order" || n.method == "kounias" ||
-                                   n.method == "hunter";
+      const bool product_assumed = n.method == BoundMethod::kWide || n.method == BoundMethod::kNarrow ||
+                                   n.method == BoundMethod::kNarrowBestOrder ||
+                                   n.method == BoundMethod::kKounias || n.method == BoundMethod::kHunter;
       if (!(product_assumed && !p.nonnegative_correlation)) {
         EXPECT_LE(n.interval.lower, p123 * (1 + 1e-9) + 1e-15)
-            << "parallel " << n.method << " trial " << trial;
+            << "parallel " << n.name() << " trial " << trial;
       }
-      EXPECT_GE(n.interval.upper, p123 * (1 - 1e-9) - 1e-15) << "parallel " << n.method << " trial " << trial;
-      if (n.method == "lp3") {
+      EXPECT_GE(n.interval.upper, p123 * (1 - 1e-9) - 1e-15) << "parallel " << n.name() << " trial " << trial;
+      if (n.method == BoundMethod::kLp3) {
         EXPECT_NEAR(n.interval.lower, p123, 1e-9 * p123 + 1e-15) << "trial " << trial;
       }
     }
     // lp3 is never wider than lp.
     const auto find = [](const std::vector<NamedInterval>& list, const std::string& m) {
+      // by name, as the reports key them
       for (const NamedInterval& n : list) {
-        if (n.method == m) return n.interval;
+        if (n.name() == m) return n.interval;
       }
       return Interval{};
     };
@@ -210,9 +211,9 @@ TEST(ImprovedBounds, GeneralSystems) {
   const Eigen::MatrixXd rho = randomCorrelation(rng, 3);
   const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
   // 2-out-of-3:G fails when two or more fail; cut sets {0}, {1, 2}; link sets {0, 1}, {0, 2}.
-  const Interval two_of_three = lpBounds(p, kOutOfNFailure(2, 3)).bounds;
-  const Interval cuts = lpBounds(p, cutSetFailure({{0}, {1, 2}})).bounds;
-  const Interval links = lpBounds(p, linkSetFailure({{0, 1}, {0, 2}})).bounds;
+  const Interval two_of_three = lpBounds(p, SystemStructure::kOutOfN(2, 3)).bounds;
+  const Interval cuts = lpBounds(p, SystemStructure::cutSets(3, {{0}, {1, 2}})).bounds;
+  const Interval links = lpBounds(p, SystemStructure::linkSets(3, {{0, 1}, {0, 2}})).bounds;
   // {0} or {1,2} failing is the same event as every path {0,1}, {0,2} broken.
   EXPECT_NEAR(cuts.lower, links.lower, 1e-12);
   EXPECT_NEAR(cuts.upper, links.upper, 1e-12);
@@ -236,11 +237,11 @@ TEST(ImprovedBounds, GeneralSystems) {
 TEST(ImprovedBounds, LimitsAndBadInput) {
   Eigen::VectorXd beta = Eigen::VectorXd::Constant(17, 3.0);
   const ComponentProbabilities p = normalComponentProbabilities(beta, commonCorrelation(17, 0.5));
-  EXPECT_THROW(lpBounds(p, seriesFailure()), InputError);
+  EXPECT_THROW(lpBounds(p, SystemStructure::series(static_cast<int>(p.pf.size()))), InputError);
   // Inconsistent information: P_12 larger than P_1.
   ComponentProbabilities bad = paperSeries();
   bad.pf_pair(0, 1) = bad.pf_pair(1, 0) = 2 * bad.pf[0];
-  EXPECT_THROW(lpBounds(bad, seriesFailure()), InputError);
+  EXPECT_THROW(lpBounds(bad, SystemStructure::series(static_cast<int>(bad.pf.size()))), InputError);
   // More than 8 components: the heuristic order, still valid.
   const Eigen::VectorXd b10 = Eigen::VectorXd::LinSpaced(10, 2.0, 3.0);
   const ComponentProbabilities p10 = normalComponentProbabilities(b10, commonCorrelation(10, 0.6));

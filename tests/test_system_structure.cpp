@@ -50,8 +50,8 @@ TEST(SystemStructure, StructureFunctionsFollowTheirDefinitions) {
     EXPECT_EQ(kOutOfN(3, n).failsWhen(failed), count >= 2);
     const bool f0 = failed & 1u, f1 = failed & 2u, f2 = failed & 4u, f3 = failed & 8u;
     EXPECT_EQ(bridge_cuts.failsWhen(failed), (f0 && f1) || (f2 && f3) || (f0 && f3)) << failed;
-    EXPECT_EQ(bridge_cuts.failure()(failed), bridge_cuts.failsWhen(failed));
-    EXPECT_EQ(kOutOfN(3, n).failure()(failed), kOutOfN(3, n).failsWhen(failed));
+    EXPECT_EQ(SystemStructure::series(n).failsWhen(failed), count > 0);
+    EXPECT_EQ(SystemStructure::parallel(n).failsWhen(failed), count == n);
   }
 }
 
@@ -97,9 +97,9 @@ TEST(SystemStructure, LpBoundsOfGeneralSystemsContainTheExactValueAndLp3IsExact)
       {linkSets(3, {{0, 1}, {0, 2}}), p.pf[0] + p.pf_pair(1, 2) - p123},  // = 0 and (1 or 2) work
   };
   for (const Case& c : cases) {
-    const Interval first = lpBoundsMarginalsOnly(p, c.structure.failure()).bounds;
-    const Interval second = lpBounds(p, c.structure.failure()).bounds;
-    const Interval third = lpBounds(p, c.structure.failure(), &triples).bounds;
+    const Interval first = lpBoundsMarginalsOnly(p, c.structure).bounds;
+    const Interval second = lpBounds(p, c.structure).bounds;
+    const Interval third = lpBounds(p, c.structure, &triples).bounds;
     EXPECT_TRUE(second.contains(c.exact)) << c.structure.kindName();
     EXPECT_LE(first.lower, second.lower + 1e-15);
     EXPECT_GE(first.upper, second.upper - 1e-15);
@@ -112,10 +112,10 @@ TEST(SystemStructure, LpBoundsOfGeneralSystemsContainTheExactValueAndLp3IsExact)
 TEST(SystemStructure, MarginalsOnlyLpOfASeriesSystemIsTheFirstOrderWideBounds) {
   const Eigen::VectorXd beta = Eigen::VectorXd::LinSpaced(5, 2.0, 3.0);
   const ComponentProbabilities p = normalComponentProbabilities(beta, commonCorrelation(5, 0.4));
-  const Interval series = lpBoundsMarginalsOnly(p, seriesFailure()).bounds;
+  const Interval series = lpBoundsMarginalsOnly(p, SystemStructure::series(5)).bounds;
   EXPECT_NEAR(series.lower, p.pf.maxCoeff(), 1e-14);
   EXPECT_NEAR(series.upper, p.pf.sum(), 1e-14);
-  const Interval parallel = lpBoundsMarginalsOnly(p, parallelFailure(5)).bounds;
+  const Interval parallel = lpBoundsMarginalsOnly(p, SystemStructure::parallel(5)).bounds;
   EXPECT_NEAR(parallel.lower, 0.0, 1e-15);
   EXPECT_NEAR(parallel.upper, p.pf.minCoeff(), 1e-14);
 }
@@ -181,9 +181,9 @@ TEST(SystemStructure, AnalysisOfTheScenarioSystemMatchesTheDirectLp) {
   ASSERT_TRUE(r.general_system.has_value());
   const GeneralSystemAnalysis& g = *r.general_system;
   ASSERT_EQ(g.methods.size(), 3u);
-  EXPECT_EQ(g.methods[0].method, "first_order");
-  EXPECT_EQ(g.methods[1].method, "lp");
-  EXPECT_EQ(g.methods[2].method, "lp3");
+  EXPECT_EQ(g.methods[0].method, BoundMethod::kFirstOrder);
+  EXPECT_EQ(g.methods[1].method, BoundMethod::kLp);
+  EXPECT_EQ(g.methods[2].method, BoundMethod::kLp3);
   const ComponentProbabilities& p = r.series_system.probabilities;
   const Eigen::Vector3d beta(r.series_system.components[0].reliability.fosm.beta,
                              r.series_system.components[1].reliability.fosm.beta,

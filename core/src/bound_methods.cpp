@@ -47,35 +47,83 @@ TripleProbabilities normalTripleProbabilities(const Eigen::VectorXd& beta, const
   return t;
 }
 
-AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples) {
-  AllBounds all;
-  const SeriesBounds s = seriesBounds(p);
-  const SeriesMethodBounds sm = seriesMethodBounds(p);
-  all.series = {{"wide", s.wide, 0.0},
-                {"narrow", s.narrow, 0.0},
-                {"narrow_decreasing_pf", s.narrow_decreasing_pf, 0.0},
-                {"narrow_best_order", s.narrow_best_order, 0.0},
-                {"kounias", sm.kounias, 0.0},
-                {"hunter", sm.hunter, 0.0}};
-  const ParallelBounds b = parallelBounds(p);
-  const ParallelMethodBounds pm = parallelMethodBounds(p);
-  all.parallel = {{"wide", b.wide, 0.0},
-                  {"narrow", b.narrow, 0.0},
-                  {"narrow_best_order", pm.narrow_best_order, 0.0},
-                  {"kounias", pm.kounias, 0.0},
-                  {"hunter", pm.hunter, 0.0}};
-  const int m = static_cast<int>(p.pf.size());
-  if (m <= kMaxLpComponents) {
-    all.series.push_back({"lp", lpBounds(p, seriesFailure()).bounds, 0.0});
-    all.parallel.push_back({"lp", lpBounds(p, parallelFailure(m)).bounds, 0.0});
-    if (triples != nullptr) {
-      all.series.push_back({"lp3", lpBounds(p, seriesFailure(), triples).bounds, 0.0});
-      all.parallel.push_back({"lp3", lpBounds(p, parallelFailure(m), triples).bounds, 0.0});
-    }
+const char* toString(BoundMethod method) {
+  switch (method) {
+    case BoundMethod::kWide:
+      return "wide";
+    case BoundMethod::kNarrow:
+      return "narrow";
+    case BoundMethod::kNarrowDecreasingPf:
+      return "narrow_decreasing_pf";
+    case BoundMethod::kNarrowBestOrder:
+      return "narrow_best_order";
+    case BoundMethod::kKounias:
+      return "kounias";
+    case BoundMethod::kHunter:
+      return "hunter";
+    case BoundMethod::kFirstOrder:
+      return "first_order";
+    case BoundMethod::kLp:
+      return "lp";
+    case BoundMethod::kLp3:
+      return "lp3";
   }
-  finish(all.series);
-  finish(all.parallel);
-  return all;
+  return "wide";
+}
+
+std::optional<BoundMethod> parseBoundMethod(std::string_view name) {
+  for (int m = 0; m <= static_cast<int>(BoundMethod::kLp3); ++m) {
+    if (name == toString(static_cast<BoundMethod>(m))) return static_cast<BoundMethod>(m);
+  }
+  return std::nullopt;
+}
+
+std::vector<NamedInterval> figureBounds(const ComponentProbabilities& p, const SystemStructure& structure,
+                                        const TripleProbabilities* triples) {
+  using M = BoundMethod;
+  std::vector<NamedInterval> list;
+  const int m = static_cast<int>(p.pf.size());
+  if (structure.isSeries()) {
+    const SeriesBounds s = seriesBounds(p);
+    const SeriesMethodBounds sm = seriesMethodBounds(p);
+    list = {{M::kWide, s.wide},
+            {M::kNarrow, s.narrow},
+            {M::kNarrowDecreasingPf, s.narrow_decreasing_pf},
+            {M::kNarrowBestOrder, s.narrow_best_order},
+            {M::kKounias, sm.kounias},
+            {M::kHunter, sm.hunter}};
+  } else if (structure.isParallel()) {
+    const ParallelBounds b = parallelBounds(p);
+    const ParallelMethodBounds pm = parallelMethodBounds(p);
+    list = {{M::kWide, b.wide},
+            {M::kNarrow, b.narrow},
+            {M::kNarrowBestOrder, pm.narrow_best_order},
+            {M::kKounias, pm.kounias},
+            {M::kHunter, pm.hunter}};
+  } else {
+    return lpFigureBounds(p, structure, triples);
+  }
+  if (m <= kMaxLpComponents) {
+    list.push_back({M::kLp, lpBounds(p, structure).bounds});
+    if (triples != nullptr) list.push_back({M::kLp3, lpBounds(p, structure, triples).bounds});
+  }
+  finish(list);
+  return list;
+}
+
+std::vector<NamedInterval> lpFigureBounds(const ComponentProbabilities& p, const SystemStructure& structure,
+                                          const TripleProbabilities* triples) {
+  std::vector<NamedInterval> list = {{BoundMethod::kFirstOrder, lpBoundsMarginalsOnly(p, structure).bounds},
+                                     {BoundMethod::kLp, lpBounds(p, structure).bounds}};
+  if (triples != nullptr) list.push_back({BoundMethod::kLp3, lpBounds(p, structure, triples).bounds});
+  finish(list);
+  return list;
+}
+
+AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples) {
+  const int m = static_cast<int>(p.pf.size());
+  return {figureBounds(p, SystemStructure::series(m), triples),
+          figureBounds(p, SystemStructure::parallel(m), triples)};
 }
 
 const char* toString(BoundsMethods methods) {

@@ -18,49 +18,6 @@
 
 namespace mmrel {
 
-SystemFailure seriesFailure() {
-  return [](std::uint32_t failed) { return failed != 0; };
-}
-
-SystemFailure parallelFailure(int m) {
-  const std::uint32_t all = m >= 32 ? ~0u : (1u << m) - 1u;
-  return [all](std::uint32_t failed) { return (failed & all) == all; };
-}
-
-SystemFailure kOutOfNFailure(int k, int n) {
-  return [k, n](std::uint32_t failed) { return n - std::popcount(failed) < k; };
-}
-
-namespace {
-std::uint32_t maskOf(const std::vector<int>& set) {
-  std::uint32_t mask = 0;
-  for (int i : set) mask |= 1u << i;
-  return mask;
-}
-}  // namespace
-
-SystemFailure cutSetFailure(const std::vector<std::vector<int>>& cut_sets) {
-  std::vector<std::uint32_t> masks;
-  for (const auto& c : cut_sets) masks.push_back(maskOf(c));
-  return [masks](std::uint32_t failed) {
-    for (std::uint32_t m : masks) {
-      if ((failed & m) == m) return true;
-    }
-    return false;
-  };
-}
-
-SystemFailure linkSetFailure(const std::vector<std::vector<int>>& link_sets) {
-  std::vector<std::uint32_t> masks;
-  for (const auto& l : link_sets) masks.push_back(maskOf(l));
-  return [masks](std::uint32_t failed) {
-    for (std::uint32_t m : masks) {
-      if ((failed & m) == 0) return false;  // this path works
-    }
-    return true;
-  };
-}
-
 // The rank of (i, j, k) among the triples a < b < c < m in lexicographic order, in O(1): the triples
 // with a < i, then those with a = i and b < j, then those with (a, b) = (i, j) and c < k.
 std::size_t TripleProbabilities::index(int m, int i, int j, int k) {
@@ -194,7 +151,7 @@ constexpr double kFloatingPricingTolerance = 1e-9, kExactPricingTolerance = 1e-1
 // implied).
 class LpMaster {
  public:
-  LpMaster(const ComponentProbabilities& p, const SystemFailure& fails, bool use_pairs,
+  LpMaster(const ComponentProbabilities& p, const SystemStructure& structure, bool use_pairs,
            const TripleProbabilities* triples)
       : m_(static_cast<int>(p.pf.size())),
         events_(1u << m_),
@@ -204,10 +161,10 @@ class LpMaster {
         lp_(glp_create_prob()) {
     glp_term_out(GLP_OFF);
     addRows(p);
-    const bool fails_when_none_fail = fails(0);
+    const bool fails_when_none_fail = structure.failsWhen(0);
     cost_.assign(events_, 0.0);
     for (std::uint32_t s = 1; s < events_; ++s)
-      cost_[s] = (fails(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0);
+      cost_[s] = (structure.failsWhen(s) ? 1.0 : 0.0) - (fails_when_none_fail ? 1.0 : 0.0);
     glp_set_obj_coef(lp_.get(), 0, fails_when_none_fail ? 1.0 / scale_ : 0.0);
     column_of_.assign(events_, 0);
     for (int r = 1; r <= equality_rows_; ++r) {
@@ -412,15 +369,20 @@ class LpMaster {
   std::vector<int> doomed_ = std::vector<int>(1, 0);
 };
 
-LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailure& fails, bool use_pairs,
-                             const TripleProbabilities* triples) {
+LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStructure& structure,
+                             bool use_pairs, const TripleProbabilities* triples) {
   p.validate();
   const int m = static_cast<int>(p.pf.size());
   if (m > kMaxLpComponents) {
     throw InputError("lp bounds: 2^m basic events; m = " + std::to_string(m) + " is beyond the limit of " +
                      std::to_string(kMaxLpComponents));
   }
-  LpMaster master(p, fails, use_pairs, triples);
+  structure.validate();
+  if (structure.components != m) {
+    throw InputError("lp bounds: the structure has " + std::to_string(structure.components) +
+                     " components, the probabilities " + std::to_string(m));
+  }
+  LpMaster master(p, structure, use_pairs, triples);
   LpBoundsResult r;
   r.variables = static_cast<int>(1u << m);
   r.constraints = master.rows();
@@ -433,13 +395,13 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemFailur
 
 }  // namespace
 
-LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
+LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemStructure& structure,
                         const TripleProbabilities* triples) {
-  return solveLpBounds(p, fails, /*use_pairs=*/true, triples);
+  return solveLpBounds(p, structure, /*use_pairs=*/true, triples);
 }
 
-LpBoundsResult lpBoundsMarginalsOnly(const ComponentProbabilities& p, const SystemFailure& fails) {
-  return solveLpBounds(p, fails, /*use_pairs=*/false, nullptr);
+LpBoundsResult lpBoundsMarginalsOnly(const ComponentProbabilities& p, const SystemStructure& structure) {
+  return solveLpBounds(p, structure, /*use_pairs=*/false, nullptr);
 }
 
 }  // namespace mmrel

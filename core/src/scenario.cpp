@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/lp_bounds.hpp"
 
 namespace mmrel {
 

@@ -78,8 +78,10 @@ std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
       beta[i] = a.components[static_cast<std::size_t>(i)].reliability.fosm.beta;
     triples = normalTripleProbabilities(beta, a.rho);
   }
-  const AllBounds all = allBounds(a.probabilities, triples ? &*triples : nullptr);
-  return series ? all.series : all.parallel;
+  const auto m_int = static_cast<int>(m);
+  return figureBounds(a.probabilities,
+                      series ? SystemStructure::series(m_int) : SystemStructure::parallel(m_int),
+                      triples ? &*triples : nullptr);
 }
 
 PercentMetric percent(const Interval& reference, const Interval& other) {
@@ -150,16 +152,9 @@ GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const Syste
     for (Eigen::Index j = 0; j < m; ++j) rho(i, j) = host.rho(a, g.components[static_cast<std::size_t>(j)]);
   }
   g.probabilities = normalComponentProbabilities(beta, rho);
-  const SystemFailure fails = spec.structure.failure();
-  const Interval first = lpBoundsMarginalsOnly(g.probabilities, fails).bounds;
-  g.methods.push_back({"first_order", first, 0.0});
-  const Interval second = lpBounds(g.probabilities, fails).bounds;
-  g.methods.push_back({"lp", second, lengthReductionPercent(first, second)});
-  if (m >= 3 && m <= kMaxLp3ReportComponents) {
-    const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
-    const Interval third = lpBounds(g.probabilities, fails, &triples).bounds;
-    g.methods.push_back({"lp3", third, lengthReductionPercent(first, third)});
-  }
+  std::optional<TripleProbabilities> triples;
+  if (m >= 3 && m <= kMaxLp3ReportComponents) triples = normalTripleProbabilities(beta, rho);
+  g.methods = lpFigureBounds(g.probabilities, spec.structure, triples ? &*triples : nullptr);
   return g;
 }
 

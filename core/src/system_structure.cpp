@@ -50,16 +50,44 @@ bool SystemStructure::failsWhen(std::uint32_t failed) const {
   return false;
 }
 
-SystemFailure SystemStructure::failure() const {
-  switch (kind) {
-    case Kind::kKOutOfN:
-      return kOutOfNFailure(k, components);
-    case Kind::kCutSets:
-      return cutSetFailure(sets);
-    case Kind::kLinkSets:
-      return linkSetFailure(sets);
+SystemStructure SystemStructure::series(int n) {
+  std::vector<std::vector<int>> sets;
+  for (int i = 0; i < n; ++i) sets.push_back({i});
+  return cutSets(n, std::move(sets));
+}
+
+SystemStructure SystemStructure::parallel(int n) {
+  std::vector<int> all(static_cast<std::size_t>(std::max(n, 0)));
+  for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
+  return cutSets(n, {all});
+}
+
+SystemStructure SystemStructure::cutSets(int n, std::vector<std::vector<int>> sets) {
+  return {Kind::kCutSets, n, std::move(sets), 0};
+}
+
+SystemStructure SystemStructure::linkSets(int n, std::vector<std::vector<int>> sets) {
+  return {Kind::kLinkSets, n, std::move(sets), 0};
+}
+
+SystemStructure SystemStructure::kOutOfN(int k, int n) {
+  return {Kind::kKOutOfN, n, {}, k};
+}
+
+bool SystemStructure::isSeries() const {
+  const std::uint32_t all = components >= 32 ? ~0u : (1u << components) - 1u;
+  for (int i = 0; i < components; ++i) {
+    if (!failsWhen(1u << i)) return false;
   }
-  return cutSetFailure(sets);
+  return !failsWhen(0) && failsWhen(all);
+}
+
+bool SystemStructure::isParallel() const {
+  const std::uint32_t all = components >= 32 ? ~0u : (1u << components) - 1u;
+  for (int i = 0; i < components; ++i) {
+    if (failsWhen(all & ~(1u << i))) return false;
+  }
+  return failsWhen(all);
 }
 
 double SystemStructure::performance(std::span<const double> g) const {

@@ -54,11 +54,11 @@ void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
       << "\n";
   for (const NamedInterval& n : g.methods) {
     char label[64];
-    std::snprintf(label, sizeof label, "  %-12s", n.method.c_str());
+    std::snprintf(label, sizeof label, "  %-12s", n.name());
     out << label << intervalText(n.interval) << "   eta " << fixed(n.eta, 2) << " %"
-        << (n.method == "first_order" ? "   (marginals only: the reference of eta)"
-            : n.method == "lp"        ? "   (with the pairs)"
-                                      : "   (with the triples)")
+        << (n.method == BoundMethod::kFirstOrder ? "   (marginals only: the reference of eta)"
+            : n.method == BoundMethod::kLp       ? "   (with the pairs)"
+                                                 : "   (with the triples)")
         << "\n";
   }
 }
@@ -91,28 +91,28 @@ void printAllBounds(std::ostream& out, const AllBounds& all) {
   std::snprintf(line, sizeof line, "  %-22s %-26s %10s   %-26s %10s\n", "method", "series", "eta %",
                 "parallel", "eta %");
   out << line;
-  std::vector<std::string> methods;
+  std::vector<BoundMethod> methods;
   for (const NamedInterval& n : all.series) methods.push_back(n.method);
   for (const NamedInterval& n : all.parallel) {
     if (std::find(methods.begin(), methods.end(), n.method) == methods.end()) methods.push_back(n.method);
   }
   // The interval and eta of a method, or "-" where the system has no such method.
-  auto cell = [](const std::vector<NamedInterval>& list, const std::string& method) {
+  auto cell = [](const std::vector<NamedInterval>& list, BoundMethod method) {
     for (const NamedInterval& n : list) {
       if (n.method == method)
         return std::pair<std::string, std::string>(intervalText(n.interval), fixed(n.eta, 4));
     }
     return std::pair<std::string, std::string>(std::string(1, '-'), std::string(1, '-'));
   };
-  for (const std::string& m : methods) {
+  for (const BoundMethod m : methods) {
     const auto [si, se] = cell(all.series, m);
     const auto [pi, pe] = cell(all.parallel, m);
-    std::snprintf(line, sizeof line, "  %-22s %-26s %10s   %-26s %10s\n", m.c_str(), si.c_str(), se.c_str(),
+    std::snprintf(line, sizeof line, "  %-22s %-26s %10s   %-26s %10s\n", toString(m), si.c_str(), se.c_str(),
                   pi.c_str(), pe.c_str());
     out << line;
   }
-  out << "  tightest: series " << all.tightestSeries().method << ", parallel "
-      << all.tightestParallel().method << "\n";
+  out << "  tightest: series " << all.tightestSeries().name() << ", parallel "
+      << all.tightestParallel().name() << "\n";
 }
 
 void printBounds(std::ostream& out, const BoundsReport& report) {

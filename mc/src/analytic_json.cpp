@@ -222,8 +222,8 @@ void addReliabilityJson(json& report, const SystemReliability& r) {
 void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {
   json eta = json::object();
   for (const NamedInterval& n : methods) {
-    system[n.method] = intervalJson(n.interval);
-    eta[n.method] = n.eta;
+    system[n.name()] = intervalJson(n.interval);
+    eta[n.name()] = n.eta;
   }
   system["eta"] = eta;
 }

@@ -185,7 +185,7 @@ std::string toJson(const BoundsReport& r, int indent) {
          {std::tuple{"series", &all.series, &all.tightestSeries()},
           std::tuple{"parallel", &all.parallel, &all.tightestParallel()}}) {
       json_detail::addMethodsJson(report[key], *list);
-      report[key]["tightest"] = tightest->method;
+      report[key]["tightest"] = tightest->name();
     }
   }
   return report.dump(indent);

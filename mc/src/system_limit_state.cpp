@@ -9,10 +9,6 @@ namespace mmrel::mc {
 
 namespace {
 
-SystemStructure cutSetsOf(int n, std::vector<std::vector<int>> sets) {
-  return {SystemStructure::Kind::kCutSets, n, std::move(sets), 0};
-}
-
 // Per thread: the standardized inputs, deviations and FK frames of every block, and the components' g.
 struct Workspace final : LimitStateWorkspace {
   std::vector<Eigen::VectorXd> arm_u;  ///< per block, the standardized active inputs
@@ -25,30 +21,24 @@ struct Workspace final : LimitStateWorkspace {
 std::vector<Figure> figuresOf(const VerificationSystem& system) {
   std::vector<Figure> figures;
   for (std::size_t c = 0; c < system.components.size(); ++c) {
-    figures.push_back(
-        {system.components[c].name, FigureKind::kComponent, {static_cast<int>(c)}, cutSetsOf(1, {{0}})});
+    figures.push_back({system.components[c].name,
+                       FigureKind::kComponent,
+                       {static_cast<int>(c)},
+                       SystemStructure::series(1)});
   }
   for (const auto& [a, b] : system.pairs) {
     figures.push_back({"P(" + system.components[static_cast<std::size_t>(a)].name + " " +
                            system.components[static_cast<std::size_t>(b)].name + ")",
                        FigureKind::kPair,
                        {a, b},
-                       cutSetsOf(2, {{0, 1}})});
+                       SystemStructure::parallel(2)});
   }
-  auto group = [&](const std::string& name, const std::vector<int>& members, bool series) {
-    const FigureKind kind = series ? FigureKind::kSeries : FigureKind::kParallel;
-    const int n = static_cast<int>(members.size());
-    std::vector<std::vector<int>> sets;
-    if (series) {
-      for (int i = 0; i < n; ++i) sets.push_back({i});
-    } else {
-      sets.emplace_back();
-      for (int i = 0; i < n; ++i) sets.back().push_back(i);
-    }
-    figures.push_back({name, kind, members, cutSetsOf(n, sets)});
-  };
-  group("series", system.series, true);
-  if (!system.parallel.empty()) group("parallel", system.parallel, false);
+  const int series = static_cast<int>(system.series.size()),
+            parallel = static_cast<int>(system.parallel.size());
+  figures.push_back({"series", FigureKind::kSeries, system.series, SystemStructure::series(series)});
+  if (parallel > 0)
+    figures.push_back(
+        {"parallel", FigureKind::kParallel, system.parallel, SystemStructure::parallel(parallel)});
   if (system.general) {
     figures.push_back(
         {system.general->name, FigureKind::kSystem, system.general->components, system.general->structure});

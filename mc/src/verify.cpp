@@ -71,7 +71,7 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
                                                   : figure.kind == FigureKind::kParallel
                                                       ? analytic.parallel_methods
                                                       : analytic.general_system->methods;
-      for (const NamedInterval& n : methods) values.push_back({n.method, n.interval, {}});
+      for (const NamedInterval& n : methods) values.push_back({n.name(), n.interval, {}});
       break;
     }
   }

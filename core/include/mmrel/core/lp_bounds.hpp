@@ -5,11 +5,11 @@
 // probability are the narrowest bounds the information allows, for any system (series, parallel,
 // k-out-of-n, cut sets, link sets). Solved with GLPK.
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/system_structure.hpp"
 
 namespace mmrel {
 
@@ -17,18 +17,6 @@ inline constexpr int kMaxLpComponents = 16;
 /// The reports compute lp3 (third-order information, m(m-1)(m-2)/6 more rows) up to this m: 2.4 s at
 /// m = 12 here, about two minutes at m = 16. lpBounds itself accepts triples up to kMaxLpComponents.
 inline constexpr int kMaxLp3ReportComponents = 12;
-
-/// Whether the system fails when exactly the components in the bitmask fail (bit i: component i).
-using SystemFailure = std::function<bool(std::uint32_t failed)>;
-
-SystemFailure seriesFailure();
-SystemFailure parallelFailure(int m);
-/// A k-out-of-n:G system: it works while at least k of its n components work.
-SystemFailure kOutOfNFailure(int k, int n);
-/// Fails when every component of some cut set fails.
-SystemFailure cutSetFailure(const std::vector<std::vector<int>>& cut_sets);
-/// Fails when every link (path) set has a failed component.
-SystemFailure linkSetFailure(const std::vector<std::vector<int>>& link_sets);
 
 /// P(E_i E_j E_k) for i < j < k, in lexicographic order of (i, j, k).
 struct TripleProbabilities {
@@ -42,13 +30,15 @@ struct LpBoundsResult {
   bool used_triples = false;
 };
 
-/// Throws InputError for m > kMaxLpComponents or inconsistent information (infeasible LP), and
+/// The structure's components are the m components of `p`. Throws InputError for m >
+/// kMaxLpComponents, a structure over another number of components, or inconsistent information
+/// (infeasible LP), and
 /// std::runtime_error if GLPK fails.
-LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemFailure& fails,
+LpBoundsResult lpBounds(const ComponentProbabilities& p, const SystemStructure& structure,
                         const TripleProbabilities* triples = nullptr);
 /// The same LP with the marginals only (first-order information): the widest bounds of the system
 /// that every method improves on; for a series system exactly Cornell's wide bounds (Eq. 11), for a
 /// parallel system [max(0, sum P_i - (m - 1)), min P_i]. The reference of eta for general systems.
-LpBoundsResult lpBoundsMarginalsOnly(const ComponentProbabilities& p, const SystemFailure& fails);
+LpBoundsResult lpBoundsMarginalsOnly(const ComponentProbabilities& p, const SystemStructure& structure);
 
 }  // namespace mmrel

@@ -8,12 +8,22 @@
 #include <string>
 #include <vector>
 
-#include "mmrel/core/lp_bounds.hpp"
-
 namespace mmrel {
 
+/// The one description of every figure's structure: a single component, a pair's intersection, the
+/// series and the parallel system are cut-set structures like any other.
 struct SystemStructure {
   enum class Kind { kCutSets, kLinkSets, kKOutOfN };
+
+  /// Fails when any of the n components fails: the cut sets {0}, ..., {n-1}.
+  static SystemStructure series(int n);
+  /// Fails when all n components fail: the one cut set {0, ..., n-1}.
+  static SystemStructure parallel(int n);
+  static SystemStructure cutSets(int n, std::vector<std::vector<int>> sets);
+  static SystemStructure linkSets(int n, std::vector<std::vector<int>> sets);
+  /// k-out-of-n:G: works while at least k of the n components work.
+  static SystemStructure kOutOfN(int k, int n);
+
   Kind kind = Kind::kCutSets;
   int components = 0;                  ///< n, the components are 0 .. n-1
   std::vector<std::vector<int>> sets;  ///< cut or link sets (component indices)
@@ -23,7 +33,9 @@ struct SystemStructure {
   void validate() const;
   /// Whether the system fails when exactly the components in the bitmask fail (n <= 32).
   bool failsWhen(std::uint32_t failed) const;
-  SystemFailure failure() const;
+  /// Whether the structure is the series (parallel) system of its components, whatever its form.
+  bool isSeries() const;
+  bool isParallel() const;
   /// A performance function of the system from the components' g (failure when <= 0), for the
   /// rare-event estimators: min over cut sets of the max over its members; max over link sets of
   /// the min over its members; for k-out-of-n the (n - k + 1)-th smallest g.

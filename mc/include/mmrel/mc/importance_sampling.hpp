@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/system_bounds.hpp"
 #include "mmrel/mc/system_limit_state.hpp"
 
 namespace mmrel::mc {

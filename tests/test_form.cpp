@@ -28,48 +28,47 @@ double density(double x) {
   return std::exp(-0.5 * x * x) / std::sqrt(2.0 * kPi);
 }
 
-StandardLimitState linearLimitState(const Eigen::VectorXd& a, double beta, bool with_gradient) {
-  StandardLimitState s;
-  s.dimension = static_cast<int>(a.size());
-  s.value = [a, beta](const Eigen::VectorXd& u) { return beta - a.dot(u); };
-  if (with_gradient) s.gradient = [a](const Eigen::VectorXd&) { return Eigen::VectorXd(-a); };
-  return s;
+FunctionLimitState linearLimitState(const Eigen::VectorXd& a, double beta, bool with_gradient) {
+  FunctionLimitState::Gradient gradient;
+  if (with_gradient) gradient = [a](const Eigen::VectorXd&) { return Eigen::VectorXd(-a); };
+  return FunctionLimitState(
+      static_cast<int>(a.size()), [a, beta](const Eigen::VectorXd& u) { return beta - a.dot(u); }, gradient);
 }
 
 // g = beta - u_n + 0.5 sum kappa_i u_i^2 (Breitung's paraboloid), i < n.
-StandardLimitState paraboloid(const Eigen::VectorXd& kappa, double beta, bool with_gradient) {
+FunctionLimitState paraboloid(const Eigen::VectorXd& kappa, double beta, bool with_gradient) {
   const int n = static_cast<int>(kappa.size()) + 1;
-  StandardLimitState s;
-  s.dimension = n;
-  s.value = [kappa, beta, n](const Eigen::VectorXd& u) {
-    return beta - u[n - 1] + 0.5 * (kappa.array() * u.head(n - 1).array().square()).sum();
-  };
+  FunctionLimitState::Gradient gradient;
   if (with_gradient) {
-    s.gradient = [kappa, n](const Eigen::VectorXd& u) {
+    gradient = [kappa, n](const Eigen::VectorXd& u) {
       Eigen::VectorXd g(n);
       g.head(n - 1) = kappa.cwiseProduct(u.head(n - 1));
       g[n - 1] = -1.0;
       return g;
     };
   }
-  return s;
+  return FunctionLimitState(
+      n,
+      [kappa, beta, n](const Eigen::VectorXd& u) {
+        return beta - u[n - 1] + 0.5 * (kappa.array() * u.head(n - 1).array().square()).sum();
+      },
+      gradient);
 }
 
 // sign * (|u - c e_1| - r): sign = +1 fails inside the ball, -1 outside.
-StandardLimitState ball(int n, double c, double r, double sign) {
-  StandardLimitState s;
-  s.dimension = n;
-  s.value = [c, r, sign](const Eigen::VectorXd& u) {
-    Eigen::VectorXd x = u;
-    x[0] -= c;
-    return sign * (x.norm() - r);
-  };
-  s.gradient = [c, sign](const Eigen::VectorXd& u) {
-    Eigen::VectorXd x = u;
-    x[0] -= c;
-    return Eigen::VectorXd(sign * x / x.norm());
-  };
-  return s;
+FunctionLimitState ball(int n, double c, double r, double sign) {
+  return FunctionLimitState(
+      n,
+      [c, r, sign](const Eigen::VectorXd& u) {
+        Eigen::VectorXd x = u;
+        x[0] -= c;
+        return sign * (x.norm() - r);
+      },
+      [c, sign](const Eigen::VectorXd& u) {
+        Eigen::VectorXd x = u;
+        x[0] -= c;
+        return Eigen::VectorXd(sign * x / x.norm());
+      });
 }
 
 Eigen::VectorXd unitX(int n, double length) {
@@ -86,7 +85,7 @@ TEST(Form, LinearLimitStateIsExact) {
   a.normalize();
   const double beta = 3.7;
   for (bool with_gradient : {true, false}) {
-    const StandardLimitState ls = linearLimitState(a, beta, with_gradient);
+    const FunctionLimitState ls = linearLimitState(a, beta, with_gradient);
     const Eigen::VectorXd start = Eigen::VectorXd::Constant(5, 0.3);
     const DesignPoint dp = designPoint(ls, start);
     ASSERT_TRUE(dp.converged) << dp.note;
@@ -203,7 +202,7 @@ TEST(Sorm, FailureInsideABall) {
   // The ball |u - c e_1| <= r: design point (c - r) e_1, curvatures +1/r (it bends away from the origin).
   const double c = 5.0, r = 2.0, beta = c - r;
   for (int n = 3; n <= 6; ++n) {
-    const StandardLimitState ls = ball(n, c, r, 1.0);
+    const FunctionLimitState ls = ball(n, c, r, 1.0);
     Eigen::VectorXd start = Eigen::VectorXd::Constant(n, 0.7);
     start[0] = 2.0;
     const FormResult result = form(ls, {start});
@@ -240,7 +239,7 @@ TEST(Sorm, FailureOutsideABall) {
   // 1 + beta kappa = -c / r < 0.
   const double c = 2.0, r = 5.0;
   for (int n = 3; n <= 6; ++n) {
-    const StandardLimitState ls = ball(n, c, r, -1.0);
+    const FunctionLimitState ls = ball(n, c, r, -1.0);
     // From a start on the axis every iterate stays on it, so the mirror restart reaches the far point (a
     // maximum repels the iteration from any other start).
     const FormResult result = form(ls, {unitX(n, -2.0)});
@@ -299,9 +298,7 @@ TEST(Sorm, InvalidFormulasAreNanWithANote) {
 TEST(Form, TwoMirroredDesignPoints) {
   // g = beta - |u_1|: failure beyond +-beta along u_1; the union is exactly 2 Phi(-beta).
   const double beta = 6.5;  // Phi(-6.5) = 4e-11: relative accuracy of tiny unions
-  StandardLimitState ls;
-  ls.dimension = 3;
-  ls.value = [beta](const Eigen::VectorXd& u) { return beta - std::fabs(u[0]); };
+  const FunctionLimitState ls(3, [beta](const Eigen::VectorXd& u) { return beta - std::fabs(u[0]); });
   const FormResult r = form(ls, {Eigen::Vector3d(1.0, 0.3, -0.2)});
   ASSERT_EQ(r.design_points.size(), 2u);
   EXPECT_LT((r.design_points[0].u + r.design_points[1].u).norm(), 1e-8);
@@ -367,7 +364,7 @@ TEST(FormOptions, ValidationNamesTheOptionAndValue) {
   cases[4].options.hessian_step = INFINITY, cases[4].name = "hessian_step", cases[4].value = "inf";
   cases[5].options.distinct_tolerance = -2, cases[5].name = "distinct_tolerance", cases[5].value = "-2";
   cases[6].options.max_design_points = -4, cases[6].name = "max_design_points", cases[6].value = "-4";
-  const StandardLimitState ls = linearLimitState(Eigen::Vector2d(1, 0), 2.0, true);
+  const FunctionLimitState ls = linearLimitState(Eigen::Vector2d(1, 0), 2.0, true);
   for (const Case& c : cases) {
     const std::string message = c.options.validationError();
     EXPECT_NE(message.find(c.name), std::string::npos) << message;
@@ -382,16 +379,18 @@ TEST(FormOptions, ValidationNamesTheOptionAndValue) {
         form(ls, {Eigen::Vector2d(1, 1), Eigen::Vector2d(1, NAN)});
       },
       {"starts[1][1]", "nan"});
-  StandardLimitState empty;
-  empty.dimension = 2;
-  expectInputError([&] { designPoint(empty, Eigen::Vector2d(1, 1)); }, {"limit_state.value"});
+  expectInputError([&] { designPoint(FunctionLimitState(2, {}), Eigen::Vector2d(1, 1)); }, {"limit_state.value"});
+  expectInputError([&] { FunctionLimitState(0, [](const Eigen::VectorXd&) { return 1.0; }); },
+                   {"limit_state.dimension", "0"});
+  const FunctionLimitState wrong_gradient(
+      2, [](const Eigen::VectorXd& u) { return 1.0 - u[0]; },
+      [](const Eigen::VectorXd&) { return Eigen::VectorXd(Eigen::Vector3d(1, 0, 0)); });
+  expectInputError([&] { designPoint(wrong_gradient, Eigen::Vector2d(1, 1)); }, {"limit_state.gradient", "3"});
 }
 
 TEST(Form, NonConvergenceIsReportedNotThrown) {
   // g = 1 + |u|^2 never vanishes: no design point.
-  StandardLimitState ls;
-  ls.dimension = 2;
-  ls.value = [](const Eigen::VectorXd& u) { return 1.0 + u.squaredNorm(); };
+  const FunctionLimitState ls(2, [](const Eigen::VectorXd& u) { return 1.0 + u.squaredNorm(); });
   FormOptions options;
   options.max_iterations = 20;
   const DesignPoint dp = designPoint(ls, Eigen::Vector2d(1, 1), options);

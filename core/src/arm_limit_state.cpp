@@ -1,5 +1,6 @@
 #include "mmrel/core/arm_limit_state.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -97,15 +98,38 @@ Eigen::VectorXd ArmLimitState::gradient(const Eigen::VectorXd& u, ArmData& data)
   return -svd.singularValues()[0] * svd.matrixV().col(0);
 }
 
-StandardLimitState ArmLimitState::standard() const {
-  auto self = std::make_shared<const ArmLimitState>(*this);
-  auto data = std::make_shared<ArmData>(self->model_);
-  StandardLimitState s;
-  s.dimension = dimension();
-  s.value = [self, data](const Eigen::VectorXd& u) { return self->value(u, *data); };
-  s.gradient = [self, data](const Eigen::VectorXd& u) { return self->gradient(u, *data); };
-  return s;
+namespace {
+
+struct ArmWorkspace final : LimitStateWorkspace {
+  explicit ArmWorkspace(const ArmModel& model, int n) : data(model), u(n) {}
+  ArmData data;
+  Eigen::VectorXd u;
+};
+
+ArmWorkspace& load(std::span<const double> u, LimitStateWorkspace& workspace) {
+  auto& w = static_cast<ArmWorkspace&>(workspace);
+  std::copy(u.begin(), u.end(), w.u.data());
+  return w;
 }
+
+}  // namespace
+
+std::unique_ptr<LimitStateWorkspace> ArmLimitState::makeWorkspace() const {
+  return std::make_unique<ArmWorkspace>(model_, dimension());
+}
+
+double ArmLimitState::value(std::span<const double> u, LimitStateWorkspace& workspace) const {
+  ArmWorkspace& w = load(u, workspace);
+  return value(w.u, w.data);
+}
+
+void ArmLimitState::gradient(std::span<const double> u, LimitStateWorkspace& workspace,
+                             std::span<double> out) const {
+  ArmWorkspace& w = load(u, workspace);
+  const Eigen::VectorXd g = gradient(w.u, w.data);
+  std::copy(g.data(), g.data() + g.size(), out.begin());
+}
+
 
 ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q,
                                double delta, const FormOptions& options) {
@@ -136,7 +160,7 @@ ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random,
     throw InputError("random: the position error has no first-order variance at q (largest singular value " +
                      formatValue(largest) + ")");
   }
-  analysis.form = form(limit_state.standard(), analysis.starts, options);
+  analysis.form = form(limit_state, analysis.starts, options);
   return analysis;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <span>
 #include <deque>
 #include <limits>
 #include <numeric>
@@ -18,6 +20,28 @@
 #include "mmrel/core/trivariate_normal.hpp"
 
 namespace mmrel {
+
+// A limit state with one workspace, on Eigen vectors: what the FORM iterations evaluate.
+class FormEvaluator {
+ public:
+  explicit FormEvaluator(const LimitState& g)
+      : dimension(g.dimension()), g_(g), workspace_(dimension >= 1 ? g.makeWorkspace() : nullptr) {}
+  double value(const Eigen::VectorXd& u) const { return g_.value(span(u), *workspace_); }
+  bool hasGradient() const { return g_.hasGradient(); }
+  Eigen::VectorXd gradient(const Eigen::VectorXd& u) const {
+    Eigen::VectorXd out(dimension);
+    g_.gradient(span(u), *workspace_, std::span<double>(out.data(), static_cast<std::size_t>(dimension)));
+    return out;
+  }
+  const int dimension;
+
+ private:
+  static std::span<const double> span(const Eigen::VectorXd& u) {
+    return {u.data(), static_cast<std::size_t>(u.size())};
+  }
+  const LimitState& g_;
+  std::unique_ptr<LimitStateWorkspace> workspace_;
+};
 
 namespace {
 
@@ -41,11 +65,10 @@ std::string indexed(const std::string& name, Eigen::Index i) {
   return name + "[" + std::to_string(i) + "]";
 }
 
-void checkLimitState(const StandardLimitState& limit_state) {
+void checkLimitState(const FormEvaluator& limit_state) {
   if (limit_state.dimension < 1) {
     throw InputError("limit_state.dimension: must be >= 1, got " + std::to_string(limit_state.dimension));
   }
-  if (!limit_state.value) throw InputError("limit_state.value: no value function given");
 }
 
 void checkOptions(const FormOptions& options) {
@@ -53,7 +76,7 @@ void checkOptions(const FormOptions& options) {
   if (!error.empty()) throw InputError(error);
 }
 
-void checkPoint(const StandardLimitState& limit_state, const Eigen::VectorXd& u, const std::string& name) {
+void checkPoint(const FormEvaluator& limit_state, const Eigen::VectorXd& u, const std::string& name) {
   if (u.size() != limit_state.dimension) {
     throw InputError(name + ": expected " + std::to_string(limit_state.dimension) + " coordinates, got " +
                      std::to_string(u.size()));
@@ -64,7 +87,7 @@ void checkPoint(const StandardLimitState& limit_state, const Eigen::VectorXd& u,
   }
 }
 
-Eigen::VectorXd centralDifferenceGradient(const StandardLimitState& limit_state, const Eigen::VectorXd& u,
+Eigen::VectorXd centralDifferenceGradient(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
                                           double step) {
   Eigen::VectorXd gradient(u.size());
   Eigen::VectorXd shifted = u;
@@ -79,26 +102,21 @@ Eigen::VectorXd centralDifferenceGradient(const StandardLimitState& limit_state,
   return gradient;
 }
 
-Eigen::VectorXd evaluateGradient(const StandardLimitState& limit_state, const Eigen::VectorXd& u,
+Eigen::VectorXd evaluateGradient(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
                                  const FormOptions& options) {
-  if (!limit_state.gradient) return centralDifferenceGradient(limit_state, u, options.difference_step);
-  Eigen::VectorXd gradient = limit_state.gradient(u);
-  if (gradient.size() != u.size()) {
-    throw InputError("limit_state.gradient: expected " + std::to_string(u.size()) + " components, got " +
-                     std::to_string(gradient.size()));
-  }
-  return gradient;
+  if (!limit_state.hasGradient()) return centralDifferenceGradient(limit_state, u, options.difference_step);
+  return limit_state.gradient(u);
 }
 
 // Hessian of g at u by central differences: of the gradient when the limit state has one (error
 // O(h^2) + O(eps / h)), else of the values (O(h^2) + O(eps |g| / h^2)). Symmetrized.
-Eigen::MatrixXd hessian(const StandardLimitState& limit_state, const Eigen::VectorXd& u,
+Eigen::MatrixXd hessian(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
                         const FormOptions& options) {
   const Eigen::Index n = u.size();
   const double h = options.hessian_step;
   Eigen::MatrixXd hess(n, n);
   Eigen::VectorXd shifted = u;
-  if (limit_state.gradient) {
+  if (limit_state.hasGradient()) {
     for (Eigen::Index i = 0; i < n; ++i) {
       shifted[i] = u[i] + h;
       const Eigen::VectorXd up = evaluateGradient(limit_state, shifted, options);
@@ -179,7 +197,7 @@ std::string FormOptions::validationError() const {
   return {};
 }
 
-Eigen::VectorXd principalCurvatures(const StandardLimitState& limit_state, const Eigen::VectorXd& u,
+Eigen::VectorXd principalCurvaturesOn(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
                                     const Eigen::VectorXd& gradient, const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
@@ -308,7 +326,7 @@ struct Iterate {
 // c > |u| / |grad g|, on which the direction descends: grad m . d <= -|u_perp|^2 - |g| (c - |u| / |grad g|)
 // < 0 (Zhang and Der Kiureghian, "Two improved algorithms for reliability analysis", Proc. 6th IFIP
 // WG 7.5 Working Conference, 1995). Empty when no step decreases it.
-std::optional<Iterate> lineSearch(const StandardLimitState& limit_state, const FormOptions& options,
+std::optional<Iterate> lineSearch(const FormEvaluator& limit_state, const FormOptions& options,
                                   const Iterate& at, const Eigen::VectorXd& direction, double noise_floor) {
   const Eigen::VectorXd& u = at.u;
   const double g = at.g, gradient_norm = at.gradient.norm(), direction_norm = direction.norm();
@@ -345,7 +363,7 @@ std::optional<Iterate> lineSearch(const StandardLimitState& limit_state, const F
 }
 
 // beta, alpha, the FORM probability and (converged) SORM of the point the search ended at.
-void finishDesignPoint(const StandardLimitState& limit_state, const FormOptions& options, DesignPoint& dp) {
+void finishDesignPoint(const FormEvaluator& limit_state, const FormOptions& options, DesignPoint& dp) {
   const double gradient_norm = dp.gradient.norm();
   dp.alpha = gradient_norm > 0.0 ? Eigen::VectorXd(-dp.gradient / gradient_norm)
                                  : Eigen::VectorXd::Zero(limit_state.dimension);
@@ -353,7 +371,7 @@ void finishDesignPoint(const StandardLimitState& limit_state, const FormOptions&
   dp.beta = gradient_norm > 0.0 ? dp.alpha.dot(dp.u) : dp.u.norm();
   dp.pf_form = normalSf(dp.beta);
   if (dp.converged && options.compute_sorm) {
-    dp.sorm = sormProbabilities(dp.beta, principalCurvatures(limit_state, dp.u, dp.gradient, options));
+    dp.sorm = sormProbabilities(dp.beta, principalCurvaturesOn(limit_state, dp.u, dp.gradient, options));
     // Second-order condition of min |u|^2 / 2 subject to g = 0: the tangential Hessian of the Lagrangian,
     // I + beta K, is positive definite.
     dp.local_minimum = ((1.0 + dp.beta * dp.sorm.curvatures.array()) > 0.0).all();
@@ -365,7 +383,7 @@ void finishDesignPoint(const StandardLimitState& limit_state, const FormOptions&
 
 }  // namespace
 
-DesignPoint designPoint(const StandardLimitState& limit_state, const Eigen::VectorXd& start,
+DesignPoint designPointOn(const FormEvaluator& limit_state, const Eigen::VectorXd& start,
                         const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
@@ -479,7 +497,7 @@ HalfSpaceUnion halfSpaceUnionProbability(const Eigen::VectorXd& betas, const Eig
   return result;
 }
 
-FormResult form(const StandardLimitState& limit_state, const std::vector<Eigen::VectorXd>& starts,
+FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eigen::VectorXd>& starts,
                 const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
@@ -493,7 +511,7 @@ FormResult form(const StandardLimitState& limit_state, const std::vector<Eigen::
   while (!queue.empty() && static_cast<int>(result.design_points.size()) < options.max_design_points) {
     const Eigen::VectorXd start = queue.front();
     queue.pop_front();
-    DesignPoint dp = designPoint(limit_state, start, options);
+    DesignPoint dp = designPointOn(limit_state, start, options);
     ++result.searches;
     if (!dp.converged) {
       ++result.failed_searches;
@@ -551,6 +569,20 @@ FormResult form(const StandardLimitState& limit_state, const std::vector<Eigen::
   result.sorm_multi_hohenbichler = result.pf_multi + excess_hohenbichler;
   result.sorm_multi_tvedt = result.pf_multi + excess_tvedt;
   return result;
+}
+
+DesignPoint designPoint(const LimitState& limit_state, const Eigen::VectorXd& start, const FormOptions& options) {
+  return designPointOn(FormEvaluator(limit_state), start, options);
+}
+
+Eigen::VectorXd principalCurvatures(const LimitState& limit_state, const Eigen::VectorXd& u,
+                                    const Eigen::VectorXd& gradient, const FormOptions& options) {
+  return principalCurvaturesOn(FormEvaluator(limit_state), u, gradient, options);
+}
+
+FormResult form(const LimitState& limit_state, const std::vector<Eigen::VectorXd>& starts,
+                const FormOptions& options) {
+  return formOn(FormEvaluator(limit_state), starts, options);
 }
 
 }  // namespace mmrel

@@ -22,14 +22,19 @@ namespace mmrel {
 
 /// g(u) = delta - |p(mu + sigma u) - p(mu)| over the active inputs. Immutable; every evaluation works in
 /// the caller's workspace, so one instance serves several threads with one ArmData each.
-class ArmLimitState {
+class ArmLimitState final : public LimitState {
  public:
   /// Throws InputError for a bad random model, q of the wrong size or not finite, delta not finite and
   /// > 0, or no input with sigma > 0.
   ArmLimitState(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q, double delta);
 
   /// The number of active inputs: the dimension of the standard space.
-  int dimension() const { return static_cast<int>(active_inputs_.size()); }
+  int dimension() const override { return static_cast<int>(active_inputs_.size()); }
+  /// The LimitState interface: an ArmData and a vector per worker.
+  std::unique_ptr<LimitStateWorkspace> makeWorkspace() const override;
+  double value(std::span<const double> u, LimitStateWorkspace& workspace) const override;
+  bool hasGradient() const override { return true; }
+  void gradient(std::span<const double> u, LimitStateWorkspace& workspace, std::span<double> out) const override;
   /// Indices of the active inputs in the stacked order [a_1..a_n, d_1..d_n, zeta_1..zeta_n].
   const std::vector<int>& activeInputs() const { return active_inputs_; }
   /// Their standard deviations, in the same order (mm and radians).
@@ -52,10 +57,6 @@ class ArmLimitState {
   /// derivatives of g: |e| grows fastest along the leading right singular vector v_1 of J diag(sigma),
   /// with slope s_1 (the sign of v_1 is the SVD's).
   Eigen::VectorXd gradient(const Eigen::VectorXd& u, ArmData& data) const;
-
-  /// The limit state for form(): value and gradient share one workspace held by the returned functions
-  /// (with a copy of this object), so a StandardLimitState and its copies serve one thread at a time.
-  StandardLimitState standard() const;
 
  private:
   void checkSize(const Eigen::VectorXd& u) const;

@@ -13,21 +13,17 @@
 // Several design points (e.g. the two mirror-image points of an arm's position error, Section 2.2) are
 // combined by the probability of the union of their half-spaces (multi-point FORM, Der Kiureghian and
 // Dakessian, "Multiple design points in first and second-order reliability", Structural Safety 20, 1998).
-#include <functional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "mmrel/core/limit_state.hpp"
+
 namespace mmrel {
 
-/// A limit state in standard normal space: failure where value(u) <= 0. An empty gradient is replaced by
-/// central differences of value.
-struct StandardLimitState {
-  int dimension = 0;
-  std::function<double(const Eigen::VectorXd&)> value;
-  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> gradient;
-};
+// The limit state is the one interface of limit_state.hpp; without a gradient (hasGradient() false)
+// FORM takes central differences of the value.
 
 struct FormOptions {
   int max_iterations = 200;  ///< HL-RF iterations per design-point search
@@ -83,14 +79,14 @@ struct DesignPoint {
 /// which the merit function cannot resolve there. Throws InputError for invalid options, a limit state
 /// without value function or of dimension < 1, or a start of the wrong size or not finite. A search that does
 /// not converge returns converged = false with a note, not an exception.
-DesignPoint designPoint(const StandardLimitState& limit_state, const Eigen::VectorXd& start,
+DesignPoint designPoint(const LimitState& limit_state, const Eigen::VectorXd& start,
                         const FormOptions& options = {});
 
 /// Principal curvatures at a design point u with gradient `gradient` there: the eigenvalues of
 /// Q^T H Q / |grad g|, H the Hessian of g by central differences (of the gradient, or of the values when
 /// the limit state has none), Q an orthonormal basis of the tangent plane orthogonal to grad g.
 /// Ascending; empty for n = 1.
-Eigen::VectorXd principalCurvatures(const StandardLimitState& limit_state, const Eigen::VectorXd& u,
+Eigen::VectorXd principalCurvatures(const LimitState& limit_state, const Eigen::VectorXd& u,
                                     const Eigen::VectorXd& gradient, const FormOptions& options = {});
 
 /// The three SORM formulas for reliability index beta and principal curvatures kappa.
@@ -140,7 +136,7 @@ struct FormResult {
 /// Multi-point FORM / SORM: designPoint from every start and, right after each new distinct design point
 /// u, from its mirror image -u (a second design point often lies opposite, e.g. for g = b - |u_1|).
 /// Throws InputError for no start or as designPoint.
-FormResult form(const StandardLimitState& limit_state, const std::vector<Eigen::VectorXd>& starts,
+FormResult form(const LimitState& limit_state, const std::vector<Eigen::VectorXd>& starts,
                 const FormOptions& options = {});
 
 }  // namespace mmrel

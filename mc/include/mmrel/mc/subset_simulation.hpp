@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "mmrel/mc/limit_state.hpp"
+#include "mmrel/core/limit_state.hpp"
 
 namespace mmrel::mc {
 

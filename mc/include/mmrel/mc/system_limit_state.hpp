@@ -14,7 +14,7 @@
 
 #include "mmrel/core/arm.hpp"
 #include "mmrel/core/system_structure.hpp"
-#include "mmrel/mc/limit_state.hpp"
+#include "mmrel/core/limit_state.hpp"
 #include "mmrel/mc/system.hpp"
 
 namespace mmrel::mc {

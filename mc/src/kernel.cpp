@@ -77,38 +77,6 @@ KernelWorkspace::KernelWorkspace(const BatchedKernel& kernel)
 
 namespace {
 
-// The nominal tool position by the kernel's own arithmetic, so that zero deviations give an error of
-// exactly 0.
-void setNominalPosition(BatchedKernel::PreparedComponent& p) {
-  double x = p.tool[0], y = p.tool[1], z = p.tool[2];
-  for (auto it = p.joints.rbegin(); it != p.joints.rend(); ++it) {
-    double wy = y, wz = z;
-    switch (it->twist) {
-      case Twist::kZero:
-        break;
-      case Twist::kPlus90:
-        wy = -z;
-        wz = y;
-        break;
-      case Twist::kMinus90:
-        wy = z;
-        wz = -y;
-        break;
-      case Twist::kGeneral:
-        wy = it->cos_alpha * y - it->sin_alpha * z;
-        wz = it->sin_alpha * y + it->cos_alpha * z;
-        break;
-    }
-    const double wx = x + it->a0;
-    x = it->cos_theta0 * wx - it->sin_theta0 * wy;
-    y = it->sin_theta0 * wx + it->cos_theta0 * wy;
-    z = wz + it->d0;
-  }
-  p.nominal[0] = x;
-  p.nominal[1] = y;
-  p.nominal[2] = z;
-}
-
 // One component's joints with their nominal values, sigmas and input slots (slots: the arm's stacked
 // inputs a, d, clearance -> slot, -1 without randomness).
 BatchedKernel::PreparedComponent prepareComponent(const Component& c, const SampledArm& arm,
@@ -135,81 +103,10 @@ BatchedKernel::PreparedComponent prepareComponent(const Component& c, const Samp
   }
   const Eigen::Vector3d t = arm.model.tool().translation();
   for (int k = 0; k < 3; ++k) p.tool[k] = t[k];
-  setNominalPosition(p);
   return p;
 }
 
 }  // namespace
-
-BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t seed) {
-  system.validate();
-  delta_ = system.delta;
-  delta2_ = system.delta * system.delta;
-  coupling_ = system.input_coupling;
-  pairs_ = system.pairs;
-  series_ = system.series;
-  parallel_ = system.parallel;
-  if (system.general) {
-    // The structure function as a table over the failure masks of its components.
-    general_components_ = system.general->components;
-    general_fails_.resize(std::size_t{1} << general_components_.size());
-    for (std::uint32_t mask = 0; mask < general_fails_.size(); ++mask)
-      general_fails_[mask] = system.general->structure.failsWhen(mask) ? 1 : 0;
-  }
-  const std::vector<std::vector<int>> slot_of = assignSlots(system);
-  stream_offset_ = CounterStream(seed, dimensions_).offset();
-  for (const Component& c : system.components) {
-    const auto arm = static_cast<std::size_t>(c.arm);
-    components_.push_back(prepareComponent(c, system.arms[arm], slot_of[arm]));
-  }
-}
-
-std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSystem& system) {
-  // Input slots: one per (arm, input) with a non-zero sigma, and with coupling one shared slot per
-  // input index used by any arm. Stream dimensions: arm i input k -> i * K + k, shared k -> m * K + k,
-  // and one spare dimension (m + 1) * K for the partner of an odd last draw.
-  std::size_t max_inputs = 0;
-  for (const SampledArm& arm : system.arms)
-    max_inputs = std::max<std::size_t>(max_inputs, arm.model.randomInputCount());
-  const std::size_t m = system.arms.size();
-  dimensions_ = (m + 1) * max_inputs + 1;
-  std::vector<std::vector<int>> slot_of(m, std::vector<int>(max_inputs, -1));
-  std::vector<int> shared_slot(max_inputs, -1);
-  std::vector<std::pair<std::uint64_t, int>> wanted;  // (dimension, slot)
-  for (std::size_t i = 0; i < m; ++i) {
-    const Eigen::VectorXd sigma = system.arms[i].random.stackedSigma();
-    for (Eigen::Index k = 0; k < sigma.size(); ++k) {
-      if (!(sigma[k] > 0.0)) continue;
-      slot_of[i][static_cast<std::size_t>(k)] = static_cast<int>(slot_count_);
-      private_slots_.push_back(static_cast<int>(slot_count_));
-      wanted.emplace_back(i * max_inputs + static_cast<std::size_t>(k), static_cast<int>(slot_count_++));
-    }
-  }
-  for (std::size_t i = 0; coupling_ > 0.0 && i < m; ++i) {
-    for (std::size_t k = 0; k < max_inputs; ++k) {
-      if (slot_of[i][k] < 0) continue;
-      if (shared_slot[k] < 0) {
-        shared_slot[k] = static_cast<int>(slot_count_);
-        wanted.emplace_back(m * max_inputs + k, static_cast<int>(slot_count_++));
-      }
-      couplings_.push_back({slot_of[i][k], shared_slot[k]});
-    }
-  }
-  // Box-Muller pairs over the wanted dimensions in order; an odd last one takes the spare dimension.
-  for (std::size_t w = 0; w < wanted.size(); w += 2) {
-    Draw d;
-    d.dimension_a = wanted[w].first;
-    d.slot_a = wanted[w].second;
-    if (w + 1 < wanted.size()) {
-      d.dimension_b = wanted[w + 1].first;
-      d.slot_b = wanted[w + 1].second;
-    } else {
-      d.dimension_b = dimensions_ - 1;
-    }
-    draws_.push_back(d);
-  }
-  return slot_of;
-}
 
 std::array<double, 3> BatchedKernel::nominalPosition(std::size_t component) const {
   const PreparedComponent& p = components_.at(component);
@@ -235,13 +132,11 @@ struct KernelAccess {
     }
   }
 
-  // Position of the tool point of one component for the batch (backward recursion of Eq. 1-2 on
-  // the point only), then the failure flag and g = delta - eps.
-  MMREL_ALWAYS_INLINE static void evaluateComponent(const BatchedKernel& k,
-                                                    const BatchedKernel::PreparedComponent& p,
-                                                    const double* inputs, double* __restrict g,
-                                                    std::uint8_t* __restrict fail) {
-    alignas(64) double x[B], y[B], z[B];
+  // Position of the tool point of one component for the batch: the backward recursion of Eq. 1-2 on
+  // the point only (the SIMD form of toolPoint in core/src/arm.cpp, tested equal to it).
+  MMREL_ALWAYS_INLINE static void toolPoints(const BatchedKernel::PreparedComponent& p, const double* inputs,
+                                             double* __restrict x, double* __restrict y,
+                                             double* __restrict z) {
     for (int s = 0; s < B; ++s) {
       x[s] = p.tool[0];
       y[s] = p.tool[1];
@@ -308,6 +203,15 @@ struct KernelAccess {
         for (int s = 0; s < B; ++s) z[s] = wz[s] + j.d0;
       }
     }
+  }
+
+  // The failure flag and g = delta - eps of one component for the batch.
+  MMREL_ALWAYS_INLINE static void evaluateComponent(const BatchedKernel& k,
+                                                    const BatchedKernel::PreparedComponent& p,
+                                                    const double* inputs, double* __restrict g,
+                                                    std::uint8_t* __restrict fail) {
+    alignas(64) double x[B], y[B], z[B];
+    toolPoints(p, inputs, x, y, z);
     const double delta = k.delta_, delta2 = k.delta2_;
     for (int s = 0; s < B; ++s) {
       const double ex = x[s] - p.nominal[0], ey = y[s] - p.nominal[1], ez = z[s] - p.nominal[2];
@@ -412,6 +316,86 @@ struct KernelAccess {
     }
   }
 };
+
+BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t seed) {
+  system.validate();
+  delta_ = system.delta;
+  delta2_ = system.delta * system.delta;
+  coupling_ = system.input_coupling;
+  pairs_ = system.pairs;
+  series_ = system.series;
+  parallel_ = system.parallel;
+  if (system.general) {
+    // The structure function as a table over the failure masks of its components.
+    general_components_ = system.general->components;
+    general_fails_.resize(std::size_t{1} << general_components_.size());
+    for (std::uint32_t mask = 0; mask < general_fails_.size(); ++mask)
+      general_fails_[mask] = system.general->structure.failsWhen(mask) ? 1 : 0;
+  }
+  const std::vector<std::vector<int>> slot_of = assignSlots(system);
+  stream_offset_ = CounterStream(seed, dimensions_).offset();
+  for (const Component& c : system.components) {
+    const auto arm = static_cast<std::size_t>(c.arm);
+    components_.push_back(prepareComponent(c, system.arms[arm], slot_of[arm]));
+  }
+  // Nominal positions by the kernel's own recursion with every input at 0, so that zero deviations
+  // give an error of exactly 0.
+  const std::vector<double> zeros((slot_count_ + 1) * B, 0.0);
+  for (PreparedComponent& p : components_) {
+    alignas(64) double x[B], y[B], z[B];
+    KernelAccess::toolPoints(p, zeros.data(), x, y, z);
+    p.nominal[0] = x[0];
+    p.nominal[1] = y[0];
+    p.nominal[2] = z[0];
+  }
+}
+
+std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSystem& system) {
+  // Input slots: one per (arm, input) with a non-zero sigma, and with coupling one shared slot per
+  // input index used by any arm. Stream dimensions: arm i input k -> i * K + k, shared k -> m * K + k,
+  // and one spare dimension (m + 1) * K for the partner of an odd last draw.
+  std::size_t max_inputs = 0;
+  for (const SampledArm& arm : system.arms)
+    max_inputs = std::max<std::size_t>(max_inputs, arm.model.randomInputCount());
+  const std::size_t m = system.arms.size();
+  dimensions_ = (m + 1) * max_inputs + 1;
+  std::vector<std::vector<int>> slot_of(m, std::vector<int>(max_inputs, -1));
+  std::vector<int> shared_slot(max_inputs, -1);
+  std::vector<std::pair<std::uint64_t, int>> wanted;  // (dimension, slot)
+  for (std::size_t i = 0; i < m; ++i) {
+    const Eigen::VectorXd sigma = system.arms[i].random.stackedSigma();
+    for (Eigen::Index k = 0; k < sigma.size(); ++k) {
+      if (!(sigma[k] > 0.0)) continue;
+      slot_of[i][static_cast<std::size_t>(k)] = static_cast<int>(slot_count_);
+      private_slots_.push_back(static_cast<int>(slot_count_));
+      wanted.emplace_back(i * max_inputs + static_cast<std::size_t>(k), static_cast<int>(slot_count_++));
+    }
+  }
+  for (std::size_t i = 0; coupling_ > 0.0 && i < m; ++i) {
+    for (std::size_t k = 0; k < max_inputs; ++k) {
+      if (slot_of[i][k] < 0) continue;
+      if (shared_slot[k] < 0) {
+        shared_slot[k] = static_cast<int>(slot_count_);
+        wanted.emplace_back(m * max_inputs + k, static_cast<int>(slot_count_++));
+      }
+      couplings_.push_back({slot_of[i][k], shared_slot[k]});
+    }
+  }
+  // Box-Muller pairs over the wanted dimensions in order; an odd last one takes the spare dimension.
+  for (std::size_t w = 0; w < wanted.size(); w += 2) {
+    Draw d;
+    d.dimension_a = wanted[w].first;
+    d.slot_a = wanted[w].second;
+    if (w + 1 < wanted.size()) {
+      d.dimension_b = wanted[w + 1].first;
+      d.slot_b = wanted[w + 1].second;
+    } else {
+      d.dimension_b = dimensions_ - 1;
+    }
+    draws_.push_back(d);
+  }
+  return slot_of;
+}
 
 void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& w,
                              Tally& tally) const {

@@ -43,7 +43,7 @@ TEST(Sampler, OneJointArmMatchesTheClosedForm) {
   expectWithin4Se(r.parallel, pa * pb, "parallel");
   expectWithin4Se(r.pairs[0].pf, pa * pb, "pair");
   EXPECT_EQ(r.samples, o.samples);
-  EXPECT_EQ(r.stop_reason, "samples");
+  EXPECT_EQ(r.stop_reason, StopReason::kSamples);
 }
 
 TEST(Sampler, RandomLinkLengthClosedForm) {
@@ -175,7 +175,7 @@ TEST(Sampler, TargetRelativeHalfWidthStopsAtABlockBoundary) {
   o.target_rel_halfwidth = 0.05;
   o.target_quantity = "A";
   const SamplerSummary r = runSampler(s, o);
-  EXPECT_EQ(r.stop_reason, "target");
+  EXPECT_EQ(r.stop_reason, StopReason::kTarget);
   EXPECT_EQ(r.samples % o.block_size, 0u);
   EXPECT_LT(r.samples, o.samples);
   EXPECT_LE(r.components[0].pf.relativeHalfWidth(), 0.05);

@@ -129,7 +129,7 @@ TEST(SubsetSimulation, LinearLimitStateInTwentyDimensions) {
     const SubsetSummary r = runSubsetSimulation(g, o);
     const std::string what = "linear Pf " + std::to_string(c.exact);
     expectWithin3Cov(r, c.exact, what);
-    EXPECT_EQ(r.stop_reason, "failure level reached") << what;
+    EXPECT_EQ(r.stop_reason, StopReason::kFailureLevel) << what;
     // Pf = 1e-k: the failure level is reached at level k - 1 or k (its p in [p0, 1)).
     const double k = std::round(-std::log10(c.exact));
     EXPECT_GE(static_cast<double>(r.levels.size()), k) << what;
@@ -197,7 +197,7 @@ AveragedRuns averageOfTenRuns(const LimitState& g, std::uint64_t samples_per_lev
     o.samples_per_level = samples_per_level;
     o.seed = static_cast<std::uint64_t>(run);
     const SubsetSummary r = runSubsetSimulation(g, o);
-    EXPECT_EQ(r.stop_reason, "failure level reached");
+    EXPECT_EQ(r.stop_reason, StopReason::kFailureLevel);
     a.mean += r.pf / runs;
     variance_sum += (r.cov * r.pf) * (r.cov * r.pf);
     a.cov += r.cov / runs;
@@ -292,12 +292,12 @@ TEST(SubsetSimulation, StoppingRules) {
   EXPECT_EQ(all.pf, 1.0);
   EXPECT_EQ(all.levels.size(), 1u);
   EXPECT_EQ(all.evaluations, 1000u);
-  EXPECT_EQ(all.stop_reason, "failure level reached");
+  EXPECT_EQ(all.stop_reason, StopReason::kFailureLevel);
   // No sample ever fails: stops at max_levels with pf = 0.
   const SubsetSummary none = runSubsetSimulation(ConstantLimitState(1.0), o);
   EXPECT_EQ(none.pf, 0.0);
   EXPECT_EQ(none.levels.size(), 4u);
-  EXPECT_EQ(none.stop_reason, "max_levels");
+  EXPECT_EQ(none.stop_reason, StopReason::kMaxLevels);
   EXPECT_TRUE(std::isinf(none.cov));
   // N samples at level 0, then N - p0 N new ones per level (the seeds are not re-evaluated).
   EXPECT_EQ(none.evaluations, 1000u + 3u * 900u);

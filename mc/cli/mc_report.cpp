@@ -84,7 +84,7 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
   out << "\nMonte Carlo verification: " << summary.samples << " samples, seed " << summary.options.seed
       << ", " << summary.threads_used << " thread(s), " << fixed(summary.seconds, 2) << " s ("
       << scientific(summary.arm_samples_per_second, 3) << " arm-samples/s)"
-      << (summary.stop_reason == "target" ? ", stopped at the target half-width" : "") << "\n";
+      << (summary.stop_reason == mc::StopReason::kTarget ? ", stopped at the target half-width" : "") << "\n";
   out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling
       << "; the bounds assume rho: " << r.analytic.rho_source << "\n";
   out << "  verdicts: inside = the confidence interval lies within the analytic interval (for a single "

@@ -35,7 +35,8 @@ const char* toString(Estimator estimator) {
 }
 
 std::optional<Estimator> parseEstimator(std::string_view name) {
-  for (Estimator e : {Estimator::kAuto, Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+  for (Estimator e :
+       {Estimator::kAuto, Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     if (name == toString(e)) return e;
   }
   return std::nullopt;
@@ -87,6 +88,24 @@ Estimate crudeEstimate(std::uint64_t k, std::uint64_t n, double confidence) {
   return e;
 }
 
+const char* toString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kSamples:
+      return "samples";
+    case StopReason::kTarget:
+      return "target";
+    case StopReason::kTargetCov:
+      return "target_cov";
+    case StopReason::kMaxSamples:
+      return "max_samples";
+    case StopReason::kFailureLevel:
+      return "failure level reached";
+    case StopReason::kMaxLevels:
+      return "max_levels";
+  }
+  return "samples";
+}
+
 const char* toString(Verdict v) {
   switch (v) {
     case Verdict::kInside:
@@ -103,7 +122,8 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic) {
   const Interval& ci = estimate.interval;
   if (!estimate.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper))
     return Verdict::kUndecided;
-  if (analytic.lower == analytic.upper) return ci.contains(analytic.lower) ? Verdict::kInside : Verdict::kOutside;
+  if (analytic.lower == analytic.upper)
+    return ci.contains(analytic.lower) ? Verdict::kInside : Verdict::kOutside;
   if (analytic.lower <= ci.lower && ci.upper <= analytic.upper) return Verdict::kInside;
   if (ci.upper < analytic.lower || ci.lower > analytic.upper) return Verdict::kOutside;
   return Verdict::kUndecided;

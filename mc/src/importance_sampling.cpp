@@ -279,7 +279,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     return p > 0.0 && std::sqrt(var) / p <= options.target_cov;
   };
   const BlockRun run = runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce);
-  r.stop_reason = run.stopped ? "target_cov" : "max_samples";
+  r.stop_reason = run.stopped ? StopReason::kTargetCov : StopReason::kMaxSamples;
   summarize(total_sums, control, options, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;

@@ -36,7 +36,7 @@ json estimateJson(const FigureVerification& f) {
   j["ess"] = e.ess;
   j["evaluations"] = e.evaluations;
   j["seconds"] = r.seconds;
-  j["stop_reason"] = r.stop_reason;
+  j["stop_reason"] = toString(r.stop_reason);
   j["first_order_pf"] = r.first_order_pf;
   j["interval_reliable"] = e.reliable;
   if (r.importance) {
@@ -118,7 +118,7 @@ json runJson(const VerificationReport& r) {
             {"block_size", s.options.block_size},
             {"blocks", s.blocks},
             {"confidence", s.options.confidence},
-            {"stop_reason", s.stop_reason},
+            {"stop_reason", toString(s.stop_reason)},
             {"target_quantity", s.target_quantity},
             {"target_rel_halfwidth", s.options.target_rel_halfwidth},
             {"seconds", s.seconds},

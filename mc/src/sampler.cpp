@@ -154,7 +154,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.samples = summary.tally.samples;
   summary.blocks = run.blocks;
   summary.threads_used = plan.workers();
-  summary.stop_reason = run.stopped ? "target" : "samples";
+  summary.stop_reason = run.stopped ? StopReason::kTarget : StopReason::kSamples;
   summary.samples_per_second =
       summary.seconds > 0 ? static_cast<double>(summary.samples) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());

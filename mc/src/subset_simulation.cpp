@@ -329,7 +329,7 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
     pf *= p;
     summary.levels.push_back(record);
     if (last) {
-      summary.stop_reason = failure_level ? "failure level reached" : "max_levels";
+      summary.stop_reason = failure_level ? StopReason::kFailureLevel : StopReason::kMaxLevels;
       break;
     }
     acceptance_rate = run.runChains(level, record.threshold, summary.evaluations);

@@ -49,6 +49,13 @@ Estimate crudeEstimate(std::uint64_t failures, std::uint64_t samples, double con
 Interval clopperPearson(std::uint64_t failures, std::uint64_t samples, double confidence);
 Interval wilsonInterval(std::uint64_t failures, std::uint64_t samples, double confidence);
 
+/// Why a sampling run stopped: crude at the sample count or the relative half-width target; importance
+/// sampling at the target CoV or the sample limit; subset simulation at the failure level or the level
+/// limit.
+enum class StopReason { kSamples, kTarget, kTargetCov, kMaxSamples, kFailureLevel, kMaxLevels };
+/// "samples", "target", "target_cov", "max_samples", "failure level reached", "max_levels" (the JSON's).
+const char* toString(StopReason reason);
+
 enum class Verdict { kInside, kOutside, kUndecided };
 const char* toString(Verdict v);
 /// The estimate's interval against an analytic interval (a single value when lower == upper).

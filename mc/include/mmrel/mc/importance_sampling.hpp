@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/system_bounds.hpp"
+#include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/system_limit_state.hpp"
 
 namespace mmrel::mc {
@@ -73,8 +74,8 @@ struct ImportanceSummary {
   /// headline only with use_control_variate and at least 30 of them (its variance comes from them).
   std::uint64_t control_discordant = 0;
   bool control_used = false;
-  Interval interval;        ///< normal-approximation interval of the headline estimate
-  std::string stop_reason;  ///< "target_cov" or "max_samples"
+  Interval interval;  ///< normal-approximation interval of the headline estimate
+  StopReason stop_reason = StopReason::kMaxSamples;
   int threads_given = 0, threads_used = 0;
   double seconds = 0.0;
 };

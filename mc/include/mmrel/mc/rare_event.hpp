@@ -66,7 +66,7 @@ struct FigureEstimate {
   Figure figure;
   Estimate estimate;
   double seconds = 0.0;
-  std::string stop_reason;  ///< the estimator's: "target_cov" or "max_samples" (is), subset's own
+  StopReason stop_reason = StopReason::kMaxSamples;  ///< the estimator's
   std::optional<ImportanceSummary> importance;
   std::optional<SubsetSummary> subset;
   double first_order_pf = 0.0;  ///< the analytic first-order estimate that `auto` looks at

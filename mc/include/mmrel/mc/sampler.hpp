@@ -67,8 +67,8 @@ struct SamplerSummary {
   double seconds = 0.0;
   double samples_per_second = 0.0;
   double arm_samples_per_second = 0.0;  ///< samples x components per second
-  std::string stop_reason;              ///< "samples" or "target"
-  std::string target_quantity;          ///< the quantity the target applied to, if any
+  StopReason stop_reason = StopReason::kSamples;
+  std::string target_quantity;  ///< the quantity the target applied to, if any
   Tally tally;
   std::vector<ComponentEstimate> components;
   std::vector<PairEstimate> pairs;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mmrel/core/limit_state.hpp"
+#include "mmrel/mc/estimate.hpp"
 
 namespace mmrel::mc {
 
@@ -82,7 +83,7 @@ struct SubsetSummary {
   double seconds = 0.0;
   /// "failure level reached" if the last level had >= p0 N failed samples, else "max_levels" (the
   /// last level then contributes its failed fraction, possibly 0, and pf is a rough estimate).
-  std::string stop_reason;
+  StopReason stop_reason = StopReason::kMaxLevels;
 };
 
 /// Runs subset simulation. Throws InputError for invalid options, a limit state of dimension < 1, or a

@@ -13,8 +13,8 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/arm.hpp"
-#include "mmrel/core/system_structure.hpp"
 #include "mmrel/core/limit_state.hpp"
+#include "mmrel/core/system_structure.hpp"
 #include "mmrel/mc/system.hpp"
 
 namespace mmrel::mc {

@@ -19,7 +19,7 @@ mc::VerificationSystem oneArm() {
   const RobotSpec& robot = s.robotOf(s.arms[0]);
   system.arms.push_back({"R1", robot.model(), robot.random});
   system.components.push_back({"R1", 0, s.arms[0].q});
-  system.series = {0};
+  system.systems = {mc::SampledSystem::series({0})};
   return system;
 }
 
@@ -61,7 +61,7 @@ void BM_SamplerThreads(benchmark::State& state) {
   mc::SamplerOptions options;
   options.samples = 1 << 25;
   options.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.series_failures);
+  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * options.samples));
 }
 BENCHMARK(BM_SamplerThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -73,7 +73,7 @@ void BM_SamplerPaperSystem(benchmark::State& state) {
   mc::SamplerOptions options;
   options.samples = 1 << 23;
   options.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.series_failures);
+  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
   state.SetItemsProcessed(
       static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
 }

@@ -17,8 +17,8 @@ int main() {
   mmrel::mc::Tally tally;
   kernel.evaluate(1000, 100'000 + 17, workspace, tally);
   std::printf("samples %llu series %llu parallel %llu\n", static_cast<unsigned long long>(tally.samples),
-              static_cast<unsigned long long>(tally.series_failures),
-              static_cast<unsigned long long>(tally.parallel_failures));
+              static_cast<unsigned long long>(tally.system_failures.at(0)),
+              static_cast<unsigned long long>(tally.system_failures.at(1)));
   auto bits = [](double v) {
     unsigned long long b;
     std::memcpy(&b, &v, sizeof b);

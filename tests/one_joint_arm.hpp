@@ -35,8 +35,7 @@ inline mc::VerificationSystem twoOneJointArms(double sigma_a, double sigma_b, do
   q0 << 0.0;
   q1 << 1.0;
   s.components = {{"A", 0, q0}, {"B", 1, q0}, {"A'", 0, q1}, {"B'", 1, q1}};
-  s.series = {0, 1};
-  s.parallel = {2, 3};
+  s.systems = {mc::SampledSystem::series({0, 1}), mc::SampledSystem::parallel({2, 3})};
   s.pairs = {{0, 1}, {2, 3}};
   return s;
 }

@@ -379,13 +379,15 @@ TEST(FormOptions, ValidationNamesTheOptionAndValue) {
         form(ls, {Eigen::Vector2d(1, 1), Eigen::Vector2d(1, NAN)});
       },
       {"starts[1][1]", "nan"});
-  expectInputError([&] { designPoint(FunctionLimitState(2, {}), Eigen::Vector2d(1, 1)); }, {"limit_state.value"});
+  expectInputError([&] { designPoint(FunctionLimitState(2, {}), Eigen::Vector2d(1, 1)); },
+                   {"limit_state.value"});
   expectInputError([&] { FunctionLimitState(0, [](const Eigen::VectorXd&) { return 1.0; }); },
                    {"limit_state.dimension", "0"});
   const FunctionLimitState wrong_gradient(
       2, [](const Eigen::VectorXd& u) { return 1.0 - u[0]; },
       [](const Eigen::VectorXd&) { return Eigen::VectorXd(Eigen::Vector3d(1, 0, 0)); });
-  expectInputError([&] { designPoint(wrong_gradient, Eigen::Vector2d(1, 1)); }, {"limit_state.gradient", "3"});
+  expectInputError([&] { designPoint(wrong_gradient, Eigen::Vector2d(1, 1)); },
+                   {"limit_state.gradient", "3"});
 }
 
 TEST(Form, NonConvergenceIsReportedNotThrown) {

@@ -79,7 +79,7 @@ TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance
   s.delta = 10.0;
   s.arms = {oneJointArm("A", length, sigma)};
   s.components = {{"A", 0, Eigen::VectorXd::Zero(1)}};
-  s.series = {0};
+  s.systems = {SampledSystem::series({0})};
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
   const std::vector<Figure> figures = figuresOf(s);
   const SystemLimitState g(s, figureNamed(figures, "A"));
@@ -118,8 +118,9 @@ TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
     o.estimator = estimator;
     o.seed = 4;
     o.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
-    for (const auto& [name, reference] : {std::pair{std::string("R1"), crude.components[0].pf},
-                                          std::pair{std::string("series"), crude.series}}) {
+    for (const auto& [name, reference] :
+         {std::pair{std::string("R1"), crude.components[0].pf},
+          std::pair{std::string("series"), *crude.systemEstimate(FigureKind::kSeries)}}) {
       const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
       const double combined = std::hypot(e.estimate.standard_error, reference.standard_error);
       EXPECT_NEAR(e.estimate.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;

@@ -39,8 +39,8 @@ TEST(Sampler, OneJointArmMatchesTheClosedForm) {
   expectWithin4Se(r.components[1].pf, pb, "B");
   expectWithin4Se(r.components[2].pf, pa, "A'");
   // Independent arms: series and parallel are products.
-  expectWithin4Se(r.series, 1 - (1 - pa) * (1 - pb), "series");
-  expectWithin4Se(r.parallel, pa * pb, "parallel");
+  expectWithin4Se(*r.systemEstimate(FigureKind::kSeries), 1 - (1 - pa) * (1 - pb), "series");
+  expectWithin4Se(*r.systemEstimate(FigureKind::kParallel), pa * pb, "parallel");
   expectWithin4Se(r.pairs[0].pf, pa * pb, "pair");
   EXPECT_EQ(r.samples, o.samples);
   EXPECT_EQ(r.stop_reason, StopReason::kSamples);
@@ -51,7 +51,7 @@ TEST(Sampler, RandomLinkLengthClosedForm) {
   s.delta = 0.5;
   s.arms = {oneJointArm("L", 200.0, 0.0, 0.25)};
   s.components = {{"L", 0, Eigen::VectorXd::Zero(1)}};
-  s.series = {0};
+  s.systems = {SampledSystem::series({0})};
   SamplerOptions o;
   o.samples = 2'000'000;
   o.seed = 3;
@@ -71,7 +71,7 @@ TEST(Sampler, CommonCauseCouplingGivesTheBivariateJointProbability) {
   // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)].
   const double joint = 2 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
   expectWithin4Se(r.pairs[0].pf, joint, "coupled pair");
-  expectWithin4Se(r.parallel, joint, "coupled parallel");
+  expectWithin4Se(*r.systemEstimate(FigureKind::kParallel), joint, "coupled parallel");
   expectWithin4Se(r.components[0].pf, oneJointPf(500, 0.02, 10), "marginal unchanged");
   EXPECT_GT(r.pairs[0].rho_implied, 0.1);
   EXPECT_GT(r.pairs[0].g_correlation, 0.1);
@@ -94,7 +94,7 @@ TEST(Sampler, PaperArmWithSmallErrorsMatchesLinearExact) {
   s.delta = delta;
   s.arms = {{"R1", model, robot.random}};
   s.components = {{"R1", 0, scenario.arms[0].q}};
-  s.series = {0};
+  s.systems = {SampledSystem::series({0})};
   SamplerOptions o;
   o.samples = 2'000'000;
   o.seed = 2024;
@@ -122,9 +122,8 @@ TEST(Sampler, KernelNominalPositionIsForwardKinematics) {
 
 bool sameTally(const Tally& a, const Tally& b) {
   return a.samples == b.samples && a.component_failures == b.component_failures &&
-         a.pair_failures == b.pair_failures && a.series_failures == b.series_failures &&
-         a.parallel_failures == b.parallel_failures && a.sum_g == b.sum_g && a.sum_g2 == b.sum_g2 &&
-         a.sum_gg == b.sum_gg;
+         a.pair_failures == b.pair_failures && a.system_failures == b.system_failures && a.sum_g == b.sum_g &&
+         a.sum_g2 == b.sum_g2 && a.sum_gg == b.sum_gg;
 }
 
 TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
@@ -140,7 +139,7 @@ TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
     o.threads = threads;
     const SamplerSummary other = runSampler(s, o);
     EXPECT_TRUE(sameTally(one.tally, other.tally)) << threads << " threads";
-    EXPECT_EQ(one.series.interval.upper, other.series.interval.upper);
+    EXPECT_EQ(one.systems[0].estimate.interval.upper, other.systems[0].estimate.interval.upper);
     EXPECT_EQ(one.pairs[0].g_correlation, other.pairs[0].g_correlation);
   }
   o.seed = 78;
@@ -159,7 +158,7 @@ TEST(Sampler, ResultsDoNotDependOnWhereARunStops) {
   const BatchedKernel kernel(s, o.seed);
   KernelWorkspace w(kernel);
   Tally total, block;
-  total.reset(kernel.componentCount(), kernel.pairCount());
+  total.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
   for (int b = 0; b < 10; ++b) {
     kernel.evaluate(static_cast<std::uint64_t>(b) * 1024, 1024, w, block);
     total.add(block);

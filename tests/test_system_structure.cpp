@@ -216,15 +216,17 @@ TEST(SystemStructure, SamplerCountsTheGeneralSystem) {
     return runSampler(v, o);
   };
   SamplerSummary r = run({{"cut_sets", {{"R1"}, {"R2"}, {"R3"}}}});
-  ASSERT_TRUE(r.has_general);
-  EXPECT_EQ(r.general.failures, r.series.failures);
+  auto failures = [&](FigureKind kind) { return r.systemEstimate(kind)->failures; };
+  ASSERT_NE(r.systemEstimate(FigureKind::kSystem), nullptr);
+  EXPECT_EQ(failures(FigureKind::kSystem), failures(FigureKind::kSeries));
   r = run({{"k_out_of_n", {{"k", 1}, {"of", {"R2'", "R3'"}}}}});
-  EXPECT_EQ(r.general.failures, r.parallel.failures);
+  EXPECT_EQ(failures(FigureKind::kSystem), failures(FigureKind::kParallel));
   r = run({{"k_out_of_n", {{"k", 2}}}});
   const double p1 = r.components[0].pf.p, p2 = r.components[1].pf.p, p3 = r.components[2].pf.p;
   const double expected = p1 * p2 + p1 * p3 + p2 * p3 - 2.0 * p1 * p2 * p3;
-  EXPECT_NEAR(r.general.p, expected, 5.0 * r.general.standard_error);
-  EXPECT_GT(r.general.failures, r.parallel.failures);
+  const Estimate& general = *r.systemEstimate(FigureKind::kSystem);
+  EXPECT_NEAR(general.p, expected, 5.0 * general.standard_error);
+  EXPECT_GT(general.failures, failures(FigureKind::kParallel));
 }
 
 }  // namespace

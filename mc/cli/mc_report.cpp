@@ -92,11 +92,11 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
          "  interval contains it), outside = disjoint, undecided = overlapping\n";
   out << "\nSeries system\n";
   table(out, r, /*followers=*/false, FigureKind::kSeries, "series");
-  if (r.analytic.parallel_system && !r.system.parallel.empty()) {
+  if (r.analytic.parallel_system && r.system.find(mc::FigureKind::kParallel) != nullptr) {
     out << "\nParallel system (followers)\n";
     table(out, r, /*followers=*/true, FigureKind::kParallel, "parallel");
   }
-  if (r.analytic.general_system && r.system.general) {
+  if (r.analytic.general_system && r.system.find(mc::FigureKind::kSystem) != nullptr) {
     out << "\nSystem \"" << r.analytic.general_system->name << "\" ("
         << r.analytic.general_system->structure.kindName() << ")\n";
     table(out, r, /*followers=*/false, FigureKind::kSystem, "system");

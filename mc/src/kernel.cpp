@@ -43,8 +43,9 @@ Twist classifyTwist(double alpha) {
 
 }  // namespace
 
-void Tally::reset(std::size_t components, std::size_t pairs) {
-  samples = series_failures = parallel_failures = general_failures = 0;
+void Tally::reset(std::size_t components, std::size_t pairs, std::size_t systems) {
+  samples = 0;
+  system_failures.assign(systems, 0);
   component_failures.assign(components, 0);
   pair_failures.assign(pairs, 0);
   sum_g.assign(components, 0.0);
@@ -54,9 +55,7 @@ void Tally::reset(std::size_t components, std::size_t pairs) {
 
 void Tally::add(const Tally& o) {
   samples += o.samples;
-  series_failures += o.series_failures;
-  parallel_failures += o.parallel_failures;
-  general_failures += o.general_failures;
+  for (std::size_t i = 0; i < system_failures.size(); ++i) system_failures[i] += o.system_failures[i];
   for (std::size_t i = 0; i < component_failures.size(); ++i) {
     component_failures[i] += o.component_failures[i];
     sum_g[i] += o.sum_g[i];
@@ -221,6 +220,39 @@ struct KernelAccess {
     }
   }
 
+  // The samples of the batch where the system fails, from its components' failure flags: any of them
+  // (series), all of them (parallel), or the structure's table over their failure mask. The rule is
+  // chosen outside the sample loop so that the any / all loops vectorize.
+  MMREL_ALWAYS_INLINE static std::uint64_t countSystemFailures(const BatchedKernel::SystemCount& system,
+                                                               const std::uint8_t* fail, int count) {
+    using Rule = BatchedKernel::SystemCount::Rule;
+    auto flag = [fail](int c, int s) {
+      return fail[static_cast<std::size_t>(c) * B + static_cast<std::size_t>(s)];
+    };
+    std::uint64_t failed = 0;
+    switch (system.rule) {
+      case Rule::kAny:
+      case Rule::kAll: {
+        const bool all = system.rule == Rule::kAll;
+        for (int s = 0; s < count; ++s) {
+          std::uint8_t f = all ? 1 : 0;
+          for (int c : system.components) f = all ? (f & flag(c, s)) : (f | flag(c, s));
+          failed += f;
+        }
+        break;
+      }
+      case Rule::kTable:
+        for (int s = 0; s < count; ++s) {
+          std::uint32_t mask = 0;
+          for (std::size_t j = 0; j < system.components.size(); ++j)
+            mask |= static_cast<std::uint32_t>(flag(system.components[j], s)) << j;
+          failed += system.fails[mask];
+        }
+        break;
+    }
+    return failed;
+  }
+
   MMREL_KERNEL_CLONES static void evaluateBatch(const BatchedKernel& k, std::uint64_t first, int count,
                                                 KernelWorkspace& w, Tally& tally) {
     double* normals = w.normals.data();
@@ -262,37 +294,8 @@ struct KernelAccess {
       for (int s = 0; s < B; ++s) n += fa[s] & fb[s];
       tally.pair_failures[p] += n;
     }
-    {
-      std::uint64_t any = 0;
-      for (int s = 0; s < count; ++s) {
-        std::uint8_t f = 0;
-        for (int c : k.series_) f |= w.fail[static_cast<std::size_t>(c) * B + static_cast<std::size_t>(s)];
-        any += f;
-      }
-      tally.series_failures += any;
-    }
-    if (!k.parallel_.empty()) {
-      std::uint64_t all = 0;
-      for (int s = 0; s < count; ++s) {
-        std::uint8_t f = 1;
-        for (int c : k.parallel_) f &= w.fail[static_cast<std::size_t>(c) * B + static_cast<std::size_t>(s)];
-        all += f;
-      }
-      tally.parallel_failures += all;
-    }
-    if (!k.general_components_.empty()) {
-      std::uint64_t failed = 0;
-      for (int s = 0; s < count; ++s) {
-        std::uint32_t mask = 0;
-        for (std::size_t j = 0; j < k.general_components_.size(); ++j) {
-          mask |= static_cast<std::uint32_t>(w.fail[static_cast<std::size_t>(k.general_components_[j]) * B +
-                                                    static_cast<std::size_t>(s)])
-                  << j;
-        }
-        failed += k.general_fails_[mask];
-      }
-      tally.general_failures += failed;
-    }
+    for (std::size_t y = 0; y < k.systems_.size(); ++y)
+      tally.system_failures[y] += countSystemFailures(k.systems_[y], w.fail.data(), count);
     // Sums for the sample correlations, in kLanes fixed lanes (reproducible on every ISA).
     double* lanes = w.lane_sums.data();
     for (std::size_t c = 0; c < nc; ++c) {
@@ -323,14 +326,19 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   delta2_ = system.delta * system.delta;
   coupling_ = system.input_coupling;
   pairs_ = system.pairs;
-  series_ = system.series;
-  parallel_ = system.parallel;
-  if (system.general) {
-    // The structure function as a table over the failure masks of its components.
-    general_components_ = system.general->components;
-    general_fails_.resize(std::size_t{1} << general_components_.size());
-    for (std::uint32_t mask = 0; mask < general_fails_.size(); ++mask)
-      general_fails_[mask] = system.general->structure.failsWhen(mask) ? 1 : 0;
+  for (const SampledSystem& s : system.systems) {
+    SystemCount count;
+    count.components = s.components;
+    count.rule = s.structure.isSeries()     ? SystemCount::Rule::kAny
+                 : s.structure.isParallel() ? SystemCount::Rule::kAll
+                                            : SystemCount::Rule::kTable;
+    if (count.rule == SystemCount::Rule::kTable) {
+      // The structure function as a table over the failure masks of its components.
+      count.fails.resize(std::size_t{1} << count.components.size());
+      for (std::uint32_t mask = 0; mask < count.fails.size(); ++mask)
+        count.fails[mask] = s.structure.failsWhen(mask) ? 1 : 0;
+    }
+    systems_.push_back(std::move(count));
   }
   const std::vector<std::vector<int>> slot_of = assignSlots(system);
   stream_offset_ = CounterStream(seed, dimensions_).offset();
@@ -399,7 +407,7 @@ std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSyste
 
 void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& w,
                              Tally& tally) const {
-  tally.reset(components_.size(), pairs_.size());
+  tally.reset(components_.size(), pairs_.size(), systems_.size());
   std::fill(w.lane_sums.begin(), w.lane_sums.end(), 0.0);
   for (std::uint64_t done = 0; done < count; done += B) {
     const int n = static_cast<int>(std::min<std::uint64_t>(B, count - done));

@@ -38,45 +38,44 @@ std::string SamplerOptions::validationError() const {
 
 namespace {
 
-// The quantity a relative-half-width target applies to: a system, or one component.
+// The quantity a relative-half-width target applies to: one of the systems, or one component.
 struct Target {
-  enum class Kind { kSeries, kParallel, kSystem, kComponent };
-  Kind kind = Kind::kSeries;
-  int component = -1;
+  int system = -1, component = -1;  ///< index into VerificationSystem::systems or ::components
   std::string name;
   std::uint64_t failures(const Tally& t) const {
-    switch (kind) {
-      case Kind::kSeries:
-        return t.series_failures;
-      case Kind::kParallel:
-        return t.parallel_failures;
-      case Kind::kSystem:
-        return t.general_failures;
-      case Kind::kComponent:
-        break;
-    }
-    return t.component_failures[static_cast<std::size_t>(component)];
+    return system >= 0 ? t.system_failures[static_cast<std::size_t>(system)]
+                       : t.component_failures[static_cast<std::size_t>(component)];
   }
 };
+
+int systemIndex(const VerificationSystem& system, FigureKind kind) {
+  for (std::size_t i = 0; i < system.systems.size(); ++i) {
+    if (system.systems[i].kind == kind) return static_cast<int>(i);
+  }
+  return -1;
+}
 
 // Throws InputError naming target_quantity when the system has no such quantity.
 Target resolveTarget(const VerificationSystem& system, const std::string& asked) {
   Target t;
-  t.name = asked.empty() ? (system.parallel.empty() ? "series" : "parallel") : asked;
-  if (t.name == "series") return t;
+  const bool has_parallel = systemIndex(system, FigureKind::kParallel) >= 0;
+  t.name = asked.empty() ? (has_parallel ? "parallel" : "series") : asked;
+  if (t.name == "series") {
+    t.system = systemIndex(system, FigureKind::kSeries);
+    return t;
+  }
   if (t.name == "parallel") {
-    if (system.parallel.empty())
+    if (!has_parallel)
       throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
-    t.kind = Target::Kind::kParallel;
+    t.system = systemIndex(system, FigureKind::kParallel);
     return t;
   }
   if (t.name == "system") {
-    if (!system.general)
+    t.system = systemIndex(system, FigureKind::kSystem);
+    if (t.system < 0)
       throw InputError("target_quantity: \"system\" but the scenario defines no general system");
-    t.kind = Target::Kind::kSystem;
     return t;
   }
-  t.kind = Target::Kind::kComponent;
   for (std::size_t c = 0; c < system.components.size(); ++c) {
     if (system.components[c].name == t.name) t.component = static_cast<int>(c);
   }
@@ -108,14 +107,20 @@ void addEstimates(const VerificationSystem& system, double confidence, SamplerSu
     e.g_correlation = a.sd_g > 0 && b.sd_g > 0 ? cov / (a.sd_g * b.sd_g) : std::nan("");
     summary.pairs.push_back(e);
   }
-  summary.series = estimateOf(t.series_failures, t.samples, confidence);
-  summary.has_parallel = !system.parallel.empty();
-  if (summary.has_parallel) summary.parallel = estimateOf(t.parallel_failures, t.samples, confidence);
-  summary.has_general = system.general.has_value();
-  if (summary.has_general) summary.general = estimateOf(t.general_failures, t.samples, confidence);
+  for (std::size_t i = 0; i < system.systems.size(); ++i) {
+    const SampledSystem& s = system.systems[i];
+    summary.systems.push_back({s.name, s.kind, estimateOf(t.system_failures[i], t.samples, confidence)});
+  }
 }
 
 }  // namespace
+
+const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
+  for (const SystemEstimate& s : systems) {
+    if (s.kind == kind) return &s.estimate;
+  }
+  return nullptr;
+}
 
 SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
   const std::string error = options.validationError();
@@ -128,7 +133,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.options = options;
   summary.threads_given = options.threads;
   summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
-  summary.tally.reset(kernel.componentCount(), kernel.pairCount());
+  summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
   const BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] {

@@ -19,7 +19,8 @@ void VerificationSystem::validate() const {
   if (!std::isfinite(input_coupling) || input_coupling < 0.0 || input_coupling >= 1.0) {
     throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(input_coupling));
   }
-  if (components.empty() || series.empty()) throw InputError("system: no component to sample");
+  if (components.empty() || membersOf(FigureKind::kSeries).empty())
+    throw InputError("system: no component to sample");
   for (const SampledArm& arm : arms) {
     arm.random.validate(arm.model.dof());
     for (int j = 0; j < arm.model.dof(); ++j) {
@@ -40,23 +41,46 @@ void VerificationSystem::validate() const {
       if (!std::isfinite(c.q[i])) throw InputError("component \"" + c.name + "\": q is not finite");
     }
   }
-  if (general) {
-    general->structure.validate();
-    if (general->structure.components != static_cast<int>(general->components.size()) ||
-        general->components.size() > kMaxGeneralComponents) {
-      throw InputError("system \"" + general->name + "\": must have 1 to " +
-                       std::to_string(kMaxGeneralComponents) + " components, got " +
-                       std::to_string(general->components.size()));
+  for (const SampledSystem& s : systems) {
+    s.structure.validate();
+    const bool tabled = !s.structure.isSeries() && !s.structure.isParallel();
+    if (s.structure.components != static_cast<int>(s.components.size()) ||
+        (tabled && s.components.size() > kMaxGeneralComponents)) {
+      throw InputError("system \"" + s.name + "\": must have 1 to " + std::to_string(kMaxGeneralComponents) +
+                       " components, got " + std::to_string(s.components.size()));
     }
-    for (int c : general->components) {
+    for (int c : s.components) {
       if (c < 0 || c >= static_cast<int>(components.size()))
-        throw InputError("system \"" + general->name + "\": component index " + std::to_string(c) +
-                         " out of range");
+        throw InputError("system \"" + s.name + "\": component index " + std::to_string(c) + " out of range");
     }
   }
 }
 
+SampledSystem SampledSystem::series(std::vector<int> components) {
+  const int n = static_cast<int>(components.size());
+  return {"series", FigureKind::kSeries, std::move(components), SystemStructure::series(n)};
+}
+
+SampledSystem SampledSystem::parallel(std::vector<int> components) {
+  const int n = static_cast<int>(components.size());
+  return {"parallel", FigureKind::kParallel, std::move(components), SystemStructure::parallel(n)};
+}
+
+const SampledSystem* VerificationSystem::find(FigureKind kind) const {
+  for (const SampledSystem& s : systems) {
+    if (s.kind == kind) return &s;
+  }
+  return nullptr;
+}
+
+const std::vector<int>& VerificationSystem::membersOf(FigureKind kind) const {
+  static const std::vector<int> none;
+  const SampledSystem* s = find(kind);
+  return s != nullptr ? s->components : none;
+}
+
 bool VerificationSystem::isFollower(int component) const {
+  const std::vector<int>& parallel = membersOf(FigureKind::kParallel);
   return std::find(parallel.begin(), parallel.end(), component) != parallel.end();
 }
 
@@ -72,32 +96,34 @@ VerificationSystem makeVerificationSystem(const Scenario& scenario, const System
     const RobotSpec& robot = scenario.robotOf(arm);
     s.arms.push_back({arm.name, robot.model(), robot.random});
   }
+  std::vector<int> series, parallel;
   for (std::size_t i = 0; i < scenario.arms.size(); ++i) {
-    s.series.push_back(static_cast<int>(s.components.size()));
+    series.push_back(static_cast<int>(s.components.size()));
     s.components.push_back(
         {scenario.componentName({static_cast<int>(i), false}), static_cast<int>(i), scenario.arms[i].q});
   }
   for (const FollowerSolution& f : geometry.followers) {
     const int arm = scenario.armIndex(f.name);
-    s.parallel.push_back(static_cast<int>(s.components.size()));
+    parallel.push_back(static_cast<int>(s.components.size()));
     s.components.push_back({scenario.componentName({arm, true}), arm, f.ik.best().q});
   }
-  for (const std::vector<int>* group : {&s.series, &s.parallel}) {
+  for (const std::vector<int>* group : {&series, &parallel}) {
     for (std::size_t a = 0; a < group->size(); ++a) {
       for (std::size_t b = a + 1; b < group->size(); ++b) s.pairs.emplace_back((*group)[a], (*group)[b]);
     }
   }
+  s.systems.push_back(SampledSystem::series(series));
+  if (!parallel.empty()) s.systems.push_back(SampledSystem::parallel(parallel));
   if (scenario.system) {
-    SampledGeneralSystem general{scenario.system->name, scenario.system->structure, {}};
+    SampledSystem general{scenario.system->name, FigureKind::kSystem, {}, scenario.system->structure};
     for (const ComponentRef& ref : scenario.system->components) {
       // An arm at its desired configuration is series component `arm`; a follower is the parallel
       // component of that arm.
-      const std::vector<int>& group = ref.follower ? s.parallel : s.series;
-      for (int c : group) {
+      for (int c : ref.follower ? parallel : series) {
         if (s.components[static_cast<std::size_t>(c)].arm == ref.arm) general.components.push_back(c);
       }
     }
-    s.general = general;
+    s.systems.push_back(std::move(general));
   }
   s.validate();
   return s;

@@ -33,16 +33,8 @@ std::vector<Figure> figuresOf(const VerificationSystem& system) {
                        {a, b},
                        SystemStructure::parallel(2)});
   }
-  const int series = static_cast<int>(system.series.size()),
-            parallel = static_cast<int>(system.parallel.size());
-  figures.push_back({"series", FigureKind::kSeries, system.series, SystemStructure::series(series)});
-  if (parallel > 0)
-    figures.push_back(
-        {"parallel", FigureKind::kParallel, system.parallel, SystemStructure::parallel(parallel)});
-  if (system.general) {
-    figures.push_back(
-        {system.general->name, FigureKind::kSystem, system.general->components, system.general->structure});
-  }
+  for (const SampledSystem& sys : system.systems)
+    figures.push_back({sys.name, sys.kind, sys.components, sys.structure});
   return figures;
 }
 

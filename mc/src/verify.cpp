@@ -24,7 +24,7 @@ std::string scientificText(double v) {
 std::pair<const SystemAnalysis*, std::size_t> hostOf(const SystemReliability& analytic,
                                                      const VerificationSystem& system, int component) {
   const bool follower = system.isFollower(component) && analytic.parallel_system;
-  const std::vector<int>& members = follower ? system.parallel : system.series;
+  const std::vector<int>& members = system.membersOf(follower ? FigureKind::kParallel : FigureKind::kSeries);
   const auto position =
       static_cast<std::size_t>(std::find(members.begin(), members.end(), component) - members.begin());
   return {follower ? &*analytic.parallel_system : &analytic.series_system, position};
@@ -111,13 +111,9 @@ void verifyCrude(VerificationReport& report) {
         break;
       }
       case FigureKind::kSeries:
-        f.estimate = s.series;
-        break;
       case FigureKind::kParallel:
-        f.estimate = s.parallel;
-        break;
       case FigureKind::kSystem:
-        f.estimate = s.general;
+        f.estimate = *s.systemEstimate(figure.kind);
         break;
     }
     addAnalyticValues(report, f);

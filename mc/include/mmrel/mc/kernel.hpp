@@ -24,13 +24,11 @@ struct Tally {
   std::uint64_t samples = 0;
   std::vector<std::uint64_t> component_failures;
   std::vector<std::uint64_t> pair_failures;
-  std::uint64_t series_failures = 0;
-  std::uint64_t parallel_failures = 0;
-  std::uint64_t general_failures = 0;  ///< of the general system, if any
+  std::vector<std::uint64_t> system_failures;  ///< per VerificationSystem::systems entry
   /// Sums of g = delta - eps per component, of g^2, and of g_a g_b per pair (for sample correlations).
   std::vector<double> sum_g, sum_g2, sum_gg;
 
-  void reset(std::size_t components, std::size_t pairs);
+  void reset(std::size_t components, std::size_t pairs, std::size_t systems);
   /// Adds another tally (the caller adds blocks in block order).
   void add(const Tally& other);
 };
@@ -57,6 +55,7 @@ class BatchedKernel {
 
   std::size_t componentCount() const { return components_.size(); }
   std::size_t pairCount() const { return pairs_.size(); }
+  std::size_t systemCount() const { return systems_.size(); }
   std::size_t slotCount() const { return slot_count_; }
   /// Random dimensions per sample (the stream's counter stride).
   std::uint64_t dimensions() const { return dimensions_; }
@@ -94,9 +93,14 @@ class BatchedKernel {
 
   std::vector<PreparedComponent> components_;
   std::vector<std::pair<int, int>> pairs_;
-  std::vector<int> series_, parallel_;
-  std::vector<int> general_components_;
-  std::vector<std::uint8_t> general_fails_;  ///< [failure mask over general_components_]
+  /// How each system's failures are counted from its components' failure flags.
+  struct SystemCount {
+    enum class Rule { kAny, kAll, kTable };  ///< series, parallel, anything else
+    Rule rule = Rule::kAny;
+    std::vector<int> components;
+    std::vector<std::uint8_t> fails;  ///< kTable: [failure mask over components]
+  };
+  std::vector<SystemCount> systems_;
   std::vector<Draw> draws_;
   std::vector<Coupling> couplings_;
   std::vector<int> private_slots_;

@@ -58,6 +58,12 @@ struct PairEstimate {
   double g_correlation = 0.0;  ///< sample correlation of g_i and g_j
 };
 
+struct SystemEstimate {
+  std::string name;
+  FigureKind kind = FigureKind::kSeries;
+  Estimate estimate;
+};
+
 struct SamplerSummary {
   SamplerOptions options;     ///< as asked
   std::uint64_t samples = 0;  ///< used
@@ -72,11 +78,10 @@ struct SamplerSummary {
   Tally tally;
   std::vector<ComponentEstimate> components;
   std::vector<PairEstimate> pairs;
-  Estimate series;
-  bool has_parallel = false;
-  Estimate parallel;
-  bool has_general = false;  ///< the scenario's general system ("system")
-  Estimate general;
+  std::vector<SystemEstimate> systems;  ///< per VerificationSystem::systems entry, in its order
+
+  /// The estimate of the system of that kind (kSeries, kParallel, kSystem), or nullptr.
+  const Estimate* systemEstimate(FigureKind kind) const;
 };
 
 /// Runs the sampler. Throws InputError for invalid options or system.

@@ -1,7 +1,8 @@
 #pragma once
-// What the sampler samples: the arms with their random inputs, and the components (an arm at a
-// configuration) that form the series system (every arm at its desired configuration) and the
-// parallel system (the followers at their IK configurations after the leader-follower conversion).
+// The one model of the sampled system: the arms with their random inputs, the components (an arm at a
+// configuration), and the systems over them, each a structure over some components: the series system
+// (every arm at its desired configuration), the parallel system (the followers at their IK
+// configurations after the leader-follower conversion) and the scenario's general system.
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,13 +31,23 @@ struct Component {
   Eigen::VectorXd q;  ///< radians
 };
 
-/// The scenario's general system (cut sets, link sets, k-out-of-n) over some components.
-struct SampledGeneralSystem {
-  std::string name;
-  SystemStructure structure;    ///< over positions in `components`
+/// What a figure is: one component, a pair's joint failure, the series system, the parallel system
+/// (the followers), or the scenario's general system.
+enum class FigureKind { kComponent, kPair, kSeries, kParallel, kSystem };
+
+/// A system over some components: kSeries, kParallel or kSystem.
+struct SampledSystem {
+  std::string name;  ///< "series", "parallel", or the general system's name
+  FigureKind kind = FigureKind::kSeries;
   std::vector<int> components;  ///< component indices
+  SystemStructure structure;    ///< over positions in `components`
+
+  static SampledSystem series(std::vector<int> components);
+  static SampledSystem parallel(std::vector<int> components);
 };
 
+/// Components of a system that is neither series nor parallel (its structure is counted by a table of
+/// 2^n entries).
 inline constexpr std::size_t kMaxGeneralComponents = 16;
 
 struct VerificationSystem {
@@ -44,12 +55,16 @@ struct VerificationSystem {
   double input_coupling = 0.0;  ///< c: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik
   std::vector<SampledArm> arms;
   std::vector<Component> components;
-  std::vector<int> series;    ///< component indices; failure = any
-  std::vector<int> parallel;  ///< component indices; failure = all (empty: no parallel system)
   /// Component pairs whose joint failures are counted: every pair within the series and within the
   /// parallel system.
   std::vector<std::pair<int, int>> pairs;
-  std::optional<SampledGeneralSystem> general;
+  /// The series system first, then the parallel system (with a leader), then the general system.
+  std::vector<SampledSystem> systems;
+
+  /// The system of that kind, or nullptr.
+  const SampledSystem* find(FigureKind kind) const;
+  /// Its components (empty when there is none).
+  const std::vector<int>& membersOf(FigureKind kind) const;
 
   /// Throws InputError naming the violated constraint.
   void validate() const;

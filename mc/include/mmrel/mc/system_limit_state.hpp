@@ -19,10 +19,6 @@
 
 namespace mmrel::mc {
 
-/// What a figure is: one component, a pair's joint failure, the series system, the parallel system
-/// (the followers), or the scenario's general system.
-enum class FigureKind { kComponent, kPair, kSeries, kParallel, kSystem };
-
 /// What to estimate: a structure over some components of the system.
 struct Figure {
   std::string name;  ///< "R1", "P(R1 R2)", "series", "parallel", or the general system's name

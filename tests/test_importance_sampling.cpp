@@ -4,6 +4,8 @@
 // errors with fixed seeds; the control variate; determinism across thread counts.
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include <cmath>
 
 #include "mmrel/core/normal.hpp"
@@ -146,6 +148,11 @@ TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
     EXPECT_EQ(other.estimate.evaluations, one.estimate.evaluations);
   }
 }
+
+// A limit state refers to its system: one made from a temporary system would dangle, so that does
+// not compile.
+static_assert(!std::is_constructible_v<SystemLimitState, VerificationSystem&&, const Figure&>);
+static_assert(std::is_constructible_v<SystemLimitState, const VerificationSystem&, const Figure&>);
 
 TEST(ImportanceSampling, BadInputIsAClearError) {
   const VerificationSystem s = twoOneJointArms(0.01, 0.01);

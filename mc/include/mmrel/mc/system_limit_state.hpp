@@ -42,8 +42,10 @@ class SystemLimitState final : public LimitState {
     std::vector<int> shared_position;  ///< per active input, its coordinate in the shared block
   };
 
-  /// Throws InputError if a figure component has no random input.
+  /// Throws InputError if a figure component has no random input. The limit state refers to `system`,
+  /// which must outlive it; a temporary system is refused at compile time.
   SystemLimitState(const VerificationSystem& system, const Figure& figure);
+  SystemLimitState(VerificationSystem&& system, const Figure& figure) = delete;
 
   int dimension() const override { return dimension_; }
   std::unique_ptr<LimitStateWorkspace> makeWorkspace() const override;

@@ -130,7 +130,6 @@ void ArmLimitState::gradient(std::span<const double> u, LimitStateWorkspace& wor
   std::copy(g.data(), g.data() + g.size(), out.begin());
 }
 
-
 ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q,
                                double delta, const FormOptions& options) {
   const std::string option_error = options.validationError();

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
-#include <span>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <optional>
+#include <span>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -198,7 +198,7 @@ std::string FormOptions::validationError() const {
 }
 
 Eigen::VectorXd principalCurvaturesOn(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
-                                    const Eigen::VectorXd& gradient, const FormOptions& options) {
+                                      const Eigen::VectorXd& gradient, const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
   checkPoint(limit_state, u, "u");
@@ -384,7 +384,7 @@ void finishDesignPoint(const FormEvaluator& limit_state, const FormOptions& opti
 }  // namespace
 
 DesignPoint designPointOn(const FormEvaluator& limit_state, const Eigen::VectorXd& start,
-                        const FormOptions& options) {
+                          const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
   checkPoint(limit_state, start, "start");
@@ -498,7 +498,7 @@ HalfSpaceUnion halfSpaceUnionProbability(const Eigen::VectorXd& betas, const Eig
 }
 
 FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eigen::VectorXd>& starts,
-                const FormOptions& options) {
+                  const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
   if (starts.empty()) throw InputError("starts: at least one start point is needed, got 0");
@@ -571,7 +571,8 @@ FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eigen::Vec
   return result;
 }
 
-DesignPoint designPoint(const LimitState& limit_state, const Eigen::VectorXd& start, const FormOptions& options) {
+DesignPoint designPoint(const LimitState& limit_state, const Eigen::VectorXd& start,
+                        const FormOptions& options) {
   return designPointOn(FormEvaluator(limit_state), start, options);
 }
 

@@ -30,7 +30,8 @@ void LimitState::gradient(std::span<const double>, LimitStateWorkspace&, std::sp
 
 FunctionLimitState::FunctionLimitState(int dimension, Value value, Gradient gradient)
     : dimension_(dimension), value_(std::move(value)), gradient_(std::move(gradient)) {
-  if (dimension_ < 1) throw InputError("limit_state.dimension: must be >= 1, got " + std::to_string(dimension_));
+  if (dimension_ < 1)
+    throw InputError("limit_state.dimension: must be >= 1, got " + std::to_string(dimension_));
   if (!value_) throw InputError("limit_state.value: no value function given");
 }
 

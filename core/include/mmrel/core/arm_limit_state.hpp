@@ -34,7 +34,8 @@ class ArmLimitState final : public LimitState {
   std::unique_ptr<LimitStateWorkspace> makeWorkspace() const override;
   double value(std::span<const double> u, LimitStateWorkspace& workspace) const override;
   bool hasGradient() const override { return true; }
-  void gradient(std::span<const double> u, LimitStateWorkspace& workspace, std::span<double> out) const override;
+  void gradient(std::span<const double> u, LimitStateWorkspace& workspace,
+                std::span<double> out) const override;
   /// Indices of the active inputs in the stacked order [a_1..a_n, d_1..d_n, zeta_1..zeta_n].
   const std::vector<int>& activeInputs() const { return active_inputs_; }
   /// Their standard deviations, in the same order (mm and radians).

@@ -26,7 +26,8 @@ class LimitState {
   /// Whether gradient() is available; without it FORM differentiates value() numerically.
   virtual bool hasGradient() const { return false; }
   /// dg/du at u, into `out` (dimension() entries). Only called when hasGradient().
-  virtual void gradient(std::span<const double> u, LimitStateWorkspace& workspace, std::span<double> out) const;
+  virtual void gradient(std::span<const double> u, LimitStateWorkspace& workspace,
+                        std::span<double> out) const;
 };
 
 /// A limit state from functions of Eigen vectors, for tests and research code. Thread-safe when the
@@ -44,7 +45,8 @@ class FunctionLimitState final : public LimitState {
   double value(std::span<const double> u, LimitStateWorkspace& workspace) const override;
   bool hasGradient() const override { return static_cast<bool>(gradient_); }
   /// Throws InputError when the gradient function returns the wrong number of components.
-  void gradient(std::span<const double> u, LimitStateWorkspace& workspace, std::span<double> out) const override;
+  void gradient(std::span<const double> u, LimitStateWorkspace& workspace,
+                std::span<double> out) const override;
 
  private:
   int dimension_;

@@ -217,9 +217,15 @@ TEST(Cli, BadSamplerOptionsAreUsageErrors) {
     EXPECT_NE(o.out.find(std::string(bad).substr(2, std::string(bad).find(' ') - 2)), std::string::npos)
         << o.out;
   }
+  // Errors raised inside the library name the command line's flags.
+  const Outcome few =
+      run(std::string("run ") + MMREL_SOURCE_DIR + "/examples/clearance-0.05.json --samples 50");
+  EXPECT_EQ(few.status, 1) << few.out;
+  EXPECT_NE(few.out.find("--samples"), std::string::npos) << few.out;
   const Outcome target = run("run --samples 1000 --target-rel-halfwidth 0.1 --target R9");
   EXPECT_EQ(target.status, 1);
   EXPECT_NE(target.out.find("R9"), std::string::npos) << target.out;
+  EXPECT_NE(target.out.find("--target"), std::string::npos) << target.out;
 }
 
 TEST(Cli, ScenarioWithAnIndefiniteRhoMatrixIsRejected) {

@@ -152,6 +152,7 @@ TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
 // A limit state refers to its system: one made from a temporary system would dangle, so that does
 // not compile.
 static_assert(!std::is_constructible_v<SystemLimitState, VerificationSystem&&, const Figure&>);
+static_assert(!std::is_constructible_v<SystemLimitState, const VerificationSystem&&, const Figure&>);
 static_assert(std::is_constructible_v<SystemLimitState, const VerificationSystem&, const Figure&>);
 
 TEST(ImportanceSampling, BadInputIsAClearError) {

@@ -267,5 +267,21 @@ TEST(ImprovedBounds, TripleIndexIsTheLexicographicRank) {
   }
 }
 
+// One component is both a series and a parallel system: each list keeps its own methods.
+TEST(ImprovedBounds, OneComponentKeepsEachSystemsMethods) {
+  ComponentProbabilities p =
+      normalComponentProbabilities(Eigen::VectorXd::Constant(1, 2.5), Eigen::MatrixXd::Identity(1, 1));
+  const AllBounds all = allBounds(p);
+  auto has = [](const std::vector<NamedInterval>& list, BoundMethod m) {
+    return std::any_of(list.begin(), list.end(), [m](const NamedInterval& n) { return n.method == m; });
+  };
+  EXPECT_TRUE(has(all.series, BoundMethod::kNarrowDecreasingPf));
+  EXPECT_FALSE(has(all.parallel, BoundMethod::kNarrowDecreasingPf));
+  for (const NamedInterval& n : all.parallel) {
+    EXPECT_NEAR(n.interval.lower, p.pf[0], 1e-15) << n.name();
+    EXPECT_NEAR(n.interval.upper, p.pf[0], 1e-15) << n.name();
+  }
+}
+
 }  // namespace
 }  // namespace mmrel

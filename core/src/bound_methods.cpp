@@ -78,37 +78,53 @@ std::optional<BoundMethod> parseBoundMethod(std::string_view name) {
   return std::nullopt;
 }
 
-std::vector<NamedInterval> figureBounds(const ComponentProbabilities& p, const SystemStructure& structure,
-                                        const TripleProbabilities* triples) {
+std::vector<NamedInterval> seriesSystemBounds(const ComponentProbabilities& p,
+                                              const TripleProbabilities* triples) {
   using M = BoundMethod;
-  std::vector<NamedInterval> list;
   const int m = static_cast<int>(p.pf.size());
-  if (structure.isSeries()) {
-    const SeriesBounds s = seriesBounds(p);
-    const SeriesMethodBounds sm = seriesMethodBounds(p);
-    list = {{M::kWide, s.wide},
-            {M::kNarrow, s.narrow},
-            {M::kNarrowDecreasingPf, s.narrow_decreasing_pf},
-            {M::kNarrowBestOrder, s.narrow_best_order},
-            {M::kKounias, sm.kounias},
-            {M::kHunter, sm.hunter}};
-  } else if (structure.isParallel()) {
-    const ParallelBounds b = parallelBounds(p);
-    const ParallelMethodBounds pm = parallelMethodBounds(p);
-    list = {{M::kWide, b.wide},
-            {M::kNarrow, b.narrow},
-            {M::kNarrowBestOrder, pm.narrow_best_order},
-            {M::kKounias, pm.kounias},
-            {M::kHunter, pm.hunter}};
-  } else {
-    return lpFigureBounds(p, structure, triples);
-  }
+  const SeriesBounds s = seriesBounds(p);
+  const SeriesMethodBounds sm = seriesMethodBounds(p);
+  std::vector<NamedInterval> list = {{M::kWide, s.wide},
+                                     {M::kNarrow, s.narrow},
+                                     {M::kNarrowDecreasingPf, s.narrow_decreasing_pf},
+                                     {M::kNarrowBestOrder, s.narrow_best_order},
+                                     {M::kKounias, sm.kounias},
+                                     {M::kHunter, sm.hunter}};
   if (m <= kMaxLpComponents) {
-    list.push_back({M::kLp, lpBounds(p, structure).bounds});
-    if (triples != nullptr) list.push_back({M::kLp3, lpBounds(p, structure, triples).bounds});
+    const SystemStructure series = SystemStructure::series(m);
+    list.push_back({M::kLp, lpBounds(p, series).bounds});
+    if (triples != nullptr) list.push_back({M::kLp3, lpBounds(p, series, triples).bounds});
   }
   finish(list);
   return list;
+}
+
+std::vector<NamedInterval> parallelSystemBounds(const ComponentProbabilities& p,
+                                                const TripleProbabilities* triples) {
+  using M = BoundMethod;
+  const int m = static_cast<int>(p.pf.size());
+  const ParallelBounds b = parallelBounds(p);
+  const ParallelMethodBounds pm = parallelMethodBounds(p);
+  std::vector<NamedInterval> list = {{M::kWide, b.wide},
+                                     {M::kNarrow, b.narrow},
+                                     {M::kNarrowBestOrder, pm.narrow_best_order},
+                                     {M::kKounias, pm.kounias},
+                                     {M::kHunter, pm.hunter}};
+  if (m <= kMaxLpComponents) {
+    const SystemStructure parallel = SystemStructure::parallel(m);
+    list.push_back({M::kLp, lpBounds(p, parallel).bounds});
+    if (triples != nullptr) list.push_back({M::kLp3, lpBounds(p, parallel, triples).bounds});
+  }
+  finish(list);
+  return list;
+}
+
+std::vector<NamedInterval> figureBounds(const ComponentProbabilities& p, const SystemStructure& structure,
+                                        const TripleProbabilities* triples) {
+  // One component is both a series and a parallel system; its series list is taken.
+  if (structure.isSeries()) return seriesSystemBounds(p, triples);
+  if (structure.isParallel()) return parallelSystemBounds(p, triples);
+  return lpFigureBounds(p, structure, triples);
 }
 
 std::vector<NamedInterval> lpFigureBounds(const ComponentProbabilities& p, const SystemStructure& structure,
@@ -121,9 +137,7 @@ std::vector<NamedInterval> lpFigureBounds(const ComponentProbabilities& p, const
 }
 
 AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples) {
-  const int m = static_cast<int>(p.pf.size());
-  return {figureBounds(p, SystemStructure::series(m), triples),
-          figureBounds(p, SystemStructure::parallel(m), triples)};
+  return {seriesSystemBounds(p, triples), parallelSystemBounds(p, triples)};
 }
 
 const char* toString(BoundsMethods methods) {

@@ -21,6 +21,8 @@
 
 namespace mmrel {
 
+namespace {
+
 // A limit state with one workspace, on Eigen vectors: what the FORM iterations evaluate.
 class FormEvaluator {
  public:
@@ -42,6 +44,8 @@ class FormEvaluator {
   const LimitState& g_;
   std::unique_ptr<LimitStateWorkspace> workspace_;
 };
+
+}  // namespace
 
 namespace {
 
@@ -197,8 +201,8 @@ std::string FormOptions::validationError() const {
   return {};
 }
 
-Eigen::VectorXd principalCurvaturesOn(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
-                                      const Eigen::VectorXd& gradient, const FormOptions& options) {
+static Eigen::VectorXd principalCurvaturesOn(const FormEvaluator& limit_state, const Eigen::VectorXd& u,
+                                             const Eigen::VectorXd& gradient, const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
   checkPoint(limit_state, u, "u");
@@ -383,8 +387,8 @@ void finishDesignPoint(const FormEvaluator& limit_state, const FormOptions& opti
 
 }  // namespace
 
-DesignPoint designPointOn(const FormEvaluator& limit_state, const Eigen::VectorXd& start,
-                          const FormOptions& options) {
+static DesignPoint designPointOn(const FormEvaluator& limit_state, const Eigen::VectorXd& start,
+                                 const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
   checkPoint(limit_state, start, "start");
@@ -497,8 +501,8 @@ HalfSpaceUnion halfSpaceUnionProbability(const Eigen::VectorXd& betas, const Eig
   return result;
 }
 
-FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eigen::VectorXd>& starts,
-                  const FormOptions& options) {
+static FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eigen::VectorXd>& starts,
+                         const FormOptions& options) {
   checkLimitState(limit_state);
   checkOptions(options);
   if (starts.empty()) throw InputError("starts: at least one start point is needed, got 0");

@@ -78,10 +78,8 @@ std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
       beta[i] = a.components[static_cast<std::size_t>(i)].reliability.fosm.beta;
     triples = normalTripleProbabilities(beta, a.rho);
   }
-  const auto m_int = static_cast<int>(m);
-  return figureBounds(a.probabilities,
-                      series ? SystemStructure::series(m_int) : SystemStructure::parallel(m_int),
-                      triples ? &*triples : nullptr);
+  return series ? seriesSystemBounds(a.probabilities, triples ? &*triples : nullptr)
+                : parallelSystemBounds(a.probabilities, triples ? &*triples : nullptr);
 }
 
 PercentMetric percent(const Interval& reference, const Interval& other) {

@@ -69,6 +69,19 @@ InputError optionError(const std::string& message) {
   return InputError(text);
 }
 
+// verify(), with the option errors it raises itself ("samples: ...", the sampler's
+// "target_quantity: ...") in the command line's terms.
+mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const mc::VerifyOptions& options) {
+  try {
+    return mc::verify(scenario, options);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.rfind("samples:", 0) == 0) throw optionError(what);
+    if (what.rfind("target_quantity:", 0) == 0) throw InputError("--target:" + what.substr(16));
+    throw;
+  }
+}
+
 int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
   run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the name
@@ -77,7 +90,7 @@ int runCommand(RunOptions& run) {
   const Scenario scenario = load(o);
   ProgressBar bar(!run.quiet && !run.verify.analytic_only);
   if (bar.enabled()) run.verify.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
-  const mc::VerificationReport report = mc::verify(scenario, run.verify);
+  const mc::VerificationReport report = verifyWithFlagNames(scenario, run.verify);
   bar.finish();
   std::ostream& out = *textStream(o);
   out << "mmrel " << mc::mmrelVersion() << "  scenario \"" << scenario.name << "\" (" << scenario.source

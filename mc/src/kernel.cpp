@@ -232,15 +232,19 @@ struct KernelAccess {
     std::uint64_t failed = 0;
     switch (system.rule) {
       case Rule::kAny:
-      case Rule::kAll: {
-        const bool all = system.rule == Rule::kAll;
         for (int s = 0; s < count; ++s) {
-          std::uint8_t f = all ? 1 : 0;
-          for (int c : system.components) f = all ? (f & flag(c, s)) : (f | flag(c, s));
+          std::uint8_t f = 0;
+          for (int c : system.components) f |= flag(c, s);
           failed += f;
         }
         break;
-      }
+      case Rule::kAll:
+        for (int s = 0; s < count; ++s) {
+          std::uint8_t f = 1;
+          for (int c : system.components) f &= flag(c, s);
+          failed += f;
+        }
+        break;
       case Rule::kTable:
         for (int s = 0; s < count; ++s) {
           std::uint32_t mask = 0;

@@ -179,6 +179,8 @@ double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormA
 }
 
 std::string RareEventOptions::validationError() const {
+  if (estimator == Estimator::kAuto)
+    return "estimator: must be is, subset or crude (verify() resolves auto), got auto";
   if (!std::isfinite(target_cov) || target_cov < 0.0)
     return "target_cov: must be >= 0 (0: off), got " + formatValue(target_cov);
   if (max_samples < 100) return "max_samples: must be >= 100, got " + std::to_string(max_samples);

@@ -138,7 +138,7 @@ class SubsetRun {
         indicator_(samples_) {}
 
   std::uint64_t chains() const { return chains_; }
-  int workers() const { return levelZeroPlan().workers(); }
+  int workers() const { return std::max(levelZeroPlan().workers(), chainPlan().workers()); }
 
   // Level 0: direct Monte Carlo; every sample writes its own row.
   void levelZero() {
@@ -209,7 +209,7 @@ class SubsetRun {
     // Every chain writes its own rows; the acceptance counts are reduced in chain order.
     std::uint64_t accepted = 0;
     runBlocks<ChainTally, WorkerScratch>(
-        BlockPlan{chains_, 1, kBlocksPerWave, options_.threads}, scratchFactory(),
+        chainPlan(), scratchFactory(),
         [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally& tally) {
           tally = ChainTally{};
           for (std::uint64_t c = first; c < first + count; ++c)
@@ -227,6 +227,7 @@ class SubsetRun {
 
  private:
   BlockPlan levelZeroPlan() const { return {samples_, kLevelZeroBlock, kBlocksPerWave, options_.threads}; }
+  BlockPlan chainPlan() const { return {chains_, 1, kBlocksPerWave, options_.threads}; }
   std::function<WorkerScratch()> scratchFactory() const {
     return [this] {
       return WorkerScratch{g_.makeWorkspace(), std::vector<double>(n_), std::vector<double>(n_)};

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "mmrel/core/error.hpp"
 
@@ -12,6 +13,13 @@ namespace mmrel::mc {
 namespace {
 
 constexpr std::uint64_t kMinRareEventSamples = 100;
+
+// The rare-event estimators' sample limit is per figure and must allow a first subset level.
+std::string rareEventSamplesError(const VerifyOptions& options, Estimator estimator) {
+  if (!options.samples || *options.samples >= kMinRareEventSamples) return "";
+  return "samples: must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " +
+         toString(estimator) + ", got " + std::to_string(*options.samples);
+}
 
 std::string scientificText(double v) {
   char buffer[32];
@@ -27,7 +35,10 @@ std::pair<const SystemAnalysis*, std::size_t> hostOf(const SystemReliability& an
   const std::vector<int>& members = system.membersOf(follower ? FigureKind::kParallel : FigureKind::kSeries);
   const auto position =
       static_cast<std::size_t>(std::find(members.begin(), members.end(), component) - members.begin());
-  return {follower ? &*analytic.parallel_system : &analytic.series_system, position};
+  const SystemAnalysis* host = follower ? &*analytic.parallel_system : &analytic.series_system;
+  if (position >= host->components.size())  // the analytic and the sampled models disagree
+    throw std::logic_error("verify: component " + std::to_string(component) + " has no analytic value");
+  return {host, position};
 }
 
 // The analytic values a figure is checked against, into f.checks (and a pair's rho). The rare-event
@@ -67,6 +78,8 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
     case FigureKind::kSeries:
     case FigureKind::kParallel:
     case FigureKind::kSystem: {
+      if (figure.kind == FigureKind::kSystem && !analytic.general_system)
+        throw std::logic_error("verify: the general system has no analytic value");
       const std::vector<NamedInterval>& methods = figure.kind == FigureKind::kSeries ? analytic.series_methods
                                                   : figure.kind == FigureKind::kParallel
                                                       ? analytic.parallel_methods
@@ -167,9 +180,9 @@ void verifyRareEvent(VerificationReport& report) {
 std::string VerifyOptions::validationError() const {
   if (samples && *samples == 0) return "samples: must be >= 1, got 0";
   const bool rare = estimator == Estimator::kImportanceSampling || estimator == Estimator::kSubsetSimulation;
-  if (samples && rare && *samples < kMinRareEventSamples) {
-    return "samples: must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " +
-           toString(estimator) + ", got " + std::to_string(*samples);
+  if (rare) {
+    const std::string error = rareEventSamplesError(*this, estimator);
+    if (!error.empty()) return error;
   }
   if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
@@ -219,12 +232,12 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.control_variate) {
     verifyCrude(report);
+    report.options.progress = nullptr;  // the caller's callback may not outlive the call
     return report;
   }
-  if (options.samples && *options.samples < kMinRareEventSamples) {  // also where `auto` chose is
-    throw InputError("samples: must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " +
-                     toString(report.estimator) + ", got " + std::to_string(*options.samples));
-  }
+  const std::string samples_error =
+      rareEventSamplesError(options, report.estimator);  // also where auto chose is
+  if (!samples_error.empty()) throw InputError(samples_error);
   verifyRareEvent(report);
   return report;
 }

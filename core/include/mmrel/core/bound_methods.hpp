@@ -53,6 +53,12 @@ TripleProbabilities normalTripleProbabilities(const Eigen::VectorXd& beta, const
 /// method.
 std::vector<NamedInterval> figureBounds(const ComponentProbabilities& p, const SystemStructure& structure,
                                         const TripleProbabilities* triples = nullptr);
+/// The series (parallel) system of the components of `p` by the paper's methods and their refinements,
+/// then lp (m <= 16) and lp3 when triples are given.
+std::vector<NamedInterval> seriesSystemBounds(const ComponentProbabilities& p,
+                                              const TripleProbabilities* triples = nullptr);
+std::vector<NamedInterval> parallelSystemBounds(const ComponentProbabilities& p,
+                                                const TripleProbabilities* triples = nullptr);
 /// The LP family for any structure (m <= 16): first_order (the marginals only, eta's reference), lp,
 /// and lp3 when triples are given.
 std::vector<NamedInterval> lpFigureBounds(const ComponentProbabilities& p, const SystemStructure& structure,

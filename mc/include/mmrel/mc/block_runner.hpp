@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -25,7 +26,9 @@ struct BlockPlan {
   std::uint64_t blocks_per_wave = 64;  ///< part of the deterministic reduction order
   int threads = 0;                     ///< 0: all cores
 
-  std::uint64_t blockCount() const { return block_size == 0 ? 0 : (items + block_size - 1) / block_size; }
+  std::uint64_t blockCount() const {
+    return block_size == 0 ? 0 : items / block_size + (items % block_size != 0 ? 1 : 0);
+  }
   /// The threads asked for (0: the machine's), at least 1.
   int threadsAsked() const {
     return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -55,6 +58,8 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
                    const std::function<void(std::uint64_t, std::uint64_t, Workspace&, Result&)>& evaluate,
                    const std::function<bool(const Result&)>& reduce,
                    const std::function<void(std::uint64_t)>& after_wave = {}) {
+  if (plan.block_size == 0 || plan.blocks_per_wave == 0)
+    throw std::invalid_argument("runBlocks: block_size and blocks_per_wave must be >= 1");
   tbb::task_arena arena(plan.workers());
   tbb::enumerable_thread_specific<Workspace> workspaces(make_workspace);
   const std::uint64_t total = plan.blockCount();

@@ -46,6 +46,7 @@ class SystemLimitState final : public LimitState {
   /// which must outlive it; a temporary system is refused at compile time.
   SystemLimitState(const VerificationSystem& system, const Figure& figure);
   SystemLimitState(VerificationSystem&& system, const Figure& figure) = delete;
+  SystemLimitState(const VerificationSystem&& system, const Figure& figure) = delete;
 
   int dimension() const override { return dimension_; }
   std::unique_ptr<LimitStateWorkspace> makeWorkspace() const override;

@@ -49,10 +49,8 @@ struct Target {
 };
 
 int systemIndex(const VerificationSystem& system, FigureKind kind) {
-  for (std::size_t i = 0; i < system.systems.size(); ++i) {
-    if (system.systems[i].kind == kind) return static_cast<int>(i);
-  }
-  return -1;
+  const SampledSystem* found = system.find(kind);
+  return found == nullptr ? -1 : static_cast<int>(found - system.systems.data());
 }
 
 // Throws InputError naming target_quantity when the system has no such quantity.

@@ -78,6 +78,18 @@ std::optional<BoundMethod> parseBoundMethod(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// lp and, with triples, lp3 of a structure over the components of `p` (m <= kMaxLpComponents only).
+void appendLp(std::vector<NamedInterval>& list, const ComponentProbabilities& p,
+              const SystemStructure& structure, const TripleProbabilities* triples) {
+  if (p.pf.size() > kMaxLpComponents) return;
+  list.push_back({BoundMethod::kLp, lpBounds(p, structure).bounds});
+  if (triples != nullptr) list.push_back({BoundMethod::kLp3, lpBounds(p, structure, triples).bounds});
+}
+
+}  // namespace
+
 std::vector<NamedInterval> seriesSystemBounds(const ComponentProbabilities& p,
                                               const TripleProbabilities* triples) {
   using M = BoundMethod;
@@ -90,11 +102,7 @@ std::vector<NamedInterval> seriesSystemBounds(const ComponentProbabilities& p,
                                      {M::kNarrowBestOrder, s.narrow_best_order},
                                      {M::kKounias, sm.kounias},
                                      {M::kHunter, sm.hunter}};
-  if (m <= kMaxLpComponents) {
-    const SystemStructure series = SystemStructure::series(m);
-    list.push_back({M::kLp, lpBounds(p, series).bounds});
-    if (triples != nullptr) list.push_back({M::kLp3, lpBounds(p, series, triples).bounds});
-  }
+  appendLp(list, p, SystemStructure::series(m), triples);
   finish(list);
   return list;
 }
@@ -110,11 +118,7 @@ std::vector<NamedInterval> parallelSystemBounds(const ComponentProbabilities& p,
                                      {M::kNarrowBestOrder, pm.narrow_best_order},
                                      {M::kKounias, pm.kounias},
                                      {M::kHunter, pm.hunter}};
-  if (m <= kMaxLpComponents) {
-    const SystemStructure parallel = SystemStructure::parallel(m);
-    list.push_back({M::kLp, lpBounds(p, parallel).bounds});
-    if (triples != nullptr) list.push_back({M::kLp3, lpBounds(p, parallel, triples).bounds});
-  }
+  appendLp(list, p, SystemStructure::parallel(m), triples);
   finish(list);
   return list;
 }

@@ -74,8 +74,15 @@ SystemStructure SystemStructure::kOutOfN(int k, int n) {
   return {Kind::kKOutOfN, n, {}, k};
 }
 
+namespace {
+// The failure mask of all n components.
+std::uint32_t allFailed(int n) {
+  return n >= 32 ? ~0u : (1u << n) - 1u;
+}
+}  // namespace
+
 bool SystemStructure::isSeries() const {
-  const std::uint32_t all = components >= 32 ? ~0u : (1u << components) - 1u;
+  const std::uint32_t all = allFailed(components);
   for (int i = 0; i < components; ++i) {
     if (!failsWhen(1u << i)) return false;
   }
@@ -83,7 +90,7 @@ bool SystemStructure::isSeries() const {
 }
 
 bool SystemStructure::isParallel() const {
-  const std::uint32_t all = components >= 32 ? ~0u : (1u << components) - 1u;
+  const std::uint32_t all = allFailed(components);
   for (int i = 0; i < components; ++i) {
     if (failsWhen(all & ~(1u << i))) return false;
   }

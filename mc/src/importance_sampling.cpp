@@ -183,6 +183,13 @@ double linearizedFailure(const SystemLimitState& g, const LinearControl& control
   return c;
 }
 
+// Whether the control-variate estimate is the headline: asked for, available, and with enough samples
+// where exact and linearized failure disagree for its variance to be trusted.
+bool controlIsHeadline(const BlockSums& sums, const LinearControl* control,
+                       const ImportanceOptions& options) {
+  return options.use_control_variate && control != nullptr && sums.discordant >= kMinDiscordantSamples;
+}
+
 // The headline estimate, its interval, and the plain and control-variate ones, from the sums.
 void summarize(const BlockSums& sums, const LinearControl* control, const ImportanceOptions& options,
                ImportanceSummary& r) {
@@ -199,7 +206,7 @@ void summarize(const BlockSums& sums, const LinearControl* control, const Import
     r.variance_reduction = e.var_cv > 0.0 ? e.var_plain / e.var_cv : 1.0;
   }
   r.control_discordant = sums.discordant;
-  const bool cv = options.use_control_variate && r.has_control && sums.discordant >= kMinDiscordantSamples;
+  const bool cv = controlIsHeadline(sums, control, options);
   r.control_used = cv;
   r.pf = cv ? r.pf_control : r.pf_plain;
   r.standard_error = cv ? r.standard_error_control : r.standard_error_plain;
@@ -273,7 +280,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     total_sums.add(block);
     if (!(options.target_cov > 0.0) || total_sums.samples < options.min_samples) return false;
     const Estimates e = estimatesOf(total_sums, control);
-    const bool cv = options.use_control_variate && total_sums.discordant >= kMinDiscordantSamples;
+    const bool cv = controlIsHeadline(total_sums, control, options);
     const double p = cv ? e.pf_cv : e.pf_plain;
     const double var = cv ? e.var_cv : e.var_plain;
     return p > 0.0 && std::sqrt(var) / p <= options.target_cov;

@@ -183,7 +183,9 @@ std::string RareEventOptions::validationError() const {
     return "estimator: must be is, subset or crude (verify() resolves auto), got auto";
   if (!std::isfinite(target_cov) || target_cov < 0.0)
     return "target_cov: must be >= 0 (0: off), got " + formatValue(target_cov);
-  if (max_samples < 100) return "max_samples: must be >= 100, got " + std::to_string(max_samples);
+  if (max_samples < kMinRareEventSamples)
+    return "max_samples: must be >= " + std::to_string(kMinRareEventSamples) + ", got " +
+           std::to_string(max_samples);
   if (subset_initial_samples < 100 || subset_initial_samples % 10 != 0)
     return "subset_initial_samples: must be a multiple of 10 and >= 100, got " +
            std::to_string(subset_initial_samples);

@@ -12,8 +12,6 @@ namespace mmrel::mc {
 
 namespace {
 
-constexpr std::uint64_t kMinRareEventSamples = 100;
-
 // The rare-event estimators' sample limit is per figure and must allow a first subset level.
 std::string rareEventSamplesError(const VerifyOptions& options, Estimator estimator) {
   if (!options.samples || *options.samples >= kMinRareEventSamples) return "";

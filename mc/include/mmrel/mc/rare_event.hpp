@@ -47,6 +47,9 @@ ImportanceProposal designPointProposal(const SystemLimitState& limit_state,
 std::optional<LinearControl> linearControl(const SystemLimitState& limit_state,
                                            const std::vector<ComponentFormAnalysis>& forms);
 
+/// The least sample limit per figure of the rare-event estimators (room for a first subset level).
+inline constexpr std::uint64_t kMinRareEventSamples = 100;
+
 struct RareEventOptions {
   /// kImportanceSampling, kSubsetSimulation, or kCrude (scalar crude sampling, for its control variate;
   /// the batched kernel is runSampler's)

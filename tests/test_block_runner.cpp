@@ -3,6 +3,7 @@
 // of the plan alone.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -58,6 +59,29 @@ TEST(BlockRunner, StopsAtTheFirstBlockBoundaryWhereTheRuleHolds) {
   EXPECT_EQ(run.blocks, 6u);
   EXPECT_EQ(run.items, 6u * 64);
   EXPECT_EQ(waves, 2u);  // the second wave held block 5
+}
+
+TEST(BlockRunner, AnInterruptEndsTheRunAfterTheWaveWithNoWorkerLeft) {
+  const BlockPlan plan{1000, 64, 4, 2};
+  std::uint64_t polls = 0, reduced = 0;
+  std::atomic<std::uint64_t> evaluated{0};
+  auto run = [&] {
+    runBlocks<Span, Nothing>(
+        plan, [] { return Nothing{}; },
+        [&](std::uint64_t f, std::uint64_t c, Nothing&, Span& s) {
+          s = {f, c};
+          ++evaluated;
+        },
+        [&](const Span&) {
+          ++reduced;
+          return false;
+        },
+        {}, [&] { return ++polls == 2; });
+  };
+  EXPECT_THROW(run(), Interrupted);
+  EXPECT_EQ(polls, 2u);
+  EXPECT_EQ(reduced, 8u);  // two waves of four blocks, then the interrupt
+  EXPECT_EQ(evaluated.load(), 8u);
 }
 
 TEST(BlockRunner, WorkersDependOnThePlanOnly) {

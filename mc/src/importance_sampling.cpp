@@ -271,6 +271,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
 
   ImportanceSummary r;
   r.options = options;
+  r.options.interrupted = nullptr;  // the summary keeps no caller callback
   r.threads_given = options.threads;
   const BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, options.threads};
   r.threads_used = plan.workers();
@@ -285,7 +286,8 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     const double var = cv ? e.var_cv : e.var_plain;
     return p > 0.0 && std::sqrt(var) / p <= options.target_cov;
   };
-  const BlockRun run = runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce);
+  const BlockRun run =
+      runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce, {}, options.interrupted);
   r.stop_reason = run.stopped ? StopReason::kTargetCov : StopReason::kMaxSamples;
   summarize(total_sums, control, options, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -220,6 +220,7 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
     o.threads = options.threads;
     o.confidence = options.confidence;
     o.use_control_variate = options.control_variate && control.has_value();
+    o.interrupted = options.interrupted;
     const ImportanceSummary s = runImportanceSampling(g, proposal, control ? &*control : nullptr, o);
     Estimate& est = e.estimate;
     est.p = s.pf;
@@ -243,6 +244,7 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   o.samples_per_level = std::min(options.subset_initial_samples, options.max_samples / 10 * 10);
   o.seed = options.seed;
   o.threads = options.threads;
+  o.interrupted = options.interrupted;
   SubsetSummary s = runSubsetSimulation(g, o);
   std::uint64_t evaluations = s.evaluations;
   double seconds = s.seconds;

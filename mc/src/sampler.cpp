@@ -129,6 +129,8 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   const BatchedKernel kernel(system, options.seed);
   SamplerSummary summary;
   summary.options = options;
+  summary.options.progress = nullptr;  // the summary keeps no caller callback
+  summary.options.interrupted = nullptr;
   summary.threads_given = options.threads;
   summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
   summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
@@ -152,7 +154,8 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
       },
       [&](std::uint64_t done) {
         if (options.progress) options.progress({done, options.samples, seconds()});
-      });
+      },
+      options.interrupted);
   summary.seconds = seconds();
   summary.samples = summary.tally.samples;
   summary.blocks = run.blocks;

@@ -151,7 +151,7 @@ class SubsetRun {
             g_values_[i] = checkedValue(g_, row, *local.workspace);
           }
         },
-        [](const ChainTally&) { return false; });
+        [](const ChainTally&) { return false; }, {}, options_.interrupted);
   }
 
   // The level's threshold, failures and conditional probability, with F_{i+1} in indicator_ and, for
@@ -219,7 +219,8 @@ class SubsetRun {
           accepted += tally.accepted;
           evaluations += tally.evaluations;
           return false;
-        });
+        },
+        {}, options_.interrupted);
     u_.swap(next_u_);
     g_values_.swap(next_g_values_);
     return static_cast<double>(accepted) / static_cast<double>(chains_ * (chain_length_ - 1));
@@ -307,6 +308,7 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
   SubsetRun run(g, options);
   SubsetSummary summary;
   summary.options = options;
+  summary.options.interrupted = nullptr;  // the summary keeps no caller callback
   summary.threads_given = options.threads;
   summary.chains_per_level = run.chains();
   run.levelZero();

@@ -91,7 +91,7 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
 }
 
 // The batched crude kernel's estimates of every figure.
-void verifyCrude(VerificationReport& report) {
+void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
   SamplerOptions o;
   o.samples = report.options.samples.value_or(kDefaultCrudeSamples);
   o.seed = report.options.seed;
@@ -99,7 +99,8 @@ void verifyCrude(VerificationReport& report) {
   o.confidence = report.options.confidence;
   o.target_rel_halfwidth = report.options.target_rel_halfwidth;
   o.target_quantity = report.options.target;
-  o.progress = report.options.progress;
+  o.progress = callbacks.progress;
+  o.interrupted = callbacks.interrupted;
   report.crude = runSampler(report.system, o);
   const SamplerSummary& s = *report.crude;
   std::size_t pair = 0;
@@ -145,7 +146,7 @@ RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estima
 }
 
 // Importance sampling, subset simulation or scalar crude sampling, figure by figure.
-void verifyRareEvent(VerificationReport& report) {
+void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks) {
   const VerifyOptions& options = report.options;
   report.rare_options = rareEventOptions(options, report.estimator);
   if (options.estimator == Estimator::kAuto && report.estimator != Estimator::kCrude) {
@@ -162,7 +163,9 @@ void verifyRareEvent(VerificationReport& report) {
     report.notes.push_back("the control variate does not apply to subset");
   const auto started = std::chrono::steady_clock::now();
   for (const Figure& figure : figuresOf(report.system)) {
-    FigureEstimate e = estimateFigure(report.system, figure, report.forms, *report.rare_options);
+    RareEventOptions rare = *report.rare_options;
+    rare.interrupted = callbacks.interrupted;
+    FigureEstimate e = estimateFigure(report.system, figure, report.forms, rare);
     FigureVerification f;
     f.figure = figure;
     f.estimate = e.estimate;
@@ -217,6 +220,9 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   if (!invalid.empty()) throw InputError(invalid);
   VerificationReport report;
   report.options = options;
+  // The caller's callbacks may not outlive the call: the report keeps none.
+  report.options.progress = nullptr;
+  report.options.interrupted = nullptr;
   report.scenario = scenario;
   report.geometry = computeSystemGeometry(scenario);
   report.analytic = analyzeSystemReliability(scenario, report.geometry);
@@ -229,14 +235,13 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.control_variate) {
-    verifyCrude(report);
-    report.options.progress = nullptr;  // the caller's callback may not outlive the call
+    verifyCrude(report, options);
     return report;
   }
   const std::string samples_error =
       rareEventSamplesError(options, report.estimator);  // also where auto chose is
   if (!samples_error.empty()) throw InputError(samples_error);
-  verifyRareEvent(report);
+  verifyRareEvent(report, options);
   return report;
 }
 

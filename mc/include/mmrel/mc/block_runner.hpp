@@ -10,8 +10,11 @@
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
+
+#include "mmrel/core/error.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
@@ -52,12 +55,14 @@ struct BlockRun {
 /// Runs the plan. `make_workspace()` makes one Workspace per worker (allocated once, reused);
 /// `evaluate(first, count, workspace, result)` overwrites `result` with the block's; `reduce(result)`
 /// is called in block order and returns true to stop at that block boundary; `after_wave(items)` is
-/// called from the calling thread after each wave with the items reduced so far.
+/// called from the calling thread after each wave with the items reduced so far; then `interrupted()`,
+/// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished).
 template <class Result, class Workspace>
 BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make_workspace,
                    const std::function<void(std::uint64_t, std::uint64_t, Workspace&, Result&)>& evaluate,
                    const std::function<bool(const Result&)>& reduce,
-                   const std::function<void(std::uint64_t)>& after_wave = {}) {
+                   const std::function<void(std::uint64_t)>& after_wave = {},
+                   const InterruptCheck& interrupted = {}) {
   if (plan.block_size == 0 || plan.blocks_per_wave == 0)
     throw std::invalid_argument("runBlocks: block_size and blocks_per_wave must be >= 1");
   tbb::task_arena arena(plan.workers());
@@ -83,6 +88,9 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
     }
     next += count;
     if (after_wave) after_wave(run.items);
+    if (interrupted && interrupted())
+      throw Interrupted("interrupted after " + std::to_string(run.items) + " of " +
+                        std::to_string(plan.items));
   }
   return run;
 }

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/error.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/system_limit_state.hpp"
@@ -54,6 +55,7 @@ struct ImportanceOptions {
   std::uint64_t block_size = 4096;
   bool use_control_variate = false;  ///< the headline estimate is the control-variate one
   double confidence = 0.95;
+  InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
   std::string validationError() const;
 };
 

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/arm_limit_state.hpp"
+#include "mmrel/core/error.hpp"
 #include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/importance_sampling.hpp"
 #include "mmrel/mc/subset_simulation.hpp"
@@ -61,6 +62,7 @@ struct RareEventOptions {
   double confidence = 0.95;
   bool control_variate = false;                 ///< IS: the headline estimate uses the control variate
   std::uint64_t subset_initial_samples = 2000;  ///< per level, the first subset run
+  InterruptCheck interrupted;                   ///< polled after every wave (block_runner.hpp)
   std::string validationError() const;
 };
 

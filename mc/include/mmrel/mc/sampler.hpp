@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mmrel/core/error.hpp"
 #include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/kernel.hpp"
 #include "mmrel/mc/system.hpp"
@@ -39,6 +40,8 @@ struct SamplerOptions {
   std::uint64_t block_size = 1u << 16;
   /// Called after every wave from the calling thread.
   std::function<void(const SamplerProgress&)> progress;
+  /// Polled after every wave; true ends the run with Interrupted (block_runner.hpp).
+  InterruptCheck interrupted;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   std::string validationError() const;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "mmrel/core/error.hpp"
 #include "mmrel/core/limit_state.hpp"
 #include "mmrel/mc/estimate.hpp"
 
@@ -41,6 +42,7 @@ struct SubsetOptions {
   std::string proposal = "conditional-normal";
   double proposal_correlation = 0.8;  ///< r of "conditional-normal", in [0, 1)
   double proposal_spread = 1.0;       ///< step standard deviation of "modified-metropolis", > 0
+  InterruptCheck interrupted;         ///< polled after every wave of every level (block_runner.hpp)
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   std::string validationError() const;

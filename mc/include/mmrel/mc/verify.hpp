@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mmrel/core/error.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/system_reliability.hpp"
@@ -52,6 +53,9 @@ struct VerifyOptions {
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
   /// crude: called after every wave of blocks, from the calling thread.
   std::function<void(const SamplerProgress&)> progress;
+  /// Every estimator: polled from the calling thread after every wave of blocks; true ends the run at
+  /// that block boundary and verify() throws mmrel::Interrupted, with no worker left running.
+  InterruptCheck interrupted;
 
   /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
   std::string validationError() const;

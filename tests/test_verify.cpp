@@ -1,0 +1,60 @@
+// verify() as a library call: an interrupt check stops every estimator at a block boundary with
+// Interrupted, and the report keeps none of the caller's callbacks.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/mc/verify.hpp"
+
+namespace mmrel::mc {
+namespace {
+
+Scenario clearanceScenario() {
+  return loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
+}
+
+TEST(Verify, AnInterruptStopsCrudeSamplingAtABlockBoundary) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1ull << 40;  // hours of sampling if the interrupt were ignored
+  o.threads = 2;
+  int polls = 0;
+  o.interrupted = [&] { return ++polls == 3; };
+  EXPECT_THROW(verify(defaultScenario(), o), Interrupted);
+  EXPECT_EQ(polls, 3);
+}
+
+TEST(Verify, AnInterruptStopsImportanceSamplingAndSubsetSimulation) {
+  for (Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    VerifyOptions o;
+    o.estimator = estimator;
+    o.samples = 4'000'000;
+    o.target_cov = 0.0;  // run to the sample limit unless interrupted
+    int polls = 0;
+    o.interrupted = [&] { return ++polls == 2; };
+    EXPECT_THROW(verify(clearanceScenario(), o), Interrupted) << toString(estimator);
+    EXPECT_EQ(polls, 2) << toString(estimator);
+  }
+}
+
+TEST(Verify, TheReportKeepsNoCallerCallback) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1u << 18;
+  int polls = 0, progress_calls = 0;
+  o.interrupted = [&] { return ++polls < 0; };
+  o.progress = [&](const SamplerProgress&) { ++progress_calls; };
+  const VerificationReport report = verify(defaultScenario(), o);
+  EXPECT_GE(polls, 1);
+  EXPECT_GE(progress_calls, 1);
+  EXPECT_FALSE(report.options.interrupted);
+  EXPECT_FALSE(report.options.progress);
+  ASSERT_TRUE(report.crude.has_value());
+  EXPECT_FALSE(report.crude->options.progress);
+  EXPECT_FALSE(report.crude->options.interrupted);
+}
+
+}  // namespace
+}  // namespace mmrel::mc

@@ -8,7 +8,9 @@
 // 52-bit uniforms (the tail is cut at 8.49 sigma, probability 2e-17), sin/cos/log accurate to about
 // 1 ulp.
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "mmrel/mc/system.hpp"
@@ -36,13 +38,30 @@ struct Tally {
 class BatchedKernel;
 
 /// Per-thread workspace of the kernel: allocated once, reused for every block.
+/// Storage on 64-byte boundaries: with kBatchSize a multiple of 8, every [row][sample] row of the
+/// workspace starts on a cache line, so the kernel's SIMD loads never split one, whatever address the
+/// process's allocator hands out (a Python process and the command line got different ones).
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  CacheLineAllocator() = default;
+  template <class U>
+  CacheLineAllocator(const CacheLineAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlignment); }
+  friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
+};
+template <class T>
+using CacheLineVector = std::vector<T, CacheLineAllocator<T>>;
+
 struct KernelWorkspace {
   explicit KernelWorkspace(const BatchedKernel& kernel);
-  std::vector<double> normals;     ///< [slot][sample]
-  std::vector<double> inputs;      ///< [slot][sample], after the common-cause combination
-  std::vector<double> g;           ///< [component][sample]
-  std::vector<std::uint8_t> fail;  ///< [component][sample]
-  std::vector<double> lane_sums;   ///< [sum][lane]
+  CacheLineVector<double> normals;     ///< [slot][sample]
+  CacheLineVector<double> inputs;      ///< [slot][sample], after the common-cause combination
+  CacheLineVector<double> g;           ///< [component][sample]
+  CacheLineVector<std::uint8_t> fail;  ///< [component][sample]
+  CacheLineVector<double> lane_sums;   ///< [sum][lane]
 };
 
 /// The kernel for one system and seed: immutable after construction, shared by all threads.

@@ -13,6 +13,7 @@ endif()
 option(MMREL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MMREL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MMREL_NATIVE "Compile for the build machine's instruction set (-march=native)" OFF)
+option(MMREL_BUILD_PYTHON "Build the Python module (import mmrel) when pybind11 and Python are found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -26,14 +27,42 @@ find_package(CLI11 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(GLPK REQUIRED)  # LP bounds; Debian libglpk-dev ships no CMake package, see cmake/FindGLPK.cmake
 
+# The Python module (python/): built when Debian's pybind11-dev and python3-dev are installed, for
+# Debian's /usr/bin/python3 (which has the Debian numpy and pytest) unless -DPython3_EXECUTABLE says
+# otherwise; an interpreter earlier on the PATH (pyenv, conda) may lack them.
+if(MMREL_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.10 CONFIG)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(MMREL_WITH_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries are linked into the module
+    # ... where hidden symbols keep their calls direct (no PLT / GOT indirection inside the module).
+    set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+    set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+  else()
+    message(STATUS "mmrel: the Python module is not built (install pybind11-dev and python3-dev)")
+  endif()
+endif()
+
 add_library(mmrel_warnings INTERFACE)
 target_compile_options(mmrel_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(MMREL_NATIVE)
   target_compile_options(mmrel_warnings INTERFACE -march=native)
 endif()
 
+if(MMREL_BUILD_TESTS)
+  enable_testing()  # before python/, which registers its tests too
+endif()
 add_subdirectory(core)
 add_subdirectory(mc)
+if(MMREL_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Validation-only code shared by the tests and the benchmarks (not part of the installed library).
 if(MMREL_BUILD_TESTS OR MMREL_BUILD_BENCH)
@@ -42,7 +71,6 @@ if(MMREL_BUILD_TESTS OR MMREL_BUILD_BENCH)
   target_link_libraries(mmrel_validation PUBLIC mmrel_core PRIVATE mmrel_warnings)
 endif()
 if(MMREL_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

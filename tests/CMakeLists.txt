@@ -16,7 +16,9 @@ endforeach()
 add_test(NAME Package.ConsumerFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DGENERATOR=${CMAKE_GENERATOR} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
-                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 "-DPYTHON=$<$<BOOL:${MMREL_WITH_PYTHON}>:${Python3_EXECUTABLE}>" "-DPYTHON_DIR=${MMREL_PYTHON_INSTALL_DIR}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(Package.ConsumerFindPackage PROPERTIES TIMEOUT 600)
 
 # The kernel gives the same bits on every instruction set: the run-time dispatched library against

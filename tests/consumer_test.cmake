@@ -15,3 +15,9 @@ step(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${build}" -G "${G
      "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 step(${CMAKE_COMMAND} --build "${build}")
 step("${build}/consumer")
+# The installed Python package imports from the prefix alone.
+if(PYTHON)
+  step(${CMAKE_COMMAND} -E env "PYTHONPATH=${prefix}/${PYTHON_DIR}" ${PYTHON} -c
+       "import sys, mmrel; assert mmrel.__file__.startswith(sys.argv[1]), mmrel.__file__; r = mmrel.verify(mmrel.default_scenario(), samples=1 << 16); print(mmrel.__file__, r.figures[0])"
+       "${prefix}")
+endif()

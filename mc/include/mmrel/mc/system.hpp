@@ -34,6 +34,8 @@ struct Component {
 /// What a figure is: one component, a pair's joint failure, the series system, the parallel system
 /// (the followers), or the scenario's general system.
 enum class FigureKind { kComponent, kPair, kSeries, kParallel, kSystem };
+/// "component", "pair", "series", "parallel", "system".
+const char* toString(FigureKind kind);
 
 /// A system over some components: kSeries, kParallel or kSystem.
 struct SampledSystem {

@@ -1,0 +1,132 @@
+"""mmrel: Monte Carlo verification of the kinematic reliability bounds of multi-manipulator systems.
+
+    import mmrel
+    report = mmrel.verify(mmrel.default_scenario(), samples=10_000_000, seed=7)
+    for figure in report.figures:
+        print(figure.name, figure.estimate.p, figure.verdicts)
+
+Every number comes from the C++ library, the same one the ``mmrel`` command line runs: the same
+scenario, seed and options give the same bits, and ``report.to_json()`` is the command line's JSON.
+"""
+
+import json
+import os
+import sys
+import time
+
+from ._mmrel import (  # noqa: F401  (re-exported)
+    Check,
+    Estimate,
+    Figure,
+    Report,
+    Scenario,
+    UnreachablePoseError,
+    __version__,
+    bivariate_normal_cdf,
+    default_scenario,
+    normal_cdf,
+    normal_quantile,
+    tool_points,
+    trivariate_normal_cdf,
+)
+from . import _mmrel
+
+__all__ = [
+    "Check", "Estimate", "Figure", "Report", "Scenario", "UnreachablePoseError", "__version__",
+    "bivariate_normal_cdf", "bounds", "default_scenario", "fosm", "linear_exact_pf", "load_scenario",
+    "normal_cdf",
+    "normal_quantile", "tool_points", "trivariate_normal_cdf", "verify",
+]
+
+
+def load_scenario(path_or_dict):
+    """A Scenario from a JSON file path or from a dict with the file's content.
+
+    A dict is validated exactly like a file; errors raise ValueError naming the JSON path and the
+    value, with the command line's message.
+    """
+    if isinstance(path_or_dict, dict):
+        return _mmrel._parse_scenario(json.dumps(path_or_dict), "dict")
+    if isinstance(path_or_dict, (str, os.PathLike)):
+        return _mmrel._load_scenario_file(os.fspath(path_or_dict))
+    raise TypeError("load_scenario: expected a path or a dict, got " + type(path_or_dict).__name__)
+
+
+class _TextProgress:
+    """progress=True: a one-line bar on stderr, redrawn at most ten times a second."""
+
+    def __init__(self, stream=None):
+        self._stream = stream if stream is not None else sys.stderr
+        self._last = 0.0
+
+    def __call__(self, done, planned, seconds):
+        now = time.monotonic()
+        if done < planned and now - self._last < 0.1:
+            return
+        self._last = now
+        fraction = done / planned if planned else 1.0
+        bar = "#" * int(30 * fraction)
+        self._stream.write("\r[%-30s] %5.1f%%  %.3g of %.3g samples  %.1f s" %
+                           (bar, 100.0 * fraction, done, planned, seconds))
+        if done >= planned:
+            self._stream.write("\n")
+        self._stream.flush()
+
+
+def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_cov=None,
+           confidence=0.95, progress=None, target_rel_halfwidth=0.0, target="",
+           control_variate=False, analytic_only=False):
+    """Verify every analytic interval of the scenario by sampling; returns a Report.
+
+    The options are the command line's (``mmrel run``): samples (crude: the sample count, default
+    2e8; is / subset: the maximum per figure), seed, threads (0: all cores), estimator ("auto",
+    "crude", "is", "subset"), target_cov, confidence, target_rel_halfwidth and target (crude:
+    stop at that relative half-width of the target figure), control_variate, analytic_only.
+    progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
+    after every wave of crude sampling. The GIL is released while sampling; Ctrl-C stops the run at
+    the next block boundary and raises KeyboardInterrupt.
+    """
+    if progress is True:
+        progress = _TextProgress()
+    elif progress is False:
+        progress = None
+    elif progress is not None and not callable(progress):
+        raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
+    return _mmrel._verify(scenario, samples, seed, threads, estimator, target_cov, confidence,
+                          target_rel_halfwidth, target, control_variate, analytic_only, progress)
+
+
+def _report_to_dict(self):
+    """The command line's JSON report as a dict."""
+    return json.loads(self.to_json())
+
+
+Report.to_dict = _report_to_dict
+
+
+def fosm(scenario, arm, q=None):
+    """The paper's FOSM reliability of an arm (Eq. 7-9, with the exact moments of the error norm).
+
+    q: joint angles in degrees, an (N, n) array or one configuration (default: the arm's desired
+    one). Returns a dict of arrays (scalars for one configuration): beta, pf, mu_rho, sigma_rho (mm).
+    """
+    r = _mmrel._arm_reliability(scenario, arm, q)
+    return {"beta": r["fosm_beta"], "pf": r["fosm_pf"], "mu_rho": r["mu_rho"], "sigma_rho": r["sigma_rho"]}
+
+
+def linear_exact_pf(scenario, arm, q=None):
+    """P(|e| > delta) exactly under the first-order error model e ~ N(0, J Sigma J^T).
+
+    q as for fosm(); returns an array of N probabilities (a scalar for one configuration).
+    """
+    return _mmrel._arm_reliability(scenario, arm, q)["linear_exact_pf"]
+
+
+def bounds(beta, rho, method="all"):
+    """System bounds from reliability indices: the dict of ``mmrel bounds --json``.
+
+    beta: a sequence or array of m reliability indices; rho: one correlation for every pair, or an
+    (m, m) matrix; method: "classic" (the paper's wide and narrow bounds) or "all" (also Kounias,
+    Hunter and the LP bounds).
+    """
+    return json.loads(_mmrel._bounds_json(beta, rho, method))

@@ -1,0 +1,83 @@
+# The numeric functions on numpy arrays: vectorized kinematics equals single calls, the normal CDFs
+# against the committed reference table, shape errors name the expected shape.
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import mmrel
+from conftest import source_path
+from numpy_dh import numpy_tool_points
+
+
+def test_vectorized_tool_points_equal_single_calls():
+    scenario = mmrel.default_scenario()
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-180.0, 180.0, size=(200, 6))
+    points = mmrel.tool_points(scenario, "R1", q)
+    assert points.shape == (200, 3)
+    for row in range(0, 200, 17):
+        np.testing.assert_array_equal(points[row], mmrel.tool_points(scenario, 0, q[row]))
+
+
+def test_tool_points_equal_an_independent_numpy_dh():
+    with open(source_path("examples", "paper-section-4.json")) as f:
+        robot = json.load(f)["robots"]["six-axis"]
+    assert robot["tool"][3:] == [0, 0, 0]  # a translation only, as numpy_tool_points assumes
+    q = np.random.default_rng(9).uniform(-170.0, 170.0, size=(500, 6))
+    expected = numpy_tool_points(robot["dh"], np.array(robot["tool"][:3], dtype=float), q)
+    np.testing.assert_allclose(mmrel.tool_points(mmrel.default_scenario(), "R1", q), expected, rtol=0, atol=1e-9)
+
+
+def test_wrong_shape_names_the_expected_shape():
+    scenario = mmrel.default_scenario()
+    with pytest.raises(ValueError, match=r"\(N, 6\).*\(4, 5\)"):
+        mmrel.tool_points(scenario, "R1", np.zeros((4, 5)))
+    bad = np.zeros((3, 6))
+    bad[2, 4] = np.nan
+    with pytest.raises(ValueError, match=r"finite.*nan at \[2, 4\]"):
+        mmrel.tool_points(scenario, "R1", bad)
+    with pytest.raises(ValueError, match="arm"):
+        mmrel.tool_points(scenario, "R9", np.zeros(6))
+
+
+def test_bivariate_normal_against_the_reference_table():
+    rows = []
+    with open(source_path("tests", "data", "bvn_reference.csv")) as f:
+        for r in csv.DictReader(f):
+            value = float(r["value"])
+            if value > 1e-300:
+                rows.append((float(r["h"]), float(r["k"]), float(r["rho"]), value))
+    assert len(rows) > 1000
+    h, k, rho, value = (np.array(c) for c in zip(*rows))
+    got = mmrel.bivariate_normal_cdf(h, k, rho)
+    assert got.shape == h.shape
+    assert np.max(np.abs(got - value) / value) < 1e-10
+
+
+def test_normal_cdfs_broadcast():
+    x = np.linspace(-5.0, 5.0, 11)
+    lower = np.linspace(-8.0, 0.0, 17)  # the lower tail, where Phi keeps its relative precision
+    np.testing.assert_allclose(mmrel.normal_quantile(mmrel.normal_cdf(lower)), lower, rtol=1e-14, atol=1e-15)
+    grid = mmrel.bivariate_normal_cdf(x[:, None], x[None, :], 0.0)
+    np.testing.assert_allclose(grid, np.outer(mmrel.normal_cdf(x), mmrel.normal_cdf(x)), rtol=1e-13, atol=0)
+    t = mmrel.trivariate_normal_cdf(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    assert abs(float(t) - 0.125) < 1e-14
+
+
+def test_fosm_and_linear_exact_equal_the_report_and_vectorize():
+    scenario = mmrel.default_scenario()
+    report = mmrel.verify(scenario, analytic_only=True).to_dict()
+    for arm in scenario.arms:
+        expected = next(c for c in report["arms"] if c["name"] == arm)
+        f = mmrel.fosm(scenario, arm)
+        assert float(f["beta"]) == expected["fosm"]["beta"]
+        assert float(f["pf"]) == expected["fosm"]["pf"]
+        assert float(mmrel.linear_exact_pf(scenario, arm)) == expected["linear_exact"]["pf"]
+    q = np.stack([scenario.configuration("R1"), scenario.configuration("R2")])
+    many = mmrel.linear_exact_pf(scenario, "R1", q)
+    assert many.shape == (2,)
+    for row in range(2):  # the same configuration one at a time, through degrees
+        assert many[row] == mmrel.linear_exact_pf(scenario, "R1", q[row])
+    np.testing.assert_allclose(many[0], mmrel.linear_exact_pf(scenario, "R1"), rtol=1e-12)

@@ -1,0 +1,85 @@
+# verify() from Python: the same report as the command line, bit for bit; options and bad input.
+import json
+import threading
+import time
+import _thread
+
+import pytest
+
+import mmrel
+from conftest import cli_json, source_path, without_timing
+
+
+def test_default_scenario_equals_the_cli_json():
+    report = mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 22, seed=7, threads=2)
+    expected = cli_json("run", "--estimator", "crude", "--samples", str(1 << 22), "--seed", "7",
+                        "--threads", "2", "--quiet")
+    assert without_timing(report.to_dict()) == without_timing(expected)
+    assert report.to_dict() == json.loads(report.to_json())
+
+
+def test_clearance_importance_sampling_equals_the_cli_json():
+    path = source_path("examples", "clearance-0.05.json")
+    report = mmrel.verify(mmrel.load_scenario(path), estimator="is", samples=20000, seed=11, threads=2)
+    expected = cli_json("run", path, "--estimator", "is", "--samples", "20000", "--seed", "11",
+                        "--threads", "2", "--quiet")
+    assert without_timing(report.to_dict()) == without_timing(expected)
+    assert report.estimator == "is"
+
+
+def test_report_attributes_carry_estimates_analytic_values_and_verdicts():
+    report = mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 20, seed=3)
+    names = [f.name for f in report.figures]
+    assert names[:3] == ["R1", "R2", "R3"] and "series" in names and "parallel" in names
+    series = report.figure("series")
+    assert series.kind == "series"
+    low, high = series.estimate.interval
+    assert low <= series.estimate.p <= high
+    assert series.estimate.samples == 1 << 20
+    assert set(series.verdicts) == {c.method for c in series.checks}
+    assert all(v in ("inside", "outside", "undecided") for v in series.verdicts.values())
+    document = report.to_dict()
+    assert document["run"]["samples"] == 1 << 20
+    with pytest.raises(KeyError):
+        report.figure("no such figure")
+
+
+def test_progress_callable_sees_every_wave():
+    calls = []
+    mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 23, seed=1,
+                 progress=lambda done, planned, seconds: calls.append((done, planned, seconds)))
+    assert len(calls) >= 2
+    assert [c[0] for c in calls] == sorted(c[0] for c in calls)
+    assert calls[-1][0] == calls[-1][1] == 1 << 23
+
+
+def test_an_exception_in_progress_propagates():
+    def fail(done, planned, seconds):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 23, progress=fail)
+
+
+def test_keyboard_interrupt_stops_a_long_run_within_a_second():
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    started = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 40)  # hours if ignored
+    elapsed = time.monotonic() - started
+    timer.join()
+    assert elapsed < 1.5 + 5.0, elapsed  # 0.5 s to the interrupt, then the current wave (~0.2 s)
+    assert threading.active_count() == 1  # no thread left running
+
+
+def test_bad_options_raise_value_error_naming_the_option():
+    scenario = mmrel.default_scenario()
+    with pytest.raises(ValueError, match="estimator"):
+        mmrel.verify(scenario, estimator="fast")
+    with pytest.raises(ValueError, match="confidence"):
+        mmrel.verify(scenario, confidence=1.5)
+    with pytest.raises(ValueError, match="samples"):
+        mmrel.verify(scenario, samples=0)
+    with pytest.raises(TypeError, match="progress"):
+        mmrel.verify(scenario, progress="yes")

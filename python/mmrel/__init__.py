@@ -24,18 +24,24 @@ from ._mmrel import (  # noqa: F401  (re-exported)
     __version__,
     bivariate_normal_cdf,
     default_scenario,
+    inverse_kinematics,
+    matrix_to_pose,
     normal_cdf,
     normal_quantile,
+    pose_to_matrix,
+    random_input_jacobian,
     tool_points,
+    tool_poses,
     trivariate_normal_cdf,
 )
 from . import _mmrel
 
 __all__ = [
     "Check", "Estimate", "Figure", "Report", "Scenario", "UnreachablePoseError", "__version__",
-    "bivariate_normal_cdf", "bounds", "default_scenario", "fosm", "linear_exact_pf", "load_scenario",
-    "normal_cdf",
-    "normal_quantile", "tool_points", "trivariate_normal_cdf", "verify",
+    "bivariate_normal_cdf", "bounds", "default_scenario", "fosm", "inverse_kinematics",
+    "linear_exact_pf", "load_scenario", "matrix_to_pose", "normal_cdf", "normal_quantile",
+    "pose_to_matrix", "random_input_jacobian", "tool_points", "tool_poses", "trivariate_normal_cdf",
+    "verify",
 ]
 
 

@@ -21,6 +21,7 @@
 #include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/ik.hpp"
 #include "mmrel/core/normal.hpp"
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/scenario.hpp"
@@ -133,6 +134,92 @@ py::array_t<double> toolPoints(const Scenario& scenario, const py::object& arm,
     for (int k = 0; k < 3; ++k) out[r * 3 + k] = p[k];
   });
   return points;
+}
+
+// Full tool poses as (N, 4, 4) homogeneous matrices (mm).
+py::array_t<double> toolPoses(const Scenario& scenario, const py::object& arm,
+                              const std::optional<DoubleArray>& q) {
+  const Configurations c(scenario, arm, q);
+  const ArmModel model = c.robot->model();
+  py::array_t<double> poses(c.single ? std::vector<py::ssize_t>{4, 4}
+                                     : std::vector<py::ssize_t>{c.rows, 4, 4});
+  double* out = poses.mutable_data();
+  py::gil_scoped_release release;
+  forEachConfiguration(c, [&](py::ssize_t r, const Eigen::VectorXd& radians) {
+    const Eigen::Matrix4d t = toolPose(model, radians).matrix();
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) out[r * 16 + i * 4 + j] = t(i, j);
+  });
+  return poses;
+}
+
+// The tool point's Jacobian with respect to the random inputs [a_1..a_n, d_1..d_n, zeta_1..zeta_n]:
+// (N, 3, 3n), mm per mm and mm per radian.
+py::array_t<double> jacobians(const Scenario& scenario, const py::object& arm,
+                              const std::optional<DoubleArray>& q) {
+  const Configurations c(scenario, arm, q);
+  const ArmModel model = c.robot->model();
+  const py::ssize_t inputs = model.randomInputCount();
+  py::array_t<double> result(c.single ? std::vector<py::ssize_t>{3, inputs}
+                                      : std::vector<py::ssize_t>{c.rows, 3, inputs});
+  double* out = result.mutable_data();
+  py::gil_scoped_release release;
+  forEachConfiguration(c, [&](py::ssize_t r, const Eigen::VectorXd& radians) {
+    ArmData data(model);
+    forwardKinematics(model, data, radians);
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> j = randomInputJacobian(model, data);
+    for (int i = 0; i < 3; ++i)
+      for (py::ssize_t k = 0; k < inputs; ++k) out[(r * 3 + i) * inputs + k] = j(i, k);
+  });
+  return result;
+}
+
+Transform transformOf(const DoubleArray& pose) {
+  const py::buffer_info info = pose.request();
+  const double* v = pose.data();
+  if (info.ndim == 1 && info.shape[0] == 6) return transformFromPose({v[0], v[1], v[2], v[3], v[4], v[5]});
+  if (info.ndim == 2 && info.shape[0] == 4 && info.shape[1] == 4) {
+    Eigen::Matrix4d m;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m(i, j) = v[i * 4 + j];
+    const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+    if (!m.allFinite() || (r.transpose() * r - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
+        !(std::fabs(r.determinant() - 1.0) < 1e-9) ||
+        (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() != 0.0)
+      throw InputError(
+          "pose: a 4x4 matrix must be a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+    Transform t = Transform::Identity();
+    t.matrix() = m;
+    return t;
+  }
+  throw InputError("pose: expected [x, y, z, a, b, c] (mm, degrees) or a 4x4 matrix, got shape " +
+                   shapeText(info));
+}
+
+// Every IK branch of a tool pose: the solutions in degrees and the one nearest q_reference.
+py::dict inverseKinematicsOf(const Scenario& scenario, const py::object& arm, const DoubleArray& pose,
+                             const std::optional<DoubleArray>& q_reference) {
+  const Configurations reference(scenario, arm, q_reference);
+  if (!reference.single) throw InputError("q_reference: expected one configuration");
+  const ArmModel model = reference.robot->model();
+  Eigen::VectorXd start(reference.joints);
+  reference.radians(0, start);
+  const Transform target = transformOf(pose);
+  IkResult result;
+  {
+    py::gil_scoped_release release;
+    result = inverseKinematics(model, target, start);
+  }
+  py::array_t<double> solutions({static_cast<py::ssize_t>(result.solutions.size()), reference.joints});
+  double* out = solutions.mutable_data();
+  for (std::size_t s = 0; s < result.solutions.size(); ++s)
+    for (py::ssize_t k = 0; k < reference.joints; ++k)
+      out[static_cast<py::ssize_t>(s) * reference.joints + k] = result.solutions[s].q[k] * 180.0 / kPi;
+  py::dict d;
+  d["solutions"] = solutions;
+  d["chosen"] = result.chosen;
+  d["method"] = toString(result.method);
+  return d;
 }
 
 // fosm and linear-exact reliability (arm_reliability.hpp) of every configuration, at the scenario's delta.
@@ -351,6 +438,31 @@ PYBIND11_MODULE(_mmrel, m) {
       py::arg("beta"), py::arg("rho"), py::arg("method"));
   m.def("tool_points", &toolPoints, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none(),
         "Nominal tool points (mm, in the arm's base frame) of joint angles q (degrees), (N, n) -> (N, 3)");
+  m.def("tool_poses", &toolPoses, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none(),
+        "Nominal tool poses (4x4, mm) of joint angles q (degrees): (N, n) -> (N, 4, 4)");
+  m.def("random_input_jacobian", &jacobians, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none(),
+        "d(tool point)/d(random inputs [a, d, clearance]): (N, n) -> (N, 3, 3n), mm per mm and per radian");
+  m.def("inverse_kinematics", &inverseKinematicsOf, py::arg("scenario"), py::arg("arm"), py::arg("pose"),
+        py::arg("q_reference") = py::none(),
+        "Every IK branch of a tool pose ([x, y, z, a, b, c] in mm and degrees, or 4x4): "
+        "{'solutions': (k, n) degrees, 'chosen': index nearest q_reference, 'method'}");
+  m.def(
+      "pose_to_matrix",
+      [](const DoubleArray& pose) {
+        const Eigen::Matrix4d m = transformOf(pose).matrix();
+        py::array_t<double> out({4, 4});
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j) out.mutable_at(i, j) = m(i, j);
+        return out;
+      },
+      py::arg("pose"), "[x, y, z, a, b, c] (mm, degrees, the scenario files' convention) -> 4x4");
+  m.def(
+      "matrix_to_pose",
+      [](const DoubleArray& matrix) {
+        const Pose6 p = poseFromTransform(transformOf(matrix));
+        return py::array_t<double>(6, p.data());
+      },
+      py::arg("matrix"), "4x4 rigid transform -> [x, y, z, a, b, c] (mm, degrees)");
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),
         py::arg("rho"), "P(X <= h, Y <= k) of standard normals with correlation rho, over broadcast arrays");

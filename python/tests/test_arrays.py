@@ -81,3 +81,55 @@ def test_fosm_and_linear_exact_equal_the_report_and_vectorize():
     for row in range(2):  # the same configuration one at a time, through degrees
         assert many[row] == mmrel.linear_exact_pf(scenario, "R1", q[row])
     np.testing.assert_allclose(many[0], mmrel.linear_exact_pf(scenario, "R1"), rtol=1e-12)
+
+
+def test_tool_poses_carry_the_tool_points():
+    scenario = mmrel.default_scenario()
+    q = np.random.default_rng(2).uniform(-170.0, 170.0, size=(50, 6))
+    poses = mmrel.tool_poses(scenario, "R1", q)
+    assert poses.shape == (50, 4, 4)
+    np.testing.assert_allclose(poses[:, :3, 3], mmrel.tool_points(scenario, "R1", q), rtol=0, atol=1e-9)
+    rotations = poses[:, :3, :3]
+    np.testing.assert_allclose(rotations @ rotations.transpose(0, 2, 1), np.broadcast_to(np.eye(3), (50, 3, 3)),
+                               atol=1e-12)
+
+
+def test_every_ik_branch_reaches_the_pose():
+    scenario = mmrel.default_scenario()
+    q = np.array([10.0, -30.0, 20.0, 40.0, 35.0, -60.0])
+    target = mmrel.tool_poses(scenario, "R1", q)
+    ik = mmrel.inverse_kinematics(scenario, "R1", target, q_reference=q)
+    assert ik["method"] == "closed-form"
+    assert 2 <= ik["solutions"].shape[0] <= 8 and ik["solutions"].shape[1] == 6
+    for reached in mmrel.tool_poses(scenario, "R1", ik["solutions"]):
+        np.testing.assert_allclose(reached, target, rtol=0, atol=1e-8)
+    chosen = ik["solutions"][ik["chosen"]]
+    np.testing.assert_allclose((chosen - q + 180.0) % 360.0 - 180.0, 0.0, atol=1e-8)
+    far = mmrel.pose_to_matrix([5000.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    with pytest.raises(mmrel.UnreachablePoseError):
+        mmrel.inverse_kinematics(scenario, "R1", far)
+
+
+def test_pose_matrix_round_trip_and_bad_matrices():
+    pose = np.array([100.0, -20.0, 300.0, 10.0, -35.0, 120.0])
+    np.testing.assert_allclose(mmrel.matrix_to_pose(mmrel.pose_to_matrix(pose)), pose, rtol=0, atol=1e-10)
+    sheared = mmrel.pose_to_matrix(pose)
+    sheared[0, 1] += 0.1
+    with pytest.raises(ValueError, match="rigid"):
+        mmrel.matrix_to_pose(sheared)
+    with pytest.raises(ValueError, match="shape"):
+        mmrel.pose_to_matrix([1.0, 2.0])
+
+
+def test_jacobian_gives_the_reports_error_covariance():
+    with open(source_path("examples", "paper-section-4.json")) as f:
+        robot = json.load(f)["robots"]["six-axis"]
+    sigma = np.concatenate([robot["sigma"]["a"], robot["sigma"]["d"], np.full(6, np.radians(robot["clearance_sigma"]))])
+    scenario = mmrel.default_scenario()
+    report = mmrel.verify(scenario, analytic_only=True).to_dict()
+    for arm in scenario.arms:
+        j = mmrel.random_input_jacobian(scenario, arm)
+        assert j.shape == (3, 18)
+        covariance = j @ np.diag(sigma ** 2) @ j.T
+        expected = next(c for c in report["arms"] if c["name"] == arm)["error_covariance_eigenvalues_mm2"]
+        np.testing.assert_allclose(np.linalg.eigvalsh(covariance), expected, rtol=1e-10)

@@ -2,7 +2,9 @@
 // determinism across thread counts, interval coverage, option validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bivariate_normal.hpp"
@@ -118,6 +120,31 @@ TEST(Sampler, KernelNominalPositionIsForwardKinematics) {
     const auto k = kernel.nominalPosition(c);
     EXPECT_LT((p - Eigen::Vector3d(k[0], k[1], k[2])).norm(), 1e-10) << s.components[c].name;
   }
+}
+
+TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
+  const Scenario& scenario = test::paperScenario();
+  VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  s.input_coupling = 0.3;  // the shared factors too
+  SamplerOptions o;
+  o.samples = 2 * (1 << 16) + 777;  // a partial last block and batch
+  o.seed = 21;
+  o.threads = 2;
+  const SamplerSummary summary = runSampler(s, o);
+  for (std::size_t c = 0; c < s.components.size(); ++c) {
+    std::vector<double> eps(o.samples), again(o.samples);
+    sampleErrorNorms(s, static_cast<int>(c), o.seed, eps, 2);
+    sampleErrorNorms(s, static_cast<int>(c), o.seed, again, 1);
+    EXPECT_EQ(eps, again) << "the thread count changed the numbers";
+    const auto failures = static_cast<std::uint64_t>(
+        std::count_if(eps.begin(), eps.end(), [&](double e) { return e > s.delta; }));
+    EXPECT_EQ(failures, summary.components[c].pf.failures) << s.components[c].name;
+    double sum_g = 0.0;
+    for (double e : eps) sum_g += s.delta - e;
+    EXPECT_NEAR(sum_g / static_cast<double>(o.samples), summary.components[c].mean_g, 1e-9);
+  }
+  std::vector<double> none(10);
+  EXPECT_THROW(sampleErrorNorms(s, static_cast<int>(s.components.size()), 1, none), InputError);
 }
 
 bool sameTally(const Tally& a, const Tally& b) {

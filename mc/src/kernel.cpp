@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include "kernel_math.hpp"
 #include "mmrel/core/error.hpp"
@@ -213,11 +215,43 @@ struct KernelAccess {
     toolPoints(p, inputs, x, y, z);
     const double delta = k.delta_, delta2 = k.delta2_;
     for (int s = 0; s < B; ++s) {
-      const double ex = x[s] - p.nominal[0], ey = y[s] - p.nominal[1], ez = z[s] - p.nominal[2];
-      const double eps2 = ex * ex + ey * ey + ez * ez;
+      const double eps2 = squaredError(p, x[s], y[s], z[s]);
       fail[s] = eps2 > delta2 ? 1 : 0;  // Eq. 6: failure when eps > delta
       g[s] = delta - std::sqrt(eps2);
     }
+  }
+
+  // |e|^2 of a sampled tool point: the one expression evaluateComponent and errorNormBatch share.
+  MMREL_ALWAYS_INLINE static double squaredError(const BatchedKernel::PreparedComponent& p, double x,
+                                                 double y, double z) {
+    const double ex = x - p.nominal[0], ey = y - p.nominal[1], ez = z - p.nominal[2];
+    return ex * ex + ey * ey + ez * ez;
+  }
+
+  MMREL_KERNEL_CLONES static void errorNormBatch(const BatchedKernel& k, std::uint64_t first, int count,
+                                                 std::size_t component, KernelWorkspace& w, double* out) {
+    const BatchedKernel::PreparedComponent& p = k.components_[component];
+    alignas(64) double x[B], y[B], z[B];
+    toolPoints(p, batchInputs(k, first, w), x, y, z);
+    for (int s = 0; s < count; ++s) out[s] = std::sqrt(squaredError(p, x[s], y[s], z[s]));
+  }
+
+  // The batch's random inputs by slot: the stream's normals, combined with the common cause if any.
+  MMREL_ALWAYS_INLINE static const double* batchInputs(const BatchedKernel& k, std::uint64_t first,
+                                                       KernelWorkspace& w) {
+    double* normals = w.normals.data();
+    fillNormals(k, first, normals);
+    if (k.couplings_.empty()) return normals;
+    // Common cause: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik.
+    const double own = std::sqrt(1.0 - k.coupling_), common = std::sqrt(k.coupling_);
+    double* combined = w.inputs.data();
+    for (const BatchedKernel::Coupling& c : k.couplings_) {
+      const double* zp = normals + static_cast<std::size_t>(c.private_slot) * B;
+      const double* zs = normals + static_cast<std::size_t>(c.shared_slot) * B;
+      double* out = combined + static_cast<std::size_t>(c.private_slot) * B;
+      for (int s = 0; s < B; ++s) out[s] = own * zp[s] + common * zs[s];
+    }
+    return combined;
   }
 
   // The samples of the batch where the system fails, from its components' failure flags: any of them
@@ -259,21 +293,7 @@ struct KernelAccess {
 
   MMREL_KERNEL_CLONES static void evaluateBatch(const BatchedKernel& k, std::uint64_t first, int count,
                                                 KernelWorkspace& w, Tally& tally) {
-    double* normals = w.normals.data();
-    fillNormals(k, first, normals);
-    const double* inputs = normals;
-    if (!k.couplings_.empty()) {
-      // Common cause: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik.
-      const double own = std::sqrt(1.0 - k.coupling_), common = std::sqrt(k.coupling_);
-      double* combined = w.inputs.data();
-      for (const BatchedKernel::Coupling& c : k.couplings_) {
-        const double* zp = normals + static_cast<std::size_t>(c.private_slot) * B;
-        const double* zs = normals + static_cast<std::size_t>(c.shared_slot) * B;
-        double* out = combined + static_cast<std::size_t>(c.private_slot) * B;
-        for (int s = 0; s < B; ++s) out[s] = own * zp[s] + common * zs[s];
-      }
-      inputs = combined;
-    }
+    const double* inputs = batchInputs(k, first, w);
     const std::size_t nc = k.components_.size();
     for (std::size_t c = 0; c < nc; ++c) {
       double* g = w.g.data() + c * B;
@@ -429,6 +449,16 @@ void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWor
     tally.sum_g2[c] = fold(2 * c + 1);
   }
   for (std::size_t p = 0; p < pairs_.size(); ++p) tally.sum_gg[p] = fold(2 * nc + p);
+}
+
+void BatchedKernel::errorNorms(std::uint64_t first, std::uint64_t count, std::size_t component,
+                               KernelWorkspace& w, double* out) const {
+  if (component >= components_.size())
+    throw std::out_of_range("errorNorms: component " + std::to_string(component) + " does not exist");
+  for (std::uint64_t done = 0; done < count; done += B) {
+    const int n = static_cast<int>(std::min<std::uint64_t>(B, count - done));
+    KernelAccess::errorNormBatch(*this, first + done, n, component, w, out + done);
+  }
 }
 
 }  // namespace mmrel::mc

@@ -168,4 +168,22 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   return summary;
 }
 
+void sampleErrorNorms(const VerificationSystem& system, int component, std::uint64_t seed,
+                      std::span<double> out, int threads, const InterruptCheck& interrupted) {
+  system.validate();
+  if (component < 0 || component >= static_cast<int>(system.components.size())) {
+    throw InputError("component: index " + std::to_string(component) + " outside [0, " +
+                     std::to_string(system.components.size()) + ")");
+  }
+  const BatchedKernel kernel(system, seed);
+  struct Nothing {};
+  const BlockPlan plan{out.size(), SamplerOptions{}.block_size, kBlocksPerWave, threads};
+  runBlocks<Nothing, KernelWorkspace>(
+      plan, [&] { return KernelWorkspace(kernel); },
+      [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Nothing&) {
+        kernel.errorNorms(first, count, static_cast<std::size_t>(component), workspace, out.data() + first);
+      },
+      [](const Nothing&) { return false; }, {}, interrupted);
+}
+
 }  // namespace mmrel::mc

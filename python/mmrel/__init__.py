@@ -40,7 +40,7 @@ __all__ = [
     "Check", "Estimate", "Figure", "Report", "Scenario", "UnreachablePoseError", "__version__",
     "bivariate_normal_cdf", "bounds", "default_scenario", "fosm", "inverse_kinematics",
     "linear_exact_pf", "load_scenario", "matrix_to_pose", "normal_cdf", "normal_quantile",
-    "pose_to_matrix", "random_input_jacobian", "tool_points", "tool_poses", "trivariate_normal_cdf",
+    "pose_to_matrix", "random_input_jacobian", "sample_errors", "tool_points", "tool_poses", "trivariate_normal_cdf",
     "verify",
 ]
 
@@ -126,6 +126,17 @@ def linear_exact_pf(scenario, arm, q=None):
     q as for fosm(); returns an array of N probabilities (a scalar for one configuration).
     """
     return _mmrel._arm_reliability(scenario, arm, q)["linear_exact_pf"]
+
+
+def sample_errors(scenario, arm, n, seed=1, threads=0):
+    """The sampled position errors |e| (mm) of one arm in samples 0 .. n-1 of the crude sampler.
+
+    arm: an arm's name (its desired configuration) or a follower's ("R2'"). The numbers come from the
+    same counter-based stream and arithmetic as the engine: for the same seed, the count of
+    |e| > delta equals verify(..., estimator="crude", samples=n)'s failure count of that arm, for
+    any thread count. Ctrl-C stops it at the next block boundary.
+    """
+    return _mmrel._sample_errors(scenario, arm, n, seed, threads)
 
 
 def bounds(beta, rho, method="all"):

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <iterator>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,11 @@
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/trivariate_normal.hpp"
 #include "mmrel/mc/report_json.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/system.hpp"
 #include "mmrel/mc/verify.hpp"
 
 namespace py = pybind11;
@@ -220,6 +224,33 @@ py::dict inverseKinematicsOf(const Scenario& scenario, const py::object& arm, co
   d["chosen"] = result.chosen;
   d["method"] = toString(result.method);
   return d;
+}
+
+// The sampled position errors |e| of one component (an arm's name, or a follower's "R2'"): the crude
+// sampler's own numbers for this seed (mc::sampleErrorNorms).
+py::array_t<double> sampleErrors(const Scenario& scenario, const std::string& component,
+                                 std::uint64_t samples, std::uint64_t seed, int threads) {
+  if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
+  py::array_t<double> out(static_cast<py::ssize_t>(samples));
+  std::span<double> values(out.mutable_data(), samples);
+  {
+    py::gil_scoped_release release;
+    const mc::VerificationSystem system =
+        mc::makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+    int index = -1;
+    std::string names;
+    for (std::size_t c = 0; c < system.components.size(); ++c) {
+      if (system.components[c].name == component) index = static_cast<int>(c);
+      names += (c ? ", " : "") + system.components[c].name;
+    }
+    if (index < 0)
+      throw InputError("arm: no component \"" + component + "\" (the scenario has " + names + ")");
+    mc::sampleErrorNorms(system, index, seed, values, threads, [] {
+      py::gil_scoped_acquire gil;
+      return PyErr_CheckSignals() != 0;
+    });
+  }
+  return out;
 }
 
 // fosm and linear-exact reliability (arm_reliability.hpp) of every configuration, at the scenario's delta.
@@ -463,6 +494,18 @@ PYBIND11_MODULE(_mmrel, m) {
         return py::array_t<double>(6, p.data());
       },
       py::arg("matrix"), "4x4 rigid transform -> [x, y, z, a, b, c] (mm, degrees)");
+  m.def(
+      "_sample_errors",
+      [](const Scenario& scenario, const std::string& component, std::uint64_t samples, std::uint64_t seed,
+         int threads) {
+        try {
+          return sampleErrors(scenario, component, samples, seed, threads);
+        } catch (const Interrupted&) {
+          if (PyErr_Occurred() != nullptr) throw py::error_already_set();
+          throw;
+        }
+      },
+      py::arg("scenario"), py::arg("arm"), py::arg("samples"), py::arg("seed"), py::arg("threads"));
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),
         py::arg("rho"), "P(X <= h, Y <= k) of standard normals with correlation rho, over broadcast arrays");

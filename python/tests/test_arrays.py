@@ -133,3 +133,21 @@ def test_jacobian_gives_the_reports_error_covariance():
         covariance = j @ np.diag(sigma ** 2) @ j.T
         expected = next(c for c in report["arms"] if c["name"] == arm)["error_covariance_eigenvalues_mm2"]
         np.testing.assert_allclose(np.linalg.eigvalsh(covariance), expected, rtol=1e-10)
+
+
+def test_sample_errors_count_the_engines_failures():
+    scenario = mmrel.default_scenario()  # failures are frequent, so the count is a strong check
+    n, seed = (1 << 18) + 123, 7
+    report = mmrel.verify(scenario, estimator="crude", samples=n, seed=seed)
+    for name in ["R1", "R2'"]:
+        eps = mmrel.sample_errors(scenario, name, n, seed=seed)
+        assert eps.shape == (n,)
+        assert np.all(eps >= 0.0)
+        failures = report.figure(name).estimate.failures
+        assert 0 < failures < n
+        assert int(np.count_nonzero(eps > scenario.delta)) == failures
+        np.testing.assert_array_equal(eps[:1000], mmrel.sample_errors(scenario, name, 1000, seed=seed, threads=1))
+    assert not np.array_equal(mmrel.sample_errors(scenario, "R1", 100, seed=8),
+                              mmrel.sample_errors(scenario, "R1", 100, seed=seed))
+    with pytest.raises(ValueError, match="R9"):
+        mmrel.sample_errors(scenario, "R9", 10)

@@ -71,6 +71,12 @@ class BatchedKernel {
 
   /// Evaluates the samples [first, first + count) into `tally` (overwritten). Allocation-free.
   void evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) const;
+  /// The position error eps = |e| (mm) of one component for the samples [first, first + count) into
+  /// out[0, count), from the same stream and arithmetic as evaluate(): a sample fails where
+  /// eps^2 > delta^2, so the count of eps > delta is evaluate()'s failure count (barring a tie in the
+  /// last bit). Allocation-free.
+  void errorNorms(std::uint64_t first, std::uint64_t count, std::size_t component, KernelWorkspace& workspace,
+                  double* out) const;
 
   std::size_t componentCount() const { return components_.size(); }
   std::size_t pairCount() const { return pairs_.size(); }

@@ -9,6 +9,7 @@
 // block boundaries only.
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -89,5 +90,13 @@ struct SamplerSummary {
 
 /// Runs the sampler. Throws InputError for invalid options or system.
 SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options);
+
+/// The position error |e| (mm) of one component in each of the samples [0, out.size()) of the crude
+/// sampler's stream for `seed` (BatchedKernel::errorNorms): the numbers runSampler compares with
+/// delta, so the count of |e| > delta is its failure count for the same seed and samples. Parallel
+/// over blocks; the values do not depend on the thread count. Throws InputError for a component
+/// outside the system, Interrupted when `interrupted` says so.
+void sampleErrorNorms(const VerificationSystem& system, int component, std::uint64_t seed,
+                      std::span<double> out, int threads = 0, const InterruptCheck& interrupted = {});
 
 }  // namespace mmrel::mc

@@ -228,28 +228,31 @@ void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {
   system["eta"] = eta;
 }
 
+json formJson(const FormResult& form) {
+  json points = json::array();
+  for (const DesignPoint& p : form.design_points) {
+    std::vector<double> alpha(p.alpha.data(), p.alpha.data() + p.alpha.size());
+    points.push_back({{"beta", p.beta},
+                      {"alpha", alpha},
+                      {"local_minimum", p.local_minimum},
+                      {"pf_form", p.pf_form},
+                      {"sorm_breitung", p.sorm.breitung},
+                      {"sorm_tvedt", p.sorm.tvedt}});
+  }
+  return {{"design_points", points},
+          {"pf_single", form.pf_single},
+          {"pf_multi", form.pf_multi},
+          {"multi_is_upper_bound", form.multi_is_upper_bound},
+          {"sorm_breitung", form.sorm_multi_breitung},
+          {"sorm_hohenbichler", form.sorm_multi_hohenbichler},
+          {"sorm_tvedt", form.sorm_multi_tvedt},
+          {"searches", form.searches}};
+}
+
 void addFormJson(json& report, const VerificationSystem& system,
                  const std::vector<ComponentFormAnalysis>& forms) {
   for (std::size_t c = 0; c < system.components.size(); ++c) {
-    const FormResult& form = forms[c].form.form;
-    json points = json::array();
-    for (const DesignPoint& p : form.design_points) {
-      std::vector<double> alpha(p.alpha.data(), p.alpha.data() + p.alpha.size());
-      points.push_back({{"beta", p.beta},
-                        {"alpha", alpha},
-                        {"local_minimum", p.local_minimum},
-                        {"pf_form", p.pf_form},
-                        {"sorm_breitung", p.sorm.breitung},
-                        {"sorm_tvedt", p.sorm.tvedt}});
-    }
-    json j = {{"design_points", points},
-              {"pf_single", form.pf_single},
-              {"pf_multi", form.pf_multi},
-              {"multi_is_upper_bound", form.multi_is_upper_bound},
-              {"sorm_breitung", form.sorm_multi_breitung},
-              {"sorm_hohenbichler", form.sorm_multi_hohenbichler},
-              {"sorm_tvedt", form.sorm_multi_tvedt},
-              {"searches", form.searches}};
+    const json j = formJson(forms[c].form.form);
     const int component = static_cast<int>(c);
     for (json& entry : report[system.isFollower(component) ? "followers" : "arms"]) {
       if (entry.value("name", "") == system.armNameOf(component)) entry["form"] = j;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/bound_methods.hpp"
+#include "mmrel/core/form.hpp"
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/scenario.hpp"
@@ -33,6 +34,8 @@ void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometr
 /// Adds fosm / linear_exact to arms[] and followers[], and pairs, series, parallel, metrics.
 void addReliabilityJson(json& report, const SystemReliability& reliability);
 /// Adds arms[].form and followers[].form (single- and multi-point FORM, SORM).
+/// A FORM / SORM result as the report's "form" block of a component.
+json formJson(const FormResult& form);
 void addFormJson(json& report, const VerificationSystem& system,
                  const std::vector<ComponentFormAnalysis>& forms);
 /// Adds <method> and eta.<method> for every method.

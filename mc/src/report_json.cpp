@@ -162,6 +162,10 @@ std::string toJson(const VerificationReport& r, int indent) {
   return report.dump(indent);
 }
 
+std::string toJson(const FormResult& form, int indent) {
+  return json_detail::formJson(form).dump(indent);
+}
+
 std::string toJson(const BoundsReport& r, int indent) {
   const ComponentProbabilities& p = r.probabilities;
   json pf = json::array(), pair = json::array();

@@ -38,7 +38,7 @@ from . import _mmrel
 
 __all__ = [
     "Check", "Estimate", "Figure", "Report", "Scenario", "UnreachablePoseError", "__version__",
-    "bivariate_normal_cdf", "bounds", "default_scenario", "fosm", "inverse_kinematics",
+    "bivariate_normal_cdf", "bounds", "default_scenario", "form", "fosm", "inverse_kinematics",
     "linear_exact_pf", "load_scenario", "matrix_to_pose", "normal_cdf", "normal_quantile",
     "pose_to_matrix", "random_input_jacobian", "sample_errors", "tool_points", "tool_poses", "trivariate_normal_cdf",
     "verify",
@@ -126,6 +126,16 @@ def linear_exact_pf(scenario, arm, q=None):
     q as for fosm(); returns an array of N probabilities (a scalar for one configuration).
     """
     return _mmrel._arm_reliability(scenario, arm, q)["linear_exact_pf"]
+
+
+def form(scenario, arm, q=None):
+    """Multi-point FORM / SORM of the exact limit state of one arm at one configuration.
+
+    q: joint angles in degrees (default: the arm's desired configuration). Returns the report's
+    "form" block as a dict: every design point (beta, alpha, local_minimum, pf_form, sorm_breitung,
+    sorm_tvedt), pf_single, pf_multi, multi_is_upper_bound, the multi-point SORM values, searches.
+    """
+    return json.loads(_mmrel._form_json(scenario, arm, q))
 
 
 def sample_errors(scenario, arm, n, seed=1, threads=0):

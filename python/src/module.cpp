@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "mmrel/core/arm.hpp"
+#include "mmrel/core/arm_limit_state.hpp"
 #include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/bound_methods.hpp"
@@ -251,6 +252,19 @@ py::array_t<double> sampleErrors(const Scenario& scenario, const std::string& co
     });
   }
   return out;
+}
+
+// Multi-point FORM / SORM of one arm at one configuration (analyzeArmForm), as the report's "form" block.
+std::string armFormJson(const Scenario& scenario, const py::object& arm,
+                        const std::optional<DoubleArray>& q) {
+  const Configurations c(scenario, arm, q);
+  if (!c.single)
+    throw InputError("q: FORM takes one configuration of " + std::to_string(c.joints) + " angles");
+  Eigen::VectorXd radians(c.joints);
+  c.radians(0, radians);
+  py::gil_scoped_release release;
+  const ArmFormAnalysis a = analyzeArmForm(c.robot->model(), c.robot->random, radians, scenario.delta);
+  return mc::toJson(a.form);
 }
 
 // fosm and linear-exact reliability (arm_reliability.hpp) of every configuration, at the scenario's delta.
@@ -506,6 +520,7 @@ PYBIND11_MODULE(_mmrel, m) {
         }
       },
       py::arg("scenario"), py::arg("arm"), py::arg("samples"), py::arg("seed"), py::arg("threads"));
+  m.def("_form_json", &armFormJson, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),
         py::arg("rho"), "P(X <= h, Y <= k) of standard normals with correlation rho, over broadcast arrays");

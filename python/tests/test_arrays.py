@@ -151,3 +151,14 @@ def test_sample_errors_count_the_engines_failures():
                               mmrel.sample_errors(scenario, "R1", 100, seed=seed))
     with pytest.raises(ValueError, match="R9"):
         mmrel.sample_errors(scenario, "R9", 10)
+
+
+def test_form_of_an_arm_equals_the_reports_block():
+    scenario = mmrel.default_scenario()
+    report = mmrel.verify(scenario, analytic_only=True).to_dict()
+    expected = next(c for c in report["arms"] if c["name"] == "R1")["form"]
+    assert mmrel.form(scenario, "R1") == expected
+    moved = mmrel.form(scenario, "R1", scenario.configuration("R1") + 5.0)
+    assert moved["design_points"] and moved["pf_single"] != expected["pf_single"]
+    with pytest.raises(ValueError, match="one configuration"):
+        mmrel.form(scenario, "R1", np.zeros((2, 6)))

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/bound_methods.hpp"
+#include "mmrel/core/form.hpp"
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
@@ -21,6 +22,9 @@ const char* mmrelVersion();
 /// `mmrel run --json`: the scenario, geometry, analytic values, FORM, every figure's estimate and
 /// verdicts, and the run. `indent` as nlohmann::json::dump (-1: one line).
 std::string toJson(const VerificationReport& report, int indent = 2);
+
+/// One arm's FORM / SORM (analyzeArmForm) as the report's "form" block of a component.
+std::string toJson(const FormResult& form, int indent = 2);
 
 /// `mmrel bounds --json`.
 std::string toJson(const BoundsReport& report, int indent = 2);

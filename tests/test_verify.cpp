@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/scenario.hpp"
@@ -37,6 +38,22 @@ TEST(Verify, AnInterruptStopsImportanceSamplingAndSubsetSimulation) {
     EXPECT_THROW(verify(clearanceScenario(), o), Interrupted) << toString(estimator);
     EXPECT_EQ(polls, 2) << toString(estimator);
   }
+}
+
+TEST(Verify, RareEventProgressCountsFigures) {
+  VerifyOptions o;
+  o.estimator = Estimator::kImportanceSampling;
+  o.samples = 20000;
+  std::vector<SamplerProgress> calls;
+  o.progress = [&](const SamplerProgress& p) { calls.push_back(p); };
+  const VerificationReport report = verify(clearanceScenario(), o);
+  ASSERT_EQ(calls.size(), report.figures.size());
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    EXPECT_EQ(calls[k].samples_done, k + 1);
+    EXPECT_EQ(calls[k].samples_planned, report.figures.size());
+    EXPECT_STREQ(calls[k].unit, "figures");
+  }
+  EXPECT_LE(calls.back().seconds, report.rare_seconds);
 }
 
 TEST(Verify, TheReportKeepsNoCallerCallback) {

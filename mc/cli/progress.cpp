@@ -18,7 +18,7 @@ void ProgressBar::update(const mc::SamplerProgress& p) {
   const int filled = static_cast<int>(fraction * width);
   for (int i = 0; i < width; ++i) bar[i] = i < filled ? '#' : '.';
   bar[width] = '\0';
-  std::fprintf(stderr, "\r[%s] %5.1f%%  %.3g samples/s  ETA %.1f s ", bar, 100.0 * fraction, rate, eta);
+  std::fprintf(stderr, "\r[%s] %5.1f%%  %.3g %s/s  ETA %.1f s ", bar, 100.0 * fraction, rate, p.unit, eta);
   std::fflush(stderr);
   drawn_ = true;
 }

@@ -162,7 +162,11 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
   if (options.control_variate && report.estimator == Estimator::kSubsetSimulation)
     report.notes.push_back("the control variate does not apply to subset");
   const auto started = std::chrono::steady_clock::now();
-  for (const Figure& figure : figuresOf(report.system)) {
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
+  const std::vector<Figure> figures = figuresOf(report.system);
+  for (const Figure& figure : figures) {
     RareEventOptions rare = *report.rare_options;
     rare.interrupted = callbacks.interrupted;
     FigureEstimate e = estimateFigure(report.system, figure, report.forms, rare);
@@ -172,8 +176,10 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
     f.rare = std::move(e);
     addAnalyticValues(report, f);
     report.figures.push_back(std::move(f));
+    // The rare-event estimators stop each figure at its target CoV, so figures are the unit of progress.
+    if (callbacks.progress) callbacks.progress({report.figures.size(), figures.size(), seconds(), "figures"});
   }
-  report.rare_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  report.rare_seconds = seconds();
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ class _TextProgress:
         self._last = now
         fraction = done / planned if planned else 1.0
         bar = "#" * int(30 * fraction)
-        self._stream.write("\r[%-30s] %5.1f%%  %.3g of %.3g samples  %.1f s" %
+        self._stream.write("\r[%-30s] %5.1f%%  %.4g of %.4g  %.1f s" %
                            (bar, 100.0 * fraction, done, planned, seconds))
         if done >= planned:
             self._stream.write("\n")
@@ -89,7 +89,7 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     "crude", "is", "subset"), target_cov, confidence, target_rel_halfwidth and target (crude:
     stop at that relative half-width of the target figure), control_variate, analytic_only.
     progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
-    after every wave of crude sampling. The GIL is released while sampling; Ctrl-C stops the run at
+    after every wave of crude sampling (samples), or after every figure of is / subset (figures). The GIL is released while sampling; Ctrl-C stops the run at
     the next block boundary and raises KeyboardInterrupt.
     """
     if progress is True:

@@ -24,6 +24,7 @@ struct SamplerProgress {
   std::uint64_t samples_done = 0;
   std::uint64_t samples_planned = 0;
   double seconds = 0.0;
+  const char* unit = "samples";  ///< what done and planned count: "samples", or "figures" (is / subset)
 };
 
 struct SamplerOptions {

@@ -51,7 +51,8 @@ struct VerifyOptions {
   /// scalar path, which evaluates the linearized failure too.
   bool control_variate = false;
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
-  /// crude: called after every wave of blocks, from the calling thread.
+  /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
+  /// is / subset after every figure (figures done and planned: each stops at its own target CoV).
   std::function<void(const SamplerProgress&)> progress;
   /// Every estimator: polled from the calling thread after every wave of blocks; true ends the run at
   /// that block boundary and verify() throws mmrel::Interrupted, with no worker left running.

@@ -143,6 +143,21 @@ TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
     for (double e : eps) sum_g += s.delta - e;
     EXPECT_NEAR(sum_g / static_cast<double>(o.samples), summary.components[c].mean_g, 1e-9);
   }
+  // The deviations reproduce |e| through the scalar tool-point recursion (core's toolPoint).
+  const int component = 3;  // a follower at its IK configuration
+  ASSERT_TRUE(s.isFollower(component));
+  const Component& comp = s.components[component];
+  const SampledArm& arm = s.arms[static_cast<std::size_t>(comp.arm)];
+  const int n = arm.model.dof();
+  const auto row = static_cast<std::size_t>(3 * n);
+  std::vector<double> eps(500), deviations(500 * row);
+  sampleErrorNorms(s, component, o.seed, eps, 2, {}, deviations);
+  const Eigen::Vector3d nominal = toolPoint(arm.model, comp.q);
+  for (std::size_t i = 0; i < eps.size(); i += 37) {
+    ArmDeviation d{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
+    for (int k = 0; k < 3 * n; ++k) d.setStacked(k, deviations[i * row + static_cast<std::size_t>(k)]);
+    EXPECT_NEAR((toolPoint(arm.model, comp.q, &d) - nominal).norm(), eps[i], 1e-9) << i;
+  }
   std::vector<double> none(10);
   EXPECT_THROW(sampleErrorNorms(s, static_cast<int>(s.components.size()), 1, none), InputError);
 }

@@ -229,11 +229,25 @@ struct KernelAccess {
   }
 
   MMREL_KERNEL_CLONES static void errorNormBatch(const BatchedKernel& k, std::uint64_t first, int count,
-                                                 std::size_t component, KernelWorkspace& w, double* out) {
+                                                 std::size_t component, KernelWorkspace& w, double* out,
+                                                 double* deviations) {
     const BatchedKernel::PreparedComponent& p = k.components_[component];
     alignas(64) double x[B], y[B], z[B];
-    toolPoints(p, batchInputs(k, first, w), x, y, z);
+    const double* inputs = batchInputs(k, first, w);
+    toolPoints(p, inputs, x, y, z);
     for (int s = 0; s < count; ++s) out[s] = std::sqrt(squaredError(p, x[s], y[s], z[s]));
+    if (deviations == nullptr) return;
+    const std::size_t n = p.joints.size();
+    for (std::size_t j = 0; j < n; ++j) {
+      const BatchedKernel::Joint& joint = p.joints[j];
+      const int slots[3] = {joint.slot_a, joint.slot_d, joint.slot_clearance};
+      const double sigmas[3] = {joint.sigma_a, joint.sigma_d, joint.sigma_clearance};
+      for (std::size_t kind = 0; kind < 3; ++kind) {
+        const double* u = slots[kind] < 0 ? nullptr : inputs + static_cast<std::size_t>(slots[kind]) * B;
+        for (int s = 0; s < count; ++s)  // the product toolPoints adds to the nominal value
+          deviations[static_cast<std::size_t>(s) * 3 * n + kind * n + j] = u ? sigmas[kind] * u[s] : 0.0;
+      }
+    }
   }
 
   // The batch's random inputs by slot: the stream's normals, combined with the common cause if any.
@@ -452,12 +466,14 @@ void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWor
 }
 
 void BatchedKernel::errorNorms(std::uint64_t first, std::uint64_t count, std::size_t component,
-                               KernelWorkspace& w, double* out) const {
+                               KernelWorkspace& w, double* out, double* deviations) const {
   if (component >= components_.size())
     throw std::out_of_range("errorNorms: component " + std::to_string(component) + " does not exist");
   for (std::uint64_t done = 0; done < count; done += B) {
     const int n = static_cast<int>(std::min<std::uint64_t>(B, count - done));
-    KernelAccess::errorNormBatch(*this, first + done, n, component, w, out + done);
+    double* rows =
+        deviations == nullptr ? nullptr : deviations + done * 3 * components_[component].joints.size();
+    KernelAccess::errorNormBatch(*this, first + done, n, component, w, out + done, rows);
   }
 }
 

@@ -169,11 +169,18 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
 }
 
 void sampleErrorNorms(const VerificationSystem& system, int component, std::uint64_t seed,
-                      std::span<double> out, int threads, const InterruptCheck& interrupted) {
+                      std::span<double> out, int threads, const InterruptCheck& interrupted,
+                      std::span<double> deviations) {
   system.validate();
   if (component < 0 || component >= static_cast<int>(system.components.size())) {
     throw InputError("component: index " + std::to_string(component) + " outside [0, " +
                      std::to_string(system.components.size()) + ")");
+  }
+  const auto& comp = system.components[static_cast<std::size_t>(component)];
+  const std::size_t row = 3 * system.arms[static_cast<std::size_t>(comp.arm)].model.links().size();
+  if (!deviations.empty() && deviations.size() != out.size() * row) {
+    throw InputError("deviations: expected " + std::to_string(out.size() * row) + " values, got " +
+                     std::to_string(deviations.size()));
   }
   const BatchedKernel kernel(system, seed);
   struct Nothing {};
@@ -181,7 +188,8 @@ void sampleErrorNorms(const VerificationSystem& system, int component, std::uint
   runBlocks<Nothing, KernelWorkspace>(
       plan, [&] { return KernelWorkspace(kernel); },
       [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Nothing&) {
-        kernel.errorNorms(first, count, static_cast<std::size_t>(component), workspace, out.data() + first);
+        kernel.errorNorms(first, count, static_cast<std::size_t>(component), workspace, out.data() + first,
+                          deviations.empty() ? nullptr : deviations.data() + first * row);
       },
       [](const Nothing&) { return false; }, {}, interrupted);
 }

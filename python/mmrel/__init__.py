@@ -138,15 +138,18 @@ def form(scenario, arm, q=None):
     return json.loads(_mmrel._form_json(scenario, arm, q))
 
 
-def sample_errors(scenario, arm, n, seed=1, threads=0):
+def sample_errors(scenario, arm, n, seed=1, threads=0, inputs=False):
     """The sampled position errors |e| (mm) of one arm in samples 0 .. n-1 of the crude sampler.
 
     arm: an arm's name (its desired configuration) or a follower's ("R2'"). The numbers come from the
     same counter-based stream and arithmetic as the engine: for the same seed, the count of
     |e| > delta equals verify(..., estimator="crude", samples=n)'s failure count of that arm, for
-    any thread count. Ctrl-C stops it at the next block boundary.
+    any thread count. Ctrl-C stops it at the next block boundary. With inputs=True, returns
+    (errors, deviations): deviations is (n, 3 joints), the sampled deviations of the arm's random
+    inputs as the kernel applies them, [a_1..a_n, d_1..d_n] in mm and [zeta_1..zeta_n] in radians
+    (0 for an input without randomness), the order of random_input_jacobian.
     """
-    return _mmrel._sample_errors(scenario, arm, n, seed, threads)
+    return _mmrel._sample_errors(scenario, arm, n, seed, threads, inputs)
 
 
 def bounds(beta, rho, method="all"):

@@ -229,28 +229,39 @@ py::dict inverseKinematicsOf(const Scenario& scenario, const py::object& arm, co
 
 // The sampled position errors |e| of one component (an arm's name, or a follower's "R2'"): the crude
 // sampler's own numbers for this seed (mc::sampleErrorNorms).
-py::array_t<double> sampleErrors(const Scenario& scenario, const std::string& component,
-                                 std::uint64_t samples, std::uint64_t seed, int threads) {
+py::object sampleErrors(const Scenario& scenario, const std::string& component, std::uint64_t samples,
+                        std::uint64_t seed, int threads, bool with_inputs) {
   if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
+  const mc::VerificationSystem system = mc::makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  int index = -1;
+  std::string names;
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    if (system.components[c].name == component) index = static_cast<int>(c);
+    names += (c ? ", " : "") + system.components[c].name;
+  }
+  if (index < 0) throw InputError("arm: no component \"" + component + "\" (the scenario has " + names + ")");
   py::array_t<double> out(static_cast<py::ssize_t>(samples));
-  std::span<double> values(out.mutable_data(), samples);
+  py::array_t<double> inputs;
+  std::span<double> deviations;
+  if (with_inputs) {
+    const auto row = static_cast<py::ssize_t>(
+        3 * system.arms[static_cast<std::size_t>(system.components[static_cast<std::size_t>(index)].arm)]
+                .model.dof());
+    inputs = py::array_t<double>({static_cast<py::ssize_t>(samples), row});
+    deviations = std::span<double>(inputs.mutable_data(), samples * static_cast<std::size_t>(row));
+  }
+  const std::span<double> values(out.mutable_data(), samples);
   {
     py::gil_scoped_release release;
-    const mc::VerificationSystem system =
-        mc::makeVerificationSystem(scenario, computeSystemGeometry(scenario));
-    int index = -1;
-    std::string names;
-    for (std::size_t c = 0; c < system.components.size(); ++c) {
-      if (system.components[c].name == component) index = static_cast<int>(c);
-      names += (c ? ", " : "") + system.components[c].name;
-    }
-    if (index < 0)
-      throw InputError("arm: no component \"" + component + "\" (the scenario has " + names + ")");
-    mc::sampleErrorNorms(system, index, seed, values, threads, [] {
-      py::gil_scoped_acquire gil;
-      return PyErr_CheckSignals() != 0;
-    });
+    mc::sampleErrorNorms(
+        system, index, seed, values, threads,
+        [] {
+          py::gil_scoped_acquire gil;
+          return PyErr_CheckSignals() != 0;
+        },
+        deviations);
   }
+  if (with_inputs) return py::make_tuple(out, inputs);
   return out;
 }
 
@@ -511,15 +522,16 @@ PYBIND11_MODULE(_mmrel, m) {
   m.def(
       "_sample_errors",
       [](const Scenario& scenario, const std::string& component, std::uint64_t samples, std::uint64_t seed,
-         int threads) {
+         int threads, bool inputs) {
         try {
-          return sampleErrors(scenario, component, samples, seed, threads);
+          return sampleErrors(scenario, component, samples, seed, threads, inputs);
         } catch (const Interrupted&) {
           if (PyErr_Occurred() != nullptr) throw py::error_already_set();
           throw;
         }
       },
-      py::arg("scenario"), py::arg("arm"), py::arg("samples"), py::arg("seed"), py::arg("threads"));
+      py::arg("scenario"), py::arg("arm"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
+      py::arg("inputs"));
   m.def("_form_json", &armFormJson, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),

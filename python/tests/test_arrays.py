@@ -153,6 +153,16 @@ def test_sample_errors_count_the_engines_failures():
         mmrel.sample_errors(scenario, "R9", 10)
 
 
+def test_sampled_deviations_give_the_errors_to_first_order():
+    # Small errors (clearance 0.05 deg): |e| is |J dev| up to second-order terms.
+    scenario = mmrel.load_scenario(source_path("examples", "clearance-0.05.json"))
+    eps, deviations = mmrel.sample_errors(scenario, "R1", 2000, seed=3, inputs=True)
+    assert deviations.shape == (2000, 18)
+    np.testing.assert_array_equal(eps, mmrel.sample_errors(scenario, "R1", 2000, seed=3))
+    linear = np.linalg.norm(deviations @ mmrel.random_input_jacobian(scenario, "R1").T, axis=1)
+    np.testing.assert_allclose(linear, eps, rtol=1e-2)  # a wrong order or unit is off by O(1)
+
+
 def test_form_of_an_arm_equals_the_reports_block():
     scenario = mmrel.default_scenario()
     report = mmrel.verify(scenario, analytic_only=True).to_dict()

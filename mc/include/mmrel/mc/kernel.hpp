@@ -74,9 +74,11 @@ class BatchedKernel {
   /// The position error eps = |e| (mm) of one component for the samples [first, first + count) into
   /// out[0, count), from the same stream and arithmetic as evaluate(): a sample fails where
   /// eps^2 > delta^2, so the count of eps > delta is evaluate()'s failure count (barring a tie in the
-  /// last bit). Allocation-free.
+  /// last bit). With `deviations`, also the sampled deviations of the component's arm as the kernel
+  /// applies them, count rows of 3n in the stacked order [a_1..a_n (mm), d_1..d_n (mm), zeta_1..zeta_n
+  /// (radians)] (0 for an input without randomness). Allocation-free.
   void errorNorms(std::uint64_t first, std::uint64_t count, std::size_t component, KernelWorkspace& workspace,
-                  double* out) const;
+                  double* out, double* deviations = nullptr) const;
 
   std::size_t componentCount() const { return components_.size(); }
   std::size_t pairCount() const { return pairs_.size(); }

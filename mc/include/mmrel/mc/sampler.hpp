@@ -96,8 +96,10 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
 /// sampler's stream for `seed` (BatchedKernel::errorNorms): the numbers runSampler compares with
 /// delta, so the count of |e| > delta is its failure count for the same seed and samples. Parallel
 /// over blocks; the values do not depend on the thread count. Throws InputError for a component
-/// outside the system, Interrupted when `interrupted` says so.
+/// outside the system, Interrupted when `interrupted` says so. `deviations`, if not empty, receives
+/// out.size() rows of the arm's 3n sampled deviations (BatchedKernel::errorNorms).
 void sampleErrorNorms(const VerificationSystem& system, int component, std::uint64_t seed,
-                      std::span<double> out, int threads = 0, const InterruptCheck& interrupted = {});
+                      std::span<double> out, int threads = 0, const InterruptCheck& interrupted = {},
+                      std::span<double> deviations = {});
 
 }  // namespace mmrel::mc

@@ -173,3 +173,47 @@ TEST(Scenario, MalformedJson) {
 
 }  // namespace
 }  // namespace mmrel
+
+namespace mmrel {
+namespace {
+
+TEST(Scenario, DuplicateKeysAreRefusedNamingThePath) {
+  std::string text(defaultScenarioText());
+  const std::size_t at = text.find("\"delta\"");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "\"delta\": -1, ");
+  try {
+    parseScenario(text, "dup.json");
+    FAIL() << "a duplicate key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dup.json: /delta: duplicate key"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parseScenario(R"({"robots": {"a": {"dh": [], "dh": []}}})", "x"), InputError);
+}
+
+TEST(Scenario, DeepNestingIsRefusedBeforeAnythingRecurses) {
+  for (int depth : {65, 100000}) {
+    const std::string text = "{\"name\": " + std::string(static_cast<std::size_t>(depth), '[') +
+                             std::string(static_cast<std::size_t>(depth), ']') + "}";
+    try {
+      parseScenario(text, "deep.json");
+      FAIL() << depth;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("nested deeper than 64 levels"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("deep.json: /name/0/0/"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Scenario, AFileWithoutEndIsRefusedAtTheSizeLimit) {
+  try {
+    loadScenarioFile("/dev/zero");
+    FAIL() << "/dev/zero was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: larger than 64 MiB"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadScenarioFile("/no/such/file.json"), InputError);
+}
+
+}  // namespace
+}  // namespace mmrel

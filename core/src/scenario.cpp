@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/input_file.hpp"
 #include "mmrel/core/lp_bounds.hpp"
 
 namespace mmrel {
@@ -434,6 +433,7 @@ std::string Scenario::componentName(const ComponentRef& component) const {
 }
 
 Scenario parseScenario(std::string_view json_text, const std::string& source) {
+  checkJsonStructure(json_text, source);
   json document;
   try {
     document = json::parse(json_text.begin(), json_text.end());
@@ -452,11 +452,7 @@ Scenario parseScenario(std::string_view json_text, const std::string& source) {
 }
 
 Scenario loadScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScenario(text.str(), path);
+  return parseScenario(readInputFile(path), path);
 }
 
 std::string_view defaultScenarioText() {

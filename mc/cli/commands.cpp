@@ -1,7 +1,6 @@
 #include "commands.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -16,6 +15,7 @@
 #include "mc_report.hpp"
 #include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/input_file.hpp"
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
@@ -127,11 +127,16 @@ struct BoundsOptions {
 };
 
 Eigen::MatrixXd readRhoMatrix(const std::string& path, std::size_t m) {
-  std::ifstream in(path);
-  if (!in) throw InputError("--rho-matrix: cannot open \"" + path + "\"");
+  std::string text;
+  try {
+    text = readInputFile(path);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--rho-matrix: ") + e.what());
+  }
+  checkJsonStructure(text, "--rho-matrix " + path);
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError("--rho-matrix " + path + ": malformed JSON: " + e.what());
   }

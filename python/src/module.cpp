@@ -42,6 +42,26 @@ namespace {
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+// The library's interrupt check from Python: a pending Ctrl-C (KeyboardInterrupt, seen by the main
+// thread) stops the run at the next block boundary; the exception is left pending for raisePending.
+bool keyboardInterruptPending() {
+  py::gil_scoped_acquire gil;
+  return PyErr_CheckSignals() != 0;
+}
+
+// f() with the GIL released; a run the interrupt check ended raises the pending KeyboardInterrupt once
+// the library has returned (no worker left).
+template <class F>
+auto releasingGil(const F& f) {
+  try {
+    py::gil_scoped_release release;
+    return f();
+  } catch (const Interrupted&) {
+    if (PyErr_Occurred() != nullptr) throw py::error_already_set();
+    throw;
+  }
+}
+
 std::string shapeText(const py::buffer_info& info) {
   std::string text = "(";
   for (std::size_t k = 0; k < info.shape.size(); ++k) text += (k ? ", " : "") + std::to_string(info.shape[k]);
@@ -251,16 +271,10 @@ py::object sampleErrors(const Scenario& scenario, const std::string& component, 
     deviations = std::span<double>(inputs.mutable_data(), samples * static_cast<std::size_t>(row));
   }
   const std::span<double> values(out.mutable_data(), samples);
-  {
-    py::gil_scoped_release release;
-    mc::sampleErrorNorms(
-        system, index, seed, values, threads,
-        [] {
-          py::gil_scoped_acquire gil;
-          return PyErr_CheckSignals() != 0;
-        },
-        deviations);
-  }
+  releasingGil([&] {
+    mc::sampleErrorNorms(system, index, seed, values, threads, keyboardInterruptPending, deviations);
+    return 0;
+  });
   if (with_inputs) return py::make_tuple(out, inputs);
   return out;
 }
@@ -325,23 +339,14 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
   o.target = target;
   o.control_variate = control_variate;
   o.analytic_only = analytic_only;
-  o.interrupted = [] {
-    py::gil_scoped_acquire gil;
-    return PyErr_CheckSignals() != 0;  // leaves the KeyboardInterrupt pending for the raise below
-  };
+  o.interrupted = keyboardInterruptPending;
   if (!progress.is_none()) {
     o.progress = [&progress](const mc::SamplerProgress& p) {
       py::gil_scoped_acquire gil;
       progress(p.samples_done, p.samples_planned, p.seconds);
     };
   }
-  try {
-    py::gil_scoped_release release;
-    return mc::verify(scenario, o);
-  } catch (const Interrupted&) {
-    if (PyErr_Occurred() != nullptr) throw py::error_already_set();
-    throw;
-  }
+  return releasingGil([&] { return mc::verify(scenario, o); });
 }
 
 py::tuple intervalTuple(const Interval& i) {
@@ -519,19 +524,8 @@ PYBIND11_MODULE(_mmrel, m) {
         return py::array_t<double>(6, p.data());
       },
       py::arg("matrix"), "4x4 rigid transform -> [x, y, z, a, b, c] (mm, degrees)");
-  m.def(
-      "_sample_errors",
-      [](const Scenario& scenario, const std::string& component, std::uint64_t samples, std::uint64_t seed,
-         int threads, bool inputs) {
-        try {
-          return sampleErrors(scenario, component, samples, seed, threads, inputs);
-        } catch (const Interrupted&) {
-          if (PyErr_Occurred() != nullptr) throw py::error_already_set();
-          throw;
-        }
-      },
-      py::arg("scenario"), py::arg("arm"), py::arg("samples"), py::arg("seed"), py::arg("threads"),
-      py::arg("inputs"));
+  m.def("_sample_errors", &sampleErrors, py::arg("scenario"), py::arg("arm"), py::arg("samples"),
+        py::arg("seed"), py::arg("threads"), py::arg("inputs"));
   m.def("_form_json", &armFormJson, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),

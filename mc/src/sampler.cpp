@@ -74,9 +74,7 @@ Target resolveTarget(const VerificationSystem& system, const std::string& asked)
       throw InputError("target_quantity: \"system\" but the scenario defines no general system");
     return t;
   }
-  for (std::size_t c = 0; c < system.components.size(); ++c) {
-    if (system.components[c].name == t.name) t.component = static_cast<int>(c);
-  }
+  t.component = system.componentIndex(t.name);
   if (t.component < 0) throw InputError("target_quantity: no such quantity \"" + t.name + "\"");
   return t;
 }
@@ -172,6 +170,7 @@ void sampleErrorNorms(const VerificationSystem& system, int component, std::uint
                       std::span<double> out, int threads, const InterruptCheck& interrupted,
                       std::span<double> deviations) {
   system.validate();
+  if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
   if (component < 0 || component >= static_cast<int>(system.components.size())) {
     throw InputError("component: index " + std::to_string(component) + " outside [0, " +
                      std::to_string(system.components.size()) + ")");

@@ -100,6 +100,13 @@ bool VerificationSystem::isFollower(int component) const {
   return std::find(parallel.begin(), parallel.end(), component) != parallel.end();
 }
 
+int VerificationSystem::componentIndex(std::string_view name) const {
+  for (std::size_t c = 0; c < components.size(); ++c) {
+    if (components[c].name == name) return static_cast<int>(c);
+  }
+  return -1;
+}
+
 const std::string& VerificationSystem::armNameOf(int component) const {
   return arms[static_cast<std::size_t>(components[static_cast<std::size_t>(component)].arm)].name;
 }

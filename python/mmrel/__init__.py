@@ -89,8 +89,9 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     "crude", "is", "subset"), target_cov, confidence, target_rel_halfwidth and target (crude:
     stop at that relative half-width of the target figure), control_variate, analytic_only.
     progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
-    after every wave of crude sampling (samples), or after every figure of is / subset (figures). The GIL is released while sampling; Ctrl-C stops the run at
-    the next block boundary and raises KeyboardInterrupt.
+    after every wave of crude sampling (samples), or after every figure of is / subset (figures).
+    The GIL is released while sampling; Ctrl-C stops the run at the next block boundary and raises
+    KeyboardInterrupt.
     """
     if progress is True:
         progress = _TextProgress()

@@ -124,25 +124,27 @@ struct Configurations {
     }
     for (py::ssize_t k = 0; k < joints; ++k) q[k] = degrees[r * joints + k] * kPi / 180.0;
   }
-  // An array of `columns` values per configuration: (N, columns), (columns,) for one, (N,) / () for 1.
-  py::array_t<double> result(py::ssize_t columns) const {
+  // An array with `per_row` values per configuration: shape (N, *per_row), or per_row for one.
+  py::array_t<double> result(const std::vector<py::ssize_t>& per_row) const {
     std::vector<py::ssize_t> shape;
     if (!single) shape.push_back(rows);
-    if (columns > 1) shape.push_back(columns);
+    shape.insert(shape.end(), per_row.begin(), per_row.end());
     return py::array_t<double>(shape);
   }
 };
 
-// f(row, q in radians) for every configuration, over the machine's cores: each row writes only its
-// own outputs, so the result does not depend on the scheduling. Exceptions propagate (TBB rethrows).
+// f(row, q in radians, workspace) for every configuration, over the machine's cores: each row writes
+// only its own outputs, so the result does not depend on the scheduling; the joint vector and the FK
+// workspace are allocated once per range of rows. Exceptions propagate (TBB rethrows).
 template <class F>
-void forEachConfiguration(const Configurations& c, const F& f) {
+void forEachConfiguration(const Configurations& c, const ArmModel& model, const F& f) {
   tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, c.rows, 1024),
                     [&](const tbb::blocked_range<py::ssize_t>& range) {
                       Eigen::VectorXd radians(c.joints);
+                      ArmData data(model);
                       for (py::ssize_t r = range.begin(); r != range.end(); ++r) {
                         c.radians(r, radians);
-                        f(r, radians);
+                        f(r, radians, data);
                       }
                     });
 }
@@ -151,10 +153,10 @@ py::array_t<double> toolPoints(const Scenario& scenario, const py::object& arm,
                                const std::optional<DoubleArray>& q) {
   const Configurations c(scenario, arm, q);
   const ArmModel model = c.robot->model();
-  py::array_t<double> points = c.result(3);
+  py::array_t<double> points = c.result({3});
   double* out = points.mutable_data();
   py::gil_scoped_release release;
-  forEachConfiguration(c, [&](py::ssize_t r, const Eigen::VectorXd& radians) {
+  forEachConfiguration(c, model, [&](py::ssize_t r, const Eigen::VectorXd& radians, ArmData&) {
     const Eigen::Vector3d p = toolPoint(model, radians);
     for (int k = 0; k < 3; ++k) out[r * 3 + k] = p[k];
   });
@@ -166,12 +168,12 @@ py::array_t<double> toolPoses(const Scenario& scenario, const py::object& arm,
                               const std::optional<DoubleArray>& q) {
   const Configurations c(scenario, arm, q);
   const ArmModel model = c.robot->model();
-  py::array_t<double> poses(c.single ? std::vector<py::ssize_t>{4, 4}
-                                     : std::vector<py::ssize_t>{c.rows, 4, 4});
+  py::array_t<double> poses = c.result({4, 4});
   double* out = poses.mutable_data();
   py::gil_scoped_release release;
-  forEachConfiguration(c, [&](py::ssize_t r, const Eigen::VectorXd& radians) {
-    const Eigen::Matrix4d t = toolPose(model, radians).matrix();
+  forEachConfiguration(c, model, [&](py::ssize_t r, const Eigen::VectorXd& radians, ArmData& data) {
+    forwardKinematics(model, data, radians);
+    const Eigen::Matrix4d t = data.tool_pose.matrix();
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) out[r * 16 + i * 4 + j] = t(i, j);
   });
@@ -185,12 +187,10 @@ py::array_t<double> jacobians(const Scenario& scenario, const py::object& arm,
   const Configurations c(scenario, arm, q);
   const ArmModel model = c.robot->model();
   const py::ssize_t inputs = model.randomInputCount();
-  py::array_t<double> result(c.single ? std::vector<py::ssize_t>{3, inputs}
-                                      : std::vector<py::ssize_t>{c.rows, 3, inputs});
+  py::array_t<double> result = c.result({3, inputs});
   double* out = result.mutable_data();
   py::gil_scoped_release release;
-  forEachConfiguration(c, [&](py::ssize_t r, const Eigen::VectorXd& radians) {
-    ArmData data(model);
+  forEachConfiguration(c, model, [&](py::ssize_t r, const Eigen::VectorXd& radians, ArmData& data) {
     forwardKinematics(model, data, radians);
     const Eigen::Matrix<double, 3, Eigen::Dynamic> j = randomInputJacobian(model, data);
     for (int i = 0; i < 3; ++i)
@@ -251,15 +251,13 @@ py::dict inverseKinematicsOf(const Scenario& scenario, const py::object& arm, co
 // sampler's own numbers for this seed (mc::sampleErrorNorms).
 py::object sampleErrors(const Scenario& scenario, const std::string& component, std::uint64_t samples,
                         std::uint64_t seed, int threads, bool with_inputs) {
-  if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
   const mc::VerificationSystem system = mc::makeVerificationSystem(scenario, computeSystemGeometry(scenario));
-  int index = -1;
-  std::string names;
-  for (std::size_t c = 0; c < system.components.size(); ++c) {
-    if (system.components[c].name == component) index = static_cast<int>(c);
-    names += (c ? ", " : "") + system.components[c].name;
+  const int index = system.componentIndex(component);
+  if (index < 0) {
+    std::string names;
+    for (const mc::Component& c : system.components) names += (names.empty() ? "" : ", ") + c.name;
+    throw InputError("arm: no component \"" + component + "\" (the scenario has " + names + ")");
   }
-  if (index < 0) throw InputError("arm: no component \"" + component + "\" (the scenario has " + names + ")");
   py::array_t<double> out(static_cast<py::ssize_t>(samples));
   py::array_t<double> inputs;
   std::span<double> deviations;
@@ -302,12 +300,12 @@ py::dict armReliability(const Scenario& scenario, const py::object& arm,
   std::vector<py::array_t<double>> arrays;
   std::vector<double*> out;
   for (std::size_t k = 0; k < std::size(names); ++k) {
-    arrays.push_back(c.result(1));
+    arrays.push_back(c.result({}));
     out.push_back(arrays.back().mutable_data());
   }
   {
     py::gil_scoped_release release;
-    forEachConfiguration(c, [&](py::ssize_t r, const Eigen::VectorXd& radians) {
+    forEachConfiguration(c, model, [&](py::ssize_t r, const Eigen::VectorXd& radians, ArmData&) {
       const ArmReliability a = analyzeArmReliability(model, c.robot->random, radians, scenario.delta);
       const double values[] = {a.fosm.beta,     a.fosm.pf,     a.linear_exact.beta, a.linear_exact.pf,
                                a.mean_error_mm, a.fosm.mu_rho, a.fosm.sigma_rho};

@@ -37,7 +37,6 @@ struct Tally {
 
 class BatchedKernel;
 
-/// Per-thread workspace of the kernel: allocated once, reused for every block.
 /// Storage on 64-byte boundaries: with kBatchSize a multiple of 8, every [row][sample] row of the
 /// workspace starts on a cache line, so the kernel's SIMD loads never split one, whatever address the
 /// process's allocator hands out (a Python process and the command line got different ones).
@@ -55,6 +54,7 @@ struct CacheLineAllocator {
 template <class T>
 using CacheLineVector = std::vector<T, CacheLineAllocator<T>>;
 
+/// Per-thread workspace of the kernel: allocated once, reused for every block.
 struct KernelWorkspace {
   explicit KernelWorkspace(const BatchedKernel& kernel);
   CacheLineVector<double> normals;     ///< [slot][sample]

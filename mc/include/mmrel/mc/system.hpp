@@ -5,6 +5,7 @@
 // configurations after the leader-follower conversion) and the scenario's general system.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -72,6 +73,8 @@ struct VerificationSystem {
   void validate() const;
   /// Whether a component is a follower at its IK configuration (one of the parallel system's).
   bool isFollower(int component) const;
+  /// The component of that name ("R1", "R2'" for a follower), or -1.
+  int componentIndex(std::string_view name) const;
   /// The name of a component's arm ("R2" for both R2 and the follower R2').
   const std::string& armNameOf(int component) const;
 };

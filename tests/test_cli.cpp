@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,8 +17,8 @@ struct Outcome {
   std::string out;  // stdout and stderr together when merge_stderr
 };
 
-Outcome run(const std::string& args, bool merge_stderr = true) {
-  const std::string command = std::string(MMREL_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+// Runs a shell command line, collecting its stdout.
+Outcome runShell(const std::string& command) {
   Outcome o;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return o;
@@ -27,6 +28,10 @@ Outcome run(const std::string& args, bool merge_stderr = true) {
   const int raw = pclose(pipe);
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return o;
+}
+
+Outcome run(const std::string& args, bool merge_stderr = true) {
+  return runShell(std::string(MMREL_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 std::string writeTemp(const std::string& name, const std::string& text) {
@@ -319,4 +324,58 @@ TEST(Cli, AutoPicksCrudeOrImportanceSamplingByTheSmallestProbability) {
   EXPECT_EQ(nlohmann::json::parse(is.out)["run"]["estimator"], "is");
   EXPECT_EQ(run("run --estimator magic").status, 2);
   EXPECT_EQ(run("run --target-cov -1").status, 2);
+}
+
+// Hardening: numbers the option parser took leniently are errors naming the option and the text.
+TEST(Cli, LenientNumbersAreErrors) {
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  for (const Case& c :
+       {Case{"bounds --beta '' --rho 0.5", "--beta: element 1: expected a number, got an empty value"},
+        Case{"bounds --beta 1,,2 --rho 0.5", "--beta: element 2: expected a number"},
+        Case{"bounds --beta 1,2, --rho 0.5", "--beta: element 3: expected a number"},
+        Case{"bounds --beta 1,nan --rho 0.5", "--beta: element 2: expected a finite number, got \"nan\""},
+        Case{"bounds --beta 1,2 --rho ''", "--rho: expected a number, got an empty value"},
+        Case{"bounds --beta 1,2 --rho 0.5x", "--rho: expected a finite number, got \"0.5x\""},
+        Case{"run --analytic-only --seed -1", "--seed: expected an integer in [0, 18446744073709551615]"},
+        Case{"run --analytic-only --seed 18446744073709551616", "got \"18446744073709551616\""},
+        Case{"run --samples -1", "--samples: expected an integer"}}) {
+    const Outcome o = run(c.args);
+    EXPECT_NE(o.status, 0) << c.args;
+    EXPECT_NE(o.out.find(c.message), std::string::npos) << c.args << ": " << o.out;
+  }
+  EXPECT_EQ(run("run --analytic-only --quiet --seed 18446744073709551615 --json -", false).status, 0);
+  const Outcome signed_beta = run("bounds --beta +1,2 --rho 0.5 --json -", false);
+  ASSERT_EQ(signed_beta.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(signed_beta.out)["pf"].size(), 2u) << signed_beta.out;
+}
+
+// A report that cannot be written is an error, not exit 0 with the report lost.
+TEST(Cli, AReportThatCannotBeWrittenFails) {
+  for (const char* redirect : {"> /dev/full", ">&-"}) {
+    for (const char* args : {"run --analytic-only --quiet", "run --analytic-only --quiet --json -",
+                             "bounds --beta 1,2 --rho 0.5", "paper"}) {
+      // stderr into the pipe first, so that the redirect of stdout does not take it along.
+      const Outcome o = runShell(std::string(MMREL_CLI) + " " + args + " 2>&1 " + redirect);
+      EXPECT_EQ(o.status, 1) << args << " " << redirect;
+      EXPECT_NE(o.out.find("mmrel: error: "), std::string::npos) << args << " " << redirect << ": " << o.out;
+    }
+  }
+  EXPECT_EQ(run("run --analytic-only --quiet > /dev/null").status, 0);
+}
+
+// A scenario path that is not UTF-8 (legal on Linux): the JSON report names it with U+FFFD.
+TEST(Cli, AScenarioPathThatIsNotUtf8GivesAReport) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/paper-section-4.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string path = writeTemp("scenario-\xff\xfe.json", text.str());
+  const Outcome o = run("run --analytic-only --quiet --json - '" + path + "'", false);
+  ASSERT_EQ(o.status, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_NE(j["scenario"]["source"].get<std::string>().find("scenario-\xef\xbf\xbd\xef\xbf\xbd.json"),
+            std::string::npos)
+      << j["scenario"]["source"];
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -130,6 +131,26 @@ void ArmLimitState::gradient(std::span<const double> u, LimitStateWorkspace& wor
   std::copy(g.data(), g.data() + g.size(), out.begin());
 }
 
+namespace {
+
+// The note of a FORM analysis without a converged design point, from the first-order distance of the
+// nearest one, |u| = delta / (the largest singular value of J diag(sigma)).
+std::string whyNoDesignPoint(double first_order_distance) {
+  char value[32];
+  std::snprintf(value, sizeof value, "%.3g", first_order_distance);
+  const std::string distance = std::string("the first-order design point lies at |u| = ") + value;
+  // Phi(-37.5) = 4.6e-308, the smallest normal double.
+  if (first_order_distance > 37.5)
+    return distance + ", where Phi(-|u|) underflows: Pf is 0 to double precision";
+  if (first_order_distance < 1e-3) {
+    return distance + ": delta is far below the error's spread, Pf is 1 to within about " + value +
+           " and FORM does not apply";
+  }
+  return distance + "; the exact limit state could not be followed there (check the scale of the inputs)";
+}
+
+}  // namespace
+
 ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q,
                                double delta, const FormOptions& options) {
   const std::string option_error = options.validationError();
@@ -160,6 +181,7 @@ ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random,
                      formatValue(largest) + ")");
   }
   analysis.form = form(limit_state, analysis.starts, options);
+  if (analysis.form.design_points.empty()) analysis.form.note += "; " + whyNoDesignPoint(delta / largest);
   return analysis;
 }
 

@@ -22,8 +22,10 @@ constexpr double kQuadratureTol = 1e-12;
 constexpr unsigned kMaxDepth = 12;
 
 // P(chi^2_3 > x) = erfc(sqrt(x/2)) + sqrt(2x/pi) exp(-x/2): both terms positive, no cancellation.
+// x = inf (delta^2 overflows beyond delta ~ 1e154) gives 0, not inf * 0.
 double chiSquare3Survival(double x) {
   if (x <= 0.0) return 1.0;
+  if (std::isinf(x)) return 0.0;
   return std::erfc(std::sqrt(x / 2.0)) + std::sqrt(2.0 * x / kPi) * std::exp(-x / 2.0);
 }
 
@@ -32,7 +34,11 @@ Eigen::Vector3d checkedEigenvalues(const Eigen::Vector3d& eigenvalues) {
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(eigenvalues[i]) || eigenvalues[i] < -1e-300) {
       throw InputError("error covariance eigenvalue " + std::to_string(i) + " must be finite and >= 0, got " +
-                       formatValue(eigenvalues[i]));
+                       formatValue(eigenvalues[i]) +
+                       (std::isfinite(eigenvalues[i])
+                            ? ""
+                            : " (the covariance J diag(sigma^2) J' overflows: a sigma or a "
+                              "length too large for double precision)"));
     }
     l[i] = std::max(0.0, eigenvalues[i]);
   }
@@ -103,10 +109,19 @@ double errorNormExceedance(const Eigen::Vector3d& eigenvalues, double delta) {
   return std::min(1.0, total * 2.0 / kPi);
 }
 
-double errorNormExceedanceCylindrical(const Eigen::Vector3d& eigenvalues, double delta) {
-  checkDelta(delta);
-  const Eigen::Vector3d l = checkedEigenvalues(eigenvalues);
+double errorNormExceedanceCylindrical(const Eigen::Vector3d& eigenvalues, double given_delta) {
+  checkDelta(given_delta);
+  double delta = given_delta;
+  Eigen::Vector3d l = checkedEigenvalues(eigenvalues);
   if (l[2] == 0.0) return 0.0;
+  if (!std::isfinite(delta * delta)) {
+    // delta^2 overflows (delta > 1.3e154), and d2 - l3 z^2 would be inf - inf: the probability depends
+    // on delta^2 / l only, so scale both by a power of two (exact) to delta ~ 1.
+    const int e = std::ilogb(delta);
+    delta = std::ldexp(delta, -e);
+    for (int i = 0; i < 3; ++i) l[i] = std::ldexp(l[i], -2 * e);
+    if (l[2] == 0.0) return 0.0;
+  }
   const double d2 = delta * delta;
   // P(l1 z1^2 + l2 z2^2 > c) for c > 0.
   auto planar = [&](double c) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mmrel/core/error.hpp"
 #include "mmrel/core/improved_bounds.hpp"
 #include "mmrel/core/trivariate_normal.hpp"
 
@@ -156,6 +157,12 @@ std::optional<BoundsMethods> parseBoundsMethods(std::string_view name) {
 }
 
 BoundsReport computeBounds(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho, BoundsMethods methods) {
+  if (beta.size() > kMaxBoundsComponents) {
+    throw InputError(
+        "beta: " + std::to_string(beta.size()) + " components; the bounds need every pair's " +
+        "bivariate normal and an eigen-decomposition of the m x m correlation matrix (m = 2000: " +
+        "about 14 s), the limit is " + std::to_string(kMaxBoundsComponents));
+  }
   BoundsReport r;
   r.methods = methods;
   r.probabilities = normalComponentProbabilities(beta, rho);

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <optional>
 #include <span>
+#include <string>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -572,7 +575,28 @@ static FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eig
   result.sorm_multi_breitung = result.pf_multi + excess_breitung;
   result.sorm_multi_hohenbichler = result.pf_multi + excess_hohenbichler;
   result.sorm_multi_tvedt = result.pf_multi + excess_tvedt;
+  const std::vector<std::string> outside = result.sormOutsideUnitInterval();
+  if (!outside.empty()) {
+    std::string methods;
+    for (const std::string& name : outside) methods += (methods.empty() ? "" : ", ") + name;
+    char beta[32];
+    std::snprintf(beta, sizeof beta, "%.3g", betas.minCoeff());
+    appendNote("multi-point SORM outside [0, 1] (" + methods +
+               "): the asymptotic formula does not hold at beta = " + beta +
+               " with these curvatures; not a probability");
+  }
   return result;
+}
+
+std::vector<std::string> FormResult::sormOutsideUnitInterval() const {
+  std::vector<std::string> names;
+  const std::pair<const char*, double> values[] = {{"breitung", sorm_multi_breitung},
+                                                   {"hohenbichler", sorm_multi_hohenbichler},
+                                                   {"tvedt", sorm_multi_tvedt}};
+  for (const auto& [name, value] : values) {
+    if (std::isfinite(value) && (value < 0.0 || value > 1.0)) names.emplace_back(name);
+  }
+  return names;
 }
 
 DesignPoint designPoint(const LimitState& limit_state, const Eigen::VectorXd& start,

@@ -49,8 +49,14 @@ class StructureCheck : public nlohmann::json::json_sax_t {
     if (!f.keys.insert(name).second) fail("duplicate key (its first value would be silently replaced)");
     return true;
   }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::json::exception&) override {
-    return false;  // malformed: the parser proper reports it
+  bool parse_error(std::size_t, const std::string& token, const nlohmann::json::exception& e) override {
+    // 406: a number that overflows a double (1e999); nlohmann's own message names no place.
+    constexpr int kNumberOverflow = 406;
+    if (e.id == kNumberOverflow) {
+      value();
+      fail("the number " + token + " is beyond the range of a double (about 1.8e308)");
+    }
+    return false;  // otherwise malformed: the parser proper reports it with its position
   }
 
  private:

@@ -76,6 +76,8 @@ double basisObjective(glp_prob* lp) {
   return static_cast<double>(objective);
 }
 
+constexpr int kMinIterationLimit = 20000, kIterationsPerRow = 50;
+
 // Solves one direction. Variables q_s = p_s / scale for the 2^m - 1 basic events with at least one
 // failure (p_0 = 1 - sum is implied); scaling by the largest P_i keeps GLPK's absolute tolerances
 // relative to the data. The simplex result is then polished by GLPK's exact (rational) simplex.
@@ -86,10 +88,24 @@ double solve(glp_prob* lp, int direction, bool exact_polish) {
   parm.msg_lev = GLP_MSG_OFF;
   parm.presolve = GLP_OFF;
   parm.tol_dj = 1e-10;  // below the column-generation pricing tolerance
+  // GLPK's primal simplex can stall on these degenerate masters (13 components of probability ~0.85:
+  // over 100 s in one warm-started solve). A master of r rows needs a few hundred pivots (at most
+  // 600 seen for r = 300); past the limit the solve restarts from scratch, then by the dual simplex.
+  parm.it_lim = std::max(kMinIterationLimit, kIterationsPerRow * glp_get_num_rows(lp));
   int status = glp_simplex(lp, &parm);
   if (status != 0 || glp_get_status(lp) != GLP_OPT) {
     parm.presolve = GLP_ON;  // a fresh start if the warm one failed
     status = glp_simplex(lp, &parm);
+  }
+  if (status == GLP_EITLIM) {
+    parm.presolve = GLP_OFF;
+    parm.meth = GLP_DUALP;
+    glp_adv_basis(lp, 0);
+    status = glp_simplex(lp, &parm);
+  }
+  if (status == GLP_EITLIM) {
+    throw std::runtime_error("lp bounds: GLPK's simplex made no progress in " + std::to_string(parm.it_lim) +
+                             " iterations, from a warm start, a fresh start and by the dual simplex");
   }
   if (status == GLP_ENOPFS || (status == 0 && glp_get_status(lp) == GLP_NOFEAS)) {
     throw InputError("lp bounds: the given probabilities are inconsistent (no joint distribution has them)");

@@ -100,15 +100,24 @@ class Node {
     for (std::size_t i = 0; i < n; ++i) out[i] = at(i).number();
     return out;
   }
+  // A number of magnitude at most `limit` (in `unit`).
+  double bounded(double limit, const char* unit) const {
+    const double v = number();
+    if (std::fabs(v) > limit) fail("expected a magnitude of at most " + formatValue(limit) + " " + unit);
+    return v;
+  }
+  double length() const { return bounded(kMaxLengthMm, "mm"); }
+  // [x, y, z] mm (each a length), [a, b, c] deg.
   Pose6 pose() const {
     const std::vector<double> v = numbers(6);
     Pose6 p;
     std::copy(v.begin(), v.end(), p.begin());
+    for (std::size_t i = 0; i < 3; ++i) p[i] = at(i).length();
     return p;
   }
   Eigen::Vector3d point() const {
-    const std::vector<double> v = numbers(3);
-    return {v[0], v[1], v[2]};
+    requireArraySize(3);
+    return {at(0).length(), at(1).length(), at(2).length()};
   }
 
  private:
@@ -119,19 +128,23 @@ class Node {
 
 Eigen::VectorXd degreesToRadians(const std::vector<double>& deg) {
   Eigen::VectorXd r(static_cast<Eigen::Index>(deg.size()));
-  for (std::size_t i = 0; i < deg.size(); ++i) r[static_cast<Eigen::Index>(i)] = degToRad(deg[i]);
+  for (std::size_t i = 0; i < deg.size(); ++i) r[static_cast<Eigen::Index>(i)] = angleToRad(deg[i]);
   return r;
 }
 
-// A sigma given as one number for every joint or as an array of one per joint, all >= 0.
-Eigen::VectorXd perJointNonNegative(const Node& node, std::size_t n) {
+// A sigma given as one number for every joint or as an array of one per joint, all in [0, limit].
+Eigen::VectorXd perJointSigma(const Node& node, std::size_t n, double limit, const char* unit) {
+  auto sigma = [&](const Node& value) {
+    value.nonNegative();
+    return value.bounded(limit, unit);
+  };
   Eigen::VectorXd out(static_cast<Eigen::Index>(n));
   if (node.raw().is_number()) {
-    out.setConstant(node.nonNegative());
+    out.setConstant(sigma(node));
     return out;
   }
   node.requireArraySize(n);
-  for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = node.at(i).nonNegative();
+  for (std::size_t i = 0; i < n; ++i) out[static_cast<Eigen::Index>(i)] = sigma(node.at(i));
   return out;
 }
 
@@ -146,10 +159,10 @@ RobotSpec parseRobot(const Node& node, const std::string& name) {
     const Node row = dh.at(i);
     row.allowOnly({"a", "d", "alpha", "offset"});
     DhLink link;
-    link.a = row.at("a").number();
-    link.d = row.at("d").number();
-    link.alpha = degToRad(row.at("alpha").number());
-    link.offset = row.has("offset") ? degToRad(row.at("offset").number()) : 0.0;
+    link.a = row.at("a").length();
+    link.d = row.at("d").length();
+    link.alpha = angleToRad(row.at("alpha").number());
+    link.offset = row.has("offset") ? angleToRad(row.at("offset").number()) : 0.0;
     robot.links.push_back(link);
   }
   robot.random.sigma_a = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
@@ -158,11 +171,12 @@ RobotSpec parseRobot(const Node& node, const std::string& name) {
   if (node.has("sigma")) {
     const Node sigma = node.at("sigma");
     sigma.allowOnly({"a", "d"});
-    if (sigma.has("a")) robot.random.sigma_a = perJointNonNegative(sigma.at("a"), n);
-    if (sigma.has("d")) robot.random.sigma_d = perJointNonNegative(sigma.at("d"), n);
+    if (sigma.has("a")) robot.random.sigma_a = perJointSigma(sigma.at("a"), n, kMaxLengthMm, "mm");
+    if (sigma.has("d")) robot.random.sigma_d = perJointSigma(sigma.at("d"), n, kMaxLengthMm, "mm");
   }
   if (node.has("clearance_sigma")) {
-    robot.random.sigma_clearance = perJointNonNegative(node.at("clearance_sigma"), n) * (kPi / 180.0);
+    robot.random.sigma_clearance =
+        perJointSigma(node.at("clearance_sigma"), n, kMaxClearanceSigmaDeg, "deg") * (kPi / 180.0);
   }
   robot.tool = node.has("tool") ? node.at("tool").pose() : Pose6{};
   return robot;

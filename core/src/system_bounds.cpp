@@ -127,7 +127,6 @@ double ditlevsenUpper(const ComponentProbabilities& p, const std::vector<int>& o
 DitlevsenOrdering ditlevsenBestOrder(const ComponentProbabilities& p) {
   p.validate();
   const int m = static_cast<int>(p.pf.size());
-  constexpr int kExhaustiveLimit = 8;
   DitlevsenOrdering best;
   std::vector<int> order = identityOrder(m);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return p.pf[a] > p.pf[b]; });
@@ -148,7 +147,7 @@ DitlevsenOrdering ditlevsenBestOrder(const ComponentProbabilities& p) {
     }
     return improved;
   };
-  if (m <= kExhaustiveLimit) {
+  if (m <= kExhaustiveOrderLimit) {
     std::vector<int> o = identityOrder(m);
     do {
       consider(o);
@@ -156,12 +155,22 @@ DitlevsenOrdering ditlevsenBestOrder(const ComponentProbabilities& p) {
     return best;
   }
   best.exhaustive = false;
+  // Each trial ordering costs m (m - 1) pair terms; the search stops at a fixed budget of them (a count,
+  // not a time, so the result stays a function of the input). Without it the search grows as m^4 per
+  // round (m = 400: 31 s); with it the search takes about a second at any m.
+  const std::uint64_t trial_cost = static_cast<std::uint64_t>(m) * static_cast<std::uint64_t>(m - 1);
+  std::uint64_t trials_left = std::max<std::uint64_t>(1, kBestOrderPairTermBudget / trial_cost);
   for (std::vector<int>* current : {&best.lower_order, &best.upper_order}) {
-    for (int round = 0; round < m * m; ++round) {
+    for (int round = 0; round < m * m && !best.stopped_at_budget; ++round) {
       bool improved = false;
-      for (int from = 0; from < m && !improved; ++from) {
+      for (int from = 0; from < m && !improved && !best.stopped_at_budget; ++from) {
         for (int to = 0; to < m && !improved; ++to) {
           if (from == to) continue;
+          if (trials_left == 0) {
+            best.stopped_at_budget = true;
+            break;
+          }
+          --trials_left;
           std::vector<int> trial = *current;
           const int moved = trial[static_cast<std::size_t>(from)];
           trial.erase(trial.begin() + from);
@@ -203,6 +212,7 @@ SeriesBounds seriesBounds(const ComponentProbabilities& p) {
   s.narrow_best_order = best.bounds;
   s.best_order = best.lower_order;
   s.best_order_exhaustive = best.exhaustive;
+  s.best_order_stopped_at_budget = best.stopped_at_budget;
   return s;
 }
 

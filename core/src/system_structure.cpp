@@ -130,9 +130,42 @@ double SystemStructure::performance(std::span<const double> g) const {
   return kInf;
 }
 
+namespace {
+
+// The minimal sets among cut sets: each set's members sorted and unique, supersets of another set and
+// repeats dropped; ordered as the enumeration orders failure states (smallest first, then by the
+// bitmask's value, which for sets of one size is the lexicographic order of their members from the
+// largest down).
+std::vector<std::vector<int>> minimalAmongCutSets(std::vector<std::vector<int>> sets) {
+  for (std::vector<int>& set : sets) {
+    std::sort(set.begin(), set.end());
+    set.erase(std::unique(set.begin(), set.end()), set.end());
+  }
+  std::sort(sets.begin(), sets.end(), [](const std::vector<int>& a, const std::vector<int>& b) {
+    if (a.size() != b.size()) return a.size() < b.size();
+    return std::lexicographical_compare(a.rbegin(), a.rend(), b.rbegin(), b.rend());
+  });
+  sets.erase(std::unique(sets.begin(), sets.end()), sets.end());
+  std::vector<std::vector<int>> minimal;
+  for (const std::vector<int>& set : sets) {
+    const bool has_smaller_cut = std::any_of(minimal.begin(), minimal.end(), [&](const std::vector<int>& m) {
+      return std::includes(set.begin(), set.end(), m.begin(), m.end());
+    });
+    if (!has_smaller_cut) minimal.push_back(set);
+  }
+  return minimal;
+}
+
+}  // namespace
+
 std::vector<std::vector<int>> SystemStructure::minimalCutSets() const {
-  if (components > 16)
-    throw InputError("system: minimal cut sets need n <= 16, got " + std::to_string(components));
+  // Cut sets (series and parallel among them) need no enumeration, at any n.
+  if (kind == Kind::kCutSets) return minimalAmongCutSets(sets);
+  if (components > kMaxEnumeratedComponents) {
+    throw InputError("system: the minimal cut sets of " + std::string(kindName()) +
+                     " are found over the 2^n " + "failure states, n <= " +
+                     std::to_string(kMaxEnumeratedComponents) + ", got " + std::to_string(components));
+  }
   // Cut, link and k-out-of-n structures are coherent (monotone), so a failing set is a minimal cut
   // exactly when removing any one of its components makes the system work.
   std::vector<std::uint32_t> minimal;

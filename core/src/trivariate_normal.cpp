@@ -42,6 +42,14 @@ constexpr double kAbsoluteEnough = 10.0;
 // orders of magnitude, and stay above the rounding noise of Phi2 (~1e-15 relative).
 constexpr double kQuadratureTolerance = 1e-12;
 
+// A correlation below this in magnitude is taken as 0: it changes the result by about |rho h_i h_j| <
+// 2.5e-17 relative for |h| < kDecidedLimit, and a denormal one (1e-310) would overflow the features'
+// c / d where the integrand changes fast.
+constexpr double kNegligibleCorrelation = 1e-20;
+double negligibleAsZero(double rho) {
+  return std::fabs(rho) < kNegligibleCorrelation ? 0.0 : rho;
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Pieces of the adaptive quadrature (adaptive_kronrod.hpp): 2016 evaluations at most; typical use needs 4 to
 // 20 pieces.
@@ -427,6 +435,9 @@ double trivariateNormalCdf(double h1, double h2, double h3, double r12, double r
   requirePositiveSemiDefinite(r12, r13, r23);
   // + 0.0 turns -0 into +0, so that the computation cannot depend on the sign of a zero.
   const Limits h = {h1 + 0.0, h2 + 0.0, h3 + 0.0};
+  r12 = negligibleAsZero(r12);
+  r13 = negligibleAsZero(r13);
+  r23 = negligibleAsZero(r23);
   const Correlations c = {
       {{1.0, r12 + 0.0, r13 + 0.0}, {r12 + 0.0, 1.0, r23 + 0.0}, {r13 + 0.0, r23 + 0.0, 1.0}}};
   if (std::min({h[0], h[1], h[2]}) <= -kDecidedLimit) return 0.0;

@@ -1,12 +1,15 @@
 #include "commands.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -52,6 +55,60 @@ Scenario load(const CommonOptions& o) {
 std::ostream* textStream(const CommonOptions& o) {
   static std::ostream null_stream(nullptr);
   return o.json_target == "-" ? &null_stream : &std::cout;
+}
+
+// Strict number syntax for options whose CLI11 conversion is lenient: an empty text (--beta "" became
+// one beta of 0, --beta 1,,2 two), a sign on an unsigned integer (--seed -1 wrapped to 2^64 - 1) or one
+// out of range (--seed 2^64 was clipped) is an error naming the text. Each element of a
+// comma-separated list is checked on its own.
+std::optional<double> parseFiniteNumber(std::string_view text) {
+  if (text.size() > 1 && text[0] == '+') text.remove_prefix(1);  // from_chars takes no '+'
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::string numberError(std::string_view text) {
+  return text.empty() ? "expected a number, got an empty value"
+                      : "expected a finite number, got \"" + std::string(text) + "\"";
+}
+
+const CLI::Validator& finiteNumber() {
+  static const CLI::Validator validator(
+      [](std::string& text) { return parseFiniteNumber(text) ? std::string() : numberError(text); },
+      "NUMBER");
+  return validator;
+}
+
+// "1,2,3" into numbers; an empty element (",", "1,,2", "1,") is an error naming its position.
+std::vector<double> parseNumberList(const std::string& flag, const std::string& text) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  for (std::size_t element = 1;; ++element) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item(text.data() + start, comma - start);
+    const std::optional<double> value = parseFiniteNumber(item);
+    if (!value) throw InputError(flag + ": element " + std::to_string(element) + ": " + numberError(item));
+    values.push_back(*value);
+    if (comma == text.size()) return values;
+    start = comma + 1;
+  }
+}
+
+const CLI::Validator& unsignedInteger() {
+  static const CLI::Validator validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (ec != std::errc() || ptr != end || text.empty())
+          return "expected an integer in [0, 18446744073709551615], got \"" + text + "\"";
+        return std::string();
+      },
+      "UINT");
+  return validator;
 }
 
 void addJsonOption(CLI::App* sub, CommonOptions& o) {
@@ -120,7 +177,7 @@ int calibrateCommand(const CommonOptions& o) {
 
 struct BoundsOptions {
   std::string method = "classic";
-  std::vector<double> beta;
+  std::string beta_text;  // "B1,B2,...", parsed by parseNumberList
   std::optional<double> rho;
   std::string rho_matrix_path;
   std::string json_target;
@@ -162,12 +219,13 @@ Eigen::MatrixXd readRhoMatrix(const std::string& path, std::size_t m) {
 }
 
 int boundsCommand(const BoundsOptions& o) {
-  const Eigen::Index m = static_cast<Eigen::Index>(o.beta.size());
+  const std::vector<double> betas = parseNumberList("--beta", o.beta_text);
+  const Eigen::Index m = static_cast<Eigen::Index>(betas.size());
   Eigen::VectorXd beta(m);
-  for (Eigen::Index i = 0; i < m; ++i) beta[i] = o.beta[static_cast<std::size_t>(i)];
+  for (Eigen::Index i = 0; i < m; ++i) beta[i] = betas[static_cast<std::size_t>(i)];
   Eigen::MatrixXd rho;
   if (!o.rho_matrix_path.empty()) {
-    rho = readRhoMatrix(o.rho_matrix_path, o.beta.size());
+    rho = readRhoMatrix(o.rho_matrix_path, betas.size());
   } else {
     if (!std::isfinite(*o.rho) || *o.rho < -1.0 || *o.rho > 1.0) {
       throw InputError("--rho: a correlation must lie in [-1, 1], got " + formatValue(*o.rho));
@@ -217,9 +275,11 @@ void registerRun(CLI::App& app) {
                   "Monte Carlo samples (the maximum with a target); for is / subset the maximum per figure "
                   "(default 4e6)")
       ->capture_default_str()
+      ->check(unsignedInteger())
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
   run->add_option("--seed", run_options.verify.seed, "Seed of the counter-based random stream")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(unsignedInteger());
   run->add_option("--threads", run_options.verify.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -290,12 +350,12 @@ void registerBounds(CLI::App& app) {
   static BoundsOptions bounds_options;
   CLI::App* bounds = app.add_subcommand(
       "bounds", "Series and parallel bounds for given reliability indices and correlation");
-  bounds->add_option("--beta", bounds_options.beta, "Reliability indices, comma separated")
+  bounds->add_option("--beta", bounds_options.beta_text, "Reliability indices, comma separated")
       ->required()
-      ->delimiter(',')
       ->type_name("B1,B2,...");
-  auto* rho =
-      bounds->add_option("--rho", bounds_options.rho, "Common correlation of every pair")->type_name("R");
+  auto* rho = bounds->add_option("--rho", bounds_options.rho, "Common correlation of every pair")
+                  ->check(finiteNumber())
+                  ->type_name("R");
   auto* matrix = bounds
                      ->add_option("--rho-matrix", bounds_options.rho_matrix_path,
                                   "JSON file with the correlation matrix, an array of rows")

@@ -1,12 +1,34 @@
 // mmrel: the command line of the verification engine. Subcommands parse options, call the library
 // and render reports; they hold no math.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <string>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "mmrel/core/error.hpp"
+
+namespace {
+
+// Whether everything written to stdout reached it: a full disk (> /dev/full) shows only when the
+// buffer is flushed, and must not end in exit 0 with the report lost.
+bool reportWritten() {
+  errno = 0;
+  std::cout.flush();
+  if (std::cout && std::fflush(stdout) == 0 && !std::ferror(stdout)) return true;
+  const int error = errno;
+  std::cerr << "mmrel: error: writing the report to standard output failed"
+            << (error != 0 ? std::string(" (") + std::strerror(error) + ")" : std::string()) << "\n";
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -20,8 +42,14 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;  // bad usage
   }
+  // A closed stdout (>&-) loses the report, and a file opened later would take its descriptor.
+  if (fcntl(STDOUT_FILENO, F_GETFD) == -1) {
+    std::cerr << "mmrel: error: standard output is closed; the report would be lost\n";
+    return 1;
+  }
   try {
-    return mmrel::cli::runSelected(app);
+    const int status = mmrel::cli::runSelected(app);
+    return reportWritten() ? status : 1;
   } catch (const mmrel::InputError& e) {
     std::cerr << "mmrel: error: " << e.what() << "\n";
   } catch (const mmrel::UnreachablePoseError& e) {

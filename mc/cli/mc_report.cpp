@@ -108,8 +108,12 @@ void printForm(std::ostream& out, const mc::VerificationReport& r) {
          "half-spaces)\n";
   out << "  arm    design points (beta)          FORM 1 point  FORM all     Breitung     "
          "Hohenbichler  Tvedt        linear-exact\n";
+  // A SORM value outside [0, 1] is marked "!": not a probability.
+  auto sorm = [](double v) { return scientific(v) + (std::isfinite(v) && (v < 0.0 || v > 1.0) ? "!" : ""); };
+  std::vector<std::string> notes;
   for (std::size_t c = 0; c < r.system.components.size(); ++c) {
     const FormResult& form = r.forms[c].form.form;
+    if (!form.note.empty()) notes.push_back(r.system.components[c].name + ": " + form.note);
     std::string betas;
     for (const DesignPoint& p : form.design_points) {
       if (!betas.empty()) betas.append(" ");
@@ -118,12 +122,15 @@ void printForm(std::ostream& out, const mc::VerificationReport& r) {
     char line[400];
     std::snprintf(line, sizeof line, "  %-5s  %-28s  %-12s  %-11s  %-11s  %-12s  %-11s  %s\n",
                   r.system.components[c].name.c_str(), betas.c_str(), scientific(form.pf_single).c_str(),
-                  scientific(form.pf_multi).c_str(), scientific(form.sorm_multi_breitung).c_str(),
-                  scientific(form.sorm_multi_hohenbichler).c_str(), scientific(form.sorm_multi_tvedt).c_str(),
+                  scientific(form.pf_multi).c_str(), sorm(form.sorm_multi_breitung).c_str(),
+                  sorm(form.sorm_multi_hohenbichler).c_str(), sorm(form.sorm_multi_tvedt).c_str(),
                   scientific(r.forms[c].linear_exact_pf).c_str());
     out << line;
   }
-  out << "  (s: a saddle point of the distance, kept for inspection, not in the multi-point union)\n";
+  out << "  (s: a saddle point of the distance, kept for inspection, not in the multi-point union; !: "
+         "outside "
+         "[0, 1], not a probability)\n";
+  for (const std::string& note : notes) out << "  note: " << note << "\n";
 }
 
 void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {

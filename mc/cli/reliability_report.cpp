@@ -34,7 +34,10 @@ void printSeries(std::ostream& out, const SeriesBounds& s) {
   out << "  narrow (Eq. 17, 18)        " << intervalText(s.narrow) << "   given order\n";
   out << "  narrow, decreasing Pf      " << intervalText(s.narrow_decreasing_pf) << "\n";
   out << "  narrow, best ordering      " << intervalText(s.narrow_best_order)
-      << (s.best_order_exhaustive ? "   (every ordering tried)" : "   (heuristic search)") << "\n";
+      << (s.best_order_exhaustive          ? "   (every ordering tried)"
+          : s.best_order_stopped_at_budget ? "   (heuristic search, stopped at its budget)"
+                                           : "   (heuristic search)")
+      << "\n";
   if (!s.note.empty()) out << "  note: " << s.note << "\n";
 }
 

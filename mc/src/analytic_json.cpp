@@ -84,6 +84,7 @@ json seriesJson(const SeriesBounds& s) {
             {"narrow_best_order", intervalJson(s.narrow_best_order)},
             {"best_order", s.best_order},
             {"best_order_exhaustive", s.best_order_exhaustive},
+            {"best_order_stopped_at_budget", s.best_order_stopped_at_budget},
             {"narrow_decreasing_pf", intervalJson(s.narrow_decreasing_pf)},
             {"decreasing_order", s.decreasing_order},
             {"wide_uses_product", s.wide_uses_product}};
@@ -228,6 +229,10 @@ void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {
   system["eta"] = eta;
 }
 
+std::string dumpReport(const json& document, int indent) {
+  return document.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
 json formJson(const FormResult& form) {
   json points = json::array();
   for (const DesignPoint& p : form.design_points) {
@@ -239,14 +244,17 @@ json formJson(const FormResult& form) {
                       {"sorm_breitung", p.sorm.breitung},
                       {"sorm_tvedt", p.sorm.tvedt}});
   }
-  return {{"design_points", points},
-          {"pf_single", form.pf_single},
-          {"pf_multi", form.pf_multi},
-          {"multi_is_upper_bound", form.multi_is_upper_bound},
-          {"sorm_breitung", form.sorm_multi_breitung},
-          {"sorm_hohenbichler", form.sorm_multi_hohenbichler},
-          {"sorm_tvedt", form.sorm_multi_tvedt},
-          {"searches", form.searches}};
+  json j = {{"design_points", points},
+            {"pf_single", form.pf_single},
+            {"pf_multi", form.pf_multi},
+            {"multi_is_upper_bound", form.multi_is_upper_bound},
+            {"sorm_breitung", form.sorm_multi_breitung},
+            {"sorm_hohenbichler", form.sorm_multi_hohenbichler},
+            {"sorm_tvedt", form.sorm_multi_tvedt},
+            {"sorm_outside_unit_interval", form.sormOutsideUnitInterval()},
+            {"searches", form.searches}};
+  if (!form.note.empty()) j["note"] = form.note;
+  return j;
 }
 
 void addFormJson(json& report, const VerificationSystem& system,

@@ -122,6 +122,8 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic) {
   const Interval& ci = estimate.interval;
   if (!estimate.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper))
     return Verdict::kUndecided;
+  // A value outside [0, 1] (a SORM formula that has broken down) is not a probability to check.
+  if (analytic.lower < 0.0 || analytic.upper > 1.0) return Verdict::kUndecided;
   if (analytic.lower == analytic.upper)
     return ci.contains(analytic.lower) ? Verdict::kInside : Verdict::kOutside;
   if (analytic.lower <= ci.lower && ci.upper <= analytic.upper) return Verdict::kInside;

@@ -209,6 +209,11 @@ void summarize(const BlockSums& sums, const LinearControl* control, const Import
   const bool cv = controlIsHeadline(sums, control, options);
   r.control_used = cv;
   r.pf = cv ? r.pf_control : r.pf_plain;
+  // The weighted mean is unbiased but not bounded: where nearly every sample fails, the weights' own
+  // sampling error can carry it past 1 (clearance_sigma 90 deg: 1.00000007), and a control variate can
+  // carry it below 0. The headline is a probability, clipped; pf_plain / pf_control keep the raw value.
+  r.clipped_to_unit_interval = r.pf < 0.0 || r.pf > 1.0;
+  r.pf = std::clamp(r.pf, 0.0, 1.0);
   r.standard_error = cv ? r.standard_error_control : r.standard_error_plain;
   r.cov = r.pf > 0.0 ? r.standard_error / r.pf : std::numeric_limits<double>::infinity();
   r.ess = sums.w2 > 0.0 ? sums.w * sums.w / sums.w2 : 0.0;

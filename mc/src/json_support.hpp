@@ -41,4 +41,8 @@ void addFormJson(json& report, const VerificationSystem& system,
 /// Adds <method> and eta.<method> for every method.
 void addMethodsJson(json& system, const std::vector<NamedInterval>& methods);
 
+/// The document as text. A string that is not UTF-8 (a scenario path on Linux may be any bytes) has its
+/// invalid bytes replaced by U+FFFD rather than failing the whole report.
+std::string dumpReport(const json& document, int indent);
+
 }  // namespace mmrel::mc::json_detail

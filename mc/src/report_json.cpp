@@ -44,6 +44,7 @@ json estimateJson(const FigureVerification& f) {
     j["samples"] = s.samples;
     j["failures"] = s.failures;
     j["pf_plain"] = s.pf_plain;
+    j["clipped_to_unit_interval"] = s.clipped_to_unit_interval;
     j["standard_error_plain"] = s.standard_error_plain;
     if (s.has_control) {
       j["control_variate"] = {{"pf", s.pf_control},
@@ -152,18 +153,18 @@ std::string toJson(const VerificationReport& r, int indent) {
   json_detail::addGeometryJson(report, r.scenario, r.geometry);
   json_detail::addReliabilityJson(report, r.analytic);
   json_detail::addFormJson(report, r.system, r.forms);
-  if (r.options.analytic_only) return report.dump(indent);
+  if (r.options.analytic_only) return json_detail::dumpReport(report, indent);
   addFigureJson(report, r);
   if (r.crude) {
     report["correlation"]["assumed_by_bounds"] = r.analytic.rho_source;
     report["correlation"]["sampled_input_coupling"] = r.system.input_coupling;
   }
   report["run"] = runJson(r);
-  return report.dump(indent);
+  return json_detail::dumpReport(report, indent);
 }
 
 std::string toJson(const FormResult& form, int indent) {
-  return json_detail::formJson(form).dump(indent);
+  return json_detail::dumpReport(json_detail::formJson(form), indent);
 }
 
 std::string toJson(const BoundsReport& r, int indent) {
@@ -192,7 +193,7 @@ std::string toJson(const BoundsReport& r, int indent) {
       report[key]["tightest"] = tightest->name();
     }
   }
-  return report.dump(indent);
+  return json_detail::dumpReport(report, indent);
 }
 
 std::string calibrationReportJson(const Scenario& scenario,
@@ -200,7 +201,7 @@ std::string calibrationReportJson(const Scenario& scenario,
   const json report = {{"mmrel_version", mmrelVersion()},
                        {"scenario", json_detail::scenarioJson(scenario)},
                        {"calibration", json_detail::calibrationJson(calibrations)}};
-  return report.dump(indent);
+  return json_detail::dumpReport(report, indent);
 }
 
 std::string paperReportJson(const std::vector<PaperValue>& values, const PaperBounds& bounds, int indent) {
@@ -224,7 +225,7 @@ std::string paperReportJson(const std::vector<PaperValue>& values, const PaperBo
   report["every_method"] = json::object();
   json_detail::addMethodsJson(report["every_method"]["series"], bounds.series_system.series);
   json_detail::addMethodsJson(report["every_method"]["parallel"], bounds.parallel_system.parallel);
-  return report.dump(indent);
+  return json_detail::dumpReport(report, indent);
 }
 
 std::string structureDescription(const GeneralSystemAnalysis& g) {

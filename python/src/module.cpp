@@ -122,7 +122,7 @@ struct Configurations {
       q = arm->q;
       return;
     }
-    for (py::ssize_t k = 0; k < joints; ++k) q[k] = degrees[r * joints + k] * kPi / 180.0;
+    for (py::ssize_t k = 0; k < joints; ++k) q[k] = angleToRad(degrees[r * joints + k]);
   }
   // An array with `per_row` values per configuration: shape (N, *per_row), or per_row for one.
   py::array_t<double> result(const std::vector<py::ssize_t>& per_row) const {

@@ -83,7 +83,12 @@ struct BoundsReport {
   std::optional<AllBounds> every_method;  ///< with kAll
 };
 
-/// Throws InputError for a bad index or correlation matrix (naming it).
+/// The most components computeBounds takes: its work grows as m^2 (pairs) and m^3 (the correlation
+/// matrix check).
+inline constexpr Eigen::Index kMaxBoundsComponents = 2000;
+
+/// Throws InputError for a bad index or correlation matrix (naming it), or more than
+/// kMaxBoundsComponents components.
 BoundsReport computeBounds(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho, BoundsMethods methods);
 
 }  // namespace mmrel

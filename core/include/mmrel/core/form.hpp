@@ -130,7 +130,13 @@ struct FormResult {
   double sorm_multi_breitung = 0.0;
   double sorm_multi_hohenbichler = 0.0;
   double sorm_multi_tvedt = 0.0;
+  /// Why a value is missing or not to be trusted (no converged search, a SORM value outside [0, 1], a
+  /// search stopped at its limit), "; "-separated; empty when there is nothing to say.
   std::string note;
+
+  /// The multi-point SORM methods ("breitung", "hohenbichler", "tvedt") whose value is finite but
+  /// outside [0, 1]: there the asymptotic formula has broken down and the value is not a probability.
+  std::vector<std::string> sormOutsideUnitInterval() const;
 };
 
 /// Multi-point FORM / SORM: designPoint from every start and, right after each new distinct design point

@@ -5,6 +5,7 @@
 // (the paper's "RPY" of Section 4, which reproduces its printed numbers; see REPRODUCTION.md).
 // Inside mmrel every angle is in radians; only Pose6 carries degrees.
 #include <array>
+#include <cmath>
 
 #include <Eigen/Geometry>
 
@@ -20,6 +21,13 @@ constexpr double degToRad(double deg) {
 }
 constexpr double radToDeg(double rad) {
   return rad * (180.0 / kPi);
+}
+/// An angle given in degrees (a joint angle, a DH twist or offset), reduced exactly to [-180, 180]
+/// (std::remainder is exact), in radians. Any multiple of 360 added gives the same pose, and a clearance
+/// of 1e-3 rad is not lost next to the angle (at q = 360e15 deg the spacing of doubles is 64). Angles
+/// within [-180, 180] are converted as degToRad does.
+inline double angleToRad(double deg) {
+  return degToRad(std::remainder(deg, 360.0));
 }
 
 /// Wraps an angle in radians to (-pi, pi].

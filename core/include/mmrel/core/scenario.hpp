@@ -16,6 +16,14 @@
 
 namespace mmrel {
 
+/// The largest magnitude of a length in a scenario (DH a and d, their sigmas, tool, poses and points):
+/// 1000 km, far beyond any robot, and small enough that squares and covariances of sums of lengths stay
+/// finite (a sigma of 1e200 mm made the error covariance infinite).
+inline constexpr double kMaxLengthMm = 1e9;
+/// The largest clearance sigma: 90 deg, the sampler's range (its exact argument reduction), checked on
+/// load so that the error names the field.
+inline constexpr double kMaxClearanceSigmaDeg = 90.0;
+
 /// A robot type: DH chain, random model and tool. Angles in radians, lengths in mm.
 struct RobotSpec {
   std::string name;

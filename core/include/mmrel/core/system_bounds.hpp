@@ -1,6 +1,7 @@
 #pragma once
 // Failure-probability intervals of a system of m components from their failure probabilities P_i
 // and pairwise joint failure probabilities P_ij (Section 3.1 and 3.3).
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -37,10 +38,16 @@ void validateCorrelationMatrix(const Eigen::MatrixXd& rho, const std::string& na
 /// Ditlevsen's bounds over component orderings: the largest Eq. 17 lower bound and the smallest Eq. 18
 /// upper bound, each with its ordering. Exhaustive for m <= 8; beyond, the decreasing-P_i order improved
 /// by moving single components to other positions while that helps (at most m^2 rounds).
+/// The budget of the best-ordering search beyond kExhaustiveOrderLimit components, in pair terms
+/// P_ij read (one trial ordering reads m (m - 1)): about a second here.
+inline constexpr std::uint64_t kBestOrderPairTermBudget = 200'000'000;
+inline constexpr int kExhaustiveOrderLimit = 8;  ///< every ordering is tried up to this m
+
 struct DitlevsenOrdering {
   Interval bounds;
   std::vector<int> lower_order, upper_order;
   bool exhaustive = true;
+  bool stopped_at_budget = false;  ///< the local search ended at kBestOrderPairTermBudget
 };
 
 struct SeriesBounds {
@@ -51,6 +58,7 @@ struct SeriesBounds {
   Interval narrow_best_order;   ///< Eq. 17 maximized and Eq. 18 minimized over orderings
   std::vector<int> best_order;  ///< the ordering of the lower bound (component indices)
   bool best_order_exhaustive = true;
+  bool best_order_stopped_at_budget = false;  ///< the heuristic search ended at its budget
   bool wide_uses_product = true;  ///< false when some rho < 0: upper bound min(1, sum P_i) instead
   std::string note;
 };

@@ -13,6 +13,7 @@ namespace mmrel {
 /// The one description of every figure's structure: a single component, a pair's intersection, the
 /// series and the parallel system are cut-set structures like any other.
 struct SystemStructure {
+  static constexpr int kMaxEnumeratedComponents = 16;
   enum class Kind { kCutSets, kLinkSets, kKOutOfN };
 
   /// Fails when any of the n components fails: the cut sets {0}, ..., {n-1}.
@@ -40,8 +41,9 @@ struct SystemStructure {
   /// rare-event estimators: min over cut sets of the max over its members; max over link sets of
   /// the min over its members; for k-out-of-n the (n - k + 1)-th smallest g.
   double performance(std::span<const double> g) const;
-  /// The minimal cut sets (failing component sets none of whose proper subsets fails), by enumerating
-  /// the 2^n failure states (n <= 16), smallest first.
+  /// The minimal cut sets (failing component sets none of whose proper subsets fails), smallest first:
+  /// for cut-set structures (series, parallel) from the sets at any n; otherwise by enumerating the
+  /// 2^n failure states (n <= kMaxEnumeratedComponents).
   std::vector<std::vector<int>> minimalCutSets() const;
   /// "cut_sets", "link_sets" or "k_out_of_n".
   const char* kindName() const;

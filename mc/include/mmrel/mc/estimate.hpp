@@ -59,7 +59,8 @@ const char* toString(StopReason reason);
 enum class Verdict { kInside, kOutside, kUndecided };
 const char* toString(Verdict v);
 /// The estimate's interval against an analytic interval (a single value when lower == upper).
-/// undecided: the estimate is not reliable or the analytic value is not finite; for a single value,
+/// undecided: the estimate is not reliable or the analytic value is not finite or not in [0, 1] (not a
+/// probability, as a SORM value above 1); for a single value,
 /// inside when the interval contains it, else outside; for an interval, inside when the estimate's
 /// interval lies within it, outside when they are disjoint, undecided when they overlap.
 Verdict verdictOf(const Estimate& estimate, const Interval& analytic);

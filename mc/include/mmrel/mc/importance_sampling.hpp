@@ -62,8 +62,9 @@ struct ImportanceOptions {
 struct ImportanceSummary {
   ImportanceOptions options;
   std::uint64_t samples = 0;
-  std::uint64_t failures = 0;  ///< samples in the failure domain
-  double pf = 0.0;             ///< the headline estimate
+  std::uint64_t failures = 0;             ///< samples in the failure domain
+  double pf = 0.0;                        ///< the headline estimate, in [0, 1]
+  bool clipped_to_unit_interval = false;  ///< the raw headline lay outside [0, 1] and pf is clipped
   double standard_error = 0.0;
   double cov = 0.0;
   double ess = 0.0;  ///< Kish's effective sample size (sum w)^2 / sum w^2 over all samples

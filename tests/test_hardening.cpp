@@ -84,6 +84,30 @@ TEST(Hardening, LpBoundsOfThirteenLikelyFailuresFinish) {
   EXPECT_LE(lp.bounds.lower, lp.bounds.upper);
 }
 
+// Found by fuzz_bounds: 8 components of probability 1/2 (beta 0) at rho 0.8 with triples took minutes
+// in GLPK's rational simplex, whose numbers grow without end on these degenerate masters. Past its
+// iteration limit the floating-point optimum stands, and the result says it is not confirmed.
+TEST(Hardening, LpBoundsOnDegenerateDataFinishUnconfirmed) {
+  const int m = 8;
+  const Eigen::VectorXd beta = Eigen::VectorXd::Zero(m);
+  const Eigen::MatrixXd rho = commonCorrelation(m, 0.8);
+  const ComponentProbabilities p = normalComponentProbabilities(beta, rho);
+  const TripleProbabilities triples = normalTripleProbabilities(beta, rho);
+  const LpBoundsResult lp3 = lpBounds(p, SystemStructure::series(m), &triples);
+  EXPECT_FALSE(lp3.exact);
+  const LpBoundsResult lp = lpBounds(p, SystemStructure::series(m));
+  // Triples only narrow the interval; both lie within Ditlevsen's.
+  EXPECT_GE(lp3.bounds.lower, lp.bounds.lower - 1e-9);
+  EXPECT_LE(lp3.bounds.upper, lp.bounds.upper + 1e-9);
+  const SeriesBounds classic = seriesBounds(p);
+  EXPECT_GE(lp.bounds.lower, classic.narrow_best_order.lower - 1e-9);
+  EXPECT_LE(lp.bounds.upper, classic.narrow_best_order.upper + 1e-9);
+  // Ordinary data are still confirmed exactly.
+  const ComponentProbabilities ordinary =
+      normalComponentProbabilities(Eigen::Vector3d(2.8, 3.0, 3.2), commonCorrelation(3, 0.8));
+  EXPECT_TRUE(lpBounds(ordinary, SystemStructure::series(3)).exact);
+}
+
 // m = 400: the best-order search took 31 s (m^4 per round); it now ends at a budget of pair terms.
 TEST(Hardening, BestOrderSearchEndsAtItsBudget) {
   const int m = 400;

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "mmrel/core/error.hpp"
@@ -77,11 +78,13 @@ double basisObjective(glp_prob* lp) {
 }
 
 constexpr int kMinIterationLimit = 20000, kIterationsPerRow = 50;
+constexpr int kExactIterationLimit = 100, kMaxExactRows = 150;
 
 // Solves one direction. Variables q_s = p_s / scale for the 2^m - 1 basic events with at least one
 // failure (p_0 = 1 - sum is implied); scaling by the largest P_i keeps GLPK's absolute tolerances
-// relative to the data. The simplex result is then polished by GLPK's exact (rational) simplex.
-double solve(glp_prob* lp, int direction, bool exact_polish) {
+// relative to the data. The simplex result is then polished by GLPK's exact (rational) simplex; returns
+// whether that confirmed the optimum (always true without exact_polish).
+bool solve(glp_prob* lp, int direction, bool exact_polish) {
   glp_set_obj_dir(lp, direction);
   glp_smcp parm;
   glp_init_smcp(&parm);
@@ -112,14 +115,25 @@ double solve(glp_prob* lp, int direction, bool exact_polish) {
   }
   if (status != 0 || glp_get_status(lp) != GLP_OPT)
     throw std::runtime_error("lp bounds: GLPK did not find an optimum");
-  if (!exact_polish) return glp_get_obj_val(lp);  // a column-generation round: the duals are enough
+  if (!exact_polish) return true;  // a column-generation round: the duals are enough
+  if (glp_get_num_rows(lp) > kMaxExactRows) return false;
   glp_smcp exact;
   glp_init_smcp(&exact);
   exact.msg_lev = GLP_MSG_OFF;
-  if (glp_exact(lp, &exact) != 0 || glp_get_status(lp) != GLP_OPT) {
+  // The rational simplex usually confirms the floating basis without a pivot (the benchmarks' data);
+  // on degenerate data (8 components of probability 1/2, rho 0.8) it needs thousands while its
+  // rationals grow (minutes), and over 150 rows (lp3 beyond 9 components) a pivot can take seconds.
+  // Past either limit the floating-point optimum stands, from a floating re-solve of the basis it left.
+  exact.it_lim = kExactIterationLimit;
+  const int status_exact = glp_exact(lp, &exact);
+  if (status_exact == GLP_EITLIM) {
+    solve(lp, direction, /*exact_polish=*/false);
+    return false;
+  }
+  if (status_exact != 0 || glp_get_status(lp) != GLP_OPT) {
     throw std::runtime_error("lp bounds: GLPK's exact simplex did not confirm the optimum");
   }
-  return basisObjective(lp);
+  return true;
 }
 
 }  // namespace
@@ -200,6 +214,8 @@ class LpMaster {
   }
 
   int rows() const { return rows_; }
+  /// Whether every optimum so far was confirmed by the rational simplex.
+  bool exact() const { return exact_; }
   double scale() const { return scale_; }
 
   // The optimum of one direction (GLP_MIN or GLP_MAX), times 1 / scale.
@@ -219,10 +235,13 @@ class LpMaster {
       for (const auto& c : candidates_) addColumn(c.second);
     }
     // Exact rounds: the rational simplex on the master, then pricing from its duals at a fine
-    // tolerance, until no basic event outside the master improves the objective.
+    // tolerance, until no basic event outside the master improves the objective. If the rational
+    // simplex does not finish, the rest of the rounds are floating point.
+    bool exact = true;
     for (int round = 0; round < 1000; ++round) {
-      solve(lp_.get(), direction, /*exact=*/true);
-      priceCandidates(sign, kExactPricingTolerance);
+      exact = solve(lp_.get(), direction, exact) && exact;
+      exact_ = exact_ && exact;
+      priceCandidates(sign, exact ? kExactPricingTolerance : kFloatingPricingTolerance);
       if (candidates_.empty()) break;
       for (const auto& c : candidates_) addColumn(c.second);
     }
@@ -382,6 +401,7 @@ class LpMaster {
   std::vector<double> y_marginal_, y_pair_, y_triple_, priced_;
   std::vector<std::pair<double, std::uint32_t>> candidates_;
   int drops_left_ = 200;
+  bool exact_ = true;
   std::vector<int> doomed_ = std::vector<int>(1, 0);
 };
 
@@ -403,9 +423,13 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStruct
   r.variables = static_cast<int>(1u << m);
   r.constraints = master.rows();
   r.used_triples = triples != nullptr;
-  const double lower = master.optimize(GLP_MIN) * master.scale();
-  const double upper = master.optimize(GLP_MAX) * master.scale();
+  double lower = master.optimize(GLP_MIN) * master.scale();
+  double upper = master.optimize(GLP_MAX) * master.scale();
+  // min <= max in exact arithmetic; an unconfirmed floating optimum of degenerate data can cross the
+  // other by ~1e-8 (found by fuzz_bounds), and then the interval spans both.
+  if (lower > upper) std::swap(lower, upper);
   r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
+  r.exact = master.exact();
   return r;
 }
 

@@ -12,8 +12,6 @@
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "geometry_report.hpp"
 #include "mc_report.hpp"
 #include "mmrel/core/bound_methods.hpp"
@@ -31,8 +29,6 @@
 namespace mmrel::cli {
 
 namespace {
-
-using nlohmann::json;
 
 struct CommonOptions {
   std::string scenario_path;  // empty: the embedded default
@@ -190,32 +186,7 @@ Eigen::MatrixXd readRhoMatrix(const std::string& path, std::size_t m) {
   } catch (const InputError& e) {
     throw InputError(std::string("--rho-matrix: ") + e.what());
   }
-  checkJsonStructure(text, "--rho-matrix " + path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError("--rho-matrix " + path + ": malformed JSON: " + e.what());
-  }
-  if (!j.is_array() || j.size() != m) {
-    throw InputError("--rho-matrix " + path + ": expected an array of " + std::to_string(m) + " rows, got " +
-                     j.dump().substr(0, 60));
-  }
-  Eigen::MatrixXd r(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-  for (std::size_t i = 0; i < m; ++i) {
-    if (!j[i].is_array() || j[i].size() != m) {
-      throw InputError("--rho-matrix " + path + ": row " + std::to_string(i) + " must have " +
-                       std::to_string(m) + " numbers, got " + j[i].dump().substr(0, 60));
-    }
-    for (std::size_t k = 0; k < m; ++k) {
-      if (!j[i][k].is_number()) {
-        throw InputError("--rho-matrix " + path + ": entry [" + std::to_string(i) + "][" + std::to_string(k) +
-                         "] must be a number, got " + j[i][k].dump());
-      }
-      r(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = j[i][k].get<double>();
-    }
-  }
-  return r;
+  return parseMatrixJson(text, "--rho-matrix " + path, m);
 }
 
 int boundsCommand(const BoundsOptions& o) {

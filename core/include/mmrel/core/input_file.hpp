@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include <Eigen/Core>
+
 namespace mmrel {
 
 inline constexpr std::size_t kMaxInputFileBytes = std::size_t{64} << 20;  ///< 64 MiB
@@ -20,5 +22,10 @@ std::string readInputFile(const std::string& path, std::size_t max_bytes = kMaxI
 /// 64 levels") for a duplicate object key or nesting deeper than kMaxJsonDepth. Malformed text is left
 /// to the parser, whose message says where it broke.
 void checkJsonStructure(std::string_view text, const std::string& source);
+
+/// An m x m matrix from JSON text, an array of m rows of m numbers (the `mmrel bounds --rho-matrix`
+/// file). Throws InputError naming `source` and the row or entry for malformed text, a wrong shape or
+/// an entry that is not a number. Whether it is a correlation matrix is validateCorrelationMatrix's.
+Eigen::MatrixXd parseMatrixJson(std::string_view text, const std::string& source, std::size_t m);
 
 }  // namespace mmrel

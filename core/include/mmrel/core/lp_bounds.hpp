@@ -28,6 +28,9 @@ struct LpBoundsResult {
   Interval bounds;
   int variables = 0, constraints = 0;
   bool used_triples = false;
+  /// Whether GLPK's rational simplex confirmed both optima; false where it did not finish in its
+  /// iteration limit (degenerate data) and the floating-point optimum (tolerance 1e-10) stands.
+  bool exact = true;
 };
 
 /// The structure's components are the m components of `p`. Throws InputError for m >

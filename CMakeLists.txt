@@ -14,6 +14,7 @@ option(MMREL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MMREL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MMREL_NATIVE "Compile for the build machine's instruction set (-march=native)" OFF)
 option(MMREL_BUILD_PYTHON "Build the Python module (import mmrel) when pybind11 and Python are found" ON)
+option(MMREL_BUILD_FUZZ "Build the libFuzzer harnesses (tests/fuzz; clang, the fuzz preset)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -55,7 +56,7 @@ if(MMREL_NATIVE)
   target_compile_options(mmrel_warnings INTERFACE -march=native)
 endif()
 
-if(MMREL_BUILD_TESTS)
+if(MMREL_BUILD_TESTS OR MMREL_BUILD_FUZZ)
   enable_testing()  # before python/, which registers its tests too
 endif()
 add_subdirectory(core)
@@ -77,6 +78,9 @@ endif()
 if(MMREL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(MMREL_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installed, exported package: research code calls find_package(mmrel) and links mmrel::core / mmrel::mc.

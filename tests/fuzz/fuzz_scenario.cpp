@@ -1,0 +1,58 @@
+// libFuzzer harness: a scenario file through parsing, validation, the geometry (calibration, IK of the
+// followers) and the analytic report. Accepted inputs must give finite probabilities in [0, 1].
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "contract.hpp"
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_reliability.hpp"
+
+namespace {
+
+// More arms make each run seconds long (pairs, triples, the LP): the limits of those are tested on
+// their own; here the parser and the pipeline's handling of odd values are the target.
+constexpr std::size_t kMaxArms = 5;
+constexpr std::size_t kMaxBytes = 16384;
+
+void checkAnalysis(const mmrel::SystemAnalysis& a, const char* system) {
+  using mmrel::fuzz::requireProbability;
+  for (const mmrel::ComponentReliability& c : a.components) {
+    requireProbability(std::string(system) + " " + c.name + " fosm.pf", c.reliability.fosm.pf);
+    requireProbability(std::string(system) + " " + c.name + " linear_exact.pf",
+                       c.reliability.linear_exact.pf);
+  }
+  for (const mmrel::PairFailure& p : a.pairs) requireProbability(std::string(system) + " pair pf", p.pf);
+  mmrel::fuzz::requireProbabilities(a.probabilities);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > kMaxBytes) return -1;  // not added to the corpus
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  mmrel::Scenario scenario;
+  try {
+    scenario = mmrel::parseScenario(text, "fuzz");
+  } catch (const mmrel::InputError&) {
+    return 0;  // refused with a message: the contract for bad input
+  }
+  if (scenario.arms.size() > kMaxArms) return -1;
+  try {
+    const mmrel::SystemGeometry geometry = mmrel::computeSystemGeometry(scenario);
+    const mmrel::SystemReliability r = mmrel::analyzeSystemReliability(scenario, geometry);
+    checkAnalysis(r.series_system, "series");
+    mmrel::fuzz::requireMethods("series", r.series_methods);
+    if (r.parallel_system) {
+      checkAnalysis(*r.parallel_system, "parallel");
+      mmrel::fuzz::requireMethods("parallel", r.parallel_methods);
+      mmrel::fuzz::requireSeriesAndParallel(r.series, *r.parallel);
+    }
+    if (r.general_system) mmrel::fuzz::requireMethods("system", r.general_system->methods);
+  } catch (const mmrel::InputError&) {
+  } catch (const mmrel::UnreachablePoseError&) {
+  }
+  return 0;
+}

@@ -7,7 +7,9 @@
 // sample, dimension), the outcome depends on the plan alone: not on the thread count, the
 // scheduling, or (later) which process ran which block.
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -57,6 +59,62 @@ struct BlockRun {
 /// is called in block order and returns true to stop at that block boundary; `after_wave(items)` is
 /// called from the calling thread after each wave with the items reduced so far; then `interrupted()`,
 /// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished).
+#ifdef MMREL_BLOCK_RUNNER_STD_THREADS
+/// The tsan preset's workers: std::threads over an atomic block index, one workspace each. Debian's
+/// libtbb is not instrumented, so ThreadSanitizer cannot see TBB's hand-overs and reports each as a
+/// race; with these it sees every synchronization of the runner and checks the estimators' own code.
+/// The same blocks, the same reduction order, the same numbers.
+template <class Result, class Workspace>
+class WaveWorkers {
+ public:
+  WaveWorkers(int workers, const std::function<Workspace()>& make_workspace) {
+    for (int t = 0; t < workers; ++t) workspaces_.push_back(make_workspace());
+  }
+  // evaluate_block(w, workspace) for w in [0, count).
+  template <class EvaluateBlock>
+  void run(std::uint64_t count, const EvaluateBlock& evaluate_block) {
+    std::atomic<std::uint64_t> claimed{0};
+    std::vector<std::exception_ptr> errors(workspaces_.size());
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < workspaces_.size(); ++t) {
+      threads.emplace_back([&, t] {
+        try {
+          for (std::uint64_t w; (w = claimed.fetch_add(1)) < count;) evaluate_block(w, workspaces_[t]);
+        } catch (...) {
+          errors[t] = std::current_exception();
+        }
+      });
+    }
+    for (std::thread& thread : threads) thread.join();
+    for (const std::exception_ptr& error : errors)
+      if (error) std::rethrow_exception(error);
+  }
+
+ private:
+  std::vector<Workspace> workspaces_;
+};
+#else
+/// The workers: a TBB arena of the plan's worker count, one workspace per TBB thread.
+template <class Result, class Workspace>
+class WaveWorkers {
+ public:
+  WaveWorkers(int workers, const std::function<Workspace()>& make_workspace)
+      : arena_(workers), workspaces_(make_workspace) {}
+  // evaluate_block(w, workspace) for w in [0, count).
+  template <class EvaluateBlock>
+  void run(std::uint64_t count, const EvaluateBlock& evaluate_block) {
+    arena_.execute([&] {
+      tbb::parallel_for(std::uint64_t{0}, count,
+                        [&](std::uint64_t w) { evaluate_block(w, workspaces_.local()); });
+    });
+  }
+
+ private:
+  tbb::task_arena arena_;
+  tbb::enumerable_thread_specific<Workspace> workspaces_;
+};
+#endif
+
 template <class Result, class Workspace>
 BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make_workspace,
                    const std::function<void(std::uint64_t, std::uint64_t, Workspace&, Result&)>& evaluate,
@@ -65,20 +123,17 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
                    const InterruptCheck& interrupted = {}) {
   if (plan.block_size == 0 || plan.blocks_per_wave == 0)
     throw std::invalid_argument("runBlocks: block_size and blocks_per_wave must be >= 1");
-  tbb::task_arena arena(plan.workers());
-  tbb::enumerable_thread_specific<Workspace> workspaces(make_workspace);
+  WaveWorkers<Result, Workspace> workers(plan.workers(), make_workspace);
   const std::uint64_t total = plan.blockCount();
   std::vector<Result> wave(
       static_cast<std::size_t>(std::min(plan.blocks_per_wave, std::max<std::uint64_t>(total, 1))));
   BlockRun run;
   for (std::uint64_t next = 0; next < total && !run.stopped;) {
     const std::uint64_t count = std::min<std::uint64_t>(wave.size(), total - next);
-    arena.execute([&] {
-      tbb::parallel_for(std::uint64_t{0}, count, [&](std::uint64_t w) {
-        const std::uint64_t first = (next + w) * plan.block_size;
-        evaluate(first, std::min(plan.block_size, plan.items - first), workspaces.local(),
-                 wave[static_cast<std::size_t>(w)]);
-      });
+    workers.run(count, [&](std::uint64_t w, Workspace& workspace) {
+      const std::uint64_t first = (next + w) * plan.block_size;
+      evaluate(first, std::min(plan.block_size, plan.items - first), workspace,
+               wave[static_cast<std::size_t>(w)]);
     });
     for (std::uint64_t w = 0; w < count && !run.stopped; ++w) {
       const std::uint64_t first = (next + w) * plan.block_size;

@@ -54,11 +54,6 @@ struct BlockRun {
   bool stopped = false;      ///< the stopping rule ended the run (possibly at the last block)
 };
 
-/// Runs the plan. `make_workspace()` makes one Workspace per worker (allocated once, reused);
-/// `evaluate(first, count, workspace, result)` overwrites `result` with the block's; `reduce(result)`
-/// is called in block order and returns true to stop at that block boundary; `after_wave(items)` is
-/// called from the calling thread after each wave with the items reduced so far; then `interrupted()`,
-/// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished).
 #ifdef MMREL_BLOCK_RUNNER_STD_THREADS
 /// The tsan preset's workers: std::threads over an atomic block index, one workspace each. Debian's
 /// libtbb is not instrumented, so ThreadSanitizer cannot see TBB's hand-overs and reports each as a
@@ -115,6 +110,11 @@ class WaveWorkers {
 };
 #endif
 
+/// Runs the plan. `make_workspace()` makes one Workspace per worker (allocated once, reused);
+/// `evaluate(first, count, workspace, result)` overwrites `result` with the block's; `reduce(result)`
+/// is called in block order and returns true to stop at that block boundary; `after_wave(items)` is
+/// called from the calling thread after each wave with the items reduced so far; then `interrupted()`,
+/// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished).
 template <class Result, class Workspace>
 BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make_workspace,
                    const std::function<void(std::uint64_t, std::uint64_t, Workspace&, Result&)>& evaluate,

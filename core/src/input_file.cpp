@@ -103,6 +103,10 @@ void checkJsonStructure(std::string_view text, const std::string& source) {
 
 Eigen::MatrixXd parseMatrixJson(std::string_view text, const std::string& source, std::size_t m) {
   using nlohmann::json;
+  // A value in an error message: its first 60 characters, invalid UTF-8 replaced.
+  auto shown = [](const json& value) {
+    return value.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 60);
+  };
   checkJsonStructure(text, source);
   json j;
   try {
@@ -111,21 +115,18 @@ Eigen::MatrixXd parseMatrixJson(std::string_view text, const std::string& source
     throw InputError(source + ": malformed JSON: " + e.what());
   }
   if (!j.is_array() || j.size() != m) {
-    throw InputError(source + ": expected an array of " + std::to_string(m) + " rows, got " +
-                     j.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 60));
+    throw InputError(source + ": expected an array of " + std::to_string(m) + " rows, got " + shown(j));
   }
   Eigen::MatrixXd r(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
   for (std::size_t i = 0; i < m; ++i) {
     if (!j[i].is_array() || j[i].size() != m) {
       throw InputError(source + ": row " + std::to_string(i) + " must have " + std::to_string(m) +
-                       " numbers, got " +
-                       j[i].dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 60));
+                       " numbers, got " + shown(j[i]));
     }
     for (std::size_t k = 0; k < m; ++k) {
       if (!j[i][k].is_number()) {
         throw InputError(source + ": entry [" + std::to_string(i) + "][" + std::to_string(k) +
-                         "] must be a number, got " +
-                         j[i][k].dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 60));
+                         "] must be a number, got " + shown(j[i][k]));
       }
       r(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = j[i][k].get<double>();
     }

@@ -12,11 +12,13 @@ foreach(source ${MMREL_TEST_SOURCES})
 endforeach()
 
 # Research code links an installed mmrel with find_package(mmrel): install into the build tree, build
-# examples/consumer against that prefix, and run it.
+# examples/consumer against that prefix, and run it. The consumer gets the libraries' instrumentation
+# (the sanitizer presets' flags, the coverage preset's per-build-type --coverage).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 add_test(NAME Package.ConsumerFindPackage
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DGENERATOR=${CMAKE_GENERATOR} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
-                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS} ${CMAKE_EXE_LINKER_FLAGS_${build_type_upper}}"
                  "-DPYTHON=$<$<BOOL:${MMREL_WITH_PYTHON}>:${Python3_EXECUTABLE}>" "-DPYTHON_DIR=${MMREL_PYTHON_INSTALL_DIR}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(Package.ConsumerFindPackage PROPERTIES TIMEOUT 600)

@@ -2,11 +2,16 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
 
 #include "mmrel/core/correlation.hpp"
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_reliability.hpp"
 
 namespace mmrel {
 namespace {
@@ -76,6 +81,31 @@ TEST(DerivedCorrelation, MatchesFixedSeedMonteCarlo) {
   const double se = (1 - r * r) / std::sqrt(n);  // large-sample standard error of a correlation
   EXPECT_NEAR(derived, r, 4 * se);
   EXPECT_GT(derived, 0.05);
+}
+
+TEST(DerivedCorrelation, ADerivedScenarioTakesEachPairsRhoFromItsTwoArms) {
+  // rho: "derived" replaces the paper's one assumed rho by each pair's first-order correlation of g,
+  // in the series system (desired configurations) and in the parallel one (the followers' IK ones).
+  nlohmann::json j = nlohmann::json::parse(defaultScenarioText());
+  j["correlation"] = {{"rho", "derived"}, {"input_coupling", 0.5}};
+  const Scenario scenario = parseScenario(j.dump());
+  const SystemReliability r = analyzeSystemReliability(scenario, computeSystemGeometry(scenario));
+  EXPECT_EQ(r.rho_source, "derived");
+  ASSERT_TRUE(r.parallel_system.has_value());
+  for (const SystemAnalysis* system : {&r.series_system, &*r.parallel_system}) {
+    const std::vector<ComponentReliability>& c = system->components;
+    ASSERT_FALSE(system->pairs.empty());
+    for (const PairFailure& pair : system->pairs) {
+      // The quasi-Monte Carlo rule's stated accuracy (1e-3): it is not exactly symmetric in its arguments.
+      const double rho =
+          derivedCorrelation(c[pair.first].reliability.error, c[pair.second].reliability.error, 0.5);
+      EXPECT_NEAR(system->rho(pair.first, pair.second), rho, 1e-3);
+      EXPECT_EQ(system->rho(pair.second, pair.first), system->rho(pair.first, pair.second));
+      EXPECT_EQ(pair.rho, system->rho(pair.first, pair.second));
+      EXPECT_GT(rho, 0.05);
+      EXPECT_LT(rho, 0.5);  // at most the coupling: the arms share only that part of their inputs
+    }
+  }
 }
 
 }  // namespace

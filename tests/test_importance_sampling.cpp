@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/normal.hpp"
 #include "mmrel/mc/importance_sampling.hpp"
 #include "mmrel/mc/rare_event.hpp"
@@ -71,6 +72,32 @@ TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
   EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error);
   EXPECT_LE(e.estimate.cov, 0.1);
   EXPECT_TRUE(std::isnan(e.estimate.ess));
+}
+
+TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
+  // Clearance-only one-joint arms with input coupling c: zeta_A = sqrt(c) Z + sqrt(1 - c) Z_A, so the
+  // limit state samples a shared input too, and corr(zeta_A, zeta_B) = c. At beta 4.0 and 4.2,
+  // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)] = 3.3e-7.
+  const double c = 0.6, ta = 4.0, tb = 4.2;
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / ta, sb = 2.0 * std::asin(10.0 / 600.0) / tb;
+  const VerificationSystem s = mmrel::test::twoOneJointArms(sa, sb, c);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  const double joint = 2.0 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
+  const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
+  for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    RareEventOptions o;
+    o.estimator = estimator;
+    o.target_cov = 0.05;
+    o.seed = 12;
+    for (const auto& [name, exact] :
+         {std::pair{std::string("parallel"), joint}, std::pair{std::string("A"), pa},
+          std::pair{std::string("series"), pa + pb - joint}}) {
+      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
+      EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error) << toString(estimator) << " " << name;
+      EXPECT_LE(e.estimate.cov, o.target_cov) << toString(estimator) << " " << name;
+    }
+  }
 }
 
 TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance) {

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "mmrel/core/arm_reliability.hpp"
@@ -14,6 +16,7 @@
 #include "one_joint_arm.hpp"
 #include "paper_fixture.hpp"
 #include "scalar_reference.hpp"
+#include "test_support.hpp"
 
 namespace mmrel::mc {
 namespace {
@@ -271,6 +274,36 @@ TEST(Sampler, BadOptionsAreClearErrors) {
   o.target_quantity = "nope";
   o.target_rel_halfwidth = 0.1;
   EXPECT_THROW(runSampler(s, o), InputError);
+}
+
+TEST(Sampler, AHandBuiltSystemThatBreaksAConstraintIsRefusedByName) {
+  // Research code may build a VerificationSystem without a scenario; validate() (run by every
+  // estimator) names what is wrong before anything is sampled.
+  struct Case {
+    std::function<void(VerificationSystem&)> breakIt;
+    std::vector<std::string> message;
+  };
+  const std::vector<Case> cases = {
+      {[](VerificationSystem& s) { s.delta = test::kNan; }, {"delta", "nan"}},
+      {[](VerificationSystem& s) { s.input_coupling = 1.0; }, {"correlation.input_coupling", "[0, 1)", "1"}},
+      {[](VerificationSystem& s) { s.systems.clear(); }, {"no component to sample"}},
+      {[](VerificationSystem& s) { s.arms[1].random.sigma_d[0] = -1.0; }, {"sigma.d[0]", "-1"}},
+      {[](VerificationSystem& s) { s.arms[0].random.sigma_a.resize(2); },
+       {"sigma.a", "expected 1 values, got 2"}},
+      {[](VerificationSystem& s) { s.arms[0].random.sigma_clearance[0] = 2.0; },
+       {"arm \"A\" clearance_sigma[0]", "<= 90 deg"}},
+      {[](VerificationSystem& s) { s.components[1].arm = 7; }, {"component \"B\"", "bad arm"}},
+      {[](VerificationSystem& s) { s.components[2].q.resize(3); }, {"component \"A'\"", "wrong length"}},
+      {[](VerificationSystem& s) { s.components[3].q[0] = test::kInf; }, {"component \"B'\"", "not finite"}},
+      {[](VerificationSystem& s) { s.systems[1].components[1] = 9; }, {"system \"parallel\"", "index 9"}},
+      {[](VerificationSystem& s) { s.systems[0].components.push_back(2); }, {"system \"series\"", "got 3"}},
+  };
+  for (const Case& c : cases) {
+    VerificationSystem s = twoIndependentOneJointArms();
+    c.breakIt(s);
+    test::expectInputError([&] { s.validate(); }, c.message);
+    EXPECT_THROW(runSampler(s, SamplerOptions{}), InputError) << c.message.front();
+  }
 }
 
 }  // namespace

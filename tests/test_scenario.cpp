@@ -2,11 +2,15 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "test_support.hpp"
 
 namespace mmrel {
 namespace {
@@ -159,6 +163,47 @@ TEST(Scenario, CalibrationEntryNeedsPointsOrPose) {
   j = paperJson();
   j["calibration"][0]["points_in_second"].erase(1);
   expectRejected(j, "/calibration/0/points_in_second", "as many points");
+}
+
+TEST(Scenario, EveryCalibrationMethodRecoversTheTransformFromExactPoints) {
+  // T_R1^R2: a rotation of 30 deg about z and a shift; the points in R1 are T times the points in R2.
+  const Transform t =
+      Eigen::Translation3d(100.0, 200.0, 5.0) * Eigen::AngleAxisd(0.5236, Eigen::Vector3d::UnitZ());
+  const std::vector<Eigen::Vector3d> in_second = {
+      {400.0, 0.0, 600.0}, {0.0, 450.0, 580.0}, {-300.0, -50.0, 700.0}};
+  json first = json::array(), second = json::array();
+  for (const Eigen::Vector3d& p : in_second) {
+    const Eigen::Vector3d q = t * p;
+    first.push_back({q.x(), q.y(), q.z()});
+    second.push_back({p.x(), p.y(), p.z()});
+  }
+  for (const char* method : {"two-point", "least-squares", "umeyama"}) {
+    json j = paperJson();
+    const bool two = std::string(method) == "two-point";
+    j["calibration"][0]["points_in_first"] = two ? json{first[0], first[1]} : first;
+    j["calibration"][0]["points_in_second"] = two ? json{second[0], second[1]} : second;
+    j["calibration"][0]["method"] = method;
+    const CalibrationOutcome c = computeSystemGeometry(parseScenario(j.dump())).calibrations.at(0);
+    EXPECT_EQ(c.method, method);
+    EXPECT_EQ(c.two_point.has_value(), two) << method;
+    EXPECT_LT(c.residual_rms_mm, 1e-9) << method;
+    EXPECT_LT((c.transform.matrix() - t.matrix()).cwiseAbs().maxCoeff(), 1e-9) << method;
+  }
+}
+
+TEST(Scenario, CalibrationsThatCannotBeUsedNameTheEntry) {
+  json j = paperJson();
+  j["calibration"][0]["points_in_first"][1] = j["calibration"][0]["points_in_first"][0];
+  test::expectInputError([&] { computeSystemGeometry(parseScenario(j.dump())); },
+                         {"/calibration/0: ", "point"});
+  j = paperJson();
+  j["calibration"].push_back({{"frames", {"R2", "R3"}}, {"pose", {0, 0, 0, 0, 0, 0}}});
+  test::expectInputError([&] { computeSystemGeometry(parseScenario(j.dump())); },
+                         {"/calibration/2/frames", "\"R2\" and \"R3\" are already connected"});
+  j = paperJson();
+  j["calibration"].erase(1);
+  test::expectInputError([&] { computeSystemGeometry(parseScenario(j.dump())); },
+                         {"no chain of calibrations connects the leader \"R1\" to the follower \"R3\""});
 }
 
 TEST(Scenario, MalformedJson) {

@@ -34,11 +34,4 @@ Eigen::VectorXd RandomModel::stackedSigma() const {
   return s;
 }
 
-Eigen::Matrix3d RandomModel::positionCovariance(
-    const Eigen::Matrix<double, 3, Eigen::Dynamic>& jacobian) const {
-  const Eigen::VectorXd sigma = stackedSigma();
-  const Eigen::Matrix<double, 3, Eigen::Dynamic> scaled = jacobian * sigma.asDiagonal();
-  return scaled * scaled.transpose();
-}
-
 }  // namespace mmrel

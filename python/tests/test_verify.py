@@ -61,15 +61,30 @@ def test_an_exception_in_progress_propagates():
         mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 23, progress=fail)
 
 
-def test_keyboard_interrupt_stops_a_long_run_within_a_second():
-    timer = threading.Timer(0.5, _thread.interrupt_main)
-    started = time.monotonic()
-    timer.start()
+def test_keyboard_interrupt_stops_a_long_run_within_the_current_wave():
+    # Counted in waves (progress calls), not seconds: a wave is a fixed number of samples, so its
+    # duration is the build's speed (about 0.2 s in release, seconds in the coverage build).
+    fired = []
+    waves = []
+
+    def interrupt():
+        fired.append(len(waves))
+        _thread.interrupt_main()
+
+    timer = threading.Timer(0.2, interrupt)
+
+    def record_wave(done, planned, seconds):
+        waves.append(done)
+        if len(waves) == 1:
+            timer.start()  # once sampling runs, so a slow analytic phase does not matter
+
     with pytest.raises(KeyboardInterrupt):
-        mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 40)  # hours if ignored
-    elapsed = time.monotonic() - started
+        mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=1 << 40,  # hours if ignored
+                     progress=record_wave)
     timer.join()
-    assert elapsed < 1.5 + 5.0, elapsed  # 0.5 s to the interrupt, then the current wave (~0.2 s)
+    assert len(fired) == 1
+    assert len(waves) - fired[0] <= 1, (fired, waves)  # at most the wave in flight finished
+    assert waves[-1] < 1 << 40
     assert threading.active_count() == 1  # no thread left running
 
 

@@ -18,8 +18,6 @@ struct RandomModel {
   void validate(int dof) const;
   /// The 3n standard deviations in Jacobian column order.
   Eigen::VectorXd stackedSigma() const;
-  /// Covariance of the first-order position error e = J (X - mu): C = J diag(sigma^2) J^T.
-  Eigen::Matrix3d positionCovariance(const Eigen::Matrix<double, 3, Eigen::Dynamic>& jacobian) const;
 };
 
 }  // namespace mmrel

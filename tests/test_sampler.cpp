@@ -226,6 +226,93 @@ TEST(Sampler, TargetRelativeHalfWidthStopsAtABlockBoundary) {
   EXPECT_EQ(r.target_quantity, "A");
 }
 
+TEST(Sampler, AResumedRunEqualsTheUninterruptedOneBitForBit) {
+  const Scenario& scenario = test::paperScenario();
+  const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  SamplerOptions o;
+  o.block_size = 1 << 12;
+  o.samples = 200 * o.block_size + 100;  // 201 blocks: waves end at blocks 64, 128, 192 and 201
+  o.seed = 31;
+  o.threads = 2;
+  std::vector<SamplerCheckpoint> checkpoints;
+  o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
+  const SamplerSummary full = runSampler(s, o);
+  ASSERT_EQ(checkpoints.size(), 4u);
+  EXPECT_EQ(checkpoints[0].next_block, 64u);
+  EXPECT_EQ(checkpoints[3].next_block, 201u);
+  EXPECT_TRUE(sameTally(checkpoints[3].tally, full.tally));
+  for (std::size_t k = 0; k < checkpoints.size(); ++k) {
+    SamplerOptions resumed = o;
+    resumed.threads = 1;  // another thread count: the same numbers
+    resumed.resume_from = checkpoints[k];
+    std::vector<std::uint64_t> later;
+    resumed.checkpoint = [&](const SamplerCheckpoint& c) { later.push_back(c.next_block); };
+    const SamplerSummary r = runSampler(s, resumed);
+    EXPECT_TRUE(sameTally(r.tally, full.tally)) << "from block " << checkpoints[k].next_block;
+    EXPECT_EQ(r.blocks, full.blocks);
+    EXPECT_EQ(r.stop_reason, StopReason::kSamples);
+    EXPECT_EQ(r.systems[0].estimate.interval.upper, full.systems[0].estimate.interval.upper);
+    EXPECT_EQ(later.size(), checkpoints.size() - 1 - k);  // the waves after it, and no others
+  }
+  // An interrupted run leaves its last checkpoint, and that resumes to the same run.
+  SamplerOptions interrupted = o;
+  std::vector<SamplerCheckpoint> left;
+  interrupted.checkpoint = [&](const SamplerCheckpoint& c) { left.push_back(c); };
+  interrupted.interrupted = [&] { return left.size() == 2; };
+  EXPECT_THROW(runSampler(s, interrupted), Interrupted);
+  ASSERT_EQ(left.size(), 2u);
+  SamplerOptions resumed = o;
+  resumed.checkpoint = nullptr;
+  resumed.resume_from = left.back();
+  EXPECT_TRUE(sameTally(runSampler(s, resumed).tally, full.tally));
+}
+
+TEST(Sampler, AResumedTargetRunStopsAtTheSameBlock) {
+  const VerificationSystem s = twoIndependentOneJointArms();
+  SamplerOptions o;
+  o.samples = 100'000'000;
+  o.block_size = 1 << 12;
+  o.target_rel_halfwidth = 0.002;  // P_A = 0.32: about 2e6 samples, 8 waves
+  o.target_quantity = "A";
+  std::vector<SamplerCheckpoint> checkpoints;
+  o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
+  const SamplerSummary full = runSampler(s, o);
+  ASSERT_EQ(full.stop_reason, StopReason::kTarget);
+  ASSERT_GE(checkpoints.size(), 2u);
+  for (const SamplerCheckpoint& c : {checkpoints.front(), checkpoints.back()}) {
+    SamplerOptions resumed = o;
+    resumed.checkpoint = nullptr;
+    resumed.resume_from = c;
+    const SamplerSummary r = runSampler(s, resumed);
+    EXPECT_TRUE(sameTally(r.tally, full.tally)) << "from block " << c.next_block;
+    EXPECT_EQ(r.stop_reason, StopReason::kTarget);
+    EXPECT_EQ(r.blocks, full.blocks);
+  }
+}
+
+TEST(Sampler, ACheckpointOfAnotherRunIsRefusedNamingWhatDiffers) {
+  const VerificationSystem s = twoIndependentOneJointArms();
+  SamplerOptions o;
+  o.block_size = 1 << 12;
+  o.samples = 130 * o.block_size;
+  std::vector<SamplerCheckpoint> checkpoints;
+  o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
+  runSampler(s, o);
+  o.checkpoint = nullptr;
+  o.resume_from = checkpoints.front();
+  const Scenario& scenario = test::paperScenario();
+  const VerificationSystem paper = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  test::expectInputError([&] { runSampler(paper, o); }, {"resume_from", "4 components", "this system has 5"});
+  SamplerOptions other = o;
+  other.block_size = 1 << 13;
+  test::expectInputError([&] { runSampler(s, other); },
+                         {"resume_from", "block_size", "262144 samples in 64 blocks"});
+  other = o;
+  other.samples = 10 * o.block_size;
+  test::expectInputError([&] { runSampler(s, other); },
+                         {"resume_from", "next_block 64", "beyond this run's 10 blocks"});
+}
+
 TEST(Sampler, ClopperPearsonCoversInAtLeast93PercentOfRuns) {
   const VerificationSystem s = twoIndependentOneJointArms();
   const double pa = oneJointPf(500, 0.02, 10);

@@ -109,6 +109,38 @@ void addEstimates(const VerificationSystem& system, double confidence, SamplerSu
   }
 }
 
+std::uint64_t ceilDiv(std::uint64_t a, std::uint64_t b) {
+  return a / b + (a % b != 0 ? 1 : 0);
+}
+
+// A checkpoint continues this run only if it has this system's tally shape and holds exactly the
+// samples of its blocks under this plan (another block size or sample count shows there).
+void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockPlan& plan) {
+  const Tally& t = c.tally;
+  if (t.component_failures.size() != shape.component_failures.size() ||
+      t.pair_failures.size() != shape.pair_failures.size() ||
+      t.system_failures.size() != shape.system_failures.size() || t.sum_g.size() != shape.sum_g.size() ||
+      t.sum_g2.size() != shape.sum_g2.size() || t.sum_gg.size() != shape.sum_gg.size()) {
+    throw InputError(
+        "resume_from: the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
+        " components, " + std::to_string(t.pair_failures.size()) + " pairs and " +
+        std::to_string(t.system_failures.size()) + " systems; this system has " +
+        std::to_string(shape.component_failures.size()) + ", " + std::to_string(shape.pair_failures.size()) +
+        " and " + std::to_string(shape.system_failures.size()));
+  }
+  if (c.next_block > plan.blockCount()) {
+    throw InputError("resume_from: next_block " + std::to_string(c.next_block) + " is beyond this run's " +
+                     std::to_string(plan.blockCount()) + " blocks (samples " + std::to_string(plan.items) +
+                     ")");
+  }
+  const std::uint64_t expected = std::min(plan.items, c.next_block * plan.block_size);
+  if (t.samples != expected) {
+    throw InputError("resume_from: the checkpoint holds " + std::to_string(t.samples) + " samples in " +
+                     std::to_string(c.next_block) + " blocks; blocks of " + std::to_string(plan.block_size) +
+                     " (block_size) give " + std::to_string(expected));
+  }
+}
+
 }  // namespace
 
 const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
@@ -129,38 +161,54 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.options = options;
   summary.options.progress = nullptr;  // the summary keeps no caller callback
   summary.options.interrupted = nullptr;
+  summary.options.checkpoint = nullptr;
   summary.threads_given = options.threads;
   summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
   summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
-  const BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
+  BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
+  if (options.resume_from) {
+    checkResumable(*options.resume_from, summary.tally, plan);
+    summary.tally = options.resume_from->tally;
+    plan.first_block = options.resume_from->next_block;
+  }
+  // The target, checked at each block boundary.
+  auto target_met = [&](const Tally& t) {
+    const std::uint64_t k = target.failures(t);
+    if (!(options.target_rel_halfwidth > 0.0) || k == 0) return false;
+    const Interval ci = clopperPearson(k, t.samples, options.confidence);
+    const double p = static_cast<double>(k) / static_cast<double>(t.samples);
+    return 0.5 * ci.length() / p <= options.target_rel_halfwidth;
+  };
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const BlockRun run = runBlocks<Tally, KernelWorkspace>(
-      plan, [&] { return KernelWorkspace(kernel); },
-      [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) {
-        kernel.evaluate(first, count, workspace, tally);
-      },
-      [&](const Tally& block) {  // the target, checked at each block boundary
-        summary.tally.add(block);
-        const std::uint64_t k = target.failures(summary.tally);
-        if (!(options.target_rel_halfwidth > 0.0) || k == 0) return false;
-        const Interval ci = clopperPearson(k, summary.tally.samples, options.confidence);
-        const double p = static_cast<double>(k) / static_cast<double>(summary.tally.samples);
-        return 0.5 * ci.length() / p <= options.target_rel_halfwidth;
-      },
-      [&](std::uint64_t done) {
-        if (options.progress) options.progress({done, options.samples, seconds()});
-      },
-      options.interrupted);
+  // A checkpoint written after the target was met (the run's last) resumes to the same finished run.
+  BlockRun run{plan.first_block, summary.tally.samples, options.resume_from && target_met(summary.tally)};
+  if (!run.stopped) {
+    run = runBlocks<Tally, KernelWorkspace>(
+        plan, [&] { return KernelWorkspace(kernel); },
+        [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) {
+          kernel.evaluate(first, count, workspace, tally);
+        },
+        [&](const Tally& block) {
+          summary.tally.add(block);
+          return target_met(summary.tally);
+        },
+        [&](std::uint64_t done) {
+          if (options.progress) options.progress({done, options.samples, seconds()});
+          if (options.checkpoint) options.checkpoint({ceilDiv(done, plan.block_size), summary.tally});
+        },
+        options.interrupted);
+  }
   summary.seconds = seconds();
   summary.samples = summary.tally.samples;
   summary.blocks = run.blocks;
   summary.threads_used = plan.workers();
   summary.stop_reason = run.stopped ? StopReason::kTarget : StopReason::kSamples;
-  summary.samples_per_second =
-      summary.seconds > 0 ? static_cast<double>(summary.samples) / summary.seconds : 0.0;
+  const std::uint64_t sampled_here =  // a resumed run's rate counts its own samples
+      summary.samples - (options.resume_from ? options.resume_from->tally.samples : 0);
+  summary.samples_per_second = summary.seconds > 0 ? static_cast<double>(sampled_here) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
   addEstimates(system, options.confidence, summary);
   return summary;

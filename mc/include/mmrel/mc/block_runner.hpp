@@ -30,6 +30,9 @@ struct BlockPlan {
   std::uint64_t block_size = 1;        ///< part of the reproducibility contract
   std::uint64_t blocks_per_wave = 64;  ///< part of the deterministic reduction order
   int threads = 0;                     ///< 0: all cores
+  /// A resumed run's first block: the blocks before it were reduced by an earlier run (their
+  /// result is the caller's); the blocks from it on are the ones an uninterrupted run would reduce.
+  std::uint64_t first_block = 0;
 
   std::uint64_t blockCount() const {
     return block_size == 0 ? 0 : items / block_size + (items % block_size != 0 ? 1 : 0);
@@ -49,7 +52,7 @@ struct BlockPlan {
 };
 
 struct BlockRun {
-  std::uint64_t blocks = 0;  ///< blocks reduced
+  std::uint64_t blocks = 0;  ///< blocks reduced, from block 0 (a resumed run's earlier ones included)
   std::uint64_t items = 0;   ///< items in those blocks
   bool stopped = false;      ///< the stopping rule ended the run (possibly at the last block)
 };
@@ -127,8 +130,14 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
   const std::uint64_t total = plan.blockCount();
   std::vector<Result> wave(
       static_cast<std::size_t>(std::min(plan.blocks_per_wave, std::max<std::uint64_t>(total, 1))));
+  if (plan.first_block > total) {
+    throw std::invalid_argument("runBlocks: first_block " + std::to_string(plan.first_block) +
+                                " beyond the plan's " + std::to_string(total) + " blocks");
+  }
   BlockRun run;
-  for (std::uint64_t next = 0; next < total && !run.stopped;) {
+  run.blocks = plan.first_block;
+  run.items = std::min(plan.items, plan.first_block * plan.block_size);
+  for (std::uint64_t next = plan.first_block; next < total && !run.stopped;) {
     const std::uint64_t count = std::min<std::uint64_t>(wave.size(), total - next);
     workers.run(count, [&](std::uint64_t w, Workspace& workspace) {
       const std::uint64_t first = (next + w) * plan.block_size;

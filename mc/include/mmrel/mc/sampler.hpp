@@ -9,6 +9,7 @@
 // block boundaries only.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -25,6 +26,14 @@ struct SamplerProgress {
   std::uint64_t samples_planned = 0;
   double seconds = 0.0;
   const char* unit = "samples";  ///< what done and planned count: "samples", or "figures" (is / subset)
+};
+
+/// A crude run's reduced state at a wave's end: the blocks [0, next_block) reduced into `tally` in
+/// block order (with the stopping rule false at every boundary so far). Resuming from it
+/// (SamplerOptions::resume_from) gives the uninterrupted run's numbers bit for bit.
+struct SamplerCheckpoint {
+  std::uint64_t next_block = 0;
+  Tally tally;
 };
 
 struct SamplerOptions {
@@ -44,6 +53,12 @@ struct SamplerOptions {
   std::function<void(const SamplerProgress&)> progress;
   /// Polled after every wave; true ends the run with Interrupted (block_runner.hpp).
   InterruptCheck interrupted;
+  /// Called after every wave from the calling thread, before `interrupted`, with the state so far:
+  /// what a checkpoint stores.
+  std::function<void(const SamplerCheckpoint&)> checkpoint;
+  /// Continue the run a checkpoint came from (the same system, seed, samples, block size and target;
+  /// the thread count may differ). Empty: from the first block.
+  std::optional<SamplerCheckpoint> resume_from;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   std::string validationError() const;

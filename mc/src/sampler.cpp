@@ -208,7 +208,8 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.stop_reason = run.stopped ? StopReason::kTarget : StopReason::kSamples;
   const std::uint64_t sampled_here =  // a resumed run's rate counts its own samples
       summary.samples - (options.resume_from ? options.resume_from->tally.samples : 0);
-  summary.samples_per_second = summary.seconds > 0 ? static_cast<double>(sampled_here) / summary.seconds : 0.0;
+  summary.samples_per_second =
+      summary.seconds > 0 ? static_cast<double>(sampled_here) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
   addEstimates(system, options.confidence, summary);
   return summary;

@@ -308,6 +308,12 @@ TEST(Sampler, ACheckpointOfAnotherRunIsRefusedNamingWhatDiffers) {
   test::expectInputError([&] { runSampler(s, other); },
                          {"resume_from", "block_size", "262144 samples in 64 blocks"});
   other = o;
+  other.resume_from->tally.component_failures[1] = other.resume_from->tally.samples + 1;
+  test::expectInputError([&] { runSampler(s, other); }, {"resume_from", "failures in 262144 samples"});
+  other = o;
+  other.resume_from->tally.sum_g2[0] = test::kInf;
+  test::expectInputError([&] { runSampler(s, other); }, {"resume_from", "sums of g", "inf"});
+  other = o;
   other.samples = 10 * o.block_size;
   test::expectInputError([&] { runSampler(s, other); },
                          {"resume_from", "next_block 64", "beyond this run's 10 blocks"});

@@ -1,7 +1,9 @@
 #include "commands.hpp"
 
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <iostream>
@@ -20,6 +22,7 @@
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
+#include "mmrel/mc/checkpoint.hpp"
 #include "mmrel/mc/report_json.hpp"
 #include "mmrel/mc/verify.hpp"
 #include "output.hpp"
@@ -41,6 +44,9 @@ struct RunOptions {
   std::uint64_t samples = mc::kDefaultCrudeSamples;
   std::string estimator = "auto";  // crude | is | subset | auto
   bool quiet = false;
+  std::string checkpoint_path;  // --checkpoint; empty: none
+  double checkpoint_every = 60.0;
+  std::string resume_path;  // --resume; empty: from the start
 };
 
 Scenario load(const CommonOptions& o) {
@@ -135,15 +141,87 @@ mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const mc::V
   }
 }
 
+// SIGINT or SIGTERM while a checkpointed run samples: stop at the next block boundary.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void onStopSignal(int signal_number) {
+  stop_signal = signal_number;
+}
+
+// --checkpoint and --resume: the file of a crude run's state, written every --checkpoint-every seconds
+// after a wave, when a signal stops the run, and at its end; --resume continues the run it names.
+class Checkpointing {
+ public:
+  Checkpointing(RunOptions& run, const mc::RunIdentity& identity)
+      : path_(run.checkpoint_path), identity_(identity) {
+    if (!run.resume_path.empty()) {
+      const mc::CheckpointFile file = mc::readCheckpointFile(run.resume_path);
+      const std::string difference = file.run.differenceFrom(identity);
+      if (!difference.empty())
+        throw InputError("--resume " + run.resume_path + ": the checkpoint of another run; " + difference);
+      run.verify.resume_from = file.state;
+    }
+    if (path_.empty()) return;
+    const double every = run.checkpoint_every;
+    run.verify.checkpoint = [this, every](const mc::SamplerCheckpoint& state) {
+      last_ = state;
+      if (std::chrono::duration<double>(Clock::now() - written_at_).count() >= every) save();
+    };
+    run.verify.interrupted = [this] {
+      if (stop_signal == 0) return false;
+      save();
+      return true;
+    };
+    std::signal(SIGINT, onStopSignal);
+    std::signal(SIGTERM, onStopSignal);
+  }
+  void save() {
+    if (path_.empty() || !last_) return;
+    mc::writeCheckpointFile(path_, {identity_, *last_});
+    written_at_ = Clock::now();
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string path_;
+  mc::RunIdentity identity_;
+  std::optional<mc::SamplerCheckpoint> last_;
+  Clock::time_point written_at_ = Clock::now();
+};
+
+std::string scenarioText(const CommonOptions& o) {
+  return o.scenario_path.empty() ? std::string(defaultScenarioText()) : readInputFile(o.scenario_path);
+}
+
+// A signal stopped the checkpointed run: say where its samples are; the status is 128 + the signal.
+int interruptedStatus(const Checkpointing& checkpointing, const Interrupted& e) {
+  std::cerr << "\nmmrel: " << e.what() << " (" << (stop_signal == SIGTERM ? "SIGTERM" : "SIGINT")
+            << "); the checkpoint " << checkpointing.path() << " holds them: continue with --resume "
+            << checkpointing.path() << "\n";
+  return 128 + stop_signal;
+}
+
 int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
   run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the name
   const std::string invalid = run.verify.validationError();
   if (!invalid.empty()) throw optionError(invalid);
   const Scenario scenario = load(o);
+  std::optional<Checkpointing> checkpointing;
+  if (!run.checkpoint_path.empty() || !run.resume_path.empty())
+    checkpointing.emplace(run, mc::runIdentityOf(scenarioText(o), mc::crudeSamplerOptions(run.verify)));
   ProgressBar bar(!run.quiet && !run.verify.analytic_only);
   if (bar.enabled()) run.verify.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
-  const mc::VerificationReport report = verifyWithFlagNames(scenario, run.verify);
+  std::optional<mc::VerificationReport> verified;
+  try {
+    verified = verifyWithFlagNames(scenario, run.verify);
+  } catch (const Interrupted& e) {
+    bar.finish();
+    if (!checkpointing || checkpointing->path().empty()) throw;
+    return interruptedStatus(*checkpointing, e);
+  }
+  if (checkpointing) checkpointing->save();
+  const mc::VerificationReport& report = *verified;
   bar.finish();
   std::ostream& out = *textStream(o);
   out << "mmrel " << mc::mmrelVersion() << "  scenario \"" << scenario.name << "\" (" << scenario.source
@@ -292,6 +370,21 @@ void registerRun(CLI::App& app) {
       "headline where it is reliable");
   run->add_flag("--analytic-only", run_options.verify.analytic_only, "Skip the Monte Carlo verification");
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
+  run->add_option("--checkpoint", run_options.checkpoint_path,
+                  "crude: keep the run's state in FILE (written atomically after a wave every "
+                  "--checkpoint-every seconds, on SIGINT / SIGTERM, which stop the run at a block boundary "
+                  "with status 130 / 143, and at the end)")
+      ->type_name("FILE");
+  run->add_option("--checkpoint-every", run_options.checkpoint_every,
+                  "Seconds between checkpoint writes (0: after every wave)")
+      ->type_name("SECONDS")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--resume", run_options.resume_path,
+                  "crude: continue the run whose checkpoint is FILE (the same scenario, seed, samples and "
+                  "target; any thread count); the report equals the uninterrupted run's")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
   runners()["run"] = [run] {
     if (run->get_option("--samples")->count() > 0) run_options.verify.samples = run_options.samples;
     return runCommand(run_options);

@@ -133,6 +133,21 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
                      std::to_string(plan.blockCount()) + " blocks (samples " + std::to_string(plan.items) +
                      ")");
   }
+  for (const std::vector<std::uint64_t>* counts :
+       {&t.component_failures, &t.pair_failures, &t.system_failures}) {
+    for (std::uint64_t k : *counts) {
+      if (k > t.samples) {
+        throw InputError("resume_from: the checkpoint counts " + std::to_string(k) + " failures in " +
+                         std::to_string(t.samples) + " samples");
+      }
+    }
+  }
+  for (const std::vector<double>* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) {
+    for (double v : *sums) {
+      if (!std::isfinite(v))
+        throw InputError("resume_from: the checkpoint's sums of g hold " + formatValue(v));
+    }
+  }
   const std::uint64_t expected = std::min(plan.items, c.next_block * plan.block_size);
   if (t.samples != expected) {
     throw InputError("resume_from: the checkpoint holds " + std::to_string(t.samples) + " samples in " +

@@ -92,15 +92,11 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
 
 // The batched crude kernel's estimates of every figure.
 void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
-  SamplerOptions o;
-  o.samples = report.options.samples.value_or(kDefaultCrudeSamples);
-  o.seed = report.options.seed;
-  o.threads = report.options.threads;
-  o.confidence = report.options.confidence;
-  o.target_rel_halfwidth = report.options.target_rel_halfwidth;
-  o.target_quantity = report.options.target;
+  SamplerOptions o = crudeSamplerOptions(report.options);
   o.progress = callbacks.progress;
   o.interrupted = callbacks.interrupted;
+  o.checkpoint = callbacks.checkpoint;
+  o.resume_from = callbacks.resume_from;
   report.crude = runSampler(report.system, o);
   const SamplerSummary& s = *report.crude;
   std::size_t pair = 0;
@@ -221,6 +217,17 @@ Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf) {
                                                            : Estimator::kImportanceSampling;
 }
 
+SamplerOptions crudeSamplerOptions(const VerifyOptions& options) {
+  SamplerOptions o;
+  o.samples = options.samples.value_or(kDefaultCrudeSamples);
+  o.seed = options.seed;
+  o.threads = options.threads;
+  o.confidence = options.confidence;
+  o.target_rel_halfwidth = options.target_rel_halfwidth;
+  o.target_quantity = options.target;
+  return o;
+}
+
 VerificationReport verify(const Scenario& scenario, const VerifyOptions& options) {
   const std::string invalid = options.validationError();
   if (!invalid.empty()) throw InputError(invalid);
@@ -229,6 +236,7 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   // The caller's callbacks may not outlive the call: the report keeps none.
   report.options.progress = nullptr;
   report.options.interrupted = nullptr;
+  report.options.checkpoint = nullptr;
   report.scenario = scenario;
   report.geometry = computeSystemGeometry(scenario);
   report.analytic = analyzeSystemReliability(scenario, report.geometry);
@@ -243,6 +251,12 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   if (report.estimator == Estimator::kCrude && !options.control_variate) {
     verifyCrude(report, options);
     return report;
+  }
+  if (options.resume_from || options.checkpoint) {
+    throw InputError(
+        std::string("checkpoints continue crude sampling (the batched kernel); this run's estimator is ") +
+        (report.estimator == Estimator::kCrude ? "crude with the control variate"
+                                               : toString(report.estimator)));
   }
   const std::string samples_error =
       rareEventSamplesError(options, report.estimator);  // also where auto chose is

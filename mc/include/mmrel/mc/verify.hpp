@@ -57,6 +57,11 @@ struct VerifyOptions {
   /// Every estimator: polled from the calling thread after every wave of blocks; true ends the run at
   /// that block boundary and verify() throws mmrel::Interrupted, with no worker left running.
   InterruptCheck interrupted;
+  /// crude: called after every wave, before `interrupted`, with the run's state (SamplerOptions::checkpoint).
+  std::function<void(const SamplerCheckpoint&)> checkpoint;
+  /// crude: continue the run this state came from (SamplerOptions::resume_from); another estimator
+  /// with it is an InputError.
+  std::optional<SamplerCheckpoint> resume_from;
 
   /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
   std::string validationError() const;
@@ -122,5 +127,9 @@ Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf);
 /// Throws InputError for invalid options (naming the option) or an invalid scenario, and
 /// UnreachablePoseError when a follower's target cannot be reached.
 VerificationReport verify(const Scenario& scenario, const VerifyOptions& options = {});
+
+/// The sampler options a crude verify() runs with (no callbacks): what a checkpoint's run identity is
+/// computed from (checkpoint.hpp).
+SamplerOptions crudeSamplerOptions(const VerifyOptions& options);
 
 }  // namespace mmrel::mc

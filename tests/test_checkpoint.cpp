@@ -71,6 +71,9 @@ TEST(Checkpoint, TheFileRoundTripsToTheLastBit) {
               std::bit_cast<std::uint64_t>(c.state.tally.sum_g2[i]));
   }
   EXPECT_TRUE(std::signbit(back.state.tally.sum_gg[0]));
+  // A place that cannot take the file is an error naming it and the reason, not a lost checkpoint.
+  test::expectInputError([&] { writeCheckpointFile(::testing::TempDir() + "no-such-dir/x.ckpt", c); },
+                         {"no-such-dir/x.ckpt", "cannot create", "No such file or directory"});
 }
 
 TEST(Checkpoint, ATruncatedOrAlteredFileIsRefused) {

@@ -341,7 +341,9 @@ TEST(Cli, LenientNumbersAreErrors) {
         Case{"bounds --beta 1,2 --rho 0.5x", "--rho: expected a finite number, got \"0.5x\""},
         Case{"run --analytic-only --seed -1", "--seed: expected an integer in [0, 18446744073709551615]"},
         Case{"run --analytic-only --seed 18446744073709551616", "got \"18446744073709551616\""},
-        Case{"run --samples -1", "--samples: expected an integer"}}) {
+        Case{"run --samples -1", "--samples: expected an integer"},
+        Case{"run --analytic-only --checkpoint c --checkpoint-every nan",
+             "--checkpoint-every: expected a finite number, got \"nan\""}}) {
     const Outcome o = run(c.args);
     EXPECT_NE(o.status, 0) << c.args;
     EXPECT_NE(o.out.find(c.message), std::string::npos) << c.args << ": " << o.out;

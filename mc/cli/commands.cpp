@@ -379,6 +379,7 @@ void registerRun(CLI::App& app) {
                   "Seconds between checkpoint writes (0: after every wave)")
       ->type_name("SECONDS")
       ->capture_default_str()
+      ->check(finiteNumber())
       ->check(CLI::NonNegativeNumber);
   run->add_option("--resume", run_options.resume_path,
                   "crude: continue the run whose checkpoint is FILE (the same scenario, seed, samples and "

@@ -14,6 +14,7 @@ option(MMREL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MMREL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MMREL_NATIVE "Compile for the build machine's instruction set (-march=native)" OFF)
 option(MMREL_BUILD_PYTHON "Build the Python module (import mmrel) when pybind11 and Python are found" ON)
+option(MMREL_BUILD_MPI "Build MPI support (mmrel::mpi, mpirun -np N mmrel run) when CMake finds MPI" ON)
 option(MMREL_BUILD_FUZZ "Build the libFuzzer harnesses (tests/fuzz; clang, the fuzz preset)" OFF)
 
 include(GNUInstallDirs)
@@ -47,6 +48,16 @@ if(MMREL_BUILD_PYTHON)
     set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
   else()
     message(STATUS "mmrel: the Python module is not built (install pybind11-dev and python3-dev)")
+  endif()
+endif()
+
+# MPI ranks for `mmrel run` (mmrel/mc/mpi.hpp): built when Debian's libopenmpi-dev is installed.
+if(MMREL_BUILD_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(MMREL_WITH_MPI ON)
+  else()
+    message(STATUS "mmrel: MPI support is not built (install libopenmpi-dev and openmpi-bin)")
   endif()
 endif()
 
@@ -90,6 +101,10 @@ install(TARGETS mmrel_core mmrel_mc EXPORT mmrelTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY core/include/ mc/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT mmrelTargets NAMESPACE mmrel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)
+if(MMREL_WITH_MPI)  # mmrel::mpi, found by mmrelConfig.cmake when installed
+  install(TARGETS mmrel_mpi EXPORT mmrelMpiTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT mmrelMpiTargets NAMESPACE mmrel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)
+endif()
 configure_package_config_file(cmake/mmrelConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/mmrelConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mmrelConfigVersion.cmake

@@ -27,3 +27,13 @@ target_link_libraries(mmrel PRIVATE mmrel_mc nlohmann_json::nlohmann_json CLI11:
 target_compile_definitions(mmrel PRIVATE MMREL_VERSION="${PROJECT_VERSION}")
 set_target_properties(mmrel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS mmrel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# MPI ranks as the ProcessGroup of a run (mmrel/mc/mpi.hpp); `mmrel` uses it when mpirun starts it.
+if(MMREL_WITH_MPI)
+  add_library(mmrel_mpi ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi.cpp)
+  add_library(mmrel::mpi ALIAS mmrel_mpi)
+  set_target_properties(mmrel_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(mmrel_mpi PUBLIC mmrel_mc PRIVATE MPI::MPI_CXX $<BUILD_INTERFACE:mmrel_warnings>)
+  target_link_libraries(mmrel PRIVATE mmrel_mpi)
+  target_compile_definitions(mmrel PRIVATE MMREL_WITH_MPI)
+endif()

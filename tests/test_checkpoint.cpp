@@ -162,20 +162,9 @@ TEST(Checkpoint, ARunStoppedBySigtermAndResumedEqualsTheUninterruptedRun) {
   // The run as a child of this test (sh execs mmrel), so that its exit status can be waited for.
   const std::string command = "exec " + cli + "--checkpoint " + checkpoint +
                               " --checkpoint-every 0 > /dev/null 2> " + dir + "sigterm.err";
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  for (int i = 0; i < 3000 && !std::filesystem::exists(checkpoint); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  EXPECT_TRUE(std::filesystem::exists(checkpoint));
-  ASSERT_EQ(kill(child, SIGTERM), 0);
-  int raw = 0;
-  ASSERT_EQ(waitpid(child, &raw, 0), child);
-  ASSERT_TRUE(WIFEXITED(raw));
-  EXPECT_EQ(WEXITSTATUS(raw), 128 + SIGTERM);  // 143, documented
+  bool appeared = false;
+  EXPECT_EQ(test::terminatedWhenFileAppears(command, checkpoint, 30, appeared), 128 + SIGTERM);  // 143
+  EXPECT_TRUE(appeared);
   const std::string message = readAll(dir + "sigterm.err");
   EXPECT_NE(message.find("(SIGTERM); the checkpoint " + checkpoint + " holds them: continue with --resume"),
             std::string::npos)

@@ -2,17 +2,44 @@
 // Helpers shared by the probability tests.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "mmrel/core/error.hpp"
 
 namespace mmrel::test {
+
+/// Runs `command` with /bin/sh as a child of this test (use `exec` so that the signal reaches the
+/// program), sends it SIGTERM once `file` exists (after at most `seconds`), and returns the child's
+/// exit status (-1 if it did not exit normally). `appeared` says whether the file was there in time.
+inline int terminatedWhenFileAppears(const std::string& command, const std::string& file, double seconds,
+                                     bool& appeared) {
+  const pid_t child = fork();
+  if (child < 0) return -1;
+  if (child == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < static_cast<int>(seconds * 100) && !std::filesystem::exists(file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  appeared = std::filesystem::exists(file);
+  if (kill(child, SIGTERM) != 0) return -1;
+  int raw = 0;
+  if (waitpid(child, &raw, 0) != child) return -1;
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kNan = std::numeric_limits<double>::quiet_NaN();

@@ -141,6 +141,16 @@ mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const mc::V
   }
 }
 
+std::shared_ptr<const mc::ProcessGroup>& processGroup() {
+  static std::shared_ptr<const mc::ProcessGroup> group;
+  return group;
+}
+
+// Rank 0 of the processes, or this process alone: the one that renders and writes files.
+bool renders() {
+  return !processGroup() || processGroup()->rank() == 0;
+}
+
 // SIGINT or SIGTERM while a checkpointed run samples: stop at the next block boundary.
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void onStopSignal(int signal_number) {
@@ -175,7 +185,7 @@ class Checkpointing {
     std::signal(SIGTERM, onStopSignal);
   }
   void save() {
-    if (path_.empty() || !last_) return;
+    if (path_.empty() || !last_ || !renders()) return;
     mc::writeCheckpointFile(path_, {identity_, *last_});
     written_at_ = Clock::now();
   }
@@ -193,12 +203,19 @@ std::string scenarioText(const CommonOptions& o) {
   return o.scenario_path.empty() ? std::string(defaultScenarioText()) : readInputFile(o.scenario_path);
 }
 
-// A signal stopped the checkpointed run: say where its samples are; the status is 128 + the signal.
+// A signal stopped the checkpointed run: say where its samples are; the status is 128 + the signal
+// (SIGTERM on the ranks that another rank's signal stopped).
 int interruptedStatus(const Checkpointing& checkpointing, const Interrupted& e) {
-  std::cerr << "\nmmrel: " << e.what() << " (" << (stop_signal == SIGTERM ? "SIGTERM" : "SIGINT")
-            << "); the checkpoint " << checkpointing.path() << " holds them: continue with --resume "
-            << checkpointing.path() << "\n";
-  return 128 + stop_signal;
+  const int signal_number = stop_signal != 0 ? static_cast<int>(stop_signal) : SIGTERM;
+  if (renders()) {
+    std::cerr << "\nmmrel: " << e.what() << " ("
+              << (stop_signal == 0         ? "a signal to another rank"
+                  : stop_signal == SIGTERM ? "SIGTERM"
+                                           : "SIGINT")
+              << "); the checkpoint " << checkpointing.path() << " holds them: continue with --resume "
+              << checkpointing.path() << "\n";
+  }
+  return 128 + signal_number;
 }
 
 int runCommand(RunOptions& run) {
@@ -207,10 +224,11 @@ int runCommand(RunOptions& run) {
   const std::string invalid = run.verify.validationError();
   if (!invalid.empty()) throw optionError(invalid);
   const Scenario scenario = load(o);
+  run.verify.processes = processGroup();
   std::optional<Checkpointing> checkpointing;
   if (!run.checkpoint_path.empty() || !run.resume_path.empty())
     checkpointing.emplace(run, mc::runIdentityOf(scenarioText(o), mc::crudeSamplerOptions(run.verify)));
-  ProgressBar bar(!run.quiet && !run.verify.analytic_only);
+  ProgressBar bar(!run.quiet && !run.verify.analytic_only && renders());
   if (bar.enabled()) run.verify.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
   std::optional<mc::VerificationReport> verified;
   try {
@@ -218,9 +236,11 @@ int runCommand(RunOptions& run) {
   } catch (const Interrupted& e) {
     bar.finish();
     if (!checkpointing || checkpointing->path().empty()) throw;
+    checkpointing->save();  // another rank's signal: this rank's state is the one to keep
     return interruptedStatus(*checkpointing, e);
   }
   if (checkpointing) checkpointing->save();
+  if (!renders()) return 0;
   const mc::VerificationReport& report = *verified;
   bar.finish();
   std::ostream& out = *textStream(o);
@@ -453,8 +473,14 @@ void registerCommands(CLI::App& app) {
   registerPaper(app);
 }
 
+void setProcessGroup(std::shared_ptr<const mc::ProcessGroup> group) {
+  processGroup() = std::move(group);
+}
+
 int runSelected(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands()) {
+    // Only `run` is spread over processes; the other subcommands run on rank 0 alone.
+    if (!renders() && sub->get_name() != "run") return 0;
     const auto it = runners().find(sub->get_name());
     if (it != runners().end()) return it->second();
   }

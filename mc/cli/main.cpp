@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <fcntl.h>
@@ -13,6 +15,9 @@
 
 #include "commands.hpp"
 #include "mmrel/core/error.hpp"
+#ifdef MMREL_WITH_MPI
+#include "mmrel/mc/mpi.hpp"
+#endif
 
 namespace {
 
@@ -28,9 +33,33 @@ bool reportWritten() {
   return false;
 }
 
+// The subcommand, with every error reported as "mmrel: error: ..." and exit status 1.
+int runGuarded(CLI::App& app, const std::string& who) {
+  try {
+    const int status = mmrel::cli::runSelected(app);
+    return reportWritten() ? status : 1;
+  } catch (const std::exception& e) {
+    std::cerr << who << ": error: " << e.what() << "\n";
+  }
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef MMREL_WITH_MPI
+  // Started by mpirun or srun: the ranks spread `mmrel run`'s samples (mmrel/mc/mpi.hpp).
+  std::optional<mmrel::mc::MpiSession> mpi;
+  if (mmrel::mc::MpiSession::launched()) {
+    try {
+      mpi.emplace(argc, argv);
+    } catch (const std::exception& e) {
+      std::cerr << "mmrel: error: " << e.what() << "\n";
+      return 1;
+    }
+    mmrel::cli::setProcessGroup(mpi->world());
+  }
+#endif
   CLI::App app{
       "mmrel: kinematic reliability of multi-manipulator systems, analytic bounds verified by Monte Carlo"};
   app.set_version_flag("--version", std::string("mmrel ") + MMREL_VERSION);
@@ -47,15 +76,14 @@ int main(int argc, char** argv) {
     std::cerr << "mmrel: error: standard output is closed; the report would be lost\n";
     return 1;
   }
-  try {
-    const int status = mmrel::cli::runSelected(app);
-    return reportWritten() ? status : 1;
-  } catch (const mmrel::InputError& e) {
-    std::cerr << "mmrel: error: " << e.what() << "\n";
-  } catch (const mmrel::UnreachablePoseError& e) {
-    std::cerr << "mmrel: error: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "mmrel: error: " << e.what() << "\n";
-  }
-  return 1;
+  std::string who = "mmrel";
+#ifdef MMREL_WITH_MPI
+  if (mpi && mpi->world()->size() > 1) who += " (rank " + std::to_string(mpi->world()->rank()) + ")";
+  const int status = runGuarded(app, who);
+  // An error on some ranks while others may wait in a collective: end every rank's process.
+  if (status == 1 && mpi && mpi->world()->size() > 1) mpi->abort(status);
+  return status;
+#else
+  return runGuarded(app, who);
+#endif
 }

@@ -82,7 +82,8 @@ void table(std::ostream& out, const mc::VerificationReport& r, bool followers, F
 void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
   const mc::SamplerSummary& summary = *r.crude;
   out << "\nMonte Carlo verification: " << summary.samples << " samples, seed " << summary.options.seed
-      << ", " << summary.threads_used << " thread(s), " << fixed(summary.seconds, 2) << " s ("
+      << ", " << (summary.spread.ranks > 1 ? std::to_string(summary.spread.ranks) + " ranks x " : "")
+      << summary.threads_used << " thread(s), " << fixed(summary.seconds, 2) << " s ("
       << scientific(summary.arm_samples_per_second, 3) << " arm-samples/s)"
       << (summary.stop_reason == mc::StopReason::kTarget ? ", stopped at the target half-width" : "") << "\n";
   out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling

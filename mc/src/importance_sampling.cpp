@@ -277,8 +277,10 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   ImportanceSummary r;
   r.options = options;
   r.options.interrupted = nullptr;  // the summary keeps no caller callback
+  r.options.processes = nullptr;
   r.threads_given = options.threads;
-  const BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, options.threads};
+  BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, options.threads};
+  plan.processes = options.processes.get();
   r.threads_used = plan.workers();
   BlockSums total_sums;
   // Stop at the first block boundary where the headline estimate's CoV reaches the target.
@@ -294,6 +296,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   const BlockRun run =
       runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce, {}, options.interrupted);
   r.stop_reason = run.stopped ? StopReason::kTargetCov : StopReason::kMaxSamples;
+  r.spread = run.spread;
   summarize(total_sums, control, options, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;

@@ -221,6 +221,7 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
     o.confidence = options.confidence;
     o.use_control_variate = options.control_variate && control.has_value();
     o.interrupted = options.interrupted;
+    o.processes = options.processes;
     const ImportanceSummary s = runImportanceSampling(g, proposal, control ? &*control : nullptr, o);
     Estimate& est = e.estimate;
     est.p = s.pf;

@@ -108,10 +108,17 @@ void addFigureJson(json& report, const VerificationReport& r) {
   }
 }
 
+// How the run was spread over processes (ranks 1: one process; the exchange fields are timing).
+json spreadJson(const SpreadSummary& s) {
+  return {{"exchanges", s.exchanges}, {"bytes", s.exchanged_bytes}, {"seconds", s.exchange_seconds}};
+}
+
 json runJson(const VerificationReport& r) {
   if (r.crude) {
     const SamplerSummary& s = *r.crude;
     return {{"samples", s.samples},
+            {"ranks", s.spread.ranks},
+            {"exchange", spreadJson(s.spread)},
             {"samples_requested", s.options.samples},
             {"seed", s.options.seed},
             {"threads_given", s.threads_given},
@@ -134,7 +141,10 @@ json runJson(const VerificationReport& r) {
               {"control_variate", o.control_variate}, {"seconds", r.rare_seconds}};
   if (!r.figures.empty() && r.figures.front().rare) {
     const FigureEstimate& first = *r.figures.front().rare;
-    if (first.importance) run["threads_used"] = first.importance->threads_used;
+    if (first.importance) {
+      run["threads_used"] = first.importance->threads_used;
+      run["ranks"] = first.importance->spread.ranks;
+    }
     if (first.subset) run["threads_used"] = first.subset->threads_used;
   }
   return run;

@@ -177,10 +177,12 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.options.progress = nullptr;  // the summary keeps no caller callback
   summary.options.interrupted = nullptr;
   summary.options.checkpoint = nullptr;
+  summary.options.processes = nullptr;
   summary.threads_given = options.threads;
   summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
   summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
   BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
+  plan.processes = options.processes.get();
   if (options.resume_from) {
     checkResumable(*options.resume_from, summary.tally, plan);
     summary.tally = options.resume_from->tally;
@@ -199,7 +201,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   // A checkpoint written after the target was met (the run's last) resumes to the same finished run.
-  BlockRun run{plan.first_block, summary.tally.samples, options.resume_from && target_met(summary.tally)};
+  BlockRun run{plan.first_block, summary.tally.samples, options.resume_from && target_met(summary.tally), {}};
   if (!run.stopped) {
     run = runBlocks<Tally, KernelWorkspace>(
         plan, [&] { return KernelWorkspace(kernel); },
@@ -220,6 +222,8 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.samples = summary.tally.samples;
   summary.blocks = run.blocks;
   summary.threads_used = plan.workers();
+  summary.spread = run.spread;
+  summary.spread.ranks = plan.processes ? plan.processes->size() : 1;
   summary.stop_reason = run.stopped ? StopReason::kTarget : StopReason::kSamples;
   const std::uint64_t sampled_here =  // a resumed run's rate counts its own samples
       summary.samples - (options.resume_from ? options.resume_from->tally.samples : 0);

@@ -97,6 +97,7 @@ void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
   o.interrupted = callbacks.interrupted;
   o.checkpoint = callbacks.checkpoint;
   o.resume_from = callbacks.resume_from;
+  o.processes = callbacks.processes;
   report.crude = runSampler(report.system, o);
   const SamplerSummary& s = *report.crude;
   std::size_t pair = 0;
@@ -165,6 +166,7 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
   for (const Figure& figure : figures) {
     RareEventOptions rare = *report.rare_options;
     rare.interrupted = callbacks.interrupted;
+    rare.processes = callbacks.processes;
     FigureEstimate e = estimateFigure(report.system, figure, report.forms, rare);
     FigureVerification f;
     f.figure = figure;
@@ -236,6 +238,7 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   // The caller's callbacks may not outlive the call: the report keeps none.
   report.options.progress = nullptr;
   report.options.interrupted = nullptr;
+  report.options.processes = nullptr;
   report.options.checkpoint = nullptr;
   report.scenario = scenario;
   report.geometry = computeSystemGeometry(scenario);

@@ -5,18 +5,27 @@
 // number of blocks run in parallel; the blocks' results are reduced in block order, and a stopping
 // rule is checked at each block boundary. Since every random number is a pure function of (seed,
 // sample, dimension), the outcome depends on the plan alone: not on the thread count, the
-// scheduling, or (later) which process ran which block.
+// scheduling, or which process ran which block (a ProcessGroup: each process evaluates a share of
+// every wave, sized to the processes' measured rates, and every process reduces all of the wave's
+// blocks in block order).
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <exception>
 #include <functional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/mc/process_group.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
@@ -33,6 +42,9 @@ struct BlockPlan {
   /// A resumed run's first block: the blocks before it were reduced by an earlier run (their
   /// result is the caller's); the blocks from it on are the ones an uninterrupted run would reduce.
   std::uint64_t first_block = 0;
+  /// The processes the waves are spread over (nullptr: this process alone). Only for results that
+  /// carry the whole outcome of a block (appendBlockBytes / readBlockBytes), not side effects.
+  const ProcessGroup* processes = nullptr;
 
   std::uint64_t blockCount() const {
     return block_size == 0 ? 0 : items / block_size + (items % block_size != 0 ? 1 : 0);
@@ -55,7 +67,25 @@ struct BlockRun {
   std::uint64_t blocks = 0;  ///< blocks reduced, from block 0 (a resumed run's earlier ones included)
   std::uint64_t items = 0;   ///< items in those blocks
   bool stopped = false;      ///< the stopping rule ended the run (possibly at the last block)
+  SpreadSummary spread;      ///< over plan.processes
 };
+
+/// A block's result as bytes, for the exchange between processes: a trivially copyable result as it
+/// is; other results provide overloads of their own (Tally: kernel.hpp).
+template <class Result>
+requires std::is_trivially_copyable_v<Result>
+void appendBlockBytes(const Result& result, std::vector<std::byte>& out) {
+  const auto* bytes = reinterpret_cast<const std::byte*>(&result);
+  out.insert(out.end(), bytes, bytes + sizeof(Result));
+}
+/// Reads a result written by appendBlockBytes from the front of `in`; returns the rest.
+template <class Result>
+requires std::is_trivially_copyable_v<Result> std::span<const std::byte> readBlockBytes(
+    std::span<const std::byte> in, Result& result) {
+  if (in.size() < sizeof(Result)) throw std::runtime_error("readBlockBytes: a truncated block result");
+  std::memcpy(&result, in.data(), sizeof(Result));
+  return in.subspan(sizeof(Result));
+}
 
 #ifdef MMREL_BLOCK_RUNNER_STD_THREADS
 /// The tsan preset's workers: std::threads over an atomic block index, one workspace each. Debian's
@@ -113,11 +143,108 @@ class WaveWorkers {
 };
 #endif
 
+namespace block_detail {
+
+/// Blocks [begin, end) of a wave.
+struct WaveShare {
+  std::uint64_t begin = 0, end = 0;
+};
+
+/// Process `rank`'s share of a wave of `count` blocks: consecutive ranges in rank order, at least one
+/// block each where the wave has enough (so every rate stays measured), the rest in proportion to
+/// the processes' measured rates (blocks per second); the same on every process.
+inline WaveShare shareOf(const std::vector<double>& rates, int rank, std::uint64_t count) {
+  const auto ranks = static_cast<std::uint64_t>(rates.size());
+  const std::uint64_t least = count >= ranks ? 1 : 0;
+  double total = 0.0;
+  for (double r : rates) total += r;
+  auto boundary = [&](std::uint64_t k) {
+    if (k == ranks) return count;
+    double before = 0.0;
+    for (std::uint64_t i = 0; i < k; ++i) before += rates[i];
+    const double rest = static_cast<double>(count - least * ranks);
+    return std::min(count, least * k + static_cast<std::uint64_t>(std::llround(rest * (before / total))));
+  };
+  const auto k = static_cast<std::uint64_t>(rank);
+  return {boundary(k), boundary(k + 1)};
+}
+
+/// What a process reports after evaluating its share, ahead of its blocks' bytes (or its error).
+struct ShareReport {
+  std::uint32_t failed = 0;
+  double seconds = 0.0;  ///< evaluating the share
+};
+
+/// Evaluates this process's share of the wave and exchanges every share's results, so that `wave`
+/// holds every block's on every process; updates the measured rates. An exception in any process's
+/// share ends the run on every process with RankFailed (the first failed rank's, in rank order).
+template <class Result, class EvaluateShare>
+void exchangeWave(const ProcessGroup& group, std::uint64_t count, const EvaluateShare& evaluate_share,
+                  std::vector<Result>& wave, std::vector<double>& rates, BlockRun& run) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<WaveShare> shares;
+  for (int k = 0; k < group.size(); ++k) shares.push_back(shareOf(rates, k, count));
+  const WaveShare mine = shares[static_cast<std::size_t>(group.rank())];
+  ShareReport report;
+  std::string error;
+  const auto started = Clock::now();
+  try {
+    evaluate_share(mine);
+  } catch (const std::exception& e) {
+    report.failed = 1;
+    error = e.what();
+  }
+  report.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  std::vector<std::byte> bytes(sizeof report);
+  std::memcpy(bytes.data(), &report, sizeof report);
+  if (report.failed != 0) {
+    const auto* text = reinterpret_cast<const std::byte*>(error.data());
+    bytes.insert(bytes.end(), text, text + error.size());
+  } else {
+    for (std::uint64_t b = mine.begin; b < mine.end; ++b) appendBlockBytes(wave[b], bytes);
+  }
+  const auto exchange_started = Clock::now();
+  const std::vector<std::vector<std::byte>> all = group.allGather(bytes);
+  run.spread.exchange_seconds += std::chrono::duration<double>(Clock::now() - exchange_started).count();
+  ++run.spread.exchanges;
+  for (int k = 0; k < group.size(); ++k) {
+    const std::vector<std::byte>& from = all[static_cast<std::size_t>(k)];
+    run.spread.exchanged_bytes += from.size();
+    std::memcpy(&report, from.data(), sizeof report);
+    if (report.failed != 0)
+      throw RankFailed(k, std::string(reinterpret_cast<const char*>(from.data()) + sizeof report,
+                                      from.size() - sizeof report));
+  }
+  for (int k = 0; k < group.size(); ++k) {
+    const std::vector<std::byte>& from = all[static_cast<std::size_t>(k)];
+    const WaveShare share = shares[static_cast<std::size_t>(k)];
+    std::memcpy(&report, from.data(), sizeof report);
+    if (share.end > share.begin && report.seconds > 0.0)
+      rates[static_cast<std::size_t>(k)] = static_cast<double>(share.end - share.begin) / report.seconds;
+    if (k == group.rank()) continue;
+    std::span<const std::byte> rest = std::span(from).subspan(sizeof report);
+    for (std::uint64_t b = share.begin; b < share.end; ++b) rest = readBlockBytes(rest, wave[b]);
+  }
+}
+
+/// Whether any process of the group was interrupted (collective).
+inline bool anyInterrupted(const ProcessGroup& group, bool mine) {
+  const std::byte flag = mine ? std::byte{1} : std::byte{0};
+  for (const std::vector<std::byte>& from : group.allGather(std::span(&flag, 1))) {
+    if (!from.empty() && from[0] != std::byte{0}) return true;
+  }
+  return false;
+}
+
+}  // namespace block_detail
+
 /// Runs the plan. `make_workspace()` makes one Workspace per worker (allocated once, reused);
 /// `evaluate(first, count, workspace, result)` overwrites `result` with the block's; `reduce(result)`
 /// is called in block order and returns true to stop at that block boundary; `after_wave(items)` is
 /// called from the calling thread after each wave with the items reduced so far; then `interrupted()`,
 /// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished).
+/// With plan.processes, every process calls runBlocks with the same plan and callbacks; `reduce` and
+/// `after_wave` see every block on every process, and one process's interrupt stops them all.
 template <class Result, class Workspace>
 BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make_workspace,
                    const std::function<void(std::uint64_t, std::uint64_t, Workspace&, Result&)>& evaluate,
@@ -135,15 +262,25 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
                                 " beyond the plan's " + std::to_string(total) + " blocks");
   }
   BlockRun run;
+  run.spread.ranks = plan.processes ? plan.processes->size() : 1;
   run.blocks = plan.first_block;
   run.items = std::min(plan.items, plan.first_block * plan.block_size);
+  std::vector<double> rates(plan.processes ? static_cast<std::size_t>(plan.processes->size()) : 1, 1.0);
   for (std::uint64_t next = plan.first_block; next < total && !run.stopped;) {
     const std::uint64_t count = std::min<std::uint64_t>(wave.size(), total - next);
-    workers.run(count, [&](std::uint64_t w, Workspace& workspace) {
-      const std::uint64_t first = (next + w) * plan.block_size;
-      evaluate(first, std::min(plan.block_size, plan.items - first), workspace,
-               wave[static_cast<std::size_t>(w)]);
-    });
+    auto evaluate_share = [&](block_detail::WaveShare share) {
+      workers.run(share.end - share.begin, [&](std::uint64_t w, Workspace& workspace) {
+        const std::uint64_t b = share.begin + w;
+        const std::uint64_t first = (next + b) * plan.block_size;
+        evaluate(first, std::min(plan.block_size, plan.items - first), workspace,
+                 wave[static_cast<std::size_t>(b)]);
+      });
+    };
+    if (plan.processes != nullptr) {
+      block_detail::exchangeWave(*plan.processes, count, evaluate_share, wave, rates, run);
+    } else {
+      evaluate_share({0, count});
+    }
     for (std::uint64_t w = 0; w < count && !run.stopped; ++w) {
       const std::uint64_t first = (next + w) * plan.block_size;
       run.items += std::min(plan.block_size, plan.items - first);
@@ -152,7 +289,10 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
     }
     next += count;
     if (after_wave) after_wave(run.items);
-    if (interrupted && interrupted())
+    bool stop = interrupted && interrupted();
+    // Every process stops at the same block boundary when any one of them is interrupted.
+    if (plan.processes != nullptr) stop = block_detail::anyInterrupted(*plan.processes, stop);
+    if (stop)
       throw Interrupted("interrupted after " + std::to_string(run.items) + " of " +
                         std::to_string(plan.items));
   }

@@ -17,6 +17,7 @@
 // reduced in block order and the target CoV is checked at block boundaries, so the result is
 // bit-identical for any thread count.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/mc/estimate.hpp"
+#include "mmrel/mc/process_group.hpp"
 #include "mmrel/mc/system_limit_state.hpp"
 
 namespace mmrel::mc {
@@ -56,6 +58,8 @@ struct ImportanceOptions {
   bool use_control_variate = false;  ///< the headline estimate is the control-variate one
   double confidence = 0.95;
   InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
+  /// The processes the blocks are spread over (SamplerOptions::processes); null: this process alone.
+  std::shared_ptr<const ProcessGroup> processes;
   std::string validationError() const;
 };
 
@@ -80,6 +84,7 @@ struct ImportanceSummary {
   Interval interval;  ///< normal-approximation interval of the headline estimate
   StopReason stop_reason = StopReason::kMaxSamples;
   int threads_given = 0, threads_used = 0;
+  SpreadSummary spread;
   double seconds = 0.0;
 };
 

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <span>
 #include <vector>
 
 #include "mmrel/mc/system.hpp"
@@ -34,6 +35,10 @@ struct Tally {
   /// Adds another tally (the caller adds blocks in block order).
   void add(const Tally& other);
 };
+
+/// A block's tally as bytes, for the exchange between processes (block_runner.hpp).
+void appendBlockBytes(const Tally& tally, std::vector<std::byte>& out);
+std::span<const std::byte> readBlockBytes(std::span<const std::byte> in, Tally& tally);
 
 class BatchedKernel;
 

@@ -9,6 +9,7 @@
 // block boundaries only.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -17,6 +18,7 @@
 #include "mmrel/core/error.hpp"
 #include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/kernel.hpp"
+#include "mmrel/mc/process_group.hpp"
 #include "mmrel/mc/system.hpp"
 
 namespace mmrel::mc {
@@ -59,6 +61,10 @@ struct SamplerOptions {
   /// Continue the run a checkpoint came from (the same system, seed, samples, block size and target;
   /// the thread count may differ). Empty: from the first block.
   std::optional<SamplerCheckpoint> resume_from;
+  /// The processes the blocks are spread over (MPI ranks, mmrel/mc/mpi.hpp): every process calls
+  /// runSampler with the same options and gets the same summary, that of one process bit for bit
+  /// (its timing and spread fields aside). Null: this process alone.
+  std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   std::string validationError() const;
@@ -89,10 +95,11 @@ struct SamplerSummary {
   std::uint64_t samples = 0;  ///< used
   std::uint64_t blocks = 0;
   int threads_given = 0;  ///< the option
-  int threads_used = 0;   ///< the worker count that ran
+  int threads_used = 0;   ///< the worker count that ran (per process)
+  SpreadSummary spread;   ///< the processes and the exchanges of the blocks' results
   double seconds = 0.0;
   double samples_per_second = 0.0;
-  double arm_samples_per_second = 0.0;  ///< samples x components per second
+  double arm_samples_per_second = 0.0;  ///< samples x components per second, all processes together
   StopReason stop_reason = StopReason::kSamples;
   std::string target_quantity;  ///< the quantity the target applied to, if any
   Tally tally;

@@ -12,6 +12,7 @@
 // every analytic value. toJson() (report_json.hpp) writes the command line's JSON report.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +23,7 @@
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/system_reliability.hpp"
 #include "mmrel/mc/estimate.hpp"
+#include "mmrel/mc/process_group.hpp"
 #include "mmrel/mc/rare_event.hpp"
 #include "mmrel/mc/sampler.hpp"
 #include "mmrel/mc/system.hpp"
@@ -62,6 +64,11 @@ struct VerifyOptions {
   /// crude: continue the run this state came from (SamplerOptions::resume_from); another estimator
   /// with it is an InputError.
   std::optional<SamplerCheckpoint> resume_from;
+  /// crude and is: the processes the sample blocks are spread over (MPI ranks, mmrel/mc/mpi.hpp);
+  /// every process calls verify() with the same scenario and options and gets the report of one
+  /// process, bit for bit (timing and spread fields aside). Subset simulation runs whole on every
+  /// process. Null: this process alone.
+  std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
   std::string validationError() const;

@@ -1,0 +1,44 @@
+#pragma once
+// The processes a run is spread over (MPI ranks; mmrel/mc/mpi.hpp). The block runner hands each
+// process a share of every wave of blocks and exchanges the blocks' results, so that every process
+// reduces all of them in block order: the numbers are those of one process, bit for bit, whoever ran
+// which block. A null group is this process alone.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mmrel::mc {
+
+class ProcessGroup {
+ public:
+  virtual ~ProcessGroup() = default;
+  virtual int rank() const = 0;  ///< this process, in [0, size())
+  virtual int size() const = 0;
+  /// Collective: every process contributes `mine`; returns every process's contribution in rank
+  /// order, the same on every process.
+  virtual std::vector<std::vector<std::byte>> allGather(std::span<const std::byte> mine) const = 0;
+};
+
+/// How a run was spread: the processes, and the exchanges of its waves' results (bytes summed over
+/// the processes; seconds spent in the exchange by this process, waiting for the slowest included).
+struct SpreadSummary {
+  int ranks = 1;
+  std::uint64_t exchanges = 0, exchanged_bytes = 0;
+  double exchange_seconds = 0.0;
+};
+
+/// Another process of the group failed while the run sampled: every process ends the run with it.
+class RankFailed : public std::runtime_error {
+ public:
+  RankFailed(int rank, const std::string& what)
+      : std::runtime_error("rank " + std::to_string(rank) + " failed: " + what), rank_(rank) {}
+  int rank() const { return rank_; }
+
+ private:
+  int rank_;
+};
+
+}  // namespace mmrel::mc

@@ -136,20 +136,20 @@ TEST(ProcessGroup, EveryRankReducesEveryBlockInBlockOrder) {
         EXPECT_EQ(r.reduced[b].rank, ranks[0].reduced[b].rank);  // the same results on every rank
       }
       EXPECT_EQ(r.run.spread.ranks, size);
-      EXPECT_EQ(r.run.spread.exchanges, 10u);  // 80 blocks in waves of 8
+      EXPECT_EQ(r.run.spread.exchanges, (80u + 8u * size - 1) / (8u * size));  // waves of 8 per rank
       EXPECT_FALSE(r.run.stopped);
     }
   }
 }
 
 TEST(ProcessGroup, SharesFollowTheRanksRates) {
-  // Rank 1 sleeps 10 ms per block; after the first wave (4 blocks each) it gets the least share, one
-  // block a wave (which keeps its rate measured).
+  // Rank 1 sleeps 10 ms per block; after the first wave (8 blocks each, of 16) it gets the least
+  // share, one block a wave (which keeps its rate measured).
   const std::vector<Spread> ranks =
       onRanks<Spread>(2, [](const ProcessGroup& g) { return spreadRun(g, kNever, /*slow_rank=*/1); });
   int by_slow = 0;
   for (const Span& s : ranks[0].reduced) by_slow += s.rank == 1 ? 1 : 0;
-  EXPECT_GE(by_slow, 4 + 9);  // its share of the first wave, then at least one block of each
+  EXPECT_GE(by_slow, 8 + 4);  // its share of the first wave, then at least one block of each
   EXPECT_LE(by_slow, 20);     // of 80 blocks; an even split would give it 40
   std::printf("the slow rank ran %d of 80 blocks\n", by_slow);
 }
@@ -174,8 +174,8 @@ TEST(ProcessGroup, OneRanksInterruptStopsEveryRankAfterTheSameWave) {
   const std::vector<Spread> ranks = onRanks<Spread>(
       3, [](const ProcessGroup& g) { return spreadRun(g, kNever, -1, -1, /*interrupted=*/1); });
   for (const Spread& r : ranks) {
-    EXPECT_EQ(r.error, "interrupted after 1200 of 4000");  // three waves of 8 blocks of 50
-    EXPECT_EQ(r.reduced.size(), 24u);
+    EXPECT_EQ(r.error, "interrupted after 3600 of 4000");  // three waves of 3 x 8 blocks of 50
+    EXPECT_EQ(r.reduced.size(), 72u);
   }
 }
 

@@ -17,7 +17,7 @@ namespace mmrel::mc {
 
 namespace {
 
-constexpr std::uint64_t kBlocksPerWave = 16;  // fixed: part of the deterministic reduction order
+constexpr std::uint64_t kBlocksPerWave = 16;  // per process: when interrupts are polled (BlockPlan)
 // The control-variate variance is estimated from the samples where the exact and the linearized
 // failure disagree; with fewer of them than this the estimate of it is not trusted (with none it would
 // be 0), and the plain IS estimate stays the headline.

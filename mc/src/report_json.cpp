@@ -110,7 +110,10 @@ void addFigureJson(json& report, const VerificationReport& r) {
 
 // How the run was spread over processes (ranks 1: one process; the exchange fields are timing).
 json spreadJson(const SpreadSummary& s) {
-  return {{"exchanges", s.exchanges}, {"bytes", s.exchanged_bytes}, {"seconds", s.exchange_seconds}};
+  return {{"exchanges", s.exchanges},
+          {"bytes", s.exchanged_bytes},
+          {"seconds", s.exchange_seconds},
+          {"reduction_seconds", s.reduction_seconds}};
 }
 
 json runJson(const VerificationReport& r) {

@@ -12,7 +12,8 @@ namespace mmrel::mc {
 
 namespace {
 
-constexpr std::uint64_t kBlocksPerWave = 64;  // fixed: part of the deterministic reduction order
+constexpr std::uint64_t kBlocksPerWave =
+    64;  // per process: when progress, checkpoints and interrupts happen (BlockPlan)
 
 Estimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
   return crudeEstimate(k, n, confidence);

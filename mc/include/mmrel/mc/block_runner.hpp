@@ -36,9 +36,12 @@ namespace mmrel::mc {
 
 struct BlockPlan {
   std::uint64_t items = 0;
-  std::uint64_t block_size = 1;        ///< part of the reproducibility contract
-  std::uint64_t blocks_per_wave = 64;  ///< part of the deterministic reduction order
-  int threads = 0;                     ///< 0: all cores
+  std::uint64_t block_size = 1;  ///< part of the reproducibility contract
+  /// Per process: a wave of a group of n processes holds n times as many blocks. The wave decides when
+  /// progress, checkpoints and interrupts happen, not the numbers (blocks are reduced in block order
+  /// and the stopping rule is checked at every block boundary).
+  std::uint64_t blocks_per_wave = 64;
+  int threads = 0;  ///< 0: all cores
   /// A resumed run's first block: the blocks before it were reduced by an earlier run (their
   /// result is the caller's); the blocks from it on are the ones an uninterrupted run would reduce.
   std::uint64_t first_block = 0;
@@ -178,9 +181,10 @@ struct ShareReport {
 /// Evaluates this process's share of the wave and exchanges every share's results, so that `wave`
 /// holds every block's on every process; updates the measured rates. An exception in any process's
 /// share ends the run on every process with RankFailed (the first failed rank's, in rank order).
+/// Returns the seconds this process spent in the exchange.
 template <class Result, class EvaluateShare>
-void exchangeWave(const ProcessGroup& group, std::uint64_t count, const EvaluateShare& evaluate_share,
-                  std::vector<Result>& wave, std::vector<double>& rates, BlockRun& run) {
+double exchangeWave(const ProcessGroup& group, std::uint64_t count, const EvaluateShare& evaluate_share,
+                    std::vector<Result>& wave, std::vector<double>& rates, BlockRun& run) {
   using Clock = std::chrono::steady_clock;
   std::vector<WaveShare> shares;
   for (int k = 0; k < group.size(); ++k) shares.push_back(shareOf(rates, k, count));
@@ -205,7 +209,8 @@ void exchangeWave(const ProcessGroup& group, std::uint64_t count, const Evaluate
   }
   const auto exchange_started = Clock::now();
   const std::vector<std::vector<std::byte>> all = group.allGather(bytes);
-  run.spread.exchange_seconds += std::chrono::duration<double>(Clock::now() - exchange_started).count();
+  const double exchange_seconds = std::chrono::duration<double>(Clock::now() - exchange_started).count();
+  run.spread.exchange_seconds += exchange_seconds;
   ++run.spread.exchanges;
   for (int k = 0; k < group.size(); ++k) {
     const std::vector<std::byte>& from = all[static_cast<std::size_t>(k)];
@@ -225,15 +230,30 @@ void exchangeWave(const ProcessGroup& group, std::uint64_t count, const Evaluate
     std::span<const std::byte> rest = std::span(from).subspan(sizeof report);
     for (std::uint64_t b = share.begin; b < share.end; ++b) rest = readBlockBytes(rest, wave[b]);
   }
+  return exchange_seconds;
 }
 
-/// Whether any process of the group was interrupted (collective).
-inline bool anyInterrupted(const ProcessGroup& group, bool mine) {
-  const std::byte flag = mine ? std::byte{1} : std::byte{0};
-  for (const std::vector<std::byte>& from : group.allGather(std::span(&flag, 1))) {
-    if (!from.empty() && from[0] != std::byte{0}) return true;
+/// After a wave (collective): whether any process was interrupted. Each process also tells the time
+/// it spent in the wave's exchange; the least of them (the last process to arrive waits for nobody)
+/// is the exchange's own cost, added to run.spread.reduction_seconds.
+inline bool agreeAfterWave(const ProcessGroup& group, bool interrupted, double exchange_seconds,
+                           BlockRun& run) {
+  struct AfterWave {
+    std::uint32_t interrupted = 0;
+    double exchange_seconds = 0.0;
+  } mine{interrupted ? 1u : 0u, exchange_seconds};
+  bool any = false;
+  double least = exchange_seconds;
+  for (const std::vector<std::byte>& from :
+       group.allGather(std::span(reinterpret_cast<const std::byte*>(&mine), sizeof mine))) {
+    AfterWave theirs;
+    if (from.size() != sizeof theirs) throw std::runtime_error("agreeAfterWave: a malformed message");
+    std::memcpy(&theirs, from.data(), sizeof theirs);
+    any = any || theirs.interrupted != 0;
+    least = std::min(least, theirs.exchange_seconds);
   }
-  return false;
+  run.spread.reduction_seconds += least;
+  return any;
 }
 
 }  // namespace block_detail
@@ -255,8 +275,9 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
     throw std::invalid_argument("runBlocks: block_size and blocks_per_wave must be >= 1");
   WaveWorkers<Result, Workspace> workers(plan.workers(), make_workspace);
   const std::uint64_t total = plan.blockCount();
-  std::vector<Result> wave(
-      static_cast<std::size_t>(std::min(plan.blocks_per_wave, std::max<std::uint64_t>(total, 1))));
+  const std::uint64_t per_wave =
+      plan.blocks_per_wave * static_cast<std::uint64_t>(plan.processes ? plan.processes->size() : 1);
+  std::vector<Result> wave(static_cast<std::size_t>(std::min(per_wave, std::max<std::uint64_t>(total, 1))));
   if (plan.first_block > total) {
     throw std::invalid_argument("runBlocks: first_block " + std::to_string(plan.first_block) +
                                 " beyond the plan's " + std::to_string(total) + " blocks");
@@ -276,8 +297,9 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
                  wave[static_cast<std::size_t>(b)]);
       });
     };
+    double exchange_seconds = 0.0;
     if (plan.processes != nullptr) {
-      block_detail::exchangeWave(*plan.processes, count, evaluate_share, wave, rates, run);
+      exchange_seconds = block_detail::exchangeWave(*plan.processes, count, evaluate_share, wave, rates, run);
     } else {
       evaluate_share({0, count});
     }
@@ -291,7 +313,8 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
     if (after_wave) after_wave(run.items);
     bool stop = interrupted && interrupted();
     // Every process stops at the same block boundary when any one of them is interrupted.
-    if (plan.processes != nullptr) stop = block_detail::anyInterrupted(*plan.processes, stop);
+    if (plan.processes != nullptr)
+      stop = block_detail::agreeAfterWave(*plan.processes, stop, exchange_seconds, run);
     if (stop)
       throw Interrupted("interrupted after " + std::to_string(run.items) + " of " +
                         std::to_string(plan.items));

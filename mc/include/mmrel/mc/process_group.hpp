@@ -22,12 +22,14 @@ class ProcessGroup {
   virtual std::vector<std::vector<std::byte>> allGather(std::span<const std::byte> mine) const = 0;
 };
 
-/// How a run was spread: the processes, and the exchanges of its waves' results (bytes summed over
-/// the processes; seconds spent in the exchange by this process, waiting for the slowest included).
+/// How a run was spread: the processes, and the exchanges of its waves' results.
 struct SpreadSummary {
   int ranks = 1;
-  std::uint64_t exchanges = 0, exchanged_bytes = 0;
-  double exchange_seconds = 0.0;
+  std::uint64_t exchanges = 0;
+  std::uint64_t exchanged_bytes = 0;  ///< summed over the processes and the exchanges
+  double exchange_seconds = 0.0;  ///< this process's time in the exchanges, waiting for the slowest included
+  /// The exchanges' own cost: per exchange, the least time any process spent in it.
+  double reduction_seconds = 0.0;
 };
 
 /// Another process of the group failed while the run sampled: every process ends the run with it.

@@ -62,7 +62,7 @@ def main():
     per_exchange_seconds = statistics.median(e["seconds"] / e["exchanges"] for e in exchanges)
     per_reduction_seconds = statistics.median(e["reduction_seconds"] / e["exchanges"] for e in exchanges)
     waves = statistics.median(e["exchanges"] for e in exchanges)
-    print(f"one exchange (2 ranks, a wave of 64 blocks, {waves:.0f} per run): {per_exchange_bytes:.0f} bytes; "
+    print(f"one exchange (2 ranks, a wave of 2 x 64 blocks, {waves:.0f} per run): {per_exchange_bytes:.0f} bytes; "
           f"its own cost {per_reduction_seconds * 1e6:.0f} us, rank 0's time in it "
           f"{per_exchange_seconds * 1e6:.0f} us (waiting for the slower rank included)")
 

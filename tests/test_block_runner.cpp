@@ -84,6 +84,37 @@ TEST(BlockRunner, AnInterruptEndsTheRunAfterTheWaveWithNoWorkerLeft) {
   EXPECT_EQ(evaluated.load(), 8u);
 }
 
+TEST(BlockRunner, AnInterruptCanEndTheRunByReturningIt) {
+  BlockPlan plan{1000, 64, 4, 2};
+  plan.return_when_interrupted = true;
+  std::uint64_t polls = 0, reduced = 0;
+  const BlockRun run = runBlocks<Span, Nothing>(
+      plan, [] { return Nothing{}; },
+      [](std::uint64_t f, std::uint64_t c, Nothing&, Span& s) {
+        s = {f, c};
+      },
+      [&](const Span&) {
+        ++reduced;
+        return false;
+      },
+      {}, [&] { return ++polls == 2; });
+  EXPECT_TRUE(run.interrupted);
+  EXPECT_FALSE(run.stopped);
+  EXPECT_EQ(run.blocks, 8u);
+  EXPECT_EQ(run.items, 8u * 64);
+  EXPECT_EQ(reduced, 8u);
+  // An interrupt after the last wave leaves a finished run.
+  polls = 0;
+  const BlockRun finished = runBlocks<Span, Nothing>(
+      plan, [] { return Nothing{}; },
+      [](std::uint64_t f, std::uint64_t c, Nothing&, Span& s) {
+        s = {f, c};
+      },
+      [](const Span&) { return false; }, {}, [&] { return ++polls == 4; });
+  EXPECT_FALSE(finished.interrupted);
+  EXPECT_EQ(finished.items, 1000u);
+}
+
 TEST(BlockRunner, WorkersDependOnThePlanOnly) {
   EXPECT_EQ((BlockPlan{1000, 64, 4, 1}.workers()), 1);
   EXPECT_EQ((BlockPlan{100, 64, 4, 2}.workers()), std::min(2, tbb::info::default_concurrency()));

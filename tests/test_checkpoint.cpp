@@ -160,8 +160,8 @@ TEST(Checkpoint, ARunStoppedBySigtermAndResumedEqualsTheUninterruptedRun) {
   const std::string checkpoint = dir + "sigterm.ckpt";
   std::filesystem::remove(checkpoint);
   // The run as a child of this test (sh execs mmrel), so that its exit status can be waited for.
-  const std::string command = "exec " + cli + "--checkpoint " + checkpoint +
-                              " --checkpoint-every 0 > /dev/null 2> " + dir + "sigterm.err";
+  const std::string command = "exec " + cli + "--checkpoint " + checkpoint + " --checkpoint-every 0 --json " +
+                              dir + "partial.json > /dev/null 2> " + dir + "sigterm.err";
   bool appeared = false;
   EXPECT_EQ(test::terminatedWhenFileAppears(command, checkpoint, 30, appeared), 128 + SIGTERM);  // 143
   EXPECT_TRUE(appeared);
@@ -179,6 +179,22 @@ TEST(Checkpoint, ARunStoppedBySigtermAndResumedEqualsTheUninterruptedRun) {
   ASSERT_EQ(shellStatus(cli + "--json " + dir + "uninterrupted.json > /dev/null"), 0);
   EXPECT_EQ(reportWithoutTiming(dir + "resumed.json").dump(),
             reportWithoutTiming(dir + "uninterrupted.json").dump());
+
+  // The interrupted run printed the partial report of the checkpoint's samples, with honest
+  // intervals: its estimate lies within 5 of its standard errors of the whole run's.
+  const json partial = json::parse(readAll(dir + "partial.json"));
+  const json whole = json::parse(readAll(dir + "uninterrupted.json"));
+  EXPECT_EQ(partial["run"]["stop_reason"], "interrupted");
+  EXPECT_EQ(partial["run"]["samples"], stopped.state.tally.samples);
+  EXPECT_EQ(whole["run"]["stop_reason"], "samples");
+  for (const char* figure : {"series", "parallel"}) {
+    const json& p = partial[figure]["mc"];
+    EXPECT_LT(std::abs(p["p"].get<double>() - whole[figure]["mc"]["p"].get<double>()),
+              5.0 * p["standard_error"].get<double>())
+        << figure;
+    EXPECT_LE(p["ci"][0].get<double>(), p["p"].get<double>());
+    EXPECT_GE(p["ci"][1].get<double>(), p["p"].get<double>());
+  }
 
   // The checkpoint of this run does not continue another.
   const std::string other = std::string(MMREL_CLI) + " run --estimator crude --samples 16777216 --quiet ";

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mmrel/mc/checkpoint.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -107,9 +108,9 @@ TEST(Mpi, ImportanceSamplingOnAnyRankCountIsOneProcessBitForBit) {
 
 TEST(Mpi, ARunStoppedOnThreeRanksResumesOnOneToTheUninterruptedReport) {
   SKIP_WITHOUT_MPI();
-  // 8 waves of 64 blocks; SIGTERM to mpirun (which forwards it to every rank) once the first
+  // 8 waves of 3 x 64 blocks; SIGTERM to mpirun (which forwards it to every rank) once the first
   // checkpoint exists stops the run a wave or two later.
-  const std::string run = " run --estimator crude --samples 33554432 --seed 4 --quiet ";
+  const std::string run = " run --estimator crude --samples 100663296 --seed 4 --quiet ";
   const std::string checkpoint = kDir + "mpi-sigterm.ckpt";
   std::filesystem::remove(checkpoint);
   const std::string command = "exec " + kMpirun + "-np 3 " + MMREL_CLI + run + "--threads 1 --checkpoint " +
@@ -122,6 +123,8 @@ TEST(Mpi, ARunStoppedOnThreeRanksResumesOnOneToTheUninterruptedReport) {
   EXPECT_NE(message.find("(SIGTERM); the checkpoint " + checkpoint + " holds them"), std::string::npos)
       << message;
   EXPECT_EQ(message.find("error"), std::string::npos) << message;
+  EXPECT_LT(mmrel::mc::readCheckpointFile(checkpoint).state.next_block, 1536u)
+      << "the run ended before the signal";
 
   const std::string resumed = kDir + "mpi-resumed.json", whole = kDir + "mpi-whole.json";
   ASSERT_EQ(shellStatus(std::string(MMREL_CLI) + run + "--threads 2 --resume " + checkpoint + " --json " +

@@ -181,6 +181,7 @@ class Checkpointing {
       save();
       return true;
     };
+    run.verify.report_when_interrupted = true;  // the partial report, then status 128 + the signal
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
   }
@@ -205,10 +206,10 @@ std::string scenarioText(const CommonOptions& o) {
 
 // A signal stopped the checkpointed run: say where its samples are; the status is 128 + the signal
 // (SIGTERM on the ranks that another rank's signal stopped).
-int interruptedStatus(const Checkpointing& checkpointing, const Interrupted& e) {
+int interruptedStatus(const Checkpointing& checkpointing, const std::string& what) {
   const int signal_number = stop_signal != 0 ? static_cast<int>(stop_signal) : SIGTERM;
   if (renders()) {
-    std::cerr << "\nmmrel: " << e.what() << " ("
+    std::cerr << "\nmmrel: " << what << " ("
               << (stop_signal == 0         ? "a signal to another rank"
                   : stop_signal == SIGTERM ? "SIGTERM"
                                            : "SIGINT")
@@ -216,6 +217,25 @@ int interruptedStatus(const Checkpointing& checkpointing, const Interrupted& e) 
               << checkpointing.path() << "\n";
   }
   return 128 + signal_number;
+}
+
+// The text report (to stdout or --output) and the JSON (--json) of a verification.
+void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc::VerificationReport& report) {
+  std::ostream& out = *textStream(o);
+  out << "mmrel " << mc::mmrelVersion() << "  scenario \"" << scenario.name << "\" (" << scenario.source
+      << ")  delta " << scenario.delta << " mm, " << scenario.arms.size() << " arms\n\n";
+  printGeometry(out, scenario, report.geometry);
+  printReliability(out, report.analytic);
+  printForm(out, report);
+  if (!report.options.analytic_only) {
+    for (const std::string& note : report.notes) out << "\nnote: " << note << "\n";
+    if (report.batched()) {
+      printMonteCarlo(out, report);
+    } else {
+      printRareEvent(out, report);
+    }
+  }
+  if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
 }
 
 int runCommand(RunOptions& run) {
@@ -233,31 +253,20 @@ int runCommand(RunOptions& run) {
   std::optional<mc::VerificationReport> verified;
   try {
     verified = verifyWithFlagNames(scenario, run.verify);
-  } catch (const Interrupted& e) {
+  } catch (const Interrupted& e) {  // is / subset, which end an interrupted run without a report
     bar.finish();
     if (!checkpointing || checkpointing->path().empty()) throw;
-    checkpointing->save();  // another rank's signal: this rank's state is the one to keep
-    return interruptedStatus(*checkpointing, e);
+    return interruptedStatus(*checkpointing, e.what());
   }
-  if (checkpointing) checkpointing->save();
-  if (!renders()) return 0;
-  const mc::VerificationReport& report = *verified;
+  if (checkpointing) checkpointing->save();  // also another rank's signal: this state is the one to keep
   bar.finish();
-  std::ostream& out = *textStream(o);
-  out << "mmrel " << mc::mmrelVersion() << "  scenario \"" << scenario.name << "\" (" << scenario.source
-      << ")  delta " << scenario.delta << " mm, " << scenario.arms.size() << " arms\n\n";
-  printGeometry(out, scenario, report.geometry);
-  printReliability(out, report.analytic);
-  printForm(out, report);
-  if (!run.verify.analytic_only) {
-    for (const std::string& note : report.notes) out << "\nnote: " << note << "\n";
-    if (report.batched()) {
-      printMonteCarlo(out, report);
-    } else {
-      printRareEvent(out, report);
-    }
+  const mc::VerificationReport& report = *verified;
+  if (renders()) renderRunReport(o, scenario, report);
+  const mc::SamplerSummary* crude = report.crude ? &*report.crude : nullptr;
+  if (checkpointing && crude && crude->stop_reason == mc::StopReason::kInterrupted) {
+    return interruptedStatus(*checkpointing, "interrupted after " + std::to_string(crude->samples) + " of " +
+                                                 std::to_string(crude->options.samples));
   }
-  if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
   return 0;
 }
 

@@ -85,7 +85,10 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
       << ", " << (summary.spread.ranks > 1 ? std::to_string(summary.spread.ranks) + " ranks x " : "")
       << summary.threads_used << " thread(s), " << fixed(summary.seconds, 2) << " s ("
       << scientific(summary.arm_samples_per_second, 3) << " arm-samples/s)"
-      << (summary.stop_reason == mc::StopReason::kTarget ? ", stopped at the target half-width" : "") << "\n";
+      << (summary.stop_reason == mc::StopReason::kTarget        ? ", stopped at the target half-width"
+          : summary.stop_reason == mc::StopReason::kInterrupted ? ", interrupted: a partial report"
+                                                                : "")
+      << "\n";
   out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling
       << "; the bounds assume rho: " << r.analytic.rho_source << "\n";
   out << "  verdicts: inside = the confidence interval lies within the analytic interval (for a single "

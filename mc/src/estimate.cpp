@@ -102,6 +102,8 @@ const char* toString(StopReason reason) {
       return "failure level reached";
     case StopReason::kMaxLevels:
       return "max_levels";
+    case StopReason::kInterrupted:
+      return "interrupted";
   }
   return "samples";
 }

@@ -184,6 +184,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
   BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
   plan.processes = options.processes.get();
+  plan.return_when_interrupted = options.report_when_interrupted;
   if (options.resume_from) {
     checkResumable(*options.resume_from, summary.tally, plan);
     summary.tally = options.resume_from->tally;
@@ -202,7 +203,10 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   // A checkpoint written after the target was met (the run's last) resumes to the same finished run.
-  BlockRun run{plan.first_block, summary.tally.samples, options.resume_from && target_met(summary.tally), {}};
+  BlockRun run;
+  run.blocks = plan.first_block;
+  run.items = summary.tally.samples;
+  run.stopped = options.resume_from && target_met(summary.tally);
   if (!run.stopped) {
     run = runBlocks<Tally, KernelWorkspace>(
         plan, [&] { return KernelWorkspace(kernel); },
@@ -225,7 +229,9 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.threads_used = plan.workers();
   summary.spread = run.spread;
   summary.spread.ranks = plan.processes ? plan.processes->size() : 1;
-  summary.stop_reason = run.stopped ? StopReason::kTarget : StopReason::kSamples;
+  summary.stop_reason = run.stopped       ? StopReason::kTarget
+                        : run.interrupted ? StopReason::kInterrupted
+                                          : StopReason::kSamples;
   const std::uint64_t sampled_here =  // a resumed run's rate counts its own samples
       summary.samples - (options.resume_from ? options.resume_from->tally.samples : 0);
   summary.samples_per_second =

@@ -98,8 +98,15 @@ void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
   o.checkpoint = callbacks.checkpoint;
   o.resume_from = callbacks.resume_from;
   o.processes = callbacks.processes;
+  o.report_when_interrupted = callbacks.report_when_interrupted;
   report.crude = runSampler(report.system, o);
   const SamplerSummary& s = *report.crude;
+  if (s.stop_reason == StopReason::kInterrupted) {
+    report.notes.push_back("interrupted after " + std::to_string(s.samples) + " of " +
+                           std::to_string(s.options.samples) +
+                           " samples: a partial report, whose estimates and intervals are those of the "
+                           "samples so far");
+  }
   std::size_t pair = 0;
   for (const Figure& figure : figuresOf(report.system)) {
     FigureVerification f;

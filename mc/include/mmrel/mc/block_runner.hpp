@@ -48,6 +48,8 @@ struct BlockPlan {
   /// The processes the waves are spread over (nullptr: this process alone). Only for results that
   /// carry the whole outcome of a block (appendBlockBytes / readBlockBytes), not side effects.
   const ProcessGroup* processes = nullptr;
+  /// An interrupt ends the run by returning it (BlockRun::interrupted), not by throwing Interrupted.
+  bool return_when_interrupted = false;
 
   std::uint64_t blockCount() const {
     return block_size == 0 ? 0 : items / block_size + (items % block_size != 0 ? 1 : 0);
@@ -70,6 +72,7 @@ struct BlockRun {
   std::uint64_t blocks = 0;  ///< blocks reduced, from block 0 (a resumed run's earlier ones included)
   std::uint64_t items = 0;   ///< items in those blocks
   bool stopped = false;      ///< the stopping rule ended the run (possibly at the last block)
+  bool interrupted = false;  ///< the interrupt check ended it (BlockPlan::return_when_interrupted)
   SpreadSummary spread;      ///< over plan.processes
 };
 
@@ -262,7 +265,8 @@ inline bool agreeAfterWave(const ProcessGroup& group, bool interrupted, double e
 /// `evaluate(first, count, workspace, result)` overwrites `result` with the block's; `reduce(result)`
 /// is called in block order and returns true to stop at that block boundary; `after_wave(items)` is
 /// called from the calling thread after each wave with the items reduced so far; then `interrupted()`,
-/// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished).
+/// and if it returns true the run ends by throwing Interrupted (the wave's workers have finished), or
+/// by returning with `interrupted` set (BlockPlan::return_when_interrupted).
 /// With plan.processes, every process calls runBlocks with the same plan and callbacks; `reduce` and
 /// `after_wave` see every block on every process, and one process's interrupt stops them all.
 template <class Result, class Workspace>
@@ -315,6 +319,10 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
     // Every process stops at the same block boundary when any one of them is interrupted.
     if (plan.processes != nullptr)
       stop = block_detail::agreeAfterWave(*plan.processes, stop, exchange_seconds, run);
+    if (stop && plan.return_when_interrupted) {
+      run.interrupted = !run.stopped && next < total;  // a finished run is not a partial one
+      break;
+    }
     if (stop)
       throw Interrupted("interrupted after " + std::to_string(run.items) + " of " +
                         std::to_string(plan.items));

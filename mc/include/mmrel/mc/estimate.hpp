@@ -52,7 +52,9 @@ Interval wilsonInterval(std::uint64_t failures, std::uint64_t samples, double co
 /// Why a sampling run stopped: crude at the sample count or the relative half-width target; importance
 /// sampling at the target CoV or the sample limit; subset simulation at the failure level or the level
 /// limit.
-enum class StopReason { kSamples, kTarget, kTargetCov, kMaxSamples, kFailureLevel, kMaxLevels };
+/// Why a run stopped; kInterrupted: its caller's interrupt check, with the blocks reduced so far
+/// (SamplerOptions::report_when_interrupted).
+enum class StopReason { kSamples, kTarget, kTargetCov, kMaxSamples, kFailureLevel, kMaxLevels, kInterrupted };
 /// "samples", "target", "target_cov", "max_samples", "failure level reached", "max_levels" (the JSON's).
 const char* toString(StopReason reason);
 

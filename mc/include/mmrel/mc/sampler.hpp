@@ -53,8 +53,11 @@ struct SamplerOptions {
   std::uint64_t block_size = 1u << 16;
   /// Called after every wave from the calling thread.
   std::function<void(const SamplerProgress&)> progress;
-  /// Polled after every wave; true ends the run with Interrupted (block_runner.hpp).
+  /// Polled after every wave; true ends the run with Interrupted (block_runner.hpp), or with
+  /// report_when_interrupted the summary of the blocks so far (stop_reason kInterrupted; their
+  /// intervals hold: the stop depends on the clock, not on the samples).
   InterruptCheck interrupted;
+  bool report_when_interrupted = false;
   /// Called after every wave from the calling thread, before `interrupted`, with the state so far:
   /// what a checkpoint stores.
   std::function<void(const SamplerCheckpoint&)> checkpoint;

@@ -59,6 +59,9 @@ struct VerifyOptions {
   /// Every estimator: polled from the calling thread after every wave of blocks; true ends the run at
   /// that block boundary and verify() throws mmrel::Interrupted, with no worker left running.
   InterruptCheck interrupted;
+  /// crude: an interrupt ends the run with the report of the blocks sampled so far (run stop_reason
+  /// `interrupted`, a note, honest intervals and verdicts) instead of mmrel::Interrupted.
+  bool report_when_interrupted = false;
   /// crude: called after every wave, before `interrupted`, with the run's state (SamplerOptions::checkpoint).
   std::function<void(const SamplerCheckpoint&)> checkpoint;
   /// crude: continue the run this state came from (SamplerOptions::resume_from); another estimator

@@ -216,7 +216,8 @@ std::vector<std::uint64_t> reportBits(const VerificationReport& r) {
 }
 
 TEST(ProcessGroup, VerifyOnThreeRanksIsOneProcessBitForBit) {
-  for (Estimator estimator : {Estimator::kCrude, Estimator::kImportanceSampling}) {
+  for (Estimator estimator :
+       {Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     VerifyOptions o;
     o.estimator = estimator;
     o.samples = estimator == Estimator::kCrude ? 3'000'000 : 60'000;
@@ -231,6 +232,19 @@ TEST(ProcessGroup, VerifyOnThreeRanksIsOneProcessBitForBit) {
     });
     for (const VerificationReport& r : spread) {
       EXPECT_EQ(reportBits(r), reportBits(one)) << toString(estimator);
+      for (std::size_t f = 0; f < r.figures.size(); ++f) {
+        if (!r.figures[f].rare || !r.figures[f].rare->subset) continue;
+        const SubsetSummary& mine = *r.figures[f].rare->subset;
+        const SubsetSummary& alone = *one.figures[f].rare->subset;
+        EXPECT_EQ(mine.ranks, 3);
+        EXPECT_EQ(mine.evaluations, alone.evaluations);
+        ASSERT_EQ(mine.levels.size(), alone.levels.size());
+        for (std::size_t l = 0; l < mine.levels.size(); ++l) {
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(mine.levels[l].threshold),
+                    std::bit_cast<std::uint64_t>(alone.levels[l].threshold));
+          EXPECT_EQ(mine.levels[l].acceptance_rate, alone.levels[l].acceptance_rate);
+        }
+      }
       if (r.crude) {
         EXPECT_EQ(r.crude->spread.ranks, 3);
         EXPECT_EQ(r.crude->stop_reason, StopReason::kTarget);

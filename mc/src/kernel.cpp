@@ -11,6 +11,7 @@
 
 #include "kernel_math.hpp"
 #include "mmrel/core/error.hpp"
+#include "mmrel/mc/block_runner.hpp"
 #include "mmrel/mc/stream.hpp"
 
 // One build holds AVX-512, AVX2 and baseline clones of the batch function, chosen at run time. The
@@ -69,47 +70,19 @@ void Tally::add(const Tally& o) {
   }
 }
 
-namespace {
-
-template <class T>
-void appendVector(const std::vector<T>& values, std::vector<std::byte>& out) {
-  const std::uint64_t n = values.size();
-  const auto* count = reinterpret_cast<const std::byte*>(&n);
-  out.insert(out.end(), count, count + sizeof n);
-  const auto* data = reinterpret_cast<const std::byte*>(values.data());
-  out.insert(out.end(), data, data + n * sizeof(T));
-}
-
-template <class T>
-std::span<const std::byte> readVector(std::span<const std::byte> in, std::vector<T>& values) {
-  std::uint64_t n = 0;
-  if (in.size() < sizeof n) throw std::runtime_error("readBlockBytes: a truncated tally");
-  std::memcpy(&n, in.data(), sizeof n);
-  in = in.subspan(sizeof n);
-  if (n > in.size() / sizeof(T)) throw std::runtime_error("readBlockBytes: a truncated tally");
-  values.resize(n);
-  std::memcpy(values.data(), in.data(), n * sizeof(T));
-  return in.subspan(n * sizeof(T));
-}
-
-}  // namespace
-
 // The counts and sums as their bit patterns: a tally read back is the one written, to the last bit.
 void appendBlockBytes(const Tally& t, std::vector<std::byte>& out) {
-  appendVector(std::vector<std::uint64_t>{t.samples}, out);
+  appendBlockBytes(t.samples, out);
   for (const auto* counts : {&t.component_failures, &t.pair_failures, &t.system_failures})
-    appendVector(*counts, out);
-  for (const auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) appendVector(*sums, out);
+    appendBlockBytes(*counts, out);
+  for (const auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) appendBlockBytes(*sums, out);
 }
 
 std::span<const std::byte> readBlockBytes(std::span<const std::byte> in, Tally& t) {
-  std::vector<std::uint64_t> samples;
-  in = readVector(in, samples);
-  if (samples.size() != 1) throw std::runtime_error("readBlockBytes: a malformed tally");
-  t.samples = samples[0];
+  in = readBlockBytes(in, t.samples);
   for (auto* counts : {&t.component_failures, &t.pair_failures, &t.system_failures})
-    in = readVector(in, *counts);
-  for (auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) in = readVector(in, *sums);
+    in = readBlockBytes(in, *counts);
+  for (auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) in = readBlockBytes(in, *sums);
   return in;
 }
 

@@ -246,6 +246,7 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   o.seed = options.seed;
   o.threads = options.threads;
   o.interrupted = options.interrupted;
+  o.processes = options.processes;
   SubsetSummary s = runSubsetSimulation(g, o);
   std::uint64_t evaluations = s.evaluations;
   double seconds = s.seconds;

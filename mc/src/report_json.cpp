@@ -148,7 +148,10 @@ json runJson(const VerificationReport& r) {
       run["threads_used"] = first.importance->threads_used;
       run["ranks"] = first.importance->spread.ranks;
     }
-    if (first.subset) run["threads_used"] = first.subset->threads_used;
+    if (first.subset) {
+      run["threads_used"] = first.subset->threads_used;
+      run["ranks"] = first.subset->ranks;
+    }
   }
   return run;
 }

@@ -39,6 +39,30 @@ struct ChainTally {
   std::uint64_t accepted = 0, evaluations = 0;
 };
 
+// A block's whole outcome (level 0: samples [first, first + count); a level's chains: their rows
+// from `first`): its rows of u and their g values, which the reduction writes into the level's
+// arrays in block order, on every process of a spread run.
+struct LevelBlock {
+  ChainTally tally;
+  std::uint64_t first_row = 0;
+  std::vector<double> u, g;
+};
+
+// (mc:: names block_runner.hpp's encodings of the parts, which these overloads hide.)
+void appendBlockBytes(const LevelBlock& block, std::vector<std::byte>& out) {
+  mc::appendBlockBytes(block.tally, out);
+  mc::appendBlockBytes(block.first_row, out);
+  mc::appendBlockBytes(block.u, out);
+  mc::appendBlockBytes(block.g, out);
+}
+
+std::span<const std::byte> readBlockBytes(std::span<const std::byte> in, LevelBlock& block) {
+  in = mc::readBlockBytes(in, block.tally);
+  in = mc::readBlockBytes(in, block.first_row);
+  in = mc::readBlockBytes(in, block.u);
+  return mc::readBlockBytes(in, block.g);
+}
+
 /// The per-worker scratch space: the limit state's workspace and the candidate point, allocated once
 /// per worker so the chain loops do not allocate.
 struct WorkerScratch {
@@ -140,18 +164,25 @@ class SubsetRun {
   std::uint64_t chains() const { return chains_; }
   int workers() const { return std::max(levelZeroPlan().workers(), chainPlan().workers()); }
 
-  // Level 0: direct Monte Carlo; every sample writes its own row.
+  // Level 0: direct Monte Carlo.
   void levelZero() {
-    runBlocks<ChainTally, WorkerScratch>(
+    runBlocks<LevelBlock, WorkerScratch>(
         levelZeroPlan(), scratchFactory(),
-        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally&) {
-          for (std::uint64_t i = first; i < first + count; ++i) {
-            const std::span<double> row(u_.data() + i * n_, n_);
-            fillNormals(stream_, i, row);
-            g_values_[i] = checkedValue(g_, row, *local.workspace);
+        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, LevelBlock& block) {
+          block.first_row = first;
+          block.u.resize(count * n_);
+          block.g.resize(count);
+          for (std::uint64_t i = 0; i < count; ++i) {
+            const std::span<double> row(block.u.data() + i * n_, n_);
+            fillNormals(stream_, first + i, row);
+            block.g[i] = checkedValue(g_, row, *local.workspace);
           }
         },
-        [](const ChainTally&) { return false; }, {}, options_.interrupted);
+        [&](const LevelBlock& block) {
+          store(block, u_, g_values_);
+          return false;
+        },
+        {}, options_.interrupted);
   }
 
   // The level's threshold, failures and conditional probability, with F_{i+1} in indicator_ and, for
@@ -206,18 +237,31 @@ class SubsetRun {
       next_g_values_[c * chain_length_] = g_values_[seed_row];
     }
     const std::uint64_t first_sample = (static_cast<std::uint64_t>(level) + 1) * samples_;
-    // Every chain writes its own rows; the acceptance counts are reduced in chain order.
+    // Every block of chains fills its own rows from its seeds; the reduction stores them and adds the
+    // acceptance counts in chain order.
     std::uint64_t accepted = 0;
-    runBlocks<ChainTally, WorkerScratch>(
+    runBlocks<LevelBlock, WorkerScratch>(
         chainPlan(), scratchFactory(),
-        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, ChainTally& tally) {
-          tally = ChainTally{};
-          for (std::uint64_t c = first; c < first + count; ++c)
-            advanceChain(c, first_sample, threshold, local, tally);
+        [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, LevelBlock& block) {
+          block.tally = ChainTally{};
+          block.first_row = first * chain_length_;
+          block.u.resize(count * chain_length_ * n_);
+          block.g.resize(count * chain_length_);
+          for (std::uint64_t c = 0; c < count; ++c) {
+            double* u = block.u.data() + c * chain_length_ * n_;
+            double* g = block.g.data() + c * chain_length_;
+            std::copy_n(
+                next_u_.begin() + static_cast<std::ptrdiff_t>(block.first_row * n_ + c * chain_length_ * n_),
+                n_, u);
+            g[0] = next_g_values_[block.first_row + c * chain_length_];
+            advanceChain(first_sample + block.first_row + c * chain_length_, threshold, local, block.tally, u,
+                         g);
+          }
         },
-        [&](const ChainTally& tally) {
-          accepted += tally.accepted;
-          evaluations += tally.evaluations;
+        [&](const LevelBlock& block) {
+          store(block, next_u_, next_g_values_);
+          accepted += block.tally.accepted;
+          evaluations += block.tally.evaluations;
           return false;
         },
         {}, options_.interrupted);
@@ -227,8 +271,19 @@ class SubsetRun {
   }
 
  private:
-  BlockPlan levelZeroPlan() const { return {samples_, kLevelZeroBlock, kBlocksPerWave, options_.threads}; }
-  BlockPlan chainPlan() const { return {chains_, 1, kBlocksPerWave, options_.threads}; }
+  BlockPlan levelZeroPlan() const {
+    return spread({samples_, kLevelZeroBlock, kBlocksPerWave, options_.threads});
+  }
+  BlockPlan chainPlan() const { return spread({chains_, 1, kBlocksPerWave, options_.threads}); }
+  BlockPlan spread(BlockPlan plan) const {
+    plan.processes = options_.processes.get();
+    return plan;
+  }
+  // A block's rows and g values into a level's arrays.
+  void store(const LevelBlock& block, std::vector<double>& u, std::vector<double>& g) const {
+    std::copy(block.u.begin(), block.u.end(), u.begin() + static_cast<std::ptrdiff_t>(block.first_row * n_));
+    std::copy(block.g.begin(), block.g.end(), g.begin() + static_cast<std::ptrdiff_t>(block.first_row));
+  }
   std::function<WorkerScratch()> scratchFactory() const {
     return [this] {
       return WorkerScratch{g_.makeWorkspace(), std::vector<double>(n_), std::vector<double>(n_)};
@@ -261,24 +316,25 @@ class SubsetRun {
     return moved;
   }
 
-  void advanceChain(std::uint64_t c, std::uint64_t first_sample, double threshold, WorkerScratch& local,
-                    ChainTally& tally) {
+  // One chain: rows u[0..) and values g[0..) of its chain_length_ steps, step 0 the seed; step s is
+  // sample `first_sample` + s of the stream.
+  void advanceChain(std::uint64_t first_sample, double threshold, WorkerScratch& local, ChainTally& tally,
+                    double* u, double* g) const {
     for (std::uint64_t s = 1; s < chain_length_; ++s) {
-      const std::uint64_t row = c * chain_length_ + s;
-      const double* current = next_u_.data() + (row - 1) * n_;
-      double* next = next_u_.data() + row * n_;
-      if (propose(current, first_sample + row, local)) {
+      const double* current = u + (s - 1) * n_;
+      double* next = u + s * n_;
+      if (propose(current, first_sample + s, local)) {
         const double value = checkedValue(g_, local.candidate, *local.workspace);
         ++tally.evaluations;
         if (value <= threshold) {
           std::copy_n(local.candidate.data(), n_, next);
-          next_g_values_[row] = value;
+          g[s] = value;
           ++tally.accepted;
           continue;
         }
       }
       std::copy_n(current, n_, next);
-      next_g_values_[row] = next_g_values_[row - 1];
+      g[s] = g[s - 1];
     }
   }
 
@@ -309,7 +365,9 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
   SubsetSummary summary;
   summary.options = options;
   summary.options.interrupted = nullptr;  // the summary keeps no caller callback
+  summary.options.processes = nullptr;
   summary.threads_given = options.threads;
+  summary.ranks = options.processes ? options.processes->size() : 1;
   summary.chains_per_level = run.chains();
   run.levelZero();
   summary.evaluations = options.samples_per_level;

@@ -92,6 +92,25 @@ requires std::is_trivially_copyable_v<Result> std::span<const std::byte> readBlo
   std::memcpy(&result, in.data(), sizeof(Result));
   return in.subspan(sizeof(Result));
 }
+/// A vector of trivially copyable values: its length, then its values as their bit patterns (the parts
+/// of a result that is not trivially copyable itself).
+template <class T>
+requires std::is_trivially_copyable_v<T>
+void appendBlockBytes(const std::vector<T>& values, std::vector<std::byte>& out) {
+  appendBlockBytes(static_cast<std::uint64_t>(values.size()), out);
+  const auto* data = reinterpret_cast<const std::byte*>(values.data());
+  out.insert(out.end(), data, data + values.size() * sizeof(T));
+}
+template <class T>
+requires std::is_trivially_copyable_v<T> std::span<const std::byte> readBlockBytes(
+    std::span<const std::byte> in, std::vector<T>& values) {
+  std::uint64_t n = 0;
+  in = readBlockBytes(in, n);
+  if (n > in.size() / sizeof(T)) throw std::runtime_error("readBlockBytes: a truncated block result");
+  values.resize(static_cast<std::size_t>(n));
+  std::memcpy(values.data(), in.data(), static_cast<std::size_t>(n) * sizeof(T));
+  return in.subspan(static_cast<std::size_t>(n) * sizeof(T));
+}
 
 #ifdef MMREL_BLOCK_RUNNER_STD_THREADS
 /// The tsan preset's workers: std::threads over an atomic block index, one workspace each. Debian's

@@ -63,8 +63,8 @@ struct RareEventOptions {
   bool control_variate = false;                 ///< IS: the headline estimate uses the control variate
   std::uint64_t subset_initial_samples = 2000;  ///< per level, the first subset run
   InterruptCheck interrupted;                   ///< polled after every wave (block_runner.hpp)
-  /// is and scalar crude: the processes the blocks are spread over (SamplerOptions::processes);
-  /// subset simulation runs whole on every process. Null: this process alone.
+  /// The processes the blocks (subset: each level's samples and chains) are spread over
+  /// (SamplerOptions::processes). Null: this process alone.
   std::shared_ptr<const ProcessGroup> processes;
   std::string validationError() const;
 };

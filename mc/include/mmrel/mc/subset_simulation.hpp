@@ -13,12 +13,14 @@
 // (see stream.hpp), chains run in parallel on TBB, and every reduction runs in a fixed order, so the
 // summary is bit-identical for any thread count.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/limit_state.hpp"
 #include "mmrel/mc/estimate.hpp"
+#include "mmrel/mc/process_group.hpp"
 
 namespace mmrel::mc {
 
@@ -43,6 +45,9 @@ struct SubsetOptions {
   double proposal_correlation = 0.8;  ///< r of "conditional-normal", in [0, 1)
   double proposal_spread = 1.0;       ///< step standard deviation of "modified-metropolis", > 0
   InterruptCheck interrupted;         ///< polled after every wave of every level (block_runner.hpp)
+  /// The processes each level's samples and chains are spread over (SamplerOptions::processes);
+  /// null: this process alone.
+  std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   std::string validationError() const;
@@ -81,7 +86,8 @@ struct SubsetSummary {
   std::uint64_t chains_per_level = 0;  ///< p0 N
   std::uint64_t evaluations = 0;       ///< calls of g (seeds are not re-evaluated)
   int threads_given = 0;               ///< the option
-  int threads_used = 0;                ///< the worker count that ran
+  int threads_used = 0;                ///< the worker count that ran (per process)
+  int ranks = 1;                       ///< the processes (SubsetOptions::processes)
   double seconds = 0.0;
   /// "failure level reached" if the last level had >= p0 N failed samples, else "max_levels" (the
   /// last level then contributes its failed fraction, possibly 0, and pf is a rough estimate).

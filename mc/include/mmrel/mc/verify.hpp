@@ -67,10 +67,10 @@ struct VerifyOptions {
   /// crude: continue the run this state came from (SamplerOptions::resume_from); another estimator
   /// with it is an InputError.
   std::optional<SamplerCheckpoint> resume_from;
-  /// crude and is: the processes the sample blocks are spread over (MPI ranks, mmrel/mc/mpi.hpp);
-  /// every process calls verify() with the same scenario and options and gets the report of one
-  /// process, bit for bit (timing and spread fields aside). Subset simulation runs whole on every
-  /// process. Null: this process alone.
+  /// The processes the sample blocks (subset: each level's samples and chains) are spread over (MPI
+  /// ranks, mmrel/mc/mpi.hpp); every process calls verify() with the same scenario and options and
+  /// gets the report of one process, bit for bit (timing and spread fields aside). Null: this
+  /// process alone.
   std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").

@@ -175,6 +175,21 @@ constexpr double kPenalty = 1e6;
 constexpr std::size_t kColumnsPerRound = 64;
 constexpr double kFloatingPricingTolerance = 1e-9, kExactPricingTolerance = 1e-12;
 
+// GLPK keeps an environment per thread (glp_init_env on first use) that lives until glp_free_env: a
+// research code calling the bounds from short-lived threads would leak one per thread. The first LP
+// of a thread registers this, which frees that thread's environment when the thread ends.
+struct GlpkThreadEnvironment {
+  GlpkThreadEnvironment() = default;
+  GlpkThreadEnvironment(const GlpkThreadEnvironment&) = delete;
+  GlpkThreadEnvironment& operator=(const GlpkThreadEnvironment&) = delete;
+  ~GlpkThreadEnvironment() { glp_free_env(); }
+};
+
+glp_prob* createThreadProblem() {
+  static thread_local const GlpkThreadEnvironment environment;
+  return glp_create_prob();
+}
+
 // The LP over the 2^m - 1 basic events with at least one failure, by column generation: the master
 // problem holds the columns added so far; the pricing step scans every basic event exactly (no column
 // is missed), so the final optimum is the full LP's. Variables q_s = p_s / scale (p_0 = 1 - sum is
@@ -188,7 +203,7 @@ class LpMaster {
         scale_(std::max(p.pf.maxCoeff(), 1e-300)),
         use_pairs_(use_pairs),
         triples_(triples),
-        lp_(glp_create_prob()) {
+        lp_(createThreadProblem()) {
     glp_term_out(GLP_OFF);
     addRows(p);
     const bool fails_when_none_fail = structure.failsWhen(0);

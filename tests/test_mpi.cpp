@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -106,17 +107,28 @@ TEST(Mpi, ImportanceSamplingOnAnyRankCountIsOneProcessBitForBit) {
   expectSameReportOnAnyRankCount("--estimator is --samples 40000 --seed 9", "is");
 }
 
+// A rank of the mpirun process `launcher`: its first child.
+pid_t aRankOf(pid_t launcher) {
+  FILE* pipe = popen(("pgrep -P " + std::to_string(launcher)).c_str(), "r");
+  if (pipe == nullptr) return -1;
+  long pid = -1;
+  if (std::fscanf(pipe, "%ld", &pid) != 1) pid = -1;
+  pclose(pipe);
+  return static_cast<pid_t>(pid);
+}
+
 TEST(Mpi, ARunStoppedOnThreeRanksResumesOnOneToTheUninterruptedReport) {
   SKIP_WITHOUT_MPI();
-  // 8 waves of 3 x 64 blocks; SIGTERM to mpirun (which forwards it to every rank) once the first
-  // checkpoint exists stops the run a wave or two later.
+  // 8 waves of 3 x 64 blocks; SIGTERM to one rank once the first checkpoint exists stops every rank
+  // a wave or two later. (Not to mpirun: it forwards the signal, then kills its ranks 1 s later,
+  // odls_base_sigkill_timeout, before a slow build's wave ends.)
   const std::string run = " run --estimator crude --samples 100663296 --seed 4 --quiet ";
   const std::string checkpoint = kDir + "mpi-sigterm.ckpt";
   std::filesystem::remove(checkpoint);
   const std::string command = "exec " + kMpirun + "-np 3 " + MMREL_CLI + run + "--threads 1 --checkpoint " +
                               checkpoint + " --checkpoint-every 0 > /dev/null 2> " + kDir + "mpi-sigterm.err";
   bool appeared = false;
-  const int status = mmrel::test::terminatedWhenFileAppears(command, checkpoint, 60, appeared);
+  const int status = mmrel::test::terminatedWhenFileAppears(command, checkpoint, 60, appeared, &aRankOf);
   EXPECT_TRUE(appeared);
   EXPECT_NE(status, 0);  // mpirun's status: its ranks exited with 143
   const std::string message = readAll(kDir + "mpi-sigterm.err");

@@ -22,10 +22,11 @@
 namespace mmrel::test {
 
 /// Runs `command` with /bin/sh as a child of this test (use `exec` so that the signal reaches the
-/// program), sends it SIGTERM once `file` exists (after at most `seconds`), and returns the child's
-/// exit status (-1 if it did not exit normally). `appeared` says whether the file was there in time.
+/// program), sends SIGTERM once `file` exists (after at most `seconds`) to the child, or to the
+/// process `signalled(child)` names, and returns the child's exit status (-1 if it did not exit
+/// normally). `appeared` says whether the file was there in time.
 inline int terminatedWhenFileAppears(const std::string& command, const std::string& file, double seconds,
-                                     bool& appeared) {
+                                     bool& appeared, pid_t (*signalled)(pid_t child) = nullptr) {
   const pid_t child = fork();
   if (child < 0) return -1;
   if (child == 0) {
@@ -35,7 +36,8 @@ inline int terminatedWhenFileAppears(const std::string& command, const std::stri
   for (int i = 0; i < static_cast<int>(seconds * 100) && !std::filesystem::exists(file); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   appeared = std::filesystem::exists(file);
-  if (kill(child, SIGTERM) != 0) return -1;
+  const pid_t target = signalled != nullptr ? signalled(child) : child;
+  if (target <= 0 || kill(target, SIGTERM) != 0) kill(child, SIGKILL);
   int raw = 0;
   if (waitpid(child, &raw, 0) != child) return -1;
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

@@ -209,12 +209,12 @@ std::string scenarioText(const CommonOptions& o) {
 int interruptedStatus(const Checkpointing& checkpointing, const std::string& what) {
   const int signal_number = stop_signal != 0 ? static_cast<int>(stop_signal) : SIGTERM;
   if (renders()) {
-    std::cerr << "\nmmrel: " << what << " ("
-              << (stop_signal == 0         ? "a signal to another rank"
-                  : stop_signal == SIGTERM ? "SIGTERM"
-                                           : "SIGINT")
-              << "); the checkpoint " << checkpointing.path() << " holds them: continue with --resume "
-              << checkpointing.path() << "\n";
+    const char* cause = stop_signal == 0         ? "a signal to another rank"
+                        : stop_signal == SIGTERM ? "SIGTERM"
+                                                 : "SIGINT";
+    std::cerr << ("\nmmrel: " + what + " (" + cause + "); the checkpoint " + checkpointing.path() +
+                  " holds them: continue with --resume " + checkpointing.path() + "\n")
+              << std::flush;  // one write (mpirun)
   }
   return 128 + signal_number;
 }

@@ -39,7 +39,8 @@ int runGuarded(CLI::App& app, const std::string& who) {
     const int status = mmrel::cli::runSelected(app);
     return reportWritten() ? status : 1;
   } catch (const std::exception& e) {
-    std::cerr << who << ": error: " << e.what() << "\n";
+    // One write: under mpirun, other ranks' and mpirun's own lines must not split it.
+    std::cerr << (who + ": error: " + e.what() + "\n") << std::flush;
   }
   return 1;
 }

@@ -179,6 +179,51 @@ TEST(ProcessGroup, OneRanksInterruptStopsEveryRankAfterTheSameWave) {
   }
 }
 
+TEST(ProcessGroup, OneRanksAfterWaveErrorEndsEveryRankWithIt) {
+  // A checkpoint write fails on rank 0 alone: every rank ends with its error, none waits forever.
+  const std::vector<std::string> errors = onRanks<std::string>(3, [](const ProcessGroup& g) {
+    BlockPlan plan{4000, 50, 8, 1};
+    plan.processes = &g;
+    try {
+      runBlocks<Span, Nothing>(
+          plan, [] { return Nothing{}; },
+          [](std::uint64_t f, std::uint64_t c, Nothing&, Span& s) {
+            s = {f, c};
+          },
+          [](const Span&) { return false; },
+          [&](std::uint64_t done) {
+            if (g.rank() == 0 && done >= 2400) throw std::runtime_error("the disk is full");
+          });
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("finished");
+  });
+  for (const std::string& e : errors) EXPECT_EQ(e, "rank 0 failed: the disk is full");
+}
+
+TEST(ProcessGroup, RanksWithDifferentPlansEndWithAnError) {
+  // A resumed checkpoint that one rank sees differently: every rank refuses, none hangs.
+  const std::vector<std::string> errors = onRanks<std::string>(2, [](const ProcessGroup& g) {
+    BlockPlan plan{4000, 50, 8, 1};
+    plan.processes = &g;
+    plan.first_block = g.rank() == 1 ? 16 : 8;
+    try {
+      runBlocks<Span, Nothing>(
+          plan, [] { return Nothing{}; },
+          [](std::uint64_t f, std::uint64_t c, Nothing&, Span& s) {
+            s = {f, c};
+          },
+          [](const Span&) { return false; });
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("finished");
+  });
+  EXPECT_NE(errors[0].find("rank 1 runs another plan than rank 0"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("rank 0 runs another plan than rank 1"), std::string::npos) << errors[1];
+}
+
 TEST(ProcessGroup, ATallyCrossesAsItsBits) {
   Tally t;
   t.reset(2, 1, 3);

@@ -108,7 +108,7 @@ requires std::is_trivially_copyable_v<T> std::span<const std::byte> readBlockByt
   in = readBlockBytes(in, n);
   if (n > in.size() / sizeof(T)) throw std::runtime_error("readBlockBytes: a truncated block result");
   values.resize(static_cast<std::size_t>(n));
-  std::memcpy(values.data(), in.data(), static_cast<std::size_t>(n) * sizeof(T));
+  if (n != 0) std::memcpy(values.data(), in.data(), static_cast<std::size_t>(n) * sizeof(T));
   return in.subspan(static_cast<std::size_t>(n) * sizeof(T));
 }
 
@@ -237,6 +237,7 @@ double exchangeWave(const ProcessGroup& group, std::uint64_t count, const Evalua
   for (int k = 0; k < group.size(); ++k) {
     const std::vector<std::byte>& from = all[static_cast<std::size_t>(k)];
     run.spread.exchanged_bytes += from.size();
+    if (from.size() < sizeof report) throw std::runtime_error("exchangeWave: a malformed message");
     std::memcpy(&report, from.data(), sizeof report);
     if (report.failed != 0)
       throw RankFailed(k, std::string(reinterpret_cast<const char*>(from.data()) + sizeof report,
@@ -257,25 +258,51 @@ double exchangeWave(const ProcessGroup& group, std::uint64_t count, const Evalua
 
 /// After a wave (collective): whether any process was interrupted. Each process also tells the time
 /// it spent in the wave's exchange; the least of them (the last process to arrive waits for nobody)
-/// is the exchange's own cost, added to run.spread.reduction_seconds.
+/// is the exchange's own cost, added to run.spread.reduction_seconds. A process whose after-wave
+/// callbacks threw (`error` not empty) ends every process with RankFailed.
 inline bool agreeAfterWave(const ProcessGroup& group, bool interrupted, double exchange_seconds,
-                           BlockRun& run) {
+                           const std::string& error, BlockRun& run) {
   struct AfterWave {
-    std::uint32_t interrupted = 0;
+    std::uint32_t interrupted = 0, failed = 0;
     double exchange_seconds = 0.0;
-  } mine{interrupted ? 1u : 0u, exchange_seconds};
+  } mine{interrupted ? 1u : 0u, error.empty() ? 0u : 1u, exchange_seconds};
+  std::vector<std::byte> bytes(sizeof mine);
+  std::memcpy(bytes.data(), &mine, sizeof mine);
+  const auto* text = reinterpret_cast<const std::byte*>(error.data());
+  bytes.insert(bytes.end(), text, text + error.size());
   bool any = false;
   double least = exchange_seconds;
-  for (const std::vector<std::byte>& from :
-       group.allGather(std::span(reinterpret_cast<const std::byte*>(&mine), sizeof mine))) {
+  const std::vector<std::vector<std::byte>> all = group.allGather(bytes);
+  for (std::size_t k = 0; k < all.size(); ++k) {
     AfterWave theirs;
-    if (from.size() != sizeof theirs) throw std::runtime_error("agreeAfterWave: a malformed message");
-    std::memcpy(&theirs, from.data(), sizeof theirs);
+    if (all[k].size() < sizeof theirs) throw std::runtime_error("agreeAfterWave: a malformed message");
+    std::memcpy(&theirs, all[k].data(), sizeof theirs);
+    if (theirs.failed != 0) {
+      throw RankFailed(static_cast<int>(k),
+                       std::string(reinterpret_cast<const char*>(all[k].data()) + sizeof theirs,
+                                   all[k].size() - sizeof theirs));
+    }
     any = any || theirs.interrupted != 0;
     least = std::min(least, theirs.exchange_seconds);
   }
   run.spread.reduction_seconds += least;
   return any;
+}
+
+/// Collective: every process must run the same plan (the same items, block size, wave and first
+/// block), or their exchanges would not match; a difference ends every process with an error.
+inline void agreeOnPlan(const ProcessGroup& group, const BlockPlan& plan) {
+  const std::uint64_t mine[4] = {plan.items, plan.block_size, plan.blocks_per_wave, plan.first_block};
+  const std::vector<std::vector<std::byte>> all =
+      group.allGather(std::span(reinterpret_cast<const std::byte*>(mine), sizeof mine));
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (all[k].size() != sizeof mine || std::memcmp(all[k].data(), mine, sizeof mine) != 0) {
+      throw std::runtime_error("runBlocks: rank " + std::to_string(k) + " runs another plan than rank " +
+                               std::to_string(group.rank()) +
+                               " (items, block size, wave or first block differ: a resumed checkpoint "
+                               "that not every rank sees the same?)");
+    }
+  }
 }
 
 }  // namespace block_detail
@@ -294,6 +321,7 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
                    const std::function<bool(const Result&)>& reduce,
                    const std::function<void(std::uint64_t)>& after_wave = {},
                    const InterruptCheck& interrupted = {}) {
+  if (plan.processes != nullptr) block_detail::agreeOnPlan(*plan.processes, plan);  // before any throw
   if (plan.block_size == 0 || plan.blocks_per_wave == 0)
     throw std::invalid_argument("runBlocks: block_size and blocks_per_wave must be >= 1");
   WaveWorkers<Result, Workspace> workers(plan.workers(), make_workspace);
@@ -333,11 +361,22 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
       run.stopped = reduce(wave[static_cast<std::size_t>(w)]);
     }
     next += count;
-    if (after_wave) after_wave(run.items);
-    bool stop = interrupted && interrupted();
-    // Every process stops at the same block boundary when any one of them is interrupted.
-    if (plan.processes != nullptr)
-      stop = block_detail::agreeAfterWave(*plan.processes, stop, exchange_seconds, run);
+    bool stop = false;
+    if (plan.processes == nullptr) {
+      if (after_wave) after_wave(run.items);
+      stop = interrupted && interrupted();
+    } else {
+      // Every process stops at the same block boundary when any one of them is interrupted, and
+      // ends with the error of any one whose callbacks threw (a checkpoint write on rank 0 alone).
+      std::string error;
+      try {
+        if (after_wave) after_wave(run.items);
+        stop = interrupted && interrupted();
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      stop = block_detail::agreeAfterWave(*plan.processes, stop, exchange_seconds, error, run);
+    }
     if (stop && plan.return_when_interrupted) {
       run.interrupted = !run.stopped && next < total;  // a finished run is not a partial one
       break;

@@ -194,6 +194,28 @@ inline WaveShare shareOf(const std::vector<double>& rates, int rank, std::uint64
   return {boundary(k), boundary(k + 1)};
 }
 
+/// A message of the exchanges: a trivially copyable header, then a text (an error) or other bytes.
+template <class Header>
+std::vector<std::byte> messageOf(const Header& header, const std::string& text = {}) {
+  std::vector<std::byte> bytes(sizeof header);
+  std::memcpy(bytes.data(), &header, sizeof header);
+  const auto* chars = reinterpret_cast<const std::byte*>(text.data());
+  if (!text.empty()) bytes.insert(bytes.end(), chars, chars + text.size());  // (GCC 12 -Warray-bounds)
+  return bytes;
+}
+
+/// The header of process `rank`'s message; its text ends every process with RankFailed if `failed`.
+template <class Header>
+Header headerOf(const std::vector<std::byte>& from, int rank) {
+  Header header;
+  if (from.size() < sizeof header) throw std::runtime_error("runBlocks: a malformed message of the exchange");
+  std::memcpy(&header, from.data(), sizeof header);
+  if (header.failed != 0)
+    throw RankFailed(rank, std::string(reinterpret_cast<const char*>(from.data()) + sizeof header,
+                                       from.size() - sizeof header));
+  return header;
+}
+
 /// What a process reports after evaluating its share, ahead of its blocks' bytes (or its error).
 struct ShareReport {
   std::uint32_t failed = 0;
@@ -221,36 +243,27 @@ double exchangeWave(const ProcessGroup& group, std::uint64_t count, const Evalua
     error = e.what();
   }
   report.seconds = std::chrono::duration<double>(Clock::now() - started).count();
-  std::vector<std::byte> bytes(sizeof report);
-  std::memcpy(bytes.data(), &report, sizeof report);
-  if (report.failed != 0) {
-    const auto* text = reinterpret_cast<const std::byte*>(error.data());
-    bytes.insert(bytes.end(), text, text + error.size());
-  } else {
+  std::vector<std::byte> bytes = messageOf(report, error);
+  if (report.failed == 0)
     for (std::uint64_t b = mine.begin; b < mine.end; ++b) appendBlockBytes(wave[b], bytes);
-  }
   const auto exchange_started = Clock::now();
   const std::vector<std::vector<std::byte>> all = group.allGather(bytes);
   const double exchange_seconds = std::chrono::duration<double>(Clock::now() - exchange_started).count();
   run.spread.exchange_seconds += exchange_seconds;
   ++run.spread.exchanges;
+  std::vector<ShareReport> reports;  // every failure is known before any block is read
   for (int k = 0; k < group.size(); ++k) {
-    const std::vector<std::byte>& from = all[static_cast<std::size_t>(k)];
-    run.spread.exchanged_bytes += from.size();
-    if (from.size() < sizeof report) throw std::runtime_error("exchangeWave: a malformed message");
-    std::memcpy(&report, from.data(), sizeof report);
-    if (report.failed != 0)
-      throw RankFailed(k, std::string(reinterpret_cast<const char*>(from.data()) + sizeof report,
-                                      from.size() - sizeof report));
+    run.spread.exchanged_bytes += all[static_cast<std::size_t>(k)].size();
+    reports.push_back(headerOf<ShareReport>(all[static_cast<std::size_t>(k)], k));
   }
   for (int k = 0; k < group.size(); ++k) {
-    const std::vector<std::byte>& from = all[static_cast<std::size_t>(k)];
     const WaveShare share = shares[static_cast<std::size_t>(k)];
-    std::memcpy(&report, from.data(), sizeof report);
-    if (share.end > share.begin && report.seconds > 0.0)
-      rates[static_cast<std::size_t>(k)] = static_cast<double>(share.end - share.begin) / report.seconds;
+    const double seconds = reports[static_cast<std::size_t>(k)].seconds;
+    if (share.end > share.begin && seconds > 0.0)
+      rates[static_cast<std::size_t>(k)] = static_cast<double>(share.end - share.begin) / seconds;
     if (k == group.rank()) continue;
-    std::span<const std::byte> rest = std::span(from).subspan(sizeof report);
+    std::span<const std::byte> rest =
+        std::span(all[static_cast<std::size_t>(k)]).subspan(sizeof(ShareReport));
     for (std::uint64_t b = share.begin; b < share.end; ++b) rest = readBlockBytes(rest, wave[b]);
   }
   return exchange_seconds;
@@ -266,22 +279,11 @@ inline bool agreeAfterWave(const ProcessGroup& group, bool interrupted, double e
     std::uint32_t interrupted = 0, failed = 0;
     double exchange_seconds = 0.0;
   } mine{interrupted ? 1u : 0u, error.empty() ? 0u : 1u, exchange_seconds};
-  std::vector<std::byte> bytes(sizeof mine);
-  std::memcpy(bytes.data(), &mine, sizeof mine);
-  const auto* text = reinterpret_cast<const std::byte*>(error.data());
-  bytes.insert(bytes.end(), text, text + error.size());
   bool any = false;
   double least = exchange_seconds;
-  const std::vector<std::vector<std::byte>> all = group.allGather(bytes);
+  const std::vector<std::vector<std::byte>> all = group.allGather(messageOf(mine, error));
   for (std::size_t k = 0; k < all.size(); ++k) {
-    AfterWave theirs;
-    if (all[k].size() < sizeof theirs) throw std::runtime_error("agreeAfterWave: a malformed message");
-    std::memcpy(&theirs, all[k].data(), sizeof theirs);
-    if (theirs.failed != 0) {
-      throw RankFailed(static_cast<int>(k),
-                       std::string(reinterpret_cast<const char*>(all[k].data()) + sizeof theirs,
-                                   all[k].size() - sizeof theirs));
-    }
+    const AfterWave theirs = headerOf<AfterWave>(all[k], static_cast<int>(k));
     any = any || theirs.interrupted != 0;
     least = std::min(least, theirs.exchange_seconds);
   }
@@ -361,22 +363,19 @@ BlockRun runBlocks(const BlockPlan& plan, const std::function<Workspace()>& make
       run.stopped = reduce(wave[static_cast<std::size_t>(w)]);
     }
     next += count;
+    // Spread, every process stops at the same block boundary when any one of them is interrupted,
+    // and ends with the error of any one whose callbacks threw (a checkpoint write on rank 0 alone).
     bool stop = false;
-    if (plan.processes == nullptr) {
+    std::string error;
+    try {
       if (after_wave) after_wave(run.items);
       stop = interrupted && interrupted();
-    } else {
-      // Every process stops at the same block boundary when any one of them is interrupted, and
-      // ends with the error of any one whose callbacks threw (a checkpoint write on rank 0 alone).
-      std::string error;
-      try {
-        if (after_wave) after_wave(run.items);
-        stop = interrupted && interrupted();
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-      stop = block_detail::agreeAfterWave(*plan.processes, stop, exchange_seconds, error, run);
+    } catch (const std::exception& e) {
+      if (plan.processes == nullptr) throw;
+      error = e.what();
     }
+    if (plan.processes != nullptr)
+      stop = block_detail::agreeAfterWave(*plan.processes, stop, exchange_seconds, error, run);
     if (stop && plan.return_when_interrupted) {
       run.interrupted = !run.stopped && next < total;  // a finished run is not a partial one
       break;

@@ -7,9 +7,11 @@ if(MMREL_MC_SOURCES)
   target_compile_definitions(mmrel_mc PRIVATE MMREL_VERSION="${PROJECT_VERSION}")
   set(MMREL_MC_SCOPE PUBLIC)
   # The kernel's results must not depend on the instruction set: no floating-point contraction
-  # beyond the explicit std::fma calls; sqrt without errno so that it vectorizes.
+  # beyond the explicit std::fma calls; sqrt without errno so that it vectorizes; no trapping math,
+  # so that a select between two computed values vectorizes without AVX-512's masks (it changes no
+  # result, only whether the compiler may evaluate both sides).
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernel.cpp PROPERTIES
-                              COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+                              COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
 else()
   add_library(mmrel_mc INTERFACE)  # the sampler lands with the Monte Carlo issue
   target_link_libraries(mmrel_mc INTERFACE mmrel_core TBB::tbb)

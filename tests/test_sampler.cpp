@@ -125,6 +125,50 @@ TEST(Sampler, KernelNominalPositionIsForwardKinematics) {
   }
 }
 
+// A clearance beyond the kernel's small-angle range (|zeta| > 1/8 rad) takes the full sincos of
+// theta0 + zeta for that sample alone. Sigma 0.1 rad puts 21 % of the samples there; every sample's
+// error must still be the one-joint closed form eps = 2 L |sin(zeta / 2)| of its own deviation.
+TEST(Sampler, LargeClearancesStayExactSampleBySample) {
+  VerificationSystem s;
+  s.delta = 10.0;
+  s.arms = {test::oneJointArm("A", 500.0, 0.1)};
+  Eigen::VectorXd q(1);
+  q << 0.3;
+  s.components = {{"A", 0, q}};
+  s.systems = {SampledSystem::series({0})};
+  const std::size_t n = 4096;
+  std::vector<double> eps(n), deviations(3 * n);
+  sampleErrorNorms(s, 0, 11, eps, 1, {}, deviations);
+  int large = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double zeta = deviations[3 * i + 2];
+    large += std::abs(zeta) > 0.125;
+    EXPECT_NEAR(eps[i], 1000.0 * std::abs(std::sin(zeta / 2)), 1e-10) << i << " zeta " << zeta;
+  }
+  EXPECT_GT(large, 600);
+  // A 6-axis arm with a general twist (30 degrees) and 5-degree clearances against core's toolPoint.
+  const Scenario& scenario = test::paperScenario();
+  const RobotSpec& robot = scenario.robotOf(scenario.arms[0]);
+  std::vector<DhLink> links;
+  for (int j = 0; j < robot.model().dof(); ++j) links.push_back(robot.model().link(j));
+  links[1].alpha = kPi / 6;
+  RandomModel random = robot.random;
+  random.sigma_clearance.setConstant(5.0 * kPi / 180.0);
+  s.arms = {{"R", ArmModel(links, robot.model().tool()), random}};
+  s.components = {{"R", 0, scenario.arms[0].q}};
+  const auto row = static_cast<std::size_t>(3 * links.size());
+  std::vector<double> arm_eps(n), arm_deviations(n * row);
+  sampleErrorNorms(s, 0, 12, arm_eps, 1, {}, arm_deviations);
+  const ArmModel& model = s.arms[0].model;
+  const Eigen::Vector3d nominal = toolPoint(model, scenario.arms[0].q);
+  const int dof = model.dof();
+  for (std::size_t i = 0; i < n; i += 7) {
+    ArmDeviation d{Eigen::VectorXd(dof), Eigen::VectorXd(dof), Eigen::VectorXd(dof)};
+    for (int k = 0; k < 3 * dof; ++k) d.setStacked(k, arm_deviations[i * row + static_cast<std::size_t>(k)]);
+    EXPECT_NEAR((toolPoint(model, scenario.arms[0].q, &d) - nominal).norm(), arm_eps[i], 1e-9) << i;
+  }
+}
+
 TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
   const Scenario& scenario = test::paperScenario();
   VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));

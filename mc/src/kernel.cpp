@@ -150,11 +150,73 @@ struct KernelAccess {
     }
   }
 
+  // sin and cos of one joint's angle theta0 + zeta for the batch (Eq. 3): from the nominal angle's
+  // sin and cos and short polynomials in zeta, and for a sample whose |zeta| exceeds their range the
+  // full sincos of theta0 + zeta, so that each sample's result depends on that sample only.
+  MMREL_ALWAYS_INLINE static void jointAngles(const Joint& j, const double* __restrict uc,
+                                              double* __restrict sn, double* __restrict cs) {
+    std::uint64_t large = 0;  // an integer flag: a bool reduction would stop the loop vectorizing
+    for (int s = 0; s < B; ++s) {
+      const double zeta = j.sigma_clearance * uc[s];
+      large |= std::abs(zeta) > detail::kSmallAngle ? 1 : 0;
+      detail::sincosShifted(j.sin_theta0, j.cos_theta0, zeta, sn[s], cs[s]);
+    }
+    if (large == 0) return;
+    for (int s = 0; s < B; ++s) {
+      const double zeta = j.sigma_clearance * uc[s];
+      if (std::abs(zeta) > detail::kSmallAngle) detail::sincos(j.theta0 + zeta, sn[s], cs[s]);
+    }
+  }
+
+  // One joint of the backward recursion on the point, in one pass over the batch: Rx(alpha), then
+  // Tx(a) with a = a0 + sigma_a u, Rz(theta) from the angles' sin and cos, Tz(d) with d = d0 + sigma_d u.
+  // An input without randomness reads a row of zeros, which adds exactly nothing.
+  template <Twist kTwist, bool kRandomAngle>
+  MMREL_ALWAYS_INLINE static void jointStep(const Joint& j, const double* __restrict ua,
+                                            const double* __restrict ud, const double* __restrict sn,
+                                            const double* __restrict cs, double* __restrict x,
+                                            double* __restrict y, double* __restrict z) {
+    for (int s = 0; s < B; ++s) {
+      double wy, wz;
+      if constexpr (kTwist == Twist::kZero) {
+        wy = y[s];
+        wz = z[s];
+      } else if constexpr (kTwist == Twist::kPlus90) {
+        wy = -z[s];
+        wz = y[s];
+      } else if constexpr (kTwist == Twist::kMinus90) {
+        wy = z[s];
+        wz = -y[s];
+      } else {
+        wy = j.cos_alpha * y[s] - j.sin_alpha * z[s];
+        wz = j.sin_alpha * y[s] + j.cos_alpha * z[s];
+      }
+      const double wx = x[s] + (j.a0 + j.sigma_a * ua[s]);
+      const double st = kRandomAngle ? sn[s] : j.sin_theta0;
+      const double ct = kRandomAngle ? cs[s] : j.cos_theta0;
+      x[s] = ct * wx - st * wy;
+      y[s] = st * wx + ct * wy;
+      z[s] = wz + (j.d0 + j.sigma_d * ud[s]);
+    }
+  }
+
+  template <Twist kTwist>
+  MMREL_ALWAYS_INLINE static void jointStep(const Joint& j, const double* ua, const double* ud,
+                                            const double* sn, const double* cs, double* x, double* y,
+                                            double* z) {
+    if (j.slot_clearance >= 0)
+      jointStep<kTwist, true>(j, ua, ud, sn, cs, x, y, z);
+    else
+      jointStep<kTwist, false>(j, ua, ud, sn, cs, x, y, z);
+  }
+
   // Position of the tool point of one component for the batch: the backward recursion of Eq. 1-2 on
   // the point only (the SIMD form of toolPoint in core/src/arm.cpp, tested equal to it).
   MMREL_ALWAYS_INLINE static void toolPoints(const BatchedKernel::PreparedComponent& p, const double* inputs,
                                              double* __restrict x, double* __restrict y,
                                              double* __restrict z) {
+    alignas(64) static constexpr double kZeros[B] = {};
+    auto row = [inputs](int slot) { return slot < 0 ? kZeros : inputs + static_cast<std::size_t>(slot) * B; };
     for (int s = 0; s < B; ++s) {
       x[s] = p.tool[0];
       y[s] = p.tool[1];
@@ -162,63 +224,22 @@ struct KernelAccess {
     }
     for (auto it = p.joints.rbegin(); it != p.joints.rend(); ++it) {
       const Joint& j = *it;
-      alignas(64) double wy[B], wz[B];
-      switch (j.twist) {  // Rx(alpha) applied to the point
+      alignas(64) double sn[B], cs[B];
+      if (j.slot_clearance >= 0) jointAngles(j, row(j.slot_clearance), sn, cs);
+      const double *ua = row(j.slot_a), *ud = row(j.slot_d);
+      switch (j.twist) {
         case Twist::kZero:
-          for (int s = 0; s < B; ++s) {
-            wy[s] = y[s];
-            wz[s] = z[s];
-          }
+          jointStep<Twist::kZero>(j, ua, ud, sn, cs, x, y, z);
           break;
         case Twist::kPlus90:
-          for (int s = 0; s < B; ++s) {
-            wy[s] = -z[s];
-            wz[s] = y[s];
-          }
+          jointStep<Twist::kPlus90>(j, ua, ud, sn, cs, x, y, z);
           break;
         case Twist::kMinus90:
-          for (int s = 0; s < B; ++s) {
-            wy[s] = z[s];
-            wz[s] = -y[s];
-          }
+          jointStep<Twist::kMinus90>(j, ua, ud, sn, cs, x, y, z);
           break;
         case Twist::kGeneral:
-          for (int s = 0; s < B; ++s) {
-            wy[s] = j.cos_alpha * y[s] - j.sin_alpha * z[s];
-            wz[s] = j.sin_alpha * y[s] + j.cos_alpha * z[s];
-          }
+          jointStep<Twist::kGeneral>(j, ua, ud, sn, cs, x, y, z);
           break;
-      }
-      // Tx(a): x + a, with a = a0 + sigma_a u.
-      if (j.slot_a >= 0) {
-        const double* ua = inputs + static_cast<std::size_t>(j.slot_a) * B;
-        for (int s = 0; s < B; ++s) x[s] = x[s] + (j.a0 + j.sigma_a * ua[s]);
-      } else {
-        for (int s = 0; s < B; ++s) x[s] = x[s] + j.a0;
-      }
-      // Rz(theta), theta = theta0 + zeta (Eq. 3).
-      if (j.slot_clearance >= 0) {
-        const double* uc = inputs + static_cast<std::size_t>(j.slot_clearance) * B;
-        for (int s = 0; s < B; ++s) {
-          double sn, cs;
-          detail::sincos(j.theta0 + j.sigma_clearance * uc[s], sn, cs);
-          const double wx = x[s];
-          x[s] = cs * wx - sn * wy[s];
-          y[s] = sn * wx + cs * wy[s];
-        }
-      } else {
-        for (int s = 0; s < B; ++s) {
-          const double wx = x[s];
-          x[s] = j.cos_theta0 * wx - j.sin_theta0 * wy[s];
-          y[s] = j.sin_theta0 * wx + j.cos_theta0 * wy[s];
-        }
-      }
-      // Tz(d): z + d, with d = d0 + sigma_d u.
-      if (j.slot_d >= 0) {
-        const double* ud = inputs + static_cast<std::size_t>(j.slot_d) * B;
-        for (int s = 0; s < B; ++s) z[s] = wz[s] + (j.d0 + j.sigma_d * ud[s]);
-      } else {
-        for (int s = 0; s < B; ++s) z[s] = wz[s] + j.d0;
       }
     }
   }

@@ -307,39 +307,33 @@ struct KernelAccess {
   }
 
   // The samples of the batch where the system fails, from its components' failure flags: any of them
-  // (series), all of them (parallel), or the structure's table over their failure mask. The rule is
-  // chosen outside the sample loop so that the any / all loops vectorize.
+  // (series), all of them (parallel), or the structure's table over their failure mask. Components in
+  // the outer loop and samples in the inner one, so that the any / all / mask loops vectorize.
   MMREL_ALWAYS_INLINE static std::uint64_t countSystemFailures(const BatchedKernel::SystemCount& system,
                                                                const std::uint8_t* fail, int count) {
     using Rule = BatchedKernel::SystemCount::Rule;
-    auto flag = [fail](int c, int s) {
-      return fail[static_cast<std::size_t>(c) * B + static_cast<std::size_t>(s)];
-    };
+    auto flags = [fail](int c) { return fail + static_cast<std::size_t>(c) * B; };
     std::uint64_t failed = 0;
-    switch (system.rule) {
-      case Rule::kAny:
-        for (int s = 0; s < count; ++s) {
-          std::uint8_t f = 0;
-          for (int c : system.components) f |= flag(c, s);
-          failed += f;
-        }
-        break;
-      case Rule::kAll:
-        for (int s = 0; s < count; ++s) {
-          std::uint8_t f = 1;
-          for (int c : system.components) f &= flag(c, s);
-          failed += f;
-        }
-        break;
-      case Rule::kTable:
-        for (int s = 0; s < count; ++s) {
-          std::uint32_t mask = 0;
-          for (std::size_t j = 0; j < system.components.size(); ++j)
-            mask |= static_cast<std::uint32_t>(flag(system.components[j], s)) << j;
-          failed += system.fails[mask];
-        }
-        break;
+    if (system.rule == Rule::kTable) {
+      alignas(64) std::uint32_t mask[B] = {};
+      for (std::size_t j = 0; j < system.components.size(); ++j) {
+        const std::uint8_t* f = flags(system.components[j]);
+        for (int s = 0; s < B; ++s) mask[s] |= static_cast<std::uint32_t>(f[s]) << j;
+      }
+      for (int s = 0; s < count; ++s) failed += system.fails[mask[s]];
+      return failed;
     }
+    const bool any = system.rule == Rule::kAny;
+    alignas(64) std::uint8_t acc[B];
+    std::fill(acc, acc + B, any ? 0 : 1);
+    for (int c : system.components) {
+      const std::uint8_t* f = flags(c);
+      if (any)
+        for (int s = 0; s < B; ++s) acc[s] |= f[s];
+      else
+        for (int s = 0; s < B; ++s) acc[s] &= f[s];
+    }
+    for (int s = 0; s < count; ++s) failed += acc[s];
     return failed;
   }
 

@@ -2,41 +2,21 @@
 // desired configuration), and the sampler on 1 and 2 threads. Items are arm-samples.
 #include <benchmark/benchmark.h>
 
+#include "kernel_benchmark.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/mc/kernel.hpp"
 #include "mmrel/mc/sampler.hpp"
+#include "paper_arm.hpp"
 #include "scalar_reference.hpp"
 
 namespace {
 
 using namespace mmrel;
 
-mc::VerificationSystem oneArm() {
-  const Scenario s = defaultScenario();
-  mc::VerificationSystem system;
-  system.delta = s.delta;
-  const RobotSpec& robot = s.robotOf(s.arms[0]);
-  system.arms.push_back({"R1", robot.model(), robot.random});
-  system.components.push_back({"R1", 0, s.arms[0].q});
-  system.systems = {mc::SampledSystem::series({0})};
-  return system;
-}
-
 // One core: the kernel on consecutive blocks.
 void BM_ProductionKernel(benchmark::State& state) {
-  const mc::VerificationSystem system = oneArm();
-  const mc::BatchedKernel kernel(system, 42);
-  mc::KernelWorkspace workspace(kernel);
-  mc::Tally tally;
-  const std::uint64_t block = 1 << 16;
-  std::uint64_t first = 0;
-  for (auto _ : state) {
-    kernel.evaluate(first, block, workspace, tally);
-    first += block;
-    benchmark::DoNotOptimize(tally.component_failures.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * block));
+  bench::kernelOnConsecutiveBlocks(state);
 }
 BENCHMARK(BM_ProductionKernel)->Unit(benchmark::kMillisecond);
 
@@ -57,7 +37,7 @@ BENCHMARK(BM_ScalarReference)->Unit(benchmark::kMillisecond);
 
 // The whole sampler (TBB, block reduction) on the one-arm system, by thread count.
 void BM_SamplerThreads(benchmark::State& state) {
-  const mc::VerificationSystem system = oneArm();
+  const mc::VerificationSystem system = bench::paperArmR1();
   mc::SamplerOptions options;
   options.samples = 1 << 25;
   options.threads = static_cast<int>(state.range(0));

@@ -2,9 +2,10 @@
 // Standard normals of one sample of a counter stream for the scalar estimators (importance sampling,
 // subset simulation): Box-Muller on the uniforms of dimensions (first + 2j, first + 2j + 1). A pure
 // function of (seed, sample, dimension), like every random number in mmrel. It uses libm's log and
-// sincos: the kernel's branch-free versions (kernel_math.hpp) are about 20 % slower here, where
-// nothing vectorizes, so these estimators' bits are tied to the machine's libm (the same on one
-// machine for any thread count and process, which the tests check).
+// sincos: the kernel's branch-free versions (kernel_math.hpp) are slower here, where nothing
+// vectorizes and std::fma is a library call of the baseline build (a pair 66 ns against 35 ns), so
+// these estimators' bits are tied to the machine's libm (the same on one machine for any thread count
+// and process, which the tests check).
 #include <cmath>
 #include <cstdint>
 #include <span>

@@ -1,0 +1,20 @@
+#pragma once
+// Arm R1 of the paper at its desired configuration, as a one-component system: the arm every sampler
+// benchmark measures (bench_sampler, bench_kernel_isa, the peers in bench/peers).
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/mc/system.hpp"
+
+namespace mmrel::bench {
+
+inline mc::VerificationSystem paperArmR1() {
+  const Scenario s = defaultScenario();
+  mc::VerificationSystem system;
+  system.delta = s.delta;
+  const RobotSpec& robot = s.robotOf(s.arms[0]);
+  system.arms.push_back({"R1", robot.model(), robot.random});
+  system.components.push_back({"R1", 0, s.arms[0].q});
+  system.systems = {mc::SampledSystem::series({0})};
+  return system;
+}
+
+}  // namespace mmrel::bench

@@ -4,6 +4,7 @@
 // error on one rank end every rank at the same boundary. The MPI group itself: test_mpi.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <condition_variable>
@@ -12,11 +13,14 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
 #include "mmrel/mc/block_runner.hpp"
+#include "mmrel/mc/kernel.hpp"
 #include "mmrel/mc/sampler.hpp"
 #include "mmrel/mc/verify.hpp"
 
@@ -222,6 +226,42 @@ TEST(ProcessGroup, RanksWithDifferentPlansEndWithAnError) {
   });
   EXPECT_NE(errors[0].find("rank 1 runs another plan than rank 0"), std::string::npos) << errors[0];
   EXPECT_NE(errors[1].find("rank 0 runs another plan than rank 1"), std::string::npos) << errors[1];
+}
+
+TEST(ProcessGroup, RanksResumingDifferentStatesEndWithAnError) {
+  // Checkpoints of the same block whose tallies differ, so that only rank 0's already meets the
+  // target: every rank refuses, none hangs (rank 0 used to return at once, and rank 1 to wait for it in
+  // the first exchange for ever).
+  const Scenario scenario = defaultScenario();
+  const VerificationSystem system = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  const BatchedKernel kernel(system, 1);
+  const std::vector<std::string> errors = onRanks<std::string>(2, [&](const ProcessGroup& g) {
+    SamplerOptions o;
+    o.samples = 1 << 20;
+    o.threads = 1;
+    o.target_rel_halfwidth = 0.05;
+    o.processes = std::shared_ptr<const ProcessGroup>(&g, [](const ProcessGroup*) {});
+    SamplerCheckpoint c;
+    c.next_block = 2;
+    c.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
+    c.tally.samples = 2 * o.block_size;
+    if (g.rank() == 0) {  // half of the samples fail everywhere: the relative half-width is 0.5 %
+      for (auto* counts : {&c.tally.component_failures, &c.tally.system_failures})
+        std::fill(counts->begin(), counts->end(), c.tally.samples / 2);
+      std::fill(c.tally.pair_failures.begin(), c.tally.pair_failures.end(), c.tally.samples / 4);
+    }
+    o.resume_from = c;
+    try {
+      runSampler(system, o);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("finished");
+  });
+  for (int rank = 0; rank < 2; ++rank)
+    EXPECT_NE(errors[static_cast<std::size_t>(rank)].find("resumed another state than rank"),
+              std::string::npos)
+        << "rank " << rank << ": " << errors[static_cast<std::size_t>(rank)];
 }
 
 TEST(ProcessGroup, ATallyCrossesAsItsBits) {

@@ -189,6 +189,15 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
     checkResumable(*options.resume_from, summary.tally, plan);
     summary.tally = options.resume_from->tally;
     plan.first_block = options.resume_from->next_block;
+    // Ranks resuming different tallies could disagree on whether the target is already met, and then
+    // one would skip the exchanges the others wait in: all refuse instead.
+    if (plan.processes != nullptr) {
+      std::vector<std::byte> state;
+      appendBlockBytes(summary.tally, state);
+      block_detail::agreeOnBytes(
+          *plan.processes, state, "runSampler", "resumed another state",
+          "the checkpoints' tallies differ: every rank must resume the same checkpoint");
+    }
   }
   // The target, checked at each block boundary.
   auto target_met = [&](const Tally& t) {

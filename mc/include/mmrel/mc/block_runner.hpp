@@ -293,18 +293,24 @@ inline bool agreeAfterWave(const ProcessGroup& group, bool interrupted, double e
 
 /// Collective: every process must run the same plan (the same items, block size, wave and first
 /// block), or their exchanges would not match; a difference ends every process with an error.
+// Every rank must hold the same bytes (its part of a collective decision); throws on every rank,
+// naming the first rank that differs, so that none goes on to wait in an exchange the others skip.
+// The message reads "<where>: rank K <what> than rank R (<why>)".
+inline void agreeOnBytes(const ProcessGroup& group, std::span<const std::byte> mine, const std::string& where,
+                         const std::string& what, const std::string& why) {
+  const std::vector<std::vector<std::byte>> all = group.allGather(mine);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (all[k].size() != mine.size() || std::memcmp(all[k].data(), mine.data(), mine.size()) != 0)
+      throw std::runtime_error(where + ": rank " + std::to_string(k) + " " + what + " than rank " +
+                               std::to_string(group.rank()) + " (" + why + ")");
+  }
+}
+
 inline void agreeOnPlan(const ProcessGroup& group, const BlockPlan& plan) {
   const std::uint64_t mine[4] = {plan.items, plan.block_size, plan.blocks_per_wave, plan.first_block};
-  const std::vector<std::vector<std::byte>> all =
-      group.allGather(std::span(reinterpret_cast<const std::byte*>(mine), sizeof mine));
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    if (all[k].size() != sizeof mine || std::memcmp(all[k].data(), mine, sizeof mine) != 0) {
-      throw std::runtime_error("runBlocks: rank " + std::to_string(k) + " runs another plan than rank " +
-                               std::to_string(group.rank()) +
-                               " (items, block size, wave or first block differ: a resumed checkpoint "
-                               "that not every rank sees the same?)");
-    }
-  }
+  agreeOnBytes(group, std::as_bytes(std::span(mine)), "runBlocks", "runs another plan",
+               "items, block size, wave or first block differ: a resumed checkpoint that not every rank "
+               "sees the same?");
 }
 
 }  // namespace block_detail

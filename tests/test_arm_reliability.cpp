@@ -123,6 +123,69 @@ TEST(ArmReliability, SmallClearancesAsInReproductionTable) {
   }
 }
 
+// dPf/dl_i against central differences of Pf itself (step 1e-4 of l_i: truncation ~1e-8 relative,
+// the quadrature's 1e-12 divided by the step ~1e-8), from the middle of the distribution to 1e-13.
+TEST(LinearExact, GradientMatchesCentralDifferences) {
+  struct Case {
+    Eigen::Vector3d l;
+    double delta;
+  };
+  for (const Case& c : {Case{{0.3, 1.0, 2.0}, 2.0}, Case{{2.0, 0.3, 1.0}, 4.0}, Case{{0.05, 0.2, 0.5}, 5.0},
+                        Case{{1.0, 1.0, 1.0}, 3.0}}) {
+    const double pf = errorNormExceedance(c.l, c.delta);
+    const Eigen::Vector3d gradient = errorNormExceedanceGradient(c.l, c.delta);
+    for (int i = 0; i < 3; ++i) {
+      const double h = 1e-4 * c.l[i];
+      Eigen::Vector3d up = c.l, down = c.l;
+      up[i] += h;
+      down[i] -= h;
+      const double central =
+          (errorNormExceedance(up, c.delta) - errorNormExceedance(down, c.delta)) / (2 * h);
+      EXPECT_GT(gradient[i], 0.0);
+      EXPECT_NEAR(gradient[i] / central, 1.0, 1e-6)
+          << "l " << c.l.transpose() << " delta " << c.delta << " i " << i << " pf " << pf;
+    }
+  }
+  EXPECT_LT(errorNormExceedance({0.05, 0.2, 0.5}, 5.0), 1e-10);  // the tail case above is in the tail
+}
+
+// dPf/dsigma_k of arm R1 against central differences of analyzeArmReliability with sigma_k moved, at
+// the paper's clearance (Pf ~ 0.85) and at 0.05 deg (Pf ~ 4e-5).
+TEST(ArmReliability, SensitivitiesMatchCentralDifferences) {
+  const Scenario& s = test::paperScenario();
+  for (double clearance : {0.5, 0.05}) {
+    const RobotSpec robot = robotWithClearance(clearance);
+    const ArmReliability r = analyzeArmReliability(robot.model(), robot.random, s.arms[0].q, s.delta);
+    ASSERT_EQ(r.sensitivities.size(), 12u);  // R1's 12 inputs with sigma > 0
+    double sum_elasticity = 0.0;
+    for (const InputSensitivity& k : r.sensitivities) {
+      auto pfWith = [&](double sigma) {
+        RandomModel moved = robot.random;
+        const int n = robot.model().dof();
+        Eigen::VectorXd* kinds[3] = {&moved.sigma_a, &moved.sigma_d, &moved.sigma_clearance};
+        (*kinds[k.input / n])[k.input % n] = sigma;
+        return analyzeArmReliability(robot.model(), moved, s.arms[0].q, s.delta).linear_exact.pf;
+      };
+      const double h = 1e-3 * k.sigma;
+      const double central = (pfWith(k.sigma + h) - pfWith(k.sigma - h)) / (2 * h);
+      EXPECT_NEAR(k.dpf_dsigma, central, 1e-5 * std::abs(central) + 1e-9 * r.linear_exact.pf / k.sigma)
+          << clearance << " " << k.name;
+      EXPECT_NEAR(k.elasticity, k.sigma / r.linear_exact.pf * k.dpf_dsigma, 1e-12 * std::abs(k.elasticity));
+      sum_elasticity += k.elasticity;
+    }
+    EXPECT_EQ(r.sensitivities.front().name, "a1");
+    EXPECT_EQ(r.sensitivities.back().name, "clearance6");
+    // Scaling every sigma by s is scaling delta by 1/s, so the elasticities sum to -(delta / Pf) dPf/ddelta.
+    const double h = 1e-4 * s.delta;
+    const double dpf_ddelta =
+        (analyzeArmReliability(robot.model(), robot.random, s.arms[0].q, s.delta + h).linear_exact.pf -
+         analyzeArmReliability(robot.model(), robot.random, s.arms[0].q, s.delta - h).linear_exact.pf) /
+        (2 * h);
+    EXPECT_NEAR(sum_elasticity, -s.delta / r.linear_exact.pf * dpf_ddelta, 1e-5 * std::abs(sum_elasticity))
+        << clearance;
+  }
+}
+
 TEST(ArmReliability, BadInput) {
   const RobotSpec& robot = test::paperScenario().robots.at("six-axis");
   EXPECT_THROW(analyzeArmReliability(robot.model(), robot.random, test::paperScenario().arms[0].q, 0.0),

@@ -1,8 +1,10 @@
 #include "mmrel/core/arm_reliability.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
@@ -86,27 +88,95 @@ double expectedErrorNorm(const Eigen::Vector3d& eigenvalues) {
   return std::sqrt(scale / kPi) * (head + tail);
 }
 
-double errorNormExceedance(const Eigen::Vector3d& eigenvalues, double delta) {
-  checkDelta(delta);
-  const Eigen::Vector3d l = checkedEigenvalues(eigenvalues);
-  if (l[2] == 0.0) return 0.0;
-  const double d2 = delta * delta;
-  // Octant of the unit sphere: u = (sqrt(1-w^2) cos phi, sqrt(1-w^2) sin phi, w), dA = dw dphi, area pi/2.
-  // The largest eigenvalue sits on the pole w = 1, where the integrand peaks in the far tail.
+namespace {
+
+// The chi-square density with 3 degrees of freedom: sqrt(x / (2 pi)) exp(-x / 2).
+double chiSquare3Density(double x) {
+  if (!(x > 0.0) || std::isinf(x)) return 0.0;
+  return std::sqrt(x / (2.0 * kPi)) * std::exp(-x / 2.0);
+}
+
+// The average over directions u of the unit sphere of kernel(q, cos phi, sin phi, w), q = u' L u, with
+// the eigenvalues l ascending: over an octant, u = (sqrt(1-w^2) cos phi, sqrt(1-w^2) sin phi, w),
+// dA = dw dphi, area pi/2. The largest eigenvalue sits on the pole w = 1, where a tail integrand peaks.
+template <class Kernel>
+double sphereAverage(const Eigen::Vector3d& l, double d2, const Kernel& kernel) {
   auto inner = [&](double phi) {
     const double c = std::cos(phi), s = std::sin(phi);
     const double equator = l[0] * c * c + l[1] * s * s;
     auto f = [&](double w) {
       const double q = equator * (1.0 - w * w) + l[2] * w * w;
-      return q > 0.0 ? chiSquare3Survival(d2 / q) : 0.0;
+      return q > 0.0 ? kernel(q, c, s, w) : 0.0;
     };
     // Split near the pole, where the mass concentrates as Pf gets small.
     const double split = 1.0 - std::min(0.5, 4.0 * l[2] / d2);
     return gauss_kronrod<double, 31>::integrate(f, 0.0, split, kMaxDepth, kQuadratureTol) +
            gauss_kronrod<double, 31>::integrate(f, split, 1.0, kMaxDepth, kQuadratureTol);
   };
-  const double total = gauss_kronrod<double, 31>::integrate(inner, 0.0, kPi / 2.0, kMaxDepth, kQuadratureTol);
-  return std::min(1.0, total * 2.0 / kPi);
+  return gauss_kronrod<double, 31>::integrate(inner, 0.0, kPi / 2.0, kMaxDepth, kQuadratureTol) * 2.0 / kPi;
+}
+
+}  // namespace
+
+double errorNormExceedance(const Eigen::Vector3d& eigenvalues, double delta) {
+  checkDelta(delta);
+  const Eigen::Vector3d l = checkedEigenvalues(eigenvalues);
+  if (l[2] == 0.0) return 0.0;
+  const double d2 = delta * delta;
+  // |e|^2 = R^2 u' L u with R^2 ~ chi^2_3 independent of the direction u: P = E_u[Q(d2 / u' L u)].
+  const double total =
+      sphereAverage(l, d2, [d2](double q, double, double, double) { return chiSquare3Survival(d2 / q); });
+  return std::min(1.0, total);
+}
+
+Eigen::Vector3d errorNormExceedanceGradient(const Eigen::Vector3d& eigenvalues, double delta) {
+  checkDelta(delta);
+  checkedEigenvalues(eigenvalues);
+  // The eigenvalues ascending, and where each came from.
+  std::array<int, 3> order = {0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return eigenvalues[a] < eigenvalues[b]; });
+  Eigen::Vector3d l;
+  for (int i = 0; i < 3; ++i) l[i] = std::max(0.0, eigenvalues[order[static_cast<std::size_t>(i)]]);
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  if (l[2] == 0.0) return gradient;
+  const double d2 = delta * delta;
+  // d/dl_i Q(d2 / q) = f(d2 / q) d2 u_i^2 / q^2 (f the chi^2_3 density): positive, so the relative
+  // accuracy holds in the tail as for Pf itself.
+  for (int i = 0; i < 3; ++i) {
+    gradient[order[static_cast<std::size_t>(i)]] =
+        sphereAverage(l, d2, [d2, i](double q, double c, double s, double w) {
+          const double u2[3] = {(1.0 - w * w) * c * c, (1.0 - w * w) * s * s, w * w};  // u_i^2
+          return chiSquare3Density(d2 / q) * d2 * u2[i] / (q * q);
+        });
+  }
+  return gradient;
+}
+
+std::string randomInputName(int input, int dof) {
+  static const char* const kinds[3] = {"a", "d", "clearance"};
+  return std::string(kinds[input / dof]) + std::to_string(input % dof + 1);
+}
+
+std::vector<InputSensitivity> linearExactSensitivities(const FirstOrderError& error,
+                                                       const RandomModel& random, double delta, double pf) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(error.covariance);
+  const Eigen::Vector3d dpf_dl = errorNormExceedanceGradient(solver.eigenvalues().cwiseMax(0.0), delta);
+  const Eigen::Matrix3d g = solver.eigenvectors() * dpf_dl.asDiagonal() * solver.eigenvectors().transpose();
+  const Eigen::VectorXd sigma = random.stackedSigma();
+  const int dof = static_cast<int>(sigma.size() / 3);
+  std::vector<InputSensitivity> out;
+  for (int k = 0; k < sigma.size(); ++k) {
+    if (!(sigma[k] > 0.0)) continue;
+    InputSensitivity s;
+    s.input = k;
+    s.name = randomInputName(k, dof);
+    s.sigma = sigma[k];
+    const Eigen::Vector3d column = error.jacobian.col(k);
+    s.dpf_dsigma = 2.0 * sigma[k] * column.dot(g * column);
+    s.elasticity = pf > 0.0 ? sigma[k] / pf * s.dpf_dsigma : 0.0;
+    out.push_back(s);
+  }
+  return out;
 }
 
 double errorNormExceedanceCylindrical(const Eigen::Vector3d& eigenvalues, double given_delta) {
@@ -165,6 +235,7 @@ ArmReliability analyzeArmReliability(const ArmModel& model, const RandomModel& r
   r.linear_exact.mu_rho = r.fosm.mu_rho;
   r.linear_exact.sigma_rho = r.fosm.sigma_rho;
   r.linear_exact.pf = errorNormExceedance(r.error.eigenvalues, delta);
+  r.sensitivities = linearExactSensitivities(r.error, random, delta, r.linear_exact.pf);
   // Generalized reliability index: beta = -Phi^-1(Pf), +-inf at Pf = 0 or 1.
   if (r.linear_exact.pf <= 0.0) {
     r.linear_exact.beta = std::numeric_limits<double>::infinity();

@@ -13,6 +13,22 @@ json estimateJson(const ReliabilityEstimate& e) {
   return {{"mu_rho", e.mu_rho}, {"sigma_rho", e.sigma_rho}, {"beta", e.beta}, {"pf", e.pf}};
 }
 
+// Which tolerance drives the linear-exact Pf: sigma and dPf/dsigma in the scenario's units (mm, or
+// degrees for a clearance), the elasticity (unitless).
+json sensitivityJson(const std::vector<InputSensitivity>& sensitivities, int dof) {
+  json list = json::array();
+  for (const InputSensitivity& k : sensitivities) {
+    const bool angle = k.input >= 2 * dof;
+    const double to_unit = angle ? radToDeg(1.0) : 1.0;  // sigma in the unit; dPf per unit
+    list.push_back({{"input", k.name},
+                    {"sigma", k.sigma * to_unit},
+                    {"sigma_unit", angle ? "deg" : "mm"},
+                    {"dpf_dsigma", k.dpf_dsigma / to_unit},
+                    {"elasticity", k.elasticity}});
+  }
+  return list;
+}
+
 json componentJson(const ComponentReliability& c) {
   const ArmReliability& r = c.reliability;
   return {{"name", c.name},
@@ -21,7 +37,8 @@ json componentJson(const ComponentReliability& c) {
           {"error_covariance_eigenvalues_mm2",
            {r.error.eigenvalues[0], r.error.eigenvalues[1], r.error.eigenvalues[2]}},
           {"fosm", estimateJson(r.fosm)},
-          {"linear_exact", estimateJson(r.linear_exact)}};
+          {"linear_exact", estimateJson(r.linear_exact)},
+          {"sensitivity", sensitivityJson(r.sensitivities, static_cast<int>(c.q.size()))}};
 }
 
 json pairsJson(const SystemAnalysis& a) {
@@ -262,8 +279,19 @@ void addFormJson(json& report, const VerificationSystem& system,
   for (std::size_t c = 0; c < system.components.size(); ++c) {
     const json j = formJson(forms[c].form.form);
     const int component = static_cast<int>(c);
+    const FormResult& form = forms[c].form.form;
     for (json& entry : report[system.isFollower(component) ? "followers" : "arms"]) {
-      if (entry.value("name", "") == system.armNameOf(component)) entry["form"] = j;
+      if (entry.value("name", "") != system.armNameOf(component)) continue;
+      entry["form"] = j;
+      // FORM importance factors alpha_k^2 at the closest design point, over the same inputs (sigma > 0).
+      json& sensitivity = entry["sensitivity"];
+      if (form.design_points.empty() || !sensitivity.is_array() ||
+          sensitivity.size() != static_cast<std::size_t>(form.design_points[0].alpha.size()))
+        continue;
+      const Eigen::VectorXd& alpha = form.design_points[0].alpha;
+      for (std::size_t k = 0; k < sensitivity.size(); ++k)
+        sensitivity[k]["form_importance"] =
+            alpha[static_cast<Eigen::Index>(k)] * alpha[static_cast<Eigen::Index>(k)];
     }
   }
 }

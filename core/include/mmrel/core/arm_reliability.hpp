@@ -9,6 +9,7 @@
 //  - linear_exact: Pf = P(|e| > delta) exactly for e ~ N(0, C), a weighted sum of chi-squares with
 //    the eigenvalues of C as weights; beta is the generalized index -Phi^-1(Pf).
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -37,6 +38,10 @@ double expectedErrorNorm(const Eigen::Vector3d& eigenvalues);
 /// positive integrand, so relative accuracy holds far into the tail).
 double errorNormExceedance(const Eigen::Vector3d& eigenvalues, double delta);
 
+/// dPf/dl_i of errorNormExceedance for each eigenvalue l_i (in the order given): the same spherical
+/// decomposition with the positive integrand f_chi2_3(delta^2 / q) delta^2 u_i^2 / q^2, q = u' L u.
+Eigen::Vector3d errorNormExceedanceGradient(const Eigen::Vector3d& eigenvalues, double delta);
+
 /// The same probability by an independent (cylindrical) decomposition: conditioning on the component
 /// of the largest eigenvalue, P(l1 z1^2 + l2 z2^2 > c) = (2/pi) int_0^{pi/2} exp(-c / (2 (l1 cos^2 + l2
 /// sin^2))). Used to cross-check errorNormExceedance.
@@ -49,12 +54,31 @@ struct ReliabilityEstimate {
   double pf = 0.0;         ///< failure probability
 };
 
+/// Which tolerance drives an arm's linear-exact Pf: its derivative with respect to one input's sigma.
+struct InputSensitivity {
+  int input = 0;            ///< stacked index: a_1..a_n, d_1..d_n, clearance_1..clearance_n
+  std::string name;         ///< "a2", "d4", "clearance3" (joints counted from 1)
+  double sigma = 0.0;       ///< mm, or radians for a clearance
+  double dpf_dsigma = 0.0;  ///< per mm, or per radian
+  double elasticity = 0.0;  ///< (sigma / Pf) dPf/dsigma: Pf's relative change per relative change of sigma
+};
+
+/// The stacked input's name: "a2", "d4", "clearance3".
+std::string randomInputName(int input, int dof);
+
+/// dPf/dsigma_k of the linear-exact Pf for every input with sigma > 0, in stacked order:
+/// C = sum_k sigma_k^2 J_k J_k', so dPf/dsigma_k = 2 sigma_k J_k' G J_k with G = dPf/dC = V diag(dPf/dl) V'
+/// (V the eigenvectors of C; errorNormExceedanceGradient).
+std::vector<InputSensitivity> linearExactSensitivities(const FirstOrderError& error,
+                                                       const RandomModel& random, double delta, double pf);
+
 struct ArmReliability {
   FirstOrderError error;
   double delta = 0.0;
   double mean_error_mm = 0.0;  ///< E[eps]
   ReliabilityEstimate fosm;
   ReliabilityEstimate linear_exact;
+  std::vector<InputSensitivity> sensitivities;  ///< of linear_exact.pf, inputs with sigma > 0
 };
 
 /// Both estimates for one arm at configuration q (radians). Throws InputError for delta <= 0 or a bad

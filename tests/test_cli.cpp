@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -44,7 +45,7 @@ TEST(Cli, VersionAndHelp) {
   const Outcome v = run("--version");
   EXPECT_EQ(v.status, 0);
   EXPECT_NE(v.out.find("mmrel "), std::string::npos);
-  for (const char* sub : {"run", "calibrate", "bounds", "paper"}) {
+  for (const char* sub : {"run", "calibrate", "bounds", "paper", "sensitivity"}) {
     const Outcome h = run(std::string(sub) + " --help");
     EXPECT_EQ(h.status, 0) << sub;
     EXPECT_NE(h.out.find("--json"), std::string::npos) << sub;
@@ -119,6 +120,50 @@ TEST(Cli, RunJsonHasTheReliabilityKeys) {
   EXPECT_TRUE(j["metrics"]["eta"]["series"].is_number());
   EXPECT_TRUE(j["metrics"]["lambda"]["narrow"].is_number());
   EXPECT_LE(j["series"]["wide"][0].get<double>(), j["series"]["wide"][1].get<double>());
+}
+
+TEST(Cli, SensitivityRanksEveryComponentsInputs) {
+  const Outcome o = run("sensitivity --json -", /*merge_stderr=*/false);
+  ASSERT_EQ(o.status, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["arms"].size(), 3u);
+  ASSERT_EQ(j["followers"].size(), 2u);
+  for (const auto* list : {&j["arms"], &j["followers"]}) {
+    for (const auto& c : *list) {
+      const auto& inputs = c["sensitivity"];
+      ASSERT_EQ(inputs.size(), 12u) << c["name"];  // the six-axis robot's inputs with sigma > 0
+      double importance = 0.0, previous = 1e300;
+      for (const auto& k : inputs) {
+        const double e = k["elasticity"].get<double>();
+        EXPECT_LE(std::abs(e), previous) << c["name"] << " " << k["input"];  // ranked
+        previous = std::abs(e);
+        EXPECT_TRUE(k["sigma_unit"] == "mm" || k["sigma_unit"] == "deg");
+        importance += k["form_importance"].get<double>();
+      }
+      EXPECT_NEAR(importance, 1.0, 1e-9) << c["name"];  // alpha is a unit vector
+    }
+  }
+  // The same numbers as the run report's arms[].sensitivity[] (one library, two front ends).
+  const Outcome r = run("run --samples 1000 --json -", false);
+  ASSERT_EQ(r.status, 0);
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  for (const auto& k : report["arms"][0]["sensitivity"]) {
+    bool found = false;
+    for (const auto& m : j["arms"][0]["sensitivity"]) {
+      if (m["input"] != k["input"]) continue;
+      found = true;
+      EXPECT_EQ(m["dpf_dsigma"].get<double>(), k["dpf_dsigma"].get<double>()) << k["input"];
+      EXPECT_EQ(m["form_importance"].get<double>(), k["form_importance"].get<double>()) << k["input"];
+    }
+    EXPECT_TRUE(found) << k["input"];
+  }
+  const Outcome text = run("sensitivity " + std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
+  ASSERT_EQ(text.status, 0) << text.out;
+  for (const char* piece : {"R1  Pf ", "R2 (follower)", "clearance2   0.05 deg", " /mm ", "FORM alpha^2"})
+    EXPECT_NE(text.out.find(piece), std::string::npos) << piece << "\n" << text.out;
+  const Outcome bad = run("sensitivity " + writeTemp("bad-delta.json", R"({"delta": -1})"));
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("/delta"), std::string::npos) << bad.out;
 }
 
 TEST(Cli, BoundsReproducesSection41) {

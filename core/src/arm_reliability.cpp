@@ -11,6 +11,7 @@
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
+#include "mmrel/core/pose.hpp"
 
 namespace mmrel {
 
@@ -150,6 +151,12 @@ Eigen::Vector3d errorNormExceedanceGradient(const Eigen::Vector3d& eigenvalues, 
         });
   }
   return gradient;
+}
+
+SensitivityInUnits inScenarioUnits(const InputSensitivity& sensitivity, int dof) {
+  if (sensitivity.input < 2 * dof) return {sensitivity.sigma, sensitivity.dpf_dsigma, "mm"};
+  const double degrees_per_radian = radToDeg(1.0);
+  return {sensitivity.sigma * degrees_per_radian, sensitivity.dpf_dsigma / degrees_per_radian, "deg"};
 }
 
 std::string randomInputName(int input, int dof) {

@@ -24,6 +24,7 @@
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/mc/checkpoint.hpp"
 #include "mmrel/mc/report_json.hpp"
+#include "mmrel/mc/sensitivity.hpp"
 #include "mmrel/mc/verify.hpp"
 #include "output.hpp"
 #include "progress.hpp"
@@ -278,6 +279,14 @@ int calibrateCommand(const CommonOptions& o) {
   return 0;
 }
 
+int sensitivityCommand(const CommonOptions& o) {
+  const Scenario scenario = load(o);
+  const mc::SensitivityReport report = mc::analyzeSensitivity(scenario);
+  printSensitivity(*textStream(o), report);
+  if (!o.json_target.empty()) writeJson(mc::toJson(report, scenario), o.json_target);
+  return 0;
+}
+
 struct BoundsOptions {
   std::string method = "classic";
   std::string beta_text;  // "B1,B2,...", parsed by parseNumberList
@@ -431,6 +440,17 @@ void registerCalibrate(CLI::App& app) {
   runners()["calibrate"] = [] { return calibrateCommand(calibrate_options); };
 }
 
+void registerSensitivity(CLI::App& app) {
+  static CommonOptions sensitivity_options;
+  CLI::App* sensitivity = app.add_subcommand(
+      "sensitivity",
+      "Which tolerance drives each arm's failure probability: dPf/dsigma, elasticity, FORM alpha^2");
+  sensitivity->add_option("scenario", sensitivity_options.scenario_path, "Scenario JSON file")
+      ->check(CLI::ExistingFile);
+  addJsonOption(sensitivity, sensitivity_options);
+  runners()["sensitivity"] = [] { return sensitivityCommand(sensitivity_options); };
+}
+
 void registerPaper(CLI::App& app) {
   static std::string paper_json;
   CLI::App* paper = app.add_subcommand(
@@ -478,6 +498,7 @@ void registerBounds(CLI::App& app) {
 void registerCommands(CLI::App& app) {
   registerRun(app);
   registerCalibrate(app);
+  registerSensitivity(app);
   registerBounds(app);
   registerPaper(app);
 }

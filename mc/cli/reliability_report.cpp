@@ -169,4 +169,29 @@ void printPaper(std::ostream& out, const std::vector<PaperValue>& values) {
   }
 }
 
+void printSensitivity(std::ostream& out, const mc::SensitivityReport& report) {
+  out << "Which tolerance drives each component's failure probability (linear-exact Pf; ranked by\n"
+         "the elasticity (sigma / Pf) dPf/dsigma; FORM's alpha^2 at the nearest design point beside it)\n";
+  for (const mc::ComponentSensitivity& c : report.components) {
+    char line[160];
+    std::snprintf(line, sizeof line, "\n%s%s  Pf %.4e\n", c.name.c_str(), c.follower ? " (follower)" : "",
+                  c.pf_linear_exact);
+    out << line;
+    std::snprintf(line, sizeof line, "  %-12s %-12s %-18s %11s %12s\n", "input", "sigma", "dPf/dsigma",
+                  "elasticity", "FORM alpha^2");
+    out << line;
+    for (const mc::RankedInput& input : c.inputs) {
+      const InputSensitivity& k = input.analytic;
+      const SensitivityInUnits u = inScenarioUnits(k, c.dof);
+      char sigma[32], derivative[32], importance[32] = "-";
+      std::snprintf(sigma, sizeof sigma, "%.4g %s", u.sigma, u.unit);
+      std::snprintf(derivative, sizeof derivative, "%.4e /%s", u.dpf_dsigma, u.unit);
+      if (input.form_importance) std::snprintf(importance, sizeof importance, "%.4f", *input.form_importance);
+      std::snprintf(line, sizeof line, "  %-12s %-12s %-18s %11.4f %12s\n", k.name.c_str(), sigma, derivative,
+                    k.elasticity, importance);
+      out << line;
+    }
+  }
+}
+
 }  // namespace mmrel::cli

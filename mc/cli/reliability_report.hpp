@@ -8,6 +8,7 @@
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_reliability.hpp"
+#include "mmrel/mc/sensitivity.hpp"
 
 namespace mmrel::cli {
 
@@ -17,5 +18,7 @@ void printBounds(std::ostream& out, const BoundsReport& report);
 /// A table of every method's interval and eta, series and parallel side by side.
 void printAllBounds(std::ostream& out, const AllBounds& all);
 void printPaper(std::ostream& out, const std::vector<PaperValue>& values);
+/// `mmrel sensitivity`: per component, its inputs ranked by the elasticity of the linear-exact Pf.
+void printSensitivity(std::ostream& out, const mc::SensitivityReport& report);
 
 }  // namespace mmrel::cli

@@ -13,22 +13,6 @@ json estimateJson(const ReliabilityEstimate& e) {
   return {{"mu_rho", e.mu_rho}, {"sigma_rho", e.sigma_rho}, {"beta", e.beta}, {"pf", e.pf}};
 }
 
-// Which tolerance drives the linear-exact Pf: sigma and dPf/dsigma in the scenario's units (mm, or
-// degrees for a clearance), the elasticity (unitless).
-json sensitivityJson(const std::vector<InputSensitivity>& sensitivities, int dof) {
-  json list = json::array();
-  for (const InputSensitivity& k : sensitivities) {
-    const bool angle = k.input >= 2 * dof;
-    const double to_unit = angle ? radToDeg(1.0) : 1.0;  // sigma in the unit; dPf per unit
-    list.push_back({{"input", k.name},
-                    {"sigma", k.sigma * to_unit},
-                    {"sigma_unit", angle ? "deg" : "mm"},
-                    {"dpf_dsigma", k.dpf_dsigma / to_unit},
-                    {"elasticity", k.elasticity}});
-  }
-  return list;
-}
-
 json componentJson(const ComponentReliability& c) {
   const ArmReliability& r = c.reliability;
   return {{"name", c.name},
@@ -235,6 +219,19 @@ void addReliabilityJson(json& report, const SystemReliability& r) {
         {"eta_rounded", {{"series", m.eta_series.rounded}, {"parallel", m.eta_parallel.rounded}}},
         {"lambda_rounded", {{"wide", m.lambda_wide.rounded}, {"narrow", m.lambda_narrow.rounded}}}};
   }
+}
+
+json sensitivityJson(const std::vector<InputSensitivity>& sensitivities, int dof) {
+  json list = json::array();
+  for (const InputSensitivity& k : sensitivities) {
+    const SensitivityInUnits u = inScenarioUnits(k, dof);
+    list.push_back({{"input", k.name},
+                    {"sigma", u.sigma},
+                    {"sigma_unit", u.unit},
+                    {"dpf_dsigma", u.dpf_dsigma},
+                    {"elasticity", k.elasticity}});
+  }
+  return list;
 }
 
 void addMethodsJson(json& system, const std::vector<NamedInterval>& methods) {

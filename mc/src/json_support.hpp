@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/form.hpp"
 #include "mmrel/core/paper.hpp"
@@ -44,5 +45,8 @@ void addMethodsJson(json& system, const std::vector<NamedInterval>& methods);
 /// The document as text. A string that is not UTF-8 (a scenario path on Linux may be any bytes) has its
 /// invalid bytes replaced by U+FFFD rather than failing the whole report.
 std::string dumpReport(const json& document, int indent);
+/// arms[].sensitivity[]: input, sigma and sigma_unit (mm, or deg for a clearance), dpf_dsigma per that
+/// unit, elasticity.
+json sensitivityJson(const std::vector<InputSensitivity>& sensitivities, int dof);
 
 }  // namespace mmrel::mc::json_detail

@@ -63,6 +63,15 @@ struct InputSensitivity {
   double elasticity = 0.0;  ///< (sigma / Pf) dPf/dsigma: Pf's relative change per relative change of sigma
 };
 
+/// A sensitivity in the scenario's units: sigma in mm, or in degrees for a clearance, and dPf per that
+/// unit (the library works in radians).
+struct SensitivityInUnits {
+  double sigma = 0.0;
+  double dpf_dsigma = 0.0;
+  const char* unit = "mm";  ///< "mm" or "deg"
+};
+SensitivityInUnits inScenarioUnits(const InputSensitivity& sensitivity, int dof);
+
 /// The stacked input's name: "a2", "d4", "clearance3".
 std::string randomInputName(int input, int dof);
 

@@ -40,7 +40,8 @@ __all__ = [
     "Check", "Estimate", "Figure", "Report", "Scenario", "UnreachablePoseError", "__version__",
     "bivariate_normal_cdf", "bounds", "default_scenario", "form", "fosm", "inverse_kinematics",
     "linear_exact_pf", "load_scenario", "matrix_to_pose", "normal_cdf", "normal_quantile",
-    "pose_to_matrix", "random_input_jacobian", "sample_errors", "tool_points", "tool_poses", "trivariate_normal_cdf",
+    "pose_to_matrix", "random_input_jacobian", "sample_errors", "sensitivity", "tool_points", "tool_poses",
+    "trivariate_normal_cdf",
     "verify",
 ]
 
@@ -137,6 +138,17 @@ def form(scenario, arm, q=None):
     sorm_tvedt), pf_single, pf_multi, multi_is_upper_bound, the multi-point SORM values, searches.
     """
     return json.loads(_mmrel._form_json(scenario, arm, q))
+
+
+def sensitivity(scenario):
+    """Which tolerance drives each component's failure probability: `mmrel sensitivity --json` as a dict.
+
+    "arms" and (with a leader) "followers", each {"name", "pf_linear_exact", "sensitivity": [...]} with
+    every random input ranked by the elasticity of the linear-exact Pf: input ("a2", "d4",
+    "clearance3"), sigma and sigma_unit ("mm" or "deg"), dpf_dsigma per that unit, elasticity,
+    form_importance (FORM's alpha^2 at the nearest design point).
+    """
+    return json.loads(_mmrel._sensitivity_json(scenario))
 
 
 def sample_errors(scenario, arm, n, seed=1, threads=0, inputs=False):

@@ -32,6 +32,7 @@
 #include "mmrel/core/trivariate_normal.hpp"
 #include "mmrel/mc/report_json.hpp"
 #include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/sensitivity.hpp"
 #include "mmrel/mc/system.hpp"
 #include "mmrel/mc/verify.hpp"
 
@@ -526,6 +527,13 @@ PYBIND11_MODULE(_mmrel, m) {
         py::arg("seed"), py::arg("threads"), py::arg("inputs"));
   m.def("_form_json", &armFormJson, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
+  m.def(
+      "_sensitivity_json",
+      [](const Scenario& scenario) {
+        py::gil_scoped_release release;
+        return mc::toJson(mc::analyzeSensitivity(scenario), scenario);
+      },
+      py::arg("scenario"));
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),
         py::arg("rho"), "P(X <= h, Y <= k) of standard normals with correlation rho, over broadcast arrays");
   m.def("trivariate_normal_cdf", py::vectorize(&trivariateNormalCdf), py::arg("h1"), py::arg("h2"),

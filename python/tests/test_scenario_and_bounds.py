@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import mmrel
-from conftest import cli_json, source_path
+from conftest import cli_json, source_path, without_timing
 
 
 def paper_dict():
@@ -59,3 +59,13 @@ def test_bounds_reject_a_bad_correlation():
         mmrel.bounds([3.0, 3.1], 1.5)
     with pytest.raises(ValueError, match="method"):
         mmrel.bounds([3.0, 3.1], 0.5, method="best")
+
+
+def test_sensitivity_equals_the_cli_json():
+    expected = without_timing(cli_json("sensitivity"))
+    got = mmrel.sensitivity(mmrel.default_scenario())
+    assert without_timing(got) == expected
+    r1 = got["arms"][0]
+    assert r1["name"] == "R1" and len(r1["sensitivity"]) == 12
+    elasticities = [abs(k["elasticity"]) for k in r1["sensitivity"]]
+    assert elasticities == sorted(elasticities, reverse=True)

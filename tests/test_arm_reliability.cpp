@@ -156,9 +156,11 @@ TEST(ArmReliability, SensitivitiesMatchCentralDifferences) {
   for (double clearance : {0.5, 0.05}) {
     const RobotSpec robot = robotWithClearance(clearance);
     const ArmReliability r = analyzeArmReliability(robot.model(), robot.random, s.arms[0].q, s.delta);
-    ASSERT_EQ(r.sensitivities.size(), 12u);  // R1's 12 inputs with sigma > 0
+    const std::vector<InputSensitivity> sensitivities =
+        linearExactSensitivities(r.error, robot.random, s.delta, r.linear_exact.pf);
+    ASSERT_EQ(sensitivities.size(), 12u);  // R1's 12 inputs with sigma > 0
     double sum_elasticity = 0.0;
-    for (const InputSensitivity& k : r.sensitivities) {
+    for (const InputSensitivity& k : sensitivities) {
       auto pfWith = [&](double sigma) {
         RandomModel moved = robot.random;
         const int n = robot.model().dof();
@@ -173,8 +175,8 @@ TEST(ArmReliability, SensitivitiesMatchCentralDifferences) {
       EXPECT_NEAR(k.elasticity, k.sigma / r.linear_exact.pf * k.dpf_dsigma, 1e-12 * std::abs(k.elasticity));
       sum_elasticity += k.elasticity;
     }
-    EXPECT_EQ(r.sensitivities.front().name, "a1");
-    EXPECT_EQ(r.sensitivities.back().name, "clearance6");
+    EXPECT_EQ(sensitivities.front().name, "a1");
+    EXPECT_EQ(sensitivities.back().name, "clearance6");
     // Scaling every sigma by s is scaling delta by 1/s, so the elasticities sum to -(delta / Pf) dPf/ddelta.
     const double h = 1e-4 * s.delta;
     const double dpf_ddelta =

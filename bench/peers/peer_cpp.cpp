@@ -25,20 +25,17 @@ namespace {
 
 using namespace mmrel;
 
+// The one arm of the benchmarked system, and what every peer needs of it.
 struct Arm {
-  mc::VerificationSystem system;  // the one-component system mmrel samples
   const ArmModel& model;
   const RandomModel& random;
   const Eigen::VectorXd& q;
   double delta;
-  explicit Arm(mc::VerificationSystem s)
-      : system(std::move(s)),
-        model(system.arms[0].model),
-        random(system.arms[0].random),
-        q(system.components[0].q),
-        delta(system.delta) {}
-  Arm(const Arm&) = delete;  // the references point into this object's system
 };
+
+Arm armOf(const mc::VerificationSystem& system) {
+  return {system.arms[0].model, system.arms[0].random, system.components[0].q, system.delta};
+}
 
 void printVector(const char* name, const Eigen::VectorXd& v, const char* end) {
   std::printf("\"%s\": [", name);
@@ -67,8 +64,8 @@ void describe(const Arm& arm) {
   std::printf("\"delta\": %.17g}\n", arm.delta);
 }
 
-std::uint64_t mmrelFailures(const Arm& arm, std::uint64_t samples, std::uint64_t seed) {
-  const mc::BatchedKernel kernel(arm.system, seed);
+std::uint64_t mmrelFailures(const mc::VerificationSystem& system, std::uint64_t samples, std::uint64_t seed) {
+  const mc::BatchedKernel kernel(system, seed);
   mc::KernelWorkspace workspace(kernel);
   mc::Tally tally;
   std::uint64_t failures = 0;
@@ -115,7 +112,8 @@ std::uint64_t scalarFailures(const Arm& arm, std::uint64_t samples, std::uint64_
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Arm arm(bench::paperArmR1());
+  const mc::VerificationSystem system = bench::paperArmR1();
+  const Arm arm = armOf(system);
   const std::string peer = argc > 1 ? argv[1] : "";
   if (peer == "describe" && argc == 2) {
     describe(arm);
@@ -128,7 +126,7 @@ int main(int argc, char** argv) try {
   const std::uint64_t samples = std::stoull(argv[2]), seed = std::stoull(argv[3]);
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t failures =
-      peer == "mmrel" ? mmrelFailures(arm, samples, seed) : scalarFailures(arm, samples, seed);
+      peer == "mmrel" ? mmrelFailures(system, samples, seed) : scalarFailures(arm, samples, seed);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("{\"peer\": \"%s\", \"samples\": %llu, \"failures\": %llu, \"seconds\": %.6f}\n", peer.c_str(),
               static_cast<unsigned long long>(samples), static_cast<unsigned long long>(failures), seconds);

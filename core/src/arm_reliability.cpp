@@ -242,7 +242,6 @@ ArmReliability analyzeArmReliability(const ArmModel& model, const RandomModel& r
   r.linear_exact.mu_rho = r.fosm.mu_rho;
   r.linear_exact.sigma_rho = r.fosm.sigma_rho;
   r.linear_exact.pf = errorNormExceedance(r.error.eigenvalues, delta);
-  r.sensitivities = linearExactSensitivities(r.error, random, delta, r.linear_exact.pf);
   // Generalized reliability index: beta = -Phi^-1(Pf), +-inf at Pf = 0 or 1.
   if (r.linear_exact.pf <= 0.0) {
     r.linear_exact.beta = std::numeric_limits<double>::infinity();

@@ -588,6 +588,13 @@ static FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eig
   return result;
 }
 
+std::vector<double> FormResult::importanceFactors() const {
+  std::vector<double> factors;
+  if (design_points.empty()) return factors;
+  for (double a : design_points[0].alpha) factors.push_back(a * a);
+  return factors;
+}
+
 std::vector<std::string> FormResult::sormOutsideUnitInterval() const {
   std::vector<std::string> names;
   const std::pair<const char*, double> values[] = {{"breitung", sorm_multi_breitung},

@@ -44,8 +44,13 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
   for (std::size_t k = 0; k < arm_indices.size(); ++k) {
     const ArmSpec& arm = s.arms[static_cast<std::size_t>(arm_indices[k])];
     const RobotSpec& robot = s.robotOf(arm);
-    a.components.push_back({arm.name, configurations[k],
-                            analyzeArmReliability(robot.model(), robot.random, configurations[k], s.delta)});
+    ComponentReliability c{arm.name,
+                           configurations[k],
+                           analyzeArmReliability(robot.model(), robot.random, configurations[k], s.delta),
+                           {}};
+    c.sensitivities =
+        linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
+    a.components.push_back(std::move(c));
   }
   a.rho = componentCorrelation(s, arm_indices, a.components);
   validateCorrelationMatrix(a.rho, "/correlation/rho");

@@ -22,7 +22,7 @@ json componentJson(const ComponentReliability& c) {
            {r.error.eigenvalues[0], r.error.eigenvalues[1], r.error.eigenvalues[2]}},
           {"fosm", estimateJson(r.fosm)},
           {"linear_exact", estimateJson(r.linear_exact)},
-          {"sensitivity", sensitivityJson(r.sensitivities, static_cast<int>(c.q.size()))}};
+          {"sensitivity", sensitivityJson(c.sensitivities, static_cast<int>(c.q.size()))}};
 }
 
 json pairsJson(const SystemAnalysis& a) {
@@ -276,19 +276,14 @@ void addFormJson(json& report, const VerificationSystem& system,
   for (std::size_t c = 0; c < system.components.size(); ++c) {
     const json j = formJson(forms[c].form.form);
     const int component = static_cast<int>(c);
-    const FormResult& form = forms[c].form.form;
+    const std::vector<double> importance = forms[c].form.form.importanceFactors();
     for (json& entry : report[system.isFollower(component) ? "followers" : "arms"]) {
       if (entry.value("name", "") != system.armNameOf(component)) continue;
       entry["form"] = j;
-      // FORM importance factors alpha_k^2 at the closest design point, over the same inputs (sigma > 0).
+      // FORM's standard space holds the same inputs (sigma > 0) in the same stacked order.
       json& sensitivity = entry["sensitivity"];
-      if (form.design_points.empty() || !sensitivity.is_array() ||
-          sensitivity.size() != static_cast<std::size_t>(form.design_points[0].alpha.size()))
-        continue;
-      const Eigen::VectorXd& alpha = form.design_points[0].alpha;
-      for (std::size_t k = 0; k < sensitivity.size(); ++k)
-        sensitivity[k]["form_importance"] =
-            alpha[static_cast<Eigen::Index>(k)] * alpha[static_cast<Eigen::Index>(k)];
+      if (!sensitivity.is_array() || sensitivity.size() != importance.size()) continue;
+      for (std::size_t k = 0; k < importance.size(); ++k) sensitivity[k]["form_importance"] = importance[k];
     }
   }
 }

@@ -13,26 +13,44 @@
 
 namespace mmrel::mc::detail {
 
-// 1/k! for the Taylor series of sin and cos on [-pi/4, pi/4] (truncation below 1e-19 relative).
-inline constexpr double kInvFact[19] = {1.0,
-                                        1.0,
-                                        1.0 / 2,
-                                        1.0 / 6,
-                                        1.0 / 24,
-                                        1.0 / 120,
-                                        1.0 / 720,
-                                        1.0 / 5040,
-                                        1.0 / 40320,
-                                        1.0 / 362880,
-                                        1.0 / 3628800,
-                                        1.0 / 39916800,
-                                        1.0 / 479001600,
-                                        1.0 / 6227020800.0,
-                                        1.0 / 87178291200.0,
-                                        1.0 / 1307674368000.0,
-                                        1.0 / 20922789888000.0,
-                                        1.0 / 355687428096000.0,
-                                        1.0 / 6402373705728000.0};
+/// c[0] + c[1] t + ... + c[N-1] t^(N-1) by Horner's rule, unrolled so that the loops that call it
+/// vectorize.
+template <int N>
+MMREL_ALWAYS_INLINE double polynomial(double t, const double (&c)[N]) {
+  double p = c[N - 1];
+#pragma GCC unroll 16
+  for (int i = N - 2; i >= 0; --i) p = std::fma(p, t, c[i]);
+  return p;
+}
+
+/// sin x and cos x from sin r and cos r, x = r + k pi/2 with k mod 4 in the low bits of `quadrant`.
+MMREL_ALWAYS_INLINE void turnByQuadrants(std::uint64_t quadrant, double sin_r, double cos_r, double& s,
+                                         double& c) {
+  const bool swap = (quadrant & 1) != 0;
+  const double s0 = swap ? cos_r : sin_r;
+  const double c0 = swap ? sin_r : cos_r;
+  s = (quadrant & 2) != 0 ? -s0 : s0;
+  c = ((quadrant + 1) & 2) != 0 ? -c0 : c0;
+}
+
+// Taylor coefficients of sin and cos on [-pi/4, pi/4] (truncation below 1e-19 relative), as
+// polynomials in -r^2: 1/3!, 1/5!, ..., 1/17! and 1/4!, 1/6!, ..., 1/18!.
+inline constexpr double kSinTaylor[8] = {1.0 / 6,
+                                         1.0 / 120,
+                                         1.0 / 5040,
+                                         1.0 / 362880,
+                                         1.0 / 39916800,
+                                         1.0 / 6227020800.0,
+                                         1.0 / 1307674368000.0,
+                                         1.0 / 355687428096000.0};
+inline constexpr double kCosTaylor[8] = {1.0 / 24,
+                                         1.0 / 720,
+                                         1.0 / 40320,
+                                         1.0 / 3628800,
+                                         1.0 / 479001600,
+                                         1.0 / 87178291200.0,
+                                         1.0 / 20922789888000.0,
+                                         1.0 / 6402373705728000.0};
 
 // pi/2 in three parts, the first two with trailing zero bits so that k * part is exact for |k| < 2^20.
 inline constexpr double kPio2Hi = 1.57079632673412561417e+00;   // 33 bits
@@ -50,39 +68,10 @@ MMREL_ALWAYS_INLINE void sincos(double x, double& s, double& c) {
   r = std::fma(-k, kPio2Mid, r);
   r = std::fma(-k, kPio2Lo, r);
   const double z = r * r;
-  double ps = kInvFact[17];
-  ps = std::fma(ps, -z, kInvFact[15]);
-  ps = std::fma(ps, -z, kInvFact[13]);
-  ps = std::fma(ps, -z, kInvFact[11]);
-  ps = std::fma(ps, -z, kInvFact[9]);
-  ps = std::fma(ps, -z, kInvFact[7]);
-  ps = std::fma(ps, -z, kInvFact[5]);
-  ps = std::fma(ps, -z, kInvFact[3]);
-  const double sin_r = std::fma(-(r * z), ps, r);  // r - r^3/3! + ...
-  double pc = kInvFact[18];
-  pc = std::fma(pc, -z, kInvFact[16]);
-  pc = std::fma(pc, -z, kInvFact[14]);
-  pc = std::fma(pc, -z, kInvFact[12]);
-  pc = std::fma(pc, -z, kInvFact[10]);
-  pc = std::fma(pc, -z, kInvFact[8]);
-  pc = std::fma(pc, -z, kInvFact[6]);
-  pc = std::fma(pc, -z, kInvFact[4]);
-  const double cos_r = std::fma(z * z, pc, std::fma(-0.5, z, 1.0));  // 1 - r^2/2 + r^4/4! - ...
-  const bool swap = (quadrant & 1) != 0;
-  const double s0 = swap ? cos_r : sin_r;
-  const double c0 = swap ? sin_r : cos_r;
-  s = (quadrant & 2) != 0 ? -s0 : s0;
-  c = ((quadrant + 1) & 2) != 0 ? -c0 : c0;
-}
-
-/// c[0] + c[1] t + ... + c[N-1] t^(N-1) by Horner's rule, unrolled so that the loops that call it
-/// vectorize.
-template <int N>
-MMREL_ALWAYS_INLINE double polynomial(double t, const double (&c)[N]) {
-  double p = c[N - 1];
-#pragma GCC unroll 16
-  for (int i = N - 2; i >= 0; --i) p = std::fma(p, t, c[i]);
-  return p;
+  const double sin_r = std::fma(-(r * z), polynomial(-z, kSinTaylor), r);  // r - r^3/3! + ...
+  const double cos_r =
+      std::fma(z * z, polynomial(-z, kCosTaylor), std::fma(-0.5, z, 1.0));  // 1 - r^2/2 + ...
+  turnByQuadrants(quadrant, sin_r, cos_r, s, c);
 }
 
 inline constexpr double kLn2Hi = 6.93147180369123816490e-01;  // ln 2 with 21 trailing zero bits
@@ -135,11 +124,7 @@ MMREL_ALWAYS_INLINE void sincosTwoPi(double u, double& s, double& c) {
   const double t = r * r;
   const double sin_r = std::fma(r, kTwoPiHi, r * std::fma(t, polynomial(t, kSin2PiTail), kTwoPiLo));
   const double cos_r = std::fma(t, polynomial(t, kCos2Pi), 1.0);
-  const bool swap = (quadrant & 1) != 0;
-  const double s0 = swap ? cos_r : sin_r;
-  const double c0 = swap ? sin_r : cos_r;
-  s = (quadrant & 2) != 0 ? -s0 : s0;
-  c = ((quadrant + 1) & 2) != 0 ? -c0 : c0;
+  turnByQuadrants(quadrant, sin_r, cos_r, s, c);
 }
 
 /// Box-Muller: two independent standard normals from uniforms u1 in (0, 1] and u2 in (0, 1].

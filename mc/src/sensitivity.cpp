@@ -19,20 +19,18 @@ SensitivityReport analyzeSensitivity(const Scenario& scenario) {
     const Component& component = system.components[c];
     const SampledArm& arm = system.arms[static_cast<std::size_t>(component.arm)];
     const ArmReliability r = analyzeArmReliability(arm.model, arm.random, component.q, system.delta);
+    const std::vector<InputSensitivity> sensitivities =
+        linearExactSensitivities(r.error, arm.random, system.delta, r.linear_exact.pf);
     ComponentSensitivity out;
     out.name = system.armNameOf(static_cast<int>(c));
     out.follower = system.isFollower(static_cast<int>(c));
     out.dof = arm.model.dof();
     out.pf_linear_exact = r.linear_exact.pf;
     // FORM's standard space holds the same inputs (sigma > 0) in the same stacked order.
-    const FormResult& form = forms[c].form.form;
-    const bool has_alpha =
-        !form.design_points.empty() &&
-        form.design_points[0].alpha.size() == static_cast<Eigen::Index>(r.sensitivities.size());
-    for (std::size_t k = 0; k < r.sensitivities.size(); ++k) {
-      RankedInput input{r.sensitivities[k], std::nullopt};
-      if (has_alpha)
-        input.form_importance = std::pow(form.design_points[0].alpha[static_cast<Eigen::Index>(k)], 2);
+    const std::vector<double> importance = forms[c].form.form.importanceFactors();
+    for (std::size_t k = 0; k < sensitivities.size(); ++k) {
+      RankedInput input{sensitivities[k], std::nullopt};
+      if (importance.size() == sensitivities.size()) input.form_importance = importance[k];
       out.inputs.push_back(input);
     }
     std::stable_sort(out.inputs.begin(), out.inputs.end(), [](const RankedInput& a, const RankedInput& b) {

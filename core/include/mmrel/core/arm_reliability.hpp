@@ -87,7 +87,6 @@ struct ArmReliability {
   double mean_error_mm = 0.0;  ///< E[eps]
   ReliabilityEstimate fosm;
   ReliabilityEstimate linear_exact;
-  std::vector<InputSensitivity> sensitivities;  ///< of linear_exact.pf, inputs with sigma > 0
 };
 
 /// Both estimates for one arm at configuration q (radians). Throws InputError for delta <= 0 or a bad

@@ -137,6 +137,9 @@ struct FormResult {
   /// The multi-point SORM methods ("breitung", "hohenbichler", "tvedt") whose value is finite but
   /// outside [0, 1]: there the asymptotic formula has broken down and the value is not a probability.
   std::vector<std::string> sormOutsideUnitInterval() const;
+  /// FORM's importance factors alpha_k^2 of the nearest design point (design_points[0]), one per
+  /// dimension of the standard space; empty without a converged point. They sum to 1.
+  std::vector<double> importanceFactors() const;
 };
 
 /// Multi-point FORM / SORM: designPoint from every start and, right after each new distinct design point

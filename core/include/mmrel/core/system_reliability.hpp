@@ -21,6 +21,7 @@ struct ComponentReliability {
   std::string name;
   Eigen::VectorXd q;  ///< configuration analysed, radians
   ArmReliability reliability;
+  std::vector<InputSensitivity> sensitivities;  ///< of reliability.linear_exact.pf (linearExactSensitivities)
 };
 
 struct PairFailure {

@@ -291,11 +291,9 @@ inline bool agreeAfterWave(const ProcessGroup& group, bool interrupted, double e
   return any;
 }
 
-/// Collective: every process must run the same plan (the same items, block size, wave and first
-/// block), or their exchanges would not match; a difference ends every process with an error.
-// Every rank must hold the same bytes (its part of a collective decision); throws on every rank,
-// naming the first rank that differs, so that none goes on to wait in an exchange the others skip.
-// The message reads "<where>: rank K <what> than rank R (<why>)".
+/// Collective: every process must hold the same bytes (its part of a collective decision); throws on
+/// every process, naming the first that differs, so that none goes on to wait in an exchange the
+/// others skip. The message reads "<where>: rank K <what> than rank R (<why>)".
 inline void agreeOnBytes(const ProcessGroup& group, std::span<const std::byte> mine, const std::string& where,
                          const std::string& what, const std::string& why) {
   const std::vector<std::vector<std::byte>> all = group.allGather(mine);
@@ -306,6 +304,8 @@ inline void agreeOnBytes(const ProcessGroup& group, std::span<const std::byte> m
   }
 }
 
+/// Collective: every process must run the same plan (the same items, block size, wave and first
+/// block), or their exchanges would not match; a difference ends every process with an error.
 inline void agreeOnPlan(const ProcessGroup& group, const BlockPlan& plan) {
   const std::uint64_t mine[4] = {plan.items, plan.block_size, plan.blocks_per_wave, plan.first_block};
   agreeOnBytes(group, std::as_bytes(std::span(mine)), "runBlocks", "runs another plan",

@@ -28,6 +28,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(GLPK REQUIRED)  # LP bounds; Debian libglpk-dev ships no CMake package, see cmake/FindGLPK.cmake
+find_package(Cubature REQUIRED)  # joint probabilities of the first-order model; see cmake/FindCubature.cmake
 
 # The Python module (python/): built when Debian's pybind11-dev and python3-dev are installed, for
 # Debian's /usr/bin/python3 (which has the Debian numpy and pytest) unless -DPython3_EXECUTABLE says
@@ -111,4 +112,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mmrelConfigVersion.
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mmrelConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mmrelConfigVersion.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindGLPK.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindCubature.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)

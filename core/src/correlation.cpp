@@ -3,8 +3,10 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
+#include <boost/math/tools/roots.hpp>
 #include <boost/random/sobol.hpp>
 
+#include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 
@@ -49,6 +51,22 @@ double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, do
   const double var_x = s11 / n - (s1 / n) * (s1 / n), var_y = s22 / n - (s2 / n) * (s2 / n);
   if (!(var_x > 0.0) || !(var_y > 0.0)) return 0.0;  // a deterministic arm is uncorrelated with anything
   return (s12 / n - (s1 / n) * (s2 / n)) / std::sqrt(var_x * var_y);
+}
+
+double impliedCorrelation(double beta_i, double beta_j, double pair_pf) {
+  if (!std::isfinite(beta_i) || !std::isfinite(beta_j))
+    throw InputError("impliedCorrelation: beta must be finite, got " + formatValue(beta_i) + ", " +
+                     formatValue(beta_j));
+  if (!(pair_pf >= 0.0 && pair_pf <= 1.0))
+    throw InputError("impliedCorrelation: pair_pf must lie in [0, 1], got " + formatValue(pair_pf));
+  // Relative residual: P_ij may be far in the tail.
+  auto residual = [&](double rho) { return bivariateNormalCdf(-beta_i, -beta_j, rho) - pair_pf; };
+  if (residual(-1.0) >= 0.0) return -1.0;
+  if (residual(1.0) <= 0.0) return 1.0;
+  std::uintmax_t iterations = 200;
+  const auto [lo, hi] = boost::math::tools::toms748_solve(
+      residual, -1.0, 1.0, [](double a, double b) { return std::abs(b - a) <= 1e-12; }, iterations);
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace mmrel

@@ -193,8 +193,13 @@ CorrelationSpec parseCorrelation(const Node& node, std::size_t arm_count) {
   if (!node.has("rho")) return c;  // derived from the coupling
   const Node rho = node.at("rho");
   if (rho.raw().is_string()) {
-    if (rho.string() != "derived") rho.fail("expected a number in [-1, 1], a matrix, or \"derived\"");
-    c.kind = CorrelationSpec::Kind::kDerived;
+    if (rho.string() == "derived") {
+      c.kind = CorrelationSpec::Kind::kDerived;
+    } else if (rho.string() == "implied") {
+      c.kind = CorrelationSpec::Kind::kImplied;
+    } else {
+      rho.fail("expected a number in [-1, 1], a matrix, \"derived\" or \"implied\"");
+    }
   } else if (rho.raw().is_number()) {
     c.kind = CorrelationSpec::Kind::kCommon;
     c.rho = rho.number();
@@ -223,7 +228,7 @@ CorrelationSpec parseCorrelation(const Node& node, std::size_t arm_count) {
       }
     }
   } else {
-    rho.fail("expected a number in [-1, 1], a matrix, or \"derived\"");
+    rho.fail("expected a number in [-1, 1], a matrix, \"derived\" or \"implied\"");
   }
   return c;
 }

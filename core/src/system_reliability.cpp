@@ -1,5 +1,9 @@
 #include "mmrel/core/system_reliability.hpp"
 
+#include <algorithm>
+#include <array>
+#include <initializer_list>
+#include <limits>
 #include <optional>
 
 #include "mmrel/core/correlation.hpp"
@@ -25,6 +29,8 @@ Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& 
       }
       return r;
     }
+    case CorrelationSpec::Kind::kImplied:
+      return {};  // filled in from the first-order model
     case CorrelationSpec::Kind::kDerived:
       break;
   }
@@ -38,6 +44,101 @@ Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& 
   return r;
 }
 
+// The joint error covariance of the given components (indices into `components`).
+Eigen::MatrixXd covarianceOf(const std::vector<ComponentReliability>& components,
+                             std::initializer_list<int> which, double coupling) {
+  std::vector<const FirstOrderError*> errors;
+  std::vector<int> arms;
+  for (int i : which) {
+    errors.push_back(&components[static_cast<std::size_t>(i)].reliability.error);
+    arms.push_back(components[static_cast<std::size_t>(i)].arm);
+  }
+  return jointErrorCovariance(errors, arms, coupling);
+}
+
+// Every triple of the first-order model, or none (with the reason) where one is not resolved.
+void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliability>& components,
+                     double coupling, double delta) {
+  const int m = static_cast<int>(components.size());
+  if (m < 3) return;
+  if (m > kMaxModelTripleComponents) {
+    model.note = "lp3: the model's triples are computed for at most " +
+                 std::to_string(kMaxModelTripleComponents) + " components";
+    return;
+  }
+  TripleProbabilities triples;
+  for (int i = 0; i < m; ++i)
+    for (int j = i + 1; j < m; ++j)
+      for (int k = j + 1; k < m; ++k) {
+        const JointExceedance t =
+            jointErrorNormExceedance(covarianceOf(components, {i, j, k}, coupling), delta);
+        triples.values.push_back(t.probability);
+        model.triple_relative_error = std::max(model.triple_relative_error, t.relative_error);
+      }
+  if (model.triple_relative_error > kModelTripleTolerance) {
+    model.note = "lp3: a triple of the model is resolved only to " +
+                 formatValue(model.triple_relative_error) + " relative (more than " +
+                 formatValue(kModelTripleTolerance) + ") within the evaluation budget";
+    return;
+  }
+  model.triples = std::move(triples);
+}
+
+// Marginals, pairs, implied rho and triples of the first-order model (FirstOrderModel).
+FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& components, double coupling,
+                                  double delta) {
+  const auto m = static_cast<Eigen::Index>(components.size());
+  FirstOrderModel model;
+  ComponentProbabilities& p = model.probabilities;
+  p.pf.resize(m);
+  p.pf_pair.resize(m, m);
+  model.implied_rho = Eigen::MatrixXd::Identity(m, m);
+  model.pair_relative_error = Eigen::MatrixXd::Zero(m, m);
+  for (Eigen::Index i = 0; i < m; ++i)
+    p.pf_pair(i, i) = p.pf[i] = components[static_cast<std::size_t>(i)].reliability.linear_exact.pf;
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = i + 1; j < m; ++j) {
+      JointExceedance pair;
+      try {
+        pair = jointErrorNormExceedance(
+            covarianceOf(components, {static_cast<int>(i), static_cast<int>(j)}, coupling), delta);
+      } catch (const InputError& e) {
+        // An arm with fewer than three random error directions, correlated with another: the split's
+        // isotropic part does not exist. The model's pairs and intervals are then not reported.
+        model.note =
+            std::string("the first-order model's joint probabilities are not available: ") + e.what();
+        model.probabilities.pf_pair.setConstant(std::numeric_limits<double>::quiet_NaN());
+        model.implied_rho.setConstant(std::numeric_limits<double>::quiet_NaN());
+        return model;
+      }
+      // Independent components: the product of the very marginals reported.
+      const double pij =
+          pair.status == JointExceedanceStatus::kIndependent ? p.pf[i] * p.pf[j] : pair.probability;
+      p.pf_pair(i, j) = p.pf_pair(j, i) = pij;
+      model.pair_relative_error(i, j) = model.pair_relative_error(j, i) = pair.relative_error;
+      model.implied_rho(i, j) = model.implied_rho(j, i) =
+          pair.status == JointExceedanceStatus::kIndependent
+              ? 0.0
+              : impliedCorrelation(components[static_cast<std::size_t>(i)].reliability.linear_exact.beta,
+                                   components[static_cast<std::size_t>(j)].reliability.linear_exact.beta,
+                                   pij);
+      if (pij < p.pf[i] * p.pf[j]) p.nonnegative_correlation = false;
+    }
+  addModelTriples(model, components, coupling, delta);
+  return model;
+}
+
+// The model's intervals by the methods the issue names: narrow_best_order, hunter, lp, lp3.
+std::vector<NamedInterval> modelMethods(const std::vector<NamedInterval>& all) {
+  std::vector<NamedInterval> kept;
+  for (const NamedInterval& n : all) {
+    if (n.method == BoundMethod::kNarrowBestOrder || n.method == BoundMethod::kHunter ||
+        n.method == BoundMethod::kLp || n.method == BoundMethod::kLp3)
+      kept.push_back(n);
+  }
+  return kept;
+}
+
 SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_indices,
                                  const std::vector<Eigen::VectorXd>& configurations) {
   SystemAnalysis a;
@@ -45,6 +146,7 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
     const ArmSpec& arm = s.arms[static_cast<std::size_t>(arm_indices[k])];
     const RobotSpec& robot = s.robotOf(arm);
     ComponentReliability c{arm.name,
+                           arm_indices[k],
                            configurations[k],
                            analyzeArmReliability(robot.model(), robot.random, configurations[k], s.delta),
                            {}};
@@ -52,7 +154,12 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
         linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
     a.components.push_back(std::move(c));
   }
-  a.rho = componentCorrelation(s, arm_indices, a.components);
+  a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta);
+  if (s.correlation.kind == CorrelationSpec::Kind::kImplied && !a.model.implied_rho.allFinite())
+    throw InputError("correlation.rho: \"implied\" needs " + a.model.note.substr(4));
+  a.rho = s.correlation.kind == CorrelationSpec::Kind::kImplied
+              ? a.model.implied_rho
+              : componentCorrelation(s, arm_indices, a.components);
   validateCorrelationMatrix(a.rho, "/correlation/rho");
   Eigen::VectorXd beta(static_cast<Eigen::Index>(a.components.size()));
   for (std::size_t k = 0; k < a.components.size(); ++k) {
@@ -87,6 +194,13 @@ std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
                 : parallelSystemBounds(a.probabilities, triples ? &*triples : nullptr);
 }
 
+void addModelMethods(FirstOrderModel& model, bool series) {
+  if (!model.probabilities.pf_pair.allFinite()) return;  // not available (model.note)
+  const TripleProbabilities* triples = model.triples ? &*model.triples : nullptr;
+  model.methods = modelMethods(series ? seriesSystemBounds(model.probabilities, triples)
+                                      : parallelSystemBounds(model.probabilities, triples));
+}
+
 PercentMetric percent(const Interval& reference, const Interval& other) {
   return {lengthReductionPercent(reference, other), lengthReductionPercentRounded(reference, other)};
 }
@@ -95,9 +209,10 @@ PercentMetric percent(const Interval& reference, const Interval& other) {
 
 SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g) {
   SystemReliability r;
-  r.rho_source = s.correlation.kind == CorrelationSpec::Kind::kCommon   ? "given"
-                 : s.correlation.kind == CorrelationSpec::Kind::kMatrix ? "matrix"
-                                                                        : "derived";
+  r.rho_source = s.correlation.kind == CorrelationSpec::Kind::kCommon    ? "given"
+                 : s.correlation.kind == CorrelationSpec::Kind::kMatrix  ? "matrix"
+                 : s.correlation.kind == CorrelationSpec::Kind::kImplied ? "implied"
+                                                                         : "derived";
   std::vector<int> all;
   std::vector<Eigen::VectorXd> desired;
   for (std::size_t i = 0; i < s.arms.size(); ++i) {
@@ -107,6 +222,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   r.series_system = analyzeComponents(s, all, desired);
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = methodsOf(r.series_system, /*series=*/true);
+  addModelMethods(r.series_system.model, /*series=*/true);
 
   if (s.system && !s.system->followers) r.general_system = analyzeGeneralSystem(s, r.series_system);
   if (!g.leader || g.followers.empty()) return r;
@@ -119,6 +235,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   r.parallel_system = analyzeComponents(s, followers, adjusted);
   r.parallel = parallelBounds(r.parallel_system->probabilities);
   r.parallel_methods = methodsOf(*r.parallel_system, /*series=*/false);
+  addModelMethods(r.parallel_system->model, /*series=*/false);
   ReliabilityMetrics m;
   m.eta_series = percent(r.series.wide, r.series.narrow);
   m.eta_parallel = percent(r.parallel->wide, r.parallel->narrow);
@@ -158,6 +275,35 @@ GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const Syste
   std::optional<TripleProbabilities> triples;
   if (m >= 3 && m <= kMaxLp3ReportComponents) triples = normalTripleProbabilities(beta, rho);
   g.methods = lpFigureBounds(g.probabilities, spec.structure, triples ? &*triples : nullptr);
+  // The same LPs from the host's first-order model, where it has its pairs.
+  const FirstOrderModel& model = host.model;
+  if (!model.probabilities.pf_pair.allFinite()) return g;
+  ComponentProbabilities mp;
+  mp.pf.resize(m);
+  mp.pf_pair.resize(m, m);
+  mp.nonnegative_correlation = model.probabilities.nonnegative_correlation;
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < m; ++j)
+      mp.pf_pair(i, j) = model.probabilities.pf_pair(g.components[static_cast<std::size_t>(i)],
+                                                     g.components[static_cast<std::size_t>(j)]);
+  for (Eigen::Index i = 0; i < m; ++i) mp.pf[i] = mp.pf_pair(i, i);
+  std::optional<TripleProbabilities> model_triples;
+  if (model.triples && m >= 3) {
+    const int hm = static_cast<int>(host.components.size());
+    model_triples.emplace();
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = i + 1; j < m; ++j)
+        for (Eigen::Index k = j + 1; k < m; ++k) {
+          std::array<int, 3> h = {g.components[static_cast<std::size_t>(i)],
+                                  g.components[static_cast<std::size_t>(j)],
+                                  g.components[static_cast<std::size_t>(k)]};
+          std::sort(h.begin(), h.end());
+          model_triples->values.push_back(
+              model.triples->values[TripleProbabilities::index(hm, h[0], h[1], h[2])]);
+        }
+  }
+  g.model_methods =
+      modelMethods(lpFigureBounds(mp, spec.structure, model_triples ? &*model_triples : nullptr));
   return g;
 }
 

@@ -46,18 +46,20 @@ void figureRows(std::ostream& out, const mc::VerificationReport& r, const Figure
     }
     case FigureKind::kPair:
       for (const AnalyticCheck& c : f.checks) {
+        const bool model = c.basis == mc::CheckBasis::kFirstOrderModel;
         row(out,
             "P(E_" + componentName(r, f.figure.components[0]) + " E_" +
-                componentName(r, f.figure.components[1]) + ")",
-            scientific(c.value.lower, 4) + " (rho " + fixed(f.rho_assumed, 2) + ")", f.estimate, c.verdict);
-        out << "      sampled: rho implied by Phi2 "
-            << (std::isnan(f.rho_implied) ? "n/a" : fixed(f.rho_implied, 4)) << ", correlation of g "
-            << (std::isnan(f.g_correlation) ? "n/a" : fixed(f.g_correlation, 4)) << "\n";
+                componentName(r, f.figure.components[1]) + ")" + (model ? ", model" : ""),
+            scientific(c.value.lower, 4) + (model ? "" : " (rho " + fixed(f.rho_assumed, 2) + ")"),
+            f.estimate, c.verdict);
       }
+      out << "      sampled: rho implied by Phi2 "
+          << (std::isnan(f.rho_implied) ? "n/a" : fixed(f.rho_implied, 4)) << ", correlation of g "
+          << (std::isnan(f.g_correlation) ? "n/a" : fixed(f.g_correlation, 4)) << "\n";
       break;
     default:
       for (const AnalyticCheck& c : f.checks)
-        row(out, "P(" + system_label + "), " + c.method, intervalText(c.value, 3), f.estimate, c.verdict);
+        row(out, "P(" + system_label + "), " + c.label(), intervalText(c.value, 3), f.estimate, c.verdict);
   }
 }
 
@@ -158,7 +160,7 @@ void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {
     const mc::Estimate& e = f.estimate;
     std::string verdicts;
     for (const AnalyticCheck& c : f.checks)
-      verdicts += (verdicts.empty() ? "" : ", ") + c.method + " " + mc::toString(c.verdict);
+      verdicts += (verdicts.empty() ? "" : ", ") + c.label() + " " + mc::toString(c.verdict);
     std::snprintf(
         line, sizeof line, "  %-16s %-7s %-11s %-24s %-7s %-8s %-9llu %-7s  %s\n", f.figure.name.c_str(),
         mc::toString(e.estimator), scientific(e.p, 4).c_str(), intervalText(e.interval, 3).c_str(),

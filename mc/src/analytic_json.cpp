@@ -32,9 +32,22 @@ json pairsJson(const SystemAnalysis& a) {
                       {a.components[static_cast<std::size_t>(p.first)].name,
                        a.components[static_cast<std::size_t>(p.second)].name}},
                      {"rho", p.rho},
-                     {"pf", p.pf}});
+                     {"pf", p.pf},
+                     {"model_pf", a.model.probabilities.pf_pair(p.first, p.second)},
+                     {"model_pf_relative_error", a.model.pair_relative_error(p.first, p.second)},
+                     {"model_rho", a.model.implied_rho(p.first, p.second)}});
   }
   return pairs;
+}
+
+// model_bounds.<method> of a figure, and the model's note.
+void addModelBoundsJson(json& figure, const std::vector<NamedInterval>& methods,
+                        const FirstOrderModel& model) {
+  json bounds = json::object();
+  for (const NamedInterval& n : methods) bounds[n.name()] = intervalJson(n.interval);
+  figure["model_bounds"] = bounds;
+  if (!model.note.empty()) figure["model_note"] = model.note;
+  if (model.triples) figure["model_triple_relative_error"] = model.triple_relative_error;
 }
 
 // Merges per-component reliability into the existing arms[] / followers[] entries by name.
@@ -204,13 +217,20 @@ void addReliabilityJson(json& report, const SystemReliability& r) {
   report["pairs"] = pairsJson(r.series_system);
   report["series"] = seriesJson(r.series);
   addMethodsJson(report["series"], r.series_methods);
+  addModelBoundsJson(report["series"], r.series_system.model.methods, r.series_system.model);
   if (r.parallel_system) {
     mergeComponents(report["followers"], *r.parallel_system);
     report["follower_pairs"] = pairsJson(*r.parallel_system);
     report["parallel"] = parallelJson(*r.parallel);
     addMethodsJson(report["parallel"], r.parallel_methods);
+    addModelBoundsJson(report["parallel"], r.parallel_system->model.methods, r.parallel_system->model);
   }
-  if (r.general_system) report["system"] = generalSystemJson(*r.general_system);
+  if (r.general_system) {
+    report["system"] = generalSystemJson(*r.general_system);
+    const FirstOrderModel& host =
+        r.general_system->followers ? r.parallel_system->model : r.series_system.model;
+    addModelBoundsJson(report["system"], r.general_system->model_methods, host);
+  }
   if (r.metrics) {
     const ReliabilityMetrics& m = *r.metrics;
     report["metrics"] = {

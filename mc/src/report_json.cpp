@@ -101,10 +101,13 @@ void addFigureJson(json& report, const VerificationReport& r) {
     json* entry = entryFor(report, f.figure, r.system);
     if (entry == nullptr) continue;
     (*entry)["mc"] = estimateJson(f);
-    json verdicts = json::object();
-    for (const AnalyticCheck& c : f.checks) verdicts[c.method] = toString(c.verdict);
-    // A pair has one analytic value, Eq. 28; its verdict is a single word.
-    (*entry)["verdict"] = f.figure.kind == FigureKind::kPair ? verdicts["eq28"] : verdicts;
+    json verdicts = json::object(), model = json::object();
+    for (const AnalyticCheck& c : f.checks)
+      (c.basis == CheckBasis::kFirstOrderModel ? model : verdicts)[c.method] = toString(c.verdict);
+    // A pair has one analytic value of each basis (Eq. 28, the model's P_ij); its verdicts are single words.
+    const bool pair = f.figure.kind == FigureKind::kPair;
+    (*entry)["verdict"] = pair ? verdicts["eq28"] : verdicts;
+    if (!model.empty()) (*entry)["model_verdict"] = pair ? model["pf"] : model;
   }
 }
 

@@ -70,6 +70,8 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
         if (static_cast<std::size_t>(p.first) != a || static_cast<std::size_t>(p.second) != b) continue;
         point("eq28", p.pf);
         f.rho_assumed = p.rho;
+        const double model = host->model.probabilities.pf_pair(p.first, p.second);
+        if (std::isfinite(model)) values.push_back({"pf", {model, model}, {}, CheckBasis::kFirstOrderModel});
       }
       break;
     }
@@ -83,6 +85,12 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
                                                       ? analytic.parallel_methods
                                                       : analytic.general_system->methods;
       for (const NamedInterval& n : methods) values.push_back({n.name(), n.interval, {}});
+      const std::vector<NamedInterval>& model =
+          figure.kind == FigureKind::kSeries     ? analytic.series_system.model.methods
+          : figure.kind == FigureKind::kParallel ? analytic.parallel_system->model.methods
+                                                 : analytic.general_system->model_methods;
+      for (const NamedInterval& n : model)
+        values.push_back({n.name(), n.interval, {}, CheckBasis::kFirstOrderModel});
       break;
     }
   }
@@ -206,9 +214,9 @@ std::string VerifyOptions::validationError() const {
   return "";
 }
 
-const AnalyticCheck* FigureVerification::check(std::string_view method) const {
+const AnalyticCheck* FigureVerification::check(std::string_view method, CheckBasis basis) const {
   for (const AnalyticCheck& c : checks) {
-    if (c.method == method) return &c;
+    if (c.method == method && c.basis == basis) return &c;
   }
   return nullptr;
 }

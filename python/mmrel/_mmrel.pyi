@@ -32,6 +32,7 @@ class Estimate:
 
 class Check:
     method: str
+    basis: str  # "paper" or "first_order_model"
     value: Tuple[float, float]
     verdict: str
 
@@ -40,7 +41,8 @@ class Figure:
     kind: str
     estimate: Estimate
     checks: list[Check]
-    verdicts: dict[str, str]
+    verdicts: dict[str, str]  # the paper-basis checks
+    model_verdicts: dict[str, str]  # the first-order model's (pair: "pf"; systems: narrow_best_order, hunter, lp, lp3)
     def check(self, method: str) -> Check: ...
 
 class Report:

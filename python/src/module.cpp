@@ -372,10 +372,15 @@ void bindReport(py::module_& m) {
       });
   py::class_<mc::AnalyticCheck>(m, "Check", "One analytic value of a figure and its verdict")
       .def_readonly("method", &mc::AnalyticCheck::method)
+      .def_property_readonly("basis",
+                             [](const mc::AnalyticCheck& c) {
+                               return c.basis == mc::CheckBasis::kFirstOrderModel ? "first_order_model"
+                                                                                  : "paper";
+                             })
       .def_property_readonly("value", [](const mc::AnalyticCheck& c) { return intervalTuple(c.value); })
       .def_property_readonly("verdict", [](const mc::AnalyticCheck& c) { return mc::toString(c.verdict); })
       .def("__repr__", [](const mc::AnalyticCheck& c) {
-        return "Check(" + c.method + ", [" + formatValue(c.value.lower) + ", " + formatValue(c.value.upper) +
+        return "Check(" + c.label() + ", [" + formatValue(c.value.lower) + ", " + formatValue(c.value.upper) +
                "], " + mc::toString(c.verdict) + ")";
       });
   py::class_<mc::FigureVerification>(m, "Figure",
@@ -389,7 +394,16 @@ void bindReport(py::module_& m) {
                              [](const mc::FigureVerification& f) {
                                py::dict d;
                                for (const mc::AnalyticCheck& c : f.checks)
-                                 d[py::str(c.method)] = mc::toString(c.verdict);
+                                 if (c.basis == mc::CheckBasis::kPaper)
+                                   d[py::str(c.method)] = mc::toString(c.verdict);
+                               return d;
+                             })
+      .def_property_readonly("model_verdicts",
+                             [](const mc::FigureVerification& f) {
+                               py::dict d;
+                               for (const mc::AnalyticCheck& c : f.checks)
+                                 if (c.basis == mc::CheckBasis::kFirstOrderModel)
+                                   d[py::str(c.method)] = mc::toString(c.verdict);
                                return d;
                              })
       .def(

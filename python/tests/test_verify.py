@@ -36,9 +36,14 @@ def test_report_attributes_carry_estimates_analytic_values_and_verdicts():
     low, high = series.estimate.interval
     assert low <= series.estimate.p <= high
     assert series.estimate.samples == 1 << 20
-    assert set(series.verdicts) == {c.method for c in series.checks}
+    assert set(series.verdicts) == {c.method for c in series.checks if c.basis == "paper"}
     assert all(v in ("inside", "outside", "undecided") for v in series.verdicts.values())
+    # The first-order model's intervals and their verdicts, as in the JSON's model_bounds / model_verdict.
     document = report.to_dict()
+    assert set(series.model_verdicts) == {"narrow_best_order", "hunter", "lp", "lp3"}
+    assert series.model_verdicts == document["series"]["model_verdict"]
+    model_lp3 = next(c for c in series.checks if c.basis == "first_order_model" and c.method == "lp3")
+    assert list(model_lp3.value) == document["series"]["model_bounds"]["lp3"]
     assert document["run"]["samples"] == 1 << 20
     with pytest.raises(KeyError):
         report.figure("no such figure")

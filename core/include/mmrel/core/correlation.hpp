@@ -15,4 +15,10 @@ inline constexpr int kDerivedCorrelationPoints = 1 << 18;
 /// tests check it against the closed form for rank-one errors). Returns 0 for c = 0 exactly.
 double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling);
 
+/// The normal-copula correlation implied by a pair probability: the rho in [-1, 1] with
+/// Phi2(-beta_i, -beta_j; rho) = pair_pf (Phi2 increases with rho; bracketed root, |error| <= 1e-12).
+/// A pair_pf outside [Phi2(.; -1), Phi2(.; 1)] gives -1 or 1. Throws InputError for a non-finite beta
+/// or a pair_pf outside [0, 1].
+double impliedCorrelation(double beta_i, double beta_j, double pair_pf);
+
 }  // namespace mmrel

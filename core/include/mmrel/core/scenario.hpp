@@ -41,7 +41,10 @@ struct ArmSpec {
 };
 
 struct CorrelationSpec {
-  enum class Kind { kCommon, kMatrix, kDerived };
+  /// kDerived: rho_ij = corr(g_i, g_j) under the first-order model (derivedCorrelation); kImplied: the
+  /// normal-copula rho that reproduces the first-order model's P_ij through Phi2 with the linear-exact
+  /// indices (impliedCorrelation), so Eq. 28 gives the model's pair probabilities.
+  enum class Kind { kCommon, kMatrix, kDerived, kImplied };
   Kind kind = Kind::kDerived;
   double rho = 0.0;             ///< kCommon: every pair
   Eigen::MatrixXd matrix;       ///< kMatrix: m x m, in arm order

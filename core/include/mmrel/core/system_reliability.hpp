@@ -11,6 +11,7 @@
 
 #include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bound_methods.hpp"
+#include "mmrel/core/joint_exceedance.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
@@ -19,6 +20,7 @@ namespace mmrel {
 
 struct ComponentReliability {
   std::string name;
+  int arm = 0;        ///< index into Scenario::arms: the components of one arm share its random inputs
   Eigen::VectorXd q;  ///< configuration analysed, radians
   ArmReliability reliability;
   std::vector<InputSensitivity> sensitivities;  ///< of reliability.linear_exact.pf (linearExactSensitivities)
@@ -30,12 +32,36 @@ struct PairFailure {
   double pf = 0.0;  ///< P(E_i E_j), Eq. 28
 };
 
+/// The joint probabilities the first-order error model itself implies (the sampler's model, linearized),
+/// and the bounds they give: the marginals are the linear-exact Pf, the pairs and triples
+/// jointErrorNormExceedance of the components' joint error covariance (shared inputs of one arm, the
+/// scenario's input_coupling between arms).
+struct FirstOrderModel {
+  ComponentProbabilities probabilities;  ///< pf: linear-exact; pf_pair: P(|e_i| > delta, |e_j| > delta)
+  Eigen::MatrixXd implied_rho;           ///< impliedCorrelation(beta_i, beta_j, P_ij), beta linear-exact
+  Eigen::MatrixXd pair_relative_error;   ///< the cubature's error estimate of each P_ij (0 where exact)
+  /// P(E_i E_j E_k) of the model, where every triple's relative error is at most kModelTripleTolerance
+  /// (and m <= kMaxModelTripleComponents); otherwise none, and lp3 is not reported.
+  std::optional<TripleProbabilities> triples;
+  double triple_relative_error = 0.0;  ///< the largest, of those computed
+  /// narrow_best_order, hunter, lp, lp3 (series and parallel structures) or lp, lp3 (general ones) from
+  /// these probabilities.
+  std::vector<NamedInterval> methods;
+  std::string note;  ///< why lp3 is missing, where it is
+};
+
+/// The model's triples are computed for systems of at most this many components (m(m-1)(m-2)/6
+/// 9-dimensional integrals) and used by lp3 when each is resolved to this relative error.
+inline constexpr int kMaxModelTripleComponents = 6;
+inline constexpr double kModelTripleTolerance = 1e-2;
+
 /// One system (series of arms, or parallel of followers) with its bounds from the FOSM indices.
 struct SystemAnalysis {
   std::vector<ComponentReliability> components;
   Eigen::MatrixXd rho;
   std::vector<PairFailure> pairs;
   ComponentProbabilities probabilities;
+  FirstOrderModel model;
 };
 
 struct PercentMetric {
@@ -59,10 +85,12 @@ struct GeneralSystemAnalysis {
   bool followers = false;
   ComponentProbabilities probabilities;
   std::vector<NamedInterval> methods;
+  std::vector<NamedInterval> model_methods;  ///< lp, lp3 from the host's FirstOrderModel
 };
 
 struct SystemReliability {
-  std::string rho_source;  ///< "given" (a number), "matrix", "derived" (from input_coupling)
+  /// "given" (a number), "matrix", "derived" (from input_coupling), "implied" (from the model's P_ij)
+  std::string rho_source;
   SystemAnalysis series_system;
   SeriesBounds series;
   std::vector<NamedInterval> series_methods;  ///< every method's interval (bound_methods.hpp)

@@ -79,6 +79,10 @@ struct VerifyOptions {
 
 inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;
 
+/// What an analytic value rests on: the paper's model (FOSM indices and an assumed rho), or the
+/// first-order error model's own marginals, pairs and triples (FirstOrderModel).
+enum class CheckBasis { kPaper, kFirstOrderModel };
+
 /// One analytic value a figure's estimate is checked against.
 struct AnalyticCheck {
   /// fosm, linear_exact, form_single, form_multi, sorm_*, eq28 (a pair), a bounding method (wide,
@@ -87,6 +91,9 @@ struct AnalyticCheck {
   std::string method;
   Interval value;  ///< a single value has lower == upper
   Verdict verdict = Verdict::kUndecided;
+  CheckBasis basis = CheckBasis::kPaper;  ///< kFirstOrderModel: JSON model_verdict, text "model <method>"
+  /// "model lp" for a first-order-model check, else the method.
+  std::string label() const { return basis == CheckBasis::kFirstOrderModel ? "model " + method : method; }
 };
 
 /// A figure, its estimate and the verdict of every analytic value.
@@ -102,8 +109,8 @@ struct FigureVerification {
   /// is, subset, or crude on the scalar path: the estimator's own summary.
   std::optional<FigureEstimate> rare;
 
-  /// The check of that method, or nullptr.
-  const AnalyticCheck* check(std::string_view method) const;
+  /// The check of that method (on that basis), or nullptr.
+  const AnalyticCheck* check(std::string_view method, CheckBasis basis = CheckBasis::kPaper) const;
 };
 
 struct VerificationReport {

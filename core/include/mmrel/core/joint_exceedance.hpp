@@ -1,0 +1,70 @@
+#pragma once
+// Joint failure probabilities of the first-order error model: for components whose position errors
+// e_1, ..., e_k (each in R^3) are jointly Gaussian, P(|e_1| > delta, ..., |e_k| > delta).
+//
+// The errors of two components are correlated when they are the same arm at two configurations (the
+// same random inputs) or when the arms' inputs are coupled (input_coupling c: input k of every arm is
+// sqrt(c) Z_k + sqrt(1 - c) Z_ik). Components with no correlation factor: the probability is then the
+// product of the marginals, exactly.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mmrel/core/arm_reliability.hpp"
+
+namespace mmrel {
+
+struct JointExceedanceOptions {
+  double relative_tolerance = 1e-6;      ///< of the adaptive cubature, relative to the probability
+  std::size_t max_evaluations = 40'000;  ///< pairs: directions (cubature points) per correlated group
+  std::size_t qmc_points = 1 << 18;      ///< triples: quasi-Monte Carlo points (16 shifted replicates)
+  /// Empty if the options are usable, else which constraint is violated and by what value.
+  std::string validationError() const;
+};
+
+enum class JointExceedanceStatus {
+  kIndependent,   ///< no correlation between any two blocks: the product of the marginals, exactly
+  kConverged,     ///< the cubature reached the relative tolerance
+  kNotConverged,  ///< the evaluation limit was reached first; relative_error says how far it got
+};
+
+const char* toString(JointExceedanceStatus status);
+
+/// How a correlated group was integrated.
+enum class JointExceedanceMethod {
+  kProduct,          ///< no correlated group: marginals only
+  kCubature,         ///< two blocks: adaptive cubature over directions (deterministic error estimate)
+  kQuasiMonteCarlo,  ///< three blocks: shifted randomized QMC (the standard error of 16 replicates)
+};
+const char* toString(JointExceedanceMethod method);
+
+struct JointExceedance {
+  double probability = 0.0;
+  double relative_error = 0.0;  ///< the cubature's error estimate relative to the probability (0 if exact)
+  std::size_t evaluations = 0;  ///< directions (cubature points) used
+  JointExceedanceStatus status = JointExceedanceStatus::kIndependent;
+  JointExceedanceMethod method = JointExceedanceMethod::kProduct;
+};
+
+/// P(|e_b| > delta for every block b) for e ~ N(0, covariance), covariance 3k x 3k (k = 1, 2 or 3 blocks
+/// of 3; singular is fine). Blocks that are uncorrelated with all others factor out (errorNormExceedance
+/// of their own covariance's eigenvalues). A correlated group is split e = g + h into independent
+/// isotropic noise per block (whose exceedance given h is closed form) and a Gaussian h of lower rank r;
+/// E_h[prod_b P(|h_b + g_b| > delta)] is then, for two blocks, an adaptive cubature over the directions
+/// of h (hcubature; r - 1 <= 4 dimensions) with the radius by Gauss-Kronrod, and for three blocks a
+/// randomized quasi-Monte Carlo estimate shifted to the integrand's peaks. relative_error is the
+/// cubature's error estimate, or the QMC standard error, relative to the probability. Throws InputError
+/// for delta <= 0, a covariance that is not symmetric positive semi-definite or has a singular block, or
+/// options that fail validationError().
+JointExceedance jointErrorNormExceedance(const Eigen::MatrixXd& covariance, double delta,
+                                         const JointExceedanceOptions& options = {});
+
+/// The joint covariance of components' first-order errors, e_b = scaled_jacobian_b u_arm(b): blocks of
+/// the same arm share every input (A_a A_b'); blocks of different arms share c A_a A_b' over the inputs
+/// with the same index (extra inputs of a longer chain are private), as in the sampler.
+Eigen::MatrixXd jointErrorCovariance(const std::vector<const FirstOrderError*>& errors,
+                                     const std::vector<int>& arm_of, double coupling);
+
+}  // namespace mmrel

@@ -1,0 +1,264 @@
+// Joint failure probabilities of the first-order model (core/joint_exceedance.hpp) against closed forms
+// and against fixed-seed samples of the linearized model.
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <tuple>
+#include <utility>
+
+#include <Eigen/Cholesky>
+
+#include <gtest/gtest.h>
+
+#include <boost/math/special_functions/gamma.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/bivariate_normal.hpp"
+#include "mmrel/core/correlation.hpp"
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/joint_exceedance.hpp"
+#include "mmrel/core/system_reliability.hpp"
+#include "paper_fixture.hpp"
+
+namespace mmrel {
+namespace {
+
+// Two isotropic 3-D errors with Cov(e_1, e_2) = rho I (unit variances): |e_1|^2 and |e_2|^2 form a
+// bivariate chi-square whose survival function is the negative-binomial mixture
+// sum_j w_j Q_{3+2j}(x / (1 - rho^2)) Q_{3+2j}(y / (1 - rho^2)), w_j = (1 - rho^2)^(3/2) (3/2)_j rho^(2j) /
+// j!.
+double isotropicPairExceedance(double rho, double delta) {
+  const double r2 = rho * rho, x = delta * delta / (1.0 - r2);
+  double total = 0.0, weight = std::pow(1.0 - r2, 1.5);
+  for (int j = 0; j < 4000; ++j) {
+    const double q = boost::math::gamma_q(1.5 + j, x / 2.0);
+    total += weight * q * q;
+    weight *= (1.5 + j) / (j + 1.0) * r2;
+    if (weight * q < 1e-22 * total && j > 10) break;
+  }
+  return total;
+}
+
+Eigen::MatrixXd isotropicPair(double rho) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Identity(6, 6);
+  c.topRightCorner(3, 3) = rho * Eigen::Matrix3d::Identity();
+  c.bottomLeftCorner(3, 3) = rho * Eigen::Matrix3d::Identity();
+  return c;
+}
+
+TEST(JointExceedance, IsotropicPairsEqualTheBivariateChiSquareSeries) {
+  for (double rho : {0.3, 0.5, 0.9}) {
+    for (double delta : {1.5, 3.5, 6.0, 8.5}) {
+      const double exact = isotropicPairExceedance(rho, delta);
+      const JointExceedance j = jointErrorNormExceedance(isotropicPair(rho), delta);
+      EXPECT_EQ(j.status, JointExceedanceStatus::kConverged);
+      EXPECT_NEAR(j.probability / exact, 1.0, 1e-6) << "rho " << rho << " delta " << delta;
+    }
+  }
+}
+
+// The first-order errors of the paper's arms at their desired configurations.
+std::vector<FirstOrderError> paperErrors() {
+  const Scenario& s = test::paperScenario();
+  std::vector<FirstOrderError> errors;
+  for (const auto& arm : s.arms) {
+    const RobotSpec& robot = s.robots.at(arm.robot);
+    errors.push_back(firstOrderError(robot.model(), robot.random, arm.q));
+  }
+  return errors;
+}
+
+Eigen::MatrixXd paperCovariance(const std::vector<int>& arms, double coupling,
+                                const std::vector<int>& arm_of = {}) {
+  static const std::vector<FirstOrderError> errors = paperErrors();
+  std::vector<const FirstOrderError*> e;
+  for (int a : arms) e.push_back(&errors[static_cast<std::size_t>(a)]);
+  return jointErrorCovariance(e, arm_of.empty() ? arms : arm_of, coupling);
+}
+
+// P(|e_b| > delta for every block) by sampling e ~ N(0, Sigma), or, with inflation > 1, by importance
+// sampling from N(0, inflation Sigma) with the likelihood ratio as weight. Returns {estimate, standard
+// error}.
+std::pair<double, double> sampledExceedance(const Eigen::MatrixXd& sigma, double delta, double inflation,
+                                            long samples, std::uint64_t seed) {
+  const Eigen::Index n = sigma.rows();
+  const Eigen::MatrixXd root = Eigen::LLT<Eigen::MatrixXd>(sigma).matrixL();
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  const double log_ratio_scale = 0.5 * static_cast<double>(n) * std::log(inflation);
+  double sum = 0.0, sum2 = 0.0;
+  Eigen::VectorXd z(n);
+  for (long i = 0; i < samples; ++i) {
+    for (Eigen::Index d = 0; d < n; ++d) z[d] = normal(rng);
+    const Eigen::VectorXd e = std::sqrt(inflation) * (root * z);
+    bool all = true;
+    for (Eigen::Index b = 0; b < n / 3 && all; ++b) all = e.segment<3>(3 * b).norm() > delta;
+    if (!all) continue;
+    // phi_Sigma(e) / phi_{inflation Sigma}(e) = inflation^(n/2) exp(-|z|^2 (inflation - 1) / 2).
+    const double w = std::exp(log_ratio_scale - 0.5 * z.squaredNorm() * (inflation - 1.0));
+    sum += w;
+    sum2 += w * w;
+  }
+  const double mean = sum / static_cast<double>(samples);
+  return {mean,
+          std::sqrt((sum2 / static_cast<double>(samples) - mean * mean) / static_cast<double>(samples))};
+}
+
+TEST(JointExceedance, IndependentBlocksGiveTheProductOfTheMarginalsExactly) {
+  const Eigen::MatrixXd c = paperCovariance({0, 1, 2}, 0.0);
+  const std::vector<FirstOrderError> e = paperErrors();
+  for (double delta : {2.5, 9.0}) {
+    const JointExceedance j = jointErrorNormExceedance(c, delta);
+    EXPECT_EQ(j.status, JointExceedanceStatus::kIndependent);
+    EXPECT_EQ(j.probability, errorNormExceedance(e[0].eigenvalues, delta) *
+                                 errorNormExceedance(e[1].eigenvalues, delta) *
+                                 errorNormExceedance(e[2].eigenvalues, delta));
+  }
+}
+
+// The check: P_ij of the paper's arms R1, R2 against a large fixed-seed sample of the linearized
+// model (Gaussian e, no kinematics), within 4 standard errors, at P near 0.5, 1e-3 and 1e-8
+// (importance-sampled), for couplings 0, 0.5 and 0.9.
+TEST(JointExceedance, PairsOfThePaperArmsAgreeWithSamplesOfTheLinearizedModel) {
+  struct Case {
+    double delta, inflation;
+  };
+  const Case cases[] = {{2.0, 1.0}, {8.5, 1.0}, {16.0, 3.5}};
+  for (double coupling : {0.0, 0.5, 0.9}) {
+    const Eigen::MatrixXd c = paperCovariance({0, 1}, coupling);
+    for (const Case& k : cases) {
+      const JointExceedance j = jointErrorNormExceedance(c, k.delta);
+      const auto [mean, se] = sampledExceedance(c, k.delta, k.inflation, 2'000'000, 7);
+      // The budget, not the tolerance, ends the anisotropic correlated cubatures: their stated error is
+      // at most 5e-3 relative here, and the comparison allows for it beside the sample's.
+      EXPECT_LE(j.relative_error, 5e-3) << "coupling " << coupling << " delta " << k.delta;
+      EXPECT_LT(se, 0.05 * mean) << "the sample must be informative";
+      EXPECT_NEAR(j.probability, mean, 4.0 * std::hypot(se, j.relative_error * j.probability))
+          << "coupling " << coupling << " delta " << k.delta;
+    }
+  }
+}
+
+// One arm at two configurations (shared inputs), and a coupled triple.
+TEST(JointExceedance, SharedInputsAndTriplesAgreeWithSamples) {
+  const Scenario& s = test::paperScenario();
+  const RobotSpec& robot = s.robots.at(s.arms[0].robot);
+  Eigen::VectorXd q2 = s.arms[0].q;
+  q2[1] += 0.3;
+  q2[4] -= 0.4;
+  const FirstOrderError a = firstOrderError(robot.model(), robot.random, s.arms[0].q);
+  const FirstOrderError b = firstOrderError(robot.model(), robot.random, q2);
+  const Eigen::MatrixXd same_arm = jointErrorCovariance({&a, &b}, {0, 0}, 0.0);
+  const Eigen::MatrixXd triple = paperCovariance({0, 1, 2}, 0.5);
+  for (const auto& [c, delta] :
+       {std::pair{same_arm, 3.0}, std::pair{same_arm, 7.0}, std::pair{triple, 2.5}, std::pair{triple, 6.0}}) {
+    const JointExceedance j = jointErrorNormExceedance(c, delta);
+    const auto [mean, se] = sampledExceedance(c, delta, 1.0, 2'000'000, 11);
+    EXPECT_LE(j.relative_error, 5e-3) << "delta " << delta;
+    EXPECT_LT(se, 0.05 * mean);
+    EXPECT_NEAR(j.probability, mean, 4.0 * std::hypot(se, j.relative_error * j.probability))
+        << "delta " << delta;
+  }
+}
+
+TEST(JointExceedance, BadInputIsAnErrorNamingIt) {
+  auto message = [](const Eigen::MatrixXd& c, double delta, JointExceedanceOptions o = {}) -> std::string {
+    try {
+      jointErrorNormExceedance(c, delta, o);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  Eigen::MatrixXd nan = isotropicPair(0.5);
+  nan(1, 1) = std::nan("");
+  Eigen::MatrixXd indefinite = isotropicPair(0.5);
+  indefinite(0, 3) = indefinite(3, 0) = 2.0;
+  JointExceedanceOptions tolerance;
+  tolerance.relative_tolerance = -1.0;
+  EXPECT_NE(message(isotropicPair(0.5), 0.0).find("delta"), std::string::npos);
+  EXPECT_NE(message(nan, 1.0).find("finite"), std::string::npos);
+  EXPECT_NE(message(indefinite, 1.0).find("positive semi-definite"), std::string::npos);
+  EXPECT_NE(message(Eigen::MatrixXd::Identity(4, 4), 1.0).find("3k x 3k"), std::string::npos);
+  EXPECT_NE(message(isotropicPair(0.5), 1.0, tolerance).find("relative_tolerance"), std::string::npos);
+  Eigen::MatrixXd flat = isotropicPair(0.5);
+  flat(2, 2) = 0.25;  // rank-deficient block with a correlation: still positive semi-definite
+  flat.row(2).setZero();
+  flat.col(2).setZero();
+  EXPECT_NE(message(flat, 1.0).find("singular error covariance"), std::string::npos);
+}
+
+TEST(ImpliedCorrelation, ReproducesThePairProbabilityThroughPhi2) {
+  for (const auto& [bi, bj, rho] : {std::tuple{1.0, 2.0, 0.3}, std::tuple{-1.0, 0.5, 0.8},
+                                    std::tuple{5.0, 5.5, 0.1}, std::tuple{3.0, 4.0, -0.4}}) {
+    const double p = bivariateNormalCdf(-bi, -bj, rho);
+    EXPECT_NEAR(impliedCorrelation(bi, bj, p), rho, 1e-9);
+  }
+  EXPECT_EQ(impliedCorrelation(1.0, 1.0, 0.5), 1.0);  // above Phi(-1): more than full dependence allows
+  EXPECT_EQ(impliedCorrelation(1.0, 1.0, 0.0), -1.0);
+  EXPECT_THROW(impliedCorrelation(1.0, 1.0, 1.5), InputError);
+}
+
+Scenario coupledScenario(const char* rho, double coupling) {
+  nlohmann::json j = nlohmann::json::parse(defaultScenarioText());
+  j["correlation"] = {{"rho", rho}, {"input_coupling", coupling}};
+  return parseScenario(j.dump());
+}
+
+// rho: "implied" takes each pair's rho from the model's P_ij with the linear-exact indices.
+TEST(FirstOrderModel, AnImpliedScenarioReproducesTheModelsPairsThroughEq28) {
+  const Scenario s = coupledScenario("implied", 0.5);
+  const SystemReliability r = analyzeSystemReliability(s, computeSystemGeometry(s));
+  EXPECT_EQ(r.rho_source, "implied");
+  for (const PairFailure& pair : r.series_system.pairs) {
+    const FirstOrderModel& m = r.series_system.model;
+    const auto& c = r.series_system.components;
+    EXPECT_EQ(pair.rho, m.implied_rho(pair.first, pair.second));
+    EXPECT_GT(pair.rho, 0.0);
+    EXPECT_NEAR(bivariateNormalCdf(-c[pair.first].reliability.linear_exact.beta,
+                                   -c[pair.second].reliability.linear_exact.beta, pair.rho),
+                m.probabilities.pf_pair(pair.first, pair.second), 1e-9);
+  }
+}
+
+// The m = 3 check: the model's lp3 of the series system (exact for three components given the
+// triple) against a direct sample of the linearized system (Gaussian e of the three arms, coupled).
+TEST(FirstOrderModel, Lp3OfThreeCoupledArmsEqualsASampleOfTheLinearizedSystem) {
+  const Scenario s = coupledScenario("derived", 0.5);
+  const SystemReliability r = analyzeSystemReliability(s, computeSystemGeometry(s));
+  const FirstOrderModel& m = r.series_system.model;
+  ASSERT_TRUE(m.triples.has_value()) << m.note;
+  const NamedInterval* lp3 = nullptr;
+  for (const NamedInterval& n : m.methods) lp3 = n.method == BoundMethod::kLp3 ? &n : lp3;
+  ASSERT_NE(lp3, nullptr);
+  EXPECT_NEAR(lp3->interval.lower, lp3->interval.upper, 1e-9);
+  // P(any |e_b| > delta) = 1 - P(every |e_b| <= delta), sampled.
+  const Eigen::MatrixXd sigma = paperCovariance({0, 1, 2}, 0.5);
+  const Eigen::MatrixXd root = Eigen::LLT<Eigen::MatrixXd>(sigma).matrixL();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  const long n = 2'000'000;
+  long failures = 0;
+  Eigen::VectorXd z(9);
+  for (long i = 0; i < n; ++i) {
+    for (int d = 0; d < 9; ++d) z[d] = normal(rng);
+    const Eigen::VectorXd e = root * z;
+    failures += (e.segment<3>(0).norm() > s.delta || e.segment<3>(3).norm() > s.delta ||
+                 e.segment<3>(6).norm() > s.delta)
+                    ? 1
+                    : 0;
+  }
+  const double p = static_cast<double>(failures) / n, se = std::sqrt(p * (1 - p) / n);
+  // lp3 = sum P_i - sum P_ij + P_123: the stated errors of the pairs and the triple enter too.
+  double stated = m.triple_relative_error * m.triples->values[0];
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j) stated += m.pair_relative_error(i, j) * m.probabilities.pf_pair(i, j);
+  EXPECT_NEAR(lp3->interval.lower, p, 4.0 * std::hypot(se, stated)) << "se " << se << " stated " << stated;
+  // The comparison is informative: the allowance is under 1 % of the probability (the pairs' stated
+  // cubature errors, ~1e-3 relative within the default budget, dominate it; the sample's is 1.6e-4).
+  EXPECT_LT(4.0 * std::hypot(se, stated), 0.01 * p);
+}
+
+}  // namespace
+}  // namespace mmrel

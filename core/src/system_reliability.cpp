@@ -81,6 +81,7 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
                  formatValue(kModelTripleTolerance) + ") within the evaluation budget";
     return;
   }
+  for (double t : triples.values) model.absolute_error += model.triple_relative_error * t;
   model.triples = std::move(triples);
 }
 
@@ -123,6 +124,7 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
                                    components[static_cast<std::size_t>(j)].reliability.linear_exact.beta,
                                    pij);
       if (pij < p.pf[i] * p.pf[j]) p.nonnegative_correlation = false;
+      model.absolute_error += pair.relative_error * pij;
     }
   addModelTriples(model, components, coupling, delta);
   return model;

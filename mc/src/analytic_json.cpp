@@ -48,6 +48,7 @@ void addModelBoundsJson(json& figure, const std::vector<NamedInterval>& methods,
   figure["model_bounds"] = bounds;
   if (!model.note.empty()) figure["model_note"] = model.note;
   if (model.triples) figure["model_triple_relative_error"] = model.triple_relative_error;
+  figure["model_bounds_error"] = model.absolute_error;
 }
 
 // Merges per-component reliability into the existing arms[] / followers[] entries by name.

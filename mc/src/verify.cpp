@@ -70,8 +70,11 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
         if (static_cast<std::size_t>(p.first) != a || static_cast<std::size_t>(p.second) != b) continue;
         point("eq28", p.pf);
         f.rho_assumed = p.rho;
+        // The model's value with its stated numerical error on each side.
         const double model = host->model.probabilities.pf_pair(p.first, p.second);
-        if (std::isfinite(model)) values.push_back({"pf", {model, model}, {}, CheckBasis::kFirstOrderModel});
+        const double error = host->model.pair_relative_error(p.first, p.second) * model;
+        if (std::isfinite(model))
+          values.push_back({"pf", {model - error, model + error}, {}, CheckBasis::kFirstOrderModel});
       }
       break;
     }
@@ -89,8 +92,16 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
           figure.kind == FigureKind::kSeries     ? analytic.series_system.model.methods
           : figure.kind == FigureKind::kParallel ? analytic.parallel_system->model.methods
                                                  : analytic.general_system->model_methods;
-      for (const NamedInterval& n : model)
-        values.push_back({n.name(), n.interval, {}, CheckBasis::kFirstOrderModel});
+      const FirstOrderModel& host =
+          figure.kind == FigureKind::kParallel ||
+                  (figure.kind == FigureKind::kSystem && analytic.general_system->followers)
+              ? analytic.parallel_system->model
+              : analytic.series_system.model;
+      for (const NamedInterval& n : model) {
+        const Interval widened{std::max(0.0, n.interval.lower - host.absolute_error),
+                               std::min(1.0, n.interval.upper + host.absolute_error)};
+        values.push_back({n.name(), widened, {}, CheckBasis::kFirstOrderModel});
+      }
       break;
     }
   }

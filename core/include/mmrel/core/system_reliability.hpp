@@ -44,6 +44,10 @@ struct FirstOrderModel {
   /// (and m <= kMaxModelTripleComponents); otherwise none, and lp3 is not reported.
   std::optional<TripleProbabilities> triples;
   double triple_relative_error = 0.0;  ///< the largest, of those computed
+  /// The stated numerical error of the pairs and triples the bounds rest on, summed in absolute terms:
+  /// Ditlevsen, Hunter and (for three components) lp3 move by at most this much when they move; the
+  /// verdicts of the model's intervals widen them by it on each side.
+  double absolute_error = 0.0;
   /// narrow_best_order, hunter, lp, lp3 (series and parallel structures) or lp, lp3 (general ones) from
   /// these probabilities.
   std::vector<NamedInterval> methods;

@@ -166,6 +166,27 @@ TEST(Cli, SensitivityRanksEveryComponentsInputs) {
   EXPECT_NE(bad.out.find("/delta"), std::string::npos) << bad.out;
 }
 
+// The design question: --target-pf on a component of the 0.05 deg scenario, then sampled at the scale.
+TEST(Cli, SensitivityTargetPfFindsAndVerifiesTheToleranceScale) {
+  const Outcome o = run("sensitivity " + std::string(MMREL_SOURCE_DIR) +
+                            "/examples/clearance-0.05.json --target-pf 1e-4 --figure R2 --samples 20000 "
+                            "--threads 2 --json -",
+                        /*merge_stderr=*/false);
+  ASSERT_EQ(o.status, 0) << o.out;
+  const nlohmann::json d = nlohmann::json::parse(o.out)["design"];
+  EXPECT_EQ(d["figure"], "R2");
+  EXPECT_EQ(d["tolerances"], "clearance");
+  EXPECT_NEAR(d["pf_linear_exact"].get<double>() / 1e-4, 1.0, 1e-6);
+  EXPECT_GT(d["scale"].get<double>(), 0.5);
+  EXPECT_LT(d["scale"].get<double>(), 1.0);  // R2 is at 4.4e-4 as given: the clearances must shrink
+  EXPECT_EQ(d["mc"]["estimator"], "is");
+  EXPECT_NE(d["mc"]["verdict"], "outside");
+  const Outcome bad = run("sensitivity --target-pf 1e-6");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("out of reach"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("--tolerances all"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, BoundsReproducesSection41) {
   const Outcome o = run("bounds --beta 3.0564,3.1241,3.0124 --rho 0.8 --json -", false);
   ASSERT_EQ(o.status, 0);

@@ -23,6 +23,7 @@
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/mc/checkpoint.hpp"
+#include "mmrel/mc/design.hpp"
 #include "mmrel/mc/report_json.hpp"
 #include "mmrel/mc/sensitivity.hpp"
 #include "mmrel/mc/verify.hpp"
@@ -279,11 +280,37 @@ int calibrateCommand(const CommonOptions& o) {
   return 0;
 }
 
-int sensitivityCommand(const CommonOptions& o) {
-  const Scenario scenario = load(o);
+struct SensitivityOptions {
+  CommonOptions common;
+  std::optional<double> target_pf;  // --target-pf: the design question
+  std::string figure = "series";
+  std::string tolerances = "clearance";
+  bool no_verify = false;
+  std::optional<std::uint64_t> samples;
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+int sensitivityCommand(const SensitivityOptions& o) {
+  const Scenario scenario = load(o.common);
   const mc::SensitivityReport report = mc::analyzeSensitivity(scenario);
-  printSensitivity(*textStream(o), report);
-  if (!o.json_target.empty()) writeJson(mc::toJson(report, scenario), o.json_target);
+  std::ostream& out = *textStream(o.common);
+  printSensitivity(out, report);
+  if (!o.target_pf) {
+    if (!o.common.json_target.empty()) writeJson(mc::toJson(report, scenario), o.common.json_target);
+    return 0;
+  }
+  mc::DesignOptions d;
+  d.target_pf = *o.target_pf;
+  d.figure = o.figure;
+  d.scope = *mc::parseToleranceScope(o.tolerances);  // CLI11 checked the name
+  d.verify = !o.no_verify;
+  d.verify_options.samples = o.samples;
+  d.verify_options.seed = o.seed;
+  d.verify_options.threads = o.threads;
+  const mc::DesignResult design = mc::designToleranceScale(scenario, d);
+  printDesign(out, design);
+  if (!o.common.json_target.empty()) writeJson(mc::toJson(report, scenario, design), o.common.json_target);
   return 0;
 }
 
@@ -441,13 +468,36 @@ void registerCalibrate(CLI::App& app) {
 }
 
 void registerSensitivity(CLI::App& app) {
-  static CommonOptions sensitivity_options;
+  static SensitivityOptions sensitivity_options;
   CLI::App* sensitivity = app.add_subcommand(
       "sensitivity",
-      "Which tolerance drives each arm's failure probability: dPf/dsigma, elasticity, FORM alpha^2");
-  sensitivity->add_option("scenario", sensitivity_options.scenario_path, "Scenario JSON file")
+      "Which tolerance drives each arm's failure probability: dPf/dsigma, elasticity, FORM alpha^2; with "
+      "--target-pf the largest tolerance scale that meets a target");
+  sensitivity->add_option("scenario", sensitivity_options.common.scenario_path, "Scenario JSON file")
       ->check(CLI::ExistingFile);
-  addJsonOption(sensitivity, sensitivity_options);
+  addJsonOption(sensitivity, sensitivity_options.common);
+  sensitivity
+      ->add_option("--target-pf", sensitivity_options.target_pf,
+                   "The design question: the largest common scale s of the tolerances for which the figure's "
+                   "first-order-model probability is at most this, then verified by sampling at s")
+      ->check(CLI::Range(0.0, 1.0));
+  sensitivity
+      ->add_option("--figure", sensitivity_options.figure,
+                   "--target-pf: series, parallel, system, or a component (R1, R2' for follower R2)")
+      ->capture_default_str();
+  sensitivity
+      ->add_option("--tolerances", sensitivity_options.tolerances,
+                   "--target-pf: which sigmas s scales: clearance (the joint clearances) or all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"clearance", "all"}));
+  sensitivity->add_flag("--no-verify", sensitivity_options.no_verify, "--target-pf: do not sample at s");
+  sensitivity->add_option("--samples", sensitivity_options.samples,
+                          "--target-pf: samples of the verification at s (as run --samples)");
+  sensitivity->add_option("--seed", sensitivity_options.seed, "--target-pf: seed of the verification")
+      ->capture_default_str();
+  sensitivity->add_option("--threads", sensitivity_options.threads, "--target-pf: worker threads (0: all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   runners()["sensitivity"] = [] { return sensitivityCommand(sensitivity_options); };
 }
 

@@ -194,4 +194,24 @@ void printSensitivity(std::ostream& out, const mc::SensitivityReport& report) {
   }
 }
 
+void printDesign(std::ostream& out, const mc::DesignResult& d) {
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "\nDesign: the largest scale s of the %s with P(%s) <= %.3e under the first-order model\n"
+                "  s = %.6f   model P at s %.6e (at s = 1: %.6e; %d evaluations)\n",
+                d.options.scope == mc::ToleranceScope::kClearances ? "clearance sigmas"
+                                                                   : "sigmas (links and clearances)",
+                d.options.figure.c_str(), d.options.target_pf, d.scale, d.pf_linear_exact, d.pf_at_unit_scale,
+                d.evaluations);
+  out << line;
+  if (!d.mc) return;
+  const mc::FigureVerification* f = d.mc->figure(d.options.figure);
+  if (f == nullptr) return;
+  std::snprintf(line, sizeof line, "  sampled at s (%s): %.6e [%.6e, %.6e]   against the model value: %s\n",
+                mc::toString(f->estimate.estimator), f->estimate.p, f->estimate.interval.lower,
+                f->estimate.interval.upper,
+                mc::toString(mc::verdictOf(f->estimate, Interval{d.pf_linear_exact, d.pf_linear_exact})));
+  out << line;
+}
+
 }  // namespace mmrel::cli

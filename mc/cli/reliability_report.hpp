@@ -8,6 +8,7 @@
 #include "mmrel/core/paper.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_reliability.hpp"
+#include "mmrel/mc/design.hpp"
 #include "mmrel/mc/sensitivity.hpp"
 
 namespace mmrel::cli {
@@ -20,5 +21,7 @@ void printAllBounds(std::ostream& out, const AllBounds& all);
 void printPaper(std::ostream& out, const std::vector<PaperValue>& values);
 /// `mmrel sensitivity`: per component, its inputs ranked by the elasticity of the linear-exact Pf.
 void printSensitivity(std::ostream& out, const mc::SensitivityReport& report);
+/// The design question: the scale, the model's probability there, and the sampled check.
+void printDesign(std::ostream& out, const mc::DesignResult& design);
 
 }  // namespace mmrel::cli

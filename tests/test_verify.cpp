@@ -2,6 +2,7 @@
 // Interrupted, and the report keeps none of the caller's callbacks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,42 @@ TEST(Verify, RareEventProgressCountsFigures) {
     EXPECT_STREQ(calls[k].unit, "figures");
   }
   EXPECT_LE(calls.back().seconds, report.rare_seconds);
+}
+
+// is / subset: the series and parallel bounds from the run's own marginals (the model's copula), their
+// confidence intervals carried into the bounds.
+TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
+  VerifyOptions o;
+  o.estimator = Estimator::kImportanceSampling;
+  o.samples = 20000;
+  o.threads = 2;
+  const VerificationReport report = verify(clearanceScenario(), o);
+  for (const char* name : {"series", "parallel"}) {
+    const FigureVerification* f = report.figure(name);
+    ASSERT_NE(f, nullptr);
+    double member_low = 0.0, member_high = 1.0;  // max of the members' CI lower ends, min of the upper ends
+    for (int c : f->figure.components)
+      for (const FigureVerification& g : report.figures)
+        if (g.figure.kind == FigureKind::kComponent && g.figure.components[0] == c) {
+          member_low = std::max(member_low, g.estimate.interval.lower);
+          member_high = std::min(member_high, g.estimate.interval.upper);
+        }
+    int count = 0;
+    for (const AnalyticCheck& c : f->checks) {
+      if (c.basis != CheckBasis::kEstimate) continue;
+      ++count;
+      EXPECT_LE(c.value.lower, c.value.upper) << name << " " << c.method;
+      // A union is at least each member; an intersection at most each.
+      if (f->figure.kind == FigureKind::kSeries) {
+        EXPECT_GE(c.value.lower, member_low * (1 - 1e-12)) << c.method;
+      } else {
+        EXPECT_LE(c.value.upper, member_high * (1 + 1e-12)) << c.method;
+      }
+      EXPECT_EQ(c.verdict, verdictOf(f->estimate, c.value));
+      EXPECT_EQ(c.label(), "estimate " + c.method);
+    }
+    EXPECT_EQ(count, f->figure.kind == FigureKind::kSeries ? 4 : 3) << name;  // lp3 needs three components
+  }
 }
 
 TEST(Verify, TheReportKeepsNoCallerCallback) {

@@ -101,9 +101,18 @@ void addFigureJson(json& report, const VerificationReport& r) {
     json* entry = entryFor(report, f.figure, r.system);
     if (entry == nullptr) continue;
     (*entry)["mc"] = estimateJson(f);
-    json verdicts = json::object(), model = json::object();
-    for (const AnalyticCheck& c : f.checks)
-      (c.basis == CheckBasis::kFirstOrderModel ? model : verdicts)[c.method] = toString(c.verdict);
+    json verdicts = json::object(), model = json::object(), estimate = json::object(),
+         estimate_bounds = json::object();
+    for (const AnalyticCheck& c : f.checks) {
+      if (c.basis == CheckBasis::kEstimate) estimate_bounds[c.method] = json_detail::intervalJson(c.value);
+      (c.basis == CheckBasis::kFirstOrderModel ? model
+       : c.basis == CheckBasis::kEstimate      ? estimate
+                                               : verdicts)[c.method] = toString(c.verdict);
+    }
+    if (!estimate.empty()) {
+      (*entry)["estimate_bounds"] = estimate_bounds;
+      (*entry)["estimate_verdict"] = estimate;
+    }
     // A pair has one analytic value of each basis (Eq. 28, the model's P_ij); its verdicts are single words.
     const bool pair = f.figure.kind == FigureKind::kPair;
     (*entry)["verdict"] = pair ? verdicts["eq28"] : verdicts;

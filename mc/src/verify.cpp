@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/normal.hpp"
 
 namespace mmrel::mc {
 
@@ -156,6 +157,66 @@ void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
   }
 }
 
+// The bounds of a series or parallel structure from marginals p (joined by the normal copula rho), by
+// narrow_best_order, hunter, lp and lp3.
+std::vector<NamedInterval> copulaBounds(const Eigen::VectorXd& p, const Eigen::MatrixXd& rho, bool series) {
+  Eigen::VectorXd beta(p.size());
+  for (Eigen::Index i = 0; i < p.size(); ++i) beta[i] = normalSfQuantile(p[i]);
+  const ComponentProbabilities probabilities = normalComponentProbabilities(beta, rho);
+  std::optional<TripleProbabilities> triples;
+  if (p.size() >= 3 && p.size() <= kMaxLp3ReportComponents) triples = normalTripleProbabilities(beta, rho);
+  const TripleProbabilities* t = triples ? &*triples : nullptr;
+  std::vector<NamedInterval> kept;
+  for (const NamedInterval& n :
+       series ? seriesSystemBounds(probabilities, t) : parallelSystemBounds(probabilities, t))
+    if (n.method == BoundMethod::kNarrowBestOrder || n.method == BoundMethod::kHunter ||
+        n.method == BoundMethod::kLp || n.method == BoundMethod::kLp3)
+      kept.push_back(n);
+  return kept;
+}
+
+// The bounds of the series and parallel figures from the run's own estimates of their components'
+// marginals, joined by the first-order model's implied normal copula (P_ij = Phi2(-b_i, -b_j; model
+// rho), b_i = -Phi^-1(P_i), triples by Phi3): bounds resting on an estimate (CheckBasis::kEstimate).
+// The marginals' sampling error enters: the lower bound is taken at the lower ends of their confidence
+// intervals, the upper bound at the upper ends (both bounds increase with every marginal).
+void addEstimateChecks(VerificationReport& report) {
+  const SystemReliability& analytic = report.analytic;
+  for (FigureVerification& f : report.figures) {
+    if (f.figure.kind != FigureKind::kSeries && f.figure.kind != FigureKind::kParallel) continue;
+    const auto m = static_cast<Eigen::Index>(f.figure.components.size());
+    Eigen::VectorXd low(m), high(m);
+    Eigen::MatrixXd rho(m, m);
+    bool usable = true;
+    for (Eigen::Index i = 0; i < m && usable; ++i) {
+      const int c = f.figure.components[static_cast<std::size_t>(i)];
+      const FigureVerification* member = nullptr;
+      for (const FigureVerification& g : report.figures)
+        if (g.figure.kind == FigureKind::kComponent && g.figure.components[0] == c) member = &g;
+      usable =
+          member != nullptr && member->estimate.interval.lower > 0.0 && member->estimate.interval.upper < 1.0;
+      if (!usable) break;
+      low[i] = member->estimate.interval.lower;
+      high[i] = member->estimate.interval.upper;
+      const auto [host, k] = hostOf(analytic, report.system, c);
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const std::size_t kj =
+            hostOf(analytic, report.system, f.figure.components[static_cast<std::size_t>(j)]).second;
+        rho(i, j) = host->model.implied_rho(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(kj));
+      }
+    }
+    if (!usable || !rho.allFinite()) continue;
+    const bool series = f.figure.kind == FigureKind::kSeries;
+    const std::vector<NamedInterval> at_low = copulaBounds(low, rho, series),
+                                     at_high = copulaBounds(high, rho, series);
+    for (std::size_t n = 0; n < at_low.size() && n < at_high.size(); ++n) {
+      const Interval bounds{std::min(at_low[n].interval.lower, at_high[n].interval.lower),
+                            std::max(at_low[n].interval.upper, at_high[n].interval.upper)};
+      f.checks.push_back({at_low[n].name(), bounds, verdictOf(f.estimate, bounds), CheckBasis::kEstimate});
+    }
+  }
+}
+
 RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
   RareEventOptions rare;
   rare.estimator = estimator;
@@ -203,6 +264,7 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
     // The rare-event estimators stop each figure at its target CoV, so figures are the unit of progress.
     if (callbacks.progress) callbacks.progress({report.figures.size(), figures.size(), seconds(), "figures"});
   }
+  addEstimateChecks(report);
   report.rare_seconds = seconds();
 }
 

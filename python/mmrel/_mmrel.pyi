@@ -32,7 +32,7 @@ class Estimate:
 
 class Check:
     method: str
-    basis: str  # "paper" or "first_order_model"
+    basis: str  # "paper", "first_order_model" or "estimate" (is / subset: the run's marginals, the model's copula)
     value: Tuple[float, float]
     verdict: str
 

@@ -375,6 +375,7 @@ void bindReport(py::module_& m) {
       .def_property_readonly("basis",
                              [](const mc::AnalyticCheck& c) {
                                return c.basis == mc::CheckBasis::kFirstOrderModel ? "first_order_model"
+                                      : c.basis == mc::CheckBasis::kEstimate      ? "estimate"
                                                                                   : "paper";
                              })
       .def_property_readonly("value", [](const mc::AnalyticCheck& c) { return intervalTuple(c.value); })

@@ -79,9 +79,10 @@ struct VerifyOptions {
 
 inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;
 
-/// What an analytic value rests on: the paper's model (FOSM indices and an assumed rho), or the
-/// first-order error model's own marginals, pairs and triples (FirstOrderModel).
-enum class CheckBasis { kPaper, kFirstOrderModel };
+/// What an analytic value rests on: the paper's model (FOSM indices and an assumed rho), the
+/// first-order error model's own marginals, pairs and triples (FirstOrderModel), or (is / subset) the
+/// run's own estimates of the marginals joined by the model's implied normal copula (kEstimate).
+enum class CheckBasis { kPaper, kFirstOrderModel, kEstimate };
 
 /// One analytic value a figure's estimate is checked against.
 struct AnalyticCheck {
@@ -91,9 +92,15 @@ struct AnalyticCheck {
   std::string method;
   Interval value;  ///< a single value has lower == upper
   Verdict verdict = Verdict::kUndecided;
-  CheckBasis basis = CheckBasis::kPaper;  ///< kFirstOrderModel: JSON model_verdict, text "model <method>"
-  /// "model lp" for a first-order-model check, else the method.
-  std::string label() const { return basis == CheckBasis::kFirstOrderModel ? "model " + method : method; }
+  /// kFirstOrderModel: JSON model_verdict, text "model <method>"; kEstimate: JSON estimate_bounds and
+  /// estimate_verdict, text "estimate <method>".
+  CheckBasis basis = CheckBasis::kPaper;
+  /// "model lp", "estimate lp", or the method.
+  std::string label() const {
+    return basis == CheckBasis::kFirstOrderModel ? "model " + method
+           : basis == CheckBasis::kEstimate      ? "estimate " + method
+                                                 : method;
+  }
 };
 
 /// A figure, its estimate and the verdict of every analytic value.

@@ -140,15 +140,24 @@ def form(scenario, arm, q=None):
     return json.loads(_mmrel._form_json(scenario, arm, q))
 
 
-def sensitivity(scenario):
+def sensitivity(scenario, target_pf=None, figure="series", tolerances="clearance", verify=True, samples=None,
+                seed=1, threads=0):
     """Which tolerance drives each component's failure probability: `mmrel sensitivity --json` as a dict.
 
     "arms" and (with a leader) "followers", each {"name", "pf_linear_exact", "sensitivity": [...]} with
     every random input ranked by the elasticity of the linear-exact Pf: input ("a2", "d4",
     "clearance3"), sigma and sigma_unit ("mm" or "deg"), dpf_dsigma per that unit, elasticity,
     form_importance (FORM's alpha^2 at the nearest design point).
+
+    With target_pf, also "design": the largest common scale of the clearance sigmas (tolerances=
+    "clearance") or of every sigma ("all") for which `figure` ("series", "parallel", "system", "R1",
+    "R2'") has at most that probability under the first-order model, sampled there unless verify=False
+    (`mmrel sensitivity --target-pf`).
     """
-    return json.loads(_mmrel._sensitivity_json(scenario))
+    if target_pf is None:
+        return json.loads(_mmrel._sensitivity_json(scenario))
+    return json.loads(_mmrel._design_json(scenario, float(target_pf), figure, tolerances, bool(verify), samples,
+                                          int(seed), int(threads)))
 
 
 def sample_errors(scenario, arm, n, seed=1, threads=0, inputs=False):

@@ -30,6 +30,7 @@
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/trivariate_normal.hpp"
+#include "mmrel/mc/design.hpp"
 #include "mmrel/mc/report_json.hpp"
 #include "mmrel/mc/sampler.hpp"
 #include "mmrel/mc/sensitivity.hpp"
@@ -549,6 +550,27 @@ PYBIND11_MODULE(_mmrel, m) {
         return mc::toJson(mc::analyzeSensitivity(scenario), scenario);
       },
       py::arg("scenario"));
+  m.def(
+      "_design_json",
+      [](const Scenario& scenario, double target_pf, const std::string& figure, const std::string& tolerances,
+         bool verify, std::optional<std::uint64_t> samples, std::uint64_t seed, int threads) {
+        const std::optional<mc::ToleranceScope> scope = mc::parseToleranceScope(tolerances);
+        if (!scope)
+          throw InputError("tolerances: expected \"clearance\" or \"all\", got \"" + tolerances + "\"");
+        mc::DesignOptions o;
+        o.target_pf = target_pf;
+        o.figure = figure;
+        o.scope = *scope;
+        o.verify = verify;
+        o.verify_options.samples = samples;
+        o.verify_options.seed = seed;
+        o.verify_options.threads = threads;
+        py::gil_scoped_release release;
+        const mc::SensitivityReport report = mc::analyzeSensitivity(scenario);
+        return mc::toJson(report, scenario, mc::designToleranceScale(scenario, o));
+      },
+      py::arg("scenario"), py::arg("target_pf"), py::arg("figure"), py::arg("tolerances"), py::arg("verify"),
+      py::arg("samples"), py::arg("seed"), py::arg("threads"));
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),
         py::arg("rho"), "P(X <= h, Y <= k) of standard normals with correlation rho, over broadcast arrays");
   m.def("trivariate_normal_cdf", py::vectorize(&trivariateNormalCdf), py::arg("h1"), py::arg("h2"),

@@ -61,6 +61,18 @@ def test_bounds_reject_a_bad_correlation():
         mmrel.bounds([3.0, 3.1], 0.5, method="best")
 
 
+def test_design_equals_the_cli_json():
+    path = source_path("examples", "clearance-0.05.json")
+    args = ["sensitivity", path, "--target-pf", "1e-4", "--figure", "R2", "--samples", "20000", "--threads", "2"]
+    expected = without_timing(cli_json(*args))
+    got = mmrel.sensitivity(mmrel.load_scenario(path), target_pf=1e-4, figure="R2", samples=20000, threads=2)
+    assert without_timing(got)["design"]["scale"] == expected["design"]["scale"]
+    assert abs(got["design"]["pf_linear_exact"] / 1e-4 - 1) < 1e-6
+    assert got["design"]["mc"] == expected["design"]["mc"]
+    with pytest.raises(ValueError, match="tolerances"):
+        mmrel.sensitivity(mmrel.default_scenario(), target_pf=1e-6, tolerances="links")
+
+
 def test_sensitivity_equals_the_cli_json():
     expected = without_timing(cli_json("sensitivity"))
     got = mmrel.sensitivity(mmrel.default_scenario())

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,30 @@ TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
     }
     EXPECT_EQ(count, f->figure.kind == FigureKind::kSeries ? 4 : 3) << name;  // lp3 needs three components
   }
+}
+
+// The check: importance sampling's score-function dPf/dsigma against the analytic (linear-exact)
+// ones within 4 standard errors, at 0.05 deg where the linearization is accurate (R1: linear-exact
+// 4.41e-5 against a sampled 4.36e-5), for the inputs that drive R1 (elasticity above 0.5).
+TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
+  VerifyOptions o;
+  o.estimator = Estimator::kImportanceSampling;
+  o.threads = 2;
+  const VerificationReport report = verify(clearanceScenario(), o);
+  const FigureVerification* r1 = report.figure("R1");
+  ASSERT_NE(r1, nullptr);
+  ASSERT_TRUE(r1->rare && r1->rare->importance);
+  const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
+  int compared = 0;
+  for (const SampledSensitivity& s : r1->rare->importance->sensitivities) {
+    for (const InputSensitivity& a : analytic) {
+      if (a.input != s.input || std::abs(a.elasticity) < 0.5) continue;
+      ++compared;
+      EXPECT_NEAR(s.dpf_dsigma, a.dpf_dsigma, 4.0 * s.standard_error) << a.name;
+      EXPECT_LT(s.standard_error, 0.25 * std::abs(a.dpf_dsigma)) << a.name << ": the sample must resolve it";
+    }
+  }
+  EXPECT_GE(compared, 4);
 }
 
 TEST(Verify, TheReportKeepsNoCallerCallback) {

@@ -26,10 +26,19 @@ constexpr std::uint64_t kMinDiscordantSamples = 30;
 // Sums of one block, accumulated in sample order.
 struct BlockSums {
   std::uint64_t samples = 0, failures = 0, discordant = 0;
-  double w = 0, w2 = 0;          // all weights
-  double y = 0, y2 = 0;          // y = w 1{fail}
-  double c = 0, c2 = 0, yc = 0;  // c = w C (control)
+  double w = 0, w2 = 0;               // all weights
+  double y = 0, y2 = 0;               // y = w 1{fail}
+  double c = 0, c2 = 0, yc = 0;       // c = w C (control)
+  std::vector<double> score, score2;  // y s_k and (y s_k)^2 per active input (SampledSensitivity)
   void add(const BlockSums& o) {
+    if (score.size() < o.score.size()) {
+      score.resize(o.score.size(), 0.0);
+      score2.resize(o.score.size(), 0.0);
+    }
+    for (std::size_t k = 0; k < o.score.size(); ++k) {
+      score[k] += o.score[k];
+      score2[k] += o.score2[k];
+    }
     samples += o.samples;
     failures += o.failures;
     discordant += o.discordant;
@@ -43,9 +52,38 @@ struct BlockSums {
   }
 };
 
+// Between processes: the scalar sums as bytes, then the two score vectors.
+struct BlockScalars {
+  std::uint64_t samples, failures, discordant;
+  double w, w2, y, y2, c, c2, yc;
+};
+void appendBlockBytes(const BlockSums& s, std::vector<std::byte>& out) {
+  mc::appendBlockBytes(
+      BlockScalars{s.samples, s.failures, s.discordant, s.w, s.w2, s.y, s.y2, s.c, s.c2, s.yc}, out);
+  mc::appendBlockBytes(s.score, out);
+  mc::appendBlockBytes(s.score2, out);
+}
+std::span<const std::byte> readBlockBytes(std::span<const std::byte> in, BlockSums& s) {
+  BlockScalars b{};
+  in = mc::readBlockBytes(in, b);
+  s.samples = b.samples;
+  s.failures = b.failures;
+  s.discordant = b.discordant;
+  s.w = b.w;
+  s.w2 = b.w2;
+  s.y = b.y;
+  s.y2 = b.y2;
+  s.c = b.c;
+  s.c2 = b.c2;
+  s.yc = b.yc;
+  in = mc::readBlockBytes(in, s.score);
+  return mc::readBlockBytes(in, s.score2);
+}
+
 struct Scratch {
   std::unique_ptr<LimitStateWorkspace> workspace;
   std::vector<double> u, g, arm_u;
+  std::vector<double> z, shared_sum;  // every block's standardized inputs; their sums per shared input
   std::vector<double> log_terms;
   std::vector<std::uint8_t> linear_fail;
 };
@@ -183,6 +221,37 @@ double linearizedFailure(const SystemLimitState& g, const LinearControl& control
   return c;
 }
 
+// The score s_k = z_k (R^-1 z)_k - 1 of every active input of the figure's arms (blocks in order) at u,
+// into s.z: d log p / d sigma_k times sigma_k. Without coupling R = I and s_k = z_k^2 - 1; with it, the
+// m arms sharing input k have correlation c, and R^-1 over them is (I - c / (1 - c + m c) 11') / (1 - c).
+void scoresAt(const SystemLimitState& g, const std::vector<int>& shared_count, Scratch& s) {
+  const double c = g.coupling();
+  std::fill(s.shared_sum.begin(), s.shared_sum.end(), 0.0);
+  std::size_t k = 0;
+  for (std::size_t b = 0; b < g.blocks().size(); ++b) {
+    const auto& block = g.blocks()[b];
+    g.armInputs(s.u, static_cast<int>(b),
+                std::span<double>(s.z.data() + k, static_cast<std::size_t>(block.size)));
+    if (c > 0.0)
+      for (int j = 0; j < block.size; ++j)
+        s.shared_sum[static_cast<std::size_t>(block.shared_position[static_cast<std::size_t>(j)])] +=
+            s.z[k + static_cast<std::size_t>(j)];
+    k += static_cast<std::size_t>(block.size);
+  }
+  k = 0;
+  for (const auto& block : g.blocks())
+    for (int j = 0; j < block.size; ++j, ++k) {
+      const double z = s.z[k];
+      if (c > 0.0) {
+        const auto p = static_cast<std::size_t>(block.shared_position[static_cast<std::size_t>(j)]);
+        const double m = shared_count[p];
+        s.z[k] = z * (z - c / (1.0 - c + m * c) * s.shared_sum[p]) / (1.0 - c) - 1.0;
+      } else {
+        s.z[k] = z * z - 1.0;
+      }
+    }
+}
+
 // Whether the control-variate estimate is the headline: asked for, available, and with enough samples
 // where exact and linearized failure disagree for its variance to be trusted.
 bool controlIsHeadline(const BlockSums& sums, const LinearControl* control,
@@ -238,8 +307,16 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   const Mixture mixture(proposal, n);
   int max_block = 0;
   for (const auto& b : g.blocks()) max_block = std::max(max_block, b.size);
+  std::size_t inputs = 0;  // active inputs over the figure's arms, and the arms sharing each shared input
+  std::vector<int> shared_count(static_cast<std::size_t>(g.sharedSize()), 0);
+  for (const auto& b : g.blocks()) {
+    inputs += static_cast<std::size_t>(b.size);
+    for (int p : b.shared_position) ++shared_count[static_cast<std::size_t>(p)];
+  }
   auto makeScratch = [&] {
     Scratch s;
+    s.z.assign(inputs, 0.0);
+    s.shared_sum.assign(shared_count.size(), 0.0);
     s.workspace = g.makeWorkspace();
     s.u.assign(static_cast<std::size_t>(n), 0.0);
     s.g.assign(nc, 0.0);
@@ -250,6 +327,8 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   };
   auto evaluateBlock = [&](std::uint64_t first, std::uint64_t count, Scratch& s, BlockSums& sums) {
     sums = BlockSums{};
+    sums.score.assign(inputs, 0.0);
+    sums.score2.assign(inputs, 0.0);
     for (std::uint64_t sample = first; sample < first + count; ++sample) {
       fillStreamNormals(stream, sample, 1, s.u);
       // The mixture component: dimension 0's uniform against the cumulative weights.
@@ -264,6 +343,14 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
       sums.w2 += weight * weight;
       sums.y += y;
       sums.y2 += y * y;
+      if (failed) {
+        scoresAt(g, shared_count, s);
+        for (std::size_t k = 0; k < inputs; ++k) {
+          const double ys = y * s.z[k];
+          sums.score[k] += ys;
+          sums.score2[k] += ys * ys;
+        }
+      }
       if (control == nullptr) continue;
       const double c = linearizedFailure(g, *control, s);
       sums.discordant += failed != (c > 0.0) ? 1 : 0;
@@ -298,6 +385,18 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   r.stop_reason = run.stopped ? StopReason::kTargetCov : StopReason::kMaxSamples;
   r.spread = run.spread;
   summarize(total_sums, control, options, r);
+  // dPf/dsigma_k = E_q[w 1_F s_k] / sigma_k, with the standard error of that sample mean.
+  const double n_samples = static_cast<double>(total_sums.samples);
+  std::size_t k = 0;
+  for (const auto& b : g.blocks())
+    for (int j = 0; j < b.size && n_samples > 1; ++j, ++k) {
+      const double sigma = b.active_sigma[j];
+      const double mean = total_sums.score[k] / n_samples;
+      const double var =
+          std::max(0.0, total_sums.score2[k] / n_samples - mean * mean) * n_samples / (n_samples - 1.0);
+      r.sensitivities.push_back({b.arm, b.active_inputs[static_cast<std::size_t>(j)], sigma, mean / sigma,
+                                 std::sqrt(var / n_samples) / sigma});
+    }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
 }

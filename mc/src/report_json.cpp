@@ -96,11 +96,39 @@ json* entryFor(json& report, const Figure& f, const VerificationSystem& system) 
   return nullptr;
 }
 
+// Importance sampling's score-function dPf/dsigma (SampledSensitivity), in the scenario's units: into a
+// component's sensitivity[].sampled, or as the figure's own sensitivity[] list.
+void addSampledSensitivityJson(json& entry, const FigureVerification& f, const VerificationSystem& system) {
+  if (!f.rare || !f.rare->importance) return;
+  json list = json::array();
+  for (const SampledSensitivity& s : f.rare->importance->sensitivities) {
+    const int dof = system.arms[static_cast<std::size_t>(s.arm)].model.dof();
+    const std::string name = randomInputName(s.input, dof);
+    InputSensitivity as_input{s.input, name, s.sigma, s.dpf_dsigma, 0.0};
+    const SensitivityInUnits value = inScenarioUnits(as_input, dof);
+    as_input.dpf_dsigma = s.standard_error;
+    const double se = inScenarioUnits(as_input, dof).dpf_dsigma;
+    const json sampled = {{"dpf_dsigma", value.dpf_dsigma}, {"standard_error", se}};
+    if (f.figure.kind == FigureKind::kComponent && entry.contains("sensitivity")) {
+      for (json& k : entry["sensitivity"])
+        if (k["input"] == name) k["sampled"] = sampled;
+      continue;
+    }
+    list.push_back({{"arm", system.arms[static_cast<std::size_t>(s.arm)].name},
+                    {"input", name},
+                    {"sigma", value.sigma},
+                    {"sigma_unit", value.unit},
+                    {"sampled", sampled}});
+  }
+  if (f.figure.kind != FigureKind::kComponent) entry["sensitivity"] = list;
+}
+
 void addFigureJson(json& report, const VerificationReport& r) {
   for (const FigureVerification& f : r.figures) {
     json* entry = entryFor(report, f.figure, r.system);
     if (entry == nullptr) continue;
     (*entry)["mc"] = estimateJson(f);
+    addSampledSensitivityJson(*entry, f, r.system);
     json verdicts = json::object(), model = json::object(), estimate = json::object(),
          estimate_bounds = json::object();
     for (const AnalyticCheck& c : f.checks) {

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
-#include <boost/math/tools/roots.hpp>
 #include <boost/random/sobol.hpp>
 
 #include "mmrel/core/bivariate_normal.hpp"
@@ -59,14 +58,20 @@ double impliedCorrelation(double beta_i, double beta_j, double pair_pf) {
                      formatValue(beta_j));
   if (!(pair_pf >= 0.0 && pair_pf <= 1.0))
     throw InputError("impliedCorrelation: pair_pf must lie in [0, 1], got " + formatValue(pair_pf));
-  // Relative residual: P_ij may be far in the tail.
-  auto residual = [&](double rho) { return bivariateNormalCdf(-beta_i, -beta_j, rho) - pair_pf; };
-  if (residual(-1.0) >= 0.0) return -1.0;
-  if (residual(1.0) <= 0.0) return 1.0;
-  std::uintmax_t iterations = 200;
-  const auto [lo, hi] = boost::math::tools::toms748_solve(
-      residual, -1.0, 1.0, [](double a, double b) { return std::abs(b - a) <= 1e-12; }, iterations);
-  return 0.5 * (lo + hi);
+  const double h = -beta_i, k = -beta_j;
+  if (pair_pf <= bivariateNormalCdf(h, k, -1.0)) return -1.0;
+  if (pair_pf >= bivariateNormalCdf(h, k, 1.0)) return 1.0;
+  // Phi2 is increasing in rho: bisection to full precision.
+  double a = -1.0, b = 1.0;
+  for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
+    const double mid = 0.5 * (a + b);
+    if (bivariateNormalCdf(h, k, mid) < pair_pf) {
+      a = mid;
+    } else {
+      b = mid;
+    }
+  }
+  return 0.5 * (a + b);
 }
 
 }  // namespace mmrel

@@ -7,6 +7,7 @@
 #include <boost/math/special_functions/beta.hpp>
 
 #include "mmrel/core/bivariate_normal.hpp"
+#include "mmrel/core/correlation.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 
@@ -133,6 +134,20 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic) {
   return Verdict::kUndecided;
 }
 
+Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double error) {
+  if (!(error > 0.0)) return verdictOf(estimate, analytic);
+  if (!estimate.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper) ||
+      !std::isfinite(error))
+    return Verdict::kUndecided;
+  const Interval widened{analytic.lower - error, analytic.upper + error};
+  if (analytic.lower != analytic.upper)
+    return verdictOf(estimate, {std::max(0.0, widened.lower), std::min(1.0, widened.upper)});
+  const Interval& ci = estimate.interval;
+  if (ci.lower <= widened.lower && widened.upper <= ci.upper) return Verdict::kInside;
+  if (ci.upper < widened.lower || ci.lower > widened.upper) return Verdict::kOutside;
+  return Verdict::kUndecided;
+}
+
 double impliedCorrelation(double p_i, double p_j, double p_ij) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!(p_i > 0.0 && p_i < 1.0 && p_j > 0.0 && p_j < 1.0)) return nan;
@@ -141,17 +156,7 @@ double impliedCorrelation(double p_i, double p_j, double p_ij) {
   // At the ends of the attainable range (no joint failure seen, or every failure joint) only a bound on
   // rho is known, not a value.
   if (!(p_ij > low && p_ij < high)) return nan;
-  // Phi2 is increasing in rho: bisection to full precision.
-  double a = -1.0, b = 1.0;
-  for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
-    const double mid = 0.5 * (a + b);
-    if (bivariateNormalCdf(h, k, mid) < p_ij) {
-      a = mid;
-    } else {
-      b = mid;
-    }
-  }
-  return 0.5 * (a + b);
+  return mmrel::impliedCorrelation(-h, -k, p_ij);  // the model's implied rho, with the sampled marginals
 }
 
 }  // namespace mmrel::mc

@@ -71,11 +71,11 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
         if (static_cast<std::size_t>(p.first) != a || static_cast<std::size_t>(p.second) != b) continue;
         point("eq28", p.pf);
         f.rho_assumed = p.rho;
-        // The model's value with its stated numerical error on each side.
+        // The model's value, with its stated numerical error.
         const double model = host->model.probabilities.pf_pair(p.first, p.second);
         const double error = host->model.pair_relative_error(p.first, p.second) * model;
         if (std::isfinite(model))
-          values.push_back({"pf", {model - error, model + error}, {}, CheckBasis::kFirstOrderModel});
+          values.push_back({"pf", {model, model}, {}, CheckBasis::kFirstOrderModel, error});
       }
       break;
     }
@@ -98,16 +98,13 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
                   (figure.kind == FigureKind::kSystem && analytic.general_system->followers)
               ? analytic.parallel_system->model
               : analytic.series_system.model;
-      for (const NamedInterval& n : model) {
-        const Interval widened{std::max(0.0, n.interval.lower - host.absolute_error),
-                               std::min(1.0, n.interval.upper + host.absolute_error)};
-        values.push_back({n.name(), widened, {}, CheckBasis::kFirstOrderModel});
-      }
+      for (const NamedInterval& n : model)
+        values.push_back({n.name(), n.interval, {}, CheckBasis::kFirstOrderModel, host.absolute_error});
       break;
     }
   }
   if (rare != nullptr) point("first_order", rare->first_order_pf);
-  for (AnalyticCheck& c : values) c.verdict = verdictOf(f.estimate, c.value);
+  for (AnalyticCheck& c : values) c.verdict = verdictOf(f.estimate, c.value, c.error);
 }
 
 // The batched crude kernel's estimates of every figure.
@@ -212,7 +209,8 @@ void addEstimateChecks(VerificationReport& report) {
     for (std::size_t n = 0; n < at_low.size() && n < at_high.size(); ++n) {
       const Interval bounds{std::min(at_low[n].interval.lower, at_high[n].interval.lower),
                             std::max(at_low[n].interval.upper, at_high[n].interval.upper)};
-      f.checks.push_back({at_low[n].name(), bounds, verdictOf(f.estimate, bounds), CheckBasis::kEstimate});
+      f.checks.push_back(
+          {at_low[n].name(), bounds, verdictOf(f.estimate, bounds), CheckBasis::kEstimate, 0.0});
     }
   }
 }

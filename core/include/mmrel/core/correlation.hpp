@@ -16,7 +16,7 @@ inline constexpr int kDerivedCorrelationPoints = 1 << 18;
 double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling);
 
 /// The normal-copula correlation implied by a pair probability: the rho in [-1, 1] with
-/// Phi2(-beta_i, -beta_j; rho) = pair_pf (Phi2 increases with rho; bracketed root, |error| <= 1e-12).
+/// Phi2(-beta_i, -beta_j; rho) = pair_pf (Phi2 increases with rho; bisection to 1e-15).
 /// A pair_pf outside [Phi2(.; -1), Phi2(.; 1)] gives -1 or 1. Throws InputError for a non-finite beta
 /// or a pair_pf outside [0, 1].
 double impliedCorrelation(double beta_i, double beta_j, double pair_pf);

@@ -66,6 +66,10 @@ const char* toString(Verdict v);
 /// inside when the interval contains it, else outside; for an interval, inside when the estimate's
 /// interval lies within it, outside when they are disjoint, undecided when they overlap.
 Verdict verdictOf(const Estimate& estimate, const Interval& analytic);
+/// The same for an analytic value or interval with a stated numerical error `error` (>= 0): a value
+/// v +- error is inside when the interval contains all of [v - error, v + error], outside when they are
+/// disjoint, undecided otherwise; an interval is widened by `error` on each side. error = 0 is verdictOf.
+Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double error);
 
 /// The rho with Phi2(-beta_i, -beta_j; rho) = p_ij where beta = -Phi^-1(p) of the marginals.
 /// NaN when a marginal is 0 or 1 or p_ij lies outside the attainable range [max(0, p_i + p_j - 1), min(p_i,

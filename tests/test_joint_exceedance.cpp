@@ -110,7 +110,8 @@ TEST(JointExceedance, IndependentBlocksGiveTheProductOfTheMarginalsExactly) {
   const std::vector<FirstOrderError> e = paperErrors();
   for (double delta : {2.5, 9.0}) {
     const JointExceedance j = jointErrorNormExceedance(c, delta);
-    EXPECT_EQ(j.status, JointExceedanceStatus::kIndependent);
+    EXPECT_EQ(j.method, JointExceedanceMethod::kProduct);
+    EXPECT_EQ(j.relative_error, 0.0);
     EXPECT_EQ(j.probability, errorNormExceedance(e[0].eigenvalues, delta) *
                                  errorNormExceedance(e[1].eigenvalues, delta) *
                                  errorNormExceedance(e[2].eigenvalues, delta));

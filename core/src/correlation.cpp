@@ -7,6 +7,7 @@
 
 #include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/joint_exceedance.hpp"
 #include "mmrel/core/normal.hpp"
 
 namespace mmrel {
@@ -16,14 +17,7 @@ double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, do
     throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(coupling));
   }
   if (coupling == 0.0) return 0.0;  // independent inputs: independent errors
-  const Eigen::Index shared = std::min(a.scaled_jacobian.cols(), b.scaled_jacobian.cols());
-  Eigen::Matrix<double, 6, 6> cov;
-  cov.topLeftCorner<3, 3>() = a.covariance;
-  cov.bottomRightCorner<3, 3>() = b.covariance;
-  const Eigen::Matrix3d cross =
-      coupling * a.scaled_jacobian.leftCols(shared) * b.scaled_jacobian.leftCols(shared).transpose();
-  cov.topRightCorner<3, 3>() = cross;
-  cov.bottomLeftCorner<3, 3>() = cross.transpose();
+  const Eigen::Matrix<double, 6, 6> cov = jointErrorCovariance({&a, &b}, {0, 1}, coupling);
   // Symmetric square root (robust to rank deficiency): cov = S S^T with S = V sqrt(D) V^T.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(cov);
   const Eigen::Matrix<double, 6, 6> root = eig.eigenvectors() *

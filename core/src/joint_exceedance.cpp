@@ -11,7 +11,6 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/random/sobol.hpp>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "mmrel/core/error.hpp"
@@ -30,8 +29,6 @@ std::string JointExceedanceOptions::validationError() const {
 
 const char* toString(JointExceedanceStatus status) {
   switch (status) {
-    case JointExceedanceStatus::kIndependent:
-      return "independent";
     case JointExceedanceStatus::kConverged:
       return "converged";
     case JointExceedanceStatus::kNotConverged:
@@ -56,8 +53,9 @@ namespace {
 
 using boost::math::quadrature::gauss_kronrod;
 
-// Tolerance and depth of the radial Gauss-Kronrod rule inside the cubature over directions.
-constexpr double kRadialTol = 1e-6;
+// Tolerance and depth of the radial Gauss-Kronrod rule inside the cubature over directions: a hundredth
+// of the default cubature tolerance, so that the radial error stays out of the cubature's estimate.
+constexpr double kRadialTol = 1e-8;
 constexpr unsigned kRadialDepth = 8;
 
 Eigen::Vector3d blockEigenvalues(const Eigen::MatrixXd& covariance, int b) {
@@ -315,7 +313,6 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
       sub.block<3, 3>(3 * a, 3 * b) = covariance.block<3, 3>(3 * group[static_cast<std::size_t>(a)],
                                                              3 * group[static_cast<std::size_t>(b)]);
   JointExceedance result;
-  result.status = JointExceedanceStatus::kConverged;
   for (int a = 0; a < k; ++a)
     if (!(blockEigenvalues(sub, a)[0] > 0.0)) {
       // A rank-deficient block: its noise part would vanish. Not yet supported by the split.

@@ -114,11 +114,11 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
       }
       // Independent components: the product of the very marginals reported.
       const double pij =
-          pair.status == JointExceedanceStatus::kIndependent ? p.pf[i] * p.pf[j] : pair.probability;
+          pair.method == JointExceedanceMethod::kProduct ? p.pf[i] * p.pf[j] : pair.probability;
       p.pf_pair(i, j) = p.pf_pair(j, i) = pij;
       model.pair_relative_error(i, j) = model.pair_relative_error(j, i) = pair.relative_error;
       model.implied_rho(i, j) = model.implied_rho(j, i) =
-          pair.status == JointExceedanceStatus::kIndependent
+          pair.method == JointExceedanceMethod::kProduct
               ? 0.0
               : impliedCorrelation(components[static_cast<std::size_t>(i)].reliability.linear_exact.beta,
                                    components[static_cast<std::size_t>(j)].reliability.linear_exact.beta,
@@ -128,17 +128,6 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
     }
   addModelTriples(model, components, coupling, delta);
   return model;
-}
-
-// The model's intervals by the methods the issue names: narrow_best_order, hunter, lp, lp3.
-std::vector<NamedInterval> modelMethods(const std::vector<NamedInterval>& all) {
-  std::vector<NamedInterval> kept;
-  for (const NamedInterval& n : all) {
-    if (n.method == BoundMethod::kNarrowBestOrder || n.method == BoundMethod::kHunter ||
-        n.method == BoundMethod::kLp || n.method == BoundMethod::kLp3)
-      kept.push_back(n);
-  }
-  return kept;
 }
 
 SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_indices,
@@ -199,8 +188,8 @@ std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
 void addModelMethods(FirstOrderModel& model, bool series) {
   if (!model.probabilities.pf_pair.allFinite()) return;  // not available (model.note)
   const TripleProbabilities* triples = model.triples ? &*model.triples : nullptr;
-  model.methods = modelMethods(series ? seriesSystemBounds(model.probabilities, triples)
-                                      : parallelSystemBounds(model.probabilities, triples));
+  model.methods = modelBoundMethods(series ? seriesSystemBounds(model.probabilities, triples)
+                                           : parallelSystemBounds(model.probabilities, triples));
 }
 
 PercentMetric percent(const Interval& reference, const Interval& other) {
@@ -208,6 +197,16 @@ PercentMetric percent(const Interval& reference, const Interval& other) {
 }
 
 }  // namespace
+
+std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& all) {
+  std::vector<NamedInterval> kept;
+  for (const NamedInterval& n : all) {
+    if (n.method == BoundMethod::kNarrowBestOrder || n.method == BoundMethod::kHunter ||
+        n.method == BoundMethod::kLp || n.method == BoundMethod::kLp3)
+      kept.push_back(n);
+  }
+  return kept;
+}
 
 SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g) {
   SystemReliability r;
@@ -305,7 +304,7 @@ GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const Syste
         }
   }
   g.model_methods =
-      modelMethods(lpFigureBounds(mp, spec.structure, model_triples ? &*model_triples : nullptr));
+      modelBoundMethods(lpFigureBounds(mp, spec.structure, model_triples ? &*model_triples : nullptr));
   return g;
 }
 

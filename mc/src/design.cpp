@@ -160,7 +160,7 @@ std::string toJson(const DesignResult& d, int indent) {
 
 std::string toJson(const SensitivityReport& report, const Scenario& scenario, const DesignResult& design,
                    int indent) {
-  json_detail::json document = json_detail::json::parse(toJson(report, scenario, 0));
+  json_detail::json document = json_detail::sensitivityDocument(report, scenario);
   document["design"] = designJson(design);
   return json_detail::dumpReport(document, indent);
 }

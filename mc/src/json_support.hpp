@@ -16,6 +16,7 @@
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/system_reliability.hpp"
 #include "mmrel/mc/rare_event.hpp"
+#include "mmrel/mc/sensitivity.hpp"
 #include "mmrel/mc/system.hpp"
 
 namespace mmrel::mc::json_detail {
@@ -48,5 +49,7 @@ std::string dumpReport(const json& document, int indent);
 /// arms[].sensitivity[]: input, sigma and sigma_unit (mm, or deg for a clearance), dpf_dsigma per that
 /// unit, elasticity.
 json sensitivityJson(const std::vector<InputSensitivity>& sensitivities, int dof);
+/// The `mmrel sensitivity` report (sensitivity.hpp) as a JSON document.
+json sensitivityDocument(const SensitivityReport& report, const Scenario& scenario);
 
 }  // namespace mmrel::mc::json_detail

@@ -41,23 +41,29 @@ SensitivityReport analyzeSensitivity(const Scenario& scenario) {
   return report;
 }
 
-std::string toJson(const SensitivityReport& report, const Scenario& scenario, int indent) {
-  using json_detail::json;
+namespace json_detail {
+
+json sensitivityDocument(const SensitivityReport& report, const Scenario& scenario) {
   json arms = json::array(), followers = json::array();
   for (const ComponentSensitivity& c : report.components) {
     std::vector<InputSensitivity> analytic;
     for (const RankedInput& input : c.inputs) analytic.push_back(input.analytic);
-    json list = json_detail::sensitivityJson(analytic, c.dof);
+    json list = sensitivityJson(analytic, c.dof);
     for (std::size_t k = 0; k < c.inputs.size(); ++k) {
       if (c.inputs[k].form_importance) list[k]["form_importance"] = *c.inputs[k].form_importance;
     }
     (c.follower ? followers : arms)
         .push_back({{"name", c.name}, {"pf_linear_exact", c.pf_linear_exact}, {"sensitivity", list}});
   }
-  json document = {
-      {"mmrel_version", mmrelVersion()}, {"scenario", json_detail::scenarioJson(scenario)}, {"arms", arms}};
+  json document = {{"mmrel_version", mmrelVersion()}, {"scenario", scenarioJson(scenario)}, {"arms", arms}};
   if (!followers.empty()) document["followers"] = followers;
-  return json_detail::dumpReport(document, indent);
+  return document;
+}
+
+}  // namespace json_detail
+
+std::string toJson(const SensitivityReport& report, const Scenario& scenario, int indent) {
+  return json_detail::dumpReport(json_detail::sensitivityDocument(report, scenario), indent);
 }
 
 }  // namespace mmrel::mc

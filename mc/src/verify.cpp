@@ -89,15 +89,11 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
                                                       ? analytic.parallel_methods
                                                       : analytic.general_system->methods;
       for (const NamedInterval& n : methods) values.push_back({n.name(), n.interval, {}});
+      const FirstOrderModel& host = figure.kind == FigureKind::kSeries     ? analytic.series_system.model
+                                    : figure.kind == FigureKind::kParallel ? analytic.parallel_system->model
+                                                                           : analytic.generalSystemModel();
       const std::vector<NamedInterval>& model =
-          figure.kind == FigureKind::kSeries     ? analytic.series_system.model.methods
-          : figure.kind == FigureKind::kParallel ? analytic.parallel_system->model.methods
-                                                 : analytic.general_system->model_methods;
-      const FirstOrderModel& host =
-          figure.kind == FigureKind::kParallel ||
-                  (figure.kind == FigureKind::kSystem && analytic.general_system->followers)
-              ? analytic.parallel_system->model
-              : analytic.series_system.model;
+          figure.kind == FigureKind::kSystem ? analytic.general_system->model_methods : host.methods;
       for (const NamedInterval& n : model)
         values.push_back({n.name(), n.interval, {}, CheckBasis::kFirstOrderModel, host.absolute_error});
       break;
@@ -155,7 +151,7 @@ void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
 }
 
 // The bounds of a series or parallel structure from marginals p (joined by the normal copula rho), by
-// narrow_best_order, hunter, lp and lp3.
+// the model's methods (modelBoundMethods).
 std::vector<NamedInterval> copulaBounds(const Eigen::VectorXd& p, const Eigen::MatrixXd& rho, bool series) {
   Eigen::VectorXd beta(p.size());
   for (Eigen::Index i = 0; i < p.size(); ++i) beta[i] = normalSfQuantile(p[i]);
@@ -163,13 +159,8 @@ std::vector<NamedInterval> copulaBounds(const Eigen::VectorXd& p, const Eigen::M
   std::optional<TripleProbabilities> triples;
   if (p.size() >= 3 && p.size() <= kMaxLp3ReportComponents) triples = normalTripleProbabilities(beta, rho);
   const TripleProbabilities* t = triples ? &*triples : nullptr;
-  std::vector<NamedInterval> kept;
-  for (const NamedInterval& n :
-       series ? seriesSystemBounds(probabilities, t) : parallelSystemBounds(probabilities, t))
-    if (n.method == BoundMethod::kNarrowBestOrder || n.method == BoundMethod::kHunter ||
-        n.method == BoundMethod::kLp || n.method == BoundMethod::kLp3)
-      kept.push_back(n);
-  return kept;
+  return modelBoundMethods(series ? seriesSystemBounds(probabilities, t)
+                                  : parallelSystemBounds(probabilities, t));
 }
 
 // The bounds of the series and parallel figures from the run's own estimates of their components'

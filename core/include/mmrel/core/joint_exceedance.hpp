@@ -25,7 +25,6 @@ struct JointExceedanceOptions {
 };
 
 enum class JointExceedanceStatus {
-  kIndependent,   ///< no correlation between any two blocks: the product of the marginals, exactly
   kConverged,     ///< the cubature reached the relative tolerance
   kNotConverged,  ///< the evaluation limit was reached first; relative_error says how far it got
 };
@@ -34,7 +33,7 @@ const char* toString(JointExceedanceStatus status);
 
 /// How a correlated group was integrated.
 enum class JointExceedanceMethod {
-  kProduct,          ///< no correlated group: marginals only
+  kProduct,          ///< no correlated group: the product of the marginals, exactly
   kCubature,         ///< two blocks: adaptive cubature over directions (deterministic error estimate)
   kQuasiMonteCarlo,  ///< three blocks: shifted randomized QMC (the standard error of 16 replicates)
 };
@@ -44,7 +43,7 @@ struct JointExceedance {
   double probability = 0.0;
   double relative_error = 0.0;  ///< the cubature's error estimate relative to the probability (0 if exact)
   std::size_t evaluations = 0;  ///< directions (cubature points) used
-  JointExceedanceStatus status = JointExceedanceStatus::kIndependent;
+  JointExceedanceStatus status = JointExceedanceStatus::kConverged;
   JointExceedanceMethod method = JointExceedanceMethod::kProduct;
 };
 

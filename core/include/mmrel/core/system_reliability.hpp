@@ -54,6 +54,10 @@ struct FirstOrderModel {
   std::string note;  ///< why lp3 is missing, where it is
 };
 
+/// The methods the model's intervals are reported by, kept from a figure's full list: narrow_best_order,
+/// hunter, lp, lp3 (whichever the list has).
+std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& all);
+
 /// The model's triples are computed for systems of at most this many components (m(m-1)(m-2)/6
 /// 9-dimensional integrals) and used by lp3 when each is resolved to this relative error.
 inline constexpr int kMaxModelTripleComponents = 6;
@@ -103,6 +107,12 @@ struct SystemReliability {
   std::vector<NamedInterval> parallel_methods;
   std::optional<ReliabilityMetrics> metrics;
   std::optional<GeneralSystemAnalysis> general_system;
+
+  /// The first-order model of the system the general system's components come from (the series
+  /// system, or the followers' parallel one).
+  const FirstOrderModel& generalSystemModel() const {
+    return general_system && general_system->followers ? parallel_system->model : series_system.model;
+  }
 };
 
 /// The LP bounds of the scenario's general system from the probabilities (and FOSM indices, for the

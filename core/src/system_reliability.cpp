@@ -72,7 +72,12 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
       for (int k = j + 1; k < m; ++k) {
         const JointExceedance t =
             jointErrorNormExceedance(covarianceOf(components, {i, j, k}, coupling), delta);
-        triples.values.push_back(t.probability);
+        // Independent components: the product of the very marginals reported, as for the pairs.
+        const auto pf = [&](int c) {
+          return components[static_cast<std::size_t>(c)].reliability.linear_exact.pf;
+        };
+        triples.values.push_back(t.method == JointExceedanceMethod::kProduct ? pf(i) * pf(j) * pf(k)
+                                                                             : t.probability);
         model.triple_relative_error = std::max(model.triple_relative_error, t.relative_error);
       }
   if (model.triple_relative_error > kModelTripleTolerance) {
@@ -147,7 +152,7 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
   }
   a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta);
   if (s.correlation.kind == CorrelationSpec::Kind::kImplied && !a.model.implied_rho.allFinite())
-    throw InputError("correlation.rho: \"implied\" needs " + a.model.note.substr(4));
+    throw InputError("correlation.rho: \"implied\": " + a.model.note);
   a.rho = s.correlation.kind == CorrelationSpec::Kind::kImplied
               ? a.model.implied_rho
               : componentCorrelation(s, arm_indices, a.components);

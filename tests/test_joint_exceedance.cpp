@@ -261,5 +261,34 @@ TEST(FirstOrderModel, Lp3OfThreeCoupledArmsEqualsASampleOfTheLinearizedSystem) {
   EXPECT_LT(4.0 * std::hypot(se, stated), 0.01 * p);
 }
 
+// The model's budget is the caller's (AnalysisOptions): a smaller one is honoured, and states a larger
+// error; an unusable one is refused with the option's name and value.
+TEST(FirstOrderModel, TheAnalysisOptionsSetTheModelsBudget) {
+  const Scenario s = coupledScenario("derived", 0.5);
+  const SystemGeometry g = computeSystemGeometry(s);
+  AnalysisOptions small;
+  small.model.max_evaluations = 1000;
+  small.model.qmc_points = 4096;
+  AnalysisOptions larger = small;
+  larger.model.max_evaluations = 8000;
+  const SystemReliability coarse = analyzeSystemReliability(s, g, small);
+  const SystemReliability fine = analyzeSystemReliability(s, g, larger);
+  const Eigen::MatrixXd& e_coarse = coarse.series_system.model.pair_relative_error;
+  const Eigen::MatrixXd& e_fine = fine.series_system.model.pair_relative_error;
+  EXPECT_GT(e_coarse(0, 1), 3.0 * e_fine(0, 1));
+  const double p_coarse = coarse.series_system.model.probabilities.pf_pair(0, 1);
+  const double p_fine = fine.series_system.model.probabilities.pf_pair(0, 1);
+  EXPECT_NEAR(p_coarse, p_fine, 4.0 * (e_coarse(0, 1) * p_coarse + e_fine(0, 1) * p_fine));
+  AnalysisOptions bad;
+  bad.model.max_evaluations = 10;
+  try {
+    analyzeSystemReliability(s, g, bad);
+    ADD_FAILURE() << "a budget of 10 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.max_evaluations"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("10"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace mmrel

@@ -58,7 +58,7 @@ Eigen::MatrixXd covarianceOf(const std::vector<ComponentReliability>& components
 
 // Every triple of the first-order model, or none (with the reason) where one is not resolved.
 void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliability>& components,
-                     double coupling, double delta) {
+                     double coupling, double delta, const JointExceedanceOptions& options) {
   const int m = static_cast<int>(components.size());
   if (m < 3) return;
   if (m > kMaxModelTripleComponents) {
@@ -71,7 +71,7 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
     for (int j = i + 1; j < m; ++j)
       for (int k = j + 1; k < m; ++k) {
         const JointExceedance t =
-            jointErrorNormExceedance(covarianceOf(components, {i, j, k}, coupling), delta);
+            jointErrorNormExceedance(covarianceOf(components, {i, j, k}, coupling), delta, options);
         // Independent components: the product of the very marginals reported, as for the pairs.
         const auto pf = [&](int c) {
           return components[static_cast<std::size_t>(c)].reliability.linear_exact.pf;
@@ -92,7 +92,7 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
 
 // Marginals, pairs, implied rho and triples of the first-order model (FirstOrderModel).
 FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& components, double coupling,
-                                  double delta) {
+                                  double delta, const JointExceedanceOptions& options) {
   const auto m = static_cast<Eigen::Index>(components.size());
   FirstOrderModel model;
   ComponentProbabilities& p = model.probabilities;
@@ -107,7 +107,7 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
       JointExceedance pair;
       try {
         pair = jointErrorNormExceedance(
-            covarianceOf(components, {static_cast<int>(i), static_cast<int>(j)}, coupling), delta);
+            covarianceOf(components, {static_cast<int>(i), static_cast<int>(j)}, coupling), delta, options);
       } catch (const InputError& e) {
         // An arm with fewer than three random error directions, correlated with another: the split's
         // isotropic part does not exist. The model's pairs and intervals are then not reported.
@@ -131,12 +131,13 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
       if (pij < p.pf[i] * p.pf[j]) p.nonnegative_correlation = false;
       model.absolute_error += pair.relative_error * pij;
     }
-  addModelTriples(model, components, coupling, delta);
+  addModelTriples(model, components, coupling, delta, options);
   return model;
 }
 
 SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_indices,
-                                 const std::vector<Eigen::VectorXd>& configurations) {
+                                 const std::vector<Eigen::VectorXd>& configurations,
+                                 const AnalysisOptions& options) {
   SystemAnalysis a;
   for (std::size_t k = 0; k < arm_indices.size(); ++k) {
     const ArmSpec& arm = s.arms[static_cast<std::size_t>(arm_indices[k])];
@@ -150,7 +151,7 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
         linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
     a.components.push_back(std::move(c));
   }
-  a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta);
+  a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta, options.model);
   if (s.correlation.kind == CorrelationSpec::Kind::kImplied && !a.model.implied_rho.allFinite())
     throw InputError("correlation.rho: \"implied\": " + a.model.note);
   a.rho = s.correlation.kind == CorrelationSpec::Kind::kImplied
@@ -213,7 +214,14 @@ std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& a
   return kept;
 }
 
-SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g) {
+std::string AnalysisOptions::validationError() const {
+  const std::string e = model.validationError();
+  return e.empty() ? e : "model." + e;
+}
+
+SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g,
+                                           const AnalysisOptions& options) {
+  if (const std::string e = options.validationError(); !e.empty()) throw InputError("analysis options: " + e);
   SystemReliability r;
   r.rho_source = s.correlation.kind == CorrelationSpec::Kind::kCommon    ? "given"
                  : s.correlation.kind == CorrelationSpec::Kind::kMatrix  ? "matrix"
@@ -225,7 +233,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
     all.push_back(static_cast<int>(i));
     desired.push_back(s.arms[i].q);
   }
-  r.series_system = analyzeComponents(s, all, desired);
+  r.series_system = analyzeComponents(s, all, desired, options);
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = methodsOf(r.series_system, /*series=*/true);
   addModelMethods(r.series_system.model, /*series=*/true);
@@ -238,7 +246,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
     followers.push_back(s.armIndex(f.name));
     adjusted.push_back(f.ik.best().q);
   }
-  r.parallel_system = analyzeComponents(s, followers, adjusted);
+  r.parallel_system = analyzeComponents(s, followers, adjusted, options);
   r.parallel = parallelBounds(r.parallel_system->probabilities);
   r.parallel_methods = methodsOf(*r.parallel_system, /*series=*/false);
   addModelMethods(r.parallel_system->model, /*series=*/false);

@@ -273,6 +273,7 @@ std::string VerifyOptions::validationError() const {
     return "target_rel_halfwidth: must be >= 0 (0: off), got " + formatValue(target_rel_halfwidth);
   if (target_cov && (!std::isfinite(*target_cov) || *target_cov < 0.0))
     return "target_cov: must be >= 0 (0: off), got " + formatValue(*target_cov);
+  if (const std::string e = analysis.validationError(); !e.empty()) return "analysis." + e;
   return "";
 }
 
@@ -319,7 +320,7 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   report.options.checkpoint = nullptr;
   report.scenario = scenario;
   report.geometry = computeSystemGeometry(scenario);
-  report.analytic = analyzeSystemReliability(scenario, report.geometry);
+  report.analytic = analyzeSystemReliability(scenario, report.geometry, options.analysis);
   report.system = makeVerificationSystem(scenario, report.geometry);
   report.forms = analyzeComponentForms(report.system);
   for (const Figure& f : figuresOf(report.system))

@@ -17,6 +17,15 @@ namespace {
 constexpr std::size_t kMaxArms = 5;
 constexpr std::size_t kMaxBytes = 16384;
 
+// The first-order model's pairs and triples at the smallest budget: at the default one a coupled
+// scenario's analysis takes about 40 s under the sanitizers (their accuracy is tested on its own).
+mmrel::AnalysisOptions smallBudget() {
+  mmrel::AnalysisOptions o;
+  o.model.max_evaluations = 1000;
+  o.model.qmc_points = 4096;
+  return o;
+}
+
 void checkAnalysis(const mmrel::SystemAnalysis& a, const char* system) {
   using mmrel::fuzz::requireProbability;
   for (const mmrel::ComponentReliability& c : a.components) {
@@ -42,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (scenario.arms.size() > kMaxArms) return -1;
   try {
     const mmrel::SystemGeometry geometry = mmrel::computeSystemGeometry(scenario);
-    const mmrel::SystemReliability r = mmrel::analyzeSystemReliability(scenario, geometry);
+    const mmrel::SystemReliability r = mmrel::analyzeSystemReliability(scenario, geometry, smallBudget());
     checkAnalysis(r.series_system, "series");
     mmrel::fuzz::requireMethods("series", r.series_methods);
     if (r.parallel_system) {

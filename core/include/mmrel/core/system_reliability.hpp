@@ -119,7 +119,16 @@ struct SystemReliability {
 /// triples) of its components in `host` (the series system, or the followers' parallel system).
 GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host);
 
-/// Throws InputError (bad correlation) like the functions it calls.
-SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry);
+/// How the analytic part is computed (beyond the scenario itself).
+struct AnalysisOptions {
+  /// Accuracy and budget of the first-order model's pairs and triples (jointErrorNormExceedance).
+  JointExceedanceOptions model;
+  /// Empty if valid, else the violated constraint, starting with the option's name ("model. ...").
+  std::string validationError() const;
+};
+
+/// Throws InputError (bad correlation, invalid options) like the functions it calls.
+SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry,
+                                           const AnalysisOptions& options = {});
 
 }  // namespace mmrel

@@ -53,6 +53,8 @@ struct VerifyOptions {
   /// scalar path, which evaluates the linearized failure too.
   bool control_variate = false;
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
+  /// The analytic part's own options: the first-order model's accuracy and budget.
+  AnalysisOptions analysis;
   /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
   /// is / subset after every figure (figures done and planned: each stops at its own target CoV).
   std::function<void(const SamplerProgress&)> progress;

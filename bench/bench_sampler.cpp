@@ -7,6 +7,7 @@
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/mc/kernel.hpp"
 #include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/task.hpp"
 #include "paper_arm.hpp"
 #include "scalar_reference.hpp"
 
@@ -58,5 +59,27 @@ void BM_SamplerPaperSystem(benchmark::State& state) {
       static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
 }
 BENCHMARK(BM_SamplerPaperSystem)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A task: the paper's 3 arms along quintic waypoints in 201 steps (examples/trajectory-waypoints.json,
+// inlined so that the benchmark needs no file), every step of every arm per sample. Items are step
+// evaluations, to compare with the arm-samples of BM_SamplerPaperSystem.
+void BM_SamplerTask(benchmark::State& state) {
+  Scenario s = defaultScenario();
+  s.leader.reset();
+  s.contacts.clear();
+  for (ArmSpec& arm : s.arms) {
+    Eigen::VectorXd end = arm.q;
+    end.head(3) += Eigen::Vector3d(0.5, -0.2, 0.3);
+    arm.trajectory = interpolateWaypoints({arm.q, end}, TrajectoryProfile::kQuintic, 201, 20.0);
+  }
+  const mc::VerificationSystem system = mc::makeTaskSystem(s);
+  mc::SamplerOptions options;
+  options.samples = 1 << 17;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
+}
+BENCHMARK(BM_SamplerTask)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -23,7 +23,7 @@ using nlohmann::json;
 // Keys whose values depend on the machine's speed or the build, not on the computation.
 const std::set<std::string>& timingKeys() {
   static const std::set<std::string> keys = {"seconds", "samples_per_second", "arm_samples_per_second",
-                                             "mmrel_version"};
+                                             "step_evaluations_per_second", "mmrel_version"};
   return keys;
 }
 

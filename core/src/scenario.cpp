@@ -356,9 +356,98 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
   return spec;
 }
 
+// A whole number in [lo, hi].
+std::size_t count(const Node& node, std::size_t lo, std::size_t hi) {
+  const double v = node.number();
+  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    node.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<std::size_t>(v);
+}
+
+// {"samples": [{"t", "q"}, ...]} or {"waypoints": [...], "profile", "steps", "duration"}; degrees in,
+// radians out.
+Trajectory parseTrajectory(const Node& node, std::size_t dof) {
+  node.allowOnly({"samples", "waypoints", "profile", "steps", "duration"});
+  if (node.has("samples") == node.has("waypoints"))
+    node.fail("expected exactly one of \"samples\" and \"waypoints\"");
+  if (node.has("samples")) {
+    for (const char* key : {"profile", "steps", "duration"})
+      if (node.has(key)) node.at(key).fail("applies to waypoints only");
+    const Node samples = node.at("samples");
+    const std::size_t n = samples.arraySize();
+    if (n == 0 || n > kMaxTrajectorySteps)
+      samples.fail("expected 1 to " + std::to_string(kMaxTrajectorySteps) + " samples");
+    Trajectory out;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Node sample = samples.at(k);
+      sample.allowOnly({"t", "q"});
+      const double t = sample.at("t").number();
+      if (k > 0 && !(t > out.t.back())) sample.at("t").fail("expected times in increasing order");
+      out.t.push_back(t);
+      out.q.push_back(degreesToRadians(sample.at("q").numbers(dof)));
+    }
+    return out;
+  }
+  const Node list = node.at("waypoints");
+  const std::size_t n = list.arraySize();
+  if (n < 2 || n > kMaxTrajectorySteps)
+    list.fail("expected 2 to " + std::to_string(kMaxTrajectorySteps) + " waypoints");
+  std::vector<Eigen::VectorXd> waypoints;
+  for (std::size_t k = 0; k < n; ++k) waypoints.push_back(degreesToRadians(list.at(k).numbers(dof)));
+  const std::string profile = node.at("profile").string();
+  if (profile != "linear" && profile != "quintic")
+    node.at("profile").fail("expected \"linear\" or \"quintic\"");
+  return interpolateWaypoints(
+      waypoints, profile == "linear" ? TrajectoryProfile::kLinear : TrajectoryProfile::kQuintic,
+      count(node.at("steps"), 2, kMaxTrajectorySteps), node.at("duration").positive());
+}
+
+TimeModel parseTimeModel(const Node& node) {
+  node.allowOnly({"clearance", "correlation_time"});
+  TimeModel m;
+  if (node.has("clearance")) {
+    const Node clearance = node.at("clearance");
+    const std::string name = clearance.string();
+    if (name == "independent")
+      m.clearance = ClearanceInTime::kIndependent;
+    else if (name == "correlated")
+      m.clearance = ClearanceInTime::kCorrelated;
+    else if (name != "fixed")
+      clearance.fail("expected \"fixed\", \"independent\" or \"correlated\"");
+    // Each step's own clearance inputs are not in the sampler yet: refused rather than sampled as fixed.
+    if (m.clearance != ClearanceInTime::kFixed)
+      clearance.fail("only \"fixed\" is supported so far (\"independent\" and \"correlated\" are planned)");
+  }
+  if (node.has("correlation_time")) {
+    if (m.clearance != ClearanceInTime::kCorrelated)
+      node.at("correlation_time").fail("applies to the clearance model \"correlated\" only");
+    m.correlation_time = node.at("correlation_time").positive();
+  }
+  return m;
+}
+
+// Every trajectory must share one time grid: the steps of the task.
+void requireOneTimeGrid(const Scenario& s) {
+  const Trajectory* first = nullptr;
+  for (std::size_t i = 0; i < s.arms.size(); ++i) {
+    const std::optional<Trajectory>& t = s.arms[i].trajectory;
+    if (!t) continue;
+    if (first == nullptr) {
+      first = &*t;
+      continue;
+    }
+    if (t->t != first->t)
+      throw InputError("/arms/" + std::to_string(i) +
+                       "/trajectory: its steps differ from those of the first "
+                       "arm with a trajectory (every trajectory must share one time grid: " +
+                       std::to_string(t->t.size()) + " steps against " + std::to_string(first->t.size()) +
+                       ")");
+  }
+}
+
 Scenario parseRoot(const Node& root) {
-  root.allowOnly(
-      {"name", "delta", "robots", "arms", "correlation", "calibration", "leader", "contacts", "system"});
+  root.allowOnly({"name", "delta", "robots", "arms", "correlation", "calibration", "leader", "contacts",
+                  "system", "time_model"});
   Scenario s;
   s.name = root.has("name") ? root.at("name").string() : "unnamed";
   s.delta = root.at("delta").positive();
@@ -375,7 +464,7 @@ Scenario parseRoot(const Node& root) {
   if (m == 0) arms.fail("expected at least one arm");
   for (std::size_t i = 0; i < m; ++i) {
     const Node arm = arms.at(i);
-    arm.allowOnly({"name", "robot", "q"});
+    arm.allowOnly({"name", "robot", "q", "trajectory"});
     ArmSpec spec;
     spec.name = arm.at("name").string();
     if (spec.name.empty()) arm.at("name").fail("expected a non-empty name");
@@ -384,8 +473,12 @@ Scenario parseRoot(const Node& root) {
     const auto robot = s.robots.find(spec.robot);
     if (robot == s.robots.end()) arm.at("robot").fail("unknown robot (not a key of /robots)");
     spec.q = degreesToRadians(arm.at("q").numbers(robot->second.links.size()));
+    if (arm.has("trajectory"))
+      spec.trajectory = parseTrajectory(arm.at("trajectory"), robot->second.links.size());
     s.arms.push_back(spec);
   }
+  requireOneTimeGrid(s);
+  if (root.has("time_model")) s.time_model = parseTimeModel(root.at("time_model"));
 
   if (root.has("correlation")) s.correlation = parseCorrelation(root.at("correlation"), m);
 
@@ -396,7 +489,11 @@ Scenario parseRoot(const Node& root) {
 
   if (root.has("leader")) {
     const Node leader = root.at("leader");
-    leader.allowOnly({"arm", "q_actual"});
+    leader.allowOnly({"arm", "q_actual", "trajectory"});
+    if (leader.has("trajectory")) {
+      // The followers' configurations at every step (Eq. 30 / Eq. 31 with IK along the path) are planned.
+      leader.at("trajectory").fail("a leader's trajectory is not supported yet (give each arm its own)");
+    }
     LeaderSpec spec;
     spec.arm = leader.at("arm").string();
     const int index = s.armIndex(spec.arm);
@@ -444,6 +541,22 @@ int Scenario::armIndex(const std::string& name) const {
     if (arms[i].name == name) return static_cast<int>(i);
   }
   return -1;
+}
+
+bool Scenario::hasTask() const {
+  return std::any_of(arms.begin(), arms.end(), [](const ArmSpec& a) { return a.trajectory.has_value(); });
+}
+
+const std::vector<double>& Scenario::taskTimes() const {
+  static const std::vector<double> none;
+  for (const ArmSpec& a : arms)
+    if (a.trajectory) return a.trajectory->t;
+  return none;
+}
+
+const Eigen::VectorXd& Scenario::configurationAt(int arm, std::size_t step) const {
+  const ArmSpec& a = arms.at(static_cast<std::size_t>(arm));
+  return a.trajectory ? a.trajectory->q.at(step) : a.q;
 }
 
 std::string Scenario::componentName(const ComponentRef& component) const {

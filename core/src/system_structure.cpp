@@ -10,8 +10,10 @@
 namespace mmrel {
 
 void SystemStructure::validate() const {
-  if (components < 1 || components > 32)
-    throw InputError("system: must have 1 to 32 components, got " + std::to_string(components));
+  const int most = kind == Kind::kKOutOfN ? kMaxMaskComponents : kMaxSetComponents;
+  if (components < 1 || components > most)
+    throw InputError("system: must have 1 to " + std::to_string(most) + " components, got " +
+                     std::to_string(components));
   if (kind == Kind::kKOutOfN) {
     if (k < 1 || k > components) {
       throw InputError("system k_out_of_n k: must lie in [1, " + std::to_string(components) + "], got " +
@@ -79,9 +81,29 @@ namespace {
 std::uint32_t allFailed(int n) {
   return n >= 32 ? ~0u : (1u << n) - 1u;
 }
+
+// Whether every component has a set of its own, and whether every set holds every component (the
+// structural forms of series and parallel, for more components than a failure mask holds).
+bool everyComponentAlone(const SystemStructure& s) {
+  std::vector<bool> alone(static_cast<std::size_t>(s.components), false);
+  for (const auto& set : s.sets)
+    if (set.size() == 1) alone[static_cast<std::size_t>(set[0])] = true;
+  return std::all_of(alone.begin(), alone.end(), [](bool a) { return a; });
+}
+
+bool everySetHoldsAll(const SystemStructure& s) {
+  for (const auto& set : s.sets) {
+    std::vector<bool> in(static_cast<std::size_t>(s.components), false);
+    for (int c : set) in[static_cast<std::size_t>(c)] = true;
+    if (!std::all_of(in.begin(), in.end(), [](bool a) { return a; })) return false;
+  }
+  return true;
+}
 }  // namespace
 
 bool SystemStructure::isSeries() const {
+  if (components > kMaxMaskComponents)
+    return kind == Kind::kCutSets ? everyComponentAlone(*this) : everySetHoldsAll(*this);
   const std::uint32_t all = allFailed(components);
   for (int i = 0; i < components; ++i) {
     if (!failsWhen(1u << i)) return false;
@@ -90,6 +112,8 @@ bool SystemStructure::isSeries() const {
 }
 
 bool SystemStructure::isParallel() const {
+  if (components > kMaxMaskComponents)
+    return kind == Kind::kCutSets ? everySetHoldsAll(*this) : everyComponentAlone(*this);
   const std::uint32_t all = allFailed(components);
   for (int i = 0; i < components; ++i) {
     if (failsWhen(all & ~(1u << i))) return false;

@@ -30,6 +30,7 @@
 #include "output.hpp"
 #include "progress.hpp"
 #include "reliability_report.hpp"
+#include "task_report.hpp"
 
 namespace mmrel::cli {
 
@@ -237,6 +238,7 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
       printRareEvent(out, report);
     }
   }
+  printTask(out, report);
   if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
 }
 
@@ -434,6 +436,12 @@ void registerRun(CLI::App& app) {
       "is: make the control-variate estimate (linearized failure, known mean from linear-exact) the "
       "headline where it is reliable");
   run->add_flag("--analytic-only", run_options.verify.analytic_only, "Skip the Monte Carlo verification");
+  run->add_option("--task-samples", run_options.verify.task_samples,
+                  "A task (arms with trajectories): samples of its first-passage run, each evaluating every "
+                  "arm at every step")
+      ->capture_default_str()
+      ->check(unsignedInteger())
+      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
   run->add_option("--checkpoint", run_options.checkpoint_path,
                   "crude: keep the run's state in FILE (written atomically after a wave every "

@@ -198,6 +198,70 @@ json runJson(const VerificationReport& r) {
 
 }  // namespace
 
+// A task figure's first passage: the sampled estimate, the bounds by method and their verdicts.
+json firstPassageJson(const TaskFigureVerification& f) {
+  json j = {{"bounds", json::object()}, {"verdict", json::object()}};
+  if (f.first_passage) {
+    const Estimate& e = *f.first_passage;
+    j["mc"] = {{"pf", e.p},
+               {"ci", json_detail::intervalJson(e.interval)},
+               {"estimator", toString(e.estimator)},
+               {"standard_error", e.standard_error},
+               {"failures", e.failures},
+               {"samples", e.samples}};
+  }
+  for (const AnalyticCheck& c : f.checks) {
+    j["bounds"][c.method] = json_detail::intervalJson(c.value);
+    if (f.first_passage) j["verdict"][c.method] = toString(c.verdict);
+  }
+  return j;
+}
+
+json stepMcJson(const std::vector<Estimate>& steps, std::size_t k) {
+  if (k >= steps.size()) return nullptr;
+  return {{"pf", steps[k].p}, {"ci", json_detail::intervalJson(steps[k].interval)}};
+}
+
+// The `trajectory` block: the steps, every arm's P(t) and first passage, the series task.
+json trajectoryJson(const TaskVerification& task, const Scenario& scenario) {
+  const TaskReliability& a = task.analytic;
+  json j;
+  j["time_model"] = {{"clearance", toString(a.time_model.clearance)}};
+  j["steps"] = json::array();
+  for (double t : a.t) j["steps"].push_back({{"t", t}});
+  j["samples"] = task.samples;
+  j["threads_used"] = task.threads_used;
+  j["seconds"] = task.seconds;
+  j["step_evaluations_per_second"] = task.step_evaluations_per_second;
+  j["components"] = json::array();
+  for (std::size_t c = 0; c < a.components.size(); ++c) {
+    const TaskComponentReliability& r = a.components[c];
+    json steps = json::array();
+    for (std::size_t k = 0; k < a.t.size(); ++k) {
+      json step = {{"t", a.t[k]},
+                   {"q", json_detail::degreesJson(scenario.configurationAt(r.arm, k))},
+                   {"pf_fosm", r.fosm[k].pf},
+                   {"pf_linear_exact", r.linear_exact[k].pf}};
+      if (json mc = stepMcJson(task.components[c].steps, k); !mc.is_null()) step["mc"] = mc;
+      steps.push_back(step);
+    }
+    j["components"].push_back({{"name", r.name},
+                               {"worst_step", r.worst_step},
+                               {"steps", steps},
+                               {"first_passage", firstPassageJson(task.components[c])}});
+  }
+  json steps = json::array();
+  for (std::size_t k = 0; k < a.t.size(); ++k) {
+    json step = {{"t", a.t[k]}, {"bounds", json::object()}};
+    for (const NamedInterval& n : a.series_steps[k])
+      step["bounds"][n.name()] = json_detail::intervalJson(n.interval);
+    if (json mc = stepMcJson(task.series.steps, k); !mc.is_null()) step["mc"] = mc;
+    steps.push_back(step);
+  }
+  j["series"] = {{"steps", steps}, {"first_passage", firstPassageJson(task.series)}};
+  return j;
+}
+
 const char* mmrelVersion() {
   return MMREL_VERSION;
 }
@@ -209,6 +273,7 @@ std::string toJson(const VerificationReport& r, int indent) {
   json_detail::addGeometryJson(report, r.scenario, r.geometry);
   json_detail::addReliabilityJson(report, r.analytic);
   json_detail::addFormJson(report, r.system, r.forms);
+  if (r.task) report["trajectory"] = trajectoryJson(*r.task, r.scenario);
   if (r.options.analytic_only) return json_detail::dumpReport(report, indent);
   addFigureJson(report, r);
   if (r.crude) {

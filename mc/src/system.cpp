@@ -111,7 +111,7 @@ const std::string& VerificationSystem::armNameOf(int component) const {
   return arms[static_cast<std::size_t>(components[static_cast<std::size_t>(component)].arm)].name;
 }
 
-VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry) {
+VerificationSystem armsOf(const Scenario& scenario) {
   VerificationSystem s;
   s.delta = scenario.delta;
   s.input_coupling = scenario.correlation.input_coupling;
@@ -119,6 +119,11 @@ VerificationSystem makeVerificationSystem(const Scenario& scenario, const System
     const RobotSpec& robot = scenario.robotOf(arm);
     s.arms.push_back({arm.name, robot.model(), robot.random});
   }
+  return s;
+}
+
+VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry) {
+  VerificationSystem s = armsOf(scenario);
   std::vector<int> series, parallel;
   for (std::size_t i = 0; i < scenario.arms.size(); ++i) {
     series.push_back(static_cast<int>(s.components.size()));

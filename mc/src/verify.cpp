@@ -8,6 +8,7 @@
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
+#include "mmrel/mc/task.hpp"
 
 namespace mmrel::mc {
 
@@ -206,6 +207,58 @@ void addEstimateChecks(VerificationReport& report) {
   }
 }
 
+// A task figure's first-passage checks: the bounds of the first-order model's marginals (linear-exact).
+std::vector<AnalyticCheck> taskChecks(const std::vector<NamedInterval>& bounds,
+                                      const std::optional<Estimate>& e) {
+  std::vector<AnalyticCheck> checks;
+  for (const NamedInterval& n : bounds) {
+    AnalyticCheck c{n.name(), n.interval, Verdict::kUndecided, CheckBasis::kFirstOrderModel, 0.0};
+    if (e) c.verdict = verdictOf(*e, c.value);
+    checks.push_back(c);
+  }
+  return checks;
+}
+
+// The task: its analytic values and, unless analytic_only, one crude run of the task system (every
+// arm at every step per sample) for the per-step and first-passage estimates.
+TaskVerification verifyTask(const Scenario& scenario, const VerifyOptions& options) {
+  TaskVerification task;
+  task.analytic = analyzeTaskReliability(scenario);
+  std::optional<SamplerSummary> run;
+  if (!options.analytic_only) {
+    SamplerOptions o = crudeSamplerOptions(options);  // seed, threads, confidence
+    o.samples = options.task_samples;
+    o.target_rel_halfwidth = 0.0;  // the main run's stopping rule and target are not the task's
+    o.target_quantity.clear();
+    o.interrupted = options.interrupted;
+    o.processes = options.processes;
+    run = runSampler(makeTaskSystem(scenario), o);
+    task.samples = run->samples;
+    task.threads_used = run->threads_used;
+    task.seconds = run->seconds;
+    task.step_evaluations_per_second = run->arm_samples_per_second;
+  }
+  const TaskLayout layout = taskLayout(scenario);
+  auto figure = [&](std::string name, std::size_t system, const std::vector<NamedInterval>& bounds,
+                    auto step_estimate) {
+    TaskFigureVerification f;
+    f.name = std::move(name);
+    if (run) {
+      for (std::size_t k = 0; k < layout.steps; ++k) f.steps.push_back(step_estimate(k));
+      f.first_passage = run->systems[system].estimate;
+    }
+    f.checks = taskChecks(bounds, f.first_passage);
+    return f;
+  };
+  for (std::size_t a = 0; a < layout.arms; ++a)
+    task.components.push_back(figure(
+        scenario.arms[a].name, layout.firstPassage(a), task.analytic.components[a].first_passage,
+        [&](std::size_t k) { return run->components[static_cast<std::size_t>(layout.component(a, k))].pf; }));
+  task.series = figure("series", layout.seriesTask(), task.analytic.series_first_passage,
+                       [&](std::size_t k) { return run->systems[layout.seriesAt(k)].estimate; });
+  return task;
+}
+
 RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
   RareEventOptions rare;
   rare.estimator = estimator;
@@ -274,6 +327,7 @@ std::string VerifyOptions::validationError() const {
   if (target_cov && (!std::isfinite(*target_cov) || *target_cov < 0.0))
     return "target_cov: must be >= 0 (0: off), got " + formatValue(*target_cov);
   if (const std::string e = analysis.validationError(); !e.empty()) return "analysis." + e;
+  if (task_samples == 0) return "task_samples: must be >= 1, got 0";
   return "";
 }
 
@@ -327,6 +381,11 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
     report.smallest_first_order_pf =
         std::min(report.smallest_first_order_pf, firstOrderEstimate(f, report.forms));
   report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
+  if (scenario.hasTask()) {
+    VerifyOptions task = options;  // the caller's interrupt and processes, not its progress
+    task.progress = nullptr;
+    report.task = verifyTask(scenario, task);
+  }
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.control_variate) {

@@ -82,13 +82,15 @@ class _TextProgress:
 
 def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_cov=None,
            confidence=0.95, progress=None, target_rel_halfwidth=0.0, target="",
-           control_variate=False, analytic_only=False):
+           control_variate=False, analytic_only=False, task_samples=1000000):
     """Verify every analytic interval of the scenario by sampling; returns a Report.
 
     The options are the command line's (``mmrel run``): samples (crude: the sample count, default
     2e8; is / subset: the maximum per figure), seed, threads (0: all cores), estimator ("auto",
     "crude", "is", "subset"), target_cov, confidence, target_rel_halfwidth and target (crude:
-    stop at that relative half-width of the target figure), control_variate, analytic_only.
+    stop at that relative half-width of the target figure), control_variate, analytic_only, and
+    task_samples (a scenario whose arms follow trajectories: the samples of its first-passage run,
+    each evaluating every arm at every step; the report's to_dict()["trajectory"]).
     progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
     after every wave of crude sampling (samples), or after every figure of is / subset (figures).
     The GIL is released while sampling; Ctrl-C stops the run at the next block boundary and raises
@@ -101,7 +103,8 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     elif progress is not None and not callable(progress):
         raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
     return _mmrel._verify(scenario, samples, seed, threads, estimator, target_cov, confidence,
-                          target_rel_halfwidth, target, control_variate, analytic_only, progress)
+                          target_rel_halfwidth, target, control_variate, analytic_only, task_samples,
+                          progress)
 
 
 def _report_to_dict(self):

@@ -325,7 +325,8 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
                                       std::uint64_t seed, int threads, const std::string& estimator,
                                       std::optional<double> target_cov, double confidence,
                                       double target_rel_halfwidth, const std::string& target,
-                                      bool control_variate, bool analytic_only, const py::object& progress) {
+                                      bool control_variate, bool analytic_only, std::uint64_t task_samples,
+                                      const py::object& progress) {
   mc::VerifyOptions o;
   const std::optional<mc::Estimator> chosen = mc::parseEstimator(estimator);
   if (!chosen) throw InputError("estimator: must be auto, crude, is or subset, got \"" + estimator + "\"");
@@ -339,6 +340,7 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
   o.target = target;
   o.control_variate = control_variate;
   o.analytic_only = analytic_only;
+  o.task_samples = task_samples;
   o.interrupted = keyboardInterruptPending;
   if (!progress.is_none()) {
     o.progress = [&progress](const mc::SamplerProgress& p) {
@@ -498,7 +500,7 @@ PYBIND11_MODULE(_mmrel, m) {
   m.def("_verify", &verifyScenario, py::arg("scenario"), py::arg("samples"), py::arg("seed"),
         py::arg("threads"), py::arg("estimator"), py::arg("target_cov"), py::arg("confidence"),
         py::arg("target_rel_halfwidth"), py::arg("target"), py::arg("control_variate"),
-        py::arg("analytic_only"), py::arg("progress"));
+        py::arg("analytic_only"), py::arg("task_samples"), py::arg("progress"));
   m.def(
       "_bounds_json",
       [](const Eigen::VectorXd& beta, const py::object& rho, const std::string& method) {

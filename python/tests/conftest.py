@@ -7,7 +7,8 @@ import pytest
 
 SOURCE_DIR = os.environ.get("MMREL_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 # Timing fields and the version string: the only keys allowed to differ between two equal runs.
-TIMING_KEYS = {"seconds", "samples_per_second", "arm_samples_per_second", "mmrel_version"}
+TIMING_KEYS = {"seconds", "samples_per_second", "arm_samples_per_second", "step_evaluations_per_second",
+               "mmrel_version"}
 
 
 def source_path(*parts):

@@ -103,3 +103,22 @@ def test_bad_options_raise_value_error_naming_the_option():
         mmrel.verify(scenario, samples=0)
     with pytest.raises(TypeError, match="progress"):
         mmrel.verify(scenario, progress="yes")
+
+
+def test_a_task_equals_the_cli_json_and_reports_first_passage():
+    path = source_path("examples", "trajectory-waypoints.json")
+    report = mmrel.verify(mmrel.load_scenario(path), estimator="crude", samples=4096, seed=5, threads=2,
+                          task_samples=50000)
+    expected = cli_json("run", path, "--estimator", "crude", "--samples", "4096", "--seed", "5",
+                        "--threads", "2", "--task-samples", "50000", "--quiet")
+    assert without_timing(report.to_dict()) == without_timing(expected)
+    task = report.to_dict()["trajectory"]
+    assert len(task["steps"]) == 201 and task["samples"] == 50000
+    for figure in task["components"] + [task["series"]]:
+        passage = figure["first_passage"]
+        lower, upper = passage["bounds"]["first_order"]
+        assert lower <= upper
+        assert passage["mc"]["estimator"] == "crude" and passage["mc"]["samples"] == 50000
+        assert passage["verdict"]["first_order"] in ("inside", "undecided")
+        # A union fails at least as often as any of its steps.
+        assert all(step["mc"]["pf"] <= passage["mc"]["pf"] for step in figure["steps"])

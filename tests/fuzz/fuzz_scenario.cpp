@@ -9,6 +9,7 @@
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/system_reliability.hpp"
+#include "mmrel/core/task_reliability.hpp"
 
 namespace {
 
@@ -37,6 +38,20 @@ void checkAnalysis(const mmrel::SystemAnalysis& a, const char* system) {
   mmrel::fuzz::requireProbabilities(a.probabilities);
 }
 
+// A task's per-step analysis, where its size keeps a run short (each step is one arm analysis).
+constexpr std::size_t kMaxTaskEvaluations = 400;
+
+void checkTask(const mmrel::Scenario& scenario) {
+  if (!scenario.hasTask() || scenario.taskTimes().size() * scenario.arms.size() > kMaxTaskEvaluations) return;
+  const mmrel::TaskReliability task = mmrel::analyzeTaskReliability(scenario);
+  for (const mmrel::TaskComponentReliability& c : task.components) {
+    for (const mmrel::ReliabilityEstimate& step : c.linear_exact)
+      mmrel::fuzz::requireProbability(c.name + " pf(t)", step.pf);
+    mmrel::fuzz::requireMethods(c.name + " first passage", c.first_passage);
+  }
+  mmrel::fuzz::requireMethods("series task", task.series_first_passage);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -60,6 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       mmrel::fuzz::requireSeriesAndParallel(r.series, *r.parallel);
     }
     if (r.general_system) mmrel::fuzz::requireMethods("system", r.general_system->methods);
+    checkTask(scenario);
   } catch (const mmrel::InputError&) {
   } catch (const mmrel::UnreachablePoseError&) {
   }

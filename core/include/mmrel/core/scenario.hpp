@@ -13,6 +13,7 @@
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/random_model.hpp"
 #include "mmrel/core/system_structure.hpp"
+#include "mmrel/core/trajectory.hpp"
 
 namespace mmrel {
 
@@ -38,6 +39,8 @@ struct ArmSpec {
   std::string name;
   std::string robot;
   Eigen::VectorXd q;  ///< desired joint angles, radians
+  /// The arm's path along the task (`trajectory`); without one it holds q at every step.
+  std::optional<Trajectory> trajectory;
 };
 
 struct CorrelationSpec {
@@ -94,6 +97,14 @@ struct Scenario {
   std::optional<LeaderSpec> leader;
   std::map<std::string, Pose6> contacts;  ///< follower name -> printed T_p1^pi
   std::optional<SystemSpec> system;       ///< a general system besides the series and parallel ones
+  TimeModel time_model;                   ///< how the clearances behave along a task
+
+  /// Whether some arm has a trajectory (the scenario describes a task).
+  bool hasTask() const;
+  /// The task's steps (s): the one time grid every trajectory shares (empty without a task).
+  const std::vector<double>& taskTimes() const;
+  /// An arm's configuration at a step of the task: its trajectory's, or q without one.
+  const Eigen::VectorXd& configurationAt(int arm, std::size_t step) const;
 
   const RobotSpec& robotOf(const ArmSpec& arm) const { return robots.at(arm.robot); }
   /// Index of the arm with that name, or -1.

@@ -14,6 +14,10 @@ namespace mmrel {
 /// series and the parallel system are cut-set structures like any other.
 struct SystemStructure {
   static constexpr int kMaxEnumeratedComponents = 16;
+  /// Components of a failure mask (failsWhen), and of a k-out-of-n structure.
+  static constexpr int kMaxMaskComponents = 32;
+  /// Components of a cut-set or link-set structure (a task's series of every arm at every step).
+  static constexpr int kMaxSetComponents = 1 << 20;
   enum class Kind { kCutSets, kLinkSets, kKOutOfN };
 
   /// Fails when any of the n components fails: the cut sets {0}, ..., {n-1}.
@@ -32,7 +36,8 @@ struct SystemStructure {
 
   /// Throws InputError naming the violated constraint (a set empty or out of range, k outside [1, n]).
   void validate() const;
-  /// Whether the system fails when exactly the components in the bitmask fail (n <= 32).
+  /// Whether the system fails when exactly the components in the bitmask fail (n <= kMaxMaskComponents;
+  /// beyond, only the components 0 .. 31 can be named failed).
   bool failsWhen(std::uint32_t failed) const;
   /// Whether the structure is the series (parallel) system of its components, whatever its form.
   bool isSeries() const;

@@ -79,6 +79,9 @@ struct VerificationSystem {
   const std::string& armNameOf(int component) const;
 };
 
+/// The scenario's arms with their random inputs, delta and coupling; no component or system yet.
+VerificationSystem armsOf(const Scenario& scenario);
+
 /// The series system of the scenario and, with a leader, the parallel system of its followers.
 VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry);
 

@@ -22,6 +22,7 @@
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
 #include "mmrel/core/system_reliability.hpp"
+#include "mmrel/core/task_reliability.hpp"
 #include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/process_group.hpp"
 #include "mmrel/mc/rare_event.hpp"
@@ -55,6 +56,9 @@ struct VerifyOptions {
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
   /// The analytic part's own options: the first-order model's accuracy and budget.
   AnalysisOptions analysis;
+  /// A task (arms with trajectories): the samples of its crude run, each evaluating every arm at every
+  /// step with that sample's inputs (default 1e6, at least 1).
+  std::uint64_t task_samples = 1'000'000;
   /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
   /// is / subset after every figure (figures done and planned: each stops at its own target CoV).
   std::function<void(const SamplerProgress&)> progress;
@@ -125,6 +129,26 @@ struct FigureVerification {
   const AnalyticCheck* check(std::string_view method, CheckBasis basis = CheckBasis::kPaper) const;
 };
 
+/// One figure of a task: an arm's first passage (it fails the task if it fails at any step), or the
+/// series task (any arm at any step); or at one step, the series system of the arms at that step.
+struct TaskFigureVerification {
+  std::string name;                       ///< the arm's name, or "series"
+  std::vector<Estimate> steps;            ///< sampled P(t) at every step (empty with analytic_only)
+  std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only)
+  /// The first passage's analytic bounds by method (TaskReliability), each with a verdict when sampled.
+  std::vector<AnalyticCheck> checks;
+};
+
+struct TaskVerification {
+  TaskReliability analytic;
+  std::uint64_t samples = 0;  ///< of the crude run (0 with analytic_only)
+  int threads_used = 0;
+  double seconds = 0.0;
+  double step_evaluations_per_second = 0.0;        ///< samples x arms x steps per second
+  std::vector<TaskFigureVerification> components;  ///< one per arm, in scenario order
+  TaskFigureVerification series;
+};
+
 struct VerificationReport {
   VerifyOptions options;  ///< as asked
   Scenario scenario;
@@ -142,6 +166,8 @@ struct VerificationReport {
   double rare_seconds = 0.0;
   /// Every figure (figuresOf order) with its estimate and verdicts; empty with analytic_only.
   std::vector<FigureVerification> figures;
+  /// The scenario's task, when its arms follow trajectories (sampled by the batched crude kernel).
+  std::optional<TaskVerification> task;
 
   /// Whether the sampled run is the batched crude kernel's (else is, subset or scalar crude).
   bool batched() const { return crude.has_value(); }

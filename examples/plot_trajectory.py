@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Draws a task from an `mmrel run --json` report (a scenario whose arms follow trajectories): Pf(t) of
+each arm and of the series system of the arms at each step, analytic (linear-exact, fosm) and sampled
+with its confidence interval, and on the right each first-passage probability (fails at any step)
+against its bounds [max_t P(t), sum_t P(t)]. Needs Debian's python3-matplotlib.
+
+    mmrel run examples/trajectory-waypoints.json --json task.json
+    python3 examples/plot_trajectory.py task.json trajectory.png
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def sampled(steps):
+    """Times, estimates and interval ends of the steps that were sampled with at least one failure."""
+    rows = [(s["t"], s["mc"]["pf"], s["mc"]["ci"]) for s in steps if "mc" in s and s["mc"]["pf"] > 0]
+    return [r[0] for r in rows], [r[1] for r in rows], [r[2][0] for r in rows], [r[2][1] for r in rows]
+
+
+def draw_steps(ax, task):
+    colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
+    for k, c in enumerate(task["components"]):
+        colour = colours[k % len(colours)]
+        t = [s["t"] for s in c["steps"]]
+        ax.plot(t, [s["pf_linear_exact"] for s in c["steps"]], color=colour, label=c["name"] + " linear-exact")
+        ax.plot(t, [s["pf_fosm"] for s in c["steps"]], color=colour, linestyle=":", label=c["name"] + " fosm")
+        ts, p, lo, hi = sampled(c["steps"])
+        ax.fill_between(ts, lo, hi, color=colour, alpha=0.2, linewidth=0)
+        ax.plot(ts, p, color=colour, linestyle="none", marker=".", markersize=2)
+    series = task["series"]["steps"]
+    ts, p, lo, hi = sampled(series)
+    ax.fill_between(ts, lo, hi, color="black", alpha=0.15, linewidth=0, label="series, sampled 95% CI")
+    ax.plot([s["t"] for s in series], [s["bounds"]["first_order"][1] for s in series], color="black",
+            linestyle="--", linewidth=0.8, label="series, sum of the arms' P(t)")
+    ax.set_yscale("log")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("failure probability at step t")
+    ax.set_title("Pf(t) along the task")
+    ax.legend(fontsize=6, ncol=2)
+
+
+def draw_first_passage(ax, task):
+    figures = task["components"] + [dict(task["series"], name="series")]
+    for k, f in enumerate(figures):
+        passage = f["first_passage"]
+        lower, upper = passage["bounds"]["first_order"]
+        ax.plot([k, k], [lower, upper], color="tab:gray", linewidth=6, solid_capstyle="butt",
+                label="bounds max P(t) .. sum P(t)" if k == 0 else None)
+        if "mc" in passage:
+            lo, hi = passage["mc"]["ci"]
+            ax.errorbar([k + 0.25], [passage["mc"]["pf"]], yerr=[[passage["mc"]["pf"] - lo], [hi - passage["mc"]["pf"]]],
+                        color="black", marker="o", markersize=3, capsize=3,
+                        label="first passage, sampled 95% CI" if k == 0 else None)
+    ax.set_xticks(range(len(figures)), [f["name"] for f in figures])
+    ax.set_yscale("log")
+    ax.set_title("first passage (fails at any step)")
+    ax.legend(fontsize=6)
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    with open(sys.argv[1]) as f:
+        report = json.load(f)
+    if "trajectory" not in report:
+        sys.exit(sys.argv[1] + ": the report has no trajectory (its scenario's arms follow none)")
+    task = report["trajectory"]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [2.2, 1]})
+    draw_steps(left, task)
+    draw_first_passage(right, task)
+    fig.suptitle("%s: %d steps, %d samples" % (report["scenario"]["name"], len(task["steps"]), task["samples"]))
+    fig.tight_layout()
+    fig.savefig(sys.argv[2], dpi=130)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,57 @@
+#include "task_report.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "output.hpp"
+
+namespace mmrel::cli {
+
+namespace {
+
+void firstPassageRows(std::ostream& out, const mc::TaskFigureVerification& f) {
+  for (const mc::AnalyticCheck& c : f.checks) {
+    char line[400];
+    std::snprintf(line, sizeof line, "  %-28s %-26s %-11s %-24s %s\n", (f.name + ", " + c.label()).c_str(),
+                  intervalText(c.value, 3).c_str(),
+                  f.first_passage ? scientific(f.first_passage->p, 4).c_str() : "-",
+                  f.first_passage ? intervalText(f.first_passage->interval, 3).c_str() : "-",
+                  f.first_passage ? mc::toString(c.verdict) : "-");
+    out << line;
+  }
+}
+
+}  // namespace
+
+void printTask(std::ostream& out, const mc::VerificationReport& report) {
+  if (!report.task) return;
+  const mc::TaskVerification& task = *report.task;
+  const TaskReliability& a = task.analytic;
+  out << "\nTask: " << a.t.size() << " steps over t = [" << fixed(a.t.front(), 3) << ", "
+      << fixed(a.t.back(), 3) << "] s, clearances " << toString(a.time_model.clearance) << " in time\n";
+  out << "  worst step of each arm (largest linear-exact Pf):\n";
+  for (std::size_t c = 0; c < a.components.size(); ++c) {
+    const TaskComponentReliability& r = a.components[c];
+    const std::size_t k = r.worst_step;
+    out << "    " << r.name << ": step " << k << " (t = " << fixed(a.t[k], 3) << " s)  fosm "
+        << scientific(r.fosm[k].pf, 4) << "  linear-exact " << scientific(r.linear_exact[k].pf, 4);
+    if (!task.components[c].steps.empty())
+      out << "  sampled " << scientific(task.components[c].steps[k].p, 4) << " "
+          << intervalText(task.components[c].steps[k].interval, 3);
+    out << "\n";
+  }
+  out << "  first passage (fails at any step):";
+  if (task.samples > 0)
+    out << " " << task.samples << " samples x " << a.t.size() * a.components.size() << " step evaluations, "
+        << fixed(task.seconds, 2) << " s, " << scientific(task.step_evaluations_per_second, 3)
+        << " step evaluations/s";
+  out << "\n";
+  char line[300];
+  std::snprintf(line, sizeof line, "  %-28s %-26s %-11s %-24s %s\n", "quantity", "bounds", "sampled",
+                (fixed(report.options.confidence * 100, 0) + "% CI (Clopper-Pearson)").c_str(), "verdict");
+  out << line;
+  for (const mc::TaskFigureVerification& f : task.components) firstPassageRows(out, f);
+  firstPassageRows(out, task.series);
+}
+
+}  // namespace mmrel::cli

@@ -1,0 +1,214 @@
+// A task: arms following trajectories, per-step and first-passage probabilities (scenario parsing,
+// the waypoint profiles, the analytic bounds and the sampled task against closed forms and the
+// single-pose engine).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/error.hpp"
+#include "mmrel/core/input_file.hpp"
+#include "mmrel/core/pose.hpp"
+#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/task_reliability.hpp"
+#include "mmrel/core/trajectory.hpp"
+#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/system.hpp"
+#include "mmrel/mc/task.hpp"
+#include "mmrel/mc/verify.hpp"
+
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+
+json defaultJson() {
+  return json::parse(defaultScenarioText());
+}
+
+// The paper's example without its leader (a task's followers are not supported yet), arm 0 on `path`.
+Scenario withTrajectory(const json& path, json extra = json::object()) {
+  json j = defaultJson();
+  j.erase("leader");
+  j.erase("contacts");
+  j["arms"][0]["trajectory"] = path;
+  for (auto& item : extra.items()) j[item.key()] = item.value();
+  return parseScenario(j.dump(), "test");
+}
+
+std::string errorOf(const json& path, json extra = json::object()) {
+  try {
+    withTrajectory(path, std::move(extra));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+json waypoints(const std::vector<std::vector<double>>& w, const char* profile, int steps, double duration) {
+  return {{"waypoints", w}, {"profile", profile}, {"steps", steps}, {"duration", duration}};
+}
+
+TEST(Trajectory, LinearWaypointsAreVisitedAtEqualTimes) {
+  const Trajectory t =
+      interpolateWaypoints({Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0),
+                            Eigen::VectorXd::Constant(1, 3.0)},
+                           TrajectoryProfile::kLinear, 5, 2.0);
+  ASSERT_EQ(t.t.size(), 5u);
+  const double expected_q[] = {0.0, 0.5, 1.0, 2.0, 3.0};
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(t.t[k], 0.5 * static_cast<double>(k));
+    EXPECT_DOUBLE_EQ(t.q[k][0], expected_q[k]) << k;
+  }
+}
+
+// s(u) = 10u^3 - 15u^4 + 6u^5: s(1/2) = 1/2, s(1/4) = 0.103515625, and it stops at every waypoint.
+TEST(Trajectory, TheQuinticProfileStopsAtEveryWaypoint) {
+  const Trajectory t =
+      interpolateWaypoints({Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0),
+                            Eigen::VectorXd::Constant(1, 2.0)},
+                           TrajectoryProfile::kQuintic, 9, 8.0);
+  EXPECT_DOUBLE_EQ(t.q[1][0], 0.103515625);
+  EXPECT_DOUBLE_EQ(t.q[2][0], 0.5);
+  EXPECT_DOUBLE_EQ(t.q[4][0], 1.0);
+  EXPECT_DOUBLE_EQ(t.q[8][0], 2.0);
+  // Zero velocity at a waypoint: the steps next to it move less than those mid-segment.
+  EXPECT_LT(t.q[4][0] - t.q[3][0], t.q[3][0] - t.q[2][0]);
+}
+
+TEST(Trajectory, AScenarioReadsSamplesAndWaypointsInDegrees) {
+  const json q0 = defaultJson()["arms"][0]["q"];
+  json q1 = q0;
+  q1[0] = q0[0].get<double>() + 10.0;
+  const Scenario s = withTrajectory({{"samples", {{{"t", 0.0}, {"q", q0}}, {{"t", 0.5}, {"q", q1}}}}});
+  ASSERT_TRUE(s.hasTask());
+  EXPECT_EQ(s.taskTimes(), (std::vector<double>{0.0, 0.5}));
+  EXPECT_NEAR(s.configurationAt(0, 1)[0] - s.configurationAt(0, 0)[0], 10.0 * kPi / 180.0, 1e-15);
+  // An arm without a trajectory holds its q at every step.
+  EXPECT_EQ(s.configurationAt(1, 1), s.arms[1].q);
+  const Scenario w = withTrajectory(waypoints({q0, q1}, "linear", 3, 1.0));
+  EXPECT_NEAR(w.configurationAt(0, 1)[0] - w.configurationAt(0, 0)[0], 5.0 * kPi / 180.0, 1e-15);
+}
+
+TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
+  const json q = defaultJson()["arms"][0]["q"];
+  EXPECT_NE(errorOf({{"samples", {{{"t", 1.0}, {"q", q}}, {{"t", 1.0}, {"q", q}}}}})
+                .find("/arms/0/trajectory/samples/1/t: expected times in increasing order, got 1"),
+            std::string::npos);
+  EXPECT_NE(errorOf({{"samples", {{{"t", 0.0}, {"q", {1, 2}}}}}}).find("/arms/0/trajectory/samples/0/q"),
+            std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "cubic", 3, 1.0)).find("/arms/0/trajectory/profile"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf(waypoints({q, q}, "linear", 1, 1.0)).find("/arms/0/trajectory/steps: expected an integer"),
+      std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, -1.0)).find("/arms/0/trajectory/duration"),
+            std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q}, "linear", 3, 1.0)).find("/arms/0/trajectory/waypoints"),
+            std::string::npos);
+  json both = waypoints({q, q}, "linear", 3, 1.0);
+  both["samples"] = json::array();
+  EXPECT_NE(errorOf(both).find("exactly one of"), std::string::npos);
+  // Clearances drawn afresh in time are not sampled yet: refused, not sampled as fixed.
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "independent"}}}})
+                .find("/time_model/clearance: only \"fixed\" is supported so far"),
+            std::string::npos);
+  // Two trajectories on different time grids.
+  json j = defaultJson();
+  j.erase("leader");
+  j.erase("contacts");
+  j["arms"][0]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
+  j["arms"][1]["trajectory"] = waypoints({j["arms"][1]["q"], j["arms"][1]["q"]}, "linear", 4, 1.0);
+  EXPECT_THROW(parseScenario(j.dump()), InputError);
+  // A leader's trajectory (the followers tracking it) is planned, and refused meanwhile.
+  json led = defaultJson();
+  led["leader"]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
+  EXPECT_THROW(parseScenario(led.dump()), InputError);
+}
+
+// Joint 1 turns the whole chain about the base z axis, and every error (a1, d1, the clearance of joint
+// 1 and everything after it) turns with it: |e| is the same at every q1, so the first passage of an
+// arm moving joint 1 alone is its single-step failure, analytically and sample by sample.
+TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
+  json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
+  q1[0] = q0[0].get<double>() + 120.0;
+  const Scenario s = withTrajectory(waypoints({q0, q1}, "quintic", 25, 4.0));
+  const TaskReliability a = analyzeTaskReliability(s);
+  const std::vector<ReliabilityEstimate>& le = a.components[0].linear_exact;
+  for (const ReliabilityEstimate& step : le) EXPECT_NEAR(step.pf, le[0].pf, 1e-12 * le[0].pf);
+  mc::VerifyOptions o;
+  o.samples = 1000;
+  o.task_samples = 200'000;
+  const mc::VerificationReport r = mc::verify(s, o);
+  ASSERT_TRUE(r.task);
+  const mc::TaskFigureVerification& arm = r.task->components[0];
+  ASSERT_TRUE(arm.first_passage);
+  EXPECT_GT(arm.steps[0].failures, 1000u);
+  // The same events up to the rounding of |e| in the last bit.
+  EXPECT_LE(arm.first_passage->failures - arm.steps[0].failures, 2u);
+  for (const mc::Estimate& step : arm.steps) EXPECT_LE(step.failures, arm.first_passage->failures);
+}
+
+// With clearances fixed in time, step k of the task is the single-pose system at that configuration:
+// the same seed gives the same failures, bit for bit.
+TEST(Task, AStepSamplesLikeTheSinglePoseEngineAtItsConfiguration) {
+  const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json");
+  mc::SamplerOptions o;
+  o.samples = 100'000;
+  o.seed = 7;
+  o.threads = 2;
+  const mc::SamplerSummary task = mc::runSampler(mc::makeTaskSystem(s), o);
+  const mc::TaskLayout layout = mc::taskLayout(s);
+  for (std::size_t k : {std::size_t{0}, std::size_t{57}, layout.steps - 1}) {
+    Scenario pose = s;
+    for (ArmSpec& arm : pose.arms) {
+      arm.q = arm.trajectory->q[k];
+      arm.trajectory.reset();
+    }
+    o.threads = 1;  // and for any thread count
+    const mc::SamplerSummary single =
+        mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), o);
+    for (std::size_t a = 0; a < layout.arms; ++a) {
+      EXPECT_EQ(task.tally.component_failures[static_cast<std::size_t>(layout.component(a, k))],
+                single.tally.component_failures[a])
+          << "arm " << a << " step " << k;
+      EXPECT_EQ(task.tally.sum_g[static_cast<std::size_t>(layout.component(a, k))], single.tally.sum_g[a]);
+    }
+    EXPECT_EQ(task.tally.system_failures[layout.seriesAt(k)], single.tally.system_failures[0]);
+  }
+}
+
+// The first-order bounds hold every sampled first passage; a union counts at least each of its
+// events; refining the grid (201 steps hold the 101 of the coarse one) adds under one standard error.
+TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
+  const std::string path = std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json";
+  json fine = json::parse(readInputFile(path));
+  json coarse = fine;
+  for (auto& arm : coarse["arms"]) arm["trajectory"]["steps"] = 101;
+  mc::VerifyOptions o;
+  o.analytic_only = false;
+  o.samples = 1000;
+  o.task_samples = 400'000;
+  const mc::VerificationReport f = mc::verify(parseScenario(fine.dump()), o);
+  const mc::VerificationReport c = mc::verify(parseScenario(coarse.dump()), o);
+  ASSERT_TRUE(f.task && c.task);
+  for (const mc::TaskFigureVerification* figure :
+       {&f.task->components[0], &f.task->components[1], &f.task->components[2], &f.task->series}) {
+    ASSERT_TRUE(figure->first_passage);
+    for (const mc::AnalyticCheck& check : figure->checks)
+      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << figure->name << " " << check.method;
+    for (const mc::Estimate& step : figure->steps) EXPECT_LE(step.failures, figure->first_passage->failures);
+  }
+  for (std::size_t a = 0; a < 3; ++a)
+    EXPECT_LE(f.task->components[a].first_passage->failures, f.task->series.first_passage->failures);
+  const std::uint64_t fine_count = f.task->series.first_passage->failures;
+  const std::uint64_t coarse_count = c.task->series.first_passage->failures;
+  EXPECT_GE(fine_count, coarse_count);  // the same samples, more steps
+  EXPECT_LE(static_cast<double>(fine_count - coarse_count), std::sqrt(static_cast<double>(fine_count)));
+}
+
+}  // namespace
+}  // namespace mmrel

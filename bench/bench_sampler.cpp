@@ -72,7 +72,8 @@ void BM_SamplerTask(benchmark::State& state) {
     end.head(3) += Eigen::Vector3d(0.5, -0.2, 0.3);
     arm.trajectory = interpolateWaypoints({arm.q, end}, TrajectoryProfile::kQuintic, 201, 20.0);
   }
-  const mc::VerificationSystem system = mc::makeTaskSystem(s);
+  const mc::VerificationSystem system =
+      mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s)));
   mc::SamplerOptions options;
   options.samples = 1 << 17;
   options.threads = static_cast<int>(state.range(0));

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Draws a task from an `mmrel run --json` report (a scenario whose arms follow trajectories): Pf(t) of
-each arm and of the series system of the arms at each step, analytic (linear-exact, fosm) and sampled
+each arm (and follower) and of the series (and parallel) system at each step, analytic (linear-exact, fosm) and sampled
 with its confidence interval, and on the right each first-passage probability (fails at any step)
-against its bounds [max_t P(t), sum_t P(t)]. Needs Debian's python3-matplotlib.
+against its first_order bounds. Needs Debian's python3-matplotlib.
 
-    mmrel run examples/trajectory-waypoints.json --json task.json
+    mmrel run examples/trajectory-transport.json --json task.json
     python3 examples/plot_trajectory.py task.json trajectory.png
 """
 import json
@@ -32,11 +32,13 @@ def draw_steps(ax, task):
         ts, p, lo, hi = sampled(c["steps"])
         ax.fill_between(ts, lo, hi, color=colour, alpha=0.2, linewidth=0)
         ax.plot(ts, p, color=colour, linestyle="none", marker=".", markersize=2)
-    series = task["series"]["steps"]
-    ts, p, lo, hi = sampled(series)
-    ax.fill_between(ts, lo, hi, color="black", alpha=0.15, linewidth=0, label="series, sampled 95% CI")
-    ax.plot([s["t"] for s in series], [s["bounds"]["first_order"][1] for s in series], color="black",
-            linestyle="--", linewidth=0.8, label="series, sum of the arms' P(t)")
+    for key, colour in (("series", "black"), ("parallel", "tab:gray")):
+        if key not in task:
+            continue
+        steps = task[key]["steps"]
+        ts, p, lo, hi = sampled(steps)
+        ax.fill_between(ts, lo, hi, color=colour, alpha=0.25, linewidth=0, label=key + ", sampled 95% CI")
+        ax.plot(ts, p, color=colour, linewidth=0.8)
     ax.set_yscale("log")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("failure probability at step t")
@@ -45,18 +47,18 @@ def draw_steps(ax, task):
 
 
 def draw_first_passage(ax, task):
-    figures = task["components"] + [dict(task["series"], name="series")]
+    figures = task["components"] + [dict(task[k], name=k) for k in ("series", "parallel") if k in task]
     for k, f in enumerate(figures):
         passage = f["first_passage"]
         lower, upper = passage["bounds"]["first_order"]
         ax.plot([k, k], [lower, upper], color="tab:gray", linewidth=6, solid_capstyle="butt",
-                label="bounds max P(t) .. sum P(t)" if k == 0 else None)
+                label="bounds (first_order)" if k == 0 else None)
         if "mc" in passage:
             lo, hi = passage["mc"]["ci"]
             ax.errorbar([k + 0.25], [passage["mc"]["pf"]], yerr=[[passage["mc"]["pf"] - lo], [hi - passage["mc"]["pf"]]],
                         color="black", marker="o", markersize=3, capsize=3,
                         label="first passage, sampled 95% CI" if k == 0 else None)
-    ax.set_xticks(range(len(figures)), [f["name"] for f in figures])
+    ax.set_xticks(range(len(figures)), [f["name"] for f in figures], fontsize=7)
     ax.set_yscale("log")
     ax.set_title("first passage (fails at any step)")
     ax.legend(fontsize=6)

@@ -13,6 +13,7 @@
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/task_geometry.hpp"
 #include "mmrel/core/task_reliability.hpp"
 #include "mmrel/core/trajectory.hpp"
 #include "mmrel/mc/sampler.hpp"
@@ -123,10 +124,69 @@ TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
   j["arms"][0]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
   j["arms"][1]["trajectory"] = waypoints({j["arms"][1]["q"], j["arms"][1]["q"]}, "linear", 4, 1.0);
   EXPECT_THROW(parseScenario(j.dump()), InputError);
-  // A leader's trajectory (the followers tracking it) is planned, and refused meanwhile.
+  // A leader's trajectory on another grid than an arm's.
   json led = defaultJson();
-  led["leader"]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
-  EXPECT_THROW(parseScenario(led.dump()), InputError);
+  led["arms"][0]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
+  led["leader"]["trajectory"] = waypoints({q, q}, "linear", 4, 1.0);
+  try {
+    parseScenario(led.dump());
+    ADD_FAILURE() << "two grids accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/leader/trajectory: its steps differ"), std::string::npos)
+        << e.what();
+  }
+}
+
+// A leader that stands still: every follower holds its single-pose IK configuration at every step, and
+// the task is the single-pose system step after step (the parallel task is its parallel system).
+TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
+  json j = defaultJson();
+  const json qa = j["leader"]["q_actual"];
+  j["leader"]["trajectory"] = waypoints({qa, qa}, "quintic", 7, 1.0);
+  const Scenario s = parseScenario(j.dump());
+  const SystemGeometry geometry = computeSystemGeometry(s);
+  const TaskGeometry task = computeTaskGeometry(s, geometry);
+  ASSERT_EQ(task.followers.size(), geometry.followers.size());
+  for (std::size_t f = 0; f < task.followers.size(); ++f) {
+    EXPECT_EQ(task.followers[f].name, s.componentName({task.followers[f].arm, true}));
+    for (const Eigen::VectorXd& q : task.followers[f].q) EXPECT_EQ(q, geometry.followers[f].ik.best().q);
+  }
+  mc::SamplerOptions o;
+  o.samples = 100'000;
+  o.seed = 3;
+  const mc::SamplerSummary sampled = mc::runSampler(mc::makeTaskSystem(s, task), o);
+  const mc::VerificationSystem pose = mc::makeVerificationSystem(s, geometry);
+  const mc::SamplerSummary single = mc::runSampler(pose, o);
+  const mc::TaskLayout layout = mc::taskLayout(task);
+  const auto parallel = static_cast<std::size_t>(pose.find(mc::FigureKind::kParallel) - pose.systems.data());
+  EXPECT_GT(single.tally.system_failures[parallel], 1000u);
+  EXPECT_EQ(sampled.tally.system_failures[layout.parallelTask()], single.tally.system_failures[parallel]);
+  EXPECT_EQ(sampled.tally.system_failures[layout.parallelAt(6)], single.tally.system_failures[parallel]);
+  const TaskReliability a = analyzeTaskReliability(s, task);
+  ASSERT_EQ(a.components.size(), s.arms.size() + task.followers.size());
+  EXPECT_TRUE(a.components.back().follower);
+  ASSERT_EQ(a.parallel_first_passage.size(), 1u);
+  EXPECT_LE(a.parallel_first_passage[0].interval.lower, a.parallel_first_passage[0].interval.upper);
+}
+
+// A leader path that moves the object far enough (joint 2 by 60 deg) that a follower's nearest IK solution
+// jumps: refused, naming the follower, the time and the joint, rather than sampling a jump the arm cannot
+// make.
+TEST(Task, AFollowerSwitchingItsIkBranchIsRefusedNamingTheTime) {
+  json j = defaultJson();
+  json qa = j["leader"]["q_actual"], turned = qa;
+  turned[1] = qa[1].get<double>() + 60.0;
+  j["leader"]["trajectory"] = waypoints({qa, turned}, "linear", 30, 3.0);
+  const Scenario s = parseScenario(j.dump());
+  try {
+    computeTaskGeometry(s, computeSystemGeometry(s));
+    ADD_FAILURE() << "the jump was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("follower \"R2\" at t = 0.1034 s (step 1): joint 4 moves"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("switch of IK branch"), std::string::npos) << what;
+  }
 }
 
 // Joint 1 turns the whole chain about the base z axis, and every error (a1, d1, the clearance of joint
@@ -136,7 +196,7 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
   q1[0] = q0[0].get<double>() + 120.0;
   const Scenario s = withTrajectory(waypoints({q0, q1}, "quintic", 25, 4.0));
-  const TaskReliability a = analyzeTaskReliability(s);
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
   const std::vector<ReliabilityEstimate>& le = a.components[0].linear_exact;
   for (const ReliabilityEstimate& step : le) EXPECT_NEAR(step.pf, le[0].pf, 1e-12 * le[0].pf);
   mc::VerifyOptions o;
@@ -160,8 +220,9 @@ TEST(Task, AStepSamplesLikeTheSinglePoseEngineAtItsConfiguration) {
   o.samples = 100'000;
   o.seed = 7;
   o.threads = 2;
-  const mc::SamplerSummary task = mc::runSampler(mc::makeTaskSystem(s), o);
-  const mc::TaskLayout layout = mc::taskLayout(s);
+  const TaskGeometry geometry = computeTaskGeometry(s, computeSystemGeometry(s));
+  const mc::SamplerSummary task = mc::runSampler(mc::makeTaskSystem(s, geometry), o);
+  const mc::TaskLayout layout = mc::taskLayout(geometry);
   for (std::size_t k : {std::size_t{0}, std::size_t{57}, layout.steps - 1}) {
     Scenario pose = s;
     for (ArmSpec& arm : pose.arms) {
@@ -208,6 +269,32 @@ TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
   const std::uint64_t coarse_count = c.task->series.first_passage->failures;
   EXPECT_GE(fine_count, coarse_count);  // the same samples, more steps
   EXPECT_LE(static_cast<double>(fine_count - coarse_count), std::sqrt(static_cast<double>(fine_count)));
+}
+
+// The shipped transport task: the followers track the leader's path; the parallel task (both
+// followers fail at one step) lies within each follower's first passage and holds each step's parallel
+// failure, sample by sample, and every bound holds its sampled value.
+TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
+  const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-transport.json");
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 200'000;
+  const mc::VerificationReport r = mc::verify(s, o);
+  ASSERT_TRUE(r.task && r.task->parallel && r.task->parallel->first_passage);
+  const mc::TaskVerification& task = *r.task;
+  ASSERT_EQ(task.components.size(), 5u);  // R1, R2, R3, R2', R3'
+  const std::uint64_t parallel = task.parallel->first_passage->failures;
+  EXPECT_GT(parallel, 10u);
+  for (std::size_t f = 3; f < 5; ++f) {
+    EXPECT_EQ(task.components[f].name.back(), '\'');
+    EXPECT_LE(parallel, task.components[f].first_passage->failures);
+  }
+  for (const mc::Estimate& step : task.parallel->steps) EXPECT_LE(step.failures, parallel);
+  for (const mc::TaskFigureVerification* figure : {&task.series, &*task.parallel})
+    for (const mc::AnalyticCheck& check : figure->checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+  for (const mc::TaskFigureVerification& figure : task.components)
+    for (const mc::AnalyticCheck& check : figure.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
 }
 
 }  // namespace

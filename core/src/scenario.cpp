@@ -429,20 +429,22 @@ TimeModel parseTimeModel(const Node& node) {
 // Every trajectory must share one time grid: the steps of the task.
 void requireOneTimeGrid(const Scenario& s) {
   const Trajectory* first = nullptr;
-  for (std::size_t i = 0; i < s.arms.size(); ++i) {
-    const std::optional<Trajectory>& t = s.arms[i].trajectory;
-    if (!t) continue;
+  auto check = [&](const std::optional<Trajectory>& t, const std::string& path) {
+    if (!t) return;
     if (first == nullptr) {
       first = &*t;
-      continue;
+      return;
     }
     if (t->t != first->t)
-      throw InputError("/arms/" + std::to_string(i) +
-                       "/trajectory: its steps differ from those of the first "
-                       "arm with a trajectory (every trajectory must share one time grid: " +
+      throw InputError(path +
+                       ": its steps differ from those of the first trajectory (every trajectory must "
+                       "share one time grid: " +
                        std::to_string(t->t.size()) + " steps against " + std::to_string(first->t.size()) +
                        ")");
-  }
+  };
+  for (std::size_t i = 0; i < s.arms.size(); ++i)
+    check(s.arms[i].trajectory, "/arms/" + std::to_string(i) + "/trajectory");
+  if (s.leader) check(s.leader->trajectory, "/leader/trajectory");
 }
 
 Scenario parseRoot(const Node& root) {
@@ -490,10 +492,6 @@ Scenario parseRoot(const Node& root) {
   if (root.has("leader")) {
     const Node leader = root.at("leader");
     leader.allowOnly({"arm", "q_actual", "trajectory"});
-    if (leader.has("trajectory")) {
-      // The followers' configurations at every step (Eq. 30 / Eq. 31 with IK along the path) are planned.
-      leader.at("trajectory").fail("a leader's trajectory is not supported yet (give each arm its own)");
-    }
     LeaderSpec spec;
     spec.arm = leader.at("arm").string();
     const int index = s.armIndex(spec.arm);
@@ -502,7 +500,10 @@ Scenario parseRoot(const Node& root) {
     spec.q_actual = leader.has("q_actual")
                         ? degreesToRadians(leader.at("q_actual").numbers(s.robotOf(arm).links.size()))
                         : arm.q;
+    if (leader.has("trajectory"))
+      spec.trajectory = parseTrajectory(leader.at("trajectory"), s.robotOf(arm).links.size());
     s.leader = spec;
+    requireOneTimeGrid(s);
   }
   if (root.has("contacts")) {
     const Node contacts = root.at("contacts");
@@ -544,14 +545,18 @@ int Scenario::armIndex(const std::string& name) const {
 }
 
 bool Scenario::hasTask() const {
-  return std::any_of(arms.begin(), arms.end(), [](const ArmSpec& a) { return a.trajectory.has_value(); });
+  return !taskTimes().empty();
 }
 
 const std::vector<double>& Scenario::taskTimes() const {
   static const std::vector<double> none;
   for (const ArmSpec& a : arms)
     if (a.trajectory) return a.trajectory->t;
-  return none;
+  return leader && leader->trajectory ? leader->trajectory->t : none;
+}
+
+const Eigen::VectorXd& Scenario::leaderConfigurationAt(std::size_t step) const {
+  return leader->trajectory ? leader->trajectory->q.at(step) : leader->q_actual;
 }
 
 const Eigen::VectorXd& Scenario::configurationAt(int arm, std::size_t step) const {

@@ -14,38 +14,68 @@ Interval unionFirstOrderBounds(const std::vector<double>& p) {
   return {*std::max_element(p.begin(), p.end()), std::min(1.0, sum)};
 }
 
-TaskReliability analyzeTaskReliability(const Scenario& s) {
-  if (!s.hasTask()) throw InputError("task: no arm has a trajectory");
-  TaskReliability r;
-  r.t = s.taskTimes();
-  r.time_model = s.time_model;
-  const std::size_t steps = r.t.size();
-  std::vector<double> all;  // every arm at every step, arm-major
-  std::vector<std::vector<double>> at_step(steps);
-  for (std::size_t i = 0; i < s.arms.size(); ++i) {
-    const ArmSpec& arm = s.arms[i];
-    const RobotSpec& robot = s.robotOf(arm);
-    const ArmModel model = robot.model();
-    TaskComponentReliability c;
-    c.name = arm.name;
-    c.arm = static_cast<int>(i);
-    std::vector<double> pf;
-    for (std::size_t k = 0; k < steps; ++k) {
-      const ArmReliability a =
-          analyzeArmReliability(model, robot.random, s.configurationAt(static_cast<int>(i), k), s.delta);
-      c.fosm.push_back(a.fosm);
-      c.linear_exact.push_back(a.linear_exact);
-      pf.push_back(a.linear_exact.pf);
-      at_step[k].push_back(a.linear_exact.pf);
-    }
-    c.worst_step = static_cast<std::size_t>(std::max_element(pf.begin(), pf.end()) - pf.begin());
-    c.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(pf)});
-    all.insert(all.end(), pf.begin(), pf.end());
-    r.components.push_back(std::move(c));
+Interval intersectionFirstOrderBounds(const std::vector<double>& p) {
+  if (p.empty()) return {1.0, 1.0};
+  const double sum = std::accumulate(p.begin(), p.end(), 0.0);
+  return {std::max(0.0, sum - static_cast<double>(p.size() - 1)), *std::min_element(p.begin(), p.end())};
+}
+
+namespace {
+
+TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path) {
+  const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.arm)]);
+  const ArmModel model = robot.model();
+  TaskComponentReliability c;
+  c.name = path.name;
+  c.arm = path.arm;
+  c.follower = path.follower;
+  std::vector<double> pf;
+  for (const Eigen::VectorXd& q : path.q) {
+    const ArmReliability a = analyzeArmReliability(model, robot.random, q, s.delta);
+    c.fosm.push_back(a.fosm);
+    c.linear_exact.push_back(a.linear_exact);
+    pf.push_back(a.linear_exact.pf);
   }
-  for (const std::vector<double>& p : at_step)
-    r.series_steps.push_back({{BoundMethod::kFirstOrder, unionFirstOrderBounds(p)}});
-  r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(all)});
+  c.worst_step = static_cast<std::size_t>(std::max_element(pf.begin(), pf.end()) - pf.begin());
+  c.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(pf)});
+  return c;
+}
+
+// The linear-exact P(t) of the components [first, last) at step k.
+std::vector<double> atStep(const std::vector<TaskComponentReliability>& c, std::size_t first,
+                           std::size_t last, std::size_t k) {
+  std::vector<double> p;
+  for (std::size_t i = first; i < last; ++i) p.push_back(c[i].linear_exact[k].pf);
+  return p;
+}
+
+}  // namespace
+
+TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task) {
+  TaskReliability r;
+  r.t = task.t;
+  r.time_model = s.time_model;
+  for (const TaskPath& path : task.arms) r.components.push_back(analyzePath(s, path));
+  for (const TaskPath& path : task.followers) r.components.push_back(analyzePath(s, path));
+  const std::size_t arms = task.arms.size(), all = r.components.size();
+  std::vector<double> every, lower, upper;
+  for (std::size_t i = 0; i < arms; ++i)
+    for (const ReliabilityEstimate& e : r.components[i].linear_exact) every.push_back(e.pf);
+  r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    r.series_steps.push_back(
+        {{BoundMethod::kFirstOrder, unionFirstOrderBounds(atStep(r.components, 0, arms, k))}});
+    if (task.followers.empty()) continue;
+    const Interval step = intersectionFirstOrderBounds(atStep(r.components, arms, all, k));
+    r.parallel_steps.push_back({{BoundMethod::kFirstOrder, step}});
+    lower.push_back(step.lower);
+    upper.push_back(step.upper);
+  }
+  if (!task.followers.empty()) {
+    // Fréchet for the union over steps of the intersections, from each step's bounds.
+    const Interval below = unionFirstOrderBounds(lower), above = unionFirstOrderBounds(upper);
+    r.parallel_first_passage.push_back({BoundMethod::kFirstOrder, {below.lower, above.upper}});
+  }
   return r;
 }
 

@@ -29,7 +29,7 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   const TaskReliability& a = task.analytic;
   out << "\nTask: " << a.t.size() << " steps over t = [" << fixed(a.t.front(), 3) << ", "
       << fixed(a.t.back(), 3) << "] s, clearances " << toString(a.time_model.clearance) << " in time\n";
-  out << "  worst step of each arm (largest linear-exact Pf):\n";
+  out << "  worst step of each arm and follower (largest linear-exact Pf):\n";
   for (std::size_t c = 0; c < a.components.size(); ++c) {
     const TaskComponentReliability& r = a.components[c];
     const std::size_t k = r.worst_step;
@@ -52,6 +52,7 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   out << line;
   for (const mc::TaskFigureVerification& f : task.components) firstPassageRows(out, f);
   firstPassageRows(out, task.series);
+  if (task.parallel) firstPassageRows(out, *task.parallel);
 }
 
 }  // namespace mmrel::cli

@@ -314,6 +314,20 @@ struct KernelAccess {
     using Rule = BatchedKernel::SystemCount::Rule;
     auto flags = [fail](int c) { return fail + static_cast<std::size_t>(c) * B; };
     std::uint64_t failed = 0;
+    if (system.rule == Rule::kCutSets) {  // any cut set whose members all fail
+      alignas(64) std::uint8_t any[B] = {};
+      alignas(64) std::uint8_t all[B];
+      for (const std::vector<int>& set : system.cut_sets) {
+        std::fill(all, all + B, 1);
+        for (int c : set) {
+          const std::uint8_t* f = flags(c);
+          for (int s = 0; s < B; ++s) all[s] &= f[s];
+        }
+        for (int s = 0; s < B; ++s) any[s] |= all[s];
+      }
+      for (int s = 0; s < count; ++s) failed += any[s];
+      return failed;
+    }
     if (system.rule == Rule::kTable) {
       alignas(64) std::uint32_t mask[B] = {};
       for (std::size_t j = 0; j < system.components.size(); ++j) {
@@ -399,9 +413,17 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   for (const SampledSystem& s : system.systems) {
     SystemCount count;
     count.components = s.components;
+    const bool large = s.components.size() > kMaxGeneralComponents;
     count.rule = s.structure.isSeries()     ? SystemCount::Rule::kAny
                  : s.structure.isParallel() ? SystemCount::Rule::kAll
+                 : large                    ? SystemCount::Rule::kCutSets
                                             : SystemCount::Rule::kTable;
+    if (count.rule == SystemCount::Rule::kCutSets) {
+      for (const std::vector<int>& set : s.structure.sets) {
+        std::vector<int>& members = count.cut_sets.emplace_back();
+        for (int position : set) members.push_back(s.components[static_cast<std::size_t>(position)]);
+      }
+    }
     if (count.rule == SystemCount::Rule::kTable) {
       // The structure function as a table over the failure masks of its components.
       count.fails.resize(std::size_t{1} << count.components.size());

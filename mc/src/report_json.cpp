@@ -222,8 +222,26 @@ json stepMcJson(const std::vector<Estimate>& steps, std::size_t k) {
   return {{"pf", steps[k].p}, {"ci", json_detail::intervalJson(steps[k].interval)}};
 }
 
+// A component's path: the arms first, then the followers (TaskReliability::components' order).
+const TaskPath& pathOf(const TaskGeometry& g, std::size_t c) {
+  return c < g.arms.size() ? g.arms[c] : g.followers[c - g.arms.size()];
+}
+
+// The series or parallel system of the task: per step its bounds and sampled P, and its first passage.
+json systemStepsJson(const std::vector<double>& t, const std::vector<std::vector<NamedInterval>>& bounds,
+                     const TaskFigureVerification& f) {
+  json steps = json::array();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    json step = {{"t", t[k]}, {"bounds", json::object()}};
+    for (const NamedInterval& n : bounds[k]) step["bounds"][n.name()] = json_detail::intervalJson(n.interval);
+    if (json mc = stepMcJson(f.steps, k); !mc.is_null()) step["mc"] = mc;
+    steps.push_back(step);
+  }
+  return {{"steps", steps}, {"first_passage", firstPassageJson(f)}};
+}
+
 // The `trajectory` block: the steps, every arm's P(t) and first passage, the series task.
-json trajectoryJson(const TaskVerification& task, const Scenario& scenario) {
+json trajectoryJson(const TaskVerification& task) {
   const TaskReliability& a = task.analytic;
   json j;
   j["time_model"] = {{"clearance", toString(a.time_model.clearance)}};
@@ -239,26 +257,20 @@ json trajectoryJson(const TaskVerification& task, const Scenario& scenario) {
     json steps = json::array();
     for (std::size_t k = 0; k < a.t.size(); ++k) {
       json step = {{"t", a.t[k]},
-                   {"q", json_detail::degreesJson(scenario.configurationAt(r.arm, k))},
+                   {"q", json_detail::degreesJson(pathOf(task.geometry, c).q[k])},
                    {"pf_fosm", r.fosm[k].pf},
                    {"pf_linear_exact", r.linear_exact[k].pf}};
       if (json mc = stepMcJson(task.components[c].steps, k); !mc.is_null()) step["mc"] = mc;
       steps.push_back(step);
     }
     j["components"].push_back({{"name", r.name},
+                               {"follower", r.follower},
                                {"worst_step", r.worst_step},
                                {"steps", steps},
                                {"first_passage", firstPassageJson(task.components[c])}});
   }
-  json steps = json::array();
-  for (std::size_t k = 0; k < a.t.size(); ++k) {
-    json step = {{"t", a.t[k]}, {"bounds", json::object()}};
-    for (const NamedInterval& n : a.series_steps[k])
-      step["bounds"][n.name()] = json_detail::intervalJson(n.interval);
-    if (json mc = stepMcJson(task.series.steps, k); !mc.is_null()) step["mc"] = mc;
-    steps.push_back(step);
-  }
-  j["series"] = {{"steps", steps}, {"first_passage", firstPassageJson(task.series)}};
+  j["series"] = systemStepsJson(a.t, a.series_steps, task.series);
+  if (task.parallel) j["parallel"] = systemStepsJson(a.t, a.parallel_steps, *task.parallel);
   return j;
 }
 
@@ -273,7 +285,7 @@ std::string toJson(const VerificationReport& r, int indent) {
   json_detail::addGeometryJson(report, r.scenario, r.geometry);
   json_detail::addReliabilityJson(report, r.analytic);
   json_detail::addFormJson(report, r.system, r.forms);
-  if (r.task) report["trajectory"] = trajectoryJson(*r.task, r.scenario);
+  if (r.task) report["trajectory"] = trajectoryJson(*r.task);
   if (r.options.analytic_only) return json_detail::dumpReport(report, indent);
   addFigureJson(report, r);
   if (r.crude) {

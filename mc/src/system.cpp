@@ -59,7 +59,9 @@ void VerificationSystem::validate() const {
   }
   for (const SampledSystem& s : systems) {
     s.structure.validate();
-    const bool tabled = !s.structure.isSeries() && !s.structure.isParallel();
+    // A cut-set structure beyond the table's size is counted by its sets (a task's parallel system).
+    const bool tabled = !s.structure.isSeries() && !s.structure.isParallel() &&
+                        s.structure.kind != SystemStructure::Kind::kCutSets;
     if (s.structure.components != static_cast<int>(s.components.size()) ||
         (tabled && s.components.size() > kMaxGeneralComponents)) {
       throw InputError("system \"" + s.name + "\": must have 1 to " + std::to_string(kMaxGeneralComponents) +

@@ -2,42 +2,69 @@
 
 #include <string>
 
-#include "mmrel/core/error.hpp"
-
 namespace mmrel::mc {
 
-TaskLayout taskLayout(const Scenario& scenario) {
-  return {scenario.arms.size(), scenario.taskTimes().size()};
+namespace {
+
+// A series or parallel system over some components, by name.
+SampledSystem systemOver(std::vector<int> components, bool series, std::string name, FigureKind kind) {
+  SampledSystem s =
+      series ? SampledSystem::series(std::move(components)) : SampledSystem::parallel(std::move(components));
+  s.name = std::move(name);
+  s.kind = kind;
+  return s;
 }
 
-VerificationSystem makeTaskSystem(const Scenario& scenario) {
-  if (!scenario.hasTask()) throw InputError("task: no arm has a trajectory");
-  const TaskLayout layout = taskLayout(scenario);
-  VerificationSystem s = armsOf(scenario);  // the same arms, so the same inputs per sample
-  std::vector<int> every;
-  for (std::size_t a = 0; a < layout.arms; ++a)
-    for (std::size_t k = 0; k < layout.steps; ++k) {
-      every.push_back(static_cast<int>(s.components.size()));
-      s.components.push_back({scenario.arms[a].name + "@" + std::to_string(k), static_cast<int>(a),
-                              scenario.configurationAt(static_cast<int>(a), k)});
+// The components of the paths [first, first + count) at every step, path-major, and per path and per
+// step the systems over them: each path's first passage (a series over its steps), each step's series
+// (or parallel) system over the paths.
+void addPaths(VerificationSystem& s, const std::vector<TaskPath>& paths, std::size_t steps, bool series,
+              std::vector<int>& every, std::vector<SampledSystem>& per_path,
+              std::vector<SampledSystem>& per_step) {
+  std::vector<std::vector<int>> at_step(steps);
+  for (const TaskPath& path : paths) {
+    std::vector<int> mine;
+    for (std::size_t k = 0; k < steps; ++k) {
+      const int c = static_cast<int>(s.components.size());
+      s.components.push_back({path.name + "@" + std::to_string(k), path.arm, path.q[k]});
+      mine.push_back(c);
+      at_step[k].push_back(c);
+      every.push_back(c);
     }
-  s.systems.push_back(SampledSystem::series(every));
-  s.systems.back().name = "series task";
-  for (std::size_t a = 0; a < layout.arms; ++a) {
-    std::vector<int> steps;
-    for (std::size_t k = 0; k < layout.steps; ++k) steps.push_back(layout.component(a, k));
-    SampledSystem arm = SampledSystem::series(steps);
-    arm.name = scenario.arms[a].name + " first passage";
-    arm.kind = FigureKind::kSystem;
-    s.systems.push_back(std::move(arm));
+    per_path.push_back(systemOver(mine, true, path.name + " first passage", FigureKind::kSystem));
   }
-  for (std::size_t k = 0; k < layout.steps; ++k) {
-    std::vector<int> arms;
-    for (std::size_t a = 0; a < layout.arms; ++a) arms.push_back(layout.component(a, k));
-    SampledSystem step = SampledSystem::series(arms);
-    step.name = "series@" + std::to_string(k);
-    step.kind = FigureKind::kSystem;
-    s.systems.push_back(std::move(step));
+  const std::string kind = series ? "series@" : "parallel@";
+  for (std::size_t k = 0; k < steps; ++k)
+    per_step.push_back(systemOver(at_step[k], series, kind + std::to_string(k), FigureKind::kSystem));
+}
+
+}  // namespace
+
+TaskLayout taskLayout(const TaskGeometry& task) {
+  return {task.arms.size(), task.followers.size(), task.t.size()};
+}
+
+VerificationSystem makeTaskSystem(const Scenario& scenario, const TaskGeometry& task) {
+  const TaskLayout layout = taskLayout(task);
+  VerificationSystem s = armsOf(scenario);  // the same arms, so the same inputs per sample
+  std::vector<int> arms, followers;
+  std::vector<SampledSystem> arm_passages, series_steps, follower_passages, parallel_steps;
+  addPaths(s, task.arms, layout.steps, true, arms, arm_passages, series_steps);
+  addPaths(s, task.followers, layout.steps, false, followers, follower_passages, parallel_steps);
+  s.systems.push_back(systemOver(arms, true, "series task", FigureKind::kSeries));
+  s.systems.insert(s.systems.end(), arm_passages.begin(), arm_passages.end());
+  s.systems.insert(s.systems.end(), series_steps.begin(), series_steps.end());
+  if (layout.followers > 0) {
+    // The parallel task fails when every follower fails at one step: a cut set per step.
+    std::vector<std::vector<int>> cuts(layout.steps);
+    for (std::size_t f = 0; f < layout.followers; ++f)
+      for (std::size_t k = 0; k < layout.steps; ++k)
+        cuts[k].push_back(static_cast<int>(f * layout.steps + k));  // positions in `followers`
+    const int n = static_cast<int>(followers.size());
+    s.systems.push_back(
+        {"parallel task", FigureKind::kParallel, followers, SystemStructure::cutSets(n, cuts)});
+    s.systems.insert(s.systems.end(), follower_passages.begin(), follower_passages.end());
+    s.systems.insert(s.systems.end(), parallel_steps.begin(), parallel_steps.end());
   }
   s.validate();
   return s;

@@ -221,9 +221,11 @@ std::vector<AnalyticCheck> taskChecks(const std::vector<NamedInterval>& bounds,
 
 // The task: its analytic values and, unless analytic_only, one crude run of the task system (every
 // arm at every step per sample) for the per-step and first-passage estimates.
-TaskVerification verifyTask(const Scenario& scenario, const VerifyOptions& options) {
+TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geometry,
+                            const VerifyOptions& options) {
   TaskVerification task;
-  task.analytic = analyzeTaskReliability(scenario);
+  task.geometry = computeTaskGeometry(scenario, geometry);
+  task.analytic = analyzeTaskReliability(scenario, task.geometry);
   std::optional<SamplerSummary> run;
   if (!options.analytic_only) {
     SamplerOptions o = crudeSamplerOptions(options);  // seed, threads, confidence
@@ -232,13 +234,13 @@ TaskVerification verifyTask(const Scenario& scenario, const VerifyOptions& optio
     o.target_quantity.clear();
     o.interrupted = options.interrupted;
     o.processes = options.processes;
-    run = runSampler(makeTaskSystem(scenario), o);
+    run = runSampler(makeTaskSystem(scenario, task.geometry), o);
     task.samples = run->samples;
     task.threads_used = run->threads_used;
     task.seconds = run->seconds;
     task.step_evaluations_per_second = run->arm_samples_per_second;
   }
-  const TaskLayout layout = taskLayout(scenario);
+  const TaskLayout layout = taskLayout(task.geometry);
   auto figure = [&](std::string name, std::size_t system, const std::vector<NamedInterval>& bounds,
                     auto step_estimate) {
     TaskFigureVerification f;
@@ -250,12 +252,25 @@ TaskVerification verifyTask(const Scenario& scenario, const VerifyOptions& optio
     f.checks = taskChecks(bounds, f.first_passage);
     return f;
   };
+  auto component = [&](int c) {
+    return [&, c](std::size_t k) {
+      return run->components[static_cast<std::size_t>(c + static_cast<int>(k))].pf;
+    };
+  };
+  const std::vector<TaskComponentReliability>& analytic = task.analytic.components;
   for (std::size_t a = 0; a < layout.arms; ++a)
-    task.components.push_back(figure(
-        scenario.arms[a].name, layout.firstPassage(a), task.analytic.components[a].first_passage,
-        [&](std::size_t k) { return run->components[static_cast<std::size_t>(layout.component(a, k))].pf; }));
+    task.components.push_back(figure(analytic[a].name, layout.firstPassage(a), analytic[a].first_passage,
+                                     component(layout.component(a, 0))));
+  for (std::size_t f = 0; f < layout.followers; ++f) {
+    const TaskComponentReliability& r = analytic[layout.arms + f];
+    task.components.push_back(
+        figure(r.name, layout.followerPassage(f), r.first_passage, component(layout.follower(f, 0))));
+  }
   task.series = figure("series", layout.seriesTask(), task.analytic.series_first_passage,
                        [&](std::size_t k) { return run->systems[layout.seriesAt(k)].estimate; });
+  if (layout.followers > 0)
+    task.parallel = figure("parallel", layout.parallelTask(), task.analytic.parallel_first_passage,
+                           [&](std::size_t k) { return run->systems[layout.parallelAt(k)].estimate; });
   return task;
 }
 
@@ -384,7 +399,7 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   if (scenario.hasTask()) {
     VerifyOptions task = options;  // the caller's interrupt and processes, not its progress
     task.progress = nullptr;
-    report.task = verifyTask(scenario, task);
+    report.task = verifyTask(scenario, report.geometry, task);
   }
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.

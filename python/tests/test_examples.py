@@ -19,7 +19,7 @@ def test_plot_trajectory_draws_a_task_report(tmp_path, monkeypatch):
     pytest.importorskip("matplotlib")
     import json
     from conftest import cli_json
-    report = cli_json("run", source_path("examples", "trajectory-waypoints.json"), "--estimator", "crude",
+    report = cli_json("run", source_path("examples", "trajectory-transport.json"), "--estimator", "crude",
                       "--samples", "4096", "--task-samples", "20000", "--quiet")
     data = tmp_path / "task.json"
     data.write_text(json.dumps(report))

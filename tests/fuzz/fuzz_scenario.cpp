@@ -41,15 +41,17 @@ void checkAnalysis(const mmrel::SystemAnalysis& a, const char* system) {
 // A task's per-step analysis, where its size keeps a run short (each step is one arm analysis).
 constexpr std::size_t kMaxTaskEvaluations = 400;
 
-void checkTask(const mmrel::Scenario& scenario) {
+void checkTask(const mmrel::Scenario& scenario, const mmrel::SystemGeometry& geometry) {
   if (!scenario.hasTask() || scenario.taskTimes().size() * scenario.arms.size() > kMaxTaskEvaluations) return;
-  const mmrel::TaskReliability task = mmrel::analyzeTaskReliability(scenario);
+  const mmrel::TaskReliability task =
+      mmrel::analyzeTaskReliability(scenario, mmrel::computeTaskGeometry(scenario, geometry));
   for (const mmrel::TaskComponentReliability& c : task.components) {
     for (const mmrel::ReliabilityEstimate& step : c.linear_exact)
       mmrel::fuzz::requireProbability(c.name + " pf(t)", step.pf);
     mmrel::fuzz::requireMethods(c.name + " first passage", c.first_passage);
   }
   mmrel::fuzz::requireMethods("series task", task.series_first_passage);
+  mmrel::fuzz::requireMethods("parallel task", task.parallel_first_passage);
 }
 
 }  // namespace
@@ -75,7 +77,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       mmrel::fuzz::requireSeriesAndParallel(r.series, *r.parallel);
     }
     if (r.general_system) mmrel::fuzz::requireMethods("system", r.general_system->methods);
-    checkTask(scenario);
+    checkTask(scenario, geometry);
   } catch (const mmrel::InputError&) {
   } catch (const mmrel::UnreachablePoseError&) {
   }

@@ -67,6 +67,8 @@ struct CalibrationSpec {
 struct LeaderSpec {
   std::string arm;
   Eigen::VectorXd q_actual;  ///< radians
+  /// The leader's actual path along the task (`leader.trajectory`): the followers track it.
+  std::optional<Trajectory> trajectory;
 };
 
 /// A component of the system: an arm at its desired configuration, or (with a leader) a follower at
@@ -99,12 +101,14 @@ struct Scenario {
   std::optional<SystemSpec> system;       ///< a general system besides the series and parallel ones
   TimeModel time_model;                   ///< how the clearances behave along a task
 
-  /// Whether some arm has a trajectory (the scenario describes a task).
+  /// Whether some arm or the leader has a trajectory (the scenario describes a task).
   bool hasTask() const;
   /// The task's steps (s): the one time grid every trajectory shares (empty without a task).
   const std::vector<double>& taskTimes() const;
   /// An arm's configuration at a step of the task: its trajectory's, or q without one.
   const Eigen::VectorXd& configurationAt(int arm, std::size_t step) const;
+  /// The leader's actual configuration at a step (its trajectory's, or q_actual); needs a leader.
+  const Eigen::VectorXd& leaderConfigurationAt(std::size_t step) const;
 
   const RobotSpec& robotOf(const ArmSpec& arm) const { return robots.at(arm.robot); }
   /// Index of the arm with that name, or -1.

@@ -1,7 +1,9 @@
 #pragma once
-// The analytic side of a task (a scenario whose arms follow trajectories): every arm's fosm and
-// linear-exact failure probability at every step, and bounds on the first-passage probabilities (an
-// arm fails the task if its error exceeds delta at any step; the series task fails if any arm does).
+// The analytic side of a task (a scenario whose arms or leader follow trajectories): every
+// component's fosm and linear-exact failure probability at every step, and bounds on the
+// first-passage probabilities. An arm fails the task if its error exceeds delta at any step; the
+// series task fails if any arm does; the parallel task (with a leader) fails if at some step every
+// follower has failed at that same step, which is when the carried object is lost.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -9,13 +11,15 @@
 #include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/core/task_geometry.hpp"
 
 namespace mmrel {
 
-/// One arm along the task.
+/// One component (an arm along its path, or a follower) along the task.
 struct TaskComponentReliability {
-  std::string name;
-  int arm = 0;                                          ///< index into Scenario::arms
+  std::string name;  ///< "R1", or "R2'" for a follower
+  int arm = 0;       ///< index into Scenario::arms
+  bool follower = false;
   std::vector<ReliabilityEstimate> fosm, linear_exact;  ///< per step
   std::size_t worst_step = 0;                           ///< the step of the largest linear-exact Pf
   /// Bounds of the first passage (the union of the steps' failures) by method: first_order, the LP
@@ -27,18 +31,25 @@ struct TaskComponentReliability {
 struct TaskReliability {
   std::vector<double> t;  ///< the steps, s
   TimeModel time_model;
-  std::vector<TaskComponentReliability> components;  ///< one per arm, in scenario order
+  std::vector<TaskComponentReliability> components;  ///< the arms in scenario order, then the followers
   /// Per step: the series system of the arms at that step, by method (first_order as above).
   std::vector<std::vector<NamedInterval>> series_steps;
   /// The series task (any arm at any step), by method.
   std::vector<NamedInterval> series_first_passage;
+  /// With a leader, per step: the parallel system of the followers at that step (first_order:
+  /// max(0, sum_i P_i - (n - 1)) <= P <= min_i P_i); and the parallel task (at some step every
+  /// follower fails): max_t of the steps' lower bounds <= P <= min(1, sum_t of their upper bounds).
+  std::vector<std::vector<NamedInterval>> parallel_steps;
+  std::vector<NamedInterval> parallel_first_passage;
 };
 
 /// The bounds of a union of events of these probabilities from the marginals alone (BoundMethod::
 /// kFirstOrder): [max p, min(1, sum p)].
 Interval unionFirstOrderBounds(const std::vector<double>& p);
+/// The same for an intersection: [max(0, sum p - (n - 1)), min p].
+Interval intersectionFirstOrderBounds(const std::vector<double>& p);
 
-/// Throws InputError if the scenario has no task, like analyzeArmReliability for a bad random model.
-TaskReliability analyzeTaskReliability(const Scenario& scenario);
+/// Throws InputError for a bad random model, like analyzeArmReliability.
+TaskReliability analyzeTaskReliability(const Scenario& scenario, const TaskGeometry& task);
 
 }  // namespace mmrel

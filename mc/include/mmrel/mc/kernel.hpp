@@ -129,10 +129,12 @@ class BatchedKernel {
   std::vector<std::pair<int, int>> pairs_;
   /// How each system's failures are counted from its components' failure flags.
   struct SystemCount {
-    enum class Rule { kAny, kAll, kTable };  ///< series, parallel, anything else
+    /// series, parallel, a cut-set structure over more components than a table holds, anything else
+    enum class Rule { kAny, kAll, kCutSets, kTable };
     Rule rule = Rule::kAny;
     std::vector<int> components;
-    std::vector<std::uint8_t> fails;  ///< kTable: [failure mask over components]
+    std::vector<std::uint8_t> fails;         ///< kTable: [failure mask over components]
+    std::vector<std::vector<int>> cut_sets;  ///< kCutSets: component indices
   };
   std::vector<SystemCount> systems_;
   std::vector<Draw> draws_;

@@ -132,7 +132,7 @@ struct FigureVerification {
 /// One figure of a task: an arm's first passage (it fails the task if it fails at any step), or the
 /// series task (any arm at any step); or at one step, the series system of the arms at that step.
 struct TaskFigureVerification {
-  std::string name;                       ///< the arm's name, or "series"
+  std::string name;                       ///< "R1", a follower "R2'", "series" or "parallel"
   std::vector<Estimate> steps;            ///< sampled P(t) at every step (empty with analytic_only)
   std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only)
   /// The first passage's analytic bounds by method (TaskReliability), each with a verdict when sampled.
@@ -140,13 +140,17 @@ struct TaskFigureVerification {
 };
 
 struct TaskVerification {
+  TaskGeometry geometry;  ///< every component's configurations along the task
   TaskReliability analytic;
   std::uint64_t samples = 0;  ///< of the crude run (0 with analytic_only)
   int threads_used = 0;
   double seconds = 0.0;
-  double step_evaluations_per_second = 0.0;        ///< samples x arms x steps per second
-  std::vector<TaskFigureVerification> components;  ///< one per arm, in scenario order
+  double step_evaluations_per_second = 0.0;  ///< samples x arms x steps per second
+  /// One per arm in scenario order, then one per follower (TaskReliability::components).
+  std::vector<TaskFigureVerification> components;
   TaskFigureVerification series;
+  /// With a leader: the parallel task (at some step every follower fails).
+  std::optional<TaskFigureVerification> parallel;
 };
 
 struct VerificationReport {

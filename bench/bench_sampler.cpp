@@ -65,6 +65,7 @@ BENCHMARK(BM_SamplerPaperSystem)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)-
 // evaluations, to compare with the arm-samples of BM_SamplerPaperSystem.
 void BM_SamplerTask(benchmark::State& state) {
   Scenario s = defaultScenario();
+  if (state.range(1) == 1) s.time_model.clearance = ClearanceInTime::kIndependent;
   s.leader.reset();
   s.contacts.clear();
   for (ArmSpec& arm : s.arms) {
@@ -81,6 +82,13 @@ void BM_SamplerTask(benchmark::State& state) {
   state.SetItemsProcessed(
       static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
 }
-BENCHMARK(BM_SamplerTask)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Second argument 1: clearances drawn afresh at every step (6 more normals per arm and step).
+BENCHMARK(BM_SamplerTask)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

@@ -8,8 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/input_file.hpp"
+#include "mmrel/core/normal.hpp"
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
@@ -113,9 +115,11 @@ TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
   json both = waypoints({q, q}, "linear", 3, 1.0);
   both["samples"] = json::array();
   EXPECT_NE(errorOf(both).find("exactly one of"), std::string::npos);
-  // Clearances drawn afresh in time are not sampled yet: refused, not sampled as fixed.
-  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "independent"}}}})
-                .find("/time_model/clearance: only \"fixed\" is supported so far"),
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "sometimes"}}}})
+                .find("/time_model/clearance: expected \"fixed\", \"independent\" or \"correlated\""),
+            std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "correlated"}}}})
+                .find("/time_model/correlation_time: required field is missing"),
             std::string::npos);
   // Two trajectories on different time grids.
   json j = defaultJson();
@@ -295,6 +299,72 @@ TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
     for (const mc::AnalyticCheck& check : figure->checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
   for (const mc::TaskFigureVerification& figure : task.components)
     for (const mc::AnalyticCheck& check : figure.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+}
+
+// A one-joint arm whose only randomness is its clearance: |e| = 2 r |sin(zeta / 2)| at any angle, so a
+// step fails when |zeta| > c = 2 asin(delta / 2r), with P = 2 Phi(-c / sigma) at every step.
+Scenario oneJointArm(const json& time_model, int steps) {
+  json j = {{"delta", 3.42},
+            {"robots",
+             {{"one",
+               {{"dh", {{{"a", 100.0}, {"d", 0.0}, {"alpha", 0.0}}}},
+                {"sigma", {{"a", 0.0}, {"d", 0.0}}},
+                {"clearance_sigma", 1.0}}}}},
+            {"arms",
+             {{{"name", "J"},
+               {"robot", "one"},
+               {"q", {0.0}},
+               {"trajectory", waypoints({{0.0}, {90.0}}, "linear", steps, static_cast<double>(steps - 1))}}}},
+            {"time_model", time_model}};
+  return parseScenario(j.dump(), "one-joint");
+}
+
+double oneJointStepPf(double* threshold = nullptr) {
+  const double c = 2.0 * std::asin(3.42 / 200.0) / (1.0 * kPi / 180.0);  // in units of sigma
+  if (threshold != nullptr) *threshold = c;
+  return 2.0 * normalCdf(-c);
+}
+
+mc::Estimate firstPassageOf(const Scenario& s, std::uint64_t samples) {
+  mc::SamplerOptions o;
+  o.samples = samples;
+  o.seed = 17;
+  const TaskGeometry task = computeTaskGeometry(s, computeSystemGeometry(s));
+  const mc::SamplerSummary r = mc::runSampler(mc::makeTaskSystem(s, task), o);
+  for (std::size_t k = 0; k < task.t.size(); ++k) {  // every step keeps its marginal
+    const mc::Estimate& step = r.components[k].pf;
+    EXPECT_NEAR(step.p, oneJointStepPf(), 4.0 * step.standard_error) << "step " << k;
+  }
+  return r.systems[mc::taskLayout(task).firstPassage(0)].estimate;
+}
+
+// Clearances drawn afresh at every step: the steps are independent, 1 - (1 - P)^K.
+TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
+  const double p = oneJointStepPf();
+  ASSERT_NEAR(p, 0.05, 0.005);
+  const mc::Estimate e = firstPassageOf(oneJointArm({{"clearance", "independent"}}, 10), 400'000);
+  const double exact = 1.0 - std::pow(1.0 - p, 10);
+  EXPECT_NEAR(e.p, exact, 4.0 * e.standard_error) << "exact " << exact;
+  // Fixed in time, the same arm fails at every step or at none.
+  const mc::Estimate fixed = firstPassageOf(oneJointArm({{"clearance", "fixed"}}, 10), 400'000);
+  EXPECT_NEAR(fixed.p, p, 4.0 * fixed.standard_error);
+}
+
+// Correlated (AR(1)) over two steps dt = 1 s apart with tau = 1 s: the clearances are bivariate normal
+// with correlation exp(-1), P = 1 - P(|Z1| <= c, |Z2| <= c).
+TEST(Task, CorrelatedClearancesFollowTheBivariateNormal) {
+  double c = 0.0;
+  oneJointStepPf(&c);
+  const double r = std::exp(-1.0);
+  const double inside =
+      bivariateNormalCdf(c, c, r) - 2.0 * bivariateNormalCdf(c, -c, r) + bivariateNormalCdf(-c, -c, r);
+  const mc::Estimate e =
+      firstPassageOf(oneJointArm({{"clearance", "correlated"}, {"correlation_time", 1.0}}, 2), 1'000'000);
+  EXPECT_NEAR(e.p, 1.0 - inside, 4.0 * e.standard_error) << "exact " << 1.0 - inside;
+  // Between the fixed (one step) and the independent (two) values.
+  const double p = oneJointStepPf();
+  EXPECT_GT(1.0 - inside, p);
+  EXPECT_LT(1.0 - inside, 1.0 - (1.0 - p) * (1.0 - p));
 }
 
 }  // namespace

@@ -414,14 +414,13 @@ TimeModel parseTimeModel(const Node& node) {
       m.clearance = ClearanceInTime::kCorrelated;
     else if (name != "fixed")
       clearance.fail("expected \"fixed\", \"independent\" or \"correlated\"");
-    // Each step's own clearance inputs are not in the sampler yet: refused rather than sampled as fixed.
-    if (m.clearance != ClearanceInTime::kFixed)
-      clearance.fail("only \"fixed\" is supported so far (\"independent\" and \"correlated\" are planned)");
   }
   if (node.has("correlation_time")) {
     if (m.clearance != ClearanceInTime::kCorrelated)
       node.at("correlation_time").fail("applies to the clearance model \"correlated\" only");
     m.correlation_time = node.at("correlation_time").positive();
+  } else if (m.clearance == ClearanceInTime::kCorrelated) {
+    node.at("correlation_time");  // required: names the missing field
   }
   return m;
 }

@@ -31,6 +31,18 @@ const char* toString(ClearanceInTime clearance) {
   return "?";
 }
 
+double TimeModel::carry(double dt) const {
+  switch (clearance) {
+    case ClearanceInTime::kFixed:
+      return 1.0;
+    case ClearanceInTime::kIndependent:
+      return 0.0;
+    case ClearanceInTime::kCorrelated:
+      return std::exp(-dt / correlation_time);
+  }
+  return 1.0;
+}
+
 Trajectory interpolateWaypoints(const std::vector<Eigen::VectorXd>& waypoints, TrajectoryProfile profile,
                                 std::size_t steps, double duration) {
   if (profile == TrajectoryProfile::kSamples)

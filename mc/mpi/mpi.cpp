@@ -1,9 +1,13 @@
 #include "mmrel/mc/mpi.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <mpi.h>
@@ -70,6 +74,12 @@ MpiSession::~MpiSession() {
 }
 
 void MpiSession::abort(int status) const {
+  // The launcher forwards each rank's stderr asynchronously, and an abort right after the error message
+  // can end it before the message arrives (seen once under load: the test saw no message). Flushed,
+  // and a quarter second for the forwarding, so that the user reads why the run ended.
+  std::cerr.flush();
+  std::fflush(stderr);
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
   MPI_Abort(MPI_COMM_WORLD, status);
   std::_Exit(status);  // MPI_Abort does not return; if it did, this process still ends
 }

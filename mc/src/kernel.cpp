@@ -293,6 +293,12 @@ struct KernelAccess {
                                                        KernelWorkspace& w) {
     double* normals = w.normals.data();
     fillNormals(k, first, normals);
+    // Clearances in time (a task): each step's from the one before, in step order, in place.
+    for (const BatchedKernel::ClearanceStep& c : k.clearance_steps_) {
+      const double* previous = normals + static_cast<std::size_t>(c.previous_slot) * B;
+      double* z = normals + static_cast<std::size_t>(c.slot) * B;
+      for (int s = 0; s < B; ++s) z[s] = c.carry * previous[s] + c.fresh * z[s];
+    }
     if (k.couplings_.empty()) return normals;
     // Common cause: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik.
     const double own = std::sqrt(1.0 - k.coupling_), common = std::sqrt(k.coupling_);
@@ -436,7 +442,10 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   stream_offset_ = CounterStream(seed, dimensions_).offset();
   for (const Component& c : system.components) {
     const auto arm = static_cast<std::size_t>(c.arm);
-    components_.push_back(prepareComponent(c, system.arms[arm], slot_of[arm]));
+    const std::vector<int>& slots = c.clearance_step == 0
+                                        ? slot_of[arm]
+                                        : step_slots_[arm][static_cast<std::size_t>(c.clearance_step - 1)];
+    components_.push_back(prepareComponent(c, system.arms[arm], slots));
   }
   // Nominal positions by the kernel's own recursion with every input at 0, so that zero deviations
   // give an error of exactly 0.
@@ -481,6 +490,7 @@ std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSyste
       couplings_.push_back({slot_of[i][k], shared_slot[k]});
     }
   }
+  addClearanceSteps(system, slot_of, wanted);
   // Box-Muller pairs over the wanted dimensions in order; an odd last one takes the spare dimension.
   for (std::size_t w = 0; w < wanted.size(); w += 2) {
     Draw d;
@@ -495,6 +505,38 @@ std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSyste
     draws_.push_back(d);
   }
   return slot_of;
+}
+
+void BatchedKernel::addClearanceSteps(const VerificationSystem& system,
+                                      const std::vector<std::vector<int>>& slot_of,
+                                      std::vector<std::pair<std::uint64_t, int>>& wanted) {
+  // Per arm, the last task step any of its components is at; without one the dimensions stay as they
+  // are (a task with clearances fixed in time samples like the single-pose system).
+  std::vector<int> last(system.arms.size(), 0);
+  for (const Component& c : system.components)
+    last[static_cast<std::size_t>(c.arm)] = std::max(last[static_cast<std::size_t>(c.arm)], c.clearance_step);
+  if (*std::max_element(last.begin(), last.end()) == 0) return;
+  // Fresh clearance inputs for steps 1.. after every other dimension (the old spare one left unused),
+  // then a new spare dimension last.
+  std::uint64_t next = dimensions_;
+  step_slots_.resize(system.arms.size());
+  for (std::size_t a = 0; a < system.arms.size(); ++a) {
+    const int n = system.arms[a].model.dof();
+    for (int step = 1; step <= last[a]; ++step) {
+      std::vector<int> slots = slot_of[a];
+      const std::vector<int>& before = step == 1 ? slot_of[a] : step_slots_[a].back();
+      const double carry = system.clearance_carry[static_cast<std::size_t>(step)];
+      for (int j = 0; j < n; ++j) {
+        const auto input = static_cast<std::size_t>(2 * n + j);
+        if (slots[input] < 0) continue;  // no randomness
+        slots[input] = static_cast<int>(slot_count_);
+        wanted.emplace_back(next++, static_cast<int>(slot_count_++));
+        clearance_steps_.push_back({slots[input], before[input], carry, std::sqrt(1.0 - carry * carry)});
+      }
+      step_slots_[a].push_back(std::move(slots));
+    }
+  }
+  dimensions_ = next + 1;
 }
 
 void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& w,

@@ -245,6 +245,8 @@ json trajectoryJson(const TaskVerification& task) {
   const TaskReliability& a = task.analytic;
   json j;
   j["time_model"] = {{"clearance", toString(a.time_model.clearance)}};
+  if (a.time_model.clearance == ClearanceInTime::kCorrelated)
+    j["time_model"]["correlation_time"] = a.time_model.correlation_time;
   j["steps"] = json::array();
   for (double t : a.t) j["steps"].push_back({{"t", t}});
   j["samples"] = task.samples;

@@ -48,6 +48,15 @@ void VerificationSystem::validate() const {
     }
   }
   for (const Component& c : components) {
+    if (c.clearance_step < 0 ||
+        (c.clearance_step > 0 && static_cast<std::size_t>(c.clearance_step) >= clearance_carry.size()))
+      throw InputError("component \"" + c.name + "\": clearance step " + std::to_string(c.clearance_step) +
+                       " has no clearance_carry");
+    if (c.clearance_step > 0 && input_coupling > 0.0)
+      throw InputError(
+          "time_model.clearance: clearances that change in time are not sampled with an input_coupling "
+          "(got " +
+          formatValue(input_coupling) + ")");
     if (c.arm < 0 || c.arm >= static_cast<int>(arms.size()))
       throw InputError("component \"" + c.name + "\": bad arm");
     if (c.q.size() != arms[static_cast<std::size_t>(c.arm)].model.dof()) {
@@ -57,6 +66,10 @@ void VerificationSystem::validate() const {
       if (!std::isfinite(c.q[i])) throw InputError("component \"" + c.name + "\": q is not finite");
     }
   }
+  for (std::size_t k = 1; k < clearance_carry.size(); ++k)
+    if (!(clearance_carry[k] >= 0.0 && clearance_carry[k] <= 1.0))
+      throw InputError("clearance_carry[" + std::to_string(k) + "]: must lie in [0, 1], got " +
+                       formatValue(clearance_carry[k]));
   for (const SampledSystem& s : systems) {
     s.structure.validate();
     // A cut-set structure beyond the table's size is counted by its sets (a task's parallel system).

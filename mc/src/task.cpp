@@ -26,7 +26,9 @@ void addPaths(VerificationSystem& s, const std::vector<TaskPath>& paths, std::si
     std::vector<int> mine;
     for (std::size_t k = 0; k < steps; ++k) {
       const int c = static_cast<int>(s.components.size());
-      s.components.push_back({path.name + "@" + std::to_string(k), path.arm, path.q[k]});
+      // Clearances that change in time: step k's own (the arm's at that step, whichever path).
+      const int clearance_step = s.clearance_carry.empty() ? 0 : static_cast<int>(k);
+      s.components.push_back({path.name + "@" + std::to_string(k), path.arm, path.q[k], clearance_step});
       mine.push_back(c);
       at_step[k].push_back(c);
       every.push_back(c);
@@ -47,6 +49,11 @@ TaskLayout taskLayout(const TaskGeometry& task) {
 VerificationSystem makeTaskSystem(const Scenario& scenario, const TaskGeometry& task) {
   const TaskLayout layout = taskLayout(task);
   VerificationSystem s = armsOf(scenario);  // the same arms, so the same inputs per sample
+  if (scenario.time_model.clearance != ClearanceInTime::kFixed) {
+    s.clearance_carry.assign(layout.steps, 0.0);
+    for (std::size_t k = 1; k < layout.steps; ++k)
+      s.clearance_carry[k] = scenario.time_model.carry(task.t[k] - task.t[k - 1]);
+  }
   std::vector<int> arms, followers;
   std::vector<SampledSystem> arm_passages, series_steps, follower_passages, parallel_steps;
   addPaths(s, task.arms, layout.steps, true, arms, arm_passages, series_steps);

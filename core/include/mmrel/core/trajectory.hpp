@@ -27,6 +27,10 @@ const char* toString(ClearanceInTime clearance);
 struct TimeModel {
   ClearanceInTime clearance = ClearanceInTime::kFixed;
   double correlation_time = 0.0;  ///< s, kCorrelated only
+
+  /// The correlation of a clearance at time t_k with its value at t_(k-1): 1 fixed, 0 independent,
+  /// exp(-(t_k - t_(k-1)) / tau) correlated (a stationary Ornstein-Uhlenbeck process on the steps).
+  double carry(double dt) const;
 };
 
 /// Steps of one trajectory: each is a component of the sampled task, so the count bounds the work.

@@ -119,11 +119,20 @@ class BatchedKernel {
   struct Coupling {
     int private_slot = 0, shared_slot = 0;
   };
+  /// A clearance at one task step from its value at the step before: z = carry z_previous + fresh z.
+  struct ClearanceStep {
+    int slot = 0, previous_slot = 0;
+    double carry = 0.0, fresh = 1.0;  ///< r and sqrt(1 - r^2)
+  };
 
  private:
   /// The input slots of every arm ([arm][stacked input] -> slot, -1 without randomness), the shared
   /// slots of the coupling, the stream dimensions and the Box-Muller draws.
   std::vector<std::vector<int>> assignSlots(const VerificationSystem& system);
+  /// A task's clearances in time: fresh slots and dimensions for every arm's clearances at each step
+  /// after the first, and how each follows from the step before (clearance_steps_, step_slots_).
+  void addClearanceSteps(const VerificationSystem& system, const std::vector<std::vector<int>>& slot_of,
+                         std::vector<std::pair<std::uint64_t, int>>& wanted);
 
   std::vector<PreparedComponent> components_;
   std::vector<std::pair<int, int>> pairs_;
@@ -139,6 +148,9 @@ class BatchedKernel {
   std::vector<SystemCount> systems_;
   std::vector<Draw> draws_;
   std::vector<Coupling> couplings_;
+  std::vector<ClearanceStep> clearance_steps_;  ///< in step order, applied after the normals
+  /// [arm][step - 1]: the slots of the arm's inputs at that step (its clearances' own)
+  std::vector<std::vector<std::vector<int>>> step_slots_;
   std::vector<int> private_slots_;
   std::size_t slot_count_ = 0;
   std::uint64_t dimensions_ = 0;

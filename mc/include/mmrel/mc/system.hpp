@@ -30,6 +30,9 @@ struct Component {
   std::string name;
   int arm = 0;
   Eigen::VectorXd q;  ///< radians
+  /// 0: the arm's own clearances; k >= 1: the arm's clearances at step k of a task whose clearances
+  /// change in time (VerificationSystem::clearance_carry).
+  int clearance_step = 0;
 };
 
 /// What a figure is: one component, a pair's joint failure, the series system, the parallel system
@@ -56,6 +59,10 @@ inline constexpr std::size_t kMaxGeneralComponents = 16;
 struct VerificationSystem {
   double delta = 0.0;           ///< mm
   double input_coupling = 0.0;  ///< c: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik
+  /// A task's clearances in time, index k >= 1: the correlation r_k of a clearance at step k with its
+  /// value at step k - 1, zeta_k = r_k zeta_(k-1) + sqrt(1 - r_k^2) sigma Z_k (a stationary AR(1); 0:
+  /// drawn afresh). Needed by every component with clearance_step >= 1; index 0 is unused.
+  std::vector<double> clearance_carry;
   std::vector<SampledArm> arms;
   std::vector<Component> components;
   /// Component pairs whose joint failures are counted: every pair within the series and within the

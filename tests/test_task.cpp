@@ -295,6 +295,12 @@ TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
     EXPECT_LE(parallel, task.components[f].first_passage->failures);
   }
   for (const mc::Estimate& step : task.parallel->steps) EXPECT_LE(step.failures, parallel);
+  // The other reading (each follower fails at some step) holds the same-step one and lies within each
+  // follower's first passage.
+  ASSERT_TRUE(task.parallel_each_at_some_step && task.parallel_each_at_some_step->first_passage);
+  const std::uint64_t each = task.parallel_each_at_some_step->first_passage->failures;
+  EXPECT_GE(each, parallel);
+  for (std::size_t f = 3; f < 5; ++f) EXPECT_LE(each, task.components[f].first_passage->failures);
   for (const mc::TaskFigureVerification* figure : {&task.series, &*task.parallel})
     for (const mc::AnalyticCheck& check : figure->checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
   for (const mc::TaskFigureVerification& figure : task.components)

@@ -75,6 +75,15 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
     // Fréchet for the union over steps of the intersections, from each step's bounds.
     const Interval below = unionFirstOrderBounds(lower), above = unionFirstOrderBounds(upper);
     r.parallel_first_passage.push_back({BoundMethod::kFirstOrder, {below.lower, above.upper}});
+    // Fréchet for the intersection of the followers' first passages, from their bounds.
+    std::vector<double> lows, highs;
+    for (std::size_t i = arms; i < all; ++i) {
+      lows.push_back(r.components[i].first_passage[0].interval.lower);
+      highs.push_back(r.components[i].first_passage[0].interval.upper);
+    }
+    r.parallel_each_at_some_step.push_back(
+        {BoundMethod::kFirstOrder,
+         {intersectionFirstOrderBounds(lows).lower, intersectionFirstOrderBounds(highs).upper}});
   }
   return r;
 }

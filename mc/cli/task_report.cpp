@@ -12,7 +12,7 @@ namespace {
 void firstPassageRows(std::ostream& out, const mc::TaskFigureVerification& f) {
   for (const mc::AnalyticCheck& c : f.checks) {
     char line[400];
-    std::snprintf(line, sizeof line, "  %-28s %-26s %-11s %-24s %s\n", (f.name + ", " + c.label()).c_str(),
+    std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", (f.name + ", " + c.label()).c_str(),
                   intervalText(c.value, 3).c_str(),
                   f.first_passage ? scientific(f.first_passage->p, 4).c_str() : "-",
                   f.first_passage ? intervalText(f.first_passage->interval, 3).c_str() : "-",
@@ -47,12 +47,13 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
         << " step evaluations/s";
   out << "\n";
   char line[300];
-  std::snprintf(line, sizeof line, "  %-28s %-26s %-11s %-24s %s\n", "quantity", "bounds", "sampled",
+  std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", "quantity", "bounds", "sampled",
                 (fixed(report.options.confidence * 100, 0) + "% CI (Clopper-Pearson)").c_str(), "verdict");
   out << line;
   for (const mc::TaskFigureVerification& f : task.components) firstPassageRows(out, f);
   firstPassageRows(out, task.series);
   if (task.parallel) firstPassageRows(out, *task.parallel);
+  if (task.parallel_each_at_some_step) firstPassageRows(out, *task.parallel_each_at_some_step);
 }
 
 }  // namespace mmrel::cli

@@ -320,18 +320,27 @@ struct KernelAccess {
     using Rule = BatchedKernel::SystemCount::Rule;
     auto flags = [fail](int c) { return fail + static_cast<std::size_t>(c) * B; };
     std::uint64_t failed = 0;
-    if (system.rule == Rule::kCutSets) {  // any cut set whose members all fail
-      alignas(64) std::uint8_t any[B] = {};
-      alignas(64) std::uint8_t all[B];
-      for (const std::vector<int>& set : system.cut_sets) {
-        std::fill(all, all + B, 1);
+    if (system.rule == Rule::kCutSets || system.rule == Rule::kLinkSets) {
+      // Cut sets: some set has every member failed. Link sets: every set has a member failed.
+      const bool cut = system.rule == Rule::kCutSets;
+      alignas(64) std::uint8_t outer[B];
+      alignas(64) std::uint8_t inner[B];
+      std::fill(outer, outer + B, cut ? 0 : 1);
+      for (const std::vector<int>& set : system.sets) {
+        std::fill(inner, inner + B, cut ? 1 : 0);
         for (int c : set) {
           const std::uint8_t* f = flags(c);
-          for (int s = 0; s < B; ++s) all[s] &= f[s];
+          if (cut)
+            for (int s = 0; s < B; ++s) inner[s] &= f[s];
+          else
+            for (int s = 0; s < B; ++s) inner[s] |= f[s];
         }
-        for (int s = 0; s < B; ++s) any[s] |= all[s];
+        if (cut)
+          for (int s = 0; s < B; ++s) outer[s] |= inner[s];
+        else
+          for (int s = 0; s < B; ++s) outer[s] &= inner[s];
       }
-      for (int s = 0; s < count; ++s) failed += any[s];
+      for (int s = 0; s < count; ++s) failed += outer[s];
       return failed;
     }
     if (system.rule == Rule::kTable) {
@@ -419,14 +428,17 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   for (const SampledSystem& s : system.systems) {
     SystemCount count;
     count.components = s.components;
+    // Beyond the table's size only cut and link sets are accepted (VerificationSystem::validate).
     const bool large = s.components.size() > kMaxGeneralComponents;
+    const bool link = s.structure.kind == SystemStructure::Kind::kLinkSets;
     count.rule = s.structure.isSeries()     ? SystemCount::Rule::kAny
                  : s.structure.isParallel() ? SystemCount::Rule::kAll
-                 : large                    ? SystemCount::Rule::kCutSets
-                                            : SystemCount::Rule::kTable;
-    if (count.rule == SystemCount::Rule::kCutSets) {
+                 : !large                   ? SystemCount::Rule::kTable
+                 : link                     ? SystemCount::Rule::kLinkSets
+                                            : SystemCount::Rule::kCutSets;
+    if (count.rule == SystemCount::Rule::kCutSets || count.rule == SystemCount::Rule::kLinkSets) {
       for (const std::vector<int>& set : s.structure.sets) {
-        std::vector<int>& members = count.cut_sets.emplace_back();
+        std::vector<int>& members = count.sets.emplace_back();
         for (int position : set) members.push_back(s.components[static_cast<std::size_t>(position)]);
       }
     }

@@ -273,6 +273,8 @@ json trajectoryJson(const TaskVerification& task) {
   }
   j["series"] = systemStepsJson(a.t, a.series_steps, task.series);
   if (task.parallel) j["parallel"] = systemStepsJson(a.t, a.parallel_steps, *task.parallel);
+  if (task.parallel_each_at_some_step)
+    j["parallel_each_at_some_step"] = {{"first_passage", firstPassageJson(*task.parallel_each_at_some_step)}};
   return j;
 }
 

@@ -72,9 +72,9 @@ void VerificationSystem::validate() const {
                        formatValue(clearance_carry[k]));
   for (const SampledSystem& s : systems) {
     s.structure.validate();
-    // A cut-set structure beyond the table's size is counted by its sets (a task's parallel system).
+    // Cut and link sets beyond the table's size are counted by their sets (a task's parallel systems).
     const bool tabled = !s.structure.isSeries() && !s.structure.isParallel() &&
-                        s.structure.kind != SystemStructure::Kind::kCutSets;
+                        s.structure.kind == SystemStructure::Kind::kKOutOfN;
     if (s.structure.components != static_cast<int>(s.components.size()) ||
         (tabled && s.components.size() > kMaxGeneralComponents)) {
       throw InputError("system \"" + s.name + "\": must have 1 to " + std::to_string(kMaxGeneralComponents) +

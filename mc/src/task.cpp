@@ -72,6 +72,14 @@ VerificationSystem makeTaskSystem(const Scenario& scenario, const TaskGeometry& 
         {"parallel task", FigureKind::kParallel, followers, SystemStructure::cutSets(n, cuts)});
     s.systems.insert(s.systems.end(), follower_passages.begin(), follower_passages.end());
     s.systems.insert(s.systems.end(), parallel_steps.begin(), parallel_steps.end());
+    // The other reading: every follower fails at some step, not necessarily the same one (a link set
+    // per follower: its steps).
+    std::vector<std::vector<int>> links(layout.followers);
+    for (std::size_t f = 0; f < layout.followers; ++f)
+      for (std::size_t k = 0; k < layout.steps; ++k)
+        links[f].push_back(static_cast<int>(f * layout.steps + k));
+    s.systems.push_back(
+        {"parallel, each at some step", FigureKind::kSystem, followers, SystemStructure::linkSets(n, links)});
   }
   s.validate();
   return s;

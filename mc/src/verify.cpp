@@ -268,9 +268,14 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
   }
   task.series = figure("series", layout.seriesTask(), task.analytic.series_first_passage,
                        [&](std::size_t k) { return run->systems[layout.seriesAt(k)].estimate; });
-  if (layout.followers > 0)
+  if (layout.followers > 0) {
     task.parallel = figure("parallel", layout.parallelTask(), task.analytic.parallel_first_passage,
                            [&](std::size_t k) { return run->systems[layout.parallelAt(k)].estimate; });
+    task.parallel_each_at_some_step =
+        figure("parallel, each at some step", layout.parallelEachAtSomeStep(),
+               task.analytic.parallel_each_at_some_step, [](std::size_t) { return Estimate{}; });
+    task.parallel_each_at_some_step->steps.clear();  // a figure over the whole task only
+  }
   return task;
 }
 

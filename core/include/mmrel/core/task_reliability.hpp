@@ -41,6 +41,9 @@ struct TaskReliability {
   /// follower fails): max_t of the steps' lower bounds <= P <= min(1, sum_t of their upper bounds).
   std::vector<std::vector<NamedInterval>> parallel_steps;
   std::vector<NamedInterval> parallel_first_passage;
+  /// The other reading (every follower fails at some step, not necessarily the same one): the
+  /// intersection of the followers' first passages, first_order from their bounds.
+  std::vector<NamedInterval> parallel_each_at_some_step;
 };
 
 /// The bounds of a union of events of these probabilities from the marginals alone (BoundMethod::

@@ -138,12 +138,12 @@ class BatchedKernel {
   std::vector<std::pair<int, int>> pairs_;
   /// How each system's failures are counted from its components' failure flags.
   struct SystemCount {
-    /// series, parallel, a cut-set structure over more components than a table holds, anything else
-    enum class Rule { kAny, kAll, kCutSets, kTable };
+    /// series, parallel, cut or link sets over more components than a table holds, anything else
+    enum class Rule { kAny, kAll, kCutSets, kLinkSets, kTable };
     Rule rule = Rule::kAny;
     std::vector<int> components;
-    std::vector<std::uint8_t> fails;         ///< kTable: [failure mask over components]
-    std::vector<std::vector<int>> cut_sets;  ///< kCutSets: component indices
+    std::vector<std::uint8_t> fails;     ///< kTable: [failure mask over components]
+    std::vector<std::vector<int>> sets;  ///< kCutSets, kLinkSets: component indices
   };
   std::vector<SystemCount> systems_;
   std::vector<Draw> draws_;

@@ -21,14 +21,16 @@ struct TaskLayout {
   int follower(std::size_t f, std::size_t step) const { return static_cast<int>((arms + f) * steps + step); }
   /// Systems: the series task (every arm at every step) first, then each arm's first passage (its
   /// steps), then the series system at each step (every arm at that step); with followers, then the
-  /// parallel task (cut sets: the followers at one step), each follower's first passage and the
-  /// parallel system at each step.
+  /// parallel task (cut sets: the followers at one step), each follower's first passage, the
+  /// parallel system at each step, and the parallel task's other reading (link sets).
   std::size_t seriesTask() const { return 0; }
   std::size_t firstPassage(std::size_t arm) const { return 1 + arm; }
   std::size_t seriesAt(std::size_t step) const { return 1 + arms + step; }
   std::size_t parallelTask() const { return 1 + arms + steps; }
   std::size_t followerPassage(std::size_t f) const { return parallelTask() + 1 + f; }
   std::size_t parallelAt(std::size_t step) const { return parallelTask() + 1 + followers + step; }
+  /// The other reading of the parallel task: every follower fails at some step (not the same one).
+  std::size_t parallelEachAtSomeStep() const { return parallelAt(steps); }
 };
 
 TaskLayout taskLayout(const TaskGeometry& task);

@@ -151,6 +151,8 @@ struct TaskVerification {
   TaskFigureVerification series;
   /// With a leader: the parallel task (at some step every follower fails).
   std::optional<TaskFigureVerification> parallel;
+  /// With a leader: the other reading, every follower fails at some step (not necessarily the same).
+  std::optional<TaskFigureVerification> parallel_each_at_some_step;
 };
 
 struct VerificationReport {

@@ -303,6 +303,19 @@ class ShiftedQmc {
   std::vector<double> weights_;
 };
 
+// A group's result from its estimate and that estimate's absolute error: the status by the tolerance.
+JointExceedance groupResult(double value, double error, std::size_t evaluations, JointExceedanceMethod method,
+                            const JointExceedanceOptions& options) {
+  JointExceedance result;
+  result.probability = std::clamp(value, 0.0, 1.0);
+  result.relative_error = value > 0.0 ? error / value : 0.0;
+  result.evaluations = evaluations;
+  result.method = method;
+  if (result.relative_error > options.relative_tolerance)
+    result.status = JointExceedanceStatus::kNotConverged;
+  return result;
+}
+
 // One group of mutually correlated blocks, by IsotropicSplit.
 JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::vector<int>& group,
                                 double delta, const JointExceedanceOptions& options) {
@@ -312,7 +325,6 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
     for (int b = 0; b < k; ++b)
       sub.block<3, 3>(3 * a, 3 * b) = covariance.block<3, 3>(3 * group[static_cast<std::size_t>(a)],
                                                              3 * group[static_cast<std::size_t>(b)]);
-  JointExceedance result;
   for (int a = 0; a < k; ++a)
     if (!(blockEigenvalues(sub, a)[0] > 0.0)) {
       // A rank-deficient block: its noise part would vanish. Not yet supported by the split.
@@ -321,6 +333,7 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
     }
   IsotropicSplit split(sub, delta);
   if (split.rank == 0) {
+    JointExceedance result;
     result.probability = 1.0;
     for (int b = 0; b < k; ++b)
       result.probability *= isotropicExceedance(delta / split.sigma[static_cast<std::size_t>(b)], 0.0);
@@ -329,13 +342,7 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
   if (k == 3) {  // 7 or 8 dimensions: beyond the cubature's reach
     const ShiftedQmc qmc(split);
     const auto [mean, se] = qmc.estimate(options.qmc_points);
-    result.probability = std::clamp(mean, 0.0, 1.0);
-    result.relative_error = mean > 0.0 ? se / mean : 0.0;
-    result.evaluations = options.qmc_points;
-    result.method = JointExceedanceMethod::kQuasiMonteCarlo;
-    if (result.relative_error > options.relative_tolerance)
-      result.status = JointExceedanceStatus::kNotConverged;
-    return result;
+    return groupResult(mean, se, options.qmc_points, JointExceedanceMethod::kQuasiMonteCarlo, options);
   }
   const unsigned dim = split.angles();
   std::vector<double> lower(dim, 0.0), upper(dim, kPi);
@@ -352,13 +359,7 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
         &split, dim, lower.data(), upper.data(), options.max_evaluations, 0.0, options.relative_tolerance,
         ERROR_INDIVIDUAL, &value, &error);
   }
-  result.probability = std::clamp(value, 0.0, 1.0);
-  result.relative_error = value > 0.0 ? error / value : 0.0;
-  result.evaluations = split.evaluations;
-  result.method = JointExceedanceMethod::kCubature;
-  if (result.relative_error > options.relative_tolerance)
-    result.status = JointExceedanceStatus::kNotConverged;
-  return result;
+  return groupResult(value, error, split.evaluations, JointExceedanceMethod::kCubature, options);
 }
 
 void checkCovariance(const Eigen::MatrixXd& covariance) {

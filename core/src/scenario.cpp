@@ -415,13 +415,10 @@ TimeModel parseTimeModel(const Node& node) {
     else if (name != "fixed")
       clearance.fail("expected \"fixed\", \"independent\" or \"correlated\"");
   }
-  if (node.has("correlation_time")) {
-    if (m.clearance != ClearanceInTime::kCorrelated)
-      node.at("correlation_time").fail("applies to the clearance model \"correlated\" only");
+  if (m.clearance == ClearanceInTime::kCorrelated)
     m.correlation_time = node.at("correlation_time").positive();
-  } else if (m.clearance == ClearanceInTime::kCorrelated) {
-    node.at("correlation_time");  // required: names the missing field
-  }
+  else if (node.has("correlation_time"))
+    node.at("correlation_time").fail("applies to the clearance model \"correlated\" only");
   return m;
 }
 
@@ -478,7 +475,6 @@ Scenario parseRoot(const Node& root) {
       spec.trajectory = parseTrajectory(arm.at("trajectory"), robot->second.links.size());
     s.arms.push_back(spec);
   }
-  requireOneTimeGrid(s);
   if (root.has("time_model")) s.time_model = parseTimeModel(root.at("time_model"));
 
   if (root.has("correlation")) s.correlation = parseCorrelation(root.at("correlation"), m);
@@ -502,8 +498,8 @@ Scenario parseRoot(const Node& root) {
     if (leader.has("trajectory"))
       spec.trajectory = parseTrajectory(leader.at("trajectory"), s.robotOf(arm).links.size());
     s.leader = spec;
-    requireOneTimeGrid(s);
   }
+  requireOneTimeGrid(s);  // the arms' trajectories and the leader's
   if (root.has("contacts")) {
     const Node contacts = root.at("contacts");
     contacts.requireObject();

@@ -29,7 +29,8 @@ TaskPath followerPath(const Scenario& s, const SystemGeometry& g, const ArmSpec&
   const ArmModel model = s.robotOf(arm).model();
   const Transform base = g.tree.transform(s.leader->arm, arm.name);  // T_B1^Bi, Eq. 23
   const Transform contact = transformFromPose(s.contacts.at(arm.name));
-  TaskPath path{s.componentName({s.armIndex(arm.name), true}), s.armIndex(arm.name), true, {}};
+  const int index = s.armIndex(arm.name);
+  TaskPath path{s.componentName({index, true}), index, true, {}};
   for (std::size_t k = 0; k < t.size(); ++k) {
     const Eigen::VectorXd& reference = k == 0 ? arm.q : path.q.back();
     Eigen::VectorXd q;

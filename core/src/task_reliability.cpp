@@ -55,8 +55,7 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
   TaskReliability r;
   r.t = task.t;
   r.time_model = s.time_model;
-  for (const TaskPath& path : task.arms) r.components.push_back(analyzePath(s, path));
-  for (const TaskPath& path : task.followers) r.components.push_back(analyzePath(s, path));
+  for (std::size_t c = 0; c < task.pathCount(); ++c) r.components.push_back(analyzePath(s, task.path(c)));
   const std::size_t arms = task.arms.size(), all = r.components.size();
   std::vector<double> every, lower, upper;
   for (std::size_t i = 0; i < arms; ++i)

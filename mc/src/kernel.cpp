@@ -312,37 +312,24 @@ struct KernelAccess {
     return combined;
   }
 
+  // acc |= f (any) or acc &= f (all), sample by sample.
+  MMREL_ALWAYS_INLINE static void accumulate(std::uint8_t* __restrict acc, const std::uint8_t* __restrict f,
+                                             bool any) {
+    if (any)
+      for (int s = 0; s < B; ++s) acc[s] |= f[s];
+    else
+      for (int s = 0; s < B; ++s) acc[s] &= f[s];
+  }
+
   // The samples of the batch where the system fails, from its components' failure flags: any of them
-  // (series), all of them (parallel), or the structure's table over their failure mask. Components in
-  // the outer loop and samples in the inner one, so that the any / all / mask loops vectorize.
+  // (series), all of them (parallel), some cut set all failed or every link set with a failure (sets
+  // beyond a table's size), or the structure's table over their failure mask. Components in the outer
+  // loop and samples in the inner one, so that the loops vectorize.
   MMREL_ALWAYS_INLINE static std::uint64_t countSystemFailures(const BatchedKernel::SystemCount& system,
                                                                const std::uint8_t* fail, int count) {
     using Rule = BatchedKernel::SystemCount::Rule;
     auto flags = [fail](int c) { return fail + static_cast<std::size_t>(c) * B; };
     std::uint64_t failed = 0;
-    if (system.rule == Rule::kCutSets || system.rule == Rule::kLinkSets) {
-      // Cut sets: some set has every member failed. Link sets: every set has a member failed.
-      const bool cut = system.rule == Rule::kCutSets;
-      alignas(64) std::uint8_t outer[B];
-      alignas(64) std::uint8_t inner[B];
-      std::fill(outer, outer + B, cut ? 0 : 1);
-      for (const std::vector<int>& set : system.sets) {
-        std::fill(inner, inner + B, cut ? 1 : 0);
-        for (int c : set) {
-          const std::uint8_t* f = flags(c);
-          if (cut)
-            for (int s = 0; s < B; ++s) inner[s] &= f[s];
-          else
-            for (int s = 0; s < B; ++s) inner[s] |= f[s];
-        }
-        if (cut)
-          for (int s = 0; s < B; ++s) outer[s] |= inner[s];
-        else
-          for (int s = 0; s < B; ++s) outer[s] &= inner[s];
-      }
-      for (int s = 0; s < count; ++s) failed += outer[s];
-      return failed;
-    }
     if (system.rule == Rule::kTable) {
       alignas(64) std::uint32_t mask[B] = {};
       for (std::size_t j = 0; j < system.components.size(); ++j) {
@@ -352,15 +339,21 @@ struct KernelAccess {
       for (int s = 0; s < count; ++s) failed += system.fails[mask[s]];
       return failed;
     }
-    const bool any = system.rule == Rule::kAny;
     alignas(64) std::uint8_t acc[B];
-    std::fill(acc, acc + B, any ? 0 : 1);
-    for (int c : system.components) {
-      const std::uint8_t* f = flags(c);
-      if (any)
-        for (int s = 0; s < B; ++s) acc[s] |= f[s];
-      else
-        for (int s = 0; s < B; ++s) acc[s] &= f[s];
+    if (system.rule == Rule::kCutSets || system.rule == Rule::kLinkSets) {
+      // Cut sets: any set whose members all fail. Link sets: all sets with any member failed.
+      const bool cut = system.rule == Rule::kCutSets;
+      alignas(64) std::uint8_t set_failed[B];
+      std::fill(acc, acc + B, cut ? 0 : 1);
+      for (const std::vector<int>& set : system.sets) {
+        std::fill(set_failed, set_failed + B, cut ? 1 : 0);
+        for (int c : set) accumulate(set_failed, flags(c), !cut);
+        accumulate(acc, set_failed, cut);
+      }
+    } else {
+      const bool any = system.rule == Rule::kAny;
+      std::fill(acc, acc + B, any ? 0 : 1);
+      for (int c : system.components) accumulate(acc, flags(c), any);
     }
     for (int s = 0; s < count; ++s) failed += acc[s];
     return failed;

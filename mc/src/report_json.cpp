@@ -222,11 +222,6 @@ json stepMcJson(const std::vector<Estimate>& steps, std::size_t k) {
   return {{"pf", steps[k].p}, {"ci", json_detail::intervalJson(steps[k].interval)}};
 }
 
-// A component's path: the arms first, then the followers (TaskReliability::components' order).
-const TaskPath& pathOf(const TaskGeometry& g, std::size_t c) {
-  return c < g.arms.size() ? g.arms[c] : g.followers[c - g.arms.size()];
-}
-
 // The series or parallel system of the task: per step its bounds and sampled P, and its first passage.
 json systemStepsJson(const std::vector<double>& t, const std::vector<std::vector<NamedInterval>>& bounds,
                      const TaskFigureVerification& f) {
@@ -259,7 +254,7 @@ json trajectoryJson(const TaskVerification& task) {
     json steps = json::array();
     for (std::size_t k = 0; k < a.t.size(); ++k) {
       json step = {{"t", a.t[k]},
-                   {"q", json_detail::degreesJson(pathOf(task.geometry, c).q[k])},
+                   {"q", json_detail::degreesJson(task.geometry.path(c).q[k])},
                    {"pf_fosm", r.fosm[k].pf},
                    {"pf_linear_exact", r.linear_exact[k].pf}};
       if (json mc = stepMcJson(task.components[c].steps, k); !mc.is_null()) step["mc"] = mc;

@@ -15,7 +15,7 @@ SampledSystem systemOver(std::vector<int> components, bool series, std::string n
   return s;
 }
 
-// The components of the paths [first, first + count) at every step, path-major, and per path and per
+// The components of every path at every step, path-major (TaskLayout's order), and per path and per
 // step the systems over them: each path's first passage (a series over its steps), each step's series
 // (or parallel) system over the paths.
 void addPaths(VerificationSystem& s, const std::vector<TaskPath>& paths, std::size_t steps, bool series,

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <stdexcept>
 
 #include "mmrel/core/error.hpp"
@@ -241,40 +242,39 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
     task.step_evaluations_per_second = run->arm_samples_per_second;
   }
   const TaskLayout layout = taskLayout(task.geometry);
+  // A figure's first passage (system `system` of the task) and its checks; with `step`, its sampled
+  // P(t) at every step too.
   auto figure = [&](std::string name, std::size_t system, const std::vector<NamedInterval>& bounds,
-                    auto step_estimate) {
+                    const std::function<const Estimate&(std::size_t)>& step = nullptr) {
     TaskFigureVerification f;
     f.name = std::move(name);
     if (run) {
-      for (std::size_t k = 0; k < layout.steps; ++k) f.steps.push_back(step_estimate(k));
+      for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
       f.first_passage = run->systems[system].estimate;
     }
     f.checks = taskChecks(bounds, f.first_passage);
     return f;
   };
-  auto component = [&](int c) {
-    return [&, c](std::size_t k) {
-      return run->components[static_cast<std::size_t>(c + static_cast<int>(k))].pf;
-    };
-  };
+  auto component = [&](int c) -> const Estimate& { return run->components[static_cast<std::size_t>(c)].pf; };
   const std::vector<TaskComponentReliability>& analytic = task.analytic.components;
   for (std::size_t a = 0; a < layout.arms; ++a)
-    task.components.push_back(figure(analytic[a].name, layout.firstPassage(a), analytic[a].first_passage,
-                                     component(layout.component(a, 0))));
+    task.components.push_back(
+        figure(analytic[a].name, layout.firstPassage(a), analytic[a].first_passage,
+               [&](std::size_t k) -> const Estimate& { return component(layout.component(a, k)); }));
   for (std::size_t f = 0; f < layout.followers; ++f) {
     const TaskComponentReliability& r = analytic[layout.arms + f];
     task.components.push_back(
-        figure(r.name, layout.followerPassage(f), r.first_passage, component(layout.follower(f, 0))));
+        figure(r.name, layout.followerPassage(f), r.first_passage,
+               [&](std::size_t k) -> const Estimate& { return component(layout.follower(f, k)); }));
   }
+  auto system = [&](std::size_t s) -> const Estimate& { return run->systems[s].estimate; };
   task.series = figure("series", layout.seriesTask(), task.analytic.series_first_passage,
-                       [&](std::size_t k) { return run->systems[layout.seriesAt(k)].estimate; });
+                       [&](std::size_t k) -> const Estimate& { return system(layout.seriesAt(k)); });
   if (layout.followers > 0) {
     task.parallel = figure("parallel", layout.parallelTask(), task.analytic.parallel_first_passage,
-                           [&](std::size_t k) { return run->systems[layout.parallelAt(k)].estimate; });
-    task.parallel_each_at_some_step =
-        figure("parallel, each at some step", layout.parallelEachAtSomeStep(),
-               task.analytic.parallel_each_at_some_step, [](std::size_t) { return Estimate{}; });
-    task.parallel_each_at_some_step->steps.clear();  // a figure over the whole task only
+                           [&](std::size_t k) -> const Estimate& { return system(layout.parallelAt(k)); });
+    task.parallel_each_at_some_step = figure("parallel, each at some step", layout.parallelEachAtSomeStep(),
+                                             task.analytic.parallel_each_at_some_step);
   }
   return task;
 }
@@ -401,11 +401,8 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
     report.smallest_first_order_pf =
         std::min(report.smallest_first_order_pf, firstOrderEstimate(f, report.forms));
   report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
-  if (scenario.hasTask()) {
-    VerifyOptions task = options;  // the caller's interrupt and processes, not its progress
-    task.progress = nullptr;
-    report.task = verifyTask(scenario, report.geometry, task);
-  }
+  // The task's run reports no progress: the caller's progress counts the main run's samples.
+  if (scenario.hasTask()) report.task = verifyTask(scenario, report.geometry, options);
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.control_variate) {

@@ -351,6 +351,14 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
   return releasingGil([&] { return mc::verify(scenario, o); });
 }
 
+// {method: verdict} of a figure's checks on one basis.
+py::dict verdictsOn(const mc::FigureVerification& f, mc::CheckBasis basis) {
+  py::dict d;
+  for (const mc::AnalyticCheck& c : f.checks)
+    if (c.basis == basis) d[py::str(c.method)] = mc::toString(c.verdict);
+  return d;
+}
+
 py::tuple intervalTuple(const Interval& i) {
   return py::make_tuple(i.lower, i.upper);
 }
@@ -394,22 +402,11 @@ void bindReport(py::module_& m) {
                              [](const mc::FigureVerification& f) { return mc::toString(f.figure.kind); })
       .def_readonly("estimate", &mc::FigureVerification::estimate)
       .def_readonly("checks", &mc::FigureVerification::checks)
-      .def_property_readonly("verdicts",
-                             [](const mc::FigureVerification& f) {
-                               py::dict d;
-                               for (const mc::AnalyticCheck& c : f.checks)
-                                 if (c.basis == mc::CheckBasis::kPaper)
-                                   d[py::str(c.method)] = mc::toString(c.verdict);
-                               return d;
-                             })
-      .def_property_readonly("model_verdicts",
-                             [](const mc::FigureVerification& f) {
-                               py::dict d;
-                               for (const mc::AnalyticCheck& c : f.checks)
-                                 if (c.basis == mc::CheckBasis::kFirstOrderModel)
-                                   d[py::str(c.method)] = mc::toString(c.verdict);
-                               return d;
-                             })
+      .def_property_readonly(
+          "verdicts", [](const mc::FigureVerification& f) { return verdictsOn(f, mc::CheckBasis::kPaper); })
+      .def_property_readonly(
+          "model_verdicts",
+          [](const mc::FigureVerification& f) { return verdictsOn(f, mc::CheckBasis::kFirstOrderModel); })
       .def(
           "check",
           [](const mc::FigureVerification& f, const std::string& method) {

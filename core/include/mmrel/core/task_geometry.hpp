@@ -28,6 +28,10 @@ struct TaskGeometry {
   std::vector<double> t;            ///< the steps, s
   std::vector<TaskPath> arms;       ///< every arm, in scenario order
   std::vector<TaskPath> followers;  ///< with a leader: every follower, in scenario order
+
+  /// Path c of the task's order: the arms first, then the followers.
+  const TaskPath& path(std::size_t c) const { return c < arms.size() ? arms[c] : followers[c - arms.size()]; }
+  std::size_t pathCount() const { return arms.size() + followers.size(); }
 };
 
 /// A follower joint moving more than this between two steps is taken for a switch of IK branch (or a

@@ -169,8 +169,17 @@ TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
   const TaskReliability a = analyzeTaskReliability(s, task);
   ASSERT_EQ(a.components.size(), s.arms.size() + task.followers.size());
   EXPECT_TRUE(a.components.back().follower);
-  ASSERT_EQ(a.parallel_first_passage.size(), 1u);
+  ASSERT_EQ(a.parallel_first_passage.size(), 2u);  // first_order, hunter
   EXPECT_LE(a.parallel_first_passage[0].interval.lower, a.parallel_first_passage[0].interval.upper);
+  // Every step is the single-pose parallel system of independent arms: the hunter bounds close on the
+  // product of the followers' Pf.
+  ASSERT_EQ(a.parallel_first_passage[1].method, BoundMethod::kHunter);
+  ASSERT_EQ(s.correlation.input_coupling, 0.0);
+  double product = 1.0;
+  for (std::size_t f = s.arms.size(); f < a.components.size(); ++f)
+    product *= a.components[f].linear_exact[0].pf;
+  EXPECT_NEAR(a.parallel_first_passage[1].interval.lower, product, 1e-12 * product);
+  EXPECT_NEAR(a.parallel_first_passage[1].interval.upper, product, 1e-12 * product);
 }
 
 // A leader path that moves the object far enough (joint 2 by 60 deg) that a follower's nearest IK solution
@@ -203,6 +212,13 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
   const std::vector<ReliabilityEstimate>& le = a.components[0].linear_exact;
   for (const ReliabilityEstimate& step : le) EXPECT_NEAR(step.pf, le[0].pf, 1e-12 * le[0].pf);
+  // No step adds a failure to the one before (the errors only turn), so the hunter bounds of the first
+  // passage close on the single-step probability.
+  for (double fresh : a.components[0].new_failures) EXPECT_LE(fresh, le[0].pf);
+  const NamedInterval& hunter = a.components[0].first_passage.at(1);
+  ASSERT_EQ(hunter.method, BoundMethod::kHunter);
+  EXPECT_NEAR(hunter.interval.lower, le[0].pf, 1e-12 * le[0].pf);
+  EXPECT_NEAR(hunter.interval.upper, le[0].pf, 1e-9 * le[0].pf);
   mc::VerifyOptions o;
   o.samples = 1000;
   o.task_samples = 200'000;
@@ -348,9 +364,19 @@ mc::Estimate firstPassageOf(const Scenario& s, std::uint64_t samples) {
 TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
   const double p = oneJointStepPf();
   ASSERT_NEAR(p, 0.05, 0.005);
-  const mc::Estimate e = firstPassageOf(oneJointArm({{"clearance", "independent"}}, 10), 400'000);
+  const Scenario s = oneJointArm({{"clearance", "independent"}}, 10);
+  const mc::Estimate e = firstPassageOf(s, 400'000);
   const double exact = 1.0 - std::pow(1.0 - p, 10);
   EXPECT_NEAR(e.p, exact, 4.0 * e.standard_error) << "exact " << exact;
+  // Analytically: each step's new failures are P (1 - P), and the hunter bounds (the chain of steps)
+  // hold the exact union.
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  const TaskComponentReliability& arm = a.components[0];
+  for (std::size_t k = 1; k < 10; ++k)
+    EXPECT_NEAR(arm.new_failures[k], p * (1.0 - p), 4.0 * arm.new_failures_error[k]) << "step " << k;
+  const Interval hunter = arm.first_passage.at(1).interval;
+  EXPECT_LE(hunter.lower, exact);
+  EXPECT_GE(hunter.upper, exact);
   // Fixed in time, the same arm fails at every step or at none.
   const mc::Estimate fixed = firstPassageOf(oneJointArm({{"clearance", "fixed"}}, 10), 400'000);
   EXPECT_NEAR(fixed.p, p, 4.0 * fixed.standard_error);
@@ -367,8 +393,17 @@ TEST(Task, CorrelatedClearancesFollowTheBivariateNormal) {
   const mc::Estimate e =
       firstPassageOf(oneJointArm({{"clearance", "correlated"}, {"correlation_time", 1.0}}, 2), 1'000'000);
   EXPECT_NEAR(e.p, 1.0 - inside, 4.0 * e.standard_error) << "exact " << 1.0 - inside;
-  // Between the fixed (one step) and the independent (two) values.
+  // Two steps: P(E_1 U E_2) = P + P(E_2 \ E_1) exactly, with P(E_2 \ E_1) = (1 - P) - inside.
   const double p = oneJointStepPf();
+  const Scenario s = oneJointArm({{"clearance", "correlated"}, {"correlation_time", 1.0}}, 2);
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  const TaskComponentReliability& arm = a.components[0];
+  EXPECT_NEAR(arm.new_failures[1], 1.0 - p - inside, 4.0 * arm.new_failures_error[1]);
+  const Interval hunter = arm.first_passage.at(1).interval;
+  EXPECT_LE(hunter.lower, 1.0 - inside);
+  EXPECT_GE(hunter.upper, 1.0 - inside);
+  EXPECT_LT(hunter.upper - hunter.lower, 0.01 * (1.0 - inside));
+  // Between the fixed (one step) and the independent (two) values.
   EXPECT_GT(1.0 - inside, p);
   EXPECT_LT(1.0 - inside, 1.0 - (1.0 - p) * (1.0 - p));
 }

@@ -9,12 +9,12 @@
 
 #include <cubature.h>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
-#include <boost/random/sobol.hpp>
 
 #include <Eigen/Eigenvalues>
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
+#include "shifted_sobol.hpp"
 
 namespace mmrel {
 
@@ -181,40 +181,24 @@ class ShiftedQmc {
       all += counts.emplace_back(static_cast<std::size_t>(std::ceil(w * static_cast<double>(per))));
     std::vector<double> fractions;
     for (std::size_t n : counts) fractions.push_back(static_cast<double>(n) / static_cast<double>(all));
-    double sum = 0.0, sum2 = 0.0;
+    std::array<double, kReplicates> totals{};
     for (int rep = 0; rep < kReplicates; ++rep) {
       double total = 0.0;
       for (std::size_t c = 0; c < shifts_.size(); ++c) {
-        boost::random::sobol sequence(static_cast<unsigned>(r_));
-        Vector y(r_);
+        detail::ShiftedSobolNormals sequence(r_, 0x6a09e667f3bcc909ULL, static_cast<std::uint64_t>(rep), c);
+        Vector z(r_), y(r_);
         for (std::size_t i = 0; i < counts[c]; ++i) {
-          for (int d = 0; d < r_; ++d) {
-            const std::uint64_t shift =
-                splitMix(0x6a09e667f3bcc909ULL ^ (static_cast<std::uint64_t>(rep) << 32) ^
-                         (static_cast<std::uint64_t>(c) << 16) ^ static_cast<std::uint64_t>(d));
-            const std::uint64_t bits = static_cast<std::uint64_t>(sequence()) ^ shift;
-            y[d] = shifts_[c][d] - normalSfQuantile((static_cast<double>(bits >> 11) + 0.5) * 0x1.0p-53);
-          }
+          sequence.next(z);
+          for (int d = 0; d < r_; ++d) y[d] = shifts_[c][d] + z[d];
           total += integrand(y) * mixtureWeight(y, fractions);
         }
       }
-      total /= static_cast<double>(all);
-      sum += total;
-      sum2 += total * total;
+      totals[static_cast<std::size_t>(rep)] = total / static_cast<double>(all);
     }
-    const double mean = sum / kReplicates;
-    const double var = std::max(0.0, sum2 / kReplicates - mean * mean) * kReplicates / (kReplicates - 1.0);
-    return {mean, std::sqrt(var / kReplicates)};
+    return detail::replicateMean(totals);
   }
 
  private:
-  static std::uint64_t splitMix(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-  }
-
   double logIntegrand(const Vector& y) const {
     const Vector h = split_.loading * y;
     double log_p = 0.0;

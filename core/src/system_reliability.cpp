@@ -215,8 +215,9 @@ std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& a
 }
 
 std::string AnalysisOptions::validationError() const {
-  const std::string e = model.validationError();
-  return e.empty() ? e : "model." + e;
+  if (const std::string e = model.validationError(); !e.empty()) return "model." + e;
+  if (const std::string e = step_pairs.validationError(); !e.empty()) return "step_pairs." + e;
+  return {};
 }
 
 SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g,

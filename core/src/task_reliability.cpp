@@ -1,6 +1,7 @@
 #include "mmrel/core/task_reliability.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "mmrel/core/error.hpp"
@@ -20,9 +21,24 @@ Interval intersectionFirstOrderBounds(const std::vector<double>& p) {
   return {std::max(0.0, sum - static_cast<double>(p.size() - 1)), *std::min_element(p.begin(), p.end())};
 }
 
+Interval chainBounds(const std::vector<double>& p, const std::vector<double>& fresh,
+                     const std::vector<double>& error) {
+  if (p.empty()) return {0.0, 0.0};
+  constexpr double kErrors = 4.0;  // numerical standard errors that widen the bounds
+  double upper = p[0], variance = 0.0, lower = *std::max_element(p.begin(), p.end());
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    upper += fresh[k];
+    variance += error[k] * error[k];
+    lower = std::max(lower, p[k - 1] + fresh[k] - kErrors * error[k]);
+  }
+  upper = std::min(1.0, upper + kErrors * std::sqrt(variance));
+  return {std::min(lower, upper), upper};
+}
+
 namespace {
 
-TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path) {
+TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, const std::vector<double>& t,
+                                     const StepPairIntegrator& pairs) {
   const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.arm)]);
   const ArmModel model = robot.model();
   TaskComponentReliability c;
@@ -30,14 +46,27 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path) {
   c.arm = path.arm;
   c.follower = path.follower;
   std::vector<double> pf;
+  std::vector<FirstOrderError> errors;
   for (const Eigen::VectorXd& q : path.q) {
-    const ArmReliability a = analyzeArmReliability(model, robot.random, q, s.delta);
+    ArmReliability a = analyzeArmReliability(model, robot.random, q, s.delta);
     c.fosm.push_back(a.fosm);
     c.linear_exact.push_back(a.linear_exact);
     pf.push_back(a.linear_exact.pf);
+    errors.push_back(std::move(a.error));
+  }
+  c.new_failures = {pf[0]};
+  c.new_failures_error = {0.0};
+  for (std::size_t k = 1; k < pf.size(); ++k) {
+    const double carry = s.time_model.carry(t[k] - t[k - 1]);
+    StepPairExceedance p;  // a step that repeats the one before (the same q and clearances) adds nothing
+    if (!(carry == 1.0 && path.q[k] == path.q[k - 1]))
+      p = pairs(stepPairCovariance(errors[k - 1], errors[k], carry), s.delta);
+    c.new_failures.push_back(p.only_later);
+    c.new_failures_error.push_back(p.only_later_error);
   }
   c.worst_step = static_cast<std::size_t>(std::max_element(pf.begin(), pf.end()) - pf.begin());
   c.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(pf)});
+  c.first_passage.push_back({BoundMethod::kHunter, chainBounds(pf, c.new_failures, c.new_failures_error)});
   return c;
 }
 
@@ -49,18 +78,82 @@ std::vector<double> atStep(const std::vector<TaskComponentReliability>& c, std::
   return p;
 }
 
+// The interval of method `m` of a component's first passage.
+Interval passageBounds(const TaskComponentReliability& c, BoundMethod m) {
+  for (const NamedInterval& n : c.first_passage)
+    if (n.method == m) return n.interval;
+  throw InputError("passageBounds: no such method");
+}
+
+// The union of independent events with probabilities in these intervals: 1 - prod(1 - P_i), increasing
+// in every P_i.
+Interval independentUnion(const std::vector<Interval>& p) {
+  double safe_lower = 1.0, safe_upper = 1.0;
+  for (const Interval& i : p) {
+    safe_lower *= 1.0 - i.upper;
+    safe_upper *= 1.0 - i.lower;
+  }
+  return {1.0 - safe_upper, 1.0 - safe_lower};
+}
+
+// The parallel task with independent followers [first, last): G_k = every follower fails at step k,
+// P(G_k) = prod_f P_fk and P(G_k \ G_(k-1)) = prod_f P_fk - prod_f B_fk with B_fk = P_fk - D_fk (both
+// steps fail), summed telescopically so that nothing cancels: sum_f (prod_(g<f) B_gk) D_fk
+// (prod_(g>f) P_gk).
+Interval independentParallelChain(const std::vector<TaskComponentReliability>& c, std::size_t first,
+                                  std::size_t last, std::size_t steps) {
+  std::vector<double> p(steps, 1.0), fresh(steps, 0.0), error(steps, 0.0);
+  for (std::size_t k = 0; k < steps; ++k) {
+    for (std::size_t f = first; f < last; ++f) p[k] *= c[f].linear_exact[k].pf;
+    if (k == 0) continue;
+    double variance = 0.0;
+    for (std::size_t f = first; f < last; ++f) {
+      double term = c[f].new_failures[k], others = 1.0;
+      for (std::size_t g = first; g < last; ++g) {
+        if (g == f) continue;
+        const double pg = c[g].linear_exact[k].pf;
+        const double factor = g < f ? pg - c[g].new_failures[k] : pg;
+        term *= factor;
+        others *= pg;
+      }
+      fresh[k] += term;
+      variance += others * others * c[f].new_failures_error[k] * c[f].new_failures_error[k];
+    }
+    error[k] = std::sqrt(variance);
+  }
+  return chainBounds(p, fresh, error);
+}
+
 }  // namespace
 
-TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task) {
+TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task,
+                                       const AnalysisOptions& options) {
+  if (const std::string e = options.validationError(); !e.empty()) throw InputError("analysis options: " + e);
+  const StepPairIntegrator pairs(options.step_pairs);
   TaskReliability r;
   r.t = task.t;
   r.time_model = s.time_model;
-  for (std::size_t c = 0; c < task.pathCount(); ++c) r.components.push_back(analyzePath(s, task.path(c)));
+  for (std::size_t c = 0; c < task.pathCount(); ++c)
+    r.components.push_back(analyzePath(s, task.path(c), task.t, pairs));
   const std::size_t arms = task.arms.size(), all = r.components.size();
+  const bool independent = s.correlation.input_coupling == 0.0;
   std::vector<double> every, lower, upper;
-  for (std::size_t i = 0; i < arms; ++i)
+  std::vector<Interval> arm_hunter;
+  for (std::size_t i = 0; i < arms; ++i) {
     for (const ReliabilityEstimate& e : r.components[i].linear_exact) every.push_back(e.pf);
+    arm_hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
+  }
   r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
+  Interval series_hunter = independentUnion(arm_hunter);
+  if (!independent) {  // the union bound over the arms
+    std::vector<double> lows, highs;
+    for (const Interval& i : arm_hunter) {
+      lows.push_back(i.lower);
+      highs.push_back(i.upper);
+    }
+    series_hunter = {unionFirstOrderBounds(lows).lower, unionFirstOrderBounds(highs).upper};
+  }
+  r.series_first_passage.push_back({BoundMethod::kHunter, series_hunter});
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     r.series_steps.push_back(
         {{BoundMethod::kFirstOrder, unionFirstOrderBounds(atStep(r.components, 0, arms, k))}});
@@ -74,15 +167,28 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
     // Fréchet for the union over steps of the intersections, from each step's bounds.
     const Interval below = unionFirstOrderBounds(lower), above = unionFirstOrderBounds(upper);
     r.parallel_first_passage.push_back({BoundMethod::kFirstOrder, {below.lower, above.upper}});
-    // Fréchet for the intersection of the followers' first passages, from their bounds.
-    std::vector<double> lows, highs;
+    if (independent)
+      r.parallel_first_passage.push_back(
+          {BoundMethod::kHunter, independentParallelChain(r.components, arms, all, r.t.size())});
+    // The intersection of the followers' first passages, from their bounds: Fréchet (first_order), and
+    // the product of their hunter bounds when the followers are independent.
+    std::vector<double> lows, highs, hunter_lows, hunter_highs;
     for (std::size_t i = arms; i < all; ++i) {
       lows.push_back(r.components[i].first_passage[0].interval.lower);
       highs.push_back(r.components[i].first_passage[0].interval.upper);
+      hunter_lows.push_back(passageBounds(r.components[i], BoundMethod::kHunter).lower);
+      hunter_highs.push_back(passageBounds(r.components[i], BoundMethod::kHunter).upper);
     }
     r.parallel_each_at_some_step.push_back(
         {BoundMethod::kFirstOrder,
          {intersectionFirstOrderBounds(lows).lower, intersectionFirstOrderBounds(highs).upper}});
+    if (independent) {
+      auto product = [](const std::vector<double>& v) {
+        return std::accumulate(v.begin(), v.end(), 1.0, std::multiplies<>());
+      };
+      r.parallel_each_at_some_step.push_back(
+          {BoundMethod::kHunter, {product(hunter_lows), product(hunter_highs)}});
+    }
   }
   return r;
 }

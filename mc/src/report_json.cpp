@@ -256,7 +256,9 @@ json trajectoryJson(const TaskVerification& task) {
       json step = {{"t", a.t[k]},
                    {"q", json_detail::degreesJson(task.geometry.path(c).q[k])},
                    {"pf_fosm", r.fosm[k].pf},
-                   {"pf_linear_exact", r.linear_exact[k].pf}};
+                   {"pf_linear_exact", r.linear_exact[k].pf},
+                   {"new_failures", r.new_failures[k]},
+                   {"new_failures_error", r.new_failures_error[k]}};
       if (json mc = stepMcJson(task.components[c].steps, k); !mc.is_null()) step["mc"] = mc;
       steps.push_back(step);
     }

@@ -226,7 +226,7 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
                             const VerifyOptions& options) {
   TaskVerification task;
   task.geometry = computeTaskGeometry(scenario, geometry);
-  task.analytic = analyzeTaskReliability(scenario, task.geometry);
+  task.analytic = analyzeTaskReliability(scenario, task.geometry, options.analysis);
   std::optional<SamplerSummary> run;
   if (!options.analytic_only) {
     SamplerOptions o = crudeSamplerOptions(options);  // seed, threads, confidence

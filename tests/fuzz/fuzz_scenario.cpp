@@ -24,6 +24,7 @@ mmrel::AnalysisOptions smallBudget() {
   mmrel::AnalysisOptions o;
   o.model.max_evaluations = 1000;
   o.model.qmc_points = 4096;
+  o.step_pairs.qmc_points = 1024;
   return o;
 }
 
@@ -44,7 +45,7 @@ constexpr std::size_t kMaxTaskEvaluations = 400;
 void checkTask(const mmrel::Scenario& scenario, const mmrel::SystemGeometry& geometry) {
   if (!scenario.hasTask() || scenario.taskTimes().size() * scenario.arms.size() > kMaxTaskEvaluations) return;
   const mmrel::TaskReliability task =
-      mmrel::analyzeTaskReliability(scenario, mmrel::computeTaskGeometry(scenario, geometry));
+      mmrel::analyzeTaskReliability(scenario, mmrel::computeTaskGeometry(scenario, geometry), smallBudget());
   for (const mmrel::TaskComponentReliability& c : task.components) {
     for (const mmrel::ReliabilityEstimate& step : c.linear_exact)
       mmrel::fuzz::requireProbability(c.name + " pf(t)", step.pf);

@@ -13,6 +13,7 @@
 #include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/joint_exceedance.hpp"
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/core/step_exceedance.hpp"
 #include "mmrel/core/system_bounds.hpp"
 #include "mmrel/core/system_geometry.hpp"
 
@@ -123,6 +124,8 @@ GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const Syste
 struct AnalysisOptions {
   /// Accuracy and budget of the first-order model's pairs and triples (jointErrorNormExceedance).
   JointExceedanceOptions model;
+  /// Accuracy of the joint probabilities of a task's consecutive steps (StepPairIntegrator).
+  StepPairOptions step_pairs;
   /// Empty if valid, else the violated constraint, starting with the option's name ("model. ...").
   std::string validationError() const;
 };

@@ -11,6 +11,7 @@
 #include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bound_methods.hpp"
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/core/system_reliability.hpp"
 #include "mmrel/core/task_geometry.hpp"
 
 namespace mmrel {
@@ -22,9 +23,13 @@ struct TaskComponentReliability {
   bool follower = false;
   std::vector<ReliabilityEstimate> fosm, linear_exact;  ///< per step
   std::size_t worst_step = 0;                           ///< the step of the largest linear-exact Pf
-  /// Bounds of the first passage (the union of the steps' failures) by method: first_order, the LP
-  /// with the marginals only, which for a union is max_t P(t) <= P <= min(1, sum_t P(t)) (valid whatever
-  /// the dependence between the steps), from the linear-exact P(t).
+  /// Per step k, under the first-order model: P(fails at t_k but not at t_(k-1)) (StepPairIntegrator;
+  /// at step 0 its Pf), and the numerical standard error of that integral.
+  std::vector<double> new_failures, new_failures_error;
+  /// Bounds of the first passage (the union of the steps' failures) by method, from the linear-exact
+  /// P(t): first_order, the LP with the marginals only, which for a union is max_t P(t) <= P <=
+  /// min(1, sum_t P(t)) (valid whatever the dependence between the steps); hunter, from the pairs of
+  /// consecutive steps (chainBounds).
   std::vector<NamedInterval> first_passage;
 };
 
@@ -52,7 +57,19 @@ Interval unionFirstOrderBounds(const std::vector<double>& p);
 /// The same for an intersection: [max(0, sum p - (n - 1)), min p].
 Interval intersectionFirstOrderBounds(const std::vector<double>& p);
 
-/// Throws InputError for a bad random model, like analyzeArmReliability.
-TaskReliability analyzeTaskReliability(const Scenario& scenario, const TaskGeometry& task);
+/// Hunter's upper bound of a union with the chain of consecutive events as the spanning tree,
+/// P(U_k E_k) <= P_0 + sum_(k>=1) P(E_k \ E_(k-1)), and below the largest union of two consecutive
+/// events, max(max_k P_k, max_k P_(k-1) + P(E_k \ E_(k-1))). `fresh[k]` = P(E_k \ E_(k-1)) for k >= 1
+/// (fresh[0] is not read) with numerical standard errors `error[k]`: 4 of them (their sum in quadrature
+/// above) widen the bounds, so that they hold the exact values.
+Interval chainBounds(const std::vector<double>& p, const std::vector<double>& fresh,
+                     const std::vector<double>& error);
+
+/// Throws InputError for a bad random model, like analyzeArmReliability, or invalid options. The
+/// systems' hunter bounds combine the components' exactly when the arms' inputs are independent
+/// (input_coupling 0): 1 - prod(1 - P_a) for the series task, products for the parallel task; with
+/// coupling, the series task's is the union bound of the arms' and the parallel task has none.
+TaskReliability analyzeTaskReliability(const Scenario& scenario, const TaskGeometry& task,
+                                       const AnalysisOptions& options = {});
 
 }  // namespace mmrel

@@ -2,7 +2,7 @@
 """Draws a task from an `mmrel run --json` report (a scenario whose arms follow trajectories): Pf(t) of
 each arm (and follower) and of the series (and parallel) system at each step, analytic (linear-exact, fosm) and sampled
 with its confidence interval, and on the right each first-passage probability (fails at any step)
-against its first_order bounds (the marginals only) and its hunter bounds (pairs of consecutive steps). Needs Debian's python3-matplotlib.
+against its first_order bounds (the marginals only) its hunter bounds (pairs of consecutive steps) and its outcrossing estimate (Rice). Needs Debian's python3-matplotlib.
 
     mmrel run examples/trajectory-transport.json --json task.json
     python3 examples/plot_trajectory.py task.json trajectory.png
@@ -56,6 +56,10 @@ def draw_first_passage(ax, task):
             lower, upper = passage["bounds"][method]
             ax.plot([k, k], [lower, upper], color=colour, linewidth=width, solid_capstyle="butt",
                     label="bounds (%s)" % method if k == 0 else None)
+        rice = passage.get("outcrossing", {})
+        if rice.get("applies"):
+            ax.plot([k - 0.25], [rice["pf"]], color="tab:red", marker="x", linestyle="none",
+                    label="outcrossing estimate (Rice)" if k == 0 else None)
         if "mc" in passage:
             lo, hi = passage["mc"]["ci"]
             ax.errorbar([k + 0.25], [passage["mc"]["pf"]], yerr=[[passage["mc"]["pf"] - lo], [hi - passage["mc"]["pf"]]],

@@ -219,6 +219,9 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   ASSERT_EQ(hunter.method, BoundMethod::kHunter);
   EXPECT_NEAR(hunter.interval.lower, le[0].pf, 1e-12 * le[0].pf);
   EXPECT_NEAR(hunter.interval.upper, le[0].pf, 1e-9 * le[0].pf);
+  // Nor does the continuous path cross out: Rice's estimate is the single-step probability too.
+  ASSERT_TRUE(a.components[0].outcrossing.applies);
+  EXPECT_NEAR(a.components[0].outcrossing.pf, le[0].pf, 1e-6 * le[0].pf);
   mc::VerifyOptions o;
   o.samples = 1000;
   o.task_samples = 200'000;
@@ -321,6 +324,16 @@ TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
     for (const mc::AnalyticCheck& check : figure->checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
   for (const mc::TaskFigureVerification& figure : task.components)
     for (const mc::AnalyticCheck& check : figure.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+  // Rice's estimate bounds the continuous first passage of the linear model from above, and here the
+  // linear model's marginals agree with the sampled ones (the worst steps above): it lies above the
+  // sampled first passage, up to the linearization (2 %) and the sample's interval.
+  std::vector<const mc::TaskFigureVerification*> figures = {&task.series, &*task.parallel,
+                                                            &*task.parallel_each_at_some_step};
+  for (const mc::TaskFigureVerification& figure : task.components) figures.push_back(&figure);
+  for (const mc::TaskFigureVerification* figure : figures) {
+    ASSERT_TRUE(figure->outcrossing.applies) << figure->name << ": " << figure->outcrossing.reason;
+    EXPECT_GE(figure->outcrossing.pf, 0.98 * figure->first_passage->interval.lower) << figure->name;
+  }
 }
 
 // A one-joint arm whose only randomness is its clearance: |e| = 2 r |sin(zeta / 2)| at any angle, so a
@@ -377,6 +390,9 @@ TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
   const Interval hunter = arm.first_passage.at(1).interval;
   EXPECT_LE(hunter.lower, exact);
   EXPECT_GE(hunter.upper, exact);
+  // Fresh clearances make the error process jump: no outcrossing rate, said why.
+  EXPECT_FALSE(arm.outcrossing.applies);
+  EXPECT_NE(arm.outcrossing.reason.find("not differentiable"), std::string::npos);
   // Fixed in time, the same arm fails at every step or at none.
   const mc::Estimate fixed = firstPassageOf(oneJointArm({{"clearance", "fixed"}}, 10), 400'000);
   EXPECT_NEAR(fixed.p, p, 4.0 * fixed.standard_error);

@@ -5,6 +5,7 @@
 // halved until the estimates add up to rel_tol of the total. The number of pieces is bounded, so is the
 // work (Boost 1.74's own adaptive routine compares an unscaled estimate with a scaled tolerance and can
 // recurse 2^20 times).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -29,9 +30,10 @@ KronrodPiece kronrodPiece(const F& f, double a, double b) {
 }
 
 /// Integral of f over [points[0], points.back()], the points ascending (equal neighbours are skipped),
-/// with at most MaxPieces pieces (21 MaxPieces evaluations).
+/// with at most MaxPieces pieces (21 MaxPieces evaluations), to rel_tol of the total or abs_tol,
+/// whichever is larger (abs_tol ends the work on an integral that is zero).
 template <std::size_t MaxPieces, class F>
-double adaptiveKronrod(const F& f, std::span<const double> points, double rel_tol) {
+double adaptiveKronrod(const F& f, std::span<const double> points, double rel_tol, double abs_tol = 0.0) {
   std::array<KronrodPiece, MaxPieces> pieces;
   std::size_t count = 0;
   for (std::size_t i = 1; i < points.size() && count < MaxPieces; ++i) {
@@ -45,7 +47,7 @@ double adaptiveKronrod(const F& f, std::span<const double> points, double rel_to
       error += pieces[i].error;
       if (pieces[i].error > pieces[worst].error) worst = i;
     }
-    if (error <= rel_tol * std::fabs(total) || count == MaxPieces) return total;
+    if (error <= std::max(rel_tol * std::fabs(total), abs_tol) || count == MaxPieces) return total;
     const KronrodPiece split = pieces[worst];
     const double mid = 0.5 * (split.a + split.b);
     if (!(mid > split.a && mid < split.b)) return total;  // the piece is as short as a double allows

@@ -37,6 +37,25 @@ Interval chainBounds(const std::vector<double>& p, const std::vector<double>& fr
 
 namespace {
 
+// dS/dt at step k: the joint velocity q' by central differences of the steps (one-sided at the ends),
+// and S differentiated along it, (S(q + h q') - S(q - h q')) / 2h with h q' of 1e-5 rad: the derivative
+// of the Jacobian is then the path's, so an error that only turns stays tangential.
+Eigen::Matrix<double, 3, Eigen::Dynamic> jacobianVelocity(const ArmModel& model, const RandomModel& random,
+                                                          const std::vector<Eigen::VectorXd>& q,
+                                                          const std::vector<double>& t, std::size_t k) {
+  const std::size_t n = q.size(), before = k == 0 ? 0 : k - 1, after = k + 1 == n ? k : k + 1;
+  const Eigen::Index inputs = 3 * q[k].size();
+  const Eigen::VectorXd qdot = after == before
+                                   ? Eigen::VectorXd::Zero(q[k].size())
+                                   : Eigen::VectorXd((q[after] - q[before]) / (t[after] - t[before]));
+  const double speed = qdot.cwiseAbs().maxCoeff();
+  if (!(speed > 0.0)) return Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, inputs);
+  const double h = 1e-5 / speed;
+  return (firstOrderError(model, random, q[k] + h * qdot).scaled_jacobian -
+          firstOrderError(model, random, q[k] - h * qdot).scaled_jacobian) /
+         (2.0 * h);
+}
+
 TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, const std::vector<double>& t,
                                      const StepPairIntegrator& pairs) {
   const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.arm)]);
@@ -64,10 +83,20 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, co
     c.new_failures.push_back(p.only_later);
     c.new_failures_error.push_back(p.only_later_error);
   }
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> jacobians, velocities;
+  for (std::size_t k = 0; s.time_model.clearance == ClearanceInTime::kFixed && k < errors.size(); ++k) {
+    jacobians.push_back(errors[k].scaled_jacobian);
+    velocities.push_back(jacobianVelocity(model, robot.random, path.q, t, k));
+  }
+  c.outcrossing = pathOutcrossing(jacobians, velocities, t, s.delta, pf[0], s.time_model.clearance);
   c.worst_step = static_cast<std::size_t>(std::max_element(pf.begin(), pf.end()) - pf.begin());
   c.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(pf)});
   c.first_passage.push_back({BoundMethod::kHunter, chainBounds(pf, c.new_failures, c.new_failures_error)});
   return c;
+}
+
+double intersectionProduct(const std::vector<double>& p) {
+  return std::accumulate(p.begin(), p.end(), 1.0, std::multiplies<>());
 }
 
 // The linear-exact P(t) of the components [first, last) at step k.
@@ -124,6 +153,125 @@ Interval independentParallelChain(const std::vector<TaskComponentReliability>& c
   return chainBounds(p, fresh, error);
 }
 
+// The first of the components [first, last) whose outcrossing does not apply, or nullptr.
+const Outcrossing* inapplicable(const std::vector<TaskComponentReliability>& c, std::size_t first,
+                                std::size_t last) {
+  for (std::size_t i = first; i < last; ++i)
+    if (!c[i].outcrossing.applies) return &c[i].outcrossing;
+  return nullptr;
+}
+
+Outcrossing notForCoupledArms() {
+  Outcrossing o;
+  o.reason = "coupled arms (input_coupling > 0): the system's outcrossing needs the arms' joint process";
+  return o;
+}
+
+// Rice for the series task of independent arms [0, arms): the arms' rates add.
+Outcrossing seriesOutcrossing(const std::vector<TaskComponentReliability>& c, std::size_t arms,
+                              bool independent) {
+  if (!independent) return notForCoupledArms();
+  if (const Outcrossing* no = inapplicable(c, 0, arms)) return *no;
+  Outcrossing o;
+  o.applies = true;
+  o.rate.assign(c[0].outcrossing.rate.size(), 0.0);
+  double safe = 1.0;
+  for (std::size_t a = 0; a < arms; ++a) {
+    safe *= 1.0 - c[a].linear_exact[0].pf;
+    o.integrated_rate += c[a].outcrossing.integrated_rate;
+    for (std::size_t k = 0; k < o.rate.size(); ++k) o.rate[k] += c[a].outcrossing.rate[k];
+  }
+  o.pf = std::min(1.0, 1.0 - safe + o.integrated_rate);
+  return o;
+}
+
+// Rice for the parallel task of independent followers [first, last): the rate of entering "every
+// follower failed" is sum_f nu_f prod_(g != f) P_g.
+Outcrossing parallelOutcrossing(const std::vector<TaskComponentReliability>& c, std::size_t first,
+                                std::size_t last, const std::vector<double>& t, bool independent) {
+  if (!independent) return notForCoupledArms();
+  if (const Outcrossing* no = inapplicable(c, first, last)) return *no;
+  Outcrossing o;
+  o.applies = true;
+  o.rate.assign(t.size(), 0.0);
+  for (std::size_t k = 0; k < t.size(); ++k)
+    for (std::size_t f = first; f < last; ++f) {
+      double others = c[f].outcrossing.rate[k];
+      for (std::size_t g = first; g < last; ++g)
+        if (g != f) others *= c[g].linear_exact[k].pf;
+      o.rate[k] += others;
+    }
+  o.integrated_rate = integrateRate(o.rate, t);
+  o.pf = std::min(1.0, intersectionProduct(atStep(c, first, last, 0)) + o.integrated_rate);
+  return o;
+}
+
+// The series task over the arms [0, arms) and the series system at each step.
+void analyzeSeriesTask(TaskReliability& r, std::size_t arms, bool independent) {
+  std::vector<double> every, lows, highs;
+  std::vector<Interval> hunter;
+  for (std::size_t i = 0; i < arms; ++i) {
+    for (const ReliabilityEstimate& e : r.components[i].linear_exact) every.push_back(e.pf);
+    hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
+    lows.push_back(hunter.back().lower);
+    highs.push_back(hunter.back().upper);
+  }
+  r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
+  // Independent arms: exactly 1 - prod(1 - P_a); else the union bound over the arms.
+  r.series_first_passage.push_back(
+      {BoundMethod::kHunter,
+       independent ? independentUnion(hunter)
+                   : Interval{unionFirstOrderBounds(lows).lower, unionFirstOrderBounds(highs).upper}});
+  r.series_outcrossing = seriesOutcrossing(r.components, arms, independent);
+  for (std::size_t k = 0; k < r.t.size(); ++k)
+    r.series_steps.push_back(
+        {{BoundMethod::kFirstOrder, unionFirstOrderBounds(atStep(r.components, 0, arms, k))}});
+}
+
+// The parallel task over the followers [arms, all), the parallel system at each step, and the other
+// reading (every follower fails at some step).
+void analyzeParallelTask(TaskReliability& r, std::size_t arms, std::size_t all, bool independent) {
+  std::vector<double> lower, upper;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    const Interval step = intersectionFirstOrderBounds(atStep(r.components, arms, all, k));
+    r.parallel_steps.push_back({{BoundMethod::kFirstOrder, step}});
+    lower.push_back(step.lower);
+    upper.push_back(step.upper);
+  }
+  // Fréchet for the union over steps of the intersections, from each step's bounds.
+  r.parallel_first_passage.push_back(
+      {BoundMethod::kFirstOrder, {unionFirstOrderBounds(lower).lower, unionFirstOrderBounds(upper).upper}});
+  if (independent)
+    r.parallel_first_passage.push_back(
+        {BoundMethod::kHunter, independentParallelChain(r.components, arms, all, r.t.size())});
+  r.parallel_outcrossing = parallelOutcrossing(r.components, arms, all, r.t, independent);
+  // The intersection of the followers' first passages, from their bounds: Fréchet (first_order), and
+  // the products of their hunter bounds and of their outcrossing estimates when they are independent.
+  std::vector<double> lows, highs, hunter_lows, hunter_highs, rice;
+  for (std::size_t i = arms; i < all; ++i) {
+    lows.push_back(r.components[i].first_passage[0].interval.lower);
+    highs.push_back(r.components[i].first_passage[0].interval.upper);
+    hunter_lows.push_back(passageBounds(r.components[i], BoundMethod::kHunter).lower);
+    hunter_highs.push_back(passageBounds(r.components[i], BoundMethod::kHunter).upper);
+    rice.push_back(r.components[i].outcrossing.pf);
+  }
+  r.parallel_each_at_some_step.push_back(
+      {BoundMethod::kFirstOrder,
+       {intersectionFirstOrderBounds(lows).lower, intersectionFirstOrderBounds(highs).upper}});
+  if (!independent) {
+    r.parallel_each_at_some_step_outcrossing = notForCoupledArms();
+    return;
+  }
+  r.parallel_each_at_some_step.push_back(
+      {BoundMethod::kHunter, {intersectionProduct(hunter_lows), intersectionProduct(hunter_highs)}});
+  if (const Outcrossing* no = inapplicable(r.components, arms, all)) {
+    r.parallel_each_at_some_step_outcrossing = *no;
+  } else {
+    r.parallel_each_at_some_step_outcrossing.applies = true;
+    r.parallel_each_at_some_step_outcrossing.pf = intersectionProduct(rice);
+  }
+}
+
 }  // namespace
 
 TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task,
@@ -135,61 +283,9 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
   r.time_model = s.time_model;
   for (std::size_t c = 0; c < task.pathCount(); ++c)
     r.components.push_back(analyzePath(s, task.path(c), task.t, pairs));
-  const std::size_t arms = task.arms.size(), all = r.components.size();
   const bool independent = s.correlation.input_coupling == 0.0;
-  std::vector<double> every, lower, upper;
-  std::vector<Interval> arm_hunter;
-  for (std::size_t i = 0; i < arms; ++i) {
-    for (const ReliabilityEstimate& e : r.components[i].linear_exact) every.push_back(e.pf);
-    arm_hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
-  }
-  r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
-  Interval series_hunter = independentUnion(arm_hunter);
-  if (!independent) {  // the union bound over the arms
-    std::vector<double> lows, highs;
-    for (const Interval& i : arm_hunter) {
-      lows.push_back(i.lower);
-      highs.push_back(i.upper);
-    }
-    series_hunter = {unionFirstOrderBounds(lows).lower, unionFirstOrderBounds(highs).upper};
-  }
-  r.series_first_passage.push_back({BoundMethod::kHunter, series_hunter});
-  for (std::size_t k = 0; k < r.t.size(); ++k) {
-    r.series_steps.push_back(
-        {{BoundMethod::kFirstOrder, unionFirstOrderBounds(atStep(r.components, 0, arms, k))}});
-    if (task.followers.empty()) continue;
-    const Interval step = intersectionFirstOrderBounds(atStep(r.components, arms, all, k));
-    r.parallel_steps.push_back({{BoundMethod::kFirstOrder, step}});
-    lower.push_back(step.lower);
-    upper.push_back(step.upper);
-  }
-  if (!task.followers.empty()) {
-    // Fréchet for the union over steps of the intersections, from each step's bounds.
-    const Interval below = unionFirstOrderBounds(lower), above = unionFirstOrderBounds(upper);
-    r.parallel_first_passage.push_back({BoundMethod::kFirstOrder, {below.lower, above.upper}});
-    if (independent)
-      r.parallel_first_passage.push_back(
-          {BoundMethod::kHunter, independentParallelChain(r.components, arms, all, r.t.size())});
-    // The intersection of the followers' first passages, from their bounds: Fréchet (first_order), and
-    // the product of their hunter bounds when the followers are independent.
-    std::vector<double> lows, highs, hunter_lows, hunter_highs;
-    for (std::size_t i = arms; i < all; ++i) {
-      lows.push_back(r.components[i].first_passage[0].interval.lower);
-      highs.push_back(r.components[i].first_passage[0].interval.upper);
-      hunter_lows.push_back(passageBounds(r.components[i], BoundMethod::kHunter).lower);
-      hunter_highs.push_back(passageBounds(r.components[i], BoundMethod::kHunter).upper);
-    }
-    r.parallel_each_at_some_step.push_back(
-        {BoundMethod::kFirstOrder,
-         {intersectionFirstOrderBounds(lows).lower, intersectionFirstOrderBounds(highs).upper}});
-    if (independent) {
-      auto product = [](const std::vector<double>& v) {
-        return std::accumulate(v.begin(), v.end(), 1.0, std::multiplies<>());
-      };
-      r.parallel_each_at_some_step.push_back(
-          {BoundMethod::kHunter, {product(hunter_lows), product(hunter_highs)}});
-    }
-  }
+  analyzeSeriesTask(r, task.arms.size(), independent);
+  if (!task.followers.empty()) analyzeParallelTask(r, task.arms.size(), r.components.size(), independent);
   return r;
 }
 

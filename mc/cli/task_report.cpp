@@ -19,6 +19,16 @@ void firstPassageRows(std::ostream& out, const mc::TaskFigureVerification& f) {
                   f.first_passage ? mc::toString(c.verdict) : "-");
     out << line;
   }
+  if (!f.outcrossing.applies) return;
+  // Rice's estimate: not a bound, so its ratio to the sampled value stands where a verdict would.
+  char ratio[32] = "-", line[400];
+  if (f.first_passage && f.first_passage->p > 0.0)
+    std::snprintf(ratio, sizeof ratio, "x%.3f", f.outcrossing.pf / f.first_passage->p);
+  std::snprintf(line, sizeof line, "  %-44s ~ %-24s %-11s %-24s %s\n",
+                (f.name + ", outcrossing (Rice)").c_str(), scientific(f.outcrossing.pf, 4).c_str(),
+                f.first_passage ? scientific(f.first_passage->p, 4).c_str() : "-",
+                f.first_passage ? intervalText(f.first_passage->interval, 3).c_str() : "-", ratio);
+  out << line;
 }
 
 }  // namespace

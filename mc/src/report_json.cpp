@@ -214,6 +214,14 @@ json firstPassageJson(const TaskFigureVerification& f) {
     j["bounds"][c.method] = json_detail::intervalJson(c.value);
     if (f.first_passage) j["verdict"][c.method] = toString(c.verdict);
   }
+  const Outcrossing& o = f.outcrossing;
+  j["outcrossing"] = {{"applies", o.applies}};
+  if (o.applies) {
+    j["outcrossing"]["pf"] = o.pf;
+    j["outcrossing"]["integrated_rate"] = o.integrated_rate;
+  } else {
+    j["outcrossing"]["reason"] = o.reason;
+  }
   return j;
 }
 
@@ -259,6 +267,7 @@ json trajectoryJson(const TaskVerification& task) {
                    {"pf_linear_exact", r.linear_exact[k].pf},
                    {"new_failures", r.new_failures[k]},
                    {"new_failures_error", r.new_failures_error[k]}};
+      if (r.outcrossing.applies) step["outcrossing_rate"] = r.outcrossing.rate[k];
       if (json mc = stepMcJson(task.components[c].steps, k); !mc.is_null()) step["mc"] = mc;
       steps.push_back(step);
     }

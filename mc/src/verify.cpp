@@ -245,9 +245,11 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
   // A figure's first passage (system `system` of the task) and its checks; with `step`, its sampled
   // P(t) at every step too.
   auto figure = [&](std::string name, std::size_t system, const std::vector<NamedInterval>& bounds,
+                    const Outcrossing& outcrossing,
                     const std::function<const Estimate&(std::size_t)>& step = nullptr) {
     TaskFigureVerification f;
     f.name = std::move(name);
+    f.outcrossing = outcrossing;
     if (run) {
       for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
       f.first_passage = run->systems[system].estimate;
@@ -259,22 +261,25 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
   const std::vector<TaskComponentReliability>& analytic = task.analytic.components;
   for (std::size_t a = 0; a < layout.arms; ++a)
     task.components.push_back(
-        figure(analytic[a].name, layout.firstPassage(a), analytic[a].first_passage,
+        figure(analytic[a].name, layout.firstPassage(a), analytic[a].first_passage, analytic[a].outcrossing,
                [&](std::size_t k) -> const Estimate& { return component(layout.component(a, k)); }));
   for (std::size_t f = 0; f < layout.followers; ++f) {
     const TaskComponentReliability& r = analytic[layout.arms + f];
     task.components.push_back(
-        figure(r.name, layout.followerPassage(f), r.first_passage,
+        figure(r.name, layout.followerPassage(f), r.first_passage, r.outcrossing,
                [&](std::size_t k) -> const Estimate& { return component(layout.follower(f, k)); }));
   }
   auto system = [&](std::size_t s) -> const Estimate& { return run->systems[s].estimate; };
   task.series = figure("series", layout.seriesTask(), task.analytic.series_first_passage,
+                       task.analytic.series_outcrossing,
                        [&](std::size_t k) -> const Estimate& { return system(layout.seriesAt(k)); });
   if (layout.followers > 0) {
     task.parallel = figure("parallel", layout.parallelTask(), task.analytic.parallel_first_passage,
+                           task.analytic.parallel_outcrossing,
                            [&](std::size_t k) -> const Estimate& { return system(layout.parallelAt(k)); });
     task.parallel_each_at_some_step = figure("parallel, each at some step", layout.parallelEachAtSomeStep(),
-                                             task.analytic.parallel_each_at_some_step);
+                                             task.analytic.parallel_each_at_some_step,
+                                             task.analytic.parallel_each_at_some_step_outcrossing);
   }
   return task;
 }

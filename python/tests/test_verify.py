@@ -120,5 +120,10 @@ def test_a_task_equals_the_cli_json_and_reports_first_passage():
         assert lower <= upper
         assert passage["mc"]["estimator"] == "crude" and passage["mc"]["samples"] == 50000
         assert passage["verdict"]["first_order"] in ("inside", "undecided")
+        # The pairs of consecutive steps narrow the bounds, and hold the sample too.
+        hunter_lower, hunter_upper = passage["bounds"]["hunter"]
+        assert lower <= hunter_lower <= hunter_upper <= upper
+        assert passage["verdict"]["hunter"] in ("inside", "undecided")
+        assert passage["outcrossing"]["applies"] and passage["outcrossing"]["pf"] >= hunter_lower
         # A union fails at least as often as any of its steps.
         assert all(step["mc"]["pf"] <= passage["mc"]["pf"] for step in figure["steps"])

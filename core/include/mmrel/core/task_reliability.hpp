@@ -10,6 +10,7 @@
 
 #include "mmrel/core/arm_reliability.hpp"
 #include "mmrel/core/bound_methods.hpp"
+#include "mmrel/core/outcrossing.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_reliability.hpp"
 #include "mmrel/core/task_geometry.hpp"
@@ -31,6 +32,8 @@ struct TaskComponentReliability {
   /// min(1, sum_t P(t)) (valid whatever the dependence between the steps); hunter, from the pairs of
   /// consecutive steps (chainBounds).
   std::vector<NamedInterval> first_passage;
+  /// Rice's estimate of the first passage of the continuous path (pathOutcrossing).
+  Outcrossing outcrossing;
 };
 
 struct TaskReliability {
@@ -49,6 +52,11 @@ struct TaskReliability {
   /// The other reading (every follower fails at some step, not necessarily the same one): the
   /// intersection of the followers' first passages, first_order from their bounds.
   std::vector<NamedInterval> parallel_each_at_some_step;
+  /// Rice's estimates of the systems, with independent arms (input_coupling 0): the series task
+  /// 1 - prod_a(1 - P_a(t_0)) + sum_a int nu_a dt (every outcrossing of the series safe set is one arm's);
+  /// the parallel task prod_f P_f(t_0) + int sum_f nu_f prod_(g != f) P_g dt (a follower crossing out
+  /// while every other one is failed); the other reading prod_f of the followers' estimates.
+  Outcrossing series_outcrossing, parallel_outcrossing, parallel_each_at_some_step_outcrossing;
 };
 
 /// The bounds of a union of events of these probabilities from the marginals alone (BoundMethod::

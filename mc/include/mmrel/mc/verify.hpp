@@ -137,6 +137,8 @@ struct TaskFigureVerification {
   std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only)
   /// The first passage's analytic bounds by method (TaskReliability), each with a verdict when sampled.
   std::vector<AnalyticCheck> checks;
+  /// Rice's outcrossing estimate of the first passage (an estimate, not a bound: no verdict).
+  Outcrossing outcrossing;
 };
 
 struct TaskVerification {

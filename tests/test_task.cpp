@@ -3,6 +3,7 @@
 // single-pose engine).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include "mmrel/core/pose.hpp"
 #include "mmrel/core/scenario.hpp"
 #include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/system_reliability.hpp"
 #include "mmrel/core/task_geometry.hpp"
 #include "mmrel/core/task_reliability.hpp"
 #include "mmrel/core/trajectory.hpp"
@@ -180,6 +182,27 @@ TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
     product *= a.components[f].linear_exact[0].pf;
   EXPECT_NEAR(a.parallel_first_passage[1].interval.lower, product, 1e-12 * product);
   EXPECT_NEAR(a.parallel_first_passage[1].interval.upper, product, 1e-12 * product);
+  // Every step's systems are the single-pose ones, by the paper's intervals and by the model's, bit for
+  // bit.
+  const SystemReliability pose_analysis = analyzeSystemReliability(s, geometry);
+  auto same = [](const std::vector<NamedInterval>& x, const std::vector<NamedInterval>& y) {
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_EQ(x[i].method, y[i].method);
+      EXPECT_EQ(x[i].interval.lower, y[i].interval.lower) << x[i].name();
+      EXPECT_EQ(x[i].interval.upper, y[i].interval.upper) << x[i].name();
+    }
+  };
+  ASSERT_EQ(a.series_paper_steps.size(), task.t.size());
+  ASSERT_EQ(a.parallel_model_steps.size(), task.t.size());
+  EXPECT_TRUE(a.step_systems_note.empty());
+  for (std::size_t k = 0; k < task.t.size(); ++k) {
+    same(a.series_paper_steps[k], pose_analysis.series_methods);
+    same(a.series_model_steps[k], pose_analysis.series_system.model.methods);
+    same(a.parallel_paper_steps[k], pose_analysis.parallel_methods);
+    same(a.parallel_model_steps[k], pose_analysis.parallel_system->model.methods);
+  }
+  EXPECT_FALSE(pose_analysis.series_system.model.methods.empty());
 }
 
 // A leader path that moves the object far enough (joint 2 by 60 deg) that a follower's nearest IK solution
@@ -334,6 +357,31 @@ TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
     ASSERT_TRUE(figure->outcrossing.applies) << figure->name << ": " << figure->outcrossing.reason;
     EXPECT_GE(figure->outcrossing.pf, 0.98 * figure->first_passage->interval.lower) << figure->name;
   }
+}
+
+// Coupled arms: the model's pairs per step would each be a cubature of a second or more, so the task
+// leaves the model's per-step intervals (and the systems' hunter bounds of products) out, says so, and
+// keeps the paper's; the series task's hunter bound is then the union bound of the arms'.
+TEST(Task, CoupledArmsKeepThePapersIntervalsPerStepAndSayWhyNotTheModels) {
+  json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
+  q1[1] = q0[1].get<double>() + 10.0;
+  json correlation = defaultJson()["correlation"];
+  correlation["input_coupling"] = 0.5;
+  const Scenario s = withTrajectory(waypoints({q0, q1}, "linear", 5, 1.0), {{"correlation", correlation}});
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  ASSERT_EQ(a.series_paper_steps.size(), 5u);
+  EXPECT_FALSE(a.series_paper_steps[0].empty());
+  EXPECT_TRUE(a.series_model_steps[0].empty());
+  EXPECT_NE(a.step_systems_note.find("coupled arms"), std::string::npos);
+  EXPECT_FALSE(a.series_outcrossing.applies);
+  std::vector<double> lows, highs;
+  for (std::size_t i = 0; i < s.arms.size(); ++i) {
+    lows.push_back(a.components[i].first_passage.at(1).interval.lower);
+    highs.push_back(a.components[i].first_passage.at(1).interval.upper);
+  }
+  const Interval hunter = a.series_first_passage.at(1).interval;
+  EXPECT_EQ(hunter.lower, *std::max_element(lows.begin(), lows.end()));
+  EXPECT_EQ(hunter.upper, std::min(1.0, highs[0] + highs[1] + highs[2]));
 }
 
 // A one-joint arm whose only randomness is its clearance: |e| = 2 r |sin(zeta / 2)| at any angle, so a

@@ -92,7 +92,8 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
 
 // Marginals, pairs, implied rho and triples of the first-order model (FirstOrderModel).
 FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& components, double coupling,
-                                  double delta, const JointExceedanceOptions& options) {
+                                  double delta, const AnalysisOptions& analysis) {
+  const JointExceedanceOptions& options = analysis.model;
   const auto m = static_cast<Eigen::Index>(components.size());
   FirstOrderModel model;
   ComponentProbabilities& p = model.probabilities;
@@ -102,6 +103,12 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
   model.pair_relative_error = Eigen::MatrixXd::Zero(m, m);
   for (Eigen::Index i = 0; i < m; ++i)
     p.pf_pair(i, i) = p.pf[i] = components[static_cast<std::size_t>(i)].reliability.linear_exact.pf;
+  if (!analysis.first_order_model) {
+    model.note = "the first-order model's joint probabilities were not computed (AnalysisOptions)";
+    model.probabilities.pf_pair.setConstant(std::numeric_limits<double>::quiet_NaN());
+    model.implied_rho.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return model;
+  }
   for (Eigen::Index i = 0; i < m; ++i)
     for (Eigen::Index j = i + 1; j < m; ++j) {
       JointExceedance pair;
@@ -151,7 +158,7 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
         linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
     a.components.push_back(std::move(c));
   }
-  a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta, options.model);
+  a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta, options);
   if (s.correlation.kind == CorrelationSpec::Kind::kImplied && !a.model.implied_rho.allFinite())
     throw InputError("correlation.rho: \"implied\": " + a.model.note);
   a.rho = s.correlation.kind == CorrelationSpec::Kind::kImplied
@@ -220,6 +227,16 @@ std::string AnalysisOptions::validationError() const {
   return {};
 }
 
+SystemAtConfigurations analyzeSystemAt(const Scenario& s, const std::vector<int>& arms,
+                                       const std::vector<Eigen::VectorXd>& configurations, bool series,
+                                       const AnalysisOptions& options) {
+  SystemAtConfigurations r;
+  r.analysis = analyzeComponents(s, arms, configurations, options);
+  r.methods = methodsOf(r.analysis, series);
+  addModelMethods(r.analysis.model, series);
+  return r;
+}
+
 SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g,
                                            const AnalysisOptions& options) {
   if (const std::string e = options.validationError(); !e.empty()) throw InputError("analysis options: " + e);
@@ -234,10 +251,10 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
     all.push_back(static_cast<int>(i));
     desired.push_back(s.arms[i].q);
   }
-  r.series_system = analyzeComponents(s, all, desired, options);
+  SystemAtConfigurations series = analyzeSystemAt(s, all, desired, /*series=*/true, options);
+  r.series_system = std::move(series.analysis);
   r.series = seriesBounds(r.series_system.probabilities);
-  r.series_methods = methodsOf(r.series_system, /*series=*/true);
-  addModelMethods(r.series_system.model, /*series=*/true);
+  r.series_methods = std::move(series.methods);
 
   if (s.system && !s.system->followers) r.general_system = analyzeGeneralSystem(s, r.series_system);
   if (!g.leader || g.followers.empty()) return r;
@@ -247,10 +264,10 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
     followers.push_back(s.armIndex(f.name));
     adjusted.push_back(f.ik.best().q);
   }
-  r.parallel_system = analyzeComponents(s, followers, adjusted, options);
+  SystemAtConfigurations parallel = analyzeSystemAt(s, followers, adjusted, /*series=*/false, options);
+  r.parallel_system = std::move(parallel.analysis);
   r.parallel = parallelBounds(r.parallel_system->probabilities);
-  r.parallel_methods = methodsOf(*r.parallel_system, /*series=*/false);
-  addModelMethods(r.parallel_system->model, /*series=*/false);
+  r.parallel_methods = std::move(parallel.methods);
   ReliabilityMetrics m;
   m.eta_series = percent(r.series.wide, r.series.narrow);
   m.eta_parallel = percent(r.parallel->wide, r.parallel->narrow);

@@ -272,6 +272,43 @@ void analyzeParallelTask(TaskReliability& r, std::size_t arms, std::size_t all, 
   }
 }
 
+// The systems at every step by the paper's and the model's intervals: the arms in series, and the
+// followers in parallel.
+void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliability& r,
+                        const AnalysisOptions& options) {
+  AnalysisOptions per_step = options;
+  per_step.first_order_model = s.correlation.input_coupling == 0.0;
+  if (!per_step.first_order_model) {
+    r.step_systems_note = "coupled arms: the first-order model's intervals are not computed per step";
+    if (s.correlation.kind == CorrelationSpec::Kind::kImplied) {
+      r.step_systems_note += ", nor the paper's, whose rho is \"implied\" by them";
+      return;
+    }
+  }
+  auto system = [&](const std::vector<TaskPath>& paths, std::size_t k, bool series) {
+    std::vector<int> arms;
+    std::vector<Eigen::VectorXd> q;
+    for (const TaskPath& p : paths) {
+      arms.push_back(p.arm);
+      q.push_back(p.q[k]);
+    }
+    try {
+      return analyzeSystemAt(s, arms, q, series, per_step);
+    } catch (const InputError& e) {
+      throw InputError("at t = " + formatValue(r.t[k]) + " s (step " + std::to_string(k) + "): " + e.what());
+    }
+  };
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    SystemAtConfigurations series = system(task.arms, k, true);
+    r.series_paper_steps.push_back(std::move(series.methods));
+    r.series_model_steps.push_back(std::move(series.analysis.model.methods));
+    if (task.followers.empty()) continue;
+    SystemAtConfigurations parallel = system(task.followers, k, false);
+    r.parallel_paper_steps.push_back(std::move(parallel.methods));
+    r.parallel_model_steps.push_back(std::move(parallel.analysis.model.methods));
+  }
+}
+
 }  // namespace
 
 TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task,
@@ -286,6 +323,7 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
   const bool independent = s.correlation.input_coupling == 0.0;
   analyzeSeriesTask(r, task.arms.size(), independent);
   if (!task.followers.empty()) analyzeParallelTask(r, task.arms.size(), r.components.size(), independent);
+  analyzeStepSystems(s, task, r, options);
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "task_report.hpp"
 
+#include <array>
 #include <cstdio>
 #include <string>
 
@@ -29,6 +30,24 @@ void firstPassageRows(std::ostream& out, const mc::TaskFigureVerification& f) {
                 f.first_passage ? scientific(f.first_passage->p, 4).c_str() : "-",
                 f.first_passage ? intervalText(f.first_passage->interval, 3).c_str() : "-", ratio);
   out << line;
+}
+
+// Per method, in how many steps the system's interval holds its sampled P(t).
+void stepVerdictRows(std::ostream& out, const mc::TaskFigureVerification& f) {
+  if (f.step_checks.empty() || f.steps.empty()) return;
+  for (std::size_t m = 0; m < f.step_checks.front().size(); ++m) {
+    std::array<int, 3> counts{};  // inside, undecided, outside
+    for (const std::vector<mc::AnalyticCheck>& step : f.step_checks) {
+      const mc::Verdict v = step[m].verdict;
+      ++counts[v == mc::Verdict::kInside ? 0 : v == mc::Verdict::kUndecided ? 1 : 2];
+    }
+    const mc::AnalyticCheck& c = f.step_checks.front()[m];
+    char line[300];
+    std::snprintf(line, sizeof line, "    %-44s %5d %9d %7d\n",
+                  (f.name + ", " + (c.basis == mc::CheckBasis::kPaper ? "paper " : "") + c.label()).c_str(),
+                  counts[0], counts[1], counts[2]);
+    out << line;
+  }
 }
 
 }  // namespace
@@ -64,6 +83,13 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   firstPassageRows(out, task.series);
   if (task.parallel) firstPassageRows(out, *task.parallel);
   if (task.parallel_each_at_some_step) firstPassageRows(out, *task.parallel_each_at_some_step);
+  if (task.samples == 0 || task.series.step_checks.empty()) return;
+  out << "  the system at each step against its sampled P(t), steps by verdict (of " << a.t.size() << "):\n";
+  std::snprintf(line, sizeof line, "    %-44s %5s %9s %7s\n", "intervals", "inside", "undecided", "outside");
+  out << line;
+  stepVerdictRows(out, task.series);
+  if (task.parallel) stepVerdictRows(out, *task.parallel);
+  if (!a.step_systems_note.empty()) out << "  (" << a.step_systems_note << ")\n";
 }
 
 }  // namespace mmrel::cli

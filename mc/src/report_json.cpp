@@ -237,6 +237,12 @@ json systemStepsJson(const std::vector<double>& t, const std::vector<std::vector
   for (std::size_t k = 0; k < t.size(); ++k) {
     json step = {{"t", t[k]}, {"bounds", json::object()}};
     for (const NamedInterval& n : bounds[k]) step["bounds"][n.name()] = json_detail::intervalJson(n.interval);
+    for (const AnalyticCheck& c :
+         k < f.step_checks.size() ? f.step_checks[k] : std::vector<AnalyticCheck>{}) {
+      const bool paper = c.basis == CheckBasis::kPaper;
+      step[paper ? "paper_bounds" : "model_bounds"][c.method] = json_detail::intervalJson(c.value);
+      if (k < f.steps.size()) step[paper ? "paper_verdict" : "model_verdict"][c.method] = toString(c.verdict);
+    }
     if (json mc = stepMcJson(f.steps, k); !mc.is_null()) step["mc"] = mc;
     steps.push_back(step);
   }
@@ -277,6 +283,7 @@ json trajectoryJson(const TaskVerification& task) {
                                {"steps", steps},
                                {"first_passage", firstPassageJson(task.components[c])}});
   }
+  if (!a.step_systems_note.empty()) j["step_systems_note"] = a.step_systems_note;
   j["series"] = systemStepsJson(a.t, a.series_steps, task.series);
   if (task.parallel) j["parallel"] = systemStepsJson(a.t, a.parallel_steps, *task.parallel);
   if (task.parallel_each_at_some_step)

@@ -208,16 +208,26 @@ void addEstimateChecks(VerificationReport& report) {
   }
 }
 
-// A task figure's first-passage checks: the bounds of the first-order model's marginals (linear-exact).
-std::vector<AnalyticCheck> taskChecks(const std::vector<NamedInterval>& bounds,
-                                      const std::optional<Estimate>& e) {
-  std::vector<AnalyticCheck> checks;
+// A task figure's checks of one basis: a first passage's (the first-order model's) or one step's.
+void addTaskChecks(std::vector<AnalyticCheck>& checks, const std::vector<NamedInterval>& bounds,
+                   const std::optional<Estimate>& e, CheckBasis basis = CheckBasis::kFirstOrderModel) {
   for (const NamedInterval& n : bounds) {
-    AnalyticCheck c{n.name(), n.interval, Verdict::kUndecided, CheckBasis::kFirstOrderModel, 0.0};
+    AnalyticCheck c{n.name(), n.interval, Verdict::kUndecided, basis, 0.0};
     if (e) c.verdict = verdictOf(*e, c.value);
     checks.push_back(c);
   }
-  return checks;
+}
+
+// The paper's and the model's intervals of a task's system at every step, against its sampled P(t).
+void addStepChecks(TaskFigureVerification& f, const std::vector<std::vector<NamedInterval>>& paper,
+                   const std::vector<std::vector<NamedInterval>>& model) {
+  for (std::size_t k = 0; k < std::max(paper.size(), model.size()); ++k) {
+    std::optional<Estimate> e;
+    if (k < f.steps.size()) e = f.steps[k];
+    std::vector<AnalyticCheck>& checks = f.step_checks.emplace_back();
+    if (k < paper.size()) addTaskChecks(checks, paper[k], e, CheckBasis::kPaper);
+    if (k < model.size()) addTaskChecks(checks, model[k], e);
+  }
 }
 
 // The task: its analytic values and, unless analytic_only, one crude run of the task system (every
@@ -254,7 +264,7 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
       for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
       f.first_passage = run->systems[system].estimate;
     }
-    f.checks = taskChecks(bounds, f.first_passage);
+    addTaskChecks(f.checks, bounds, f.first_passage);
     return f;
   };
   auto component = [&](int c) -> const Estimate& { return run->components[static_cast<std::size_t>(c)].pf; };
@@ -270,13 +280,15 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
                [&](std::size_t k) -> const Estimate& { return component(layout.follower(f, k)); }));
   }
   auto system = [&](std::size_t s) -> const Estimate& { return run->systems[s].estimate; };
-  task.series = figure("series", layout.seriesTask(), task.analytic.series_first_passage,
-                       task.analytic.series_outcrossing,
+  const TaskReliability& a = task.analytic;
+  task.series = figure("series", layout.seriesTask(), a.series_first_passage, a.series_outcrossing,
                        [&](std::size_t k) -> const Estimate& { return system(layout.seriesAt(k)); });
+  addStepChecks(task.series, a.series_paper_steps, a.series_model_steps);
   if (layout.followers > 0) {
-    task.parallel = figure("parallel", layout.parallelTask(), task.analytic.parallel_first_passage,
-                           task.analytic.parallel_outcrossing,
-                           [&](std::size_t k) -> const Estimate& { return system(layout.parallelAt(k)); });
+    task.parallel =
+        figure("parallel", layout.parallelTask(), a.parallel_first_passage, a.parallel_outcrossing,
+               [&](std::size_t k) -> const Estimate& { return system(layout.parallelAt(k)); });
+    addStepChecks(*task.parallel, a.parallel_paper_steps, a.parallel_model_steps);
     task.parallel_each_at_some_step = figure("parallel, each at some step", layout.parallelEachAtSomeStep(),
                                              task.analytic.parallel_each_at_some_step,
                                              task.analytic.parallel_each_at_some_step_outcrossing);

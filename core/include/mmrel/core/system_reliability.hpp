@@ -126,9 +126,24 @@ struct AnalysisOptions {
   JointExceedanceOptions model;
   /// Accuracy of the joint probabilities of a task's consecutive steps (StepPairIntegrator).
   StepPairOptions step_pairs;
+  /// Whether to compute the first-order model's pairs and triples and its bounds. A task's per-step
+  /// systems leave them out when the arms are coupled, where each pair is a cubature of a second or more.
+  bool first_order_model = true;
   /// Empty if valid, else the violated constraint, starting with the option's name ("model. ...").
   std::string validationError() const;
 };
+
+/// One system at given configurations: the series system of these arms, or the parallel system of these
+/// followers; `methods` are the paper's (FOSM and the scenario's rho, every method), analysis.model.methods
+/// the first-order model's. The building block of analyzeSystemReliability, which a task calls at every
+/// step. Throws InputError like analyzeSystemReliability.
+struct SystemAtConfigurations {
+  SystemAnalysis analysis;
+  std::vector<NamedInterval> methods;
+};
+SystemAtConfigurations analyzeSystemAt(const Scenario& scenario, const std::vector<int>& arms,
+                                       const std::vector<Eigen::VectorXd>& configurations, bool series,
+                                       const AnalysisOptions& options = {});
 
 /// Throws InputError (bad correlation, invalid options) like the functions it calls.
 SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry,

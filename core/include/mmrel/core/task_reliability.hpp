@@ -42,6 +42,14 @@ struct TaskReliability {
   std::vector<TaskComponentReliability> components;  ///< the arms in scenario order, then the followers
   /// Per step: the series system of the arms at that step, by method (first_order as above).
   std::vector<std::vector<NamedInterval>> series_steps;
+  /// Per step, the series system of the arms by the paper's intervals (FOSM and the scenario's rho, every
+  /// method) and by the first-order model's (narrow_best_order, hunter, lp, lp3 from the linear-exact
+  /// marginals and the model's pairs and triples); the same for the parallel system of the followers.
+  /// The model's are left out (empty) when the arms are coupled, and the paper's too when its rho is
+  /// then "implied": step_systems_note says so.
+  std::vector<std::vector<NamedInterval>> series_paper_steps, series_model_steps;
+  std::vector<std::vector<NamedInterval>> parallel_paper_steps, parallel_model_steps;
+  std::string step_systems_note;
   /// The series task (any arm at any step), by method.
   std::vector<NamedInterval> series_first_passage;
   /// With a leader, per step: the parallel system of the followers at that step (first_order:

@@ -139,6 +139,10 @@ struct TaskFigureVerification {
   std::vector<AnalyticCheck> checks;
   /// Rice's outcrossing estimate of the first passage (an estimate, not a bound: no verdict).
   Outcrossing outcrossing;
+  /// The series and parallel tasks: per step, the system at that step by the paper's intervals
+  /// (CheckBasis::kPaper) and the first-order model's (kFirstOrderModel), each with a verdict against the
+  /// sampled P(t) when sampled (TaskReliability::series_paper_steps, ...).
+  std::vector<std::vector<AnalyticCheck>> step_checks;
 };
 
 struct TaskVerification {

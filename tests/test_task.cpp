@@ -57,6 +57,14 @@ json waypoints(const std::vector<std::vector<double>>& w, const char* profile, i
   return {{"waypoints", w}, {"profile", profile}, {"steps", steps}, {"duration", duration}};
 }
 
+// The interval of `method` in a list of bounds (fails the test if it is missing).
+Interval boundOf(const std::vector<NamedInterval>& bounds, BoundMethod method) {
+  for (const NamedInterval& n : bounds)
+    if (n.method == method) return n.interval;
+  ADD_FAILURE() << "no " << toString(method) << " bounds";
+  return {0.0, 1.0};
+}
+
 TEST(Trajectory, LinearWaypointsAreVisitedAtEqualTimes) {
   const Trajectory t =
       interpolateWaypoints({Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0),
@@ -376,12 +384,30 @@ TEST(Task, CoupledArmsKeepThePapersIntervalsPerStepAndSayWhyNotTheModels) {
   EXPECT_FALSE(a.series_outcrossing.applies);
   std::vector<double> lows, highs;
   for (std::size_t i = 0; i < s.arms.size(); ++i) {
-    lows.push_back(a.components[i].first_passage.at(1).interval.lower);
-    highs.push_back(a.components[i].first_passage.at(1).interval.upper);
+    lows.push_back(boundOf(a.components[i].first_passage, BoundMethod::kHunter).lower);
+    highs.push_back(boundOf(a.components[i].first_passage, BoundMethod::kHunter).upper);
   }
-  const Interval hunter = a.series_first_passage.at(1).interval;
+  const Interval hunter = boundOf(a.series_first_passage, BoundMethod::kHunter);
   EXPECT_EQ(hunter.lower, *std::max_element(lows.begin(), lows.end()));
   EXPECT_EQ(hunter.upper, std::min(1.0, highs[0] + highs[1] + highs[2]));
+  // Five steps get every pair's methods (lp too where the pairs, within their numerical error, admit a
+  // joint distribution: not for these nearly coincident steps); with the limit below five, the chain.
+  EXPECT_GE(a.components[0].first_passage.size(), 4u);
+  boundOf(a.components[0].first_passage, BoundMethod::kNarrowBestOrder);
+  boundOf(a.components[0].first_passage, BoundMethod::kKounias);
+  AnalysisOptions chain;
+  chain.max_all_pair_steps = 4;
+  const TaskGeometry geometry = computeTaskGeometry(s, computeSystemGeometry(s));
+  const TaskReliability c = analyzeTaskReliability(s, geometry, chain);
+  ASSERT_EQ(c.components[0].first_passage.size(), 2u);
+  EXPECT_EQ(c.components[0].first_passage[1].method, BoundMethod::kHunter);
+  chain.max_all_pair_steps = 17;
+  try {
+    analyzeTaskReliability(s, geometry, chain);
+    ADD_FAILURE() << "17 steps of all pairs accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_all_pair_steps"), std::string::npos) << e.what();
+  }
 }
 
 // A one-joint arm whose only randomness is its clearance: |e| = 2 r |sin(zeta / 2)| at any angle, so a
@@ -429,15 +455,21 @@ TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
   const mc::Estimate e = firstPassageOf(s, 400'000);
   const double exact = 1.0 - std::pow(1.0 - p, 10);
   EXPECT_NEAR(e.p, exact, 4.0 * e.standard_error) << "exact " << exact;
-  // Analytically: each step's new failures are P (1 - P), and the hunter bounds (the chain of steps)
-  // hold the exact union.
+  // Analytically: each step's new failures are P (1 - P), and the bounds from every pair of the 10
+  // steps (Ditlevsen, Kounias, Hunter, LP) hold the exact union, the LP the narrowest of them.
   const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
   const TaskComponentReliability& arm = a.components[0];
   for (std::size_t k = 1; k < 10; ++k)
     EXPECT_NEAR(arm.new_failures[k], p * (1.0 - p), 4.0 * arm.new_failures_error[k]) << "step " << k;
-  const Interval hunter = arm.first_passage.at(1).interval;
-  EXPECT_LE(hunter.lower, exact);
-  EXPECT_GE(hunter.upper, exact);
+  ASSERT_EQ(arm.first_passage.size(), 5u);  // first_order, narrow_best_order, kounias, hunter, lp
+  for (const NamedInterval& n : arm.first_passage) {
+    EXPECT_LE(n.interval.lower, exact) << n.name();
+    EXPECT_GE(n.interval.upper, exact) << n.name();
+  }
+  const Interval lp = boundOf(arm.first_passage, BoundMethod::kLp);
+  const Interval hunter = boundOf(arm.first_passage, BoundMethod::kHunter);
+  EXPECT_LE(lp.upper - lp.lower, hunter.upper - hunter.lower + 1e-12);
+  EXPECT_LT(hunter.upper, boundOf(arm.first_passage, BoundMethod::kFirstOrder).upper);
   // Fresh clearances make the error process jump: no outcrossing rate, said why.
   EXPECT_FALSE(arm.outcrossing.applies);
   EXPECT_NE(arm.outcrossing.reason.find("not differentiable"), std::string::npos);
@@ -463,10 +495,12 @@ TEST(Task, CorrelatedClearancesFollowTheBivariateNormal) {
   const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
   const TaskComponentReliability& arm = a.components[0];
   EXPECT_NEAR(arm.new_failures[1], 1.0 - p - inside, 4.0 * arm.new_failures_error[1]);
-  const Interval hunter = arm.first_passage.at(1).interval;
-  EXPECT_LE(hunter.lower, 1.0 - inside);
-  EXPECT_GE(hunter.upper, 1.0 - inside);
-  EXPECT_LT(hunter.upper - hunter.lower, 0.01 * (1.0 - inside));
+  for (const NamedInterval& n : arm.first_passage) {  // two events: every pair method is exact
+    if (n.method == BoundMethod::kFirstOrder) continue;
+    EXPECT_LE(n.interval.lower, 1.0 - inside) << n.name();
+    EXPECT_GE(n.interval.upper, 1.0 - inside) << n.name();
+    EXPECT_LT(n.interval.upper - n.interval.lower, 0.01 * (1.0 - inside)) << n.name();
+  }
   // Between the fixed (one step) and the independent (two) values.
   EXPECT_GT(1.0 - inside, p);
   EXPECT_LT(1.0 - inside, 1.0 - (1.0 - p) * (1.0 - p));

@@ -15,8 +15,9 @@ namespace mmrel {
 
 namespace {
 
-constexpr double kSphereTol = 1e-9;     // relative, of each adaptive Gauss-Kronrod level
-constexpr double kSphereFloor = 1e-10;  // absolute, of the integrand scaled to at most 1 (rounding of a zero rate)
+constexpr double kSphereTol = 1e-9;  // relative, of each adaptive Gauss-Kronrod level
+constexpr double kSphereFloor =
+    1e-10;  // absolute, of the integrand scaled to at most 1 (rounding of a zero rate)
 
 // E[max(0, Y)] for Y ~ N(m, s^2).
 double positivePartMean(double m, double s) {

@@ -224,6 +224,9 @@ std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& a
 std::string AnalysisOptions::validationError() const {
   if (const std::string e = model.validationError(); !e.empty()) return "model." + e;
   if (const std::string e = step_pairs.validationError(); !e.empty()) return "step_pairs." + e;
+  if (max_all_pair_steps > 16)
+    return "max_all_pair_steps: must be at most 16 (the LP has 2^K atoms), got " +
+           std::to_string(max_all_pair_steps);
   return {};
 }
 

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "mmrel/core/error.hpp"
+#include "mmrel/core/improved_bounds.hpp"
 
 namespace mmrel {
 
@@ -56,8 +57,50 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> jacobianVelocity(const ArmModel& model,
          (2.0 * h);
 }
 
+// The bounds of a short path's first passage from every pair of its steps (P(E_j E_k) = P_k minus the
+// later step's new failures against step j), widened by 4 times the pairs' summed standard errors.
+std::vector<NamedInterval> allPairBounds(const Scenario& s, const TaskPath& path,
+                                         const std::vector<double>& t, const std::vector<double>& pf,
+                                         const std::vector<FirstOrderError>& errors,
+                                         const StepPairIntegrator& pairs) {
+  const auto m = static_cast<Eigen::Index>(pf.size());
+  ComponentProbabilities p;
+  p.pf = Eigen::Map<const Eigen::VectorXd>(pf.data(), m);
+  p.pf_pair = p.pf.asDiagonal();
+  double error = 0.0;
+  for (Eigen::Index j = 0; j < m; ++j)
+    for (Eigen::Index k = j + 1; k < m; ++k) {
+      const auto a = static_cast<std::size_t>(j), b = static_cast<std::size_t>(k);
+      const double carry = s.time_model.carry(t[b] - t[a]);
+      double both = std::min(pf[a], pf[b]);
+      if (!(carry == 1.0 && path.q[a] == path.q[b])) {
+        const StepPairExceedance e = pairs(stepPairCovariance(errors[a], errors[b], carry), s.delta);
+        both = std::clamp(pf[b] - e.only_later, std::max(0.0, pf[a] + pf[b] - 1.0), std::min(pf[a], pf[b]));
+        error += e.only_later_error;
+      }
+      p.pf_pair(j, k) = p.pf_pair(k, j) = both;
+      if (both < pf[a] * pf[b]) p.nonnegative_correlation = false;
+    }
+  const SeriesBounds series = seriesBounds(p);
+  const SeriesMethodBounds methods = seriesMethodBounds(p);
+  std::vector<NamedInterval> kept = {{BoundMethod::kNarrowBestOrder, series.narrow_best_order},
+                                     {BoundMethod::kKounias, methods.kounias},
+                                     {BoundMethod::kHunter, methods.hunter}};
+  try {
+    for (const NamedInterval& n : lpFigureBounds(p, SystemStructure::series(static_cast<int>(m))))
+      if (n.method == BoundMethod::kLp) kept.push_back(n);
+  } catch (const InputError&) {
+    // Nearly coincident steps whose pairs, within their numerical error, no joint distribution has:
+    // the LP has no feasible point, and the other methods stand.
+  }
+  for (NamedInterval& n : kept)
+    n.interval = {std::max(0.0, n.interval.lower - 4.0 * error),
+                  std::min(1.0, n.interval.upper + 4.0 * error)};
+  return kept;
+}
+
 TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, const std::vector<double>& t,
-                                     const StepPairIntegrator& pairs) {
+                                     const StepPairIntegrator& pairs, const AnalysisOptions& options) {
   const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.arm)]);
   const ArmModel model = robot.model();
   TaskComponentReliability c;
@@ -91,7 +134,11 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, co
   c.outcrossing = pathOutcrossing(jacobians, velocities, t, s.delta, pf[0], s.time_model.clearance);
   c.worst_step = static_cast<std::size_t>(std::max_element(pf.begin(), pf.end()) - pf.begin());
   c.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(pf)});
-  c.first_passage.push_back({BoundMethod::kHunter, chainBounds(pf, c.new_failures, c.new_failures_error)});
+  if (pf.size() > 1 && pf.size() <= options.max_all_pair_steps) {
+    for (const NamedInterval& n : allPairBounds(s, path, t, pf, errors, pairs)) c.first_passage.push_back(n);
+  } else {
+    c.first_passage.push_back({BoundMethod::kHunter, chainBounds(pf, c.new_failures, c.new_failures_error)});
+  }
   return c;
 }
 
@@ -319,7 +366,7 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
   r.t = task.t;
   r.time_model = s.time_model;
   for (std::size_t c = 0; c < task.pathCount(); ++c)
-    r.components.push_back(analyzePath(s, task.path(c), task.t, pairs));
+    r.components.push_back(analyzePath(s, task.path(c), task.t, pairs, options));
   const bool independent = s.correlation.input_coupling == 0.0;
   analyzeSeriesTask(r, task.arms.size(), independent);
   if (!task.followers.empty()) analyzeParallelTask(r, task.arms.size(), r.components.size(), independent);

@@ -25,6 +25,7 @@ mmrel::AnalysisOptions smallBudget() {
   o.model.max_evaluations = 1000;
   o.model.qmc_points = 4096;
   o.step_pairs.qmc_points = 1024;
+  o.max_all_pair_steps = 6;  // the LP of 2^K atoms stays small under the sanitizers
   return o;
 }
 

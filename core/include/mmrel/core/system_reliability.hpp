@@ -3,6 +3,7 @@
 // at its desired configuration, the pairwise joint failure probabilities, the series intervals; after
 // the leader-follower conversion (the leader's failure probability is 0), the followers at their IK
 // configurations and the parallel intervals; eta (Eq. 32) and lambda (Eq. 33).
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -129,6 +130,9 @@ struct AnalysisOptions {
   /// Whether to compute the first-order model's pairs and triples and its bounds. A task's per-step
   /// systems leave them out when the arms are coupled, where each pair is a cubature of a second or more.
   bool first_order_model = true;
+  /// A task's paths of at most this many steps get bounds from every pair of their steps (Ditlevsen,
+  /// Kounias, Hunter, LP over 2^K atoms); longer ones the chain of consecutive steps. At most 16.
+  std::size_t max_all_pair_steps = 16;
   /// Empty if valid, else the violated constraint, starting with the option's name ("model. ...").
   std::string validationError() const;
 };

@@ -30,7 +30,9 @@ struct TaskComponentReliability {
   /// Bounds of the first passage (the union of the steps' failures) by method, from the linear-exact
   /// P(t): first_order, the LP with the marginals only, which for a union is max_t P(t) <= P <=
   /// min(1, sum_t P(t)) (valid whatever the dependence between the steps); hunter, from the pairs of
-  /// consecutive steps (chainBounds).
+  /// consecutive steps (chainBounds); for at most AnalysisOptions::max_all_pair_steps steps, from every pair:
+  /// narrow_best_order, kounias, hunter and lp, each widened by 4 times the pairs' summed numerical
+  /// standard errors.
   std::vector<NamedInterval> first_passage;
   /// Rice's estimate of the first passage of the continuous path (pathOutcrossing).
   Outcrossing outcrossing;

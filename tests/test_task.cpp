@@ -57,6 +57,15 @@ json waypoints(const std::vector<std::vector<double>>& w, const char* profile, i
   return {{"waypoints", w}, {"profile", profile}, {"steps", steps}, {"duration", duration}};
 }
 
+// The task of `s` sampled crudely with 200,000 samples (and a short single-pose run).
+mc::VerificationReport verifyCrudely(const Scenario& s) {
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 200'000;
+  return mc::verify(s, o);
+}
+
 // The interval of `method` in a list of bounds (fails the test if it is missing).
 Interval boundOf(const std::vector<NamedInterval>& bounds, BoundMethod method) {
   for (const NamedInterval& n : bounds)
@@ -330,11 +339,7 @@ TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
 // failure, sample by sample, and every bound holds its sampled value.
 TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
   const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-transport.json");
-  mc::VerifyOptions o;
-  o.estimator = mc::Estimator::kCrude;
-  o.samples = 1000;
-  o.task_samples = 200'000;
-  const mc::VerificationReport r = mc::verify(s, o);
+  const mc::VerificationReport r = verifyCrudely(s);
   ASSERT_TRUE(r.task && r.task->parallel && r.task->parallel->first_passage);
   const mc::TaskVerification& task = *r.task;
   ASSERT_EQ(task.components.size(), 5u);  // R1, R2, R3, R2', R3'
@@ -365,6 +370,47 @@ TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
     ASSERT_TRUE(figure->outcrossing.applies) << figure->name << ": " << figure->outcrossing.reason;
     EXPECT_GE(figure->outcrossing.pf, 0.98 * figure->first_passage->interval.lower) << figure->name;
   }
+}
+
+// The scenario's general system along a task (any 2 of the 3 arms, R1 moving): at every step the
+// sampled system is the single-pose one at that configuration, bit for bit; the system task fails at
+// least whenever a step does and at most when the series task does; every bound holds.
+TEST(Task, AGeneralSystemAppliesAtEveryStepAndOverTheTask) {
+  json j = json::parse(readInputFile(std::string(MMREL_SOURCE_DIR) + "/examples/two-out-of-three.json"));
+  j.erase("leader");
+  j.erase("contacts");
+  json q0 = j["arms"][0]["q"], q1 = q0;
+  q1[1] = q0[1].get<double>() + 30.0;
+  j["arms"][0]["trajectory"] = waypoints({q0, q1}, "quintic", 21, 2.0);
+  const Scenario s = parseScenario(j.dump(), "two-out-of-three task");
+  const mc::VerificationReport r = verifyCrudely(s);
+  ASSERT_TRUE(r.task && r.task->system && r.task->system->first_passage);
+  const mc::TaskFigureVerification& system = *r.task->system;
+  EXPECT_EQ(system.name, "any 2 of 3 arms");
+  ASSERT_EQ(system.steps.size(), 21u);
+  EXPECT_GT(system.first_passage->failures, 1000u);
+  for (const mc::Estimate& step : system.steps) EXPECT_LE(step.failures, system.first_passage->failures);
+  EXPECT_LE(system.first_passage->failures, r.task->series.first_passage->failures);
+  for (const mc::AnalyticCheck& check : system.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+  ASSERT_EQ(system.step_checks.size(), 21u);
+  EXPECT_FALSE(system.step_checks[0].empty());  // the paper's and the model's LPs at each step
+  // Step 20 of the task against the single-pose system there, with the same seed.
+  Scenario pose = s;
+  pose.arms[0].q = pose.arms[0].trajectory->q.back();
+  pose.arms[0].trajectory.reset();
+  mc::SamplerOptions so;
+  so.samples = 200'000;
+  so.seed = r.options.seed;
+  const mc::SamplerSummary single =
+      mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), so);
+  const mc::SamplerSummary task =
+      mc::runSampler(mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s))), so);
+  const mc::VerificationSystem single_system = mc::makeVerificationSystem(pose, computeSystemGeometry(pose));
+  const auto general =
+      static_cast<std::size_t>(single_system.find(mc::FigureKind::kSystem) - single_system.systems.data());
+  const mc::TaskLayout layout = mc::taskLayout(r.task->geometry);
+  EXPECT_GT(single.tally.system_failures[general], 100u);
+  EXPECT_EQ(task.tally.system_failures[layout.generalAt(20)], single.tally.system_failures[general]);
 }
 
 // Coupled arms: the model's pairs per step would each be a cubature of a second or more, so the task

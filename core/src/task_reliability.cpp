@@ -319,6 +319,14 @@ void analyzeParallelTask(TaskReliability& r, std::size_t arms, std::size_t all, 
   }
 }
 
+// The scenario's general system at one step, from that step's host system (the series of the arms, or
+// the parallel of the followers): the paper's and the model's intervals.
+void addGeneralStep(const Scenario& s, const SystemAnalysis& host, TaskReliability& r) {
+  GeneralSystemAnalysis g = analyzeGeneralSystem(s, host);
+  r.system_paper_steps.push_back(std::move(g.methods));
+  r.system_model_steps.push_back(std::move(g.model_methods));
+}
+
 // The systems at every step by the paper's and the model's intervals: the arms in series, and the
 // followers in parallel.
 void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliability& r,
@@ -347,13 +355,45 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
   };
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     SystemAtConfigurations series = system(task.arms, k, true);
+    if (s.system && !s.system->followers) addGeneralStep(s, series.analysis, r);
     r.series_paper_steps.push_back(std::move(series.methods));
     r.series_model_steps.push_back(std::move(series.analysis.model.methods));
     if (task.followers.empty()) continue;
     SystemAtConfigurations parallel = system(task.followers, k, false);
+    if (s.system && s.system->followers) addGeneralStep(s, parallel.analysis, r);
     r.parallel_paper_steps.push_back(std::move(parallel.methods));
     r.parallel_model_steps.push_back(std::move(parallel.analysis.model.methods));
   }
+}
+
+// The general system along the task from the linear-exact marginals alone: at each step the LP's
+// first_order bounds, and over the steps the union's.
+void analyzeGeneralTask(const Scenario& s, const TaskGeometry& task, TaskReliability& r) {
+  const SystemSpec& spec = *s.system;
+  std::vector<std::size_t> members;  // indices into r.components
+  for (const ComponentRef& ref : spec.components) {
+    std::size_t c = static_cast<std::size_t>(ref.arm);
+    for (std::size_t f = 0; ref.follower && f < task.followers.size(); ++f)
+      if (task.followers[f].arm == ref.arm) c = task.arms.size() + f;
+    members.push_back(c);
+  }
+  std::vector<double> lower, upper;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    ComponentProbabilities p;
+    p.pf.resize(static_cast<Eigen::Index>(members.size()));
+    for (std::size_t i = 0; i < members.size(); ++i)
+      p.pf[static_cast<Eigen::Index>(i)] = r.components[members[i]].linear_exact[k].pf;
+    p.pf_pair = p.pf * p.pf.transpose();  // consistent pairs; first_order does not read them
+    p.pf_pair.diagonal() = p.pf;
+    for (const NamedInterval& n : lpFigureBounds(p, spec.structure))
+      if (n.method == BoundMethod::kFirstOrder) {
+        r.system_steps.push_back({n});
+        lower.push_back(n.interval.lower);
+        upper.push_back(n.interval.upper);
+      }
+  }
+  r.system_first_passage.push_back(
+      {BoundMethod::kFirstOrder, {unionFirstOrderBounds(lower).lower, unionFirstOrderBounds(upper).upper}});
 }
 
 }  // namespace
@@ -370,6 +410,7 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
   const bool independent = s.correlation.input_coupling == 0.0;
   analyzeSeriesTask(r, task.arms.size(), independent);
   if (!task.followers.empty()) analyzeParallelTask(r, task.arms.size(), r.components.size(), independent);
+  if (s.system) analyzeGeneralTask(s, task, r);
   analyzeStepSystems(s, task, r, options);
   return r;
 }

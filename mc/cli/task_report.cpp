@@ -83,12 +83,14 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   firstPassageRows(out, task.series);
   if (task.parallel) firstPassageRows(out, *task.parallel);
   if (task.parallel_each_at_some_step) firstPassageRows(out, *task.parallel_each_at_some_step);
+  if (task.system) firstPassageRows(out, *task.system);
   if (task.samples == 0 || task.series.step_checks.empty()) return;
   out << "  the system at each step against its sampled P(t), steps by verdict (of " << a.t.size() << "):\n";
   std::snprintf(line, sizeof line, "    %-44s %5s %9s %7s\n", "intervals", "inside", "undecided", "outside");
   out << line;
   stepVerdictRows(out, task.series);
   if (task.parallel) stepVerdictRows(out, *task.parallel);
+  if (task.system) stepVerdictRows(out, *task.system);
   if (!a.step_systems_note.empty()) out << "  (" << a.step_systems_note << ")\n";
 }
 

@@ -288,6 +288,10 @@ json trajectoryJson(const TaskVerification& task) {
   if (task.parallel) j["parallel"] = systemStepsJson(a.t, a.parallel_steps, *task.parallel);
   if (task.parallel_each_at_some_step)
     j["parallel_each_at_some_step"] = {{"first_passage", firstPassageJson(*task.parallel_each_at_some_step)}};
+  if (task.system) {
+    j["system"] = systemStepsJson(a.t, a.system_steps, *task.system);
+    j["system"]["name"] = task.system->name;
+  }
   return j;
 }
 

@@ -40,6 +40,35 @@ void addPaths(VerificationSystem& s, const std::vector<TaskPath>& paths, std::si
     per_step.push_back(systemOver(at_step[k], series, kind + std::to_string(k), FigureKind::kSystem));
 }
 
+// The scenario's general system along the task: at step k its structure over its components at that
+// step, and the system task, every minimal cut set at every step.
+void addGeneralSystem(VerificationSystem& s, const Scenario& scenario, const TaskGeometry& task,
+                      const TaskLayout& layout) {
+  const SystemSpec& spec = *scenario.system;
+  std::vector<int> every;
+  std::vector<std::vector<int>> at_step(layout.steps);
+  for (std::size_t k = 0; k < layout.steps; ++k)
+    for (const ComponentRef& ref : spec.components) {
+      int c = layout.component(static_cast<std::size_t>(ref.arm), k);
+      for (std::size_t f = 0; ref.follower && f < task.followers.size(); ++f)
+        if (task.followers[f].arm == ref.arm) c = layout.follower(f, k);
+      at_step[k].push_back(c);
+      every.push_back(c);
+    }
+  const auto m = static_cast<int>(spec.components.size());
+  std::vector<std::vector<int>> cuts;
+  for (const std::vector<int>& cut : spec.structure.minimalCutSets())
+    for (std::size_t k = 0; k < layout.steps; ++k) {
+      std::vector<int>& c = cuts.emplace_back();
+      for (int i : cut) c.push_back(static_cast<int>(k) * m + i);  // positions in `every`
+    }
+  s.systems.push_back({spec.name + " task", FigureKind::kSystem, every,
+                       SystemStructure::cutSets(static_cast<int>(every.size()), std::move(cuts))});
+  for (std::size_t k = 0; k < layout.steps; ++k)
+    s.systems.push_back(
+        {spec.name + "@" + std::to_string(k), FigureKind::kSystem, at_step[k], spec.structure});
+}
+
 }  // namespace
 
 TaskLayout taskLayout(const TaskGeometry& task) {
@@ -81,6 +110,7 @@ VerificationSystem makeTaskSystem(const Scenario& scenario, const TaskGeometry& 
     s.systems.push_back(
         {"parallel, each at some step", FigureKind::kSystem, followers, SystemStructure::linkSets(n, links)});
   }
+  if (scenario.system) addGeneralSystem(s, scenario, task, layout);
   s.validate();
   return s;
 }

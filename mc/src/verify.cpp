@@ -293,6 +293,13 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
                                              task.analytic.parallel_each_at_some_step,
                                              task.analytic.parallel_each_at_some_step_outcrossing);
   }
+  if (scenario.system) {
+    Outcrossing none;
+    none.reason = "a general system's outcrossing is not computed";
+    task.system = figure(scenario.system->name, layout.generalTask(), a.system_first_passage, none,
+                         [&](std::size_t k) -> const Estimate& { return system(layout.generalAt(k)); });
+    addStepChecks(*task.system, a.system_paper_steps, a.system_model_steps);
+  }
   return task;
 }
 

@@ -54,6 +54,7 @@ void checkTask(const mmrel::Scenario& scenario, const mmrel::SystemGeometry& geo
   }
   mmrel::fuzz::requireMethods("series task", task.series_first_passage);
   mmrel::fuzz::requireMethods("parallel task", task.parallel_first_passage);
+  mmrel::fuzz::requireMethods("system task", task.system_first_passage);
 }
 
 }  // namespace

@@ -52,6 +52,12 @@ struct TaskReliability {
   std::vector<std::vector<NamedInterval>> series_paper_steps, series_model_steps;
   std::vector<std::vector<NamedInterval>> parallel_paper_steps, parallel_model_steps;
   std::string step_systems_note;
+  /// With the scenario's general system (Scenario::system): per step its first_order bounds (the LP with
+  /// the linear-exact marginals only), its paper's (first_order, lp, lp3 from FOSM and rho) and its
+  /// model's (lp, lp3) intervals; and the system task (the system fails at some step) from the steps'
+  /// first_order, [max_k lower_k, min(1, sum_k upper_k)].
+  std::vector<std::vector<NamedInterval>> system_steps, system_paper_steps, system_model_steps;
+  std::vector<NamedInterval> system_first_passage;
   /// The series task (any arm at any step), by method.
   std::vector<NamedInterval> series_first_passage;
   /// With a leader, per step: the parallel system of the followers at that step (first_order:

@@ -31,6 +31,10 @@ struct TaskLayout {
   std::size_t parallelAt(std::size_t step) const { return parallelTask() + 1 + followers + step; }
   /// The other reading of the parallel task: every follower fails at some step (not the same one).
   std::size_t parallelEachAtSomeStep() const { return parallelAt(steps); }
+  /// With the scenario's general system, last: the system task (the system fails at some step: its
+  /// minimal cut sets at every step), then the system at each step.
+  std::size_t generalTask() const { return followers > 0 ? parallelEachAtSomeStep() + 1 : parallelTask(); }
+  std::size_t generalAt(std::size_t step) const { return generalTask() + 1 + step; }
 };
 
 TaskLayout taskLayout(const TaskGeometry& task);

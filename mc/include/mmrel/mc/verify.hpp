@@ -159,6 +159,8 @@ struct TaskVerification {
   std::optional<TaskFigureVerification> parallel;
   /// With a leader: the other reading, every follower fails at some step (not necessarily the same).
   std::optional<TaskFigureVerification> parallel_each_at_some_step;
+  /// With the scenario's general system: the system task (the system fails at some step).
+  std::optional<TaskFigureVerification> system;
 };
 
 struct VerificationReport {

@@ -493,6 +493,31 @@ mc::Estimate firstPassageOf(const Scenario& s, std::uint64_t samples) {
   return r.systems[mc::taskLayout(task).firstPassage(0)].estimate;
 }
 
+// A rare first passage (P about 1e-6: the one-joint arm with fixed clearances fails at every step or at
+// none) is importance-sampled where the crude run saw too few failures, and agrees with the closed form
+// within 4 standard errors.
+TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
+  Scenario s = oneJointArm({{"clearance", "fixed"}}, 10);
+  s.delta = 8.55;
+  const double c = 2.0 * std::asin(s.delta / 200.0) / (kPi / 180.0), exact = 2.0 * normalCdf(-c);
+  ASSERT_LT(exact, 2e-6);
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 100'000;
+  o.task_estimator = mc::Estimator::kAuto;
+  const mc::VerificationReport r = mc::verify(s, o);
+  ASSERT_TRUE(r.task);
+  const mc::TaskFigureVerification& arm = r.task->components[0];
+  ASSERT_TRUE(arm.first_passage && arm.crude_first_passage);
+  EXPECT_LT(arm.crude_first_passage->failures, mc::kMinCrudeTaskFailures);
+  EXPECT_EQ(arm.first_passage->estimator, mc::Estimator::kImportanceSampling);
+  EXPECT_LT(arm.first_passage->cov, 0.05);
+  EXPECT_NEAR(arm.first_passage->p, exact, 4.0 * arm.first_passage->standard_error) << "exact " << exact;
+  o.task_estimator = mc::Estimator::kSubsetSimulation;
+  EXPECT_NE(o.validationError().find("task_estimator"), std::string::npos);
+}
+
 // Clearances drawn afresh at every step: the steps are independent, 1 - (1 - P)^K.
 TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
   const double p = oneJointStepPf();

@@ -45,7 +45,8 @@ struct RunOptions {
   CommonOptions common;
   mc::VerifyOptions verify;
   std::uint64_t samples = mc::kDefaultCrudeSamples;
-  std::string estimator = "auto";  // crude | is | subset | auto
+  std::string estimator = "auto";        // crude | is | subset | auto
+  std::string task_estimator = "crude";  // crude | is | auto
   bool quiet = false;
   std::string checkpoint_path;  // --checkpoint; empty: none
   double checkpoint_every = 60.0;
@@ -244,7 +245,8 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
 
 int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
-  run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the name
+  run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the names
+  run.verify.task_estimator = *mc::parseEstimator(run.task_estimator);
   const std::string invalid = run.verify.validationError();
   if (!invalid.empty()) throw optionError(invalid);
   const Scenario scenario = load(o);
@@ -442,6 +444,11 @@ void registerRun(CLI::App& app) {
       ->capture_default_str()
       ->check(unsignedInteger())
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
+  run->add_option("--task-estimator", run_options.task_estimator,
+                  "A task's first passages: crude (the task run's counts), is (importance sampling at the "
+                  "design points of the steps), auto (is where the crude run saw fewer than 100 failures)")
+      ->check(CLI::IsMember({"crude", "is", "auto"}))
+      ->capture_default_str();
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
   run->add_option("--checkpoint", run_options.checkpoint_path,
                   "crude: keep the run's state in FILE (written atomically after a wave every "

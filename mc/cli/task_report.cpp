@@ -20,6 +20,12 @@ void firstPassageRows(std::ostream& out, const mc::TaskFigureVerification& f) {
                   f.first_passage ? mc::toString(c.verdict) : "-");
     out << line;
   }
+  if (f.crude_first_passage && f.first_passage) {
+    const mc::Estimate& e = *f.first_passage;
+    out << "  " << f.name << ": importance sampling, " << e.samples << " samples, CoV "
+        << fixed(100 * e.cov, 1) << " %; the crude run saw " << f.crude_first_passage->failures
+        << " failures in " << f.crude_first_passage->samples << "\n";
+  }
   if (!f.outcrossing.applies) return;
   // Rice's estimate: not a bound, so its ratio to the sampled value stands where a verdict would.
   char ratio[32] = "-", line[400];
@@ -77,7 +83,7 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   out << "\n";
   char line[300];
   std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", "quantity", "bounds", "sampled",
-                (fixed(report.options.confidence * 100, 0) + "% CI (Clopper-Pearson)").c_str(), "verdict");
+                (fixed(report.options.confidence * 100, 0) + "% CI").c_str(), "verdict");
   out << line;
   for (const mc::TaskFigureVerification& f : task.components) firstPassageRows(out, f);
   firstPassageRows(out, task.series);

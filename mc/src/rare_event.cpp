@@ -73,9 +73,33 @@ std::vector<CentrePoint> centresOf(const ComponentFormAnalysis& f) {
 
 }  // namespace
 
+namespace {
+
+// Centres (heaviest first) with each one closer than `radius` to a heavier kept one merged into it,
+// heaviest first again.
+std::vector<MixtureCentre> mergedCentres(std::vector<MixtureCentre> centres, double radius) {
+  std::vector<MixtureCentre> kept;
+  const double r2 = radius * radius;
+  for (MixtureCentre& c : centres) {
+    auto near = std::find_if(kept.begin(), kept.end(),
+                             [&](const MixtureCentre& k) { return (k.mean - c.mean).squaredNorm() < r2; });
+    if (near != kept.end()) {
+      near->weight += c.weight;
+    } else {
+      kept.push_back(std::move(c));
+    }
+  }
+  std::stable_sort(kept.begin(), kept.end(),
+                   [](const MixtureCentre& a, const MixtureCentre& b) { return a.weight > b.weight; });
+  return kept;
+}
+
+}  // namespace
+
 ImportanceProposal designPointProposal(const SystemLimitState& g,
                                        const std::vector<ComponentFormAnalysis>& forms,
-                                       double defensive_weight, std::size_t max_centres) {
+                                       double defensive_weight, std::size_t max_centres,
+                                       double merge_radius) {
   if (!(defensive_weight > 0.0) || !(defensive_weight <= 1.0))
     throw InputError("defensive_weight: must lie in (0, 1], got " + formatValue(defensive_weight));
   const double own = std::sqrt(1.0 - g.coupling()), common = std::sqrt(g.coupling());
@@ -123,6 +147,7 @@ ImportanceProposal designPointProposal(const SystemLimitState& g,
   }
   std::stable_sort(centres.begin(), centres.end(),
                    [](const MixtureCentre& a, const MixtureCentre& b) { return a.weight > b.weight; });
+  if (merge_radius > 0.0) centres = mergedCentres(std::move(centres), merge_radius);
   if (centres.size() > max_centres) centres.resize(max_centres);
   double total = 0.0;
   for (const MixtureCentre& c : centres) total += c.weight;
@@ -192,6 +217,8 @@ std::string RareEventOptions::validationError() const {
   if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
     return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+  if (!std::isfinite(merge_radius) || merge_radius < 0.0)
+    return "merge_radius: must be >= 0 (0: off), got " + formatValue(merge_radius);
   return "";
 }
 
@@ -210,7 +237,7 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   if (options.estimator != Estimator::kSubsetSimulation) {
     // crude: the same estimator with no centres (every weight 1), for the control variate.
     const ImportanceProposal proposal = options.estimator == Estimator::kImportanceSampling
-                                            ? designPointProposal(g, forms)
+                                            ? designPointProposal(g, forms, 0.1, 256, options.merge_radius)
                                             : ImportanceProposal{};
     const std::optional<LinearControl> control = linearControl(g, forms);
     ImportanceOptions o;

@@ -1,5 +1,6 @@
 #include "mmrel/mc/report_json.hpp"
 
+#include <cmath>
 #include <tuple>
 
 #include "json_support.hpp"
@@ -201,15 +202,22 @@ json runJson(const VerificationReport& r) {
 // A task figure's first passage: the sampled estimate, the bounds by method and their verdicts.
 json firstPassageJson(const TaskFigureVerification& f) {
   json j = {{"bounds", json::object()}, {"verdict", json::object()}};
-  if (f.first_passage) {
-    const Estimate& e = *f.first_passage;
-    j["mc"] = {{"pf", e.p},
+  auto estimateJson = [](const Estimate& e) {
+    json mc = {{"pf", e.p},
                {"ci", json_detail::intervalJson(e.interval)},
                {"estimator", toString(e.estimator)},
                {"standard_error", e.standard_error},
                {"failures", e.failures},
                {"samples", e.samples}};
-  }
+    if (e.estimator == Estimator::kImportanceSampling) {
+      mc["cov"] = std::isfinite(e.cov) ? json(e.cov) : json(nullptr);
+      mc["ess"] = e.ess;
+      mc["reliable"] = e.reliable;
+    }
+    return mc;
+  };
+  if (f.first_passage) j["mc"] = estimateJson(*f.first_passage);
+  if (f.crude_first_passage) j["crude"] = estimateJson(*f.crude_first_passage);
   for (const AnalyticCheck& c : f.checks) {
     j["bounds"][c.method] = json_detail::intervalJson(c.value);
     if (f.first_passage) j["verdict"][c.method] = toString(c.verdict);

@@ -230,6 +230,37 @@ void addStepChecks(TaskFigureVerification& f, const std::vector<std::vector<Name
   }
 }
 
+// Whether a task's first passage is importance-sampled: always with is, with auto when the crude run saw
+// it fail fewer than kMinCrudeTaskFailures times.
+bool rareFirstPassage(Estimator estimator, const Estimate& crude) {
+  return estimator == Estimator::kImportanceSampling ||
+         (estimator == Estimator::kAuto && crude.failures < kMinCrudeTaskFailures);
+}
+
+RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator);
+
+// Importance sampling centres its mixture on the minimal cut sets: given as cut sets, or found over the
+// 2^n failure states (the other reading of the parallel task, link sets over every follower step, stays
+// crude). Its joint space holds each arm's inputs once, so clearances that change in time stay crude too.
+bool hasMinimalCutSets(const SystemStructure& structure) {
+  return structure.kind == SystemStructure::Kind::kCutSets ||
+         structure.components <= SystemStructure::kMaxEnumeratedComponents;
+}
+
+// System `system` of the task system by importance sampling: a mixture over the design points of every
+// step of its members (designPointProposal over the figure's minimal cut sets, at most 256 centres).
+Estimate importanceSampledPassage(const VerificationSystem& task, std::size_t system,
+                                  std::optional<std::vector<ComponentFormAnalysis>>& forms,
+                                  const VerifyOptions& options) {
+  if (!forms) forms = analyzeComponentForms(task);
+  const SampledSystem& s = task.systems[system];
+  const Figure figure{s.name, FigureKind::kSystem, s.components, s.structure};
+  RareEventOptions rare = rareEventOptions(options, Estimator::kImportanceSampling);
+  rare.max_samples = options.task_samples;  // the task's budget, not the single pose's
+  rare.merge_radius = kTaskMergeRadius;
+  return estimateFigure(task, figure, *forms, rare).estimate;
+}
+
 // The task: its analytic values and, unless analytic_only, one crude run of the task system (every
 // arm at every step per sample) for the per-step and first-passage estimates.
 TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geometry,
@@ -238,6 +269,7 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
   task.geometry = computeTaskGeometry(scenario, geometry);
   task.analytic = analyzeTaskReliability(scenario, task.geometry, options.analysis);
   std::optional<SamplerSummary> run;
+  std::optional<VerificationSystem> task_system;
   if (!options.analytic_only) {
     SamplerOptions o = crudeSamplerOptions(options);  // seed, threads, confidence
     o.samples = options.task_samples;
@@ -245,13 +277,15 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
     o.target_quantity.clear();
     o.interrupted = options.interrupted;
     o.processes = options.processes;
-    run = runSampler(makeTaskSystem(scenario, task.geometry), o);
+    task_system = makeTaskSystem(scenario, task.geometry);
+    run = runSampler(*task_system, o);
     task.samples = run->samples;
     task.threads_used = run->threads_used;
     task.seconds = run->seconds;
     task.step_evaluations_per_second = run->arm_samples_per_second;
   }
   const TaskLayout layout = taskLayout(task.geometry);
+  std::optional<std::vector<ComponentFormAnalysis>> forms;  // made on the first importance-sampled figure
   // A figure's first passage (system `system` of the task) and its checks; with `step`, its sampled
   // P(t) at every step too.
   auto figure = [&](std::string name, std::size_t system, const std::vector<NamedInterval>& bounds,
@@ -263,6 +297,11 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
     if (run) {
       for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
       f.first_passage = run->systems[system].estimate;
+      if (rareFirstPassage(options.task_estimator, *f.first_passage) &&
+          task_system->clearance_carry.empty() && hasMinimalCutSets(task_system->systems[system].structure)) {
+        f.crude_first_passage = f.first_passage;
+        f.first_passage = importanceSampledPassage(*task_system, system, forms, options);
+      }
     }
     addTaskChecks(f.checks, bounds, f.first_passage);
     return f;
@@ -372,6 +411,8 @@ std::string VerifyOptions::validationError() const {
     return "target_cov: must be >= 0 (0: off), got " + formatValue(*target_cov);
   if (const std::string e = analysis.validationError(); !e.empty()) return "analysis." + e;
   if (task_samples == 0) return "task_samples: must be >= 1, got 0";
+  if (task_estimator == Estimator::kSubsetSimulation)
+    return "task_estimator: must be crude, is or auto, got subset";
   return "";
 }
 

@@ -82,7 +82,7 @@ class _TextProgress:
 
 def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_cov=None,
            confidence=0.95, progress=None, target_rel_halfwidth=0.0, target="",
-           control_variate=False, analytic_only=False, task_samples=1000000):
+           control_variate=False, analytic_only=False, task_samples=1000000, task_estimator="crude"):
     """Verify every analytic interval of the scenario by sampling; returns a Report.
 
     The options are the command line's (``mmrel run``): samples (crude: the sample count, default
@@ -90,7 +90,9 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     "crude", "is", "subset"), target_cov, confidence, target_rel_halfwidth and target (crude:
     stop at that relative half-width of the target figure), control_variate, analytic_only, and
     task_samples (a scenario whose arms follow trajectories: the samples of its first-passage run,
-    each evaluating every arm at every step; the report's to_dict()["trajectory"]).
+    each evaluating every arm at every step; the report's to_dict()["trajectory"]), and
+    task_estimator ("crude", "is": importance sampling of each first passage at the design points of
+    its steps, "auto": is where the crude run saw fewer than 100 failures).
     progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
     after every wave of crude sampling (samples), or after every figure of is / subset (figures).
     The GIL is released while sampling; Ctrl-C stops the run at the next block boundary and raises
@@ -104,7 +106,7 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
         raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
     return _mmrel._verify(scenario, samples, seed, threads, estimator, target_cov, confidence,
                           target_rel_halfwidth, target, control_variate, analytic_only, task_samples,
-                          progress)
+                          task_estimator, progress)
 
 
 def _report_to_dict(self):

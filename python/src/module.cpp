@@ -326,11 +326,15 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
                                       std::optional<double> target_cov, double confidence,
                                       double target_rel_halfwidth, const std::string& target,
                                       bool control_variate, bool analytic_only, std::uint64_t task_samples,
-                                      const py::object& progress) {
+                                      const std::string& task_estimator, const py::object& progress) {
   mc::VerifyOptions o;
   const std::optional<mc::Estimator> chosen = mc::parseEstimator(estimator);
   if (!chosen) throw InputError("estimator: must be auto, crude, is or subset, got \"" + estimator + "\"");
   o.estimator = *chosen;
+  const std::optional<mc::Estimator> task_chosen = mc::parseEstimator(task_estimator);
+  if (!task_chosen || *task_chosen == mc::Estimator::kSubsetSimulation)
+    throw InputError("task_estimator: must be crude, is or auto, got \"" + task_estimator + "\"");
+  o.task_estimator = *task_chosen;
   o.samples = samples;
   o.seed = seed;
   o.threads = threads;
@@ -497,7 +501,7 @@ PYBIND11_MODULE(_mmrel, m) {
   m.def("_verify", &verifyScenario, py::arg("scenario"), py::arg("samples"), py::arg("seed"),
         py::arg("threads"), py::arg("estimator"), py::arg("target_cov"), py::arg("confidence"),
         py::arg("target_rel_halfwidth"), py::arg("target"), py::arg("control_variate"),
-        py::arg("analytic_only"), py::arg("task_samples"), py::arg("progress"));
+        py::arg("analytic_only"), py::arg("task_samples"), py::arg("task_estimator"), py::arg("progress"));
   m.def(
       "_bounds_json",
       [](const Eigen::VectorXd& beta, const py::object& rho, const std::string& method) {

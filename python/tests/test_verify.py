@@ -105,6 +105,12 @@ def test_bad_options_raise_value_error_naming_the_option():
         mmrel.verify(scenario, progress="yes")
 
 
+def test_a_task_estimator_must_be_crude_is_or_auto():
+    scenario = mmrel.load_scenario(source_path("examples", "trajectory-waypoints.json"))
+    with pytest.raises(ValueError, match="task_estimator"):
+        mmrel.verify(scenario, analytic_only=True, task_estimator="subset")
+
+
 def test_a_task_equals_the_cli_json_and_reports_first_passage():
     path = source_path("examples", "trajectory-waypoints.json")
     report = mmrel.verify(mmrel.load_scenario(path), estimator="crude", samples=4096, seed=5, threads=2,

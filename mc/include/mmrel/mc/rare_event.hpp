@@ -39,14 +39,21 @@ std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSyste
 /// The defensive mixture for a figure: one centre per (minimal cut set, choice of a design point per
 /// member), the member arms' blocks at their design points (with coupling c, sqrt(1-c) u* in the
 /// private and the sum of sqrt(c) u* in the shared block), weighted by the product of the points'
-/// Phi(-beta); at most `max_centres` of the heaviest.
+/// Phi(-beta); at most `max_centres` of the heaviest. With merge_radius > 0, centres closer than that to
+/// a heavier one are merged into it first (their weights added): a task's steps give nearly the same
+/// design points over and over, and without merging the heaviest centres could all be one side's.
 ImportanceProposal designPointProposal(const SystemLimitState& limit_state,
                                        const std::vector<ComponentFormAnalysis>& forms,
-                                       double defensive_weight = 0.1, std::size_t max_centres = 256);
+                                       double defensive_weight = 0.1, std::size_t max_centres = 256,
+                                       double merge_radius = 0.0);
 /// The first-order control variate of a figure, when its mean is known exactly: arms independent
 /// (c = 0) or every minimal cut set a single component.
 std::optional<LinearControl> linearControl(const SystemLimitState& limit_state,
                                            const std::vector<ComponentFormAnalysis>& forms);
+
+/// The merge radius of a task's first-passage mixtures, in the standard space: a tenth of the unit
+/// spread of each mixture component.
+inline constexpr double kTaskMergeRadius = 0.1;
 
 /// The least sample limit per figure of the rare-event estimators (room for a first subset level).
 inline constexpr std::uint64_t kMinRareEventSamples = 100;
@@ -62,7 +69,9 @@ struct RareEventOptions {
   double confidence = 0.95;
   bool control_variate = false;                 ///< IS: the headline estimate uses the control variate
   std::uint64_t subset_initial_samples = 2000;  ///< per level, the first subset run
-  InterruptCheck interrupted;                   ///< polled after every wave (block_runner.hpp)
+  /// IS: designPointProposal's merge_radius (0: off; a task's first passages use kTaskMergeRadius).
+  double merge_radius = 0.0;
+  InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
   /// The processes the blocks (subset: each level's samples and chains) are spread over
   /// (SamplerOptions::processes). Null: this process alone.
   std::shared_ptr<const ProcessGroup> processes;

@@ -59,6 +59,12 @@ struct VerifyOptions {
   /// A task (arms with trajectories): the samples of its crude run, each evaluating every arm at every
   /// step with that sample's inputs (default 1e6, at least 1).
   std::uint64_t task_samples = 1'000'000;
+  /// A task's first passages: crude (the task run's counts), is (importance sampling of each first
+  /// passage, a mixture over the design points of its steps, at target_cov, default 0.02), or auto (is
+  /// for a first passage the crude run saw fail fewer than kMinCrudeTaskFailures times). subset is
+  /// refused. Crude stays for clearances that change in time and for link-set figures beyond 16
+  /// components (the parallel task's other reading), whose mixtures are not built.
+  Estimator task_estimator = Estimator::kCrude;
   /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
   /// is / subset after every figure (figures done and planned: each stops at its own target CoV).
   std::function<void(const SamplerProgress&)> progress;
@@ -131,10 +137,15 @@ struct FigureVerification {
 
 /// One figure of a task: an arm's first passage (it fails the task if it fails at any step), or the
 /// series task (any arm at any step); or at one step, the series system of the arms at that step.
+/// task_estimator auto: below this many crude failures a first passage is importance-sampled.
+inline constexpr std::uint64_t kMinCrudeTaskFailures = 100;
+
 struct TaskFigureVerification {
   std::string name;                       ///< "R1", a follower "R2'", "series" or "parallel"
   std::vector<Estimate> steps;            ///< sampled P(t) at every step (empty with analytic_only)
-  std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only)
+  std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only): crude or is
+  /// With task_estimator is (or auto choosing it): the crude run's first passage, kept beside it.
+  std::optional<Estimate> crude_first_passage;
   /// The first passage's analytic bounds by method (TaskReliability), each with a verdict when sampled.
   std::vector<AnalyticCheck> checks;
   /// Rice's outcrossing estimate of the first passage (an estimate, not a bound: no verdict).

@@ -113,6 +113,11 @@ TEST(Trajectory, AScenarioReadsSamplesAndWaypointsInDegrees) {
   EXPECT_EQ(s.configurationAt(1, 1), s.arms[1].q);
   const Scenario w = withTrajectory(waypoints({q0, q1}, "linear", 3, 1.0));
   EXPECT_NEAR(w.configurationAt(0, 1)[0] - w.configurationAt(0, 0)[0], 5.0 * kPi / 180.0, 1e-15);
+  // A time step instead of a step count: 2 s in steps of 0.25 s are 9 steps.
+  const Scenario d = withTrajectory(
+      {{"waypoints", {q0, q1}}, {"profile", "linear"}, {"time_step", 0.25}, {"duration", 2.0}});
+  EXPECT_EQ(d.taskTimes().size(), 9u);
+  EXPECT_DOUBLE_EQ(d.taskTimes()[1], 0.25);
 }
 
 TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
@@ -130,6 +135,12 @@ TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
   EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, -1.0)).find("/arms/0/trajectory/duration"),
             std::string::npos);
   EXPECT_NE(errorOf(waypoints({q}, "linear", 3, 1.0)).find("/arms/0/trajectory/waypoints"),
+            std::string::npos);
+  json step_and_count = waypoints({q, q}, "linear", 3, 1.0);
+  step_and_count["time_step"] = 0.5;
+  EXPECT_NE(errorOf(step_and_count).find("exactly one of \"steps\" and \"time_step\""), std::string::npos);
+  json uneven = {{"waypoints", {q, q}}, {"profile", "linear"}, {"time_step", 0.3}, {"duration", 1.0}};
+  EXPECT_NE(errorOf(uneven).find("/arms/0/trajectory/time_step: expected a time step dividing the duration"),
             std::string::npos);
   json both = waypoints({q, q}, "linear", 3, 1.0);
   both["samples"] = json::array();

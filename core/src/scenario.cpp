@@ -364,14 +364,28 @@ std::size_t count(const Node& node, std::size_t lo, std::size_t hi) {
   return static_cast<std::size_t>(v);
 }
 
-// {"samples": [{"t", "q"}, ...]} or {"waypoints": [...], "profile", "steps", "duration"}; degrees in,
-// radians out.
+// The step count of waypoints: "steps", or "time_step" dividing "duration" into whole steps.
+std::size_t waypointSteps(const Node& node, double duration) {
+  if (node.has("steps") == node.has("time_step"))
+    node.fail("expected exactly one of \"steps\" and \"time_step\"");
+  if (node.has("steps")) return count(node.at("steps"), 2, kMaxTrajectorySteps);
+  const Node dt = node.at("time_step");
+  const double intervals = duration / dt.positive();
+  if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals || std::round(intervals) < 1.0 ||
+      std::round(intervals) + 1.0 > static_cast<double>(kMaxTrajectorySteps))
+    dt.fail("expected a time step dividing the duration into 1 to " +
+            std::to_string(kMaxTrajectorySteps - 1) + " whole steps");
+  return static_cast<std::size_t>(std::round(intervals)) + 1;
+}
+
+// {"samples": [{"t", "q"}, ...]} or {"waypoints": [...], "profile", "steps" | "time_step", "duration"};
+// degrees in, radians out.
 Trajectory parseTrajectory(const Node& node, std::size_t dof) {
-  node.allowOnly({"samples", "waypoints", "profile", "steps", "duration"});
+  node.allowOnly({"samples", "waypoints", "profile", "steps", "time_step", "duration"});
   if (node.has("samples") == node.has("waypoints"))
     node.fail("expected exactly one of \"samples\" and \"waypoints\"");
   if (node.has("samples")) {
-    for (const char* key : {"profile", "steps", "duration"})
+    for (const char* key : {"profile", "steps", "time_step", "duration"})
       if (node.has(key)) node.at(key).fail("applies to waypoints only");
     const Node samples = node.at("samples");
     const std::size_t n = samples.arraySize();
@@ -397,9 +411,10 @@ Trajectory parseTrajectory(const Node& node, std::size_t dof) {
   const std::string profile = node.at("profile").string();
   if (profile != "linear" && profile != "quintic")
     node.at("profile").fail("expected \"linear\" or \"quintic\"");
-  return interpolateWaypoints(
-      waypoints, profile == "linear" ? TrajectoryProfile::kLinear : TrajectoryProfile::kQuintic,
-      count(node.at("steps"), 2, kMaxTrajectorySteps), node.at("duration").positive());
+  const double duration = node.at("duration").positive();
+  return interpolateWaypoints(waypoints,
+                              profile == "linear" ? TrajectoryProfile::kLinear : TrajectoryProfile::kQuintic,
+                              waypointSteps(node, duration), duration);
 }
 
 TimeModel parseTimeModel(const Node& node) {

@@ -529,6 +529,38 @@ TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
   EXPECT_NE(o.validationError().find("task_estimator"), std::string::npos);
 }
 
+// With coupled arms the mixture lives in the joint space with its shared block: the importance-sampled
+// first passages of the waypoints task (coupling 0.5, 51 steps) agree with a crude run of 2e6 samples
+// within 4 combined standard errors.
+TEST(Task, ImportanceSamplingOfCoupledArmsAgreesWithCrudeSampling) {
+  json j = json::parse(readInputFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json"));
+  j["correlation"]["input_coupling"] = 0.5;
+  for (auto& arm : j["arms"]) arm["trajectory"]["steps"] = 51;
+  const Scenario s = parseScenario(j.dump(), "coupled waypoints");
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 2'000'000;
+  const mc::VerificationReport crude = mc::verify(s, o);
+  o.task_samples = 200'000;
+  o.task_estimator = mc::Estimator::kImportanceSampling;
+  const mc::VerificationReport is = mc::verify(s, o);
+  ASSERT_TRUE(crude.task && is.task);
+  std::vector<std::pair<const mc::TaskFigureVerification*, const mc::TaskFigureVerification*>> figures = {
+      {&crude.task->series, &is.task->series}};
+  for (std::size_t a = 0; a < 3; ++a)
+    figures.emplace_back(&crude.task->components[a], &is.task->components[a]);
+  for (const auto& [c, i] : figures) {
+    ASSERT_TRUE(c->first_passage && i->first_passage && i->crude_first_passage);
+    EXPECT_EQ(i->first_passage->estimator, mc::Estimator::kImportanceSampling);
+    EXPECT_LT(i->first_passage->cov, 0.05) << i->name;
+    if (c->first_passage->failures < 100) continue;  // R3: too rare for the crude reference
+    EXPECT_NEAR(i->first_passage->p, c->first_passage->p,
+                4.0 * std::hypot(i->first_passage->standard_error, c->first_passage->standard_error))
+        << i->name;
+  }
+}
+
 // Clearances drawn afresh at every step: the steps are independent, 1 - (1 - P)^K.
 TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
   const double p = oneJointStepPf();

@@ -90,6 +90,14 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
   model.triples = std::move(triples);
 }
 
+// The model with its marginals only: the pairs and the implied rho not reported (NaN), and why.
+FirstOrderModel withoutPairs(FirstOrderModel model, std::string note) {
+  model.note = std::move(note);
+  model.probabilities.pf_pair.setConstant(std::numeric_limits<double>::quiet_NaN());
+  model.implied_rho.setConstant(std::numeric_limits<double>::quiet_NaN());
+  return model;
+}
+
 // Marginals, pairs, implied rho and triples of the first-order model (FirstOrderModel).
 FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& components, double coupling,
                                   double delta, const AnalysisOptions& analysis) {
@@ -103,12 +111,10 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
   model.pair_relative_error = Eigen::MatrixXd::Zero(m, m);
   for (Eigen::Index i = 0; i < m; ++i)
     p.pf_pair(i, i) = p.pf[i] = components[static_cast<std::size_t>(i)].reliability.linear_exact.pf;
-  if (!analysis.first_order_model) {
-    model.note = "the first-order model's joint probabilities were not computed (AnalysisOptions)";
-    model.probabilities.pf_pair.setConstant(std::numeric_limits<double>::quiet_NaN());
-    model.implied_rho.setConstant(std::numeric_limits<double>::quiet_NaN());
-    return model;
-  }
+  if (!analysis.first_order_model)
+    return withoutPairs(std::move(model),
+                        "the first-order model's joint probabilities were not computed "
+                        "(AnalysisOptions)");
   for (Eigen::Index i = 0; i < m; ++i)
     for (Eigen::Index j = i + 1; j < m; ++j) {
       JointExceedance pair;
@@ -118,11 +124,9 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
       } catch (const InputError& e) {
         // An arm with fewer than three random error directions, correlated with another: the split's
         // isotropic part does not exist. The model's pairs and intervals are then not reported.
-        model.note =
-            std::string("the first-order model's joint probabilities are not available: ") + e.what();
-        model.probabilities.pf_pair.setConstant(std::numeric_limits<double>::quiet_NaN());
-        model.implied_rho.setConstant(std::numeric_limits<double>::quiet_NaN());
-        return model;
+        return withoutPairs(
+            std::move(model),
+            std::string("the first-order model's joint probabilities are not available: ") + e.what());
       }
       // Independent components: the product of the very marginals reported.
       const double pij =

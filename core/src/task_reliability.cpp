@@ -22,6 +22,30 @@ Interval intersectionFirstOrderBounds(const std::vector<double>& p) {
   return {std::max(0.0, sum - static_cast<double>(p.size() - 1)), *std::min_element(p.begin(), p.end())};
 }
 
+namespace {
+
+// The lower and the upper ends of intervals.
+std::pair<std::vector<double>, std::vector<double>> endsOf(const std::vector<Interval>& p) {
+  std::pair<std::vector<double>, std::vector<double>> ends;
+  for (const Interval& i : p) {
+    ends.first.push_back(i.lower);
+    ends.second.push_back(i.upper);
+  }
+  return ends;
+}
+
+}  // namespace
+
+Interval unionFirstOrderBounds(const std::vector<Interval>& p) {
+  const auto [lows, highs] = endsOf(p);
+  return {unionFirstOrderBounds(lows).lower, unionFirstOrderBounds(highs).upper};
+}
+
+Interval intersectionFirstOrderBounds(const std::vector<Interval>& p) {
+  const auto [lows, highs] = endsOf(p);
+  return {intersectionFirstOrderBounds(lows).lower, intersectionFirstOrderBounds(highs).upper};
+}
+
 Interval chainBounds(const std::vector<double>& p, const std::vector<double>& fresh,
                      const std::vector<double>& error) {
   if (p.empty()) return {0.0, 0.0};
@@ -57,6 +81,15 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> jacobianVelocity(const ArmModel& model,
          (2.0 * h);
 }
 
+// P(fails at step b but not at step a) of a path; nothing when b repeats a (the same q and clearances).
+StepPairExceedance laterFailures(const Scenario& s, const TaskPath& path, const std::vector<double>& t,
+                                 const std::vector<FirstOrderError>& errors, const StepPairIntegrator& pairs,
+                                 std::size_t a, std::size_t b) {
+  const double carry = s.time_model.carry(t[b] - t[a]);
+  if (carry == 1.0 && path.q[a] == path.q[b]) return {};
+  return pairs(stepPairCovariance(errors[a], errors[b], carry), s.delta);
+}
+
 // The bounds of a short path's first passage from every pair of its steps (P(E_j E_k) = P_k minus the
 // later step's new failures against step j), widened by 4 times the pairs' summed standard errors.
 std::vector<NamedInterval> allPairBounds(const Scenario& s, const TaskPath& path,
@@ -71,13 +104,10 @@ std::vector<NamedInterval> allPairBounds(const Scenario& s, const TaskPath& path
   for (Eigen::Index j = 0; j < m; ++j)
     for (Eigen::Index k = j + 1; k < m; ++k) {
       const auto a = static_cast<std::size_t>(j), b = static_cast<std::size_t>(k);
-      const double carry = s.time_model.carry(t[b] - t[a]);
-      double both = std::min(pf[a], pf[b]);
-      if (!(carry == 1.0 && path.q[a] == path.q[b])) {
-        const StepPairExceedance e = pairs(stepPairCovariance(errors[a], errors[b], carry), s.delta);
-        both = std::clamp(pf[b] - e.only_later, std::max(0.0, pf[a] + pf[b] - 1.0), std::min(pf[a], pf[b]));
-        error += e.only_later_error;
-      }
+      const StepPairExceedance e = laterFailures(s, path, t, errors, pairs, a, b);
+      const double both =
+          std::clamp(pf[b] - e.only_later, std::max(0.0, pf[a] + pf[b] - 1.0), std::min(pf[a], pf[b]));
+      error += e.only_later_error;
       p.pf_pair(j, k) = p.pf_pair(k, j) = both;
       if (both < pf[a] * pf[b]) p.nonnegative_correlation = false;
     }
@@ -119,10 +149,7 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, co
   c.new_failures = {pf[0]};
   c.new_failures_error = {0.0};
   for (std::size_t k = 1; k < pf.size(); ++k) {
-    const double carry = s.time_model.carry(t[k] - t[k - 1]);
-    StepPairExceedance p;  // a step that repeats the one before (the same q and clearances) adds nothing
-    if (!(carry == 1.0 && path.q[k] == path.q[k - 1]))
-      p = pairs(stepPairCovariance(errors[k - 1], errors[k], carry), s.delta);
+    const StepPairExceedance p = laterFailures(s, path, t, errors, pairs, k - 1, k);
     c.new_failures.push_back(p.only_later);
     c.new_failures_error.push_back(p.only_later_error);
   }
@@ -255,20 +282,16 @@ Outcrossing parallelOutcrossing(const std::vector<TaskComponentReliability>& c, 
 
 // The series task over the arms [0, arms) and the series system at each step.
 void analyzeSeriesTask(TaskReliability& r, std::size_t arms, bool independent) {
-  std::vector<double> every, lows, highs;
+  std::vector<double> every;
   std::vector<Interval> hunter;
   for (std::size_t i = 0; i < arms; ++i) {
     for (const ReliabilityEstimate& e : r.components[i].linear_exact) every.push_back(e.pf);
     hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
-    lows.push_back(hunter.back().lower);
-    highs.push_back(hunter.back().upper);
   }
   r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
   // Independent arms: exactly 1 - prod(1 - P_a); else the union bound over the arms.
   r.series_first_passage.push_back(
-      {BoundMethod::kHunter,
-       independent ? independentUnion(hunter)
-                   : Interval{unionFirstOrderBounds(lows).lower, unionFirstOrderBounds(highs).upper}});
+      {BoundMethod::kHunter, independent ? independentUnion(hunter) : unionFirstOrderBounds(hunter)});
   r.series_outcrossing = seriesOutcrossing(r.components, arms, independent);
   for (std::size_t k = 0; k < r.t.size(); ++k)
     r.series_steps.push_back(
@@ -278,37 +301,33 @@ void analyzeSeriesTask(TaskReliability& r, std::size_t arms, bool independent) {
 // The parallel task over the followers [arms, all), the parallel system at each step, and the other
 // reading (every follower fails at some step).
 void analyzeParallelTask(TaskReliability& r, std::size_t arms, std::size_t all, bool independent) {
-  std::vector<double> lower, upper;
+  std::vector<Interval> steps;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
-    const Interval step = intersectionFirstOrderBounds(atStep(r.components, arms, all, k));
-    r.parallel_steps.push_back({{BoundMethod::kFirstOrder, step}});
-    lower.push_back(step.lower);
-    upper.push_back(step.upper);
+    steps.push_back(intersectionFirstOrderBounds(atStep(r.components, arms, all, k)));
+    r.parallel_steps.push_back({{BoundMethod::kFirstOrder, steps.back()}});
   }
   // Fréchet for the union over steps of the intersections, from each step's bounds.
-  r.parallel_first_passage.push_back(
-      {BoundMethod::kFirstOrder, {unionFirstOrderBounds(lower).lower, unionFirstOrderBounds(upper).upper}});
+  r.parallel_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(steps)});
   if (independent)
     r.parallel_first_passage.push_back(
         {BoundMethod::kHunter, independentParallelChain(r.components, arms, all, r.t.size())});
   r.parallel_outcrossing = parallelOutcrossing(r.components, arms, all, r.t, independent);
   // The intersection of the followers' first passages, from their bounds: Fréchet (first_order), and
   // the products of their hunter bounds and of their outcrossing estimates when they are independent.
-  std::vector<double> lows, highs, hunter_lows, hunter_highs, rice;
+  std::vector<Interval> first_order, hunter;
+  std::vector<double> rice;
   for (std::size_t i = arms; i < all; ++i) {
-    lows.push_back(r.components[i].first_passage[0].interval.lower);
-    highs.push_back(r.components[i].first_passage[0].interval.upper);
-    hunter_lows.push_back(passageBounds(r.components[i], BoundMethod::kHunter).lower);
-    hunter_highs.push_back(passageBounds(r.components[i], BoundMethod::kHunter).upper);
+    first_order.push_back(passageBounds(r.components[i], BoundMethod::kFirstOrder));
+    hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
     rice.push_back(r.components[i].outcrossing.pf);
   }
   r.parallel_each_at_some_step.push_back(
-      {BoundMethod::kFirstOrder,
-       {intersectionFirstOrderBounds(lows).lower, intersectionFirstOrderBounds(highs).upper}});
+      {BoundMethod::kFirstOrder, intersectionFirstOrderBounds(first_order)});
   if (!independent) {
     r.parallel_each_at_some_step_outcrossing = notForCoupledArms();
     return;
   }
+  const auto [hunter_lows, hunter_highs] = endsOf(hunter);
   r.parallel_each_at_some_step.push_back(
       {BoundMethod::kHunter, {intersectionProduct(hunter_lows), intersectionProduct(hunter_highs)}});
   if (const Outcrossing* no = inapplicable(r.components, arms, all)) {
@@ -371,13 +390,8 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
 void analyzeGeneralTask(const Scenario& s, const TaskGeometry& task, TaskReliability& r) {
   const SystemSpec& spec = *s.system;
   std::vector<std::size_t> members;  // indices into r.components
-  for (const ComponentRef& ref : spec.components) {
-    std::size_t c = static_cast<std::size_t>(ref.arm);
-    for (std::size_t f = 0; ref.follower && f < task.followers.size(); ++f)
-      if (task.followers[f].arm == ref.arm) c = task.arms.size() + f;
-    members.push_back(c);
-  }
-  std::vector<double> lower, upper;
+  for (const ComponentRef& ref : spec.components) members.push_back(task.pathOf(ref));
+  std::vector<Interval> steps;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     ComponentProbabilities p;
     p.pf.resize(static_cast<Eigen::Index>(members.size()));
@@ -388,12 +402,10 @@ void analyzeGeneralTask(const Scenario& s, const TaskGeometry& task, TaskReliabi
     for (const NamedInterval& n : lpFigureBounds(p, spec.structure))
       if (n.method == BoundMethod::kFirstOrder) {
         r.system_steps.push_back({n});
-        lower.push_back(n.interval.lower);
-        upper.push_back(n.interval.upper);
+        steps.push_back(n.interval);
       }
   }
-  r.system_first_passage.push_back(
-      {BoundMethod::kFirstOrder, {unionFirstOrderBounds(lower).lower, unionFirstOrderBounds(upper).upper}});
+  r.system_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(steps)});
 }
 
 }  // namespace

@@ -71,10 +71,6 @@ std::vector<CentrePoint> centresOf(const ComponentFormAnalysis& f) {
   return points;
 }
 
-}  // namespace
-
-namespace {
-
 // Centres (heaviest first) with each one closer than `radius` to a heavier kept one merged into it,
 // heaviest first again.
 std::vector<MixtureCentre> mergedCentres(std::vector<MixtureCentre> centres, double radius) {

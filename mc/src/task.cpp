@@ -49,9 +49,7 @@ void addGeneralSystem(VerificationSystem& s, const Scenario& scenario, const Tas
   std::vector<std::vector<int>> at_step(layout.steps);
   for (std::size_t k = 0; k < layout.steps; ++k)
     for (const ComponentRef& ref : spec.components) {
-      int c = layout.component(static_cast<std::size_t>(ref.arm), k);
-      for (std::size_t f = 0; ref.follower && f < task.followers.size(); ++f)
-        if (task.followers[f].arm == ref.arm) c = layout.follower(f, k);
+      const int c = layout.atStep(task.pathOf(ref), k);
       at_step[k].push_back(c);
       every.push_back(c);
     }

@@ -239,12 +239,14 @@ bool rareFirstPassage(Estimator estimator, const Estimate& crude) {
 
 RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator);
 
-// Importance sampling centres its mixture on the minimal cut sets: given as cut sets, or found over the
-// 2^n failure states (the other reading of the parallel task, link sets over every follower step, stays
-// crude). Its joint space holds each arm's inputs once, so clearances that change in time stay crude too.
-bool hasMinimalCutSets(const SystemStructure& structure) {
-  return structure.kind == SystemStructure::Kind::kCutSets ||
-         structure.components <= SystemStructure::kMaxEnumeratedComponents;
+// Whether system `system` of the task can be importance-sampled. The mixture is centred on the minimal
+// cut sets: given as cut sets, or found over the 2^n failure states (the other reading of the parallel
+// task, link sets over every follower step, stays crude). Its joint space holds each arm's inputs once,
+// so clearances that change in time stay crude too.
+bool importanceSamplable(const VerificationSystem& task, std::size_t system) {
+  const SystemStructure& structure = task.systems[system].structure;
+  return task.clearance_carry.empty() && (structure.kind == SystemStructure::Kind::kCutSets ||
+                                          structure.components <= SystemStructure::kMaxEnumeratedComponents);
 }
 
 // System `system` of the task system by importance sampling: a mixture over the design points of every
@@ -298,7 +300,7 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
       for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
       f.first_passage = run->systems[system].estimate;
       if (rareFirstPassage(options.task_estimator, *f.first_passage) &&
-          task_system->clearance_carry.empty() && hasMinimalCutSets(task_system->systems[system].structure)) {
+          importanceSamplable(*task_system, system)) {
         f.crude_first_passage = f.first_passage;
         f.first_passage = importanceSampledPassage(*task_system, system, forms, options);
       }

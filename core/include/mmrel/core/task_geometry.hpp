@@ -32,6 +32,12 @@ struct TaskGeometry {
   /// Path c of the task's order: the arms first, then the followers.
   const TaskPath& path(std::size_t c) const { return c < arms.size() ? arms[c] : followers[c - arms.size()]; }
   std::size_t pathCount() const { return arms.size() + followers.size(); }
+  /// The path of a scenario component: its arm's, or with `follower` that arm's tracking path.
+  std::size_t pathOf(const ComponentRef& component) const {
+    for (std::size_t f = 0; component.follower && f < followers.size(); ++f)
+      if (followers[f].arm == component.arm) return arms.size() + f;
+    return static_cast<std::size_t>(component.arm);
+  }
 };
 
 /// A follower joint moving more than this between two steps is taken for a switch of IK branch (or a

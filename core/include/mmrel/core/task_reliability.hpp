@@ -80,6 +80,10 @@ struct TaskReliability {
 Interval unionFirstOrderBounds(const std::vector<double>& p);
 /// The same for an intersection: [max(0, sum p - (n - 1)), min p].
 Interval intersectionFirstOrderBounds(const std::vector<double>& p);
+/// The same for events whose probabilities are known within intervals: the lower bound from the lower
+/// ends, the upper from the upper ends (each bound is increasing in every probability).
+Interval unionFirstOrderBounds(const std::vector<Interval>& p);
+Interval intersectionFirstOrderBounds(const std::vector<Interval>& p);
 
 /// Hunter's upper bound of a union with the chain of consecutive events as the spanning tree,
 /// P(U_k E_k) <= P_0 + sum_(k>=1) P(E_k \ E_(k-1)), and below the largest union of two consecutive

@@ -16,9 +16,11 @@ namespace mmrel::mc {
 /// Where the task's components and systems sit in the task system.
 struct TaskLayout {
   std::size_t arms = 0, followers = 0, steps = 0;
+  /// Component of path p (TaskGeometry::path order: the arms, then the followers) at step k.
+  int atStep(std::size_t path, std::size_t step) const { return static_cast<int>(path * steps + step); }
   /// Component of arm a at step k (arm-major), then of follower f at step k.
-  int component(std::size_t arm, std::size_t step) const { return static_cast<int>(arm * steps + step); }
-  int follower(std::size_t f, std::size_t step) const { return static_cast<int>((arms + f) * steps + step); }
+  int component(std::size_t arm, std::size_t step) const { return atStep(arm, step); }
+  int follower(std::size_t f, std::size_t step) const { return atStep(arms + f, step); }
   /// Systems: the series task (every arm at every step) first, then each arm's first passage (its
   /// steps), then the series system at each step (every arm at that step); with followers, then the
   /// parallel task (cut sets: the followers at one step), each follower's first passage, the

@@ -47,18 +47,28 @@ void BM_SamplerThreads(benchmark::State& state) {
 }
 BENCHMARK(BM_SamplerThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The default scenario: 3 arms at their desired configurations and 2 followers (5 components).
-void BM_SamplerPaperSystem(benchmark::State& state) {
+// The default scenario: 3 arms at their desired configurations and 2 followers (5 components); with
+// scores, also the sampled sensitivities (every figure's input scores over its failing samples): the
+// default scenario is their hard case, where most samples fail most of its 11 figures.
+void samplePaperSystem(benchmark::State& state, bool scores) {
   const Scenario s = defaultScenario();
   const mc::VerificationSystem system = mc::makeVerificationSystem(s, computeSystemGeometry(s));
   mc::SamplerOptions options;
   options.samples = 1 << 23;
   options.threads = static_cast<int>(state.range(0));
+  options.sampled_sensitivities = scores;
   for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
   state.SetItemsProcessed(
       static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
 }
+void BM_SamplerPaperSystem(benchmark::State& state) {
+  samplePaperSystem(state, false);
+}
 BENCHMARK(BM_SamplerPaperSystem)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_SamplerPaperSystemWithScores(benchmark::State& state) {
+  samplePaperSystem(state, true);
+}
+BENCHMARK(BM_SamplerPaperSystemWithScores)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A task: the paper's 3 arms along quintic waypoints in 201 steps (examples/trajectory-waypoints.json,
 // inlined so that the benchmark needs no file), every step of every arm per sample. Items are step

@@ -12,7 +12,7 @@ int main() {
   mmrel::mc::VerificationSystem system =
       mmrel::mc::makeVerificationSystem(scenario, mmrel::computeSystemGeometry(scenario));
   system.input_coupling = 0.25;  // exercise the shared factors
-  const mmrel::mc::BatchedKernel kernel(system, 12345);
+  const mmrel::mc::BatchedKernel kernel(system, 12345, /*scores=*/true);
   mmrel::mc::KernelWorkspace workspace(kernel);
   mmrel::mc::Tally tally;
   kernel.evaluate(1000, 100'000 + 17, workspace, tally);
@@ -33,5 +33,7 @@ int main() {
     std::printf("pair %zu failures %llu sum_gg %016llx\n", p,
                 static_cast<unsigned long long>(tally.pair_failures[p]), bits(tally.sum_gg[p]));
   }
+  for (std::size_t k = 0; k < tally.score_sum.size(); ++k)
+    std::printf("score %zu %016llx %016llx\n", k, bits(tally.score_sum[k]), bits(tally.score_sum2[k]));
   return 0;
 }

@@ -45,6 +45,8 @@ CheckpointFile someCheckpoint() {
   c.state.tally.sum_g = {0.1, -3.0e-300};
   c.state.tally.sum_g2 = {1.0 / 3.0, 4.9e-324};
   c.state.tally.sum_gg = {-0.0};
+  c.state.tally.score_sum = {2.5, -1.0 / 7.0};
+  c.state.tally.score_sum2 = {6.25, 1e-310};
   return c;
 }
 
@@ -71,6 +73,8 @@ TEST(Checkpoint, TheFileRoundTripsToTheLastBit) {
               std::bit_cast<std::uint64_t>(c.state.tally.sum_g2[i]));
   }
   EXPECT_TRUE(std::signbit(back.state.tally.sum_gg[0]));
+  EXPECT_EQ(back.state.tally.score_sum, c.state.tally.score_sum);  // == on doubles: every bit here
+  EXPECT_EQ(back.state.tally.score_sum2, c.state.tally.score_sum2);
   // A place that cannot take the file is an error naming it and the reason, not a lost checkpoint.
   test::expectInputError([&] { writeCheckpointFile(::testing::TempDir() + "no-such-dir/x.ckpt", c); },
                          {"no-such-dir/x.ckpt", "cannot create", "No such file or directory"});

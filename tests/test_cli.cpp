@@ -187,6 +187,46 @@ TEST(Cli, SensitivityTargetPfFindsAndVerifiesTheToleranceScale) {
   EXPECT_NE(bad.out.find("--tolerances all"), std::string::npos) << bad.out;
 }
 
+// --sample: the run's own score-function estimates beside the analytic ones, for every figure; the same
+// numbers as `run --sampled-sensitivities` (one library, two front ends).
+TEST(Cli, SensitivitySampleShowsTheSampledDerivativesBesideTheAnalyticOnes) {
+  const std::string args =
+      std::string(MMREL_SOURCE_DIR) +
+      "/examples/clearance-0.05.json --estimator crude --samples 1048576 --seed 3 --threads 2";
+  const Outcome o = run("sensitivity " + args + " --sample --json -", /*merge_stderr=*/false);
+  ASSERT_EQ(o.status, 0) << o.out;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["estimator"], "crude");
+  const Outcome r = run("run " + args + " --sampled-sensitivities --quiet --json -", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  for (const auto& k : j["arms"][1]["sensitivity"]) {
+    ASSERT_TRUE(k.contains("sampled")) << k["input"];
+    for (const auto& m : report["arms"][1]["sensitivity"]) {
+      if (m["input"] == k["input"]) {
+        EXPECT_EQ(m["sampled"], k["sampled"]) << k["input"];
+      }
+    }
+  }
+  bool series = false;
+  for (const auto& f : j["figures"]) {
+    if (f["name"] != "series") continue;
+    series = true;
+    EXPECT_EQ(f["sensitivity"].size(), 36u);  // three arms' 12 inputs
+    EXPECT_EQ(f["mc"]["pf"], report["series"]["mc"]["pf"]);
+  }
+  EXPECT_TRUE(series);
+  const Outcome text = run("sensitivity " + args + " --sample");
+  ASSERT_EQ(text.status, 0) << text.out;
+  for (const char* piece :
+       {"Sampled (crude)", "sampled dPf/dsigma [interval]", "series  sampled Pf", "inside"})
+    EXPECT_NE(text.out.find(piece), std::string::npos) << piece << "\n" << text.out;
+  // Without --sample nothing is sampled, and run gives no sampled sensitivities unless asked.
+  EXPECT_FALSE(nlohmann::json::parse(run("sensitivity --json -", false).out).contains("figures"));
+  const nlohmann::json plain = nlohmann::json::parse(run("run " + args + " --quiet --json -", false).out);
+  EXPECT_FALSE(plain["arms"][1]["sensitivity"][0].contains("sampled"));
+}
+
 TEST(Cli, BoundsReproducesSection41) {
   const Outcome o = run("bounds --beta 3.0564,3.1241,3.0124 --rho 0.8 --json -", false);
   ASSERT_EQ(o.status, 0);

@@ -212,7 +212,8 @@ TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
 bool sameTally(const Tally& a, const Tally& b) {
   return a.samples == b.samples && a.component_failures == b.component_failures &&
          a.pair_failures == b.pair_failures && a.system_failures == b.system_failures && a.sum_g == b.sum_g &&
-         a.sum_g2 == b.sum_g2 && a.sum_gg == b.sum_gg;
+         a.sum_g2 == b.sum_g2 && a.sum_gg == b.sum_gg && a.score_sum == b.score_sum &&
+         a.score_sum2 == b.score_sum2;
 }
 
 TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
@@ -223,7 +224,9 @@ TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
   o.samples = 3 * (1 << 16) + 1000;  // a partial last block and batch
   o.seed = 77;
   o.threads = 1;
+  o.sampled_sensitivities = true;
   const SamplerSummary one = runSampler(s, o);
+  ASSERT_FALSE(one.tally.score_sum.empty());
   for (int threads : {2, 16, 1}) {
     o.threads = threads;
     const SamplerSummary other = runSampler(s, o);
@@ -235,6 +238,68 @@ TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
   const SamplerSummary reseeded = runSampler(s, o);
   EXPECT_NE(one.tally.component_failures, reseeded.tally.component_failures);
   EXPECT_NE(one.tally.sum_g, reseeded.tally.sum_g);
+}
+
+// The sigma of one stacked input of an arm (a_1..a_n, d_1..d_n, clearance_1..clearance_n).
+double& sigmaOf(RandomModel& random, int input) {
+  const auto n = static_cast<int>(random.sigma_a.size());
+  return input < n       ? random.sigma_a[input]
+         : input < 2 * n ? random.sigma_d[input - n]
+                         : random.sigma_clearance[input - 2 * n];
+}
+
+// Under the common cause the score of a pair's input is z_k (R^-1 z)_k - 1 over both arms: checked
+// against an independent derivative, the central difference of the pair probability at sigma (1 +- h)
+// with common random numbers (the same seed, the same samples: only the samples that change sides
+// count), within 4 standard errors of the two together. Half the coupled pair's failures move with R1's
+// clearance2, so both estimates resolve it to a few percent.
+TEST(Sampler, ACoupledPairsSampledSensitivityEqualsACommonRandomNumberDifference) {
+  const Scenario& scenario = test::paperScenario();
+  VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  s.input_coupling = 0.5;
+  s.delta *= 2.0;  // a pair probability of a few percent
+  SamplerOptions o;
+  o.samples = 1 << 21;
+  o.seed = 5;
+  o.threads = 2;
+  o.sampled_sensitivities = true;
+  const SamplerSummary r = runSampler(s, o);
+  const PairEstimate& pair = r.pairs[0];
+  ASSERT_GT(pair.pf.failures, 5000u);
+  ASSERT_LT(pair.pf.p, 0.5);
+  // The best-resolved input of the pair's first arm.
+  const int arm = s.components[static_cast<std::size_t>(pair.first)].arm;
+  const SampledSensitivity* best = nullptr;
+  for (const SampledSensitivity& k : pair.sensitivities)
+    if (k.arm == arm && (best == nullptr || std::abs(k.dpf_dsigma) / k.standard_error >
+                                                std::abs(best->dpf_dsigma) / best->standard_error))
+      best = &k;
+  ASSERT_NE(best, nullptr);
+  const double h = 0.1;
+  const auto n = static_cast<std::size_t>(o.samples);
+  auto pairFailures = [&](double scale) {
+    VerificationSystem scaled = s;
+    sigmaOf(scaled.arms[static_cast<std::size_t>(arm)].random, best->input) *= scale;
+    std::vector<double> ea(n), eb(n);
+    sampleErrorNorms(scaled, pair.first, 6, ea, 2);
+    sampleErrorNorms(scaled, pair.second, 6, eb, 2);
+    std::vector<std::uint8_t> failed(n);
+    for (std::size_t i = 0; i < n; ++i) failed[i] = ea[i] > s.delta && eb[i] > s.delta ? 1 : 0;
+    return failed;
+  };
+  const std::vector<std::uint8_t> up = pairFailures(1.0 + h), down = pairFailures(1.0 - h);
+  double gained = 0.0, lost = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    gained += up[i] > down[i] ? 1.0 : 0.0;
+    lost += up[i] < down[i] ? 1.0 : 0.0;
+  }
+  const double nd = static_cast<double>(n), mean = (gained - lost) / nd;
+  const double se = std::sqrt(((gained + lost) / nd - mean * mean) / nd);
+  const double difference = mean / (2.0 * h * best->sigma), difference_se = se / (2.0 * h * best->sigma);
+  EXPECT_LT(best->standard_error, 0.1 * std::abs(best->dpf_dsigma));
+  EXPECT_LT(difference_se, 0.1 * std::abs(difference));
+  EXPECT_NEAR(best->dpf_dsigma, difference, 4.0 * std::hypot(best->standard_error, difference_se))
+      << "input " << best->input << " of arm " << arm << ": " << gained << " gained, " << lost << " lost";
 }
 
 TEST(Sampler, ResultsDoNotDependOnWhereARunStops) {
@@ -278,6 +343,7 @@ TEST(Sampler, AResumedRunEqualsTheUninterruptedOneBitForBit) {
   o.samples = 200 * o.block_size + 100;  // 201 blocks: waves end at blocks 64, 128, 192 and 201
   o.seed = 31;
   o.threads = 2;
+  o.sampled_sensitivities = true;  // the score sums are part of the state
   std::vector<SamplerCheckpoint> checkpoints;
   o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
   const SamplerSummary full = runSampler(s, o);
@@ -346,7 +412,7 @@ TEST(Sampler, ACheckpointOfAnotherRunIsRefusedNamingWhatDiffers) {
   o.resume_from = checkpoints.front();
   const Scenario& scenario = test::paperScenario();
   const VerificationSystem paper = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
-  test::expectInputError([&] { runSampler(paper, o); }, {"resume_from", "4 components", "this system has 5"});
+  test::expectInputError([&] { runSampler(paper, o); }, {"resume_from", "4 components", "this run has 5"});
   SamplerOptions other = o;
   other.block_size = 1 << 13;
   test::expectInputError([&] { runSampler(s, other); },

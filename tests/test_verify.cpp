@@ -9,7 +9,9 @@
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/scenario.hpp"
+#include "mmrel/mc/sensitivity.hpp"
 #include "mmrel/mc/verify.hpp"
+#include "test_support.hpp"
 
 namespace mmrel::mc {
 namespace {
@@ -107,7 +109,8 @@ TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
   ASSERT_TRUE(r1->rare && r1->rare->importance);
   const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
   int compared = 0;
-  for (const SampledSensitivity& s : r1->rare->importance->sensitivities) {
+  EXPECT_EQ(r1->sensitivities.size(), r1->rare->importance->sensitivities.size());
+  for (const SampledSensitivity& s : r1->sensitivities) {
     for (const InputSensitivity& a : analytic) {
       if (a.input != s.input || std::abs(a.elasticity) < 0.5) continue;
       ++compared;
@@ -116,6 +119,79 @@ TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
     }
   }
   EXPECT_GE(compared, 4);
+}
+
+// The same from crude sampling's own samples (the batched kernel sums each failing sample's scores):
+// 2^24 samples see about 740 failures of R1 (4.4e-5), which resolve the inputs that drive it.
+TEST(Verify, CrudeSampledSensitivitiesAgreeWithTheAnalyticOnes) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1u << 24;
+  o.seed = 21;
+  o.threads = 2;
+  o.sampled_sensitivities = true;
+  const VerificationReport report = verify(clearanceScenario(), o);
+  const FigureVerification* r1 = report.figure("R1");
+  ASSERT_NE(r1, nullptr);
+  ASSERT_GT(r1->estimate.failures, 500u);
+  const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
+  ASSERT_EQ(r1->sensitivities.size(), analytic.size());  // every active input of R1, in stacked order
+  int compared = 0;
+  for (std::size_t k = 0; k < analytic.size(); ++k) {
+    const SampledSensitivity& s = r1->sensitivities[k];
+    EXPECT_EQ(s.input, analytic[k].input);
+    if (std::abs(analytic[k].elasticity) < 0.5) continue;
+    ++compared;
+    EXPECT_NEAR(s.dpf_dsigma, analytic[k].dpf_dsigma, 4.0 * s.standard_error) << analytic[k].name;
+    EXPECT_LT(s.standard_error, 0.25 * std::abs(analytic[k].dpf_dsigma)) << analytic[k].name;
+  }
+  EXPECT_GE(compared, 4);
+  // The system figures carry them too, over every arm's inputs; by default (off), nobody does.
+  const FigureVerification* series = report.figure("series");
+  ASSERT_NE(series, nullptr);
+  EXPECT_EQ(series->sensitivities.size(), 3 * analytic.size());
+  o.sampled_sensitivities = false;
+  o.samples = 1u << 16;
+  for (const FigureVerification& f : verify(clearanceScenario(), o).figures)
+    EXPECT_TRUE(f.sensitivities.empty()) << f.figure.name;
+}
+
+// mmrel sensitivity's library call: the component tables gain the run's sampled estimates, by input;
+// subset simulation, which has none, is refused by name.
+TEST(Verify, TheSensitivityReportCarriesTheSampledEstimates) {
+  SensitivityOptions o;
+  VerifyOptions& v = o.sample.emplace();
+  v.estimator = Estimator::kCrude;
+  v.samples = 1u << 18;
+  v.seed = 4;
+  v.threads = 2;
+  const SensitivityReport report = analyzeSensitivity(defaultScenario(), o);
+  ASSERT_EQ(report.estimator, Estimator::kCrude);
+  v.sampled_sensitivities = true;
+  const VerificationReport direct = verify(defaultScenario(), v);
+  const FigureVerification* r2 = direct.figure("R2");
+  ASSERT_NE(r2, nullptr);
+  const ComponentSensitivity& c = report.components[1];
+  EXPECT_EQ(c.name, "R2");
+  ASSERT_TRUE(c.estimate.has_value());
+  EXPECT_EQ(c.estimate->p, r2->estimate.p);
+  for (const RankedInput& input : c.inputs) {
+    ASSERT_TRUE(input.sampled.has_value()) << input.analytic.name;
+    EXPECT_EQ(input.sampled->input, input.analytic.input);
+    bool found = false;
+    for (const SampledSensitivity& s : r2->sensitivities)
+      if (s.input == input.analytic.input) {
+        found = true;
+        EXPECT_EQ(s.dpf_dsigma, input.sampled->dpf_dsigma);
+      }
+    EXPECT_TRUE(found) << input.analytic.name;
+  }
+  EXPECT_EQ(report.figures.size(), direct.figures.size() - report.components.size());
+  for (const FigureSensitivity& f : report.figures)
+    for (std::size_t k = 1; k < f.inputs.size(); ++k)
+      EXPECT_GE(std::abs(f.inputs[k - 1].elasticity), std::abs(f.inputs[k].elasticity)) << f.name;
+  v.estimator = Estimator::kSubsetSimulation;
+  test::expectInputError([&] { analyzeSensitivity(defaultScenario(), o); }, {"sample.estimator", "subset"});
 }
 
 TEST(Verify, TheReportKeepsNoCallerCallback) {

@@ -290,6 +290,8 @@ struct SensitivityOptions {
   std::string figure = "series";
   std::string tolerances = "clearance";
   bool no_verify = false;
+  bool sample = false;  // --sample: the sampled sensitivities beside the analytic ones
+  std::string estimator = "auto";
   std::optional<std::uint64_t> samples;
   std::uint64_t seed = 1;
   int threads = 0;
@@ -297,7 +299,15 @@ struct SensitivityOptions {
 
 int sensitivityCommand(const SensitivityOptions& o) {
   const Scenario scenario = load(o.common);
-  const mc::SensitivityReport report = mc::analyzeSensitivity(scenario);
+  mc::SensitivityOptions options;
+  if (o.sample) {
+    mc::VerifyOptions& v = options.sample.emplace();
+    v.estimator = *mc::parseEstimator(o.estimator);  // CLI11 checked the name
+    v.samples = o.samples;
+    v.seed = o.seed;
+    v.threads = o.threads;
+  }
+  const mc::SensitivityReport report = mc::analyzeSensitivity(scenario, options);
   std::ostream& out = *textStream(o.common);
   printSensitivity(out, report);
   if (!o.target_pf) {
@@ -438,6 +448,9 @@ void registerRun(CLI::App& app) {
       "is: make the control-variate estimate (linearized failure, known mean from linear-exact) the "
       "headline where it is reliable");
   run->add_flag("--analytic-only", run_options.verify.analytic_only, "Skip the Monte Carlo verification");
+  run->add_flag("--sampled-sensitivities", run_options.verify.sampled_sensitivities,
+                "crude: also every figure's score-function dPf/dsigma from the same samples (is always "
+                "gives them); costs up to about 4x the sampling time where most samples fail");
   run->add_option("--task-samples", run_options.verify.task_samples,
                   "A task (arms with trajectories): samples of its first-passage run, each evaluating every "
                   "arm at every step")
@@ -506,11 +519,20 @@ void registerSensitivity(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"clearance", "all"}));
   sensitivity->add_flag("--no-verify", sensitivity_options.no_verify, "--target-pf: do not sample at s");
-  sensitivity->add_option("--samples", sensitivity_options.samples,
-                          "--target-pf: samples of the verification at s (as run --samples)");
-  sensitivity->add_option("--seed", sensitivity_options.seed, "--target-pf: seed of the verification")
+  sensitivity->add_flag("--sample", sensitivity_options.sample,
+                        "Also sample (as mmrel run) and show each figure's score-function dPf/dsigma from "
+                        "those samples beside the analytic ones, with intervals");
+  sensitivity
+      ->add_option("--estimator", sensitivity_options.estimator,
+                   "--sample: crude, is or auto (as run --estimator; subset gives no sensitivities)")
+      ->check(CLI::IsMember({"crude", "is", "auto"}))
       ->capture_default_str();
-  sensitivity->add_option("--threads", sensitivity_options.threads, "--target-pf: worker threads (0: all)")
+  sensitivity->add_option("--samples", sensitivity_options.samples,
+                          "--sample and --target-pf: samples of the runs (as run --samples)");
+  sensitivity->add_option("--seed", sensitivity_options.seed, "--sample and --target-pf: seed of the runs")
+      ->capture_default_str();
+  sensitivity
+      ->add_option("--threads", sensitivity_options.threads, "--sample, --target-pf: worker threads (0: all)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   runners()["sensitivity"] = [] { return sensitivityCommand(sensitivity_options); };

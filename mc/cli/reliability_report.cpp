@@ -169,17 +169,69 @@ void printPaper(std::ostream& out, const std::vector<PaperValue>& values) {
   }
 }
 
+namespace {
+
+// A sampled dPf/dsigma in the scenario's units with its interval: "4.3779e-03 [3.96e-03, 4.80e-03]".
+std::string sampledText(const mc::SampledSensitivity& s, int dof, double confidence) {
+  const Interval i = mc::sensitivityInterval(s, confidence);
+  const std::string name = randomInputName(s.input, dof);
+  auto inUnits = [&](double v) { return inScenarioUnits({s.input, name, s.sigma, v, 0.0}, dof).dpf_dsigma; };
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4e [%.3e, %.3e]", inUnits(s.dpf_dsigma), inUnits(i.lower),
+                inUnits(i.upper));
+  return text;
+}
+
+// The figures other than components: their sampled sensitivities, the first kShown by elasticity.
+void printSampledFigures(std::ostream& out, const mc::SensitivityReport& report) {
+  constexpr std::size_t kShown = 8;
+  for (const mc::FigureSensitivity& f : report.figures) {
+    char line[200];
+    std::snprintf(line, sizeof line, "\n%s  sampled Pf %.4e [%.4e, %.4e]\n", f.name.c_str(), f.estimate.p,
+                  f.estimate.interval.lower, f.estimate.interval.upper);
+    out << line;
+    std::snprintf(line, sizeof line, "  %-6s %-12s %-12s %-42s %11s\n", "arm", "input", "sigma",
+                  "sampled dPf/dsigma [interval]", "elasticity");
+    out << line;
+    for (std::size_t k = 0; k < f.inputs.size() && k < kShown; ++k) {
+      const mc::SampledInput& in = f.inputs[k];
+      const std::string name = randomInputName(in.value.input, in.dof);
+      const SensitivityInUnits u = inScenarioUnits({in.value.input, name, in.value.sigma, 0.0, 0.0}, in.dof);
+      char sigma[32];
+      std::snprintf(sigma, sizeof sigma, "%.4g %s", u.sigma, u.unit);
+      std::snprintf(line, sizeof line, "  %-6s %-12s %-12s %-42s %11.4f\n", in.arm.c_str(), name.c_str(),
+                    sigma, sampledText(in.value, in.dof, report.confidence).c_str(), in.elasticity);
+      out << line;
+    }
+    if (f.inputs.size() > kShown) out << "  ... " << f.inputs.size() - kShown << " more in the JSON\n";
+  }
+}
+
+}  // namespace
+
 void printSensitivity(std::ostream& out, const mc::SensitivityReport& report) {
   out << "Which tolerance drives each component's failure probability (linear-exact Pf; ranked by\n"
          "the elasticity (sigma / Pf) dPf/dsigma; FORM's alpha^2 at the nearest design point beside it)\n";
+  if (report.estimator) {
+    out << "Sampled (" << mc::toString(*report.estimator)
+        << "): the score-function dPf/dsigma from the run's own samples, with its "
+        << 100.0 * report.confidence
+        << " % normal interval;\ncheck: the analytic value inside it (at 95 %, about one input in 20 falls "
+           "outside by chance)\n";
+  }
   for (const mc::ComponentSensitivity& c : report.components) {
-    char line[160];
-    std::snprintf(line, sizeof line, "\n%s%s  Pf %.4e\n", c.name.c_str(), c.follower ? " (follower)" : "",
+    char line[240];
+    std::snprintf(line, sizeof line, "\n%s%s  Pf %.4e", c.name.c_str(), c.follower ? " (follower)" : "",
                   c.pf_linear_exact);
     out << line;
-    std::snprintf(line, sizeof line, "  %-12s %-12s %-18s %11s %12s\n", "input", "sigma", "dPf/dsigma",
+    if (c.estimate) {
+      std::snprintf(line, sizeof line, "   sampled %.4e [%.4e, %.4e]", c.estimate->p,
+                    c.estimate->interval.lower, c.estimate->interval.upper);
+      out << line;
+    }
+    std::snprintf(line, sizeof line, "\n  %-12s %-12s %-18s %11s %12s", "input", "sigma", "dPf/dsigma",
                   "elasticity", "FORM alpha^2");
-    out << line;
+    out << line << (c.estimate ? "  sampled dPf/dsigma [interval]               check\n" : "\n");
     for (const mc::RankedInput& input : c.inputs) {
       const InputSensitivity& k = input.analytic;
       const SensitivityInUnits u = inScenarioUnits(k, c.dof);
@@ -187,11 +239,19 @@ void printSensitivity(std::ostream& out, const mc::SensitivityReport& report) {
       std::snprintf(sigma, sizeof sigma, "%.4g %s", u.sigma, u.unit);
       std::snprintf(derivative, sizeof derivative, "%.4e /%s", u.dpf_dsigma, u.unit);
       if (input.form_importance) std::snprintf(importance, sizeof importance, "%.4f", *input.form_importance);
-      std::snprintf(line, sizeof line, "  %-12s %-12s %-18s %11.4f %12s\n", k.name.c_str(), sigma, derivative,
+      std::snprintf(line, sizeof line, "  %-12s %-12s %-18s %11.4f %12s", k.name.c_str(), sigma, derivative,
                     k.elasticity, importance);
       out << line;
+      if (input.sampled) {
+        const mc::Verdict check = mc::verdictOf(*input.sampled, k.dpf_dsigma, report.confidence);
+        std::snprintf(line, sizeof line, "  %-42s %s",
+                      sampledText(*input.sampled, c.dof, report.confidence).c_str(), mc::toString(check));
+        out << line;
+      }
+      out << "\n";
     }
   }
+  printSampledFigures(out, report);
 }
 
 void printDesign(std::ostream& out, const mc::DesignResult& d) {

@@ -83,7 +83,9 @@ json contentOf(const CheckpointFile& c) {
             {"system_failures", t.system_failures},
             {"sum_g_bits", bitsOf(t.sum_g)},
             {"sum_g2_bits", bitsOf(t.sum_g2)},
-            {"sum_gg_bits", bitsOf(t.sum_gg)}}}};
+            {"sum_gg_bits", bitsOf(t.sum_gg)},
+            {"score_sum_bits", bitsOf(t.score_sum)},
+            {"score_sum2_bits", bitsOf(t.score_sum2)}}}};
 }
 
 CheckpointFile fromContent(const json& j) {
@@ -110,6 +112,10 @@ CheckpointFile fromContent(const json& j) {
   tally.sum_g = doublesAt(t, "sum_g_bits");
   tally.sum_g2 = doublesAt(t, "sum_g2_bits");
   tally.sum_gg = doublesAt(t, "sum_gg_bits");
+  if (t.contains("score_sum_bits")) {  // written since the sampled sensitivities
+    tally.score_sum = doublesAt(t, "score_sum_bits");
+    tally.score_sum2 = doublesAt(t, "score_sum2_bits");
+  }
   return c;
 }
 

@@ -148,6 +148,29 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double err
   return Verdict::kUndecided;
 }
 
+SampledSensitivity sampledSensitivity(int arm, int input, double sigma, double sum, double sum2,
+                                      std::uint64_t samples) {
+  const double n = static_cast<double>(samples);
+  SampledSensitivity s{arm, input, sigma, 0.0, 0.0};
+  if (samples < 2) return s;
+  const double mean = sum / n;
+  const double var = std::max(0.0, sum2 / n - mean * mean) * n / (n - 1.0);
+  s.dpf_dsigma = mean / sigma;
+  s.standard_error = std::sqrt(var / n) / sigma;
+  return s;
+}
+
+Interval sensitivityInterval(const SampledSensitivity& sampled, double confidence) {
+  const double z = normalSfQuantile((1.0 - confidence) / 2.0);
+  return {sampled.dpf_dsigma - z * sampled.standard_error, sampled.dpf_dsigma + z * sampled.standard_error};
+}
+
+Verdict verdictOf(const SampledSensitivity& sampled, double analytic, double confidence) {
+  if (!(sampled.standard_error > 0.0) || !std::isfinite(analytic)) return Verdict::kUndecided;
+  const Interval i = sensitivityInterval(sampled, confidence);
+  return analytic >= i.lower && analytic <= i.upper ? Verdict::kInside : Verdict::kOutside;
+}
+
 double impliedCorrelation(double p_i, double p_j, double p_ij) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!(p_i > 0.0 && p_i < 1.0 && p_j > 0.0 && p_j < 1.0)) return nan;

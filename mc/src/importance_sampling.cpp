@@ -242,13 +242,14 @@ void scoresAt(const SystemLimitState& g, const std::vector<int>& shared_count, S
   for (const auto& block : g.blocks())
     for (int j = 0; j < block.size; ++j, ++k) {
       const double z = s.z[k];
+      double shared_sum = 0.0, shrink = 0.0;
       if (c > 0.0) {
         const auto p = static_cast<std::size_t>(block.shared_position[static_cast<std::size_t>(j)]);
         const double m = shared_count[p];
-        s.z[k] = z * (z - c / (1.0 - c + m * c) * s.shared_sum[p]) / (1.0 - c) - 1.0;
-      } else {
-        s.z[k] = z * z - 1.0;
+        shared_sum = s.shared_sum[p];
+        shrink = c / (1.0 - c + m * c);
       }
+      s.z[k] = inputScore(z, shared_sum, shrink, c);
     }
 }
 
@@ -386,17 +387,12 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   r.spread = run.spread;
   summarize(total_sums, control, options, r);
   // dPf/dsigma_k = E_q[w 1_F s_k] / sigma_k, with the standard error of that sample mean.
-  const double n_samples = static_cast<double>(total_sums.samples);
   std::size_t k = 0;
   for (const auto& b : g.blocks())
-    for (int j = 0; j < b.size && n_samples > 1; ++j, ++k) {
-      const double sigma = b.active_sigma[j];
-      const double mean = total_sums.score[k] / n_samples;
-      const double var =
-          std::max(0.0, total_sums.score2[k] / n_samples - mean * mean) * n_samples / (n_samples - 1.0);
-      r.sensitivities.push_back({b.arm, b.active_inputs[static_cast<std::size_t>(j)], sigma, mean / sigma,
-                                 std::sqrt(var / n_samples) / sigma});
-    }
+    for (int j = 0; j < b.size && total_sums.samples > 1; ++j, ++k)
+      r.sensitivities.push_back(sampledSensitivity(b.arm, b.active_inputs[static_cast<std::size_t>(j)],
+                                                   b.active_sigma[j], total_sums.score[k],
+                                                   total_sums.score2[k], total_sums.samples));
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
 }

@@ -49,6 +49,11 @@ std::string dumpReport(const json& document, int indent);
 /// arms[].sensitivity[]: input, sigma and sigma_unit (mm, or deg for a clearance), dpf_dsigma per that
 /// unit, elasticity.
 json sensitivityJson(const std::vector<InputSensitivity>& sensitivities, int dof);
+/// A sampled dPf/dsigma in the scenario's units (per mm, or per degree for a clearance):
+/// {dpf_dsigma, standard_error}.
+json sampledSensitivityJson(const SampledSensitivity& sampled, int dof);
+/// An estimate in brief: pf, ci, estimator, standard_error, failures, samples (is: cov, ess, reliable).
+json briefEstimateJson(const Estimate& e);
 /// The `mmrel sensitivity` report (sensitivity.hpp) as a JSON document.
 json sensitivityDocument(const SensitivityReport& report, const Scenario& scenario);
 

@@ -12,6 +12,7 @@
 #include "kernel_math.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/mc/block_runner.hpp"
+#include "mmrel/mc/estimate.hpp"
 #include "mmrel/mc/stream.hpp"
 
 // One build holds AVX-512, AVX2 and baseline clones of the batch function, chosen at run time. The
@@ -46,8 +47,10 @@ Twist classifyTwist(double alpha) {
 
 }  // namespace
 
-void Tally::reset(std::size_t components, std::size_t pairs, std::size_t systems) {
+void Tally::reset(std::size_t components, std::size_t pairs, std::size_t systems, std::size_t scores) {
   samples = 0;
+  score_sum.assign(scores, 0.0);
+  score_sum2.assign(scores, 0.0);
   system_failures.assign(systems, 0);
   component_failures.assign(components, 0);
   pair_failures.assign(pairs, 0);
@@ -68,6 +71,10 @@ void Tally::add(const Tally& o) {
     pair_failures[i] += o.pair_failures[i];
     sum_gg[i] += o.sum_gg[i];
   }
+  for (std::size_t i = 0; i < score_sum.size(); ++i) {
+    score_sum[i] += o.score_sum[i];
+    score_sum2[i] += o.score_sum2[i];
+  }
 }
 
 // The counts and sums as their bit patterns: a tally read back is the one written, to the last bit.
@@ -75,14 +82,16 @@ void appendBlockBytes(const Tally& t, std::vector<std::byte>& out) {
   appendBlockBytes(t.samples, out);
   for (const auto* counts : {&t.component_failures, &t.pair_failures, &t.system_failures})
     appendBlockBytes(*counts, out);
-  for (const auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) appendBlockBytes(*sums, out);
+  for (const auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg, &t.score_sum, &t.score_sum2})
+    appendBlockBytes(*sums, out);
 }
 
 std::span<const std::byte> readBlockBytes(std::span<const std::byte> in, Tally& t) {
   in = readBlockBytes(in, t.samples);
   for (auto* counts : {&t.component_failures, &t.pair_failures, &t.system_failures})
     in = readBlockBytes(in, *counts);
-  for (auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) in = readBlockBytes(in, *sums);
+  for (auto* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg, &t.score_sum, &t.score_sum2})
+    in = readBlockBytes(in, *sums);
   return in;
 }
 
@@ -91,7 +100,9 @@ KernelWorkspace::KernelWorkspace(const BatchedKernel& kernel)
       inputs((kernel.slotCount() + 1) * B, 0.0),
       g(kernel.componentCount() * B, 0.0),
       fail(kernel.componentCount() * B, 0),
-      lane_sums((2 * kernel.componentCount() + kernel.pairCount()) * kLanes, 0.0) {}
+      system_fail(kernel.systemCount() * B, 0),
+      lane_sums((2 * kernel.componentCount() + kernel.pairCount()) * kLanes, 0.0),
+      shared_scores(kernel.inputIndexCount(), 0.0) {}
 
 namespace {
 
@@ -321,25 +332,23 @@ struct KernelAccess {
       for (int s = 0; s < B; ++s) acc[s] &= f[s];
   }
 
-  // The samples of the batch where the system fails, from its components' failure flags: any of them
-  // (series), all of them (parallel), some cut set all failed or every link set with a failure (sets
-  // beyond a table's size), or the structure's table over their failure mask. Components in the outer
-  // loop and samples in the inner one, so that the loops vectorize.
-  MMREL_ALWAYS_INLINE static std::uint64_t countSystemFailures(const BatchedKernel::SystemCount& system,
-                                                               const std::uint8_t* fail, int count) {
+  // The samples of the batch where the system fails (acc), from its components' failure flags: any of
+  // them (series), all of them (parallel), some cut set all failed or every link set with a failure
+  // (sets beyond a table's size), or the structure's table over their failure mask. Components in the
+  // outer loop and samples in the inner one, so that the loops vectorize.
+  MMREL_ALWAYS_INLINE static void systemFailures(const BatchedKernel::SystemCount& system,
+                                                 const std::uint8_t* fail, std::uint8_t* __restrict acc) {
     using Rule = BatchedKernel::SystemCount::Rule;
     auto flags = [fail](int c) { return fail + static_cast<std::size_t>(c) * B; };
-    std::uint64_t failed = 0;
     if (system.rule == Rule::kTable) {
       alignas(64) std::uint32_t mask[B] = {};
       for (std::size_t j = 0; j < system.components.size(); ++j) {
         const std::uint8_t* f = flags(system.components[j]);
         for (int s = 0; s < B; ++s) mask[s] |= static_cast<std::uint32_t>(f[s]) << j;
       }
-      for (int s = 0; s < count; ++s) failed += system.fails[mask[s]];
-      return failed;
+      for (int s = 0; s < B; ++s) acc[s] = system.fails[mask[s]];
+      return;
     }
-    alignas(64) std::uint8_t acc[B];
     if (system.rule == Rule::kCutSets || system.rule == Rule::kLinkSets) {
       // Cut sets: any set whose members all fail. Link sets: all sets with any member failed.
       const bool cut = system.rule == Rule::kCutSets;
@@ -355,8 +364,60 @@ struct KernelAccess {
       std::fill(acc, acc + B, any ? 0 : 1);
       for (int c : system.components) accumulate(acc, flags(c), any);
     }
-    for (int s = 0; s < count; ++s) failed += acc[s];
-    return failed;
+  }
+
+  // Whether any of a batch's flags is set: eight words at a time.
+  MMREL_ALWAYS_INLINE static bool anyFlag(const std::uint8_t* flags) {
+    std::uint64_t any = 0;
+    for (int s = 0; s < B; s += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, flags + s, sizeof word);
+      any |= word;
+    }
+    return any != 0;
+  }
+
+  // One failing sample's scores of a figure's inputs (inputScore), added to its sums in input order.
+  MMREL_ALWAYS_INLINE static void addScores(const BatchedKernel& k, const BatchedKernel::ScoreFigure& f,
+                                            const double* inputs, int s, double* shared, Tally& tally) {
+    const double c = k.coupling_;
+    auto input = [&](const BatchedKernel::ScoreInput& in) {
+      return inputs[static_cast<std::size_t>(in.slot) * B + static_cast<std::size_t>(s)];
+    };
+    if (c > 0.0) {
+      for (const BatchedKernel::ScoreInput& in : f.inputs) shared[in.input] = 0.0;
+      for (const BatchedKernel::ScoreInput& in : f.inputs) shared[in.input] += input(in);
+    }
+    for (std::size_t j = 0; j < f.inputs.size(); ++j) {
+      const BatchedKernel::ScoreInput& in = f.inputs[j];
+      const double score = inputScore(input(in), c > 0.0 ? shared[in.input] : 0.0, in.shrink, c);
+      tally.score_sum[f.offset + j] += score;
+      tally.score_sum2[f.offset + j] += score * score;
+    }
+  }
+
+  // Every score figure's sums over its failing samples of the batch, sample by sample in order (so
+  // they are reproducible); a batch without a failure of the figure costs one test.
+  MMREL_ALWAYS_INLINE static void accumulateScores(const BatchedKernel& k, const double* inputs,
+                                                   KernelWorkspace& w, int count, Tally& tally) {
+    const std::size_t nc = k.components_.size(), np = k.pairs_.size();
+    alignas(64) std::uint8_t pair_fail[B];
+    for (std::size_t f = 0; f < k.score_figures_.size(); ++f) {
+      const std::uint8_t* flags = nullptr;
+      if (f < nc) {
+        flags = w.fail.data() + f * B;
+      } else if (f < nc + np) {
+        const std::uint8_t* fa = w.fail.data() + static_cast<std::size_t>(k.pairs_[f - nc].first) * B;
+        const std::uint8_t* fb = w.fail.data() + static_cast<std::size_t>(k.pairs_[f - nc].second) * B;
+        for (int s = 0; s < B; ++s) pair_fail[s] = fa[s] & fb[s];
+        flags = pair_fail;
+      } else {
+        flags = w.system_fail.data() + (f - nc - np) * B;
+      }
+      if (!anyFlag(flags)) continue;
+      for (int s = 0; s < count; ++s)
+        if (flags[s]) addScores(k, k.score_figures_[f], inputs, s, w.shared_scores.data(), tally);
+    }
   }
 
   MMREL_KERNEL_CLONES static void evaluateBatch(const BatchedKernel& k, std::uint64_t first, int count,
@@ -386,8 +447,14 @@ struct KernelAccess {
       for (int s = 0; s < B; ++s) n += fa[s] & fb[s];
       tally.pair_failures[p] += n;
     }
-    for (std::size_t y = 0; y < k.systems_.size(); ++y)
-      tally.system_failures[y] += countSystemFailures(k.systems_[y], w.fail.data(), count);
+    for (std::size_t y = 0; y < k.systems_.size(); ++y) {
+      std::uint8_t* failed = w.system_fail.data() + y * B;
+      systemFailures(k.systems_[y], w.fail.data(), failed);
+      std::uint64_t n = 0;
+      for (int s = 0; s < count; ++s) n += failed[s];
+      tally.system_failures[y] += n;
+    }
+    if (!k.score_figures_.empty()) accumulateScores(k, inputs, w, count, tally);
     // Sums for the sample correlations, in kLanes fixed lanes (reproducible on every ISA).
     double* lanes = w.lane_sums.data();
     for (std::size_t c = 0; c < nc; ++c) {
@@ -412,7 +479,7 @@ struct KernelAccess {
   }
 };
 
-BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t seed) {
+BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t seed, bool scores) {
   system.validate();
   delta_ = system.delta;
   delta2_ = system.delta * system.delta;
@@ -444,6 +511,7 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
     systems_.push_back(std::move(count));
   }
   const std::vector<std::vector<int>> slot_of = assignSlots(system);
+  if (scores) prepareScores(system, slot_of);
   stream_offset_ = CounterStream(seed, dimensions_).offset();
   for (const Component& c : system.components) {
     const auto arm = static_cast<std::size_t>(c.arm);
@@ -473,6 +541,7 @@ std::vector<std::vector<int>> BatchedKernel::assignSlots(const VerificationSyste
     max_inputs = std::max<std::size_t>(max_inputs, arm.model.randomInputCount());
   const std::size_t m = system.arms.size();
   dimensions_ = (m + 1) * max_inputs + 1;
+  input_index_count_ = max_inputs;
   std::vector<std::vector<int>> slot_of(m, std::vector<int>(max_inputs, -1));
   std::vector<int> shared_slot(max_inputs, -1);
   std::vector<std::pair<std::uint64_t, int>> wanted;  // (dimension, slot)
@@ -544,9 +613,41 @@ void BatchedKernel::addClearanceSteps(const VerificationSystem& system,
   dimensions_ = next + 1;
 }
 
+void BatchedKernel::prepareScores(const VerificationSystem& system,
+                                  const std::vector<std::vector<int>>& slot_of) {
+  if (!clearance_steps_.empty())
+    throw InputError("sampled_sensitivities: not available for clearances that change in time");
+  auto addFigure = [&](const std::vector<int>& components) {
+    std::vector<int> arms;  // in the order of the figure's components
+    for (int c : components) {
+      const int arm = system.components[static_cast<std::size_t>(c)].arm;
+      if (std::find(arms.begin(), arms.end(), arm) == arms.end()) arms.push_back(arm);
+    }
+    ScoreFigure figure;
+    figure.offset = score_count_;
+    for (int arm : arms) {
+      const Eigen::VectorXd sigma = system.arms[static_cast<std::size_t>(arm)].random.stackedSigma();
+      const std::vector<int>& slots = slot_of[static_cast<std::size_t>(arm)];
+      for (std::size_t k = 0; k < slots.size(); ++k) {
+        if (slots[k] < 0) continue;
+        int sharing = 0;  // the figure's arms with this input
+        for (int other : arms) sharing += slot_of[static_cast<std::size_t>(other)][k] >= 0 ? 1 : 0;
+        const double m = sharing, c = coupling_;
+        figure.inputs.push_back({slots[k], arm, static_cast<int>(k), sigma[static_cast<Eigen::Index>(k)],
+                                 c > 0.0 ? c / (1.0 - c + m * c) : 0.0});
+      }
+    }
+    score_count_ += figure.inputs.size();
+    score_figures_.push_back(std::move(figure));
+  };
+  for (std::size_t c = 0; c < system.components.size(); ++c) addFigure({static_cast<int>(c)});
+  for (const auto& [a, b] : pairs_) addFigure({a, b});
+  for (const SystemCount& y : systems_) addFigure(y.components);
+}
+
 void BatchedKernel::evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& w,
                              Tally& tally) const {
-  tally.reset(components_.size(), pairs_.size(), systems_.size());
+  tally.reset(components_.size(), pairs_.size(), systems_.size(), score_count_);
   std::fill(w.lane_sums.begin(), w.lane_sums.end(), 0.0);
   for (std::uint64_t done = 0; done < count; done += B) {
     const int n = static_cast<int>(std::min<std::uint64_t>(B, count - done));

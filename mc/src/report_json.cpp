@@ -97,24 +97,21 @@ json* entryFor(json& report, const Figure& f, const VerificationSystem& system) 
   return nullptr;
 }
 
-// Importance sampling's score-function dPf/dsigma (SampledSensitivity), in the scenario's units: into a
-// component's sensitivity[].sampled, or as the figure's own sensitivity[] list.
+// The run's score-function dPf/dsigma (SampledSensitivity), in the scenario's units: into a component's
+// sensitivity[].sampled, or as the figure's own sensitivity[] list.
 void addSampledSensitivityJson(json& entry, const FigureVerification& f, const VerificationSystem& system) {
-  if (!f.rare || !f.rare->importance) return;
+  if (f.sensitivities.empty()) return;
   json list = json::array();
-  for (const SampledSensitivity& s : f.rare->importance->sensitivities) {
+  for (const SampledSensitivity& s : f.sensitivities) {
     const int dof = system.arms[static_cast<std::size_t>(s.arm)].model.dof();
     const std::string name = randomInputName(s.input, dof);
-    InputSensitivity as_input{s.input, name, s.sigma, s.dpf_dsigma, 0.0};
-    const SensitivityInUnits value = inScenarioUnits(as_input, dof);
-    as_input.dpf_dsigma = s.standard_error;
-    const double se = inScenarioUnits(as_input, dof).dpf_dsigma;
-    const json sampled = {{"dpf_dsigma", value.dpf_dsigma}, {"standard_error", se}};
+    const json sampled = json_detail::sampledSensitivityJson(s, dof);
     if (f.figure.kind == FigureKind::kComponent && entry.contains("sensitivity")) {
       for (json& k : entry["sensitivity"])
         if (k["input"] == name) k["sampled"] = sampled;
       continue;
     }
+    const SensitivityInUnits value = inScenarioUnits({s.input, name, s.sigma, s.dpf_dsigma, 0.0}, dof);
     list.push_back({{"arm", system.arms[static_cast<std::size_t>(s.arm)].name},
                     {"input", name},
                     {"sigma", value.sigma},
@@ -199,23 +196,36 @@ json runJson(const VerificationReport& r) {
 
 }  // namespace
 
+namespace json_detail {
+
+json sampledSensitivityJson(const SampledSensitivity& sampled, int dof) {
+  InputSensitivity as_input{sampled.input, "", sampled.sigma, sampled.dpf_dsigma, 0.0};
+  const double value = inScenarioUnits(as_input, dof).dpf_dsigma;
+  as_input.dpf_dsigma = sampled.standard_error;
+  return {{"dpf_dsigma", value}, {"standard_error", inScenarioUnits(as_input, dof).dpf_dsigma}};
+}
+
+json briefEstimateJson(const Estimate& e) {
+  json mc = {{"pf", e.p},
+             {"ci", intervalJson(e.interval)},
+             {"estimator", toString(e.estimator)},
+             {"standard_error", e.standard_error},
+             {"failures", e.failures},
+             {"samples", e.samples}};
+  if (e.estimator == Estimator::kImportanceSampling) {
+    mc["cov"] = std::isfinite(e.cov) ? json(e.cov) : json(nullptr);
+    mc["ess"] = e.ess;
+    mc["reliable"] = e.reliable;
+  }
+  return mc;
+}
+
+}  // namespace json_detail
+
 // A task figure's first passage: the sampled estimate, the bounds by method and their verdicts.
 json firstPassageJson(const TaskFigureVerification& f) {
   json j = {{"bounds", json::object()}, {"verdict", json::object()}};
-  auto estimateJson = [](const Estimate& e) {
-    json mc = {{"pf", e.p},
-               {"ci", json_detail::intervalJson(e.interval)},
-               {"estimator", toString(e.estimator)},
-               {"standard_error", e.standard_error},
-               {"failures", e.failures},
-               {"samples", e.samples}};
-    if (e.estimator == Estimator::kImportanceSampling) {
-      mc["cov"] = std::isfinite(e.cov) ? json(e.cov) : json(nullptr);
-      mc["ess"] = e.ess;
-      mc["reliable"] = e.reliable;
-    }
-    return mc;
-  };
+  const auto estimateJson = json_detail::briefEstimateJson;
   if (f.first_passage) j["mc"] = estimateJson(*f.first_passage);
   if (f.crude_first_passage) j["crude"] = estimateJson(*f.crude_first_passage);
   for (const AnalyticCheck& c : f.checks) {

@@ -106,7 +106,25 @@ void addEstimates(const VerificationSystem& system, double confidence, SamplerSu
   }
   for (std::size_t i = 0; i < system.systems.size(); ++i) {
     const SampledSystem& s = system.systems[i];
-    summary.systems.push_back({s.name, s.kind, estimateOf(t.system_failures[i], t.samples, confidence)});
+    summary.systems.push_back({s.name, s.kind, estimateOf(t.system_failures[i], t.samples, confidence), {}});
+  }
+}
+
+// The score-function dPf/dsigma of every score figure (components, pairs, systems) from its sums.
+void addSensitivities(const BatchedKernel& kernel, SamplerSummary& summary) {
+  const Tally& t = summary.tally;
+  const std::vector<BatchedKernel::ScoreFigure>& figures = kernel.scoreFigures();
+  const std::size_t nc = summary.components.size(), np = summary.pairs.size();
+  for (std::size_t f = 0; f < figures.size(); ++f) {
+    std::vector<SampledSensitivity>& out = f < nc        ? summary.components[f].sensitivities
+                                           : f < nc + np ? summary.pairs[f - nc].sensitivities
+                                                         : summary.systems[f - nc - np].sensitivities;
+    for (std::size_t j = 0; j < figures[f].inputs.size(); ++j) {
+      const BatchedKernel::ScoreInput& in = figures[f].inputs[j];
+      const std::size_t at = figures[f].offset + j;
+      out.push_back(
+          sampledSensitivity(in.arm, in.input, in.sigma, t.score_sum[at], t.score_sum2[at], t.samples));
+    }
   }
 }
 
@@ -121,13 +139,16 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
   if (t.component_failures.size() != shape.component_failures.size() ||
       t.pair_failures.size() != shape.pair_failures.size() ||
       t.system_failures.size() != shape.system_failures.size() || t.sum_g.size() != shape.sum_g.size() ||
-      t.sum_g2.size() != shape.sum_g2.size() || t.sum_gg.size() != shape.sum_gg.size()) {
+      t.sum_g2.size() != shape.sum_g2.size() || t.sum_gg.size() != shape.sum_gg.size() ||
+      t.score_sum.size() != shape.score_sum.size() || t.score_sum2.size() != shape.score_sum2.size()) {
     throw InputError(
         "resume_from: the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
         " components, " + std::to_string(t.pair_failures.size()) + " pairs and " +
-        std::to_string(t.system_failures.size()) + " systems; this system has " +
+        std::to_string(t.system_failures.size()) + " systems and " + std::to_string(t.score_sum.size()) +
+        " score sums (sampled_sensitivities); this run has " +
         std::to_string(shape.component_failures.size()) + ", " + std::to_string(shape.pair_failures.size()) +
-        " and " + std::to_string(shape.system_failures.size()));
+        ", " + std::to_string(shape.system_failures.size()) + " and " +
+        std::to_string(shape.score_sum.size()));
   }
   if (c.next_block > plan.blockCount()) {
     throw InputError("resume_from: next_block " + std::to_string(c.next_block) + " is beyond this run's " +
@@ -159,11 +180,16 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
 
 }  // namespace
 
-const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
+const SystemEstimate* SamplerSummary::systemOf(FigureKind kind) const {
   for (const SystemEstimate& s : systems) {
-    if (s.kind == kind) return &s.estimate;
+    if (s.kind == kind) return &s;
   }
   return nullptr;
+}
+
+const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
+  const SystemEstimate* s = systemOf(kind);
+  return s == nullptr ? nullptr : &s->estimate;
 }
 
 SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
@@ -172,7 +198,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   system.validate();
   const Target target = resolveTarget(system, options.target_quantity);
 
-  const BatchedKernel kernel(system, options.seed);
+  const BatchedKernel kernel(system, options.seed, options.sampled_sensitivities);
   SamplerSummary summary;
   summary.options = options;
   summary.options.progress = nullptr;  // the summary keeps no caller callback
@@ -181,7 +207,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   summary.options.processes = nullptr;
   summary.threads_given = options.threads;
   summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
-  summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
+  summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount(), kernel.scoreCount());
   BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
   plan.processes = options.processes.get();
   plan.return_when_interrupted = options.report_when_interrupted;
@@ -247,6 +273,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
       summary.seconds > 0 ? static_cast<double>(sampled_here) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
   addEstimates(system, options.confidence, summary);
+  addSensitivities(kernel, summary);
   return summary;
 }
 

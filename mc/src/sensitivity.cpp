@@ -11,7 +11,53 @@
 
 namespace mmrel::mc {
 
-SensitivityReport analyzeSensitivity(const Scenario& scenario) {
+namespace {
+
+// Largest |elasticity| first, ties in input order.
+template <class T, class Elasticity>
+void rankByElasticity(std::vector<T>& inputs, Elasticity elasticity) {
+  std::stable_sort(inputs.begin(), inputs.end(),
+                   [&](const T& a, const T& b) { return std::abs(elasticity(a)) > std::abs(elasticity(b)); });
+}
+
+// verify()'s estimates beside the analytic ones: each component's by input, the other figures ranked by
+// their sampled elasticity.
+void addSampled(const VerificationReport& sampled, SensitivityReport& report) {
+  report.estimator = sampled.estimator;
+  report.confidence = sampled.options.confidence;
+  for (const FigureVerification& f : sampled.figures) {
+    if (f.figure.kind == FigureKind::kComponent) {
+      ComponentSensitivity& c = report.components[static_cast<std::size_t>(f.figure.components[0])];
+      c.estimate = f.estimate;
+      for (RankedInput& input : c.inputs)
+        for (const SampledSensitivity& s : f.sensitivities)
+          if (s.input == input.analytic.input) input.sampled = s;
+      continue;
+    }
+    FigureSensitivity out{f.figure.name, f.estimate, {}};
+    for (const SampledSensitivity& s : f.sensitivities) {
+      const SampledArm& arm = sampled.system.arms[static_cast<std::size_t>(s.arm)];
+      const double elasticity = f.estimate.p > 0.0 ? s.sigma * s.dpf_dsigma / f.estimate.p : 0.0;
+      out.inputs.push_back({arm.name, arm.model.dof(), s, elasticity});
+    }
+    rankByElasticity(out.inputs, [](const SampledInput& k) { return k.elasticity; });
+    report.figures.push_back(std::move(out));
+  }
+}
+
+}  // namespace
+
+std::string SensitivityOptions::validationError() const {
+  if (!sample) return "";
+  if (sample->estimator == Estimator::kSubsetSimulation)
+    return "sample.estimator: subset simulation gives no sampled sensitivities; use crude, is or auto";
+  if (sample->analytic_only) return "sample.analytic_only: sampling needs it false";
+  return sample->validationError();
+}
+
+SensitivityReport analyzeSensitivity(const Scenario& scenario, const SensitivityOptions& options) {
+  const std::string invalid = options.validationError();
+  if (!invalid.empty()) throw InputError(invalid);
   const VerificationSystem system = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(system);
   SensitivityReport report;
@@ -29,14 +75,17 @@ SensitivityReport analyzeSensitivity(const Scenario& scenario) {
     // FORM's standard space holds the same inputs (sigma > 0) in the same stacked order.
     const std::vector<double> importance = forms[c].form.form.importanceFactors();
     for (std::size_t k = 0; k < sensitivities.size(); ++k) {
-      RankedInput input{sensitivities[k], std::nullopt};
+      RankedInput input{sensitivities[k], std::nullopt, std::nullopt};
       if (importance.size() == sensitivities.size()) input.form_importance = importance[k];
       out.inputs.push_back(input);
     }
-    std::stable_sort(out.inputs.begin(), out.inputs.end(), [](const RankedInput& a, const RankedInput& b) {
-      return std::abs(a.analytic.elasticity) > std::abs(b.analytic.elasticity);
-    });
+    rankByElasticity(out.inputs, [](const RankedInput& k) { return k.analytic.elasticity; });
     report.components.push_back(std::move(out));
+  }
+  if (options.sample) {
+    VerifyOptions o = *options.sample;
+    o.sampled_sensitivities = true;
+    addSampled(verify(scenario, o), report);
   }
   return report;
 }
@@ -51,12 +100,32 @@ json sensitivityDocument(const SensitivityReport& report, const Scenario& scenar
     json list = sensitivityJson(analytic, c.dof);
     for (std::size_t k = 0; k < c.inputs.size(); ++k) {
       if (c.inputs[k].form_importance) list[k]["form_importance"] = *c.inputs[k].form_importance;
+      if (c.inputs[k].sampled) list[k]["sampled"] = sampledSensitivityJson(*c.inputs[k].sampled, c.dof);
     }
-    (c.follower ? followers : arms)
-        .push_back({{"name", c.name}, {"pf_linear_exact", c.pf_linear_exact}, {"sensitivity", list}});
+    json entry = {{"name", c.name}, {"pf_linear_exact", c.pf_linear_exact}, {"sensitivity", list}};
+    if (c.estimate) entry["mc"] = briefEstimateJson(*c.estimate);
+    (c.follower ? followers : arms).push_back(std::move(entry));
   }
   json document = {{"mmrel_version", mmrelVersion()}, {"scenario", scenarioJson(scenario)}, {"arms", arms}};
   if (!followers.empty()) document["followers"] = followers;
+  if (!report.estimator) return document;
+  document["estimator"] = toString(*report.estimator);
+  json figures = json::array();
+  for (const FigureSensitivity& f : report.figures) {
+    json list = json::array();
+    for (const SampledInput& k : f.inputs) {
+      const std::string name = randomInputName(k.value.input, k.dof);
+      const SensitivityInUnits u = inScenarioUnits({k.value.input, name, k.value.sigma, 0.0, 0.0}, k.dof);
+      list.push_back({{"arm", k.arm},
+                      {"input", name},
+                      {"sigma", u.sigma},
+                      {"sigma_unit", u.unit},
+                      {"elasticity", k.elasticity},
+                      {"sampled", sampledSensitivityJson(k.value, k.dof)}});
+    }
+    figures.push_back({{"name", f.name}, {"mc", briefEstimateJson(f.estimate)}, {"sensitivity", list}});
+  }
+  document["figures"] = figures;
   return document;
 }
 

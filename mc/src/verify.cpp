@@ -132,6 +132,7 @@ void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
         f.estimate = c.pf;
         f.mean_g = c.mean_g;
         f.sd_g = c.sd_g;
+        f.sensitivities = c.sensitivities;
         break;
       }
       case FigureKind::kPair: {
@@ -139,13 +140,17 @@ void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
         f.estimate = p.pf;
         f.rho_implied = p.rho_implied;
         f.g_correlation = p.g_correlation;
+        f.sensitivities = p.sensitivities;
         break;
       }
       case FigureKind::kSeries:
       case FigureKind::kParallel:
-      case FigureKind::kSystem:
-        f.estimate = *s.systemEstimate(figure.kind);
+      case FigureKind::kSystem: {
+        const SystemEstimate& system = *s.systemOf(figure.kind);
+        f.estimate = system.estimate;
+        f.sensitivities = system.sensitivities;
         break;
+      }
     }
     addAnalyticValues(report, f);
     report.figures.push_back(std::move(f));
@@ -274,6 +279,7 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
   std::optional<VerificationSystem> task_system;
   if (!options.analytic_only) {
     SamplerOptions o = crudeSamplerOptions(options);  // seed, threads, confidence
+    o.sampled_sensitivities = false;                  // a task's clearances may change in time
     o.samples = options.task_samples;
     o.target_rel_halfwidth = 0.0;  // the main run's stopping rule and target are not the task's
     o.target_quantity.clear();
@@ -385,6 +391,7 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
     FigureVerification f;
     f.figure = figure;
     f.estimate = e.estimate;
+    if (e.importance) f.sensitivities = e.importance->sensitivities;
     f.rare = std::move(e);
     addAnalyticValues(report, f);
     report.figures.push_back(std::move(f));
@@ -446,6 +453,7 @@ SamplerOptions crudeSamplerOptions(const VerifyOptions& options) {
   o.confidence = options.confidence;
   o.target_rel_halfwidth = options.target_rel_halfwidth;
   o.target_quantity = options.target;
+  o.sampled_sensitivities = options.sampled_sensitivities;
   return o;
 }
 

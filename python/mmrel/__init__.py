@@ -82,7 +82,8 @@ class _TextProgress:
 
 def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_cov=None,
            confidence=0.95, progress=None, target_rel_halfwidth=0.0, target="",
-           control_variate=False, analytic_only=False, task_samples=1000000, task_estimator="crude"):
+           control_variate=False, analytic_only=False, task_samples=1000000, task_estimator="crude",
+           sampled_sensitivities=False):
     """Verify every analytic interval of the scenario by sampling; returns a Report.
 
     The options are the command line's (``mmrel run``): samples (crude: the sample count, default
@@ -92,7 +93,9 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     task_samples (a scenario whose arms follow trajectories: the samples of its first-passage run,
     each evaluating every arm at every step; the report's to_dict()["trajectory"]), and
     task_estimator ("crude", "is": importance sampling of each first passage at the design points of
-    its steps, "auto": is where the crude run saw fewer than 100 failures).
+    its steps, "auto": is where the crude run saw fewer than 100 failures), and
+    sampled_sensitivities (crude: also every figure's score-function dPf/dsigma from the same
+    samples, as importance sampling always gives; to_dict()["arms"][i]["sensitivity"][k]["sampled"]).
     progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
     after every wave of crude sampling (samples), or after every figure of is / subset (figures).
     The GIL is released while sampling; Ctrl-C stops the run at the next block boundary and raises
@@ -106,7 +109,7 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
         raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
     return _mmrel._verify(scenario, samples, seed, threads, estimator, target_cov, confidence,
                           target_rel_halfwidth, target, control_variate, analytic_only, task_samples,
-                          task_estimator, progress)
+                          task_estimator, sampled_sensitivities, progress)
 
 
 def _report_to_dict(self):
@@ -146,7 +149,7 @@ def form(scenario, arm, q=None):
 
 
 def sensitivity(scenario, target_pf=None, figure="series", tolerances="clearance", verify=True, samples=None,
-                seed=1, threads=0):
+                seed=1, threads=0, sample=False, estimator="auto"):
     """Which tolerance drives each component's failure probability: `mmrel sensitivity --json` as a dict.
 
     "arms" and (with a leader) "followers", each {"name", "pf_linear_exact", "sensitivity": [...]} with
@@ -158,11 +161,17 @@ def sensitivity(scenario, target_pf=None, figure="series", tolerances="clearance
     "clearance") or of every sigma ("all") for which `figure` ("series", "parallel", "system", "R1",
     "R2'") has at most that probability under the first-order model, sampled there unless verify=False
     (`mmrel sensitivity --target-pf`).
+
+    With sample=True, also sampled (`mmrel sensitivity --sample`, estimator "crude", "is" or "auto",
+    samples, seed, threads): each input's "sampled" {dpf_dsigma, standard_error}, each component's
+    "mc", "estimator", and "figures" (pairs, series, parallel, system), each {"name", "mc",
+    "sensitivity": [{"arm", "input", "sigma", "sigma_unit", "elasticity", "sampled"}]}.
     """
     if target_pf is None:
-        return json.loads(_mmrel._sensitivity_json(scenario))
+        return json.loads(_mmrel._sensitivity_json(scenario, bool(sample), estimator, samples, int(seed),
+                                                   int(threads)))
     return json.loads(_mmrel._design_json(scenario, float(target_pf), figure, tolerances, bool(verify), samples,
-                                          int(seed), int(threads)))
+                                          int(seed), int(threads), bool(sample), estimator))
 
 
 def sample_errors(scenario, arm, n, seed=1, threads=0, inputs=False):

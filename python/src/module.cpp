@@ -319,6 +319,22 @@ py::dict armReliability(const Scenario& scenario, const py::object& arm,
   return d;
 }
 
+// `mmrel sensitivity --sample --estimator E --samples N --seed S --threads T` as options.
+mc::SensitivityOptions sensitivityOptions(bool sample, const std::string& estimator,
+                                          std::optional<std::uint64_t> samples, std::uint64_t seed,
+                                          int threads) {
+  mc::SensitivityOptions o;
+  if (!sample) return o;
+  const std::optional<mc::Estimator> chosen = mc::parseEstimator(estimator);
+  if (!chosen) throw InputError("estimator: must be auto, crude or is, got \"" + estimator + "\"");
+  mc::VerifyOptions& v = o.sample.emplace();
+  v.estimator = *chosen;
+  v.samples = samples;
+  v.seed = seed;
+  v.threads = threads;
+  return o;
+}
+
 // verify() with the GIL released; a KeyboardInterrupt pending in the calling (main) thread stops the
 // run at the next block boundary and is raised once no worker is left.
 mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<std::uint64_t> samples,
@@ -326,7 +342,8 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
                                       std::optional<double> target_cov, double confidence,
                                       double target_rel_halfwidth, const std::string& target,
                                       bool control_variate, bool analytic_only, std::uint64_t task_samples,
-                                      const std::string& task_estimator, const py::object& progress) {
+                                      const std::string& task_estimator, bool sampled_sensitivities,
+                                      const py::object& progress) {
   mc::VerifyOptions o;
   const std::optional<mc::Estimator> chosen = mc::parseEstimator(estimator);
   if (!chosen) throw InputError("estimator: must be auto, crude, is or subset, got \"" + estimator + "\"");
@@ -345,6 +362,7 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
   o.control_variate = control_variate;
   o.analytic_only = analytic_only;
   o.task_samples = task_samples;
+  o.sampled_sensitivities = sampled_sensitivities;
   o.interrupted = keyboardInterruptPending;
   if (!progress.is_none()) {
     o.progress = [&progress](const mc::SamplerProgress& p) {
@@ -501,7 +519,8 @@ PYBIND11_MODULE(_mmrel, m) {
   m.def("_verify", &verifyScenario, py::arg("scenario"), py::arg("samples"), py::arg("seed"),
         py::arg("threads"), py::arg("estimator"), py::arg("target_cov"), py::arg("confidence"),
         py::arg("target_rel_halfwidth"), py::arg("target"), py::arg("control_variate"),
-        py::arg("analytic_only"), py::arg("task_samples"), py::arg("task_estimator"), py::arg("progress"));
+        py::arg("analytic_only"), py::arg("task_samples"), py::arg("task_estimator"),
+        py::arg("sampled_sensitivities"), py::arg("progress"));
   m.def(
       "_bounds_json",
       [](const Eigen::VectorXd& beta, const py::object& rho, const std::string& method) {
@@ -548,15 +567,20 @@ PYBIND11_MODULE(_mmrel, m) {
   m.def("_arm_reliability", &armReliability, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none());
   m.def(
       "_sensitivity_json",
-      [](const Scenario& scenario) {
+      [](const Scenario& scenario, bool sample, const std::string& estimator,
+         std::optional<std::uint64_t> samples, std::uint64_t seed, int threads) {
+        const mc::SensitivityOptions o = sensitivityOptions(sample, estimator, samples, seed, threads);
         py::gil_scoped_release release;
-        return mc::toJson(mc::analyzeSensitivity(scenario), scenario);
+        return mc::toJson(mc::analyzeSensitivity(scenario, o), scenario);
       },
-      py::arg("scenario"));
+      py::arg("scenario"), py::arg("sample"), py::arg("estimator"), py::arg("samples"), py::arg("seed"),
+      py::arg("threads"));
   m.def(
       "_design_json",
       [](const Scenario& scenario, double target_pf, const std::string& figure, const std::string& tolerances,
-         bool verify, std::optional<std::uint64_t> samples, std::uint64_t seed, int threads) {
+         bool verify, std::optional<std::uint64_t> samples, std::uint64_t seed, int threads, bool sample,
+         const std::string& estimator) {
+        const mc::SensitivityOptions sampling = sensitivityOptions(sample, estimator, samples, seed, threads);
         const std::optional<mc::ToleranceScope> scope = mc::parseToleranceScope(tolerances);
         if (!scope)
           throw InputError("tolerances: expected \"clearance\" or \"all\", got \"" + tolerances + "\"");
@@ -569,11 +593,11 @@ PYBIND11_MODULE(_mmrel, m) {
         o.verify_options.seed = seed;
         o.verify_options.threads = threads;
         py::gil_scoped_release release;
-        const mc::SensitivityReport report = mc::analyzeSensitivity(scenario);
+        const mc::SensitivityReport report = mc::analyzeSensitivity(scenario, sampling);
         return mc::toJson(report, scenario, mc::designToleranceScale(scenario, o));
       },
       py::arg("scenario"), py::arg("target_pf"), py::arg("figure"), py::arg("tolerances"), py::arg("verify"),
-      py::arg("samples"), py::arg("seed"), py::arg("threads"));
+      py::arg("samples"), py::arg("seed"), py::arg("threads"), py::arg("sample"), py::arg("estimator"));
   m.def("bivariate_normal_cdf", py::vectorize(&bivariateNormalCdf), py::arg("h"), py::arg("k"),
         py::arg("rho"), "P(X <= h, Y <= k) of standard normals with correlation rho, over broadcast arrays");
   m.def("trivariate_normal_cdf", py::vectorize(&trivariateNormalCdf), py::arg("h1"), py::arg("h2"),

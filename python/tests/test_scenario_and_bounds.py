@@ -81,3 +81,22 @@ def test_sensitivity_equals_the_cli_json():
     assert r1["name"] == "R1" and len(r1["sensitivity"]) == 12
     elasticities = [abs(k["elasticity"]) for k in r1["sensitivity"]]
     assert elasticities == sorted(elasticities, reverse=True)
+
+
+def test_sampled_sensitivity_equals_the_cli_json():
+    path = source_path("examples", "clearance-0.05.json")
+    args = ["sensitivity", path, "--sample", "--estimator", "crude", "--samples", "262144", "--seed", "2",
+            "--threads", "2"]
+    expected = without_timing(cli_json(*args))
+    got = mmrel.sensitivity(mmrel.load_scenario(path), sample=True, estimator="crude", samples=262144, seed=2,
+                            threads=2)
+    assert without_timing(got) == expected
+    assert got["estimator"] == "crude"
+    assert "sampled" in got["arms"][1]["sensitivity"][0]
+    assert [f["name"] for f in got["figures"]][-2:] == ["series", "parallel"]
+    report = mmrel.verify(mmrel.load_scenario(path), estimator="crude", samples=262144, seed=2, threads=2,
+                          sampled_sensitivities=True).to_dict()
+    by_input = {k["input"]: k["sampled"] for k in report["arms"][1]["sensitivity"]}  # stacked order there
+    assert all(by_input[k["input"]] == k["sampled"] for k in got["arms"][1]["sensitivity"])
+    with pytest.raises(ValueError, match="sample.estimator"):
+        mmrel.sensitivity(mmrel.default_scenario(), sample=True, estimator="subset")

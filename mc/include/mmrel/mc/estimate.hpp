@@ -71,6 +71,37 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic);
 /// disjoint, undecided otherwise; an interval is widened by `error` on each side. error = 0 is verdictOf.
 Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double error);
 
+/// A score-function estimate of dPf/dsigma for one random input, from a run's own samples:
+/// E[y (z_k (R^-1 z)_k - 1)] / sigma_k, with y the sample's failure indicator (crude) or its weighted
+/// indicator w 1_F (importance sampling), and z the standardized inputs of the figure's arms, with
+/// correlation R (the identity without coupling, where the score is z_k^2 - 1).
+struct SampledSensitivity {
+  int arm = 0;    ///< index into VerificationSystem::arms
+  int input = 0;  ///< stacked input index (randomInputName)
+  double sigma = 0.0;
+  double dpf_dsigma = 0.0;  ///< per mm, or per radian
+  double standard_error = 0.0;
+};
+
+/// The score of one input, d log p / d sigma_k times sigma_k, at the standardized input z: z^2 - 1
+/// without coupling (c = 0); with it, z (z - shrink S) / (1 - c) - 1, where S sums z over the m arms of
+/// the figure that share the input and shrink = c / (1 - c + m c), since R^-1 over them is
+/// (I - shrink 11') / (1 - c).
+inline double inputScore(double z, double shared_sum, double shrink, double c) {
+  return c > 0.0 ? z * (z - shrink * shared_sum) / (1.0 - c) - 1.0 : z * z - 1.0;
+}
+
+/// The estimate from the sums of y s_k and (y s_k)^2 over `samples` samples: dPf/dsigma = mean / sigma,
+/// with the standard error of that sample mean (0 for fewer than two samples).
+SampledSensitivity sampledSensitivity(int arm, int input, double sigma, double sum, double sum2,
+                                      std::uint64_t samples);
+
+/// The normal interval dPf/dsigma +- z se at that two-sided confidence.
+Interval sensitivityInterval(const SampledSensitivity& sampled, double confidence);
+/// An analytic dPf/dsigma against the sampled one: inside its normal interval, outside it, or
+/// undecided when the sample did not resolve it (a standard error of 0: no failure seen).
+Verdict verdictOf(const SampledSensitivity& sampled, double analytic, double confidence);
+
 /// The rho with Phi2(-beta_i, -beta_j; rho) = p_ij where beta = -Phi^-1(p) of the marginals.
 /// NaN when a marginal is 0 or 1 or p_ij lies outside the attainable range [max(0, p_i + p_j - 1), min(p_i,
 /// p_j)].

@@ -63,17 +63,6 @@ struct ImportanceOptions {
   std::string validationError() const;
 };
 
-/// A score-function estimate of dPf/dsigma for one random input, from the run's own weighted samples:
-/// E_q[w 1_F (z_k (R^-1 z)_k - 1)] / sigma_k, z the arms' standardized inputs with correlation R (the
-/// identity without coupling, where the score is z_k^2 - 1).
-struct SampledSensitivity {
-  int arm = 0;    ///< index into VerificationSystem::arms
-  int input = 0;  ///< stacked input index (randomInputName)
-  double sigma = 0.0;
-  double dpf_dsigma = 0.0;  ///< per mm, or per radian
-  double standard_error = 0.0;
-};
-
 struct ImportanceSummary {
   ImportanceOptions options;
   std::uint64_t samples = 0;

@@ -32,8 +32,11 @@ struct Tally {
   std::vector<std::uint64_t> system_failures;  ///< per VerificationSystem::systems entry
   /// Sums of g = delta - eps per component, of g^2, and of g_a g_b per pair (for sample correlations).
   std::vector<double> sum_g, sum_g2, sum_gg;
+  /// With scores (BatchedKernel::scoreFigures): per figure and active input of its arms, the sums over
+  /// the figure's failing samples of the input's score s_k and of s_k^2 (SampledSensitivity).
+  std::vector<double> score_sum, score_sum2;
 
-  void reset(std::size_t components, std::size_t pairs, std::size_t systems);
+  void reset(std::size_t components, std::size_t pairs, std::size_t systems, std::size_t scores = 0);
   /// Adds another tally (the caller adds blocks in block order).
   void add(const Tally& other);
 };
@@ -64,17 +67,21 @@ using CacheLineVector = std::vector<T, CacheLineAllocator<T>>;
 /// Per-thread workspace of the kernel: allocated once, reused for every block.
 struct KernelWorkspace {
   explicit KernelWorkspace(const BatchedKernel& kernel);
-  CacheLineVector<double> normals;     ///< [slot][sample]
-  CacheLineVector<double> inputs;      ///< [slot][sample], after the common-cause combination
-  CacheLineVector<double> g;           ///< [component][sample]
-  CacheLineVector<std::uint8_t> fail;  ///< [component][sample]
-  CacheLineVector<double> lane_sums;   ///< [sum][lane]
+  CacheLineVector<double> normals;            ///< [slot][sample]
+  CacheLineVector<double> inputs;             ///< [slot][sample], after the common-cause combination
+  CacheLineVector<double> g;                  ///< [component][sample]
+  CacheLineVector<std::uint8_t> fail;         ///< [component][sample]
+  CacheLineVector<std::uint8_t> system_fail;  ///< [system][sample]
+  CacheLineVector<double> lane_sums;          ///< [sum][lane]
+  std::vector<double> shared_scores;          ///< [input index]: a sample's score sums over arms
 };
 
 /// The kernel for one system and seed: immutable after construction, shared by all threads.
 class BatchedKernel {
  public:
-  BatchedKernel(const VerificationSystem& system, std::uint64_t seed);
+  /// With `scores`, evaluate() also sums every figure's input scores over its failing samples
+  /// (Tally::score_sum, scoreFigures()); InputError for clearances that change in time (a task's).
+  BatchedKernel(const VerificationSystem& system, std::uint64_t seed, bool scores = false);
 
   /// Evaluates the samples [first, first + count) into `tally` (overwritten). Allocation-free.
   void evaluate(std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) const;
@@ -91,6 +98,24 @@ class BatchedKernel {
   std::size_t pairCount() const { return pairs_.size(); }
   std::size_t systemCount() const { return systems_.size(); }
   std::size_t slotCount() const { return slot_count_; }
+  /// The longest arm's stacked input count: the input indices the common cause shares.
+  std::size_t inputIndexCount() const { return input_index_count_; }
+
+  /// One random input of a figure's scores: its slot, which arm and stacked input it is, its sigma,
+  /// and with the common cause shrink = c / (1 - c + m c) over the figure's m arms that have it.
+  struct ScoreInput {
+    int slot = 0, arm = 0, input = 0;
+    double sigma = 0.0, shrink = 0.0;
+  };
+  /// A figure whose failing samples carry scores: its arms' active inputs (arms in the order of its
+  /// components), from `offset` in Tally::score_sum.
+  struct ScoreFigure {
+    std::vector<ScoreInput> inputs;
+    std::size_t offset = 0;
+  };
+  /// With scores: the components (kernel order), then the pairs, then the systems; else empty.
+  const std::vector<ScoreFigure>& scoreFigures() const { return score_figures_; }
+  std::size_t scoreCount() const { return score_count_; }
   /// Random dimensions per sample (the stream's counter stride).
   std::uint64_t dimensions() const { return dimensions_; }
   /// Nominal tool position of a component as the kernel computes it (all deviations zero).
@@ -133,6 +158,8 @@ class BatchedKernel {
   /// after the first, and how each follows from the step before (clearance_steps_, step_slots_).
   void addClearanceSteps(const VerificationSystem& system, const std::vector<std::vector<int>>& slot_of,
                          std::vector<std::pair<std::uint64_t, int>>& wanted);
+  /// The score figures of every component, pair and system (scoreFigures()).
+  void prepareScores(const VerificationSystem& system, const std::vector<std::vector<int>>& slot_of);
 
   std::vector<PreparedComponent> components_;
   std::vector<std::pair<int, int>> pairs_;
@@ -153,6 +180,9 @@ class BatchedKernel {
   std::vector<std::vector<std::vector<int>>> step_slots_;
   std::vector<int> private_slots_;
   std::size_t slot_count_ = 0;
+  std::size_t input_index_count_ = 0;
+  std::vector<ScoreFigure> score_figures_;
+  std::size_t score_count_ = 0;
   std::uint64_t dimensions_ = 0;
   std::uint64_t stream_offset_ = 0;
   double delta_ = 0.0, delta2_ = 0.0, coupling_ = 0.0;

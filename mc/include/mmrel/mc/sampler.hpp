@@ -68,6 +68,10 @@ struct SamplerOptions {
   /// runSampler with the same options and gets the same summary, that of one process bit for bit
   /// (its timing and spread fields aside). Null: this process alone.
   std::shared_ptr<const ProcessGroup> processes;
+  /// Also the score-function sensitivities of every figure from the same samples (the estimates'
+  /// `sensitivities`): the kernel sums each failing sample's input scores. Not for clearances that
+  /// change in time.
+  bool sampled_sensitivities = false;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   std::string validationError() const;
@@ -78,6 +82,8 @@ struct ComponentEstimate {
   std::string name;
   Estimate pf;
   double mean_g = 0.0, sd_g = 0.0;  ///< sample moments of g = delta - eps
+  /// With SamplerOptions::sampled_sensitivities: dPf/dsigma of every active input of the arm.
+  std::vector<SampledSensitivity> sensitivities;
 };
 
 struct PairEstimate {
@@ -85,12 +91,14 @@ struct PairEstimate {
   Estimate pf;
   double rho_implied = 0.0;    ///< from Phi2(-beta_i, -beta_j; rho) = P_ij with the sampled marginals
   double g_correlation = 0.0;  ///< sample correlation of g_i and g_j
+  std::vector<SampledSensitivity> sensitivities;  ///< as ComponentEstimate's, over both arms
 };
 
 struct SystemEstimate {
   std::string name;
   FigureKind kind = FigureKind::kSeries;
   Estimate estimate;
+  std::vector<SampledSensitivity> sensitivities;  ///< as ComponentEstimate's, over the system's arms
 };
 
 struct SamplerSummary {
@@ -112,6 +120,7 @@ struct SamplerSummary {
 
   /// The estimate of the system of that kind (kSeries, kParallel, kSystem), or nullptr.
   const Estimate* systemEstimate(FigureKind kind) const;
+  const SystemEstimate* systemOf(FigureKind kind) const;
 };
 
 /// Runs the sampler. Throws InputError for invalid options or system.

@@ -54,6 +54,12 @@ struct VerifyOptions {
   /// scalar path, which evaluates the linearized failure too.
   bool control_variate = false;
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
+  /// crude (the batched kernel): also the score-function dPf/dsigma of every figure from the same
+  /// samples (FigureVerification::sensitivities). Off by default: where most samples fail most
+  /// figures (the default scenario) it costs about 3.8x the sampling time, where failures are rare
+  /// next to nothing. Importance sampling always gives them; subset simulation and the scalar crude
+  /// path do not.
+  bool sampled_sensitivities = false;
   /// The analytic part's own options: the first-order model's accuracy and budget.
   AnalysisOptions analysis;
   /// A task (arms with trajectories): the samples of its crude run, each evaluating every arm at every
@@ -130,6 +136,9 @@ struct FigureVerification {
   double rho_assumed = mean_g;  ///< a pair: the rho of its analytic value (Eq. 28)
   /// is, subset, or crude on the scalar path: the estimator's own summary.
   std::optional<FigureEstimate> rare;
+  /// crude (with VerifyOptions::sampled_sensitivities) and is: the score-function dPf/dsigma of every
+  /// active input of the figure's arms, from the run's own samples; empty otherwise.
+  std::vector<SampledSensitivity> sensitivities;
 
   /// The check of that method (on that basis), or nullptr.
   const AnalyticCheck* check(std::string_view method, CheckBasis basis = CheckBasis::kPaper) const;

@@ -149,8 +149,13 @@ TEST(SystemStructure, ScenarioField) {
   j["system"] = {{"k_out_of_n", {{"k", 2}}}};  // default: every arm
   EXPECT_EQ(parseScenario(j.dump()).system->structure.components, 3);
 
-  j["system"] = {{"link_sets", json::array({json::array({"R1", "R2'"})})}};
-  expectRejected(j, "/system/link_sets/0/1", "mixes arms");
+  // An arm and a follower in one system, even an arm and its own follower (R2 at two configurations).
+  j["system"] = {{"link_sets", json::array({json::array({"R1", "R2'"}), json::array({"R2", "R2'"})})}};
+  s = parseScenario(j.dump());
+  EXPECT_TRUE(s.system->mixed());
+  EXPECT_FALSE(s.system->followers);
+  EXPECT_EQ(s.system->components, (std::vector<ComponentRef>{{0, false}, {1, true}, {1, false}}));
+  EXPECT_EQ(s.componentName(s.system->components[1]), "R2'");
   j["system"] = {{"cut_sets", json::array({json::array({"R1", "R9"})})}};
   expectRejected(j, "/system/cut_sets/0/1", "\"R9\"");
   j["system"] = {{"cut_sets", json::array({json::array({"R1", "R1"})})}};

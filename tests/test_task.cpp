@@ -151,6 +151,14 @@ TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
   EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "correlated"}}}})
                 .find("/time_model/correlation_time: required field is missing"),
             std::string::npos);
+  // A general system mixing arms and followers is not analysed along a task yet: refused by name.
+  const json mixed = {{"leader", defaultJson()["leader"]},
+                      {"contacts", defaultJson()["contacts"]},
+                      {"system", {{"k_out_of_n", {{"k", 1}, {"of", {"R2", "R2'"}}}}}}};
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), mixed)
+                .find("/system: mixes arms at their desired configurations and followers"),
+            std::string::npos)
+      << errorOf(waypoints({q, q}, "linear", 3, 1.0), mixed);
   // Two trajectories on different time grids.
   json j = defaultJson();
   j.erase("leader");

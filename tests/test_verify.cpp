@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -192,6 +195,39 @@ TEST(Verify, TheSensitivityReportCarriesTheSampledEstimates) {
       EXPECT_GE(std::abs(f.inputs[k - 1].elasticity), std::abs(f.inputs[k].elasticity)) << f.name;
   v.estimator = Estimator::kSubsetSimulation;
   test::expectInputError([&] { analyzeSensitivity(defaultScenario(), o); }, {"sample.estimator", "subset"});
+}
+
+// One arm at two configurations in one system (R2 and its own follower R2'): the first-order model
+// joins them through their shared inputs, so the model's P(both fail) is far above the product of the
+// marginals and agrees with a sample of the system within 4 standard errors and the model's error (at
+// 0.05 deg the linearization is accurate); the paper's rho between them is their errors' correlation.
+TEST(Verify, AnArmAndItsOwnFollowerInOneSystemAreJoinedByTheirSharedInputs) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["system"] = {{"name", "R2 at both configurations"}, {"k_out_of_n", {{"k", 1}, {"of", {"R2", "R2'"}}}}};
+  const Scenario scenario = parseScenario(j.dump());
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1u << 24;
+  o.seed = 8;
+  o.threads = 2;
+  const VerificationReport report = verify(scenario, o);
+  ASSERT_TRUE(report.analytic.general_system && report.analytic.general_system->own);
+  const SystemAnalysis& own = *report.analytic.general_system->own;
+  ASSERT_EQ(own.components.size(), 2u);
+  EXPECT_EQ(own.components[0].arm, own.components[1].arm);
+  const ComponentProbabilities& p = own.model.probabilities;
+  EXPECT_GT(p.pf_pair(0, 1), 10.0 * p.pf[0] * p.pf[1]);
+  EXPECT_GT(own.rho(0, 1), 0.3);
+  EXPECT_LT(own.rho(0, 1), 1.0);
+  const FigureVerification* system = report.figure("R2 at both configurations");
+  ASSERT_NE(system, nullptr);
+  ASSERT_GT(system->estimate.failures, 300u);
+  const AnalyticCheck* lp = system->check("lp", CheckBasis::kFirstOrderModel);
+  ASSERT_NE(lp, nullptr);
+  EXPECT_NEAR(lp->value.lower, lp->value.upper, 1e-12 + 1e-9 * lp->value.upper);  // two components: exact
+  EXPECT_NEAR(system->estimate.p, lp->value.lower, 4.0 * system->estimate.standard_error + lp->error);
+  EXPECT_NE(lp->verdict, Verdict::kOutside);
 }
 
 TEST(Verify, TheReportKeepsNoCallerCallback) {

@@ -12,12 +12,10 @@
 
 namespace mmrel {
 
-double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling) {
-  if (!std::isfinite(coupling) || coupling < 0.0 || coupling >= 1.0) {
-    throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(coupling));
-  }
-  if (coupling == 0.0) return 0.0;  // independent inputs: independent errors
-  const Eigen::Matrix<double, 6, 6> cov = jointErrorCovariance({&a, &b}, {0, 1}, coupling);
+namespace {
+
+// corr(|e_1|, |e_2|) for (e_1, e_2) ~ N(0, cov) by the Sobol rule of derivedCorrelation.
+double errorNormCorrelation(const Eigen::Matrix<double, 6, 6>& cov) {
   // Symmetric square root (robust to rank deficiency): cov = S S^T with S = V sqrt(D) V^T.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(cov);
   const Eigen::Matrix<double, 6, 6> root = eig.eigenvectors() *
@@ -44,6 +42,20 @@ double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, do
   const double var_x = s11 / n - (s1 / n) * (s1 / n), var_y = s22 / n - (s2 / n) * (s2 / n);
   if (!(var_x > 0.0) || !(var_y > 0.0)) return 0.0;  // a deterministic arm is uncorrelated with anything
   return (s12 / n - (s1 / n) * (s2 / n)) / std::sqrt(var_x * var_y);
+}
+
+}  // namespace
+
+double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling) {
+  if (!std::isfinite(coupling) || coupling < 0.0 || coupling >= 1.0) {
+    throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(coupling));
+  }
+  if (coupling == 0.0) return 0.0;  // independent inputs: independent errors
+  return errorNormCorrelation(jointErrorCovariance({&a, &b}, {0, 1}, coupling));
+}
+
+double sameArmCorrelation(const FirstOrderError& a, const FirstOrderError& b) {
+  return errorNormCorrelation(jointErrorCovariance({&a, &b}, {0, 0}, 0.0));
 }
 
 double impliedCorrelation(double beta_i, double beta_j, double pair_pf) {

@@ -303,10 +303,7 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
       if (!s.leader) name_node.fail("a follower (\"" + arm + "'\") needs a /leader");
       if (arm == s.leader->arm) name_node.fail("the leader is not a follower component");
     }
-    if (kind_known && follower != spec.followers) {
-      name_node.fail("mixes arms at their desired configurations and followers (\"R2'\"); use one kind");
-    }
-    spec.followers = follower;
+    spec.followers = (kind_known ? spec.followers : true) && follower;
     kind_known = true;
     const ComponentRef component{s.armIndex(arm), follower};
     const auto found = std::find(spec.components.begin(), spec.components.end(), component);
@@ -542,6 +539,10 @@ Scenario parseRoot(const Node& root) {
     throw InputError("/contacts: contact offsets given but no /leader");
   }
   if (root.has("system")) s.system = parseSystem(root.at("system"), s);
+  if (s.system && s.system->mixed() && s.hasTask())
+    root.at("system").fail(
+        "mixes arms at their desired configurations and followers (\"R2'\"), which a task (arms with "
+        "trajectories) does not analyse along its steps yet; use one kind");
   return s;
 }
 

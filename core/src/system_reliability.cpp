@@ -15,8 +15,8 @@ namespace {
 
 // The correlation matrix of the given components (indices into scenario.arms) under the scenario's
 // correlation setting.
-Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& arm_indices,
-                                     const std::vector<ComponentReliability>& components) {
+Eigen::MatrixXd betweenArmsCorrelation(const Scenario& s, const std::vector<int>& arm_indices,
+                                       const std::vector<ComponentReliability>& components) {
   const int m = static_cast<int>(arm_indices.size());
   const CorrelationSpec& c = s.correlation;
   switch (c.kind) {
@@ -41,6 +41,23 @@ Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& 
                                              c.input_coupling);
     }
   }
+  return r;
+}
+
+// The paper's rho of the components: the scenario's between different arms; one arm at two
+// configurations (a general system of an arm and its own follower) shares every input, which no rho of
+// the scenario describes, so those pairs get the correlation of their linearized errors.
+Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& arm_indices,
+                                     const std::vector<ComponentReliability>& components) {
+  Eigen::MatrixXd r = betweenArmsCorrelation(s, arm_indices, components);
+  if (r.size() == 0) return r;  // implied: from the first-order model, which has these pairs
+  for (std::size_t i = 0; i < arm_indices.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (arm_indices[i] == arm_indices[j]) {
+        const auto a = static_cast<Eigen::Index>(i), b = static_cast<Eigen::Index>(j);
+        r(a, b) = r(b, a) =
+            sameArmCorrelation(components[i].reliability.error, components[j].reliability.error);
+      }
   return r;
 }
 
@@ -263,7 +280,9 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = std::move(series.methods);
 
-  if (s.system && !s.system->followers) r.general_system = analyzeGeneralSystem(s, r.series_system);
+  if (s.system && s.system->mixed()) r.general_system = analyzeMixedSystem(s, g, options);
+  if (s.system && !s.system->followers && !s.system->mixed())
+    r.general_system = analyzeGeneralSystem(s, r.series_system);
   if (!g.leader || g.followers.empty()) return r;
   std::vector<int> followers;
   std::vector<Eigen::VectorXd> adjusted;
@@ -286,22 +305,55 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
 }
 
 GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host) {
-  const SystemSpec& spec = *scenario.system;
-  GeneralSystemAnalysis g;
-  g.name = spec.name;
-  g.structure = spec.structure;
-  g.followers = spec.followers;
-  for (const ComponentRef& component : spec.components) {
-    const std::string name = scenario.componentName(component);
-    g.component_names.push_back(name);
+  std::vector<int> indices;
+  for (const ComponentRef& component : scenario.system->components) {
     int index = -1;
     for (std::size_t c = 0; c < host.components.size(); ++c) {
       if (host.components[c].name == scenario.arms[static_cast<std::size_t>(component.arm)].name)
         index = static_cast<int>(c);
     }
-    if (index < 0) throw InputError("system: component \"" + name + "\" is not part of the analysed system");
-    g.components.push_back(index);
+    if (index < 0)
+      throw InputError("system: component \"" + scenario.componentName(component) +
+                       "\" is not part of the analysed system");
+    indices.push_back(index);
   }
+  return generalSystemOver(scenario, host, indices);
+}
+
+GeneralSystemAnalysis analyzeMixedSystem(const Scenario& s, const SystemGeometry& geometry,
+                                         const AnalysisOptions& options) {
+  std::vector<int> arms, indices;
+  std::vector<Eigen::VectorXd> configurations;
+  for (const ComponentRef& component : s.system->components) {
+    const ArmSpec& arm = s.arms[static_cast<std::size_t>(component.arm)];
+    arms.push_back(component.arm);
+    indices.push_back(static_cast<int>(indices.size()));
+    if (!component.follower) {
+      configurations.push_back(arm.q);
+      continue;
+    }
+    const auto f = std::find_if(geometry.followers.begin(), geometry.followers.end(),
+                                [&](const FollowerSolution& x) { return x.name == arm.name; });
+    if (f == geometry.followers.end())
+      throw InputError("system: follower \"" + arm.name + "'\" has no IK configuration");
+    configurations.push_back(f->ik.best().q);
+  }
+  SystemAtConfigurations own = analyzeSystemAt(s, arms, configurations, /*series=*/true, options);
+  GeneralSystemAnalysis g = generalSystemOver(s, own.analysis, indices);
+  g.own = std::move(own.analysis);
+  return g;
+}
+
+GeneralSystemAnalysis generalSystemOver(const Scenario& scenario, const SystemAnalysis& host,
+                                        const std::vector<int>& indices) {
+  const SystemSpec& spec = *scenario.system;
+  GeneralSystemAnalysis g;
+  g.name = spec.name;
+  g.structure = spec.structure;
+  g.followers = spec.followers;
+  g.components = indices;
+  for (const ComponentRef& component : spec.components)
+    g.component_names.push_back(scenario.componentName(component));
   const auto m = static_cast<Eigen::Index>(g.components.size());
   Eigen::VectorXd beta(m);
   Eigen::MatrixXd rho(m, m);

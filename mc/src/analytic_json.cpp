@@ -76,6 +76,7 @@ json generalSystemJson(const GeneralSystemAnalysis& g) {
             {"components", g.component_names},
             {"followers", g.followers},
             {"description", structureDescription(g)}};
+  if (g.own) j["mixed"] = true;  // only then, so that the reports of one-kind systems stay as they were
   if (g.structure.kind == SystemStructure::Kind::kKOutOfN) {
     j["k"] = g.structure.k;
   } else {
@@ -228,9 +229,7 @@ void addReliabilityJson(json& report, const SystemReliability& r) {
   }
   if (r.general_system) {
     report["system"] = generalSystemJson(*r.general_system);
-    const FirstOrderModel& host =
-        r.general_system->followers ? r.parallel_system->model : r.series_system.model;
-    addModelBoundsJson(report["system"], r.general_system->model_methods, host);
+    addModelBoundsJson(report["system"], r.general_system->model_methods, r.generalSystemModel());
   }
   if (r.metrics) {
     const ReliabilityMetrics& m = *r.metrics;

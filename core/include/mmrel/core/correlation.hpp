@@ -15,6 +15,9 @@ inline constexpr int kDerivedCorrelationPoints = 1 << 18;
 /// tests check it against the closed form for rank-one errors). Returns 0 for c = 0 exactly.
 double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling);
 
+/// The same for one arm at two configurations, whose errors share every input: Cov(e_a, e_b) = A_a A_b^T.
+double sameArmCorrelation(const FirstOrderError& a, const FirstOrderError& b);
+
 /// The normal-copula correlation implied by a pair probability: the rho in [-1, 1] with
 /// Phi2(-beta_i, -beta_j; rho) = pair_pf (Phi2 increases with rho; bisection to 1e-15).
 /// A pair_pf outside [Phi2(.; -1), Phi2(.; 1)] gives -1 or 1. Throws InputError for a non-finite beta

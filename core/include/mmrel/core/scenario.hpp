@@ -85,7 +85,13 @@ struct SystemSpec {
   std::string name;
   std::vector<ComponentRef> components;  ///< distinct, in order of first appearance
   SystemStructure structure;             ///< over indices into components
-  bool followers = false;                ///< the components are followers
+  bool followers = false;                ///< every component is a follower
+  /// Arms at their desired configurations and followers together (an arm may be both, "R2" and "R2'").
+  bool mixed() const {
+    bool any_follower = false, any_arm = false;
+    for (const ComponentRef& c : components) (c.follower ? any_follower : any_arm) = true;
+    return any_follower && any_arm;
+  }
 };
 
 struct Scenario {

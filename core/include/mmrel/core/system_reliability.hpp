@@ -96,6 +96,9 @@ struct GeneralSystemAnalysis {
   ComponentProbabilities probabilities;
   std::vector<NamedInterval> methods;
   std::vector<NamedInterval> model_methods;  ///< lp, lp3 from the host's FirstOrderModel
+  /// A system mixing arms and followers (SystemSpec::mixed): its own components at their
+  /// configurations, whose first-order model joins one arm's two configurations; `components` index it.
+  std::optional<SystemAnalysis> own;
 };
 
 struct SystemReliability {
@@ -113,6 +116,7 @@ struct SystemReliability {
   /// The first-order model of the system the general system's components come from (the series
   /// system, or the followers' parallel one).
   const FirstOrderModel& generalSystemModel() const {
+    if (general_system && general_system->own) return general_system->own->model;
     return general_system && general_system->followers ? parallel_system->model : series_system.model;
   }
 };
@@ -120,6 +124,9 @@ struct SystemReliability {
 /// The LP bounds of the scenario's general system from the probabilities (and FOSM indices, for the
 /// triples) of its components in `host` (the series system, or the followers' parallel system).
 GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host);
+/// The same over the given indices of `host`'s components, one per component of the scenario's system.
+GeneralSystemAnalysis generalSystemOver(const Scenario& scenario, const SystemAnalysis& host,
+                                        const std::vector<int>& indices);
 
 /// How the analytic part is computed (beyond the scenario itself).
 struct AnalysisOptions {
@@ -148,6 +155,13 @@ struct SystemAtConfigurations {
 SystemAtConfigurations analyzeSystemAt(const Scenario& scenario, const std::vector<int>& arms,
                                        const std::vector<Eigen::VectorXd>& configurations, bool series,
                                        const AnalysisOptions& options = {});
+
+/// The scenario's general system when it mixes arms and followers (SystemSpec::mixed): analysed as its
+/// own system of its components at their configurations (an arm's desired one, a follower's IK one),
+/// so that the first-order model joins an arm and its own follower through their shared inputs, and
+/// the paper's rho between them is their errors' correlation (sameArmCorrelation).
+GeneralSystemAnalysis analyzeMixedSystem(const Scenario& s, const SystemGeometry& geometry,
+                                         const AnalysisOptions& options);
 
 /// Throws InputError (bad correlation, invalid options) like the functions it calls.
 SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry,

@@ -57,6 +57,6 @@ void BM_Lp3SeriesBounds(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(mmrel::lpBounds(p, mmrel::SystemStructure::series(m), &triples));
 }
-BENCHMARK(BM_Lp3SeriesBounds)->Arg(3)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Lp3SeriesBounds)->Arg(3)->Arg(8)->Arg(12)->Arg(13)->Arg(16)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include "boolean_lp.hpp"
 #include "mmrel/core/error.hpp"
 
 namespace mmrel {
@@ -420,6 +422,17 @@ class LpMaster {
   std::vector<int> doomed_ = std::vector<int>(1, 0);
 };
 
+// The LP with triples by the interior point method over the whole cube (boolean_lp.hpp), or nothing
+// where it did not converge in either direction (then the simplex decides, and refuses inconsistent data).
+std::optional<Interval> interiorPointBounds(const ComponentProbabilities& p, const SystemStructure& structure,
+                                            const TripleProbabilities& triples) {
+  const detail::BooleanLp lp = detail::booleanLpOf(p, structure, triples);
+  const detail::BooleanLpBound lower = detail::booleanLpBound(lp, /*maximize=*/false);
+  const detail::BooleanLpBound upper = detail::booleanLpBound(lp, /*maximize=*/true);
+  if (!lower.converged || !upper.converged || !(lower.value <= upper.value)) return std::nullopt;
+  return Interval{std::clamp(lower.value, 0.0, 1.0), std::clamp(upper.value, 0.0, 1.0)};
+}
+
 LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStructure& structure,
                              bool use_pairs, const TripleProbabilities* triples) {
   p.validate();
@@ -433,11 +446,23 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStruct
     throw InputError("lp bounds: the structure has " + std::to_string(structure.components) +
                      " components, the probabilities " + std::to_string(m));
   }
-  LpMaster master(p, structure, use_pairs, triples);
   LpBoundsResult r;
   r.variables = static_cast<int>(1u << m);
-  r.constraints = master.rows();
   r.used_triples = triples != nullptr;
+  // lp3 beyond the reports' sizes: the simplex's column generation needs tens of thousands of pivots
+  // on several hundred dense rows (minutes at m = 16); the interior point method over the whole cube
+  // about a hundred factorizations, and its bounds are certified by weak duality.
+  if (triples != nullptr && use_pairs && m >= kMinInteriorPointComponents) {
+    if (const std::optional<Interval> bounds = interiorPointBounds(p, structure, *triples)) {
+      r.bounds = *bounds;
+      r.constraints = 1 + m + m * (m - 1) / 2 + m * (m - 1) * (m - 2) / 6;
+      r.exact = false;
+      r.interior_point = true;
+      return r;
+    }
+  }
+  LpMaster master(p, structure, use_pairs, triples);
+  r.constraints = master.rows();
   double lower = master.optimize(GLP_MIN) * master.scale();
   double upper = master.optimize(GLP_MAX) * master.scale();
   // min <= max in exact arithmetic; an unconfirmed floating optimum of degenerate data can cross the

@@ -14,9 +14,11 @@
 namespace mmrel {
 
 inline constexpr int kMaxLpComponents = 16;
-/// The reports compute lp3 (third-order information, m(m-1)(m-2)/6 more rows) up to this m: 2.4 s at
-/// m = 12 here, about two minutes at m = 16. lpBounds itself accepts triples up to kMaxLpComponents.
-inline constexpr int kMaxLp3ReportComponents = 12;
+/// The reports compute lp3 (third-order information, m(m-1)(m-2)/6 more rows) up to this m.
+inline constexpr int kMaxLp3ReportComponents = 16;
+/// From this m the LP with triples is solved by an interior point method over the whole cube instead of
+/// the simplex: 1.7 s at m = 16, where the simplex took about two minutes (LpBoundsResult::interior_point).
+inline constexpr int kMinInteriorPointComponents = 13;
 
 /// P(E_i E_j E_k) for i < j < k, in lexicographic order of (i, j, k).
 struct TripleProbabilities {
@@ -31,6 +33,10 @@ struct LpBoundsResult {
   /// Whether GLPK's rational simplex confirmed both optima; false where it did not finish in its
   /// iteration limit (degenerate data) and the floating-point optimum (tolerance 1e-10) stands.
   bool exact = true;
+  /// Solved by the interior point method (m >= kMinInteriorPointComponents with triples): each bound is
+  /// the dual objective at a dual point made feasible for every basic event, less its rounding error,
+  /// so it lies outside the optimum (within 1e-8 of it where the tests have the rational simplex's).
+  bool interior_point = false;
 };
 
 /// The structure's components are the m components of `p`. Throws InputError for m >

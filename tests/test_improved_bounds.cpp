@@ -276,8 +276,8 @@ TEST(LpBounds, TheInteriorPointBoundsLieJustOutsideTheExactOptima) {
       const TripleProbabilities t = normalTripleProbabilities(beta, rho);
       for (const SystemStructure& structure : structures) {
         const LpBoundsResult exact = lpBounds(p, structure, &t);
-        ASSERT_FALSE(exact.interior_point);
-        const detail::BooleanLp lp = detail::booleanLpOf(p, structure, t);
+        ASSERT_EQ(exact.interior_point, !exact.exact);  // unconfirmed: widened to the certified bounds
+        const detail::BooleanLp lp = detail::booleanLpOf(p, structure, &t);
         const detail::BooleanLpBound lower = detail::booleanLpBound(lp, false);
         const detail::BooleanLpBound upper = detail::booleanLpBound(lp, true);
         ASSERT_TRUE(lower.converged && upper.converged) << b0 << " " << structure.kindName();
@@ -297,6 +297,21 @@ TEST(LpBounds, TheInteriorPointBoundsLieJustOutsideTheExactOptima) {
   }
   EXPECT_EQ(compared, 16);
   EXPECT_GE(confirmed, 8);
+  // Where the simplex is not confirmed, lpBounds reaches out to the certified bounds: 6 of 9 with the
+  // uneven rho, whose floating maximum 1.7630e-7 lay inside the true 1.7741e-7.
+  const Eigen::VectorXd beta = Eigen::VectorXd::LinSpaced(m, 2.8, 3.3);
+  const ComponentProbabilities p = normalComponentProbabilities(beta, uneven);
+  const TripleProbabilities t = normalTripleProbabilities(beta, uneven);
+  const SystemStructure six_of_nine = SystemStructure::kOutOfN(m - 3, m);
+  const LpBoundsResult r = lpBounds(p, six_of_nine, &t);
+  const detail::BooleanLpBound certified =
+      detail::booleanLpBound(detail::booleanLpOf(p, six_of_nine, &t), true);
+  ASSERT_TRUE(certified.converged);
+  if (!r.exact) {
+    EXPECT_TRUE(r.interior_point);
+    EXPECT_GE(r.bounds.upper, certified.value);
+  }
+  EXPECT_GT(r.bounds.upper, 1.774e-7);
 }
 
 // Beyond the reports' sizes lpBounds takes the interior point method for lp3: at m = 14 it must lie

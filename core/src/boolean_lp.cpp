@@ -172,7 +172,7 @@ double certifiedMinimum(const BooleanLp& lp, const Vec& cost, const Eigen::Vecto
 }  // namespace
 
 BooleanLp booleanLpOf(const ComponentProbabilities& p, const SystemStructure& structure,
-                      const TripleProbabilities& triples) {
+                      const TripleProbabilities* triples) {
   const int m = static_cast<int>(p.pf.size());
   BooleanLp lp;
   lp.m = m;
@@ -187,11 +187,11 @@ BooleanLp booleanLpOf(const ComponentProbabilities& p, const SystemStructure& st
       lp.rows.push_back((1u << i) | (1u << j));
       lp.b.push_back(p.pf_pair(i, j));
     }
-  for (int i = 0; i < m; ++i)
+  for (int i = 0; triples != nullptr && i < m; ++i)
     for (int j = i + 1; j < m; ++j)
       for (int k = j + 1; k < m; ++k) {
         lp.rows.push_back((1u << i) | (1u << j) | (1u << k));
-        lp.b.push_back(triples.values.at(TripleProbabilities::index(m, i, j, k)));
+        lp.b.push_back(triples->values.at(TripleProbabilities::index(m, i, j, k)));
       }
   lp.cost.resize(std::size_t{1} << m);
   for (std::uint32_t x = 0; x < lp.cost.size(); ++x) lp.cost[x] = structure.failsWhen(x) ? 1.0 : 0.0;

@@ -23,9 +23,9 @@ struct BooleanLp {
   std::vector<double> cost;  ///< per basic event x (2^m of them): 1 where the system fails, else 0
 };
 
-/// The LP of lpBounds with triples: rows for the empty set, the marginals, the pairs and the triples.
+/// The LP of lpBounds: rows for the empty set, the marginals, the pairs and (if given) the triples.
 BooleanLp booleanLpOf(const ComponentProbabilities& p, const SystemStructure& structure,
-                      const TripleProbabilities& triples);
+                      const TripleProbabilities* triples);
 
 struct BooleanLpBound {
   double value = 0.0;  ///< a certified bound: never inside the optimum (see booleanLpBound)

@@ -422,10 +422,11 @@ class LpMaster {
   std::vector<int> doomed_ = std::vector<int>(1, 0);
 };
 
-// The LP with triples by the interior point method over the whole cube (boolean_lp.hpp), or nothing
-// where it did not converge in either direction (then the simplex decides, and refuses inconsistent data).
+// The LP with pairs (and triples, if given) by the interior point method over the whole cube
+// (boolean_lp.hpp), or nothing where it did not converge in either direction (then the simplex
+// decides, and refuses inconsistent data).
 std::optional<Interval> interiorPointBounds(const ComponentProbabilities& p, const SystemStructure& structure,
-                                            const TripleProbabilities& triples) {
+                                            const TripleProbabilities* triples) {
   const detail::BooleanLp lp = detail::booleanLpOf(p, structure, triples);
   const detail::BooleanLpBound lower = detail::booleanLpBound(lp, /*maximize=*/false);
   const detail::BooleanLpBound upper = detail::booleanLpBound(lp, /*maximize=*/true);
@@ -453,7 +454,7 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStruct
   // on several hundred dense rows (minutes at m = 16); the interior point method over the whole cube
   // about a hundred factorizations, and its bounds are certified by weak duality.
   if (triples != nullptr && use_pairs && m >= kMinInteriorPointComponents) {
-    if (const std::optional<Interval> bounds = interiorPointBounds(p, structure, *triples)) {
+    if (const std::optional<Interval> bounds = interiorPointBounds(p, structure, triples)) {
       r.bounds = *bounds;
       r.constraints = 1 + m + m * (m - 1) / 2 + m * (m - 1) * (m - 2) / 6;
       r.exact = false;
@@ -470,6 +471,14 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStruct
   if (lower > upper) std::swap(lower, upper);
   r.bounds = {std::clamp(lower, 0.0, 1.0), std::clamp(upper, 0.0, 1.0)};
   r.exact = master.exact();
+  // An unconfirmed floating optimum of degenerate data can lie inside the true one (0.6 % found, 6 of
+  // 9 with uneven rho): the interval then reaches out to the interior point method's certified bounds.
+  if (!r.exact && use_pairs) {
+    if (const std::optional<Interval> certified = interiorPointBounds(p, structure, triples)) {
+      r.bounds = {std::min(r.bounds.lower, certified->lower), std::max(r.bounds.upper, certified->upper)};
+      r.interior_point = true;
+    }
+  }
   return r;
 }
 

@@ -31,11 +31,15 @@ struct LpBoundsResult {
   int variables = 0, constraints = 0;
   bool used_triples = false;
   /// Whether GLPK's rational simplex confirmed both optima; false where it did not finish in its
-  /// iteration limit (degenerate data) and the floating-point optimum (tolerance 1e-10) stands.
+  /// iteration limit (degenerate data): the floating-point optimum (tolerance 1e-10), widened to the
+  /// certified bounds (interior_point).
   bool exact = true;
-  /// Solved by the interior point method (m >= kMinInteriorPointComponents with triples): each bound is
-  /// the dual objective at a dual point made feasible for every basic event, less its rounding error,
-  /// so it lies outside the optimum (within 1e-8 of it where the tests have the rational simplex's).
+  /// Bounded by the interior point method: for lp3 from kMinInteriorPointComponents, and wherever the
+  /// rational simplex did not confirm the floating optimum (exact false), whose interval then reaches
+  /// out to the certified bounds (a floating optimum of degenerate data can lie inside the true one).
+  /// Each certified bound is the dual objective at a dual point made feasible for every basic event,
+  /// less its rounding error, so it lies outside the optimum (within 1e-8 of it where the tests have the
+  /// rational simplex's).
   bool interior_point = false;
 };
 

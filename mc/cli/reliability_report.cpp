@@ -173,12 +173,9 @@ namespace {
 
 // A sampled dPf/dsigma in the scenario's units with its interval: "4.3779e-03 [3.96e-03, 4.80e-03]".
 std::string sampledText(const mc::SampledSensitivity& s, int dof, double confidence) {
-  const Interval i = mc::sensitivityInterval(s, confidence);
-  const std::string name = randomInputName(s.input, dof);
-  auto inUnits = [&](double v) { return inScenarioUnits({s.input, name, s.sigma, v, 0.0}, dof).dpf_dsigma; };
+  const mc::SampledInUnits u = mc::inScenarioUnits(s, dof, confidence);
   char text[64];
-  std::snprintf(text, sizeof text, "%.4e [%.3e, %.3e]", inUnits(s.dpf_dsigma), inUnits(i.lower),
-                inUnits(i.upper));
+  std::snprintf(text, sizeof text, "%.4e [%.3e, %.3e]", u.dpf_dsigma, u.interval.lower, u.interval.upper);
   return text;
 }
 
@@ -196,7 +193,7 @@ void printSampledFigures(std::ostream& out, const mc::SensitivityReport& report)
     for (std::size_t k = 0; k < f.inputs.size() && k < kShown; ++k) {
       const mc::SampledInput& in = f.inputs[k];
       const std::string name = randomInputName(in.value.input, in.dof);
-      const SensitivityInUnits u = inScenarioUnits({in.value.input, name, in.value.sigma, 0.0, 0.0}, in.dof);
+      const mc::SampledInUnits u = mc::inScenarioUnits(in.value, in.dof);
       char sigma[32];
       std::snprintf(sigma, sizeof sigma, "%.4g %s", u.sigma, u.unit);
       std::snprintf(line, sizeof line, "  %-6s %-12s %-12s %-42s %11.4f\n", in.arm.c_str(), name.c_str(),

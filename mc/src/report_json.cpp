@@ -111,7 +111,7 @@ void addSampledSensitivityJson(json& entry, const FigureVerification& f, const V
         if (k["input"] == name) k["sampled"] = sampled;
       continue;
     }
-    const SensitivityInUnits value = inScenarioUnits({s.input, name, s.sigma, s.dpf_dsigma, 0.0}, dof);
+    const SampledInUnits value = inScenarioUnits(s, dof);
     list.push_back({{"arm", system.arms[static_cast<std::size_t>(s.arm)].name},
                     {"input", name},
                     {"sigma", value.sigma},
@@ -199,10 +199,8 @@ json runJson(const VerificationReport& r) {
 namespace json_detail {
 
 json sampledSensitivityJson(const SampledSensitivity& sampled, int dof) {
-  InputSensitivity as_input{sampled.input, "", sampled.sigma, sampled.dpf_dsigma, 0.0};
-  const double value = inScenarioUnits(as_input, dof).dpf_dsigma;
-  as_input.dpf_dsigma = sampled.standard_error;
-  return {{"dpf_dsigma", value}, {"standard_error", inScenarioUnits(as_input, dof).dpf_dsigma}};
+  const SampledInUnits u = inScenarioUnits(sampled, dof);
+  return {{"dpf_dsigma", u.dpf_dsigma}, {"standard_error", u.standard_error}};
 }
 
 json briefEstimateJson(const Estimate& e) {

@@ -47,6 +47,19 @@ void addSampled(const VerificationReport& sampled, SensitivityReport& report) {
 
 }  // namespace
 
+SampledInUnits inScenarioUnits(const SampledSensitivity& sampled, int dof, double confidence) {
+  auto perUnit = [&](double per_radian_or_mm) {
+    return mmrel::inScenarioUnits({sampled.input, "", sampled.sigma, per_radian_or_mm, 0.0}, dof);
+  };
+  const SensitivityInUnits value = perUnit(sampled.dpf_dsigma);
+  const Interval i = sensitivityInterval(sampled, confidence);
+  return {value.sigma,
+          value.dpf_dsigma,
+          perUnit(sampled.standard_error).dpf_dsigma,
+          {perUnit(i.lower).dpf_dsigma, perUnit(i.upper).dpf_dsigma},
+          value.unit};
+}
+
 std::string SensitivityOptions::validationError() const {
   if (!sample) return "";
   if (sample->estimator == Estimator::kSubsetSimulation)
@@ -114,10 +127,9 @@ json sensitivityDocument(const SensitivityReport& report, const Scenario& scenar
   for (const FigureSensitivity& f : report.figures) {
     json list = json::array();
     for (const SampledInput& k : f.inputs) {
-      const std::string name = randomInputName(k.value.input, k.dof);
-      const SensitivityInUnits u = inScenarioUnits({k.value.input, name, k.value.sigma, 0.0, 0.0}, k.dof);
+      const SampledInUnits u = inScenarioUnits(k.value, k.dof);
       list.push_back({{"arm", k.arm},
-                      {"input", name},
+                      {"input", randomInputName(k.value.input, k.dof)},
                       {"sigma", u.sigma},
                       {"sigma_unit", u.unit},
                       {"elasticity", k.elasticity},

@@ -46,6 +46,15 @@ struct FigureSensitivity {
   std::vector<SampledInput> inputs;  ///< every active input of the figure's arms, largest |elasticity| first
 };
 
+/// A sampled dPf/dsigma in the scenario's units (core inScenarioUnits): sigma in mm or degrees, the
+/// derivative, its standard error and its interval's ends per that unit.
+struct SampledInUnits {
+  double sigma = 0.0, dpf_dsigma = 0.0, standard_error = 0.0;
+  Interval interval;  ///< sensitivityInterval at the confidence given
+  const char* unit = "mm";
+};
+SampledInUnits inScenarioUnits(const SampledSensitivity& sampled, int dof, double confidence = 0.95);
+
 struct SensitivityOptions {
   /// Also sample: verify() with these options and sampled_sensitivities on. subset gives no
   /// sensitivities and is refused; auto resolves as in verify().

@@ -18,5 +18,5 @@ target_include_directories(mmrel_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 # and freed. Fixing both for mmrel and everything that links it keeps the ABI the same whatever
 # -march a consumer (or a test build of the kernel) uses.
 target_compile_definitions(mmrel_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=0)
-target_link_libraries(mmrel_core PUBLIC Eigen3::Eigen Boost::headers PRIVATE nlohmann_json::nlohmann_json GLPK::GLPK Cubature::Cubature
+target_link_libraries(mmrel_core PUBLIC Eigen3::Eigen Boost::headers PRIVATE nlohmann_json::nlohmann_json GLPK::GLPK Cubature::Cubature TBB::tbb
                                         $<BUILD_INTERFACE:mmrel_warnings>)

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <boost/math/special_functions/gamma.hpp>
 
 #include <nlohmann/json.hpp>
@@ -259,6 +261,31 @@ TEST(FirstOrderModel, Lp3OfThreeCoupledArmsEqualsASampleOfTheLinearizedSystem) {
   // The comparison is informative: the allowance is under 1 % of the probability (the pairs' stated
   // cubature errors, ~1e-3 relative within the default budget, dominate it; the sample's is 1.6e-4).
   EXPECT_LT(4.0 * std::hypot(se, stated), 0.01 * p);
+}
+
+// The pairs, the triples and the two systems are computed concurrently, each into its own slot: one
+// thread and every thread give the same bits.
+TEST(FirstOrderModel, TheModelIsTheSameOnOneThreadAsOnAll) {
+  const Scenario s = coupledScenario("derived", 0.5);
+  const SystemGeometry g = computeSystemGeometry(s);
+  AnalysisOptions small;
+  small.model.max_evaluations = 4000;
+  const SystemReliability all = analyzeSystemReliability(s, g, small);
+  const SystemReliability one = [&] {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    return analyzeSystemReliability(s, g, small);
+  }();
+  ASSERT_TRUE(all.parallel_system.has_value() && one.parallel_system.has_value());
+  // The series system has three components (three pairs and a triple), the parallel one two followers.
+  ASSERT_TRUE(all.series_system.model.triples.has_value() && one.series_system.model.triples.has_value());
+  EXPECT_EQ(all.series_system.model.triples->values, one.series_system.model.triples->values);
+  for (const auto& [a, b] : {std::pair{&all.series_system.model, &one.series_system.model},
+                             std::pair{&all.parallel_system->model, &one.parallel_system->model}}) {
+    EXPECT_GT(a->probabilities.pf_pair(0, 1), a->probabilities.pf[0] * a->probabilities.pf[1]);
+    EXPECT_EQ(a->probabilities.pf_pair, b->probabilities.pf_pair);
+    EXPECT_EQ(a->pair_relative_error, b->pair_relative_error);
+    EXPECT_EQ(a->absolute_error, b->absolute_error);
+  }
 }
 
 // The model's budget is the caller's (AnalysisOptions): a smaller one is honoured, and states a larger

@@ -12,6 +12,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <tbb/parallel_for.h>
+
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 #include "shifted_sobol.hpp"
@@ -109,8 +111,7 @@ struct IsotropicSplit {
   // The angles: x[0..r-3] in [0, pi], x[r-2] in [0, pi) (the half sphere); none for r = 1.
   unsigned angles() const { return static_cast<unsigned>(rank - 1); }
 
-  double operator()(const double* x) {
-    ++evaluations;
+  double operator()(const double* x) const {
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 9, 1> u(rank);
     double measure = 1.0, running = 1.0;  // the product of sines so far
     for (int j = 0; j + 1 < rank; ++j) {
@@ -127,7 +128,7 @@ struct IsotropicSplit {
   }
 
   // int_0^inf rho^(r-1) exp(-rho^2 / 2 + log_normalization) prod_b isotropicExceedance(.., rho n_b) drho.
-  double radialIntegral(const std::array<double, 3>& n) {
+  double radialIntegral(const std::array<double, 3>& n) const {
     auto f = [&](double rho) {
       if (!(rho > 0.0)) return 0.0;
       double product = std::exp(log_normalization + (rank - 1) * std::log(rho) - 0.5 * rho * rho);
@@ -181,8 +182,9 @@ class ShiftedQmc {
       all += counts.emplace_back(static_cast<std::size_t>(std::ceil(w * static_cast<double>(per))));
     std::vector<double> fractions;
     for (std::size_t n : counts) fractions.push_back(static_cast<double>(n) / static_cast<double>(all));
+    // Each replicate is a sum in a fixed order over its own points: the same for any thread count.
     std::array<double, kReplicates> totals{};
-    for (int rep = 0; rep < kReplicates; ++rep) {
+    tbb::parallel_for(0, kReplicates, [&](int rep) {
       double total = 0.0;
       for (std::size_t c = 0; c < shifts_.size(); ++c) {
         detail::ShiftedSobolNormals sequence(r_, 0x6a09e667f3bcc909ULL, static_cast<std::uint64_t>(rep), c);
@@ -194,7 +196,7 @@ class ShiftedQmc {
         }
       }
       totals[static_cast<std::size_t>(rep)] = total / static_cast<double>(all);
-    }
+    });
     return detail::replicateMean(totals);
   }
 
@@ -333,11 +335,14 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
   double value = 0.0, error = 0.0;
   if (dim == 0) {  // one direction (and its opposite)
     value = split(nullptr);
+    split.evaluations = 1;
   } else {
     hcubature(
         1,
         [](unsigned, const double* x, void* data, unsigned, double* f) {
-          *f = (*static_cast<IsotropicSplit*>(data))(x);
+          auto& split = *static_cast<IsotropicSplit*>(data);
+          ++split.evaluations;
+          *f = split(x);
           return 0;
         },
         &split, dim, lower.data(), upper.data(), options.max_evaluations, 0.0, options.relative_tolerance,

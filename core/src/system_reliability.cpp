@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <array>
-#include <initializer_list>
+#include <exception>
 #include <limits>
 #include <optional>
+#include <string>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "mmrel/core/correlation.hpp"
 #include "mmrel/core/error.hpp"
@@ -63,7 +67,7 @@ Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& 
 
 // The joint error covariance of the given components (indices into `components`).
 Eigen::MatrixXd covarianceOf(const std::vector<ComponentReliability>& components,
-                             std::initializer_list<int> which, double coupling) {
+                             const std::vector<int>& which, double coupling) {
   std::vector<const FirstOrderError*> errors;
   std::vector<int> arms;
   for (int i : which) {
@@ -71,6 +75,30 @@ Eigen::MatrixXd covarianceOf(const std::vector<ComponentReliability>& components
     arms.push_back(components[static_cast<std::size_t>(i)].arm);
   }
   return jointErrorCovariance(errors, arms, coupling);
+}
+
+// jointErrorNormExceedance of each group of components (pairs or triples, indices into `components`), in
+// parallel. Every result goes to its own slot, so the model is the same for any thread count; an
+// InputError stays with its group (`error`), for the caller to act on the first in order, as a sequential
+// loop would.
+struct GroupExceedance {
+  JointExceedance value;
+  std::string error;
+};
+
+std::vector<GroupExceedance> groupExceedances(const std::vector<ComponentReliability>& components,
+                                              const std::vector<std::vector<int>>& groups, double coupling,
+                                              double delta, const JointExceedanceOptions& options) {
+  std::vector<GroupExceedance> results(groups.size());
+  tbb::parallel_for(std::size_t{0}, groups.size(), [&](std::size_t g) {
+    try {
+      results[g].value =
+          jointErrorNormExceedance(covarianceOf(components, groups[g], coupling), delta, options);
+    } catch (const InputError& e) {
+      results[g].error = e.what();
+    }
+  });
+  return results;
 }
 
 // Every triple of the first-order model, or none (with the reason) where one is not resolved.
@@ -83,20 +111,21 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
                  std::to_string(kMaxModelTripleComponents) + " components";
     return;
   }
-  TripleProbabilities triples;
+  std::vector<std::vector<int>> groups;  // in TripleProbabilities' order
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j)
-      for (int k = j + 1; k < m; ++k) {
-        const JointExceedance t =
-            jointErrorNormExceedance(covarianceOf(components, {i, j, k}, coupling), delta, options);
-        // Independent components: the product of the very marginals reported, as for the pairs.
-        const auto pf = [&](int c) {
-          return components[static_cast<std::size_t>(c)].reliability.linear_exact.pf;
-        };
-        triples.values.push_back(t.method == JointExceedanceMethod::kProduct ? pf(i) * pf(j) * pf(k)
-                                                                             : t.probability);
-        model.triple_relative_error = std::max(model.triple_relative_error, t.relative_error);
-      }
+      for (int k = j + 1; k < m; ++k) groups.push_back({i, j, k});
+  const std::vector<GroupExceedance> results = groupExceedances(components, groups, coupling, delta, options);
+  TripleProbabilities triples;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (!results[g].error.empty()) throw InputError(results[g].error);
+    const JointExceedance& t = results[g].value;
+    // Independent components: the product of the very marginals reported, as for the pairs.
+    double product = 1.0;
+    for (int c : groups[g]) product *= components[static_cast<std::size_t>(c)].reliability.linear_exact.pf;
+    triples.values.push_back(t.method == JointExceedanceMethod::kProduct ? product : t.probability);
+    model.triple_relative_error = std::max(model.triple_relative_error, t.relative_error);
+  }
   if (model.triple_relative_error > kModelTripleTolerance) {
     model.note = "lp3: a triple of the model is resolved only to " +
                  formatValue(model.triple_relative_error) + " relative (more than " +
@@ -132,33 +161,32 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
     return withoutPairs(std::move(model),
                         "the first-order model's joint probabilities were not computed "
                         "(AnalysisOptions)");
-  for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = i + 1; j < m; ++j) {
-      JointExceedance pair;
-      try {
-        pair = jointErrorNormExceedance(
-            covarianceOf(components, {static_cast<int>(i), static_cast<int>(j)}, coupling), delta, options);
-      } catch (const InputError& e) {
-        // An arm with fewer than three random error directions, correlated with another: the split's
-        // isotropic part does not exist. The model's pairs and intervals are then not reported.
-        return withoutPairs(
-            std::move(model),
-            std::string("the first-order model's joint probabilities are not available: ") + e.what());
-      }
-      // Independent components: the product of the very marginals reported.
-      const double pij =
-          pair.method == JointExceedanceMethod::kProduct ? p.pf[i] * p.pf[j] : pair.probability;
-      p.pf_pair(i, j) = p.pf_pair(j, i) = pij;
-      model.pair_relative_error(i, j) = model.pair_relative_error(j, i) = pair.relative_error;
-      model.implied_rho(i, j) = model.implied_rho(j, i) =
-          pair.method == JointExceedanceMethod::kProduct
-              ? 0.0
-              : impliedCorrelation(components[static_cast<std::size_t>(i)].reliability.linear_exact.beta,
-                                   components[static_cast<std::size_t>(j)].reliability.linear_exact.beta,
-                                   pij);
-      if (pij < p.pf[i] * p.pf[j]) p.nonnegative_correlation = false;
-      model.absolute_error += pair.relative_error * pij;
+  std::vector<std::vector<int>> groups;
+  for (int i = 0; i < m; ++i)
+    for (int j = i + 1; j < m; ++j) groups.push_back({i, j});
+  const std::vector<GroupExceedance> results = groupExceedances(components, groups, coupling, delta, options);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const Eigen::Index i = groups[g][0], j = groups[g][1];
+    if (!results[g].error.empty()) {
+      // An arm with fewer than three random error directions, correlated with another: the split's
+      // isotropic part does not exist. The model's pairs and intervals are then not reported.
+      return withoutPairs(
+          std::move(model),
+          "the first-order model's joint probabilities are not available: " + results[g].error);
     }
+    const JointExceedance& pair = results[g].value;
+    // Independent components: the product of the very marginals reported.
+    const double pij = pair.method == JointExceedanceMethod::kProduct ? p.pf[i] * p.pf[j] : pair.probability;
+    p.pf_pair(i, j) = p.pf_pair(j, i) = pij;
+    model.pair_relative_error(i, j) = model.pair_relative_error(j, i) = pair.relative_error;
+    model.implied_rho(i, j) = model.implied_rho(j, i) =
+        pair.method == JointExceedanceMethod::kProduct
+            ? 0.0
+            : impliedCorrelation(components[static_cast<std::size_t>(i)].reliability.linear_exact.beta,
+                                 components[static_cast<std::size_t>(j)].reliability.linear_exact.beta, pij);
+    if (pij < p.pf[i] * p.pf[j]) p.nonnegative_correlation = false;
+    model.absolute_error += pair.relative_error * pij;
+  }
   addModelTriples(model, components, coupling, delta, options);
   return model;
 }
@@ -275,7 +303,35 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
     all.push_back(static_cast<int>(i));
     desired.push_back(s.arms[i].q);
   }
-  SystemAtConfigurations series = analyzeSystemAt(s, all, desired, /*series=*/true, options);
+  std::vector<int> followers;
+  std::vector<Eigen::VectorXd> adjusted;
+  if (g.leader)
+    for (const FollowerSolution& f : g.followers) {
+      followers.push_back(s.armIndex(f.name));
+      adjusted.push_back(f.ik.best().q);
+    }
+  // The series and the parallel system are analysed concurrently (their model pairs dominate); an error
+  // of the series system is reported first, as in a sequential run.
+  SystemAtConfigurations series;
+  std::optional<SystemAtConfigurations> parallel;
+  std::exception_ptr series_error, parallel_error;
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          series = analyzeSystemAt(s, all, desired, /*series=*/true, options);
+        } catch (...) {
+          series_error = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          if (!followers.empty())
+            parallel = analyzeSystemAt(s, followers, adjusted, /*series=*/false, options);
+        } catch (...) {
+          parallel_error = std::current_exception();
+        }
+      });
+  if (series_error) std::rethrow_exception(series_error);
   r.series_system = std::move(series.analysis);
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = std::move(series.methods);
@@ -283,17 +339,11 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   if (s.system && s.system->mixed()) r.general_system = analyzeMixedSystem(s, g, options);
   if (s.system && !s.system->followers && !s.system->mixed())
     r.general_system = analyzeGeneralSystem(s, r.series_system);
-  if (!g.leader || g.followers.empty()) return r;
-  std::vector<int> followers;
-  std::vector<Eigen::VectorXd> adjusted;
-  for (const FollowerSolution& f : g.followers) {
-    followers.push_back(s.armIndex(f.name));
-    adjusted.push_back(f.ik.best().q);
-  }
-  SystemAtConfigurations parallel = analyzeSystemAt(s, followers, adjusted, /*series=*/false, options);
-  r.parallel_system = std::move(parallel.analysis);
+  if (parallel_error) std::rethrow_exception(parallel_error);
+  if (!parallel) return r;
+  r.parallel_system = std::move(parallel->analysis);
   r.parallel = parallelBounds(r.parallel_system->probabilities);
-  r.parallel_methods = std::move(parallel.methods);
+  r.parallel_methods = std::move(parallel->methods);
   ReliabilityMetrics m;
   m.eta_series = percent(r.series.wide, r.series.narrow);
   m.eta_parallel = percent(r.parallel->wide, r.parallel->narrow);

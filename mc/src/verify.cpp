@@ -7,6 +7,9 @@
 #include <functional>
 #include <stdexcept>
 
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 #include "mmrel/mc/task.hpp"
@@ -469,7 +472,11 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   report.options.checkpoint = nullptr;
   report.scenario = scenario;
   report.geometry = computeSystemGeometry(scenario);
-  report.analytic = analyzeSystemReliability(scenario, report.geometry, options.analysis);
+  // The model's pairs, triples and systems are computed concurrently, on the threads the sampler may use.
+  const int machine = std::max(1, tbb::info::default_concurrency());
+  tbb::task_arena arena(options.threads > 0 ? std::min(options.threads, machine) : machine);
+  report.analytic =
+      arena.execute([&] { return analyzeSystemReliability(scenario, report.geometry, options.analysis); });
   report.system = makeVerificationSystem(scenario, report.geometry);
   report.forms = analyzeComponentForms(report.system);
   for (const Figure& f : figuresOf(report.system))

@@ -425,13 +425,20 @@ class LpMaster {
 // The LP with pairs (and triples, if given) by the interior point method over the whole cube
 // (boolean_lp.hpp), or nothing where it did not converge in either direction (then the simplex
 // decides, and refuses inconsistent data).
-std::optional<Interval> interiorPointBounds(const ComponentProbabilities& p, const SystemStructure& structure,
-                                            const TripleProbabilities* triples) {
+struct CertifiedBounds {
+  Interval bounds;
+  int rows = 0;
+};
+
+std::optional<CertifiedBounds> interiorPointBounds(const ComponentProbabilities& p,
+                                                   const SystemStructure& structure,
+                                                   const TripleProbabilities* triples) {
   const detail::BooleanLp lp = detail::booleanLpOf(p, structure, triples);
   const detail::BooleanLpBound lower = detail::booleanLpBound(lp, /*maximize=*/false);
   const detail::BooleanLpBound upper = detail::booleanLpBound(lp, /*maximize=*/true);
   if (!lower.converged || !upper.converged || !(lower.value <= upper.value)) return std::nullopt;
-  return Interval{std::clamp(lower.value, 0.0, 1.0), std::clamp(upper.value, 0.0, 1.0)};
+  return CertifiedBounds{{std::clamp(lower.value, 0.0, 1.0), std::clamp(upper.value, 0.0, 1.0)},
+                         static_cast<int>(lp.rows.size())};
 }
 
 LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStructure& structure,
@@ -454,9 +461,9 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStruct
   // on several hundred dense rows (minutes at m = 16); the interior point method over the whole cube
   // about a hundred factorizations, and its bounds are certified by weak duality.
   if (triples != nullptr && use_pairs && m >= kMinInteriorPointComponents) {
-    if (const std::optional<Interval> bounds = interiorPointBounds(p, structure, triples)) {
-      r.bounds = *bounds;
-      r.constraints = 1 + m + m * (m - 1) / 2 + m * (m - 1) * (m - 2) / 6;
+    if (const std::optional<CertifiedBounds> certified = interiorPointBounds(p, structure, triples)) {
+      r.bounds = certified->bounds;
+      r.constraints = certified->rows;
       r.exact = false;
       r.interior_point = true;
       return r;
@@ -474,8 +481,9 @@ LpBoundsResult solveLpBounds(const ComponentProbabilities& p, const SystemStruct
   // An unconfirmed floating optimum of degenerate data can lie inside the true one (0.6 % found, 6 of
   // 9 with uneven rho): the interval then reaches out to the interior point method's certified bounds.
   if (!r.exact && use_pairs) {
-    if (const std::optional<Interval> certified = interiorPointBounds(p, structure, triples)) {
-      r.bounds = {std::min(r.bounds.lower, certified->lower), std::max(r.bounds.upper, certified->upper)};
+    if (const std::optional<CertifiedBounds> certified = interiorPointBounds(p, structure, triples)) {
+      r.bounds = {std::min(r.bounds.lower, certified->bounds.lower),
+                  std::max(r.bounds.upper, certified->bounds.upper)};
       r.interior_point = true;
     }
   }

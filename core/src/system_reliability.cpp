@@ -77,6 +77,17 @@ Eigen::MatrixXd covarianceOf(const std::vector<ComponentReliability>& components
   return jointErrorCovariance(errors, arms, coupling);
 }
 
+// The exception `work` throws, if any, for the caller to rethrow in a fixed order.
+template <class Work>
+std::exception_ptr captured(Work&& work) {
+  try {
+    work();
+  } catch (...) {
+    return std::current_exception();
+  }
+  return nullptr;
+}
+
 // jointErrorNormExceedance of each group of components (pairs or triples, indices into `components`), in
 // parallel. Every result goes to its own slot, so the model is the same for any thread count; an
 // InputError stays with its group (`error`), for the caller to act on the first in order, as a sequential
@@ -310,34 +321,37 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
       followers.push_back(s.armIndex(f.name));
       adjusted.push_back(f.ik.best().q);
     }
-  // The series and the parallel system are analysed concurrently (their model pairs dominate); an error
-  // of the series system is reported first, as in a sequential run.
+  // The series, the mixed and the parallel system are analysed concurrently (their model pairs
+  // dominate); their errors are rethrown in that order, as a sequential run would meet them.
+  const bool mixed = s.system && s.system->mixed();
   SystemAtConfigurations series;
+  std::optional<GeneralSystemAnalysis> mixed_system;
   std::optional<SystemAtConfigurations> parallel;
-  std::exception_ptr series_error, parallel_error;
+  std::exception_ptr series_error, mixed_error, parallel_error;
   tbb::parallel_invoke(
       [&] {
-        try {
-          series = analyzeSystemAt(s, all, desired, /*series=*/true, options);
-        } catch (...) {
-          series_error = std::current_exception();
-        }
+        series_error = captured([&] { series = analyzeSystemAt(s, all, desired, /*series=*/true, options); });
       },
       [&] {
-        try {
+        mixed_error = captured([&] {
+          if (mixed) mixed_system = analyzeMixedSystem(s, g, options);
+        });
+      },
+      [&] {
+        parallel_error = captured([&] {
           if (!followers.empty())
             parallel = analyzeSystemAt(s, followers, adjusted, /*series=*/false, options);
-        } catch (...) {
-          parallel_error = std::current_exception();
-        }
+        });
       });
   if (series_error) std::rethrow_exception(series_error);
   r.series_system = std::move(series.analysis);
   r.series = seriesBounds(r.series_system.probabilities);
   r.series_methods = std::move(series.methods);
 
-  if (s.system && s.system->mixed()) r.general_system = analyzeMixedSystem(s, g, options);
-  if (s.system && !s.system->followers && !s.system->mixed())
+  if (mixed_error) std::rethrow_exception(mixed_error);
+  if (mixed)
+    r.general_system = std::move(mixed_system);
+  else if (s.system && !s.system->followers)
     r.general_system = analyzeGeneralSystem(s, r.series_system);
   if (parallel_error) std::rethrow_exception(parallel_error);
   if (!parallel) return r;

@@ -7,11 +7,11 @@
 #include <functional>
 #include <stdexcept>
 
-#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
+#include "mmrel/mc/block_runner.hpp"
 #include "mmrel/mc/task.hpp"
 
 namespace mmrel::mc {
@@ -473,8 +473,7 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   report.scenario = scenario;
   report.geometry = computeSystemGeometry(scenario);
   // The model's pairs, triples and systems are computed concurrently, on the threads the sampler may use.
-  const int machine = std::max(1, tbb::info::default_concurrency());
-  tbb::task_arena arena(options.threads > 0 ? std::min(options.threads, machine) : machine);
+  tbb::task_arena arena(threadsOnThisMachine(options.threads));
   report.analytic =
       arena.execute([&] { return analyzeSystemReliability(scenario, report.geometry, options.analysis); });
   report.system = makeVerificationSystem(scenario, report.geometry);

@@ -34,6 +34,13 @@
 
 namespace mmrel::mc {
 
+/// The threads that run for `threads` asked (0: the machine's): at least 1, at most the machine's
+/// concurrency (TBB runs no more).
+inline int threadsOnThisMachine(int threads) {
+  const int machine = std::max(1, tbb::info::default_concurrency());
+  return threads > 0 ? std::min(threads, machine) : machine;
+}
+
 struct BlockPlan {
   std::uint64_t items = 0;
   std::uint64_t block_size = 1;  ///< part of the reproducibility contract
@@ -54,17 +61,12 @@ struct BlockPlan {
   std::uint64_t blockCount() const {
     return block_size == 0 ? 0 : items / block_size + (items % block_size != 0 ? 1 : 0);
   }
-  /// The threads asked for (0: the machine's), at least 1.
-  int threadsAsked() const {
-    return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  }
-  /// The number of workers that run: the threads asked for, capped by the machine's concurrency
-  /// (TBB runs no more) and by the blocks of the largest wave (a wave of w blocks keeps at most w
-  /// workers busy). A function of the plan and the machine, never of scheduling.
+  /// The number of workers that run: threadsOnThisMachine, capped by the blocks of the largest wave (a
+  /// wave of w blocks keeps at most w workers busy). A function of the plan and the machine, never of
+  /// scheduling.
   int workers() const {
     const std::uint64_t widest = std::min(blocks_per_wave, std::max<std::uint64_t>(1, blockCount()));
-    const auto machine = static_cast<std::uint64_t>(std::max(1, tbb::info::default_concurrency()));
-    return static_cast<int>(std::min({static_cast<std::uint64_t>(threadsAsked()), machine, widest}));
+    return static_cast<int>(std::min(static_cast<std::uint64_t>(threadsOnThisMachine(threads)), widest));
   }
 };
 

@@ -54,7 +54,9 @@ TEST(JointExceedance, IsotropicPairsEqualTheBivariateChiSquareSeries) {
     for (double delta : {1.5, 3.5, 6.0, 8.5}) {
       const double exact = isotropicPairExceedance(rho, delta);
       const JointExceedance j = jointErrorNormExceedance(isotropicPair(rho), delta);
+      EXPECT_EQ(j.method, JointExceedanceMethod::kProductRule);
       EXPECT_EQ(j.status, JointExceedanceStatus::kConverged);
+      EXPECT_LE(j.relative_error, 1e-6);
       EXPECT_NEAR(j.probability / exact, 1.0, 1e-6) << "rho " << rho << " delta " << delta;
     }
   }
@@ -120,6 +122,25 @@ TEST(JointExceedance, IndependentBlocksGiveTheProductOfTheMarginalsExactly) {
   }
 }
 
+// Anisotropic blocks with a vanishing cross-covariance (1e-12 of the blocks' scale): still a correlated
+// pair, so the product rules integrate it, and the answer is the product of the exact marginals to 1e-6,
+// from P near 0.7 down past 1e-15.
+TEST(JointExceedance, AnisotropicPairsWithoutCorrelationGiveTheProductOfTheMarginals) {
+  Eigen::MatrixXd c = paperCovariance({0, 1}, 0.0);
+  c.block<3, 3>(0, 3) = 1e-12 * c.block<3, 3>(0, 0);
+  c.block<3, 3>(3, 0) = c.block<3, 3>(0, 3).transpose();
+  const std::vector<FirstOrderError> e = paperErrors();
+  for (double delta : {1.5, 8.5, 16.0, 24.0, 30.0}) {
+    const double product =
+        errorNormExceedance(e[0].eigenvalues, delta) * errorNormExceedance(e[1].eigenvalues, delta);
+    const JointExceedance j = jointErrorNormExceedance(c, delta);
+    EXPECT_EQ(j.method, JointExceedanceMethod::kProductRule);
+    EXPECT_EQ(j.status, JointExceedanceStatus::kConverged) << "delta " << delta;
+    EXPECT_LE(j.relative_error, 1e-6) << "delta " << delta;
+    EXPECT_NEAR(j.probability / product, 1.0, 1e-6) << "delta " << delta << " product " << product;
+  }
+}
+
 // The check: P_ij of the paper's arms R1, R2 against a large fixed-seed sample of the linearized
 // model (Gaussian e, no kinematics), within 4 standard errors, at P near 0.5, 1e-3 and 1e-8
 // (importance-sampled), for couplings 0, 0.5 and 0.9.
@@ -133,13 +154,33 @@ TEST(JointExceedance, PairsOfThePaperArmsAgreeWithSamplesOfTheLinearizedModel) {
     for (const Case& k : cases) {
       const JointExceedance j = jointErrorNormExceedance(c, k.delta);
       const auto [mean, se] = sampledExceedance(c, k.delta, k.inflation, 2'000'000, 7);
-      // The budget, not the tolerance, ends the anisotropic correlated cubatures: their stated error is
-      // at most 5e-3 relative here, and the comparison allows for it beside the sample's.
-      EXPECT_LE(j.relative_error, 5e-3) << "coupling " << coupling << " delta " << k.delta;
+      EXPECT_EQ(j.status, JointExceedanceStatus::kConverged)
+          << "coupling " << coupling << " delta " << k.delta;
+      EXPECT_LE(j.relative_error, 1e-6) << "coupling " << coupling << " delta " << k.delta;
       EXPECT_LT(se, 0.05 * mean) << "the sample must be informative";
       EXPECT_NEAR(j.probability, mean, 4.0 * std::hypot(se, j.relative_error * j.probability))
           << "coupling " << coupling << " delta " << k.delta;
     }
+  }
+}
+
+// Far into the tail (P near 5e-2, 2e-16 and 5e-17) the paper's coupled pairs reach the tolerance 1e-6, and
+// the error they state holds: a run to 1e-4 agrees with the default run within the two stated errors.
+TEST(JointExceedance, PaperPairsReachTheToleranceFarIntoTheTailAndStateTheirError) {
+  JointExceedanceOptions loose;
+  loose.relative_tolerance = 1e-4;
+  for (const auto& [coupling, delta] : {std::pair{0.9, 8.5}, std::pair{0.5, 30.0}, std::pair{0.9, 32.0}}) {
+    const Eigen::MatrixXd c = paperCovariance({0, 1}, coupling);
+    const JointExceedance fine = jointErrorNormExceedance(c, delta);
+    const JointExceedance coarse = jointErrorNormExceedance(c, delta, loose);
+    EXPECT_EQ(fine.status, JointExceedanceStatus::kConverged)
+        << "coupling " << coupling << " delta " << delta;
+    EXPECT_LE(fine.relative_error, 1e-6);
+    EXPECT_LE(coarse.relative_error, 1e-4);
+    EXPECT_LT(fine.probability, delta > 20.0 ? 1e-15 : 1.0);
+    EXPECT_NEAR(coarse.probability, fine.probability,
+                coarse.relative_error * coarse.probability + fine.relative_error * fine.probability)
+        << "coupling " << coupling << " delta " << delta;
   }
 }
 
@@ -158,7 +199,8 @@ TEST(JointExceedance, SharedInputsAndTriplesAgreeWithSamples) {
        {std::pair{same_arm, 3.0}, std::pair{same_arm, 7.0}, std::pair{triple, 2.5}, std::pair{triple, 6.0}}) {
     const JointExceedance j = jointErrorNormExceedance(c, delta);
     const auto [mean, se] = sampledExceedance(c, delta, 1.0, 2'000'000, 11);
-    EXPECT_LE(j.relative_error, 5e-3) << "delta " << delta;
+    // A pair reaches the tolerance; a triple states its QMC standard error.
+    EXPECT_LE(j.relative_error, c.rows() == 6 ? 1e-6 : 5e-3) << "delta " << delta;
     EXPECT_LT(se, 0.05 * mean);
     EXPECT_NEAR(j.probability, mean, 4.0 * std::hypot(se, j.relative_error * j.probability))
         << "delta " << delta;
@@ -258,8 +300,8 @@ TEST(FirstOrderModel, Lp3OfThreeCoupledArmsEqualsASampleOfTheLinearizedSystem) {
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j) stated += m.pair_relative_error(i, j) * m.probabilities.pf_pair(i, j);
   EXPECT_NEAR(lp3->interval.lower, p, 4.0 * std::hypot(se, stated)) << "se " << se << " stated " << stated;
-  // The comparison is informative: the allowance is under 1 % of the probability (the pairs' stated
-  // cubature errors, ~1e-3 relative within the default budget, dominate it; the sample's is 1.6e-4).
+  // The comparison is informative: the allowance is under 1 % of the probability (the triple's stated
+  // QMC error dominates it, the pairs state about 1e-7; the sample's is 1.6e-4).
   EXPECT_LT(4.0 * std::hypot(se, stated), 0.01 * p);
 }
 
@@ -297,7 +339,7 @@ TEST(FirstOrderModel, TheAnalysisOptionsSetTheModelsBudget) {
   small.model.max_evaluations = 1000;
   small.model.qmc_points = 4096;
   AnalysisOptions larger = small;
-  larger.model.max_evaluations = 8000;
+  larger.model.max_evaluations = 200'000;
   const SystemReliability coarse = analyzeSystemReliability(s, g, small);
   const SystemReliability fine = analyzeSystemReliability(s, g, larger);
   const Eigen::MatrixXd& e_coarse = coarse.series_system.model.pair_relative_error;

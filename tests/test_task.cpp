@@ -432,7 +432,7 @@ TEST(Task, AGeneralSystemAppliesAtEveryStepAndOverTheTask) {
   EXPECT_EQ(task.tally.system_failures[layout.generalAt(20)], single.tally.system_failures[general]);
 }
 
-// Coupled arms: the model's pairs per step would each be a cubature of a second or more, so the task
+// Coupled arms: the model's pairs per step would each be an integral of a second or more, so the task
 // leaves the model's per-step intervals (and the systems' hunter bounds of products) out, says so, and
 // keeps the paper's; the series task's hunter bound is then the union bound of the arms'.
 TEST(Task, CoupledArmsKeepThePapersIntervalsPerStepAndSayWhyNotTheModels) {

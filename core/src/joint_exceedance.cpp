@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include <cubature.h>
@@ -14,6 +15,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "block_polar_pair.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 #include "shifted_sobol.hpp"
@@ -43,6 +45,8 @@ const char* toString(JointExceedanceMethod method) {
   switch (method) {
     case JointExceedanceMethod::kProduct:
       return "product";
+    case JointExceedanceMethod::kProductRule:
+      return "product_rule";
     case JointExceedanceMethod::kCubature:
       return "cubature";
     case JointExceedanceMethod::kQuasiMonteCarlo:
@@ -302,7 +306,32 @@ JointExceedance groupResult(double value, double error, std::size_t evaluations,
   return result;
 }
 
-// One group of mutually correlated blocks, by IsotropicSplit.
+// A pair by BlockPolarPair's product rules at rising levels, until two levels agree to the relative
+// tolerance; the error stated is their difference (an estimate of the coarser level's error, so a
+// conservative one for the finer, whose value is kept). The first two levels (about 6,000 evaluations)
+// always run; a further level runs while its cost (about 4 level^4 evaluations) stays within
+// max_evaluations. nullopt if a level is not finite (then the caller integrates otherwise).
+std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pair,
+                                               const JointExceedanceOptions& options) {
+  double value = 0.0, error = std::numeric_limits<double>::infinity();
+  std::size_t evaluations = 0;
+  int done = 0;
+  for (int level : detail::BlockPolarPair::levels()) {
+    const double cost = 4.0 * std::pow(level, 4);
+    if (done >= 2 && static_cast<double>(evaluations) + cost > static_cast<double>(options.max_evaluations))
+      break;
+    const auto [p, n] = pair.integrate(level);
+    if (!std::isfinite(p)) return std::nullopt;
+    evaluations += n;
+    if (done++ > 0) error = std::abs(p - value);
+    value = p;
+    if (done >= 2 && error <= options.relative_tolerance * value) break;
+  }
+  return groupResult(value, error, evaluations, JointExceedanceMethod::kProductRule, options);
+}
+
+// One group of mutually correlated blocks: a pair with a joint density by productRulePair, else by
+// IsotropicSplit.
 JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::vector<int>& group,
                                 double delta, const JointExceedanceOptions& options) {
   const int k = static_cast<int>(group.size());
@@ -317,6 +346,9 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
       throw InputError("joint exceedance: block " + std::to_string(a) +
                        " has a singular error covariance (fewer than 3 independent error directions)");
     }
+  if (k == 2)
+    if (const auto pair = detail::BlockPolarPair::make(sub, delta))
+      if (const auto result = productRulePair(*pair, options)) return *result;
   IsotropicSplit split(sub, delta);
   if (split.rank == 0) {
     JointExceedance result;

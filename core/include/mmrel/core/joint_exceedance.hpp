@@ -17,15 +17,17 @@
 namespace mmrel {
 
 struct JointExceedanceOptions {
-  double relative_tolerance = 1e-6;      ///< of the adaptive cubature, relative to the probability
-  std::size_t max_evaluations = 40'000;  ///< pairs: directions (cubature points) per correlated group
-  std::size_t qmc_points = 1 << 18;      ///< triples: quasi-Monte Carlo points (16 shifted replicates)
+  double relative_tolerance = 1e-6;  ///< of the adaptive cubature, relative to the probability
+  /// pairs: integrand evaluations (direction pairs of the product rules; or, for a pair without a joint
+  /// density, cubature directions) per correlated pair
+  std::size_t max_evaluations = 6'000'000;
+  std::size_t qmc_points = 1 << 18;  ///< triples: quasi-Monte Carlo points (16 shifted replicates)
   /// Empty if the options are usable, else which constraint is violated and by what value.
   std::string validationError() const;
 };
 
 enum class JointExceedanceStatus {
-  kConverged,     ///< the cubature reached the relative tolerance
+  kConverged,     ///< the relative tolerance was reached
   kNotConverged,  ///< the evaluation limit was reached first; relative_error says how far it got
 };
 
@@ -34,29 +36,34 @@ const char* toString(JointExceedanceStatus status);
 /// How a correlated group was integrated.
 enum class JointExceedanceMethod {
   kProduct,          ///< no correlated group: the product of the marginals, exactly
-  kCubature,         ///< two blocks: adaptive cubature over directions (deterministic error estimate)
+  kProductRule,      ///< two blocks: product rules over both blocks' directions at rising levels
+  kCubature,         ///< two blocks without a joint density: adaptive cubature over directions
   kQuasiMonteCarlo,  ///< three blocks: shifted randomized QMC (the standard error of 16 replicates)
 };
 const char* toString(JointExceedanceMethod method);
 
 struct JointExceedance {
   double probability = 0.0;
-  double relative_error = 0.0;  ///< the cubature's error estimate relative to the probability (0 if exact)
-  std::size_t evaluations = 0;  ///< directions (cubature points) used
+  /// the error estimate relative to the probability (0 if exact): the difference of the last two product
+  /// rule levels, the cubature's estimate, or the QMC standard error
+  double relative_error = 0.0;
+  std::size_t evaluations = 0;  ///< integrand evaluations (product rules, cubature) or QMC points used
   JointExceedanceStatus status = JointExceedanceStatus::kConverged;
   JointExceedanceMethod method = JointExceedanceMethod::kProduct;
 };
 
 /// P(|e_b| > delta for every block b) for e ~ N(0, covariance), covariance 3k x 3k (k = 1, 2 or 3 blocks
 /// of 3; singular is fine). Blocks that are uncorrelated with all others factor out (errorNormExceedance
-/// of their own covariance's eigenvalues). A correlated group is split e = g + h into independent
-/// isotropic noise per block (whose exceedance given h is closed form) and a Gaussian h of lower rank r;
-/// E_h[prod_b P(|h_b + g_b| > delta)] is then, for two blocks, an adaptive cubature over the directions
-/// of h (hcubature; r - 1 <= 4 dimensions) with the radius by Gauss-Kronrod, and for three blocks a
-/// randomized quasi-Monte Carlo estimate shifted to the integrand's peaks. relative_error is the
-/// cubature's error estimate, or the QMC standard error, relative to the probability. Throws InputError
-/// for delta <= 0, a covariance that is not symmetric positive semi-definite or has a singular block, or
-/// options that fail validationError().
+/// of their own covariance's eigenvalues). A correlated pair with a joint density is integrated in
+/// block polar coordinates: the radii in closed form along rays, the two blocks' directions by product
+/// rules whose poles follow the integrand's peaks, at rising levels until two agree to
+/// relative_tolerance (core/src/block_polar_pair.hpp). Otherwise a correlated group is split e = g + h
+/// into independent isotropic noise per block (whose exceedance given h is closed form) and a Gaussian
+/// h of lower rank r; E_h[prod_b P(|h_b + g_b| > delta)] is then, for a pair (one without a joint
+/// density), an adaptive cubature over the directions of h (hcubature; r - 1 <= 4 dimensions) with the
+/// radius by Gauss-Kronrod, and for three blocks a randomized quasi-Monte Carlo estimate shifted to the
+/// integrand's peaks. Throws InputError for delta <= 0, a covariance that is not symmetric positive
+/// semi-definite or has a singular block, or options that fail validationError().
 JointExceedance jointErrorNormExceedance(const Eigen::MatrixXd& covariance, double delta,
                                          const JointExceedanceOptions& options = {});
 

@@ -135,7 +135,7 @@ struct AnalysisOptions {
   /// Accuracy of the joint probabilities of a task's consecutive steps (StepPairIntegrator).
   StepPairOptions step_pairs;
   /// Whether to compute the first-order model's pairs and triples and its bounds. A task's per-step
-  /// systems leave them out when the arms are coupled, where each pair is a cubature of a second or more.
+  /// systems leave them out when the arms are coupled, where each pair is an integral of a second or more.
   bool first_order_model = true;
   /// A task's paths of at most this many steps get bounds from every pair of their steps (Ditlevsen,
   /// Kounias, Hunter, LP over 2^K atoms); longer ones the chain of consecutive steps. At most 16.

@@ -58,6 +58,8 @@ TEST(JointExceedance, IsotropicPairsEqualTheBivariateChiSquareSeries) {
       EXPECT_EQ(j.status, JointExceedanceStatus::kConverged);
       EXPECT_LE(j.relative_error, 1e-6);
       EXPECT_NEAR(j.probability / exact, 1.0, 1e-6) << "rho " << rho << " delta " << delta;
+      // The stated error holds (above the ray rules' floor of about 1e-8).
+      EXPECT_LE(std::abs(j.probability / exact - 1.0), j.relative_error + 1e-8) << "rho " << rho;
     }
   }
 }
@@ -138,6 +140,7 @@ TEST(JointExceedance, AnisotropicPairsWithoutCorrelationGiveTheProductOfTheMargi
     EXPECT_EQ(j.status, JointExceedanceStatus::kConverged) << "delta " << delta;
     EXPECT_LE(j.relative_error, 1e-6) << "delta " << delta;
     EXPECT_NEAR(j.probability / product, 1.0, 1e-6) << "delta " << delta << " product " << product;
+    EXPECT_LE(std::abs(j.probability / product - 1.0), j.relative_error + 1e-8) << "delta " << delta;
   }
 }
 

@@ -228,7 +228,7 @@ double peakWidth(const SphereFunction& g, const Eigen::Vector3d& pole, double lo
 }
 
 // The stretch that gives a peak of width w a width of about 1 / kSpread in theta' (none for broad peaks).
-constexpr double kSpread = 1.5;
+constexpr double kSpread = 2.5;
 Eigen::Vector2d dilations(const SphereFunction& g, const BlockPolarPair::Peak& peak) {
   Eigen::Vector2d tau;
   for (int k = 0; k < 2; ++k) {

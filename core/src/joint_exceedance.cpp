@@ -306,14 +306,16 @@ JointExceedance groupResult(double value, double error, std::size_t evaluations,
   return result;
 }
 
-// A pair by BlockPolarPair's product rules at rising levels, until two levels agree to the relative
-// tolerance; the error stated is their difference (an estimate of the coarser level's error, so a
-// conservative one for the finer, whose value is kept). The first two levels (about 6,000 evaluations)
-// always run; a further level runs while its cost (about 4 level^4 evaluations) stays within
-// max_evaluations. nullopt if a level is not finite (then the caller integrates otherwise).
+// A pair by BlockPolarPair's product rules at rising levels, until the last two differences between
+// levels are both within the relative tolerance; the error stated is the larger of them. One difference
+// alone can vanish by chance (two coarse levels agreeing), two in a row do not; each overstates the
+// finest level's error, whose value is kept. The first two levels (about 6,000 evaluations) always run; a
+// further level runs while its cost (about 4 level^4 evaluations) stays within max_evaluations. nullopt
+// if a level is not finite (then the caller integrates otherwise).
 std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pair,
                                                const JointExceedanceOptions& options) {
-  double value = 0.0, error = std::numeric_limits<double>::infinity();
+  constexpr double kUnknown = std::numeric_limits<double>::infinity();
+  double value = 0.0, last = kUnknown, error = kUnknown;
   std::size_t evaluations = 0;
   int done = 0;
   for (int level : detail::BlockPolarPair::levels()) {
@@ -323,10 +325,13 @@ std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pai
     const auto [p, n] = pair.integrate(level);
     if (!std::isfinite(p)) return std::nullopt;
     evaluations += n;
-    if (done++ > 0) error = std::abs(p - value);
+    const double difference = done++ > 0 ? std::abs(p - value) : kUnknown;
+    error = std::max(difference, last);
+    last = difference;
     value = p;
-    if (done >= 2 && error <= options.relative_tolerance * value) break;
+    if (error <= options.relative_tolerance * value) break;
   }
+  if (!std::isfinite(error)) error = last;  // two levels only: their one difference
   return groupResult(value, error, evaluations, JointExceedanceMethod::kProductRule, options);
 }
 

@@ -235,6 +235,8 @@ TEST(JointExceedance, BadInputIsAnErrorNamingIt) {
   flat.row(2).setZero();
   flat.col(2).setZero();
   EXPECT_NE(message(flat, 1.0).find("singular error covariance"), std::string::npos);
+  // e_1 = e_2: one arm twice at one configuration. No joint density, and no isotropic split either.
+  EXPECT_NE(message(isotropicPair(1.0), 3.0).find("exactly dependent"), std::string::npos);
 }
 
 TEST(ImpliedCorrelation, ReproducesThePairProbabilityThroughPhi2) {

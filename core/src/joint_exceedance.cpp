@@ -355,6 +355,13 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
     if (const auto pair = detail::BlockPolarPair::make(sub, delta))
       if (const auto result = productRulePair(*pair, options)) return *result;
   IsotropicSplit split(sub, delta);
+  if (!(split.sigma[0] > 1e-6 * std::sqrt(blockEigenvalues(sub, 0)[0]))) {
+    // gamma <= 1e-12: some combination of the blocks' errors has no variance of its own, as when one
+    // component repeats another's configuration. The split needs isotropic noise in every block.
+    throw InputError(
+        "joint exceedance: the blocks' errors are exactly dependent (their joint covariance "
+        "is singular where every block's is not, e.g. one arm twice at the same configuration)");
+  }
   if (split.rank == 0) {
     JointExceedance result;
     result.probability = 1.0;

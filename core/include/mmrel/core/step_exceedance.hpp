@@ -3,7 +3,7 @@
 // (the earlier step) and w (the later) are jointly Gaussian, through the arm's link dimensions (the
 // same at every step) and its clearances (the same, fresh, or AR(1)-correlated by the time model).
 // Consecutive steps of a smooth path are nearly the same event, so P(|u| > delta, |w| > delta) is not
-// to be had as P_u + P_w - P(union) or from the joint-exceedance cubature: the new failures of the
+// to be had as P_u + P_w - P(union) or from the joint-exceedance integrals: the new failures of the
 // later step, P(|u| <= delta < |w|), are integrated directly, as a positive integrand.
 #include <cstddef>
 #include <string>

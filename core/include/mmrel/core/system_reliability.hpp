@@ -41,7 +41,7 @@ struct PairFailure {
 struct FirstOrderModel {
   ComponentProbabilities probabilities;  ///< pf: linear-exact; pf_pair: P(|e_i| > delta, |e_j| > delta)
   Eigen::MatrixXd implied_rho;           ///< impliedCorrelation(beta_i, beta_j, P_ij), beta linear-exact
-  Eigen::MatrixXd pair_relative_error;   ///< the cubature's error estimate of each P_ij (0 where exact)
+  Eigen::MatrixXd pair_relative_error;   ///< the stated relative error of each P_ij (0 where exact)
   /// P(E_i E_j E_k) of the model, where every triple's relative error is at most kModelTripleTolerance
   /// (and m <= kMaxModelTripleComponents); otherwise none, and lp3 is not reported.
   std::optional<TripleProbabilities> triples;

@@ -113,8 +113,8 @@ struct AnalyticCheck {
   /// kFirstOrderModel: JSON model_verdict, text "model <method>"; kEstimate: JSON estimate_bounds and
   /// estimate_verdict, text "estimate <method>".
   CheckBasis basis = CheckBasis::kPaper;
-  /// The value's stated numerical error (the first-order model's: its pairs' cubature and its triples'
-  /// QMC errors, summed for a bound); the verdict allows for it (verdictOf with an error).
+  /// The value's stated numerical error (the first-order model's: its pairs' level differences and its
+  /// triples' QMC errors, summed for a bound); the verdict allows for it (verdictOf with an error).
   double error = 0.0;
   /// "model lp", "estimate lp", or the method.
   std::string label() const {

@@ -43,7 +43,7 @@ GaussRule makeGaussRule() {
 }
 
 // The rules in cos(theta) of the hemispheres, one per level.
-const GaussRule& hemisphereRule(int level) {
+const GaussRule& levelRule(int level) {
   static const std::array<GaussRule, 8> rules = {
       makeGaussRule<4>(),  makeGaussRule<6>(),  makeGaussRule<8>(),  makeGaussRule<12>(),
       makeGaussRule<16>(), makeGaussRule<20>(), makeGaussRule<24>(), makeGaussRule<32>()};
@@ -181,7 +181,7 @@ Peak maximizeOnSphere(const SphereFunction& g, Eigen::Vector3d v) {
 template <class Visit>
 void hemisphereRule(int level, const Eigen::Vector3d& pole, const std::array<Eigen::Vector3d, 2>& axes,
                     const Eigen::Vector2d& tau, Visit&& visit) {
-  const GaussRule& rule = hemisphereRule(level);
+  const GaussRule& rule = levelRule(level);
   const int azimuths = 2 * level;
   for (int j = 0; j < azimuths; ++j) {
     const double phi = 2.0 * kPi * (j + 0.5) / azimuths, c = std::cos(phi), s = std::sin(phi);
@@ -246,6 +246,10 @@ const std::vector<int>& BlockPolarPair::levels() {
   return levels;
 }
 
+double BlockPolarPair::evaluationsAt(int level) {
+  return 4.0 * std::pow(level, 4);
+}
+
 std::optional<BlockPolarPair> BlockPolarPair::make(const Eigen::MatrixXd& covariance, double delta) {
   BlockPolarPair pair;
   pair.delta_ = delta;
@@ -267,6 +271,7 @@ std::optional<BlockPolarPair> BlockPolarPair::make(const Eigen::MatrixXd& covari
   pair.prefactor_ = std::pow(2.0 * kPi, -3.0) / std::sqrt(det);
   pair.axis1_ = Eigen::JacobiSVD<Eigen::Matrix3d>(pair.f1_, Eigen::ComputeFullV).matrixV().col(0);
   pair.axis2_ = Eigen::JacobiSVD<Eigen::Matrix3d>(pair.f2_, Eigen::ComputeFullV).matrixV().col(0);
+  pair.placeOuterRule();
   return pair;
 }
 
@@ -299,15 +304,20 @@ BlockPolarPair::Peak BlockPolarPair::innerPeak(const Eigen::Vector3d& v1) const 
   return maximizeOnSphere<Peak>(g, start);
 }
 
-// The Laplace estimate of the inner integral's log, log f(v_1, v_2*) - log det / 2, and its peak over v_1.
+// The Laplace estimate of the inner integral's log: log f(v_1, v_2*) - log det / 2.
 double BlockPolarPair::profile(const Eigen::Vector3d& v1) const {
   const Peak inner = innerPeak(v1);
   const double det = inner.curvature.prod();
   return inner.log_value - (det > 0.0 ? 0.5 * std::log(det) : 0.0);
 }
 
-BlockPolarPair::Peak BlockPolarPair::outerPeak() const {
-  return maximizeOnSphere<Peak>([&](const Eigen::Vector3d& v1) { return profile(v1); }, axis1_);
+// The outer hemisphere around the profile's peak over v_1, stretched by that peak's widths.
+void BlockPolarPair::placeOuterRule() {
+  const SphereFunction g = [&](const Eigen::Vector3d& v1) { return profile(v1); };
+  const Peak outer = maximizeOnSphere<Peak>(g, axis1_);
+  outer_pole_ = outer.direction;
+  outer_axes_ = outer.axes;
+  outer_stretch_ = dilations(g, outer);
 }
 
 // The inner sphere as two hemispheres, around the peak and around its opposite, each with its own
@@ -337,15 +347,12 @@ double BlockPolarPair::innerIntegral(const Eigen::Vector3d& v1, int nodes, std::
 }
 
 std::pair<double, std::size_t> BlockPolarPair::integrate(int nodes) const {
-  const Peak outer = outerPeak();
   std::vector<Eigen::Vector3d> points;
   std::vector<double> weights;
-  const SphereFunction g = [&](const Eigen::Vector3d& v1) { return profile(v1); };
-  hemisphereRule(nodes, outer.direction, outer.axes, dilations(g, outer),
-                 [&](const Eigen::Vector3d& v1, double w) {
-                   points.push_back(v1);
-                   weights.push_back(w);
-                 });
+  hemisphereRule(nodes, outer_pole_, outer_axes_, outer_stretch_, [&](const Eigen::Vector3d& v1, double w) {
+    points.push_back(v1);
+    weights.push_back(w);
+  });
   std::vector<double> parts(points.size());
   std::vector<std::size_t> counts(points.size(), 0);
   tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {

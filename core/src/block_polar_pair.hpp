@@ -8,6 +8,7 @@
 // poles on the integrand's peak (for the second sphere, the peak given each node of the first) and the
 // nodes drawn toward it by a conformal dilation of the sphere when the peak is sharp (far tails). The
 // outer sphere is a hemisphere: the integrand is even under (v_1, v_2) -> (-v_1, -v_2).
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <utility>
@@ -30,6 +31,10 @@ class BlockPolarPair {
   /// The rule levels integrate() accepts, ascending.
   static const std::vector<int>& levels();
 
+  /// About the integrand evaluations integrate(level) takes: two hemispheres of level x 2 level nodes
+  /// inside each of the outer hemisphere's level x 2 level nodes.
+  static double evaluationsAt(int level);
+
   struct Peak;  ///< a local maximum of the integrand on a sphere (block_polar_pair.cpp)
 
  private:
@@ -37,7 +42,7 @@ class BlockPolarPair {
   double profile(const Eigen::Vector3d& v1) const;
   double integrand(const Eigen::Vector3d& v1, const Eigen::Vector3d& v2) const;
   Peak innerPeak(const Eigen::Vector3d& v1) const;
-  Peak outerPeak() const;
+  void placeOuterRule();
   double innerIntegral(const Eigen::Vector3d& v1, int nodes, std::size_t& evaluations) const;
 
   Eigen::Matrix3d f1_, f2_;          // whitening factors of the blocks
@@ -45,6 +50,10 @@ class BlockPolarPair {
   Eigen::Matrix3d r_;                // the whitened cross-correlation R = F1^-1 Sigma_12 F2^-T
   Eigen::Vector3d axis1_, axis2_;    // each block's whitened direction of largest error
   double delta_ = 0.0, prefactor_ = 0.0;
+  // The outer hemisphere's pole, principal axes and stretches: the same at every level.
+  Eigen::Vector3d outer_pole_;
+  std::array<Eigen::Vector3d, 2> outer_axes_;
+  Eigen::Vector2d outer_stretch_;
 };
 
 }  // namespace mmrel::detail

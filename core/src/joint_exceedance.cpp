@@ -101,6 +101,13 @@ struct IsotropicSplit {
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(root.cwiseInverse().asDiagonal() * covariance *
                                                              root.cwiseInverse().asDiagonal());
     const double gamma = eig.eigenvalues()[0];
+    if (!(gamma > 1e-12)) {
+      // Some combination of the blocks' errors has no variance of its own, as when one component
+      // repeats another's configuration: there is no isotropic noise to split off.
+      throw InputError(
+          "joint exceedance: the blocks' errors are exactly dependent (their joint covariance is singular "
+          "where every block's is not, e.g. one arm twice at the same configuration)");
+    }
     for (int b = 0; b < blocks; ++b) sigma[static_cast<std::size_t>(b)] = std::sqrt(gamma * d0[3 * b]);
     const Eigen::VectorXd excess = (eig.eigenvalues().array() - gamma).cwiseMax(0.0).matrix();
     const double cut = 1e-13 * excess.maxCoeff();
@@ -310,7 +317,7 @@ JointExceedance groupResult(double value, double error, std::size_t evaluations,
 // levels are both within the relative tolerance; the error stated is the larger of them. One difference
 // alone can vanish by chance (two coarse levels agreeing), two in a row do not; each overstates the
 // finest level's error, whose value is kept. The first two levels (about 6,000 evaluations) always run; a
-// further level runs while its cost (about 4 level^4 evaluations) stays within max_evaluations. nullopt
+// further level runs while its cost (BlockPolarPair::evaluationsAt) stays within max_evaluations. nullopt
 // if a level is not finite (then the caller integrates otherwise).
 std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pair,
                                                const JointExceedanceOptions& options) {
@@ -319,7 +326,7 @@ std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pai
   std::size_t evaluations = 0;
   int done = 0;
   for (int level : detail::BlockPolarPair::levels()) {
-    const double cost = 4.0 * std::pow(level, 4);
+    const double cost = detail::BlockPolarPair::evaluationsAt(level);
     if (done >= 2 && static_cast<double>(evaluations) + cost > static_cast<double>(options.max_evaluations))
       break;
     const auto [p, n] = pair.integrate(level);
@@ -355,13 +362,6 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
     if (const auto pair = detail::BlockPolarPair::make(sub, delta))
       if (const auto result = productRulePair(*pair, options)) return *result;
   IsotropicSplit split(sub, delta);
-  if (!(split.sigma[0] > 1e-6 * std::sqrt(blockEigenvalues(sub, 0)[0]))) {
-    // gamma <= 1e-12: some combination of the blocks' errors has no variance of its own, as when one
-    // component repeats another's configuration. The split needs isotropic noise in every block.
-    throw InputError(
-        "joint exceedance: the blocks' errors are exactly dependent (their joint covariance "
-        "is singular where every block's is not, e.g. one arm twice at the same configuration)");
-  }
   if (split.rank == 0) {
     JointExceedance result;
     result.probability = 1.0;

@@ -17,7 +17,7 @@
 namespace mmrel {
 
 struct JointExceedanceOptions {
-  double relative_tolerance = 1e-6;  ///< of the adaptive cubature, relative to the probability
+  double relative_tolerance = 1e-6;  ///< the error asked for, relative to the probability
   /// pairs: integrand evaluations (direction pairs of the product rules; or, for a pair without a joint
   /// density, cubature directions) per correlated pair
   std::size_t max_evaluations = 6'000'000;
@@ -44,8 +44,8 @@ const char* toString(JointExceedanceMethod method);
 
 struct JointExceedance {
   double probability = 0.0;
-  /// the error estimate relative to the probability (0 if exact): the difference of the last two product
-  /// rule levels, the cubature's estimate, or the QMC standard error
+  /// the error estimate relative to the probability (0 if exact): the larger of the last two differences
+  /// between product rule levels, the cubature's estimate, or the QMC standard error
   double relative_error = 0.0;
   std::size_t evaluations = 0;  ///< integrand evaluations (product rules, cubature) or QMC points used
   JointExceedanceStatus status = JointExceedanceStatus::kConverged;
@@ -56,11 +56,11 @@ struct JointExceedance {
 /// of 3; singular is fine). Blocks that are uncorrelated with all others factor out (errorNormExceedance
 /// of their own covariance's eigenvalues). A correlated pair with a joint density is integrated in
 /// block polar coordinates: the radii in closed form along rays, the two blocks' directions by product
-/// rules whose poles follow the integrand's peaks, at rising levels until two agree to
-/// relative_tolerance (core/src/block_polar_pair.hpp). Otherwise a correlated group is split e = g + h
-/// into independent isotropic noise per block (whose exceedance given h is closed form) and a Gaussian
-/// h of lower rank r; E_h[prod_b P(|h_b + g_b| > delta)] is then, for a pair (one without a joint
-/// density), an adaptive cubature over the directions of h (hcubature; r - 1 <= 4 dimensions) with the
+/// rules whose poles follow the integrand's peaks, at rising levels until the last two differences
+/// between levels are within relative_tolerance (core/src/block_polar_pair.hpp). Otherwise a correlated group
+/// is split e = g + h into independent isotropic noise per block (whose exceedance given h is closed form)
+/// and a Gaussian h of lower rank r; E_h[prod_b P(|h_b + g_b| > delta)] is then, for a pair (one without a
+/// joint density), an adaptive cubature over the directions of h (hcubature; r - 1 <= 4 dimensions) with the
 /// radius by Gauss-Kronrod, and for three blocks a randomized quasi-Monte Carlo estimate shifted to the
 /// integrand's peaks. Throws InputError for delta <= 0, a covariance that is not symmetric positive
 /// semi-definite or has a singular block, or options that fail validationError().

@@ -1,7 +1,7 @@
 // Joint failure probabilities of the first-order model (core/joint_exceedance.hpp) on 1 and 2 threads:
-// a pair (product rules over both blocks' directions) and a triple (shifted QMC) of the paper's arms R1, R2,
-// R3 with input coupling 0.5 at delta = 8.5 mm, and the whole analysis of that coupled scenario (three pairs
-// and a triple for the series system, the pair of its two followers).
+// a pair (product rules over both blocks' directions) and a triple (Laplace inversion) of the paper's arms
+// R1, R2, R3 with input coupling 0.5 at delta = 8.5 mm, and the whole analysis of that coupled scenario
+// (three pairs and a triple for the series system, the pair of its two followers).
 #include <vector>
 
 #include <nlohmann/json.hpp>

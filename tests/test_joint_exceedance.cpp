@@ -7,15 +7,20 @@
 #include <utility>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
 
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/non_central_chi_squared.hpp>
+#include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 
 #include <nlohmann/json.hpp>
 
+#include "../core/src/laplace_inversion.hpp"
 #include "mmrel/core/bivariate_normal.hpp"
 #include "mmrel/core/correlation.hpp"
 #include "mmrel/core/error.hpp"
@@ -60,6 +65,44 @@ TEST(JointExceedance, IsotropicPairsEqualTheBivariateChiSquareSeries) {
       EXPECT_NEAR(j.probability / exact, 1.0, 1e-6) << "rho " << rho << " delta " << delta;
       // The stated error holds (above the ray rules' floor of about 1e-8).
       EXPECT_LE(std::abs(j.probability / exact - 1.0), j.relative_error + 1e-8) << "rho " << rho;
+    }
+  }
+}
+
+// Three isotropic 3-D errors with Cov(e_a, e_b) = rho I (unit variances) share a common factor, e_b =
+// sqrt(rho) z_0 + sqrt(1 - rho) z_b: given z_0 the |e_b|^2 / (1 - rho) are independent noncentral chi-squares
+// (3 degrees of freedom, noncentrality rho |z_0|^2 / (1 - rho)), so the triple is a 1-D integral over
+// |z_0|^2 ~ chi^2_3 (tanh-sinh; the chi^2_3 density is below 1e-300 beyond 1500).
+double isotropicTripleExceedance(double rho, double delta) {
+  const double x = delta * delta / (1.0 - rho);
+  const boost::math::chi_squared chi3(3.0);
+  auto integrand = [&](double t) {
+    if (!(t > 0.0)) return 0.0;
+    const boost::math::non_central_chi_squared shifted(3.0, rho * t / (1.0 - rho));
+    const double q = boost::math::cdf(boost::math::complement(shifted, x));
+    return boost::math::pdf(chi3, t) * q * q * q;
+  };
+  return boost::math::quadrature::tanh_sinh<double>().integrate(integrand, 0.0, 1500.0, 1e-13);
+}
+
+Eigen::MatrixXd isotropicTriple(double rho) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Identity(9, 9);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b) c.block<3, 3>(3 * a, 3 * b) = rho * Eigen::Matrix3d::Identity();
+  return c;
+}
+
+TEST(JointExceedance, IsotropicTriplesEqualTheCommonFactorIntegral) {
+  for (double rho : {0.3, 0.5, 0.9}) {
+    for (double delta : {1.5, 3.5, 6.0, 8.5}) {  // P from 0.4 down to 1.5e-30
+      const double exact = isotropicTripleExceedance(rho, delta);
+      const JointExceedance j = jointErrorNormExceedance(isotropicTriple(rho), delta);
+      EXPECT_EQ(j.method, JointExceedanceMethod::kLaplaceInversion);
+      EXPECT_EQ(j.status, JointExceedanceStatus::kConverged) << "rho " << rho << " delta " << delta;
+      EXPECT_LE(j.relative_error, 1e-6);
+      EXPECT_NEAR(j.probability / exact, 1.0, 1e-6) << "rho " << rho << " delta " << delta;
+      EXPECT_LE(std::abs(j.probability / exact - 1.0), j.relative_error + 1e-9) << "rho " << rho;
     }
   }
 }
@@ -187,6 +230,53 @@ TEST(JointExceedance, PaperPairsReachTheToleranceFarIntoTheTailAndStateTheirErro
   }
 }
 
+// The inversion is general in the number of blocks: for one block it equals the closed-form marginal,
+// and for the paper's coupled pairs it agrees with the product rules, an independent method, within their
+// stated error.
+TEST(JointExceedance, TheInversionAgreesWithTheMarginalsAndWithTheProductRules) {
+  const detail::InversionLevel level = detail::JointSurvivalInversion::levels()[2];
+  auto inverted = [&](const Eigen::MatrixXd& c, double delta) {
+    const auto inversion = detail::JointSurvivalInversion::make(c, delta);
+    EXPECT_TRUE(inversion.has_value());
+    const auto plan = inversion->plan(level);
+    EXPECT_TRUE(plan.has_value());
+    return inversion->integrate(*plan, level).value_or(-1.0);
+  };
+  for (double delta : {2.0, 8.5, 16.0, 32.0}) {
+    const Eigen::MatrixXd one = paperCovariance({0}, 0.0);
+    const double marginal = errorNormExceedance(
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(one.topLeftCorner<3, 3>()).eigenvalues(), delta);
+    EXPECT_NEAR(inverted(one, delta) / marginal, 1.0, 1e-9) << "delta " << delta;
+    for (double coupling : {0.5, 0.9}) {
+      const Eigen::MatrixXd pair = paperCovariance({0, 1}, coupling);
+      const JointExceedance rules = jointErrorNormExceedance(pair, delta);
+      ASSERT_EQ(rules.method, JointExceedanceMethod::kProductRule);
+      EXPECT_NEAR(inverted(pair, delta) / rules.probability, 1.0, rules.relative_error + 1e-8)
+          << "coupling " << coupling << " delta " << delta;
+    }
+  }
+}
+
+// The paper's arms R1-R3 coupled, down to 6e-23: each triple states at most 1e-6, and a run to a looser 1e-4
+// agrees with it within the two stated errors.
+TEST(JointExceedance, PaperTriplesReachTheToleranceFarIntoTheTailAndStateTheirError) {
+  JointExceedanceOptions loose;
+  loose.relative_tolerance = 1e-4;
+  for (const auto& [coupling, delta] : {std::pair{0.5, 16.0}, std::pair{0.5, 24.0}, std::pair{0.9, 32.0}}) {
+    const Eigen::MatrixXd c = paperCovariance({0, 1, 2}, coupling);
+    const JointExceedance fine = jointErrorNormExceedance(c, delta);
+    const JointExceedance coarse = jointErrorNormExceedance(c, delta, loose);
+    EXPECT_EQ(fine.method, JointExceedanceMethod::kLaplaceInversion);
+    EXPECT_EQ(fine.status, JointExceedanceStatus::kConverged)
+        << "coupling " << coupling << " delta " << delta;
+    EXPECT_LE(fine.relative_error, 1e-6);
+    EXPECT_LT(fine.probability, delta > 20.0 ? 1e-15 : 1e-7);
+    EXPECT_NEAR(coarse.probability, fine.probability,
+                coarse.relative_error * coarse.probability + fine.relative_error * fine.probability)
+        << "coupling " << coupling << " delta " << delta;
+  }
+}
+
 // One arm at two configurations (shared inputs), and a coupled triple.
 TEST(JointExceedance, SharedInputsAndTriplesAgreeWithSamples) {
   const Scenario& s = test::paperScenario();
@@ -202,8 +292,8 @@ TEST(JointExceedance, SharedInputsAndTriplesAgreeWithSamples) {
        {std::pair{same_arm, 3.0}, std::pair{same_arm, 7.0}, std::pair{triple, 2.5}, std::pair{triple, 6.0}}) {
     const JointExceedance j = jointErrorNormExceedance(c, delta);
     const auto [mean, se] = sampledExceedance(c, delta, 1.0, 2'000'000, 11);
-    // A pair reaches the tolerance; a triple states its QMC standard error.
-    EXPECT_LE(j.relative_error, c.rows() == 6 ? 1e-6 : 5e-3) << "delta " << delta;
+    // Pairs and triples reach the tolerance.
+    EXPECT_LE(j.relative_error, 1e-6) << "delta " << delta;
     EXPECT_LT(se, 0.05 * mean);
     EXPECT_NEAR(j.probability, mean, 4.0 * std::hypot(se, j.relative_error * j.probability))
         << "delta " << delta;
@@ -230,6 +320,10 @@ TEST(JointExceedance, BadInputIsAnErrorNamingIt) {
   EXPECT_NE(message(indefinite, 1.0).find("positive semi-definite"), std::string::npos);
   EXPECT_NE(message(Eigen::MatrixXd::Identity(4, 4), 1.0).find("3k x 3k"), std::string::npos);
   EXPECT_NE(message(isotropicPair(0.5), 1.0, tolerance).find("relative_tolerance"), std::string::npos);
+  JointExceedanceOptions triple_budget;
+  triple_budget.max_triple_evaluations = 10;
+  EXPECT_NE(message(isotropicTriple(0.5), 1.0, triple_budget).find("max_triple_evaluations"),
+            std::string::npos);
   Eigen::MatrixXd flat = isotropicPair(0.5);
   flat(2, 2) = 0.25;  // rank-deficient block with a correlation: still positive semi-definite
   flat.row(2).setZero();
@@ -305,8 +399,8 @@ TEST(FirstOrderModel, Lp3OfThreeCoupledArmsEqualsASampleOfTheLinearizedSystem) {
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j) stated += m.pair_relative_error(i, j) * m.probabilities.pf_pair(i, j);
   EXPECT_NEAR(lp3->interval.lower, p, 4.0 * std::hypot(se, stated)) << "se " << se << " stated " << stated;
-  // The comparison is informative: the allowance is under 1 % of the probability (the triple's stated
-  // QMC error dominates it, the pairs state about 1e-7; the sample's is 1.6e-4).
+  // The comparison is informative: the allowance is under 1 % of the probability (the sample's standard
+  // error, 1.6e-4 of it, dominates; the pairs and the triple state about 1e-7).
   EXPECT_LT(4.0 * std::hypot(se, stated), 0.01 * p);
 }
 
@@ -342,6 +436,7 @@ TEST(FirstOrderModel, TheAnalysisOptionsSetTheModelsBudget) {
   const SystemGeometry g = computeSystemGeometry(s);
   AnalysisOptions small;
   small.model.max_evaluations = 1000;
+  small.model.max_triple_evaluations = 1000;
   small.model.qmc_points = 4096;
   AnalysisOptions larger = small;
   larger.model.max_evaluations = 200'000;

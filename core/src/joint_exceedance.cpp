@@ -16,6 +16,7 @@
 #include <tbb/parallel_for.h>
 
 #include "block_polar_pair.hpp"
+#include "laplace_inversion.hpp"
 #include "mmrel/core/error.hpp"
 #include "mmrel/core/normal.hpp"
 #include "shifted_sobol.hpp"
@@ -27,6 +28,8 @@ std::string JointExceedanceOptions::validationError() const {
     return "relative_tolerance: must lie in [1e-12, 0.1], got " + formatValue(relative_tolerance);
   if (max_evaluations < 1000)
     return "max_evaluations: must be at least 1000, got " + std::to_string(max_evaluations);
+  if (max_triple_evaluations < 1000)
+    return "max_triple_evaluations: must be at least 1000, got " + std::to_string(max_triple_evaluations);
   if (qmc_points < 4096) return "qmc_points: must be at least 4096, got " + std::to_string(qmc_points);
   return {};
 }
@@ -51,6 +54,8 @@ const char* toString(JointExceedanceMethod method) {
       return "cubature";
     case JointExceedanceMethod::kQuasiMonteCarlo:
       return "quasi_monte_carlo";
+    case JointExceedanceMethod::kLaplaceInversion:
+      return "laplace_inversion";
   }
   return "?";
 }
@@ -313,24 +318,31 @@ JointExceedance groupResult(double value, double error, std::size_t evaluations,
   return result;
 }
 
-// A pair by BlockPolarPair's product rules at rising levels, until the last two differences between
-// levels are both within the relative tolerance; the error stated is the larger of them. One difference
-// alone can vanish by chance (two coarse levels agreeing), two in a row do not; each overstates the
-// finest level's error, whose value is kept. The first two levels (about 6,000 evaluations) always run; a
-// further level runs while its cost (BlockPolarPair::evaluationsAt) stays within max_evaluations. nullopt
-// if a level is not finite (then the caller integrates otherwise).
-std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pair,
-                                               const JointExceedanceOptions& options) {
+// A refinable rule at rising levels, until the last two differences between levels are both within the
+// relative tolerance; the error stated is the larger of them. One difference alone can vanish by chance (two
+// coarse levels agreeing), two in a row do not; each overstates the finest level's error, whose value is
+// kept. The first `always` levels run whatever their cost; a further level runs while the evaluations so
+// far plus its cost stay within the budget. cost(i): level i's evaluations (nullopt: it cannot be run);
+// run(i): its value and evaluations (nullopt: not finite). nullopt if fewer than two levels ran (then the
+// caller integrates otherwise).
+template <class Cost, class Run>
+std::optional<JointExceedance> refineByLevels(std::size_t levels, const Cost& cost, const Run& run,
+                                              int always, std::size_t budget, JointExceedanceMethod method,
+                                              const JointExceedanceOptions& options) {
   constexpr double kUnknown = std::numeric_limits<double>::infinity();
   double value = 0.0, last = kUnknown, error = kUnknown;
   std::size_t evaluations = 0;
   int done = 0;
-  for (int level : detail::BlockPolarPair::levels()) {
-    const double cost = detail::BlockPolarPair::evaluationsAt(level);
-    if (done >= 2 && static_cast<double>(evaluations) + cost > static_cast<double>(options.max_evaluations))
-      break;
-    const auto [p, n] = pair.integrate(level);
-    if (!std::isfinite(p)) return std::nullopt;
+  for (std::size_t i = 0; i < levels; ++i) {
+    const std::optional<double> level_cost = cost(i);
+    const bool affordable = level_cost && (done < always || static_cast<double>(evaluations) + *level_cost <=
+                                                                static_cast<double>(budget));
+    const auto level = affordable ? run(i) : std::nullopt;
+    if (!level) {
+      if (done >= 2) break;
+      return std::nullopt;
+    }
+    const auto [p, n] = *level;
     evaluations += n;
     const double difference = done++ > 0 ? std::abs(p - value) : kUnknown;
     error = std::max(difference, last);
@@ -339,11 +351,49 @@ std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pai
     if (error <= options.relative_tolerance * value) break;
   }
   if (!std::isfinite(error)) error = last;  // two levels only: their one difference
-  return groupResult(value, error, evaluations, JointExceedanceMethod::kProductRule, options);
+  return groupResult(value, error, evaluations, method, options);
 }
 
-// One group of mutually correlated blocks: a pair with a joint density by productRulePair, else by
-// IsotropicSplit.
+// A pair by BlockPolarPair's product rules (levels: Gauss nodes per hemisphere); the first two levels,
+// about 6,000 evaluations, always run.
+std::optional<JointExceedance> productRulePair(const detail::BlockPolarPair& pair,
+                                               const JointExceedanceOptions& options) {
+  const auto& levels = detail::BlockPolarPair::levels();
+  return refineByLevels(
+      levels.size(),
+      [&](std::size_t i) { return std::optional{detail::BlockPolarPair::evaluationsAt(levels[i])}; },
+      [&](std::size_t i) -> std::optional<std::pair<double, std::size_t>> {
+        const auto result = pair.integrate(levels[i]);
+        if (!std::isfinite(result.first)) return std::nullopt;
+        return result;
+      },
+      2, options.max_evaluations, JointExceedanceMethod::kProductRule, options);
+}
+
+// Three blocks by JointSurvivalInversion (levels: Euler terms and aliasing). Each level's contours are
+// placed once, for its cost and its run. A budget below the first two levels' cost leaves the triple to the
+// caller's quasi-Monte Carlo.
+std::optional<JointExceedance> inversionGroup(const detail::JointSurvivalInversion& inversion,
+                                              const JointExceedanceOptions& options) {
+  const auto& levels = detail::JointSurvivalInversion::levels();
+  std::optional<detail::JointSurvivalInversion::Plan> plan;
+  return refineByLevels(
+      levels.size(),
+      [&](std::size_t i) -> std::optional<double> {
+        plan = inversion.plan(levels[i]);
+        if (!plan) return std::nullopt;
+        return static_cast<double>(plan->evaluations);
+      },
+      [&](std::size_t i) -> std::optional<std::pair<double, std::size_t>> {
+        const auto value = inversion.integrate(*plan, levels[i]);
+        if (!value) return std::nullopt;
+        return std::pair{*value, plan->evaluations};
+      },
+      0, options.max_triple_evaluations, JointExceedanceMethod::kLaplaceInversion, options);
+}
+
+// One group of mutually correlated blocks: a pair with a joint density by productRulePair, three blocks
+// with one by inversionGroup, else by IsotropicSplit.
 JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::vector<int>& group,
                                 double delta, const JointExceedanceOptions& options) {
   const int k = static_cast<int>(group.size());
@@ -361,6 +411,9 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
   if (k == 2)
     if (const auto pair = detail::BlockPolarPair::make(sub, delta))
       if (const auto result = productRulePair(*pair, options)) return *result;
+  if (k == 3)
+    if (const auto inversion = detail::JointSurvivalInversion::make(sub, delta))
+      if (const auto result = inversionGroup(*inversion, options)) return *result;
   IsotropicSplit split(sub, delta);
   if (split.rank == 0) {
     JointExceedance result;

@@ -23,6 +23,7 @@ constexpr std::size_t kMaxBytes = 16384;
 mmrel::AnalysisOptions smallBudget() {
   mmrel::AnalysisOptions o;
   o.model.max_evaluations = 1000;
+  o.model.max_triple_evaluations = 1000;
   o.model.qmc_points = 4096;
   o.step_pairs.qmc_points = 1024;
   o.max_all_pair_steps = 6;  // the LP of 2^K atoms stays small under the sanitizers

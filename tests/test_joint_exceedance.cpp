@@ -105,6 +105,11 @@ TEST(JointExceedance, IsotropicTriplesEqualTheCommonFactorIntegral) {
       EXPECT_LE(std::abs(j.probability / exact - 1.0), j.relative_error + 1e-9) << "rho " << rho;
     }
   }
+  // Beyond the doubles' range (every marginal underflows) the joint probability is 0, not a NaN.
+  for (double delta : {60.0, 1e6}) {
+    EXPECT_EQ(jointErrorNormExceedance(isotropicTriple(0.5), delta).probability, 0.0) << delta;
+    EXPECT_EQ(jointErrorNormExceedance(isotropicPair(0.5), delta).probability, 0.0) << delta;
+  }
 }
 
 // The first-order errors of the paper's arms at their desired configurations.

@@ -408,6 +408,14 @@ JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::ve
       throw InputError("joint exceedance: block " + std::to_string(a) +
                        " has a singular error covariance (fewer than 3 independent error directions)");
     }
+  // The joint probability is at most the least marginal; where that underflows (P below about 1e-308) it
+  // is 0, as the product of the marginals would be.
+  double least = 1.0;
+  for (int a = 0; a < k; ++a) least = std::min(least, errorNormExceedance(blockEigenvalues(sub, a), delta));
+  if (least == 0.0)
+    return groupResult(
+        0.0, 0.0, 0, k == 2 ? JointExceedanceMethod::kProductRule : JointExceedanceMethod::kLaplaceInversion,
+        options);
   if (k == 2)
     if (const auto pair = detail::BlockPolarPair::make(sub, delta))
       if (const auto result = productRulePair(*pair, options)) return *result;

@@ -62,6 +62,15 @@ if(MMREL_BUILD_MPI)
   endif()
 endif()
 
+# Each concern's public headers sit beside its sources (core/kinematics/arm.hpp) and are included as
+# "mmrel/core/kinematics/arm.hpp", as installed: the build tree's include/mmrel/{core,mc} are links to
+# the source folders. Private headers live in detail/ folders and are not installed.
+set(MMREL_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${MMREL_BUILD_INCLUDE_DIR}/mmrel)
+foreach(part core mc)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${part} ${MMREL_BUILD_INCLUDE_DIR}/mmrel/${part} SYMBOLIC)
+endforeach()
+
 add_library(mmrel_warnings INTERFACE)
 target_compile_options(mmrel_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(MMREL_NATIVE)
@@ -77,11 +86,11 @@ if(MMREL_WITH_PYTHON)
   add_subdirectory(python)
 endif()
 
-# Validation-only code shared by the tests and the benchmarks (not part of the installed library).
+# Test-only code shared by the tests and the benchmarks: the scalar reference sampler and fixtures.
 if(MMREL_BUILD_TESTS OR MMREL_BUILD_BENCH)
-  add_library(mmrel_validation STATIC tests/support/scalar_reference.cpp)
-  target_include_directories(mmrel_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/support)
-  target_link_libraries(mmrel_validation PUBLIC mmrel_core PRIVATE mmrel_warnings)
+  add_library(mmrel_test_support STATIC tests/support/scalar_reference.cpp)
+  target_include_directories(mmrel_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/support)
+  target_link_libraries(mmrel_test_support PUBLIC mmrel_core mmrel_validation PRIVATE mmrel_warnings)
 endif()
 if(MMREL_BUILD_TESTS)
   find_package(GTest REQUIRED)
@@ -100,7 +109,11 @@ install(TARGETS mmrel_core mmrel_mc EXPORT mmrelTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY core/include/ mc/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The public headers of each concern; not detail/, the command line or the validation code.
+install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mmrel/core
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE)
+install(DIRECTORY mc/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mmrel/mc
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE PATTERN "cli" EXCLUDE PATTERN "validation" EXCLUDE)
 install(EXPORT mmrelTargets NAMESPACE mmrel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)
 if(MMREL_WITH_MPI)  # mmrel::mpi, found by mmrelConfig.cmake when installed
   install(TARGETS mmrel_mpi EXPORT mmrelMpiTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

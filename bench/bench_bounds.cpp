@@ -2,10 +2,10 @@
 // (best-order Ditlevsen, Kounias, Hunter) and the LP bounds (GLPK, 2^m variables).
 #include <benchmark/benchmark.h>
 
-#include "mmrel/core/bound_methods.hpp"
-#include "mmrel/core/improved_bounds.hpp"
-#include "mmrel/core/lp_bounds.hpp"
-#include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/bounds/bound_methods.hpp"
+#include "mmrel/core/bounds/improved_bounds.hpp"
+#include "mmrel/core/bounds/lp_bounds.hpp"
+#include "mmrel/core/bounds/system_bounds.hpp"
 
 namespace {
 

@@ -9,11 +9,12 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
-#include "mmrel/core/arm_reliability.hpp"
-#include "mmrel/core/joint_exceedance.hpp"
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_geometry.hpp"
-#include "mmrel/core/system_reliability.hpp"
+#include "mmrel/core/analysis/system_reliability.hpp"
+#include "mmrel/core/first_order/arm_reliability.hpp"
+#include "mmrel/core/first_order/joint_exceedance.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace {
 

@@ -1,9 +1,10 @@
 // Forward kinematics, Jacobian and inverse kinematics of the paper's arm (the analytic path, Eigen).
 #include <benchmark/benchmark.h>
 
-#include "mmrel/core/arm.hpp"
-#include "mmrel/core/ik.hpp"
-#include "mmrel/core/scenario.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/arm.hpp"
+#include "mmrel/core/kinematics/ik.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace {
 

@@ -4,8 +4,8 @@
 
 #include <array>
 
-#include "mmrel/core/bivariate_normal.hpp"
-#include "mmrel/core/normal.hpp"
+#include "mmrel/core/normal/bivariate_normal.hpp"
+#include "mmrel/core/normal/normal.hpp"
 
 namespace {
 

@@ -3,9 +3,10 @@
 // importance sampling at the design points and by subset simulation; FORM of every component.
 #include <benchmark/benchmark.h>
 
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_geometry.hpp"
-#include "mmrel/mc/rare_event.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/mc/estimators/rare_event.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace {
 

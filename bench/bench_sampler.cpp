@@ -3,11 +3,12 @@
 #include <benchmark/benchmark.h>
 
 #include "kernel_benchmark.hpp"
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_geometry.hpp"
-#include "mmrel/mc/kernel.hpp"
-#include "mmrel/mc/sampler.hpp"
-#include "mmrel/mc/task.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/mc/engine/detail/kernel.hpp"
+#include "mmrel/mc/engine/task.hpp"
+#include "mmrel/mc/estimators/sampler.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
 #include "paper_arm.hpp"
 #include "scalar_reference.hpp"
 

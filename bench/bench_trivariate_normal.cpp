@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "mmrel/core/trivariate_normal.hpp"
+#include "mmrel/core/normal/trivariate_normal.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "mmrel/mc/kernel.hpp"
+#include "mmrel/mc/engine/detail/kernel.hpp"
 #include "paper_arm.hpp"
 
 namespace mmrel::bench {

@@ -1,8 +1,9 @@
 #pragma once
 // Arm R1 of the paper at its desired configuration, as a one-component system: the arm every sampler
 // benchmark measures (bench_sampler, bench_kernel_isa, the peers in bench/peers).
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/mc/system.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/mc/engine/system.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace mmrel::bench {
 

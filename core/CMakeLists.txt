@@ -1,17 +1,10 @@
-# mmrel::core: deterministic math (kinematics, calibration, scenario, analytic reliability); no sampling.
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/examples/paper-section-4.json
-          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp -DSYMBOL=kDefaultScenarioJson
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
-  DEPENDS ${PROJECT_SOURCE_DIR}/examples/paper-section-4.json ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
-  COMMENT "Embedding the default scenario")
-
-file(GLOB MMREL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(mmrel_core ${MMREL_CORE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/default_scenario.cpp)
+# mmrel::core: deterministic math (kinematics, normal probabilities, the first-order model, FORM/SORM,
+# bounds, the analytic pipeline, the scenario reader); no sampling. One folder per concern.
+file(GLOB_RECURSE MMREL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(mmrel_core ${MMREL_CORE_SOURCES})
 add_library(mmrel::core ALIAS mmrel_core)
 set_target_properties(mmrel_core PROPERTIES EXPORT_NAME core OUTPUT_NAME mmrel_core)
-target_include_directories(mmrel_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+target_include_directories(mmrel_core PUBLIC $<BUILD_INTERFACE:${MMREL_BUILD_INCLUDE_DIR}>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Eigen's alignment depends on the instruction set (16 bytes for SSE, 32 for AVX, 64 for AVX-512), and
 # with it the layout of structs holding Eigen members and the way Eigen's heap blocks are allocated

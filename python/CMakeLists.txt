@@ -2,7 +2,7 @@
 # tree the package is build/<preset>/python/mmrel, so PYTHONPATH=build/release/python imports it.
 # NO_EXTRAS: no LTO (the work is in the static libraries, built without it) and no strip step.
 pybind11_add_module(_mmrel MODULE NO_EXTRAS src/module.cpp)
-target_link_libraries(_mmrel PRIVATE mmrel_mc mmrel_warnings)
+target_link_libraries(_mmrel PRIVATE mmrel_mc mmrel_validation mmrel_warnings)
 set(MMREL_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/mmrel)
 set_target_properties(_mmrel PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MMREL_PYTHON_PACKAGE_DIR})
 set(MMREL_PYTHON_SOURCES mmrel/__init__.py mmrel/_mmrel.pyi mmrel/py.typed)

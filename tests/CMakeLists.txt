@@ -1,10 +1,12 @@
 include(GoogleTest)
-# One executable per test file; each test is registered with CTest individually.
-file(GLOB MMREL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One executable per test file, in the folder of the concern it tests (tests/core/kinematics/test_ik.cpp
+# tests core/kinematics/ik); each test is registered with CTest individually.
+file(GLOB_RECURSE MMREL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/mc/test_*.cpp)
 foreach(source ${MMREL_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE mmrel_mc mmrel_validation nlohmann_json::nlohmann_json GTest::gtest_main mmrel_warnings)
+  target_link_libraries(${name} PRIVATE mmrel_mc mmrel_test_support nlohmann_json::nlohmann_json GTest::gtest_main mmrel_warnings)
   target_compile_definitions(${name} PRIVATE MMREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MMREL_CLI="$<TARGET_FILE:mmrel>")
   if(MMREL_WITH_MPI)
@@ -29,8 +31,9 @@ set_tests_properties(Package.ConsumerFindPackage PROPERTIES TIMEOUT 600)
 # The kernel gives the same bits on every instruction set: the run-time dispatched library against
 # single-target builds of the kernel for AVX2 (x86-64-v3) and for the x86-64 baseline (no FMA
 # instructions: std::fma in software), compared by a fingerprint of a fixed run.
-add_executable(kernel_fingerprint kernel_fingerprint.cpp)
-target_link_libraries(kernel_fingerprint PRIVATE mmrel_mc)
+set(fingerprint_source ${CMAKE_CURRENT_SOURCE_DIR}/mc/engine/kernel_fingerprint.cpp)
+add_executable(kernel_fingerprint ${fingerprint_source})
+target_link_libraries(kernel_fingerprint PRIVATE mmrel_mc mmrel_validation)
 set(MMREL_FINGERPRINTS $<TARGET_FILE:kernel_fingerprint>)
 set(MMREL_FINGERPRINT_ARCHS x86-64)
 if(EXISTS /proc/cpuinfo)
@@ -39,14 +42,15 @@ if(EXISTS /proc/cpuinfo)
     list(APPEND MMREL_FINGERPRINT_ARCHS x86-64-v3)  # only where the build machine can run it
   endif()
 endif()
+# The kernel's arithmetic with its floating-point flags here too (source properties are per folder).
+set_source_files_properties(${MMREL_KERNEL_ARITHMETIC} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                            PROPERTIES COMPILE_OPTIONS "${MMREL_KERNEL_FLAGS}")
 foreach(arch ${MMREL_FINGERPRINT_ARCHS})
   string(REPLACE "-" "_" suffix ${arch})
-  add_executable(kernel_fingerprint_${suffix} kernel_fingerprint.cpp ${PROJECT_SOURCE_DIR}/mc/src/kernel.cpp
-                                              ${PROJECT_SOURCE_DIR}/mc/src/system.cpp)
-  target_include_directories(kernel_fingerprint_${suffix} PRIVATE ${PROJECT_SOURCE_DIR}/mc/include)
+  add_executable(kernel_fingerprint_${suffix} ${fingerprint_source} ${MMREL_KERNEL_UNITS})
   target_compile_definitions(kernel_fingerprint_${suffix} PRIVATE MMREL_KERNEL_SINGLE_TARGET)
-  target_compile_options(kernel_fingerprint_${suffix} PRIVATE -march=${arch} -ffp-contract=off -fno-math-errno -fno-trapping-math)
-  target_link_libraries(kernel_fingerprint_${suffix} PRIVATE mmrel_core TBB::tbb)
+  target_compile_options(kernel_fingerprint_${suffix} PRIVATE -march=${arch})
+  target_link_libraries(kernel_fingerprint_${suffix} PRIVATE mmrel_core mmrel_validation TBB::tbb)
   list(APPEND MMREL_FINGERPRINTS $<TARGET_FILE:kernel_fingerprint_${suffix}>)
 endforeach()
 string(REPLACE ";" "|" MMREL_FINGERPRINT_LIST "${MMREL_FINGERPRINTS}")

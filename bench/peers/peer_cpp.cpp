@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "../paper_arm.hpp"
-#include "mmrel/mc/kernel.hpp"
+#include "mmrel/mc/engine/detail/kernel.hpp"
 
 namespace {
 

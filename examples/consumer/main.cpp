@@ -1,11 +1,16 @@
 // Research code using an installed mmrel (find_package(mmrel)): from a scenario file to every verdict.
-// Usage: consumer [SCENARIO.json] (default: the paper's example). Exits 0 when every figure was estimated.
+// Usage: consumer SCENARIO.json (examples/paper-section-4.json is the paper's example). Exits 0 when
+// every figure was estimated.
 #include <cstdio>
 
-#include "mmrel/mc/verify.hpp"
+#include "mmrel/mc/verify/verify.hpp"
 
 int main(int argc, char** argv) {
-  const mmrel::Scenario scenario = argc > 1 ? mmrel::loadScenarioFile(argv[1]) : mmrel::defaultScenario();
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: consumer SCENARIO.json\n");
+    return 2;
+  }
+  const mmrel::Scenario scenario = mmrel::loadScenarioFile(argv[1]);
   mmrel::mc::VerifyOptions options;
   options.samples = 1 << 20;
   const mmrel::mc::VerificationReport report = mmrel::mc::verify(scenario, options);

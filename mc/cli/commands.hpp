@@ -3,7 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "mmrel/mc/process_group.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
 
 namespace mmrel::cli {
 

@@ -3,8 +3,8 @@
 #include <ostream>
 #include <vector>
 
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_geometry.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
 
 namespace mmrel::cli {
 

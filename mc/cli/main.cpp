@@ -14,9 +14,9 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "mmrel/core/error.hpp"
+#include "mmrel/core/base/error.hpp"
 #ifdef MMREL_WITH_MPI
-#include "mmrel/mc/mpi.hpp"
+#include "mmrel/mc/mpi/mpi.hpp"
 #endif
 
 namespace {

@@ -3,7 +3,7 @@
 // its verdict (the batched crude kernel), or every figure's rare-event estimate with its verdicts.
 #include <ostream>
 
-#include "mmrel/mc/verify.hpp"
+#include "mmrel/mc/verify/verify.hpp"
 
 namespace mmrel::cli {
 

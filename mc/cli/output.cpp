@@ -4,7 +4,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "mmrel/core/error.hpp"
+#include "mmrel/core/base/error.hpp"
 
 namespace mmrel::cli {
 

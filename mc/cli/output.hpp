@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "mmrel/core/pose.hpp"
-#include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/bounds/system_bounds.hpp"
+#include "mmrel/core/kinematics/pose.hpp"
 
 namespace mmrel::cli {
 

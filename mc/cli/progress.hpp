@@ -1,6 +1,6 @@
 #pragma once
 // A progress bar with rate and ETA on stderr, shown only when stderr is a terminal.
-#include "mmrel/mc/sampler.hpp"
+#include "mmrel/mc/estimators/sampler.hpp"
 
 namespace mmrel::cli {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <tuple>
 
-#include "mmrel/mc/report_json.hpp"
+#include "mmrel/mc/io/report_json.hpp"
 #include "output.hpp"
 
 namespace mmrel::cli {

@@ -4,12 +4,12 @@
 #include <ostream>
 #include <vector>
 
-#include "mmrel/core/bound_methods.hpp"
-#include "mmrel/core/paper.hpp"
-#include "mmrel/core/system_bounds.hpp"
-#include "mmrel/core/system_reliability.hpp"
-#include "mmrel/mc/design.hpp"
-#include "mmrel/mc/sensitivity.hpp"
+#include "mmrel/core/analysis/system_reliability.hpp"
+#include "mmrel/core/bounds/bound_methods.hpp"
+#include "mmrel/core/bounds/system_bounds.hpp"
+#include "mmrel/mc/validation/paper.hpp"
+#include "mmrel/mc/verify/design.hpp"
+#include "mmrel/mc/verify/sensitivity.hpp"
 
 namespace mmrel::cli {
 

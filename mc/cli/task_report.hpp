@@ -3,7 +3,7 @@
 // first-passage probabilities of each arm and of the series task against their bounds.
 #include <ostream>
 
-#include "mmrel/mc/verify.hpp"
+#include "mmrel/mc/verify/verify.hpp"
 
 namespace mmrel::cli {
 

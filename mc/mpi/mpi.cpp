@@ -1,4 +1,4 @@
-#include "mmrel/mc/mpi.hpp"
+#include "mmrel/mc/mpi/mpi.hpp"
 
 #include <chrono>
 #include <cstdio>

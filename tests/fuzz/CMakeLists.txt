@@ -20,5 +20,4 @@ foreach(harness ${MMREL_FUZZ_HARNESSES})
 endforeach()
 # The checkpoint reader is mmrel_mc's, compiled into its harness alone (it needs no sampler code), so
 # that the fuzz preset still builds only mmrel_core.
-target_sources(fuzz_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/mc/src/checkpoint.cpp)
-target_include_directories(fuzz_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/mc/include)
+target_sources(fuzz_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/mc/io/checkpoint.cpp)

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "mmrel/core/bound_methods.hpp"
-#include "mmrel/core/system_bounds.hpp"
+#include "mmrel/core/bounds/bound_methods.hpp"
+#include "mmrel/core/bounds/system_bounds.hpp"
 
 namespace mmrel::fuzz {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "contract.hpp"
-#include "mmrel/core/error.hpp"
+#include "mmrel/core/base/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return -1;

@@ -11,8 +11,8 @@
 #include <boost/crc.hpp>
 #include <nlohmann/json.hpp>
 
-#include "mmrel/core/error.hpp"
-#include "mmrel/mc/checkpoint.hpp"
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/mc/io/checkpoint.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <string_view>
 
 #include "contract.hpp"
-#include "mmrel/core/error.hpp"
-#include "mmrel/core/input_file.hpp"
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/io/input_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1 || size > 8192) return -1;

@@ -5,11 +5,11 @@
 #include <string_view>
 
 #include "contract.hpp"
-#include "mmrel/core/error.hpp"
-#include "mmrel/core/scenario.hpp"
-#include "mmrel/core/system_geometry.hpp"
-#include "mmrel/core/system_reliability.hpp"
-#include "mmrel/core/task_reliability.hpp"
+#include "mmrel/core/analysis/system_reliability.hpp"
+#include "mmrel/core/analysis/task_reliability.hpp"
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
 
 namespace {
 

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "mmrel/core/arm.hpp"
-#include "mmrel/core/random_model.hpp"
+#include "mmrel/core/kinematics/arm.hpp"
+#include "mmrel/core/kinematics/random_model.hpp"
 
 namespace mmrel::mc {
 

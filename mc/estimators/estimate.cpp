@@ -1,0 +1,185 @@
+#include "mmrel/mc/estimators/estimate.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/special_functions/beta.hpp>
+
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/first_order/correlation.hpp"
+#include "mmrel/core/normal/bivariate_normal.hpp"
+#include "mmrel/core/normal/normal.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+void checkConfidence(double confidence) {
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
+    throw InputError("confidence: must lie in (0, 1), got " + formatValue(confidence));
+  }
+}
+}  // namespace
+
+const char* toString(Estimator estimator) {
+  switch (estimator) {
+    case Estimator::kAuto:
+      return "auto";
+    case Estimator::kCrude:
+      return "crude";
+    case Estimator::kImportanceSampling:
+      return "is";
+    case Estimator::kSubsetSimulation:
+      return "subset";
+  }
+  return "crude";
+}
+
+std::optional<Estimator> parseEstimator(std::string_view name) {
+  for (Estimator e :
+       {Estimator::kAuto, Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    if (name == toString(e)) return e;
+  }
+  return std::nullopt;
+}
+
+double Estimate::relativeHalfWidth() const {
+  if (!(p > 0.0)) return std::numeric_limits<double>::infinity();
+  return 0.5 * interval.length() / p;
+}
+
+Interval clopperPearson(std::uint64_t k, std::uint64_t n, double confidence) {
+  checkConfidence(confidence);
+  if (n == 0) throw InputError("samples: must be > 0, got 0");
+  if (k > n) throw InputError("failures: cannot exceed the samples");
+  const double alpha = 1.0 - confidence;
+  const double kd = static_cast<double>(k), nd = static_cast<double>(n);
+  Interval i;
+  i.lower = k == 0 ? 0.0 : boost::math::ibeta_inv(kd, nd - kd + 1.0, alpha / 2.0);
+  i.upper = k == n ? 1.0 : boost::math::ibetac_inv(kd + 1.0, nd - kd, alpha / 2.0);
+  return i;
+}
+
+Interval wilsonInterval(std::uint64_t k, std::uint64_t n, double confidence) {
+  checkConfidence(confidence);
+  if (n == 0) throw InputError("samples: must be > 0, got 0");
+  const double z = normalSfQuantile((1.0 - confidence) / 2.0);
+  const double nd = static_cast<double>(n), p = static_cast<double>(k) / nd;
+  const double denom = 1.0 + z * z / nd;
+  const double centre = (p + z * z / (2.0 * nd)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nd + z * z / (4.0 * nd * nd)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Estimate crudeEstimate(std::uint64_t k, std::uint64_t n, double confidence) {
+  Estimate e;
+  e.estimator = Estimator::kCrude;
+  e.interval = clopperPearson(k, n, confidence);
+  e.wilson = wilsonInterval(k, n, confidence);
+  e.failures = k;
+  e.samples = n;
+  e.evaluations = n;
+  e.confidence = confidence;
+  e.p = static_cast<double>(k) / static_cast<double>(n);
+  e.standard_error = std::sqrt(e.p * (1.0 - e.p) / static_cast<double>(n));
+  // At p = 0 the CoV is infinite (the JSON writes it as null, like every non-finite number).
+  e.cov = e.p > 0.0 ? e.standard_error / e.p : std::numeric_limits<double>::infinity();
+  e.ess = static_cast<double>(n);
+  e.reliable = true;
+  return e;
+}
+
+const char* toString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kSamples:
+      return "samples";
+    case StopReason::kTarget:
+      return "target";
+    case StopReason::kTargetCov:
+      return "target_cov";
+    case StopReason::kMaxSamples:
+      return "max_samples";
+    case StopReason::kFailureLevel:
+      return "failure level reached";
+    case StopReason::kMaxLevels:
+      return "max_levels";
+    case StopReason::kInterrupted:
+      return "interrupted";
+  }
+  return "samples";
+}
+
+const char* toString(Verdict v) {
+  switch (v) {
+    case Verdict::kInside:
+      return "inside";
+    case Verdict::kOutside:
+      return "outside";
+    case Verdict::kUndecided:
+      return "undecided";
+  }
+  return "undecided";
+}
+
+Verdict verdictOf(const Estimate& estimate, const Interval& analytic) {
+  const Interval& ci = estimate.interval;
+  if (!estimate.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper))
+    return Verdict::kUndecided;
+  // A value outside [0, 1] (a SORM formula that has broken down) is not a probability to check.
+  if (analytic.lower < 0.0 || analytic.upper > 1.0) return Verdict::kUndecided;
+  if (analytic.lower == analytic.upper)
+    return ci.contains(analytic.lower) ? Verdict::kInside : Verdict::kOutside;
+  if (analytic.lower <= ci.lower && ci.upper <= analytic.upper) return Verdict::kInside;
+  if (ci.upper < analytic.lower || ci.lower > analytic.upper) return Verdict::kOutside;
+  return Verdict::kUndecided;
+}
+
+Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double error) {
+  if (!(error > 0.0)) return verdictOf(estimate, analytic);
+  if (!estimate.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper) ||
+      !std::isfinite(error))
+    return Verdict::kUndecided;
+  const Interval widened{analytic.lower - error, analytic.upper + error};
+  if (analytic.lower != analytic.upper)
+    return verdictOf(estimate, {std::max(0.0, widened.lower), std::min(1.0, widened.upper)});
+  const Interval& ci = estimate.interval;
+  if (ci.lower <= widened.lower && widened.upper <= ci.upper) return Verdict::kInside;
+  if (ci.upper < widened.lower || ci.lower > widened.upper) return Verdict::kOutside;
+  return Verdict::kUndecided;
+}
+
+SampledSensitivity sampledSensitivity(int arm, int input, double sigma, double sum, double sum2,
+                                      std::uint64_t samples) {
+  const double n = static_cast<double>(samples);
+  SampledSensitivity s{arm, input, sigma, 0.0, 0.0};
+  if (samples < 2) return s;
+  const double mean = sum / n;
+  const double var = std::max(0.0, sum2 / n - mean * mean) * n / (n - 1.0);
+  s.dpf_dsigma = mean / sigma;
+  s.standard_error = std::sqrt(var / n) / sigma;
+  return s;
+}
+
+Interval sensitivityInterval(const SampledSensitivity& sampled, double confidence) {
+  const double z = normalSfQuantile((1.0 - confidence) / 2.0);
+  return {sampled.dpf_dsigma - z * sampled.standard_error, sampled.dpf_dsigma + z * sampled.standard_error};
+}
+
+Verdict verdictOf(const SampledSensitivity& sampled, double analytic, double confidence) {
+  if (!(sampled.standard_error > 0.0) || !std::isfinite(analytic)) return Verdict::kUndecided;
+  const Interval i = sensitivityInterval(sampled, confidence);
+  return analytic >= i.lower && analytic <= i.upper ? Verdict::kInside : Verdict::kOutside;
+}
+
+double impliedCorrelation(double p_i, double p_j, double p_ij) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(p_i > 0.0 && p_i < 1.0 && p_j > 0.0 && p_j < 1.0)) return nan;
+  const double h = -normalSfQuantile(p_i), k = -normalSfQuantile(p_j);  // Phi^-1(p)
+  const double low = bivariateNormalCdf(h, k, -1.0), high = bivariateNormalCdf(h, k, 1.0);
+  // At the ends of the attainable range (no joint failure seen, or every failure joint) only a bound on
+  // rho is known, not a value.
+  if (!(p_ij > low && p_ij < high)) return nan;
+  return mmrel::impliedCorrelation(-h, -k, p_ij);  // the model's implied rho, with the sampled marginals
+}
+
+}  // namespace mmrel::mc

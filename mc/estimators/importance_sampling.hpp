@@ -1,0 +1,98 @@
+#pragma once
+// Importance sampling of a figure's failure probability in the joint standard-normal space
+// (system_limit_state.hpp), with a defensive Gaussian mixture centred at the design points:
+//   q(u) = w_0 phi(u) + sum_m w_m phi(u - mu_m),
+// phi the standard normal density. Each centre mu_m is one minimal cut set of the figure with one
+// design point chosen for each of its arms (the product of the arms' mixtures: for a parallel system
+// the centres put every follower at a design point at once); w_0 (defensive) keeps every weight
+// p/q <= 1 / w_0. Weights are exact: p/q = 1 / (w_0 + sum_m w_m exp(mu_m . u - |mu_m|^2 / 2)).
+// With no centre (w_0 = 1) this is crude Monte Carlo on the scalar path.
+//
+// Control variate: the figure's first-order indicator C(u) = sum over minimal cut sets of the product
+// of the linearized failure indicators 1{|J_i diag(sigma_i) u_i| > delta}, whose mean is known exactly
+// from the linear-exact Pf_i (the sum of products over the cut sets, for independent arms, or with one
+// component per cut set). The estimate mean(w I) - b (mean(w C) - E[C]) with the sample-optimal b.
+//
+// Every random number is a pure function of (seed, sample, dimension); samples run in blocks that are
+// reduced in block order and the target CoV is checked at block boundaries, so the result is
+// bit-identical for any thread count.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/bounds/system_bounds.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
+#include "mmrel/mc/engine/system_limit_state.hpp"
+#include "mmrel/mc/estimators/estimate.hpp"
+
+namespace mmrel::mc {
+
+struct MixtureCentre {
+  Eigen::VectorXd mean;  ///< in the joint space
+  double weight = 0.0;
+};
+
+struct ImportanceProposal {
+  double defensive_weight = 1.0;  ///< w_0
+  std::vector<MixtureCentre> centres;
+};
+
+/// The linearized failure of a figure (the control variate); empty `scaled_jacobians` means none.
+struct LinearControl {
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> scaled_jacobians;  ///< per figure component
+  std::vector<std::vector<int>> cut_sets;  ///< minimal cut sets over figure positions
+  double mean = 0.0;                       ///< E[C] under the nominal density, exact
+};
+
+struct ImportanceOptions {
+  std::uint64_t max_samples = 4'000'000;
+  std::uint64_t min_samples = 8192;  ///< before the target CoV may stop a run
+  double target_cov = 0.02;          ///< stop at the first block boundary with CoV <= this (0: off)
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+  std::uint64_t block_size = 4096;
+  bool use_control_variate = false;  ///< the headline estimate is the control-variate one
+  double confidence = 0.95;
+  InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
+  /// The processes the blocks are spread over (SamplerOptions::processes); null: this process alone.
+  std::shared_ptr<const ProcessGroup> processes;
+  std::string validationError() const;
+};
+
+struct ImportanceSummary {
+  ImportanceOptions options;
+  std::uint64_t samples = 0;
+  std::uint64_t failures = 0;             ///< samples in the failure domain
+  double pf = 0.0;                        ///< the headline estimate, in [0, 1]
+  bool clipped_to_unit_interval = false;  ///< the raw headline lay outside [0, 1] and pf is clipped
+  double standard_error = 0.0;
+  double cov = 0.0;
+  double ess = 0.0;  ///< Kish's effective sample size (sum w)^2 / sum w^2 over all samples
+  double pf_plain = 0.0, standard_error_plain = 0.0;  ///< without the control variate
+  bool has_control = false;
+  double pf_control = 0.0, standard_error_control = 0.0;
+  double control_coefficient = 0.0;  ///< b
+  double variance_reduction = 1.0;   ///< Var(plain) / Var(control variate)
+  /// Samples where the exact and the linearized failure disagree; the control-variate estimate is the
+  /// headline only with use_control_variate and at least 30 of them (its variance comes from them).
+  std::uint64_t control_discordant = 0;
+  bool control_used = false;
+  Interval interval;  ///< normal-approximation interval of the headline estimate
+  /// dPf/dsigma of every active input of every arm of the figure (plain IS weights, not the control).
+  std::vector<SampledSensitivity> sensitivities;
+  StopReason stop_reason = StopReason::kMaxSamples;
+  int threads_given = 0, threads_used = 0;
+  SpreadSummary spread;
+  double seconds = 0.0;
+};
+
+/// Throws InputError for invalid options or a proposal whose weights do not sum to 1.
+ImportanceSummary runImportanceSampling(const SystemLimitState& limit_state,
+                                        const ImportanceProposal& proposal, const LinearControl* control,
+                                        const ImportanceOptions& options);
+
+}  // namespace mmrel::mc

@@ -1,0 +1,106 @@
+#pragma once
+// Rare-event verification of every figure of a VerificationSystem (each arm, each pair, the series,
+// parallel and general systems) by importance sampling at the design points or by subset simulation,
+// and the rule that picks an estimator: crude Monte Carlo where it reaches the probabilities to verify,
+// importance sampling below that.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/form/arm_limit_state.hpp"
+#include "mmrel/mc/engine/system_limit_state.hpp"
+#include "mmrel/mc/estimators/estimate.hpp"
+#include "mmrel/mc/estimators/importance_sampling.hpp"
+#include "mmrel/mc/estimators/subset_simulation.hpp"
+
+namespace mmrel::mc {
+
+/// FORM of one component (an arm at a configuration) in its own standard space, and its first-order
+/// error for the control variate.
+struct ComponentFormAnalysis {
+  std::string name;
+  ArmFormAnalysis form;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> scaled_jacobian;  ///< active columns of J diag(sigma)
+  double linear_exact_pf = 0.0;
+  /// Points of the first-order limit surface |J diag(sigma) u| = delta in 26 directions of the span of
+  /// the leading right singular vectors (the axes, face and corner diagonals of that 3-D subspace):
+  /// where the failure domain is a near-circular tube, its mass lies all around it, not only at the
+  /// two design points, and a mixture without these centres underestimates (weight degeneracy).
+  std::vector<Eigen::VectorXd> first_order_points;
+};
+
+/// Multi-point FORM of every component of the system (core analyzeArmForm).
+std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSystem& system);
+
+/// The defensive mixture for a figure: one centre per (minimal cut set, choice of a design point per
+/// member), the member arms' blocks at their design points (with coupling c, sqrt(1-c) u* in the
+/// private and the sum of sqrt(c) u* in the shared block), weighted by the product of the points'
+/// Phi(-beta); at most `max_centres` of the heaviest. With merge_radius > 0, centres closer than that to
+/// a heavier one are merged into it first (their weights added): a task's steps give nearly the same
+/// design points over and over, and without merging the heaviest centres could all be one side's.
+ImportanceProposal designPointProposal(const SystemLimitState& limit_state,
+                                       const std::vector<ComponentFormAnalysis>& forms,
+                                       double defensive_weight = 0.1, std::size_t max_centres = 256,
+                                       double merge_radius = 0.0);
+/// The first-order control variate of a figure, when its mean is known exactly: arms independent
+/// (c = 0) or every minimal cut set a single component.
+std::optional<LinearControl> linearControl(const SystemLimitState& limit_state,
+                                           const std::vector<ComponentFormAnalysis>& forms);
+
+/// The merge radius of a task's first-passage mixtures, in the standard space: a tenth of the unit
+/// spread of each mixture component.
+inline constexpr double kTaskMergeRadius = 0.1;
+
+/// The least sample limit per figure of the rare-event estimators (room for a first subset level).
+inline constexpr std::uint64_t kMinRareEventSamples = 100;
+
+struct RareEventOptions {
+  /// kImportanceSampling, kSubsetSimulation, or kCrude (scalar crude sampling, for its control variate;
+  /// the batched kernel is runSampler's)
+  Estimator estimator = Estimator::kImportanceSampling;
+  double target_cov = 0.02;
+  std::uint64_t max_samples = 4'000'000;  ///< per figure: IS samples, or subset samples per level
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double confidence = 0.95;
+  bool control_variate = false;                 ///< IS: the headline estimate uses the control variate
+  std::uint64_t subset_initial_samples = 2000;  ///< per level, the first subset run
+  /// IS: designPointProposal's merge_radius (0: off; a task's first passages use kTaskMergeRadius).
+  double merge_radius = 0.0;
+  InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
+  /// The processes the blocks (subset: each level's samples and chains) are spread over
+  /// (SamplerOptions::processes). Null: this process alone.
+  std::shared_ptr<const ProcessGroup> processes;
+  std::string validationError() const;
+};
+
+/// One figure's rare-event estimate with the estimator's own summary.
+struct FigureEstimate {
+  Figure figure;
+  Estimate estimate;
+  double seconds = 0.0;
+  StopReason stop_reason = StopReason::kMaxSamples;  ///< the estimator's
+  std::optional<ImportanceSummary> importance;
+  std::optional<SubsetSummary> subset;
+  double first_order_pf = 0.0;  ///< the analytic first-order estimate that `auto` looks at
+};
+
+/// The first-order estimate of a figure: sum over minimal cut sets of the product of the members'
+/// linear-exact Pf (exact for the linearized model with independent arms).
+double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormAnalysis>& forms);
+
+/// Estimates one figure. The confidence interval is the normal one for IS and, for subset simulation,
+/// p (1 +- z cov_upper) (Au-Beck's bound with fully correlated levels, the honest one).
+FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& figure,
+                              const std::vector<ComponentFormAnalysis>& forms,
+                              const RareEventOptions& options);
+
+/// Below this first-order probability `auto` leaves crude Monte Carlo: 2e8 crude samples give a CoV of
+/// 2.2 % at 1e-5.
+inline constexpr double kCrudeFloorProbability = 1e-5;
+
+}  // namespace mmrel::mc

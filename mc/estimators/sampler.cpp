@@ -1,0 +1,308 @@
+#include "mmrel/mc/estimators/sampler.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/mc/engine/detail/block_runner.hpp"
+#include "mmrel/mc/engine/detail/kernel.hpp"
+
+namespace mmrel::mc {
+
+namespace {
+
+constexpr std::uint64_t kBlocksPerWave =
+    64;  // per process: when progress, checkpoints and interrupts happen (BlockPlan)
+
+Estimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
+  return crudeEstimate(k, n, confidence);
+}
+
+}  // namespace
+
+std::string SamplerOptions::validationError() const {
+  if (samples == 0) return "samples: must be >= 1, got 0";
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
+    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+  }
+  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+  if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0) {
+    return "target_rel_halfwidth: must be >= 0 (0: off), got " + formatValue(target_rel_halfwidth);
+  }
+  if (block_size == 0 || block_size % kBatchSize != 0) {
+    return "block_size: must be a positive multiple of " + std::to_string(kBatchSize) + ", got " +
+           std::to_string(block_size);
+  }
+  return "";
+}
+
+namespace {
+
+// The quantity a relative-half-width target applies to: one of the systems, or one component.
+struct Target {
+  int system = -1, component = -1;  ///< index into VerificationSystem::systems or ::components
+  std::string name;
+  std::uint64_t failures(const Tally& t) const {
+    return system >= 0 ? t.system_failures[static_cast<std::size_t>(system)]
+                       : t.component_failures[static_cast<std::size_t>(component)];
+  }
+};
+
+int systemIndex(const VerificationSystem& system, FigureKind kind) {
+  const SampledSystem* found = system.find(kind);
+  return found == nullptr ? -1 : static_cast<int>(found - system.systems.data());
+}
+
+// Throws InputError naming target_quantity when the system has no such quantity.
+Target resolveTarget(const VerificationSystem& system, const std::string& asked) {
+  Target t;
+  const bool has_parallel = systemIndex(system, FigureKind::kParallel) >= 0;
+  t.name = asked.empty() ? (has_parallel ? "parallel" : "series") : asked;
+  if (t.name == "series") {
+    t.system = systemIndex(system, FigureKind::kSeries);
+    return t;
+  }
+  if (t.name == "parallel") {
+    if (!has_parallel)
+      throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
+    t.system = systemIndex(system, FigureKind::kParallel);
+    return t;
+  }
+  if (t.name == "system") {
+    t.system = systemIndex(system, FigureKind::kSystem);
+    if (t.system < 0)
+      throw InputError("target_quantity: \"system\" but the scenario defines no general system");
+    return t;
+  }
+  t.component = system.componentIndex(t.name);
+  if (t.component < 0) throw InputError("target_quantity: no such quantity \"" + t.name + "\"");
+  return t;
+}
+
+// Every estimate of the summary from its reduced tally.
+void addEstimates(const VerificationSystem& system, double confidence, SamplerSummary& summary) {
+  const Tally& t = summary.tally;
+  const double n = static_cast<double>(t.samples);
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    ComponentEstimate e;
+    e.name = system.components[c].name;
+    e.pf = estimateOf(t.component_failures[c], t.samples, confidence);
+    e.mean_g = t.sum_g[c] / n;
+    e.sd_g = std::sqrt(std::max(0.0, t.sum_g2[c] / n - e.mean_g * e.mean_g));
+    summary.components.push_back(e);
+  }
+  for (std::size_t p = 0; p < system.pairs.size(); ++p) {
+    PairEstimate e;
+    e.first = system.pairs[p].first;
+    e.second = system.pairs[p].second;
+    e.pf = estimateOf(t.pair_failures[p], t.samples, confidence);
+    const ComponentEstimate& a = summary.components[static_cast<std::size_t>(e.first)];
+    const ComponentEstimate& b = summary.components[static_cast<std::size_t>(e.second)];
+    e.rho_implied = impliedCorrelation(a.pf.p, b.pf.p, e.pf.p);
+    const double cov = t.sum_gg[p] / n - a.mean_g * b.mean_g;
+    e.g_correlation = a.sd_g > 0 && b.sd_g > 0 ? cov / (a.sd_g * b.sd_g) : std::nan("");
+    summary.pairs.push_back(e);
+  }
+  for (std::size_t i = 0; i < system.systems.size(); ++i) {
+    const SampledSystem& s = system.systems[i];
+    summary.systems.push_back({s.name, s.kind, estimateOf(t.system_failures[i], t.samples, confidence), {}});
+  }
+}
+
+// The score-function dPf/dsigma of every score figure (components, pairs, systems) from its sums.
+void addSensitivities(const BatchedKernel& kernel, SamplerSummary& summary) {
+  const Tally& t = summary.tally;
+  const std::vector<BatchedKernel::ScoreFigure>& figures = kernel.scoreFigures();
+  const std::size_t nc = summary.components.size(), np = summary.pairs.size();
+  for (std::size_t f = 0; f < figures.size(); ++f) {
+    std::vector<SampledSensitivity>& out = f < nc        ? summary.components[f].sensitivities
+                                           : f < nc + np ? summary.pairs[f - nc].sensitivities
+                                                         : summary.systems[f - nc - np].sensitivities;
+    for (std::size_t j = 0; j < figures[f].inputs.size(); ++j) {
+      const BatchedKernel::ScoreInput& in = figures[f].inputs[j];
+      const std::size_t at = figures[f].offset + j;
+      out.push_back(
+          sampledSensitivity(in.arm, in.input, in.sigma, t.score_sum[at], t.score_sum2[at], t.samples));
+    }
+  }
+}
+
+std::uint64_t ceilDiv(std::uint64_t a, std::uint64_t b) {
+  return a / b + (a % b != 0 ? 1 : 0);
+}
+
+// A checkpoint continues this run only if it has this system's tally shape and holds exactly the
+// samples of its blocks under this plan (another block size or sample count shows there).
+void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockPlan& plan) {
+  const Tally& t = c.tally;
+  if (t.component_failures.size() != shape.component_failures.size() ||
+      t.pair_failures.size() != shape.pair_failures.size() ||
+      t.system_failures.size() != shape.system_failures.size() || t.sum_g.size() != shape.sum_g.size() ||
+      t.sum_g2.size() != shape.sum_g2.size() || t.sum_gg.size() != shape.sum_gg.size() ||
+      t.score_sum.size() != shape.score_sum.size() || t.score_sum2.size() != shape.score_sum2.size()) {
+    throw InputError(
+        "resume_from: the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
+        " components, " + std::to_string(t.pair_failures.size()) + " pairs and " +
+        std::to_string(t.system_failures.size()) + " systems and " + std::to_string(t.score_sum.size()) +
+        " score sums (sampled_sensitivities); this run has " +
+        std::to_string(shape.component_failures.size()) + ", " + std::to_string(shape.pair_failures.size()) +
+        ", " + std::to_string(shape.system_failures.size()) + " and " +
+        std::to_string(shape.score_sum.size()));
+  }
+  if (c.next_block > plan.blockCount()) {
+    throw InputError("resume_from: next_block " + std::to_string(c.next_block) + " is beyond this run's " +
+                     std::to_string(plan.blockCount()) + " blocks (samples " + std::to_string(plan.items) +
+                     ")");
+  }
+  for (const std::vector<std::uint64_t>* counts :
+       {&t.component_failures, &t.pair_failures, &t.system_failures}) {
+    for (std::uint64_t k : *counts) {
+      if (k > t.samples) {
+        throw InputError("resume_from: the checkpoint counts " + std::to_string(k) + " failures in " +
+                         std::to_string(t.samples) + " samples");
+      }
+    }
+  }
+  for (const std::vector<double>* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) {
+    for (double v : *sums) {
+      if (!std::isfinite(v))
+        throw InputError("resume_from: the checkpoint's sums of g hold " + formatValue(v));
+    }
+  }
+  const std::uint64_t expected = std::min(plan.items, c.next_block * plan.block_size);
+  if (t.samples != expected) {
+    throw InputError("resume_from: the checkpoint holds " + std::to_string(t.samples) + " samples in " +
+                     std::to_string(c.next_block) + " blocks; blocks of " + std::to_string(plan.block_size) +
+                     " (block_size) give " + std::to_string(expected));
+  }
+}
+
+}  // namespace
+
+const SystemEstimate* SamplerSummary::systemOf(FigureKind kind) const {
+  for (const SystemEstimate& s : systems) {
+    if (s.kind == kind) return &s;
+  }
+  return nullptr;
+}
+
+const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
+  const SystemEstimate* s = systemOf(kind);
+  return s == nullptr ? nullptr : &s->estimate;
+}
+
+SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
+  const std::string error = options.validationError();
+  if (!error.empty()) throw InputError(error);
+  system.validate();
+  const Target target = resolveTarget(system, options.target_quantity);
+
+  const BatchedKernel kernel(system, options.seed, options.sampled_sensitivities);
+  SamplerSummary summary;
+  summary.options = options;
+  summary.options.progress = nullptr;  // the summary keeps no caller callback
+  summary.options.interrupted = nullptr;
+  summary.options.checkpoint = nullptr;
+  summary.options.processes = nullptr;
+  summary.threads_given = options.threads;
+  summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
+  summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount(), kernel.scoreCount());
+  BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
+  plan.processes = options.processes.get();
+  plan.return_when_interrupted = options.report_when_interrupted;
+  if (options.resume_from) {
+    checkResumable(*options.resume_from, summary.tally, plan);
+    summary.tally = options.resume_from->tally;
+    plan.first_block = options.resume_from->next_block;
+    // Ranks resuming different tallies could disagree on whether the target is already met, and then
+    // one would skip the exchanges the others wait in: all refuse instead.
+    if (plan.processes != nullptr) {
+      std::vector<std::byte> state;
+      appendBlockBytes(summary.tally, state);
+      block_detail::agreeOnBytes(
+          *plan.processes, state, "runSampler", "resumed another state",
+          "the checkpoints' tallies differ: every rank must resume the same checkpoint");
+    }
+  }
+  // The target, checked at each block boundary.
+  auto target_met = [&](const Tally& t) {
+    const std::uint64_t k = target.failures(t);
+    if (!(options.target_rel_halfwidth > 0.0) || k == 0) return false;
+    const Interval ci = clopperPearson(k, t.samples, options.confidence);
+    const double p = static_cast<double>(k) / static_cast<double>(t.samples);
+    return 0.5 * ci.length() / p <= options.target_rel_halfwidth;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  // A checkpoint written after the target was met (the run's last) resumes to the same finished run.
+  BlockRun run;
+  run.blocks = plan.first_block;
+  run.items = summary.tally.samples;
+  run.stopped = options.resume_from && target_met(summary.tally);
+  if (!run.stopped) {
+    run = runBlocks<Tally, KernelWorkspace>(
+        plan, [&] { return KernelWorkspace(kernel); },
+        [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Tally& tally) {
+          kernel.evaluate(first, count, workspace, tally);
+        },
+        [&](const Tally& block) {
+          summary.tally.add(block);
+          return target_met(summary.tally);
+        },
+        [&](std::uint64_t done) {
+          if (options.progress) options.progress({done, options.samples, seconds()});
+          if (options.checkpoint) options.checkpoint({ceilDiv(done, plan.block_size), summary.tally});
+        },
+        options.interrupted);
+  }
+  summary.seconds = seconds();
+  summary.samples = summary.tally.samples;
+  summary.blocks = run.blocks;
+  summary.threads_used = plan.workers();
+  summary.spread = run.spread;
+  summary.spread.ranks = plan.processes ? plan.processes->size() : 1;
+  summary.stop_reason = run.stopped       ? StopReason::kTarget
+                        : run.interrupted ? StopReason::kInterrupted
+                                          : StopReason::kSamples;
+  const std::uint64_t sampled_here =  // a resumed run's rate counts its own samples
+      summary.samples - (options.resume_from ? options.resume_from->tally.samples : 0);
+  summary.samples_per_second =
+      summary.seconds > 0 ? static_cast<double>(sampled_here) / summary.seconds : 0.0;
+  summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
+  addEstimates(system, options.confidence, summary);
+  addSensitivities(kernel, summary);
+  return summary;
+}
+
+void sampleErrorNorms(const VerificationSystem& system, int component, std::uint64_t seed,
+                      std::span<double> out, int threads, const InterruptCheck& interrupted,
+                      std::span<double> deviations) {
+  system.validate();
+  if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
+  if (component < 0 || component >= static_cast<int>(system.components.size())) {
+    throw InputError("component: index " + std::to_string(component) + " outside [0, " +
+                     std::to_string(system.components.size()) + ")");
+  }
+  const auto& comp = system.components[static_cast<std::size_t>(component)];
+  const std::size_t row = 3 * system.arms[static_cast<std::size_t>(comp.arm)].model.links().size();
+  if (!deviations.empty() && deviations.size() != out.size() * row) {
+    throw InputError("deviations: expected " + std::to_string(out.size() * row) + " values, got " +
+                     std::to_string(deviations.size()));
+  }
+  const BatchedKernel kernel(system, seed);
+  struct Nothing {};
+  const BlockPlan plan{out.size(), SamplerOptions{}.block_size, kBlocksPerWave, threads};
+  runBlocks<Nothing, KernelWorkspace>(
+      plan, [&] { return KernelWorkspace(kernel); },
+      [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Nothing&) {
+        kernel.errorNorms(first, count, static_cast<std::size_t>(component), workspace, out.data() + first,
+                          deviations.empty() ? nullptr : deviations.data() + first * row);
+      },
+      [](const Nothing&) { return false; }, {}, interrupted);
+}
+
+}  // namespace mmrel::mc

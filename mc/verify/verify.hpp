@@ -1,0 +1,224 @@
+#pragma once
+// mmrel as a library: from a scenario to every verdict in one call.
+//
+//   const mmrel::Scenario scenario = mmrel::loadScenarioFile("my-system.json");
+//   const mmrel::mc::VerificationReport report = mmrel::mc::verify(scenario, {});
+//   for (const mmrel::mc::FigureVerification& f : report.figures)
+//     for (const mmrel::mc::AnalyticCheck& c : f.checks) ... f.figure.name, c.method, c.verdict
+//
+// verify() runs the whole pipeline the command line runs: the geometry (calibration, leader-follower
+// conversion, IK), the analytic reliability (FOSM, linear-exact, every bound), FORM/SORM of every
+// component, the estimator choice (`auto`), the estimates of every figure and their verdicts against
+// every analytic value. toJson() (report_json.hpp) writes the command line's JSON report.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mmrel/core/analysis/system_reliability.hpp"
+#include "mmrel/core/analysis/task_reliability.hpp"
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
+#include "mmrel/mc/engine/system.hpp"
+#include "mmrel/mc/estimators/estimate.hpp"
+#include "mmrel/mc/estimators/rare_event.hpp"
+#include "mmrel/mc/estimators/sampler.hpp"
+
+namespace mmrel::mc {
+
+/// Below this first-order probability of some figure, `auto` leaves crude Monte Carlo for importance
+/// sampling (kCrudeFloorProbability, rare_event.hpp).
+struct VerifyOptions {
+  Estimator estimator = Estimator::kAuto;
+  /// crude: the sample count (the maximum with a target), default kDefaultCrudeSamples; is / subset:
+  /// the maximum per figure (IS samples, subset samples per level), default 4e6, at least 100.
+  std::optional<std::uint64_t> samples;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores
+  double confidence = 0.95;
+  /// crude: stop at the first block boundary where the interval half-width of `target`, relative to
+  /// its estimate, is at most this (0: off).
+  double target_rel_halfwidth = 0.0;
+  /// crude: "series", "parallel", "system", or a component name ("R1", "R2'" for a follower); empty:
+  /// "parallel" if the system has one, else "series".
+  std::string target;
+  /// is / subset: stop each figure at this coefficient of variation (0: run to the sample limit);
+  /// default 0.02 for is, 0.05 for subset.
+  std::optional<double> target_cov;
+  /// is: the control-variate estimate is the headline where it is reliable; crude: sample on the
+  /// scalar path, which evaluates the linearized failure too.
+  bool control_variate = false;
+  bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
+  /// crude (the batched kernel): also the score-function dPf/dsigma of every figure from the same
+  /// samples (FigureVerification::sensitivities). Off by default: where most samples fail most
+  /// figures (the default scenario) it costs about 3.8x the sampling time, where failures are rare
+  /// next to nothing. Importance sampling always gives them; subset simulation and the scalar crude
+  /// path do not.
+  bool sampled_sensitivities = false;
+  /// The analytic part's own options: the first-order model's accuracy and budget.
+  AnalysisOptions analysis;
+  /// A task (arms with trajectories): the samples of its crude run, each evaluating every arm at every
+  /// step with that sample's inputs (default 1e6, at least 1).
+  std::uint64_t task_samples = 1'000'000;
+  /// A task's first passages: crude (the task run's counts), is (importance sampling of each first
+  /// passage, a mixture over the design points of its steps, at target_cov, default 0.02), or auto (is
+  /// for a first passage the crude run saw fail fewer than kMinCrudeTaskFailures times). subset is
+  /// refused. Crude stays for clearances that change in time and for link-set figures beyond 16
+  /// components (the parallel task's other reading), whose mixtures are not built.
+  Estimator task_estimator = Estimator::kCrude;
+  /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
+  /// is / subset after every figure (figures done and planned: each stops at its own target CoV).
+  std::function<void(const SamplerProgress&)> progress;
+  /// Every estimator: polled from the calling thread after every wave of blocks; true ends the run at
+  /// that block boundary and verify() throws mmrel::Interrupted, with no worker left running.
+  InterruptCheck interrupted;
+  /// crude: an interrupt ends the run with the report of the blocks sampled so far (run stop_reason
+  /// `interrupted`, a note, honest intervals and verdicts) instead of mmrel::Interrupted.
+  bool report_when_interrupted = false;
+  /// crude: called after every wave, before `interrupted`, with the run's state (SamplerOptions::checkpoint).
+  std::function<void(const SamplerCheckpoint&)> checkpoint;
+  /// crude: continue the run this state came from (SamplerOptions::resume_from); another estimator
+  /// with it is an InputError.
+  std::optional<SamplerCheckpoint> resume_from;
+  /// The processes the sample blocks (subset: each level's samples and chains) are spread over (MPI
+  /// ranks, mmrel/mc/mpi.hpp); every process calls verify() with the same scenario and options and
+  /// gets the report of one process, bit for bit (timing and spread fields aside). Null: this
+  /// process alone.
+  std::shared_ptr<const ProcessGroup> processes;
+
+  /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
+  std::string validationError() const;
+};
+
+inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;
+
+/// What an analytic value rests on: the paper's model (FOSM indices and an assumed rho), the
+/// first-order error model's own marginals, pairs and triples (FirstOrderModel), or (is / subset) the
+/// run's own estimates of the marginals joined by the model's implied normal copula (kEstimate).
+enum class CheckBasis { kPaper, kFirstOrderModel, kEstimate };
+
+/// One analytic value a figure's estimate is checked against.
+struct AnalyticCheck {
+  /// fosm, linear_exact, form_single, form_multi, sorm_*, eq28 (a pair), a bounding method (wide,
+  /// narrow, ..., lp, lp3, first_order for general systems), or first_order (the rare-event paths'
+  /// product over minimal cut sets)
+  std::string method;
+  Interval value;  ///< a single value has lower == upper
+  Verdict verdict = Verdict::kUndecided;
+  /// kFirstOrderModel: JSON model_verdict, text "model <method>"; kEstimate: JSON estimate_bounds and
+  /// estimate_verdict, text "estimate <method>".
+  CheckBasis basis = CheckBasis::kPaper;
+  /// The value's stated numerical error (the first-order model's: its pairs' level differences and its
+  /// triples' QMC errors, summed for a bound); the verdict allows for it (verdictOf with an error).
+  double error = 0.0;
+  /// "model lp", "estimate lp", or the method.
+  std::string label() const {
+    return basis == CheckBasis::kFirstOrderModel ? "model " + method
+           : basis == CheckBasis::kEstimate      ? "estimate " + method
+                                                 : method;
+  }
+};
+
+/// A figure, its estimate and the verdict of every analytic value.
+struct FigureVerification {
+  Figure figure;
+  Estimate estimate;
+  std::vector<AnalyticCheck> checks;
+  /// crude, a component: sample moments of g = delta - eps; a pair: the rho implied by Phi2 with the
+  /// sampled marginals and the sample correlation of g (NaN elsewhere).
+  double mean_g = std::numeric_limits<double>::quiet_NaN(), sd_g = mean_g;
+  double rho_implied = mean_g, g_correlation = mean_g;
+  double rho_assumed = mean_g;  ///< a pair: the rho of its analytic value (Eq. 28)
+  /// is, subset, or crude on the scalar path: the estimator's own summary.
+  std::optional<FigureEstimate> rare;
+  /// crude (with VerifyOptions::sampled_sensitivities) and is: the score-function dPf/dsigma of every
+  /// active input of the figure's arms, from the run's own samples; empty otherwise.
+  std::vector<SampledSensitivity> sensitivities;
+
+  /// The check of that method (on that basis), or nullptr.
+  const AnalyticCheck* check(std::string_view method, CheckBasis basis = CheckBasis::kPaper) const;
+};
+
+/// One figure of a task: an arm's first passage (it fails the task if it fails at any step), or the
+/// series task (any arm at any step); or at one step, the series system of the arms at that step.
+/// task_estimator auto: below this many crude failures a first passage is importance-sampled.
+inline constexpr std::uint64_t kMinCrudeTaskFailures = 100;
+
+struct TaskFigureVerification {
+  std::string name;                       ///< "R1", a follower "R2'", "series" or "parallel"
+  std::vector<Estimate> steps;            ///< sampled P(t) at every step (empty with analytic_only)
+  std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only): crude or is
+  /// With task_estimator is (or auto choosing it): the crude run's first passage, kept beside it.
+  std::optional<Estimate> crude_first_passage;
+  /// The first passage's analytic bounds by method (TaskReliability), each with a verdict when sampled.
+  std::vector<AnalyticCheck> checks;
+  /// Rice's outcrossing estimate of the first passage (an estimate, not a bound: no verdict).
+  Outcrossing outcrossing;
+  /// The series and parallel tasks: per step, the system at that step by the paper's intervals
+  /// (CheckBasis::kPaper) and the first-order model's (kFirstOrderModel), each with a verdict against the
+  /// sampled P(t) when sampled (TaskReliability::series_paper_steps, ...).
+  std::vector<std::vector<AnalyticCheck>> step_checks;
+};
+
+struct TaskVerification {
+  TaskGeometry geometry;  ///< every component's configurations along the task
+  TaskReliability analytic;
+  std::uint64_t samples = 0;  ///< of the crude run (0 with analytic_only)
+  int threads_used = 0;
+  double seconds = 0.0;
+  double step_evaluations_per_second = 0.0;  ///< samples x arms x steps per second
+  /// One per arm in scenario order, then one per follower (TaskReliability::components).
+  std::vector<TaskFigureVerification> components;
+  TaskFigureVerification series;
+  /// With a leader: the parallel task (at some step every follower fails).
+  std::optional<TaskFigureVerification> parallel;
+  /// With a leader: the other reading, every follower fails at some step (not necessarily the same).
+  std::optional<TaskFigureVerification> parallel_each_at_some_step;
+  /// With the scenario's general system: the system task (the system fails at some step).
+  std::optional<TaskFigureVerification> system;
+};
+
+struct VerificationReport {
+  VerifyOptions options;  ///< as asked
+  Scenario scenario;
+  SystemGeometry geometry;
+  SystemReliability analytic;
+  VerificationSystem system;
+  std::vector<ComponentFormAnalysis> forms;
+  /// The estimator used (`auto` resolved); the smallest first-order probability `auto` looked at.
+  Estimator estimator = Estimator::kCrude;
+  double smallest_first_order_pf = 1.0;
+  /// What verify() chose and why, for people ("estimator auto: ...", options that did not apply).
+  std::vector<std::string> notes;
+  std::optional<SamplerSummary> crude;  ///< the batched kernel's run
+  std::optional<RareEventOptions> rare_options;
+  double rare_seconds = 0.0;
+  /// Every figure (figuresOf order) with its estimate and verdicts; empty with analytic_only.
+  std::vector<FigureVerification> figures;
+  /// The scenario's task, when its arms follow trajectories (sampled by the batched crude kernel).
+  std::optional<TaskVerification> task;
+
+  /// Whether the sampled run is the batched crude kernel's (else is, subset or scalar crude).
+  bool batched() const { return crude.has_value(); }
+  /// The figure of that name ("R1", "R2'", "P(R1 R2)", "series", ...), or nullptr.
+  const FigureVerification* figure(std::string_view name) const;
+};
+
+/// `auto`: crude if its samples reach the smallest first-order probability of every figure with a
+/// small CoV, else importance sampling. Other choices are returned as they are.
+Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf);
+
+/// Throws InputError for invalid options (naming the option) or an invalid scenario, and
+/// UnreachablePoseError when a follower's target cannot be reached.
+VerificationReport verify(const Scenario& scenario, const VerifyOptions& options = {});
+
+/// The sampler options a crude verify() runs with (no callbacks): what a checkpoint's run identity is
+/// computed from (checkpoint.hpp).
+SamplerOptions crudeSamplerOptions(const VerifyOptions& options);
+
+}  // namespace mmrel::mc

@@ -1,0 +1,633 @@
+// A task: arms following trajectories, per-step and first-passage probabilities (scenario parsing,
+// the waypoint profiles, the analytic bounds and the sampled task against closed forms and the
+// single-pose engine).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/analysis/system_reliability.hpp"
+#include "mmrel/core/analysis/task_reliability.hpp"
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/io/input_file.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/pose.hpp"
+#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/kinematics/task_geometry.hpp"
+#include "mmrel/core/kinematics/trajectory.hpp"
+#include "mmrel/core/normal/bivariate_normal.hpp"
+#include "mmrel/core/normal/normal.hpp"
+#include "mmrel/mc/engine/system.hpp"
+#include "mmrel/mc/engine/task.hpp"
+#include "mmrel/mc/estimators/sampler.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
+#include "mmrel/mc/verify/verify.hpp"
+
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+
+json defaultJson() {
+  return json::parse(defaultScenarioText());
+}
+
+// The paper's example without its leader (a task's followers are not supported yet), arm 0 on `path`.
+Scenario withTrajectory(const json& path, json extra = json::object()) {
+  json j = defaultJson();
+  j.erase("leader");
+  j.erase("contacts");
+  j["arms"][0]["trajectory"] = path;
+  for (auto& item : extra.items()) j[item.key()] = item.value();
+  return parseScenario(j.dump(), "test");
+}
+
+std::string errorOf(const json& path, json extra = json::object()) {
+  try {
+    withTrajectory(path, std::move(extra));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+json waypoints(const std::vector<std::vector<double>>& w, const char* profile, int steps, double duration) {
+  return {{"waypoints", w}, {"profile", profile}, {"steps", steps}, {"duration", duration}};
+}
+
+// The task of `s` sampled crudely with 200,000 samples (and a short single-pose run).
+mc::VerificationReport verifyCrudely(const Scenario& s) {
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 200'000;
+  return mc::verify(s, o);
+}
+
+// The interval of `method` in a list of bounds (fails the test if it is missing).
+Interval boundOf(const std::vector<NamedInterval>& bounds, BoundMethod method) {
+  for (const NamedInterval& n : bounds)
+    if (n.method == method) return n.interval;
+  ADD_FAILURE() << "no " << toString(method) << " bounds";
+  return {0.0, 1.0};
+}
+
+TEST(Trajectory, LinearWaypointsAreVisitedAtEqualTimes) {
+  const Trajectory t =
+      interpolateWaypoints({Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0),
+                            Eigen::VectorXd::Constant(1, 3.0)},
+                           TrajectoryProfile::kLinear, 5, 2.0);
+  ASSERT_EQ(t.t.size(), 5u);
+  const double expected_q[] = {0.0, 0.5, 1.0, 2.0, 3.0};
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(t.t[k], 0.5 * static_cast<double>(k));
+    EXPECT_DOUBLE_EQ(t.q[k][0], expected_q[k]) << k;
+  }
+}
+
+// s(u) = 10u^3 - 15u^4 + 6u^5: s(1/2) = 1/2, s(1/4) = 0.103515625, and it stops at every waypoint.
+TEST(Trajectory, TheQuinticProfileStopsAtEveryWaypoint) {
+  const Trajectory t =
+      interpolateWaypoints({Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0),
+                            Eigen::VectorXd::Constant(1, 2.0)},
+                           TrajectoryProfile::kQuintic, 9, 8.0);
+  EXPECT_DOUBLE_EQ(t.q[1][0], 0.103515625);
+  EXPECT_DOUBLE_EQ(t.q[2][0], 0.5);
+  EXPECT_DOUBLE_EQ(t.q[4][0], 1.0);
+  EXPECT_DOUBLE_EQ(t.q[8][0], 2.0);
+  // Zero velocity at a waypoint: the steps next to it move less than those mid-segment.
+  EXPECT_LT(t.q[4][0] - t.q[3][0], t.q[3][0] - t.q[2][0]);
+}
+
+TEST(Trajectory, AScenarioReadsSamplesAndWaypointsInDegrees) {
+  const json q0 = defaultJson()["arms"][0]["q"];
+  json q1 = q0;
+  q1[0] = q0[0].get<double>() + 10.0;
+  const Scenario s = withTrajectory({{"samples", {{{"t", 0.0}, {"q", q0}}, {{"t", 0.5}, {"q", q1}}}}});
+  ASSERT_TRUE(s.hasTask());
+  EXPECT_EQ(s.taskTimes(), (std::vector<double>{0.0, 0.5}));
+  EXPECT_NEAR(s.configurationAt(0, 1)[0] - s.configurationAt(0, 0)[0], 10.0 * kPi / 180.0, 1e-15);
+  // An arm without a trajectory holds its q at every step.
+  EXPECT_EQ(s.configurationAt(1, 1), s.arms[1].q);
+  const Scenario w = withTrajectory(waypoints({q0, q1}, "linear", 3, 1.0));
+  EXPECT_NEAR(w.configurationAt(0, 1)[0] - w.configurationAt(0, 0)[0], 5.0 * kPi / 180.0, 1e-15);
+  // A time step instead of a step count: 2 s in steps of 0.25 s are 9 steps.
+  const Scenario d = withTrajectory(
+      {{"waypoints", {q0, q1}}, {"profile", "linear"}, {"time_step", 0.25}, {"duration", 2.0}});
+  EXPECT_EQ(d.taskTimes().size(), 9u);
+  EXPECT_DOUBLE_EQ(d.taskTimes()[1], 0.25);
+}
+
+TEST(Trajectory, BadTrajectoriesAreRefusedNamingTheField) {
+  const json q = defaultJson()["arms"][0]["q"];
+  EXPECT_NE(errorOf({{"samples", {{{"t", 1.0}, {"q", q}}, {{"t", 1.0}, {"q", q}}}}})
+                .find("/arms/0/trajectory/samples/1/t: expected times in increasing order, got 1"),
+            std::string::npos);
+  EXPECT_NE(errorOf({{"samples", {{{"t", 0.0}, {"q", {1, 2}}}}}}).find("/arms/0/trajectory/samples/0/q"),
+            std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "cubic", 3, 1.0)).find("/arms/0/trajectory/profile"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf(waypoints({q, q}, "linear", 1, 1.0)).find("/arms/0/trajectory/steps: expected an integer"),
+      std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, -1.0)).find("/arms/0/trajectory/duration"),
+            std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q}, "linear", 3, 1.0)).find("/arms/0/trajectory/waypoints"),
+            std::string::npos);
+  json step_and_count = waypoints({q, q}, "linear", 3, 1.0);
+  step_and_count["time_step"] = 0.5;
+  EXPECT_NE(errorOf(step_and_count).find("exactly one of \"steps\" and \"time_step\""), std::string::npos);
+  json uneven = {{"waypoints", {q, q}}, {"profile", "linear"}, {"time_step", 0.3}, {"duration", 1.0}};
+  EXPECT_NE(errorOf(uneven).find("/arms/0/trajectory/time_step: expected a time step dividing the duration"),
+            std::string::npos);
+  json both = waypoints({q, q}, "linear", 3, 1.0);
+  both["samples"] = json::array();
+  EXPECT_NE(errorOf(both).find("exactly one of"), std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "sometimes"}}}})
+                .find("/time_model/clearance: expected \"fixed\", \"independent\" or \"correlated\""),
+            std::string::npos);
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), {{"time_model", {{"clearance", "correlated"}}}})
+                .find("/time_model/correlation_time: required field is missing"),
+            std::string::npos);
+  // A general system mixing arms and followers is not analysed along a task yet: refused by name.
+  const json mixed = {{"leader", defaultJson()["leader"]},
+                      {"contacts", defaultJson()["contacts"]},
+                      {"system", {{"k_out_of_n", {{"k", 1}, {"of", {"R2", "R2'"}}}}}}};
+  EXPECT_NE(errorOf(waypoints({q, q}, "linear", 3, 1.0), mixed)
+                .find("/system: mixes arms at their desired configurations and followers"),
+            std::string::npos)
+      << errorOf(waypoints({q, q}, "linear", 3, 1.0), mixed);
+  // Two trajectories on different time grids.
+  json j = defaultJson();
+  j.erase("leader");
+  j.erase("contacts");
+  j["arms"][0]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
+  j["arms"][1]["trajectory"] = waypoints({j["arms"][1]["q"], j["arms"][1]["q"]}, "linear", 4, 1.0);
+  EXPECT_THROW(parseScenario(j.dump()), InputError);
+  // A leader's trajectory on another grid than an arm's.
+  json led = defaultJson();
+  led["arms"][0]["trajectory"] = waypoints({q, q}, "linear", 3, 1.0);
+  led["leader"]["trajectory"] = waypoints({q, q}, "linear", 4, 1.0);
+  try {
+    parseScenario(led.dump());
+    ADD_FAILURE() << "two grids accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/leader/trajectory: its steps differ"), std::string::npos)
+        << e.what();
+  }
+}
+
+// A leader that stands still: every follower holds its single-pose IK configuration at every step, and
+// the task is the single-pose system step after step (the parallel task is its parallel system).
+TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
+  json j = defaultJson();
+  const json qa = j["leader"]["q_actual"];
+  j["leader"]["trajectory"] = waypoints({qa, qa}, "quintic", 7, 1.0);
+  const Scenario s = parseScenario(j.dump());
+  const SystemGeometry geometry = computeSystemGeometry(s);
+  const TaskGeometry task = computeTaskGeometry(s, geometry);
+  ASSERT_EQ(task.followers.size(), geometry.followers.size());
+  for (std::size_t f = 0; f < task.followers.size(); ++f) {
+    EXPECT_EQ(task.followers[f].name, s.componentName({task.followers[f].arm, true}));
+    for (const Eigen::VectorXd& q : task.followers[f].q) EXPECT_EQ(q, geometry.followers[f].ik.best().q);
+  }
+  mc::SamplerOptions o;
+  o.samples = 100'000;
+  o.seed = 3;
+  const mc::SamplerSummary sampled = mc::runSampler(mc::makeTaskSystem(s, task), o);
+  const mc::VerificationSystem pose = mc::makeVerificationSystem(s, geometry);
+  const mc::SamplerSummary single = mc::runSampler(pose, o);
+  const mc::TaskLayout layout = mc::taskLayout(task);
+  const auto parallel = static_cast<std::size_t>(pose.find(mc::FigureKind::kParallel) - pose.systems.data());
+  EXPECT_GT(single.tally.system_failures[parallel], 1000u);
+  EXPECT_EQ(sampled.tally.system_failures[layout.parallelTask()], single.tally.system_failures[parallel]);
+  EXPECT_EQ(sampled.tally.system_failures[layout.parallelAt(6)], single.tally.system_failures[parallel]);
+  const TaskReliability a = analyzeTaskReliability(s, task);
+  ASSERT_EQ(a.components.size(), s.arms.size() + task.followers.size());
+  EXPECT_TRUE(a.components.back().follower);
+  ASSERT_EQ(a.parallel_first_passage.size(), 2u);  // first_order, hunter
+  EXPECT_LE(a.parallel_first_passage[0].interval.lower, a.parallel_first_passage[0].interval.upper);
+  // Every step is the single-pose parallel system of independent arms: the hunter bounds close on the
+  // product of the followers' Pf.
+  ASSERT_EQ(a.parallel_first_passage[1].method, BoundMethod::kHunter);
+  ASSERT_EQ(s.correlation.input_coupling, 0.0);
+  double product = 1.0;
+  for (std::size_t f = s.arms.size(); f < a.components.size(); ++f)
+    product *= a.components[f].linear_exact[0].pf;
+  EXPECT_NEAR(a.parallel_first_passage[1].interval.lower, product, 1e-12 * product);
+  EXPECT_NEAR(a.parallel_first_passage[1].interval.upper, product, 1e-12 * product);
+  // Every step's systems are the single-pose ones, by the paper's intervals and by the model's, bit for
+  // bit.
+  const SystemReliability pose_analysis = analyzeSystemReliability(s, geometry);
+  auto same = [](const std::vector<NamedInterval>& x, const std::vector<NamedInterval>& y) {
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_EQ(x[i].method, y[i].method);
+      EXPECT_EQ(x[i].interval.lower, y[i].interval.lower) << x[i].name();
+      EXPECT_EQ(x[i].interval.upper, y[i].interval.upper) << x[i].name();
+    }
+  };
+  ASSERT_EQ(a.series_paper_steps.size(), task.t.size());
+  ASSERT_EQ(a.parallel_model_steps.size(), task.t.size());
+  EXPECT_TRUE(a.step_systems_note.empty());
+  for (std::size_t k = 0; k < task.t.size(); ++k) {
+    same(a.series_paper_steps[k], pose_analysis.series_methods);
+    same(a.series_model_steps[k], pose_analysis.series_system.model.methods);
+    same(a.parallel_paper_steps[k], pose_analysis.parallel_methods);
+    same(a.parallel_model_steps[k], pose_analysis.parallel_system->model.methods);
+  }
+  EXPECT_FALSE(pose_analysis.series_system.model.methods.empty());
+}
+
+// A leader path that moves the object far enough (joint 2 by 60 deg) that a follower's nearest IK solution
+// jumps: refused, naming the follower, the time and the joint, rather than sampling a jump the arm cannot
+// make.
+TEST(Task, AFollowerSwitchingItsIkBranchIsRefusedNamingTheTime) {
+  json j = defaultJson();
+  json qa = j["leader"]["q_actual"], turned = qa;
+  turned[1] = qa[1].get<double>() + 60.0;
+  j["leader"]["trajectory"] = waypoints({qa, turned}, "linear", 30, 3.0);
+  const Scenario s = parseScenario(j.dump());
+  try {
+    computeTaskGeometry(s, computeSystemGeometry(s));
+    ADD_FAILURE() << "the jump was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("follower \"R2\" at t = 0.1034 s (step 1): joint 4 moves"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("switch of IK branch"), std::string::npos) << what;
+  }
+}
+
+// Joint 1 turns the whole chain about the base z axis, and every error (a1, d1, the clearance of joint
+// 1 and everything after it) turns with it: |e| is the same at every q1, so the first passage of an
+// arm moving joint 1 alone is its single-step failure, analytically and sample by sample.
+TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
+  json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
+  q1[0] = q0[0].get<double>() + 120.0;
+  const Scenario s = withTrajectory(waypoints({q0, q1}, "quintic", 25, 4.0));
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  const std::vector<ReliabilityEstimate>& le = a.components[0].linear_exact;
+  for (const ReliabilityEstimate& step : le) EXPECT_NEAR(step.pf, le[0].pf, 1e-12 * le[0].pf);
+  // No step adds a failure to the one before (the errors only turn), so the hunter bounds of the first
+  // passage close on the single-step probability.
+  for (double fresh : a.components[0].new_failures) EXPECT_LE(fresh, le[0].pf);
+  const NamedInterval& hunter = a.components[0].first_passage.at(1);
+  ASSERT_EQ(hunter.method, BoundMethod::kHunter);
+  EXPECT_NEAR(hunter.interval.lower, le[0].pf, 1e-12 * le[0].pf);
+  EXPECT_NEAR(hunter.interval.upper, le[0].pf, 1e-9 * le[0].pf);
+  // Nor does the continuous path cross out: Rice's estimate is the single-step probability too.
+  ASSERT_TRUE(a.components[0].outcrossing.applies);
+  EXPECT_NEAR(a.components[0].outcrossing.pf, le[0].pf, 1e-6 * le[0].pf);
+  mc::VerifyOptions o;
+  o.samples = 1000;
+  o.task_samples = 200'000;
+  const mc::VerificationReport r = mc::verify(s, o);
+  ASSERT_TRUE(r.task);
+  const mc::TaskFigureVerification& arm = r.task->components[0];
+  ASSERT_TRUE(arm.first_passage);
+  EXPECT_GT(arm.steps[0].failures, 1000u);
+  // The same events up to the rounding of |e| in the last bit.
+  EXPECT_LE(arm.first_passage->failures - arm.steps[0].failures, 2u);
+  for (const mc::Estimate& step : arm.steps) EXPECT_LE(step.failures, arm.first_passage->failures);
+}
+
+// With clearances fixed in time, step k of the task is the single-pose system at that configuration:
+// the same seed gives the same failures, bit for bit.
+TEST(Task, AStepSamplesLikeTheSinglePoseEngineAtItsConfiguration) {
+  const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json");
+  mc::SamplerOptions o;
+  o.samples = 100'000;
+  o.seed = 7;
+  o.threads = 2;
+  const TaskGeometry geometry = computeTaskGeometry(s, computeSystemGeometry(s));
+  const mc::SamplerSummary task = mc::runSampler(mc::makeTaskSystem(s, geometry), o);
+  const mc::TaskLayout layout = mc::taskLayout(geometry);
+  for (std::size_t k : {std::size_t{0}, std::size_t{57}, layout.steps - 1}) {
+    Scenario pose = s;
+    for (ArmSpec& arm : pose.arms) {
+      arm.q = arm.trajectory->q[k];
+      arm.trajectory.reset();
+    }
+    o.threads = 1;  // and for any thread count
+    const mc::SamplerSummary single =
+        mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), o);
+    for (std::size_t a = 0; a < layout.arms; ++a) {
+      EXPECT_EQ(task.tally.component_failures[static_cast<std::size_t>(layout.component(a, k))],
+                single.tally.component_failures[a])
+          << "arm " << a << " step " << k;
+      EXPECT_EQ(task.tally.sum_g[static_cast<std::size_t>(layout.component(a, k))], single.tally.sum_g[a]);
+    }
+    EXPECT_EQ(task.tally.system_failures[layout.seriesAt(k)], single.tally.system_failures[0]);
+  }
+}
+
+// The first-order bounds hold every sampled first passage; a union counts at least each of its
+// events; refining the grid (201 steps hold the 101 of the coarse one) adds under one standard error.
+TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
+  const std::string path = std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json";
+  json fine = json::parse(readInputFile(path));
+  json coarse = fine;
+  for (auto& arm : coarse["arms"]) arm["trajectory"]["steps"] = 101;
+  mc::VerifyOptions o;
+  o.analytic_only = false;
+  o.samples = 1000;
+  o.task_samples = 400'000;
+  const mc::VerificationReport f = mc::verify(parseScenario(fine.dump()), o);
+  const mc::VerificationReport c = mc::verify(parseScenario(coarse.dump()), o);
+  ASSERT_TRUE(f.task && c.task);
+  for (const mc::TaskFigureVerification* figure :
+       {&f.task->components[0], &f.task->components[1], &f.task->components[2], &f.task->series}) {
+    ASSERT_TRUE(figure->first_passage);
+    for (const mc::AnalyticCheck& check : figure->checks)
+      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << figure->name << " " << check.method;
+    for (const mc::Estimate& step : figure->steps) EXPECT_LE(step.failures, figure->first_passage->failures);
+  }
+  for (std::size_t a = 0; a < 3; ++a)
+    EXPECT_LE(f.task->components[a].first_passage->failures, f.task->series.first_passage->failures);
+  const std::uint64_t fine_count = f.task->series.first_passage->failures;
+  const std::uint64_t coarse_count = c.task->series.first_passage->failures;
+  EXPECT_GE(fine_count, coarse_count);  // the same samples, more steps
+  EXPECT_LE(static_cast<double>(fine_count - coarse_count), std::sqrt(static_cast<double>(fine_count)));
+}
+
+// The shipped transport task: the followers track the leader's path; the parallel task (both
+// followers fail at one step) lies within each follower's first passage and holds each step's parallel
+// failure, sample by sample, and every bound holds its sampled value.
+TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
+  const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-transport.json");
+  const mc::VerificationReport r = verifyCrudely(s);
+  ASSERT_TRUE(r.task && r.task->parallel && r.task->parallel->first_passage);
+  const mc::TaskVerification& task = *r.task;
+  ASSERT_EQ(task.components.size(), 5u);  // R1, R2, R3, R2', R3'
+  const std::uint64_t parallel = task.parallel->first_passage->failures;
+  EXPECT_GT(parallel, 10u);
+  for (std::size_t f = 3; f < 5; ++f) {
+    EXPECT_EQ(task.components[f].name.back(), '\'');
+    EXPECT_LE(parallel, task.components[f].first_passage->failures);
+  }
+  for (const mc::Estimate& step : task.parallel->steps) EXPECT_LE(step.failures, parallel);
+  // The other reading (each follower fails at some step) holds the same-step one and lies within each
+  // follower's first passage.
+  ASSERT_TRUE(task.parallel_each_at_some_step && task.parallel_each_at_some_step->first_passage);
+  const std::uint64_t each = task.parallel_each_at_some_step->first_passage->failures;
+  EXPECT_GE(each, parallel);
+  for (std::size_t f = 3; f < 5; ++f) EXPECT_LE(each, task.components[f].first_passage->failures);
+  for (const mc::TaskFigureVerification* figure : {&task.series, &*task.parallel})
+    for (const mc::AnalyticCheck& check : figure->checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+  for (const mc::TaskFigureVerification& figure : task.components)
+    for (const mc::AnalyticCheck& check : figure.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+  // Rice's estimate bounds the continuous first passage of the linear model from above, and here the
+  // linear model's marginals agree with the sampled ones (the worst steps above): it lies above the
+  // sampled first passage, up to the linearization (2 %) and the sample's interval.
+  std::vector<const mc::TaskFigureVerification*> figures = {&task.series, &*task.parallel,
+                                                            &*task.parallel_each_at_some_step};
+  for (const mc::TaskFigureVerification& figure : task.components) figures.push_back(&figure);
+  for (const mc::TaskFigureVerification* figure : figures) {
+    ASSERT_TRUE(figure->outcrossing.applies) << figure->name << ": " << figure->outcrossing.reason;
+    EXPECT_GE(figure->outcrossing.pf, 0.98 * figure->first_passage->interval.lower) << figure->name;
+  }
+}
+
+// The scenario's general system along a task (any 2 of the 3 arms, R1 moving): at every step the
+// sampled system is the single-pose one at that configuration, bit for bit; the system task fails at
+// least whenever a step does and at most when the series task does; every bound holds.
+TEST(Task, AGeneralSystemAppliesAtEveryStepAndOverTheTask) {
+  json j = json::parse(readInputFile(std::string(MMREL_SOURCE_DIR) + "/examples/two-out-of-three.json"));
+  j.erase("leader");
+  j.erase("contacts");
+  json q0 = j["arms"][0]["q"], q1 = q0;
+  q1[1] = q0[1].get<double>() + 30.0;
+  j["arms"][0]["trajectory"] = waypoints({q0, q1}, "quintic", 21, 2.0);
+  const Scenario s = parseScenario(j.dump(), "two-out-of-three task");
+  const mc::VerificationReport r = verifyCrudely(s);
+  ASSERT_TRUE(r.task && r.task->system && r.task->system->first_passage);
+  const mc::TaskFigureVerification& system = *r.task->system;
+  EXPECT_EQ(system.name, "any 2 of 3 arms");
+  ASSERT_EQ(system.steps.size(), 21u);
+  EXPECT_GT(system.first_passage->failures, 1000u);
+  for (const mc::Estimate& step : system.steps) EXPECT_LE(step.failures, system.first_passage->failures);
+  EXPECT_LE(system.first_passage->failures, r.task->series.first_passage->failures);
+  for (const mc::AnalyticCheck& check : system.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
+  ASSERT_EQ(system.step_checks.size(), 21u);
+  EXPECT_FALSE(system.step_checks[0].empty());  // the paper's and the model's LPs at each step
+  // Step 20 of the task against the single-pose system there, with the same seed.
+  Scenario pose = s;
+  pose.arms[0].q = pose.arms[0].trajectory->q.back();
+  pose.arms[0].trajectory.reset();
+  mc::SamplerOptions so;
+  so.samples = 200'000;
+  so.seed = r.options.seed;
+  const mc::SamplerSummary single =
+      mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), so);
+  const mc::SamplerSummary task =
+      mc::runSampler(mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s))), so);
+  const mc::VerificationSystem single_system = mc::makeVerificationSystem(pose, computeSystemGeometry(pose));
+  const auto general =
+      static_cast<std::size_t>(single_system.find(mc::FigureKind::kSystem) - single_system.systems.data());
+  const mc::TaskLayout layout = mc::taskLayout(r.task->geometry);
+  EXPECT_GT(single.tally.system_failures[general], 100u);
+  EXPECT_EQ(task.tally.system_failures[layout.generalAt(20)], single.tally.system_failures[general]);
+}
+
+// Coupled arms: the model's pairs per step would each be an integral of a second or more, so the task
+// leaves the model's per-step intervals (and the systems' hunter bounds of products) out, says so, and
+// keeps the paper's; the series task's hunter bound is then the union bound of the arms'.
+TEST(Task, CoupledArmsKeepThePapersIntervalsPerStepAndSayWhyNotTheModels) {
+  json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
+  q1[1] = q0[1].get<double>() + 10.0;
+  json correlation = defaultJson()["correlation"];
+  correlation["input_coupling"] = 0.5;
+  const Scenario s = withTrajectory(waypoints({q0, q1}, "linear", 5, 1.0), {{"correlation", correlation}});
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  ASSERT_EQ(a.series_paper_steps.size(), 5u);
+  EXPECT_FALSE(a.series_paper_steps[0].empty());
+  EXPECT_TRUE(a.series_model_steps[0].empty());
+  EXPECT_NE(a.step_systems_note.find("coupled arms"), std::string::npos);
+  EXPECT_FALSE(a.series_outcrossing.applies);
+  std::vector<double> lows, highs;
+  for (std::size_t i = 0; i < s.arms.size(); ++i) {
+    lows.push_back(boundOf(a.components[i].first_passage, BoundMethod::kHunter).lower);
+    highs.push_back(boundOf(a.components[i].first_passage, BoundMethod::kHunter).upper);
+  }
+  const Interval hunter = boundOf(a.series_first_passage, BoundMethod::kHunter);
+  EXPECT_EQ(hunter.lower, *std::max_element(lows.begin(), lows.end()));
+  EXPECT_EQ(hunter.upper, std::min(1.0, highs[0] + highs[1] + highs[2]));
+  // Five steps get every pair's methods (lp too where the pairs, within their numerical error, admit a
+  // joint distribution: not for these nearly coincident steps); with the limit below five, the chain.
+  EXPECT_GE(a.components[0].first_passage.size(), 4u);
+  boundOf(a.components[0].first_passage, BoundMethod::kNarrowBestOrder);
+  boundOf(a.components[0].first_passage, BoundMethod::kKounias);
+  AnalysisOptions chain;
+  chain.max_all_pair_steps = 4;
+  const TaskGeometry geometry = computeTaskGeometry(s, computeSystemGeometry(s));
+  const TaskReliability c = analyzeTaskReliability(s, geometry, chain);
+  ASSERT_EQ(c.components[0].first_passage.size(), 2u);
+  EXPECT_EQ(c.components[0].first_passage[1].method, BoundMethod::kHunter);
+  chain.max_all_pair_steps = 17;
+  try {
+    analyzeTaskReliability(s, geometry, chain);
+    ADD_FAILURE() << "17 steps of all pairs accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_all_pair_steps"), std::string::npos) << e.what();
+  }
+}
+
+// A one-joint arm whose only randomness is its clearance: |e| = 2 r |sin(zeta / 2)| at any angle, so a
+// step fails when |zeta| > c = 2 asin(delta / 2r), with P = 2 Phi(-c / sigma) at every step.
+Scenario oneJointArm(const json& time_model, int steps) {
+  json j = {{"delta", 3.42},
+            {"robots",
+             {{"one",
+               {{"dh", {{{"a", 100.0}, {"d", 0.0}, {"alpha", 0.0}}}},
+                {"sigma", {{"a", 0.0}, {"d", 0.0}}},
+                {"clearance_sigma", 1.0}}}}},
+            {"arms",
+             {{{"name", "J"},
+               {"robot", "one"},
+               {"q", {0.0}},
+               {"trajectory", waypoints({{0.0}, {90.0}}, "linear", steps, static_cast<double>(steps - 1))}}}},
+            {"time_model", time_model}};
+  return parseScenario(j.dump(), "one-joint");
+}
+
+double oneJointStepPf(double* threshold = nullptr) {
+  const double c = 2.0 * std::asin(3.42 / 200.0) / (1.0 * kPi / 180.0);  // in units of sigma
+  if (threshold != nullptr) *threshold = c;
+  return 2.0 * normalCdf(-c);
+}
+
+mc::Estimate firstPassageOf(const Scenario& s, std::uint64_t samples) {
+  mc::SamplerOptions o;
+  o.samples = samples;
+  o.seed = 17;
+  const TaskGeometry task = computeTaskGeometry(s, computeSystemGeometry(s));
+  const mc::SamplerSummary r = mc::runSampler(mc::makeTaskSystem(s, task), o);
+  for (std::size_t k = 0; k < task.t.size(); ++k) {  // every step keeps its marginal
+    const mc::Estimate& step = r.components[k].pf;
+    EXPECT_NEAR(step.p, oneJointStepPf(), 4.0 * step.standard_error) << "step " << k;
+  }
+  return r.systems[mc::taskLayout(task).firstPassage(0)].estimate;
+}
+
+// A rare first passage (P about 1e-6: the one-joint arm with fixed clearances fails at every step or at
+// none) is importance-sampled where the crude run saw too few failures, and agrees with the closed form
+// within 4 standard errors.
+TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
+  Scenario s = oneJointArm({{"clearance", "fixed"}}, 10);
+  s.delta = 8.55;
+  const double c = 2.0 * std::asin(s.delta / 200.0) / (kPi / 180.0), exact = 2.0 * normalCdf(-c);
+  ASSERT_LT(exact, 2e-6);
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 100'000;
+  o.task_estimator = mc::Estimator::kAuto;
+  const mc::VerificationReport r = mc::verify(s, o);
+  ASSERT_TRUE(r.task);
+  const mc::TaskFigureVerification& arm = r.task->components[0];
+  ASSERT_TRUE(arm.first_passage && arm.crude_first_passage);
+  EXPECT_LT(arm.crude_first_passage->failures, mc::kMinCrudeTaskFailures);
+  EXPECT_EQ(arm.first_passage->estimator, mc::Estimator::kImportanceSampling);
+  EXPECT_LT(arm.first_passage->cov, 0.05);
+  EXPECT_NEAR(arm.first_passage->p, exact, 4.0 * arm.first_passage->standard_error) << "exact " << exact;
+  o.task_estimator = mc::Estimator::kSubsetSimulation;
+  EXPECT_NE(o.validationError().find("task_estimator"), std::string::npos);
+}
+
+// With coupled arms the mixture lives in the joint space with its shared block: the importance-sampled
+// first passages of the waypoints task (coupling 0.5, 51 steps) agree with a crude run of 2e6 samples
+// within 4 combined standard errors.
+TEST(Task, ImportanceSamplingOfCoupledArmsAgreesWithCrudeSampling) {
+  json j = json::parse(readInputFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json"));
+  j["correlation"]["input_coupling"] = 0.5;
+  for (auto& arm : j["arms"]) arm["trajectory"]["steps"] = 51;
+  const Scenario s = parseScenario(j.dump(), "coupled waypoints");
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.samples = 1000;
+  o.task_samples = 2'000'000;
+  const mc::VerificationReport crude = mc::verify(s, o);
+  o.task_samples = 200'000;
+  o.task_estimator = mc::Estimator::kImportanceSampling;
+  const mc::VerificationReport is = mc::verify(s, o);
+  ASSERT_TRUE(crude.task && is.task);
+  std::vector<std::pair<const mc::TaskFigureVerification*, const mc::TaskFigureVerification*>> figures = {
+      {&crude.task->series, &is.task->series}};
+  for (std::size_t a = 0; a < 3; ++a)
+    figures.emplace_back(&crude.task->components[a], &is.task->components[a]);
+  for (const auto& [c, i] : figures) {
+    ASSERT_TRUE(c->first_passage && i->first_passage && i->crude_first_passage);
+    EXPECT_EQ(i->first_passage->estimator, mc::Estimator::kImportanceSampling);
+    EXPECT_LT(i->first_passage->cov, 0.05) << i->name;
+    if (c->first_passage->failures < 100) continue;  // R3: too rare for the crude reference
+    EXPECT_NEAR(i->first_passage->p, c->first_passage->p,
+                4.0 * std::hypot(i->first_passage->standard_error, c->first_passage->standard_error))
+        << i->name;
+  }
+}
+
+// Clearances drawn afresh at every step: the steps are independent, 1 - (1 - P)^K.
+TEST(Task, IndependentClearancesGiveTheProductOfTheSteps) {
+  const double p = oneJointStepPf();
+  ASSERT_NEAR(p, 0.05, 0.005);
+  const Scenario s = oneJointArm({{"clearance", "independent"}}, 10);
+  const mc::Estimate e = firstPassageOf(s, 400'000);
+  const double exact = 1.0 - std::pow(1.0 - p, 10);
+  EXPECT_NEAR(e.p, exact, 4.0 * e.standard_error) << "exact " << exact;
+  // Analytically: each step's new failures are P (1 - P), and the bounds from every pair of the 10
+  // steps (Ditlevsen, Kounias, Hunter, LP) hold the exact union, the LP the narrowest of them.
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  const TaskComponentReliability& arm = a.components[0];
+  for (std::size_t k = 1; k < 10; ++k)
+    EXPECT_NEAR(arm.new_failures[k], p * (1.0 - p), 4.0 * arm.new_failures_error[k]) << "step " << k;
+  ASSERT_EQ(arm.first_passage.size(), 5u);  // first_order, narrow_best_order, kounias, hunter, lp
+  for (const NamedInterval& n : arm.first_passage) {
+    EXPECT_LE(n.interval.lower, exact) << n.name();
+    EXPECT_GE(n.interval.upper, exact) << n.name();
+  }
+  const Interval lp = boundOf(arm.first_passage, BoundMethod::kLp);
+  const Interval hunter = boundOf(arm.first_passage, BoundMethod::kHunter);
+  EXPECT_LE(lp.upper - lp.lower, hunter.upper - hunter.lower + 1e-12);
+  EXPECT_LT(hunter.upper, boundOf(arm.first_passage, BoundMethod::kFirstOrder).upper);
+  // Fresh clearances make the error process jump: no outcrossing rate, said why.
+  EXPECT_FALSE(arm.outcrossing.applies);
+  EXPECT_NE(arm.outcrossing.reason.find("not differentiable"), std::string::npos);
+  // Fixed in time, the same arm fails at every step or at none.
+  const mc::Estimate fixed = firstPassageOf(oneJointArm({{"clearance", "fixed"}}, 10), 400'000);
+  EXPECT_NEAR(fixed.p, p, 4.0 * fixed.standard_error);
+}
+
+// Correlated (AR(1)) over two steps dt = 1 s apart with tau = 1 s: the clearances are bivariate normal
+// with correlation exp(-1), P = 1 - P(|Z1| <= c, |Z2| <= c).
+TEST(Task, CorrelatedClearancesFollowTheBivariateNormal) {
+  double c = 0.0;
+  oneJointStepPf(&c);
+  const double r = std::exp(-1.0);
+  const double inside =
+      bivariateNormalCdf(c, c, r) - 2.0 * bivariateNormalCdf(c, -c, r) + bivariateNormalCdf(-c, -c, r);
+  const mc::Estimate e =
+      firstPassageOf(oneJointArm({{"clearance", "correlated"}, {"correlation_time", 1.0}}, 2), 1'000'000);
+  EXPECT_NEAR(e.p, 1.0 - inside, 4.0 * e.standard_error) << "exact " << 1.0 - inside;
+  // Two steps: P(E_1 U E_2) = P + P(E_2 \ E_1) exactly, with P(E_2 \ E_1) = (1 - P) - inside.
+  const double p = oneJointStepPf();
+  const Scenario s = oneJointArm({{"clearance", "correlated"}, {"correlation_time", 1.0}}, 2);
+  const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
+  const TaskComponentReliability& arm = a.components[0];
+  EXPECT_NEAR(arm.new_failures[1], 1.0 - p - inside, 4.0 * arm.new_failures_error[1]);
+  for (const NamedInterval& n : arm.first_passage) {  // two events: every pair method is exact
+    if (n.method == BoundMethod::kFirstOrder) continue;
+    EXPECT_LE(n.interval.lower, 1.0 - inside) << n.name();
+    EXPECT_GE(n.interval.upper, 1.0 - inside) << n.name();
+    EXPECT_LT(n.interval.upper - n.interval.lower, 0.01 * (1.0 - inside)) << n.name();
+  }
+  // Between the fixed (one step) and the independent (two) values.
+  EXPECT_GT(1.0 - inside, p);
+  EXPECT_LT(1.0 - inside, 1.0 - (1.0 - p) * (1.0 - p));
+}
+
+}  // namespace
+}  // namespace mmrel

@@ -1,0 +1,204 @@
+// Rare-event estimators on the system limit state: importance sampling at the design points and
+// subset simulation against closed forms (one-joint arms) and against crude Monte Carlo where it is
+// feasible (the paper's arm with a 0.05 deg clearance, Pf ~ 4e-5), within stated numbers of standard
+// errors with fixed seeds; the control variate; determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <type_traits>
+
+#include <cmath>
+
+#include "mmrel/core/normal/bivariate_normal.hpp"
+#include "mmrel/core/normal/normal.hpp"
+#include "mmrel/mc/estimators/importance_sampling.hpp"
+#include "mmrel/mc/estimators/rare_event.hpp"
+#include "mmrel/mc/estimators/sampler.hpp"
+#include "one_joint_arm.hpp"
+#include "paper_fixture.hpp"
+#include "test_support.hpp"
+
+namespace mmrel::mc {
+namespace {
+
+using mmrel::test::oneJointArm;
+using mmrel::test::oneJointPf;
+
+VerificationSystem twoOneJointArms(double sigma_a, double sigma_b) {
+  return mmrel::test::twoOneJointArms(sigma_a, sigma_b);
+}
+
+const Figure& figureNamed(const std::vector<Figure>& figures, const std::string& name) {
+  for (const Figure& f : figures) {
+    if (f.name == name) return f;
+  }
+  throw std::runtime_error("no figure " + name);
+}
+
+TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
+  // beta = 2 asin(delta / 2L) / sigma = 5.0 and 5.5: Pf_A = 5.7e-7, Pf_B = 7.6e-8, parallel 4.4e-14.
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 5.0, sb = 2.0 * std::asin(10.0 / 600.0) / 5.5;
+  const VerificationSystem s = twoOneJointArms(sa, sb);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
+  RareEventOptions o;
+  o.seed = 3;
+  const std::vector<Figure> figures = figuresOf(s);
+  struct Case {
+    std::string figure;
+    double exact;
+  };
+  for (const Case& c :
+       {Case{"A", pa}, Case{"B'", pb}, Case{"series", pa + pb - pa * pb}, Case{"parallel", pa * pb}}) {
+    const FigureEstimate e = estimateFigure(s, figureNamed(figures, c.figure), forms, o);
+    EXPECT_NEAR(e.estimate.p, c.exact, 3.0 * e.estimate.standard_error) << c.figure;
+    EXPECT_LE(e.estimate.cov, o.target_cov) << c.figure;
+    EXPECT_GT(e.estimate.ess, 100.0) << c.figure;
+    EXPECT_LE(e.estimate.interval.lower, c.exact) << c.figure;
+    EXPECT_GE(e.estimate.interval.upper, c.exact) << c.figure;
+  }
+}
+
+TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.5, sb = 2.0 * std::asin(10.0 / 600.0) / 4.0;
+  const VerificationSystem s = twoOneJointArms(sa, sb);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  RareEventOptions o;
+  o.estimator = Estimator::kSubsetSimulation;
+  o.target_cov = 0.1;
+  o.seed = 8;
+  const double exact = oneJointPf(500.0, sa, 10.0) * oneJointPf(300.0, sb, 10.0);  // 4.3e-10
+  const std::vector<Figure> figures = figuresOf(s);
+  const FigureEstimate e = estimateFigure(s, figureNamed(figures, "parallel"), forms, o);
+  EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error);
+  EXPECT_LE(e.estimate.cov, 0.1);
+  EXPECT_TRUE(std::isnan(e.estimate.ess));
+}
+
+TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
+  // Clearance-only one-joint arms with input coupling c: zeta_A = sqrt(c) Z + sqrt(1 - c) Z_A, so the
+  // limit state samples a shared input too, and corr(zeta_A, zeta_B) = c. At beta 4.0 and 4.2,
+  // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)] = 3.3e-7.
+  const double c = 0.6, ta = 4.0, tb = 4.2;
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / ta, sb = 2.0 * std::asin(10.0 / 600.0) / tb;
+  const VerificationSystem s = mmrel::test::twoOneJointArms(sa, sb, c);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  const double joint = 2.0 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
+  const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
+  for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    RareEventOptions o;
+    o.estimator = estimator;
+    o.target_cov = 0.05;
+    o.seed = 12;
+    for (const auto& [name, exact] :
+         {std::pair{std::string("parallel"), joint}, std::pair{std::string("A"), pa},
+          std::pair{std::string("series"), pa + pb - joint}}) {
+      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
+      EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error) << toString(estimator) << " " << name;
+      EXPECT_LE(e.estimate.cov, o.target_cov) << toString(estimator) << " " << name;
+    }
+  }
+}
+
+TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance) {
+  // A short link (L = 20 mm, delta = 10 mm): the exact threshold 2 asin(delta / 2L) / sigma is 1 %
+  // beyond the linearized delta / (L sigma), so the two indicators disagree on a thin shell.
+  const double length = 20.0, sigma = 0.5 / 3.0;
+  VerificationSystem s;
+  s.delta = 10.0;
+  s.arms = {oneJointArm("A", length, sigma)};
+  s.components = {{"A", 0, Eigen::VectorXd::Zero(1)}};
+  s.systems = {SampledSystem::series({0})};
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  const SystemLimitState g(s, figureNamed(figures, "A"));
+  const std::optional<LinearControl> control = linearControl(g, forms);
+  ASSERT_TRUE(control.has_value());
+  // The control's mean is the linear-exact Pf: for one joint P(|L sigma u| > delta) = 2 Phi(-3).
+  EXPECT_NEAR(control->mean, 2.0 * normalSf(3.0), 1e-9 * control->mean);
+  ImportanceOptions o;
+  o.seed = 5;
+  o.max_samples = 400'000;
+  o.target_cov = 0.0;
+  o.use_control_variate = true;
+  // Crude sampling (no centres) with the control.
+  const ImportanceSummary r = runImportanceSampling(g, ImportanceProposal{}, &*control, o);
+  const double exact = oneJointPf(length, sigma, 10.0);
+  EXPECT_TRUE(r.control_used);
+  EXPECT_GE(r.control_discordant, 30u);
+  EXPECT_NEAR(r.pf, exact, 3.0 * r.standard_error);
+  EXPECT_GT(r.variance_reduction, 5.0);
+  EXPECT_NEAR(r.pf_plain, exact, 4.0 * r.standard_error_plain);
+}
+
+TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
+  // The paper's system with clearance_sigma 0.05 deg; the arm R1 (Pf ~ 4.4e-5) and the series system.
+  Scenario scenario = test::paperScenario();
+  scenario.robots.at("six-axis").random.sigma_clearance *= 0.1;
+  const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  SamplerOptions crude_options;
+  crude_options.samples = std::uint64_t{1} << 24;
+  crude_options.seed = 21;
+  const SamplerSummary crude = runSampler(s, crude_options);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    RareEventOptions o;
+    o.estimator = estimator;
+    o.seed = 4;
+    o.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
+    for (const auto& [name, reference] :
+         {std::pair{std::string("R1"), crude.components[0].pf},
+          std::pair{std::string("series"), *crude.systemEstimate(FigureKind::kSeries)}}) {
+      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
+      const double combined = std::hypot(e.estimate.standard_error, reference.standard_error);
+      EXPECT_NEAR(e.estimate.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;
+    }
+  }
+}
+
+TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
+  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.0;
+  const VerificationSystem s = twoOneJointArms(sa, sa);
+  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
+  const std::vector<Figure> figures = figuresOf(s);
+  const Figure& figure = figureNamed(figures, "parallel");
+  RareEventOptions o;
+  o.seed = 9;
+  o.threads = 1;
+  const FigureEstimate one = estimateFigure(s, figure, forms, o);
+  for (int threads : {2, 16}) {
+    o.threads = threads;
+    const FigureEstimate other = estimateFigure(s, figure, forms, o);
+    EXPECT_EQ(other.estimate.p, one.estimate.p);
+    EXPECT_EQ(other.estimate.standard_error, one.estimate.standard_error);
+    EXPECT_EQ(other.estimate.evaluations, one.estimate.evaluations);
+  }
+}
+
+// A limit state refers to its system: one made from a temporary system would dangle, so that does
+// not compile.
+static_assert(!std::is_constructible_v<SystemLimitState, VerificationSystem&&, const Figure&>);
+static_assert(!std::is_constructible_v<SystemLimitState, const VerificationSystem&&, const Figure&>);
+static_assert(std::is_constructible_v<SystemLimitState, const VerificationSystem&, const Figure&>);
+
+TEST(ImportanceSampling, BadInputIsAClearError) {
+  const VerificationSystem s = twoOneJointArms(0.01, 0.01);
+  const std::vector<Figure> figures = figuresOf(s);
+  const SystemLimitState g(s, figures[0]);
+  ImportanceProposal bad;
+  bad.defensive_weight = 0.5;
+  test::expectInputError([&] { runImportanceSampling(g, bad, nullptr, ImportanceOptions{}); },
+                         {"weights must sum to 1", "0.5"});
+  ImportanceOptions o;
+  o.target_cov = -1.0;
+  test::expectInputError([&] { runImportanceSampling(g, ImportanceProposal{}, nullptr, o); },
+                         {"target_cov", "-1"});
+  RareEventOptions r;
+  r.max_samples = 50;
+  EXPECT_NE(r.validationError().find("max_samples"), std::string::npos);
+  EXPECT_NE(r.validationError().find("50"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mmrel::mc

@@ -1,0 +1,162 @@
+// `mpirun -np N mmrel run`: the JSON report of N ranks is one process's, bit for bit (timing and
+// spread fields aside), for crude sampling with and without a target and for importance sampling; a
+// run stopped by SIGTERM on 3 ranks resumes on 1 to the uninterrupted run's report; a rank that fails
+// ends the run with its error, never a hang. Skipped where mmrel is built without MPI.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "mmrel/mc/io/checkpoint.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+#ifdef MMREL_MPIEXEC
+const std::string kMpirun = std::string(MMREL_MPIEXEC) + " --allow-run-as-root --oversubscribe ";
+#define SKIP_WITHOUT_MPI()
+#else
+const std::string kMpirun;
+#define SKIP_WITHOUT_MPI() GTEST_SKIP() << "mmrel is built without MPI (install libopenmpi-dev openmpi-bin)"
+#endif
+
+std::string readAll(const std::string& path) {
+  std::stringstream text;
+  text << std::ifstream(path).rdbuf();
+  return text.str();
+}
+
+int shellStatus(const std::string& command) {
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+void dropTiming(json& j) {
+  if (j.is_object()) {
+    for (const char* key : {"seconds", "samples_per_second", "arm_samples_per_second"}) j.erase(key);
+    for (auto& item : j.items()) dropTiming(item.value());
+  } else if (j.is_array()) {
+    for (json& element : j) dropTiming(element);
+  }
+}
+
+// The report without what depends on the machine's speed or on how the run was spread.
+json comparable(const std::string& path) {
+  json j = json::parse(readAll(path));
+  dropTiming(j);
+  for (const char* key : {"threads_given", "threads_used", "ranks", "exchange"}) j["run"].erase(key);
+  return j;
+}
+
+const std::string kDir = ::testing::TempDir();
+
+// mmrel run with `args`, on `ranks` MPI ranks (0: without mpirun), its JSON report written to `name`.
+std::string runOn(int ranks, const std::string& args, const std::string& name) {
+  const std::string path = kDir + name;
+  std::filesystem::remove(path);
+  const std::string launcher = ranks > 0 ? kMpirun + "-np " + std::to_string(ranks) + " " : "";
+  const int status = shellStatus(launcher + MMREL_CLI + " run --quiet " + args + " --json " + path +
+                                 " > /dev/null 2> " + path + ".err");
+  EXPECT_EQ(status, 0) << args << " on " << ranks << " ranks: " << readAll(path + ".err");
+  return path;
+}
+
+void expectSameReportOnAnyRankCount(const std::string& args, const std::string& tag) {
+  const json one = comparable(runOn(0, args + " --threads 2", tag + "-one.json"));
+  ASSERT_TRUE(one.contains("run"));
+  for (int ranks : {1, 2, 3}) {
+    const std::string path = runOn(ranks, args + " --threads 1", tag + "-" + std::to_string(ranks) + ".json");
+    const json spread = json::parse(readAll(path));
+    EXPECT_EQ(spread["run"]["ranks"], ranks) << tag;
+    EXPECT_EQ(comparable(path).dump(), one.dump()) << tag << ", " << ranks << " ranks";
+  }
+  // Threads per rank do not matter either.
+  EXPECT_EQ(comparable(runOn(2, args + " --threads 2", tag + "-2x2.json")).dump(), one.dump()) << tag;
+}
+
+TEST(Mpi, CrudeOnAnyRankCountIsOneProcessBitForBit) {
+  SKIP_WITHOUT_MPI();
+  expectSameReportOnAnyRankCount("--estimator crude --samples 3000000 --seed 7", "crude");
+}
+
+TEST(Mpi, ATargetStopsEveryRankAtTheOneProcessBlock) {
+  SKIP_WITHOUT_MPI();
+  expectSameReportOnAnyRankCount("--estimator crude --samples 40000000 --seed 8 --target-rel-halfwidth 0.05",
+                                 "target");
+  const json j = json::parse(readAll(kDir + "target-3.json"));
+  EXPECT_EQ(j["run"]["stop_reason"], "target");
+  EXPECT_LT(j["run"]["samples"].get<double>(), 40000000.0);
+}
+
+TEST(Mpi, ImportanceSamplingOnAnyRankCountIsOneProcessBitForBit) {
+  SKIP_WITHOUT_MPI();
+  expectSameReportOnAnyRankCount("--estimator is --samples 40000 --seed 9", "is");
+}
+
+// A rank of the mpirun process `launcher`: its first child.
+pid_t aRankOf(pid_t launcher) {
+  FILE* pipe = popen(("pgrep -P " + std::to_string(launcher)).c_str(), "r");
+  if (pipe == nullptr) return -1;
+  long pid = -1;
+  if (std::fscanf(pipe, "%ld", &pid) != 1) pid = -1;
+  pclose(pipe);
+  return static_cast<pid_t>(pid);
+}
+
+TEST(Mpi, ARunStoppedOnThreeRanksResumesOnOneToTheUninterruptedReport) {
+  SKIP_WITHOUT_MPI();
+  // 8 waves of 3 x 64 blocks; SIGTERM to one rank once the first checkpoint exists stops every rank
+  // a wave or two later. (Not to mpirun: it forwards the signal, then kills its ranks 1 s later,
+  // odls_base_sigkill_timeout, before a slow build's wave ends.)
+  const std::string run = " run --estimator crude --samples 100663296 --seed 4 --quiet ";
+  const std::string checkpoint = kDir + "mpi-sigterm.ckpt";
+  std::filesystem::remove(checkpoint);
+  const std::string command = "exec " + kMpirun + "-np 3 " + MMREL_CLI + run + "--threads 1 --checkpoint " +
+                              checkpoint + " --checkpoint-every 0 > /dev/null 2> " + kDir + "mpi-sigterm.err";
+  bool appeared = false;
+  const int status = mmrel::test::terminatedWhenFileAppears(command, checkpoint, 60, appeared, &aRankOf);
+  EXPECT_TRUE(appeared);
+  EXPECT_NE(status, 0);  // mpirun's status: its ranks exited with 143
+  const std::string message = readAll(kDir + "mpi-sigterm.err");
+  EXPECT_NE(message.find("(SIGTERM); the checkpoint " + checkpoint + " holds them"), std::string::npos)
+      << message;
+  EXPECT_EQ(message.find("error"), std::string::npos) << message;
+  EXPECT_LT(mmrel::mc::readCheckpointFile(checkpoint).state.next_block, 1536u)
+      << "the run ended before the signal";
+
+  const std::string resumed = kDir + "mpi-resumed.json", whole = kDir + "mpi-whole.json";
+  ASSERT_EQ(shellStatus(std::string(MMREL_CLI) + run + "--threads 2 --resume " + checkpoint + " --json " +
+                        resumed + " > /dev/null"),
+            0);
+  ASSERT_EQ(shellStatus(std::string(MMREL_CLI) + run + "--threads 2 --json " + whole + " > /dev/null"), 0);
+  EXPECT_EQ(comparable(resumed).dump(), comparable(whole).dump());
+}
+
+TEST(Mpi, ARankThatFailsEndsTheRunWithItsError) {
+  SKIP_WITHOUT_MPI();
+  // Rank 0 alone writes the report, so only rank 0 fails; the others end with it (MPI_Abort).
+  const std::string err = kDir + "mpi-fail.err";
+  const int status =
+      shellStatus(kMpirun + "-np 3 " + MMREL_CLI +
+                  " run --samples 2000000 --quiet --json /nonexistent-dir/r.json > /dev/null 2> " + err);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(readAll(err).find("mmrel (rank 0): error: --json: cannot open \"/nonexistent-dir/r.json\""),
+            std::string::npos)
+      << readAll(err);
+}
+
+}  // namespace

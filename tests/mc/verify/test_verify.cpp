@@ -1,0 +1,252 @@
+// verify() as a library call: an interrupt check stops every estimator at a block boundary with
+// Interrupted, and the report keeps none of the caller's callbacks.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mmrel/core/base/error.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
+#include "mmrel/mc/verify/sensitivity.hpp"
+#include "mmrel/mc/verify/verify.hpp"
+#include "test_support.hpp"
+
+namespace mmrel::mc {
+namespace {
+
+Scenario clearanceScenario() {
+  return loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
+}
+
+TEST(Verify, AnInterruptStopsCrudeSamplingAtABlockBoundary) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1ull << 40;  // hours of sampling if the interrupt were ignored
+  o.threads = 2;
+  int polls = 0;
+  o.interrupted = [&] { return ++polls == 3; };
+  EXPECT_THROW(verify(defaultScenario(), o), Interrupted);
+  EXPECT_EQ(polls, 3);
+}
+
+TEST(Verify, AnInterruptStopsImportanceSamplingAndSubsetSimulation) {
+  for (Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
+    VerifyOptions o;
+    o.estimator = estimator;
+    o.samples = 4'000'000;
+    o.target_cov = 0.0;  // run to the sample limit unless interrupted
+    int polls = 0;
+    o.interrupted = [&] { return ++polls == 2; };
+    EXPECT_THROW(verify(clearanceScenario(), o), Interrupted) << toString(estimator);
+    EXPECT_EQ(polls, 2) << toString(estimator);
+  }
+}
+
+TEST(Verify, RareEventProgressCountsFigures) {
+  VerifyOptions o;
+  o.estimator = Estimator::kImportanceSampling;
+  o.samples = 20000;
+  std::vector<SamplerProgress> calls;
+  o.progress = [&](const SamplerProgress& p) { calls.push_back(p); };
+  const VerificationReport report = verify(clearanceScenario(), o);
+  ASSERT_EQ(calls.size(), report.figures.size());
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    EXPECT_EQ(calls[k].samples_done, k + 1);
+    EXPECT_EQ(calls[k].samples_planned, report.figures.size());
+    EXPECT_STREQ(calls[k].unit, "figures");
+  }
+  EXPECT_LE(calls.back().seconds, report.rare_seconds);
+}
+
+// is / subset: the series and parallel bounds from the run's own marginals (the model's copula), their
+// confidence intervals carried into the bounds.
+TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
+  VerifyOptions o;
+  o.estimator = Estimator::kImportanceSampling;
+  o.samples = 20000;
+  o.threads = 2;
+  const VerificationReport report = verify(clearanceScenario(), o);
+  for (const char* name : {"series", "parallel"}) {
+    const FigureVerification* f = report.figure(name);
+    ASSERT_NE(f, nullptr);
+    double member_low = 0.0, member_high = 1.0;  // max of the members' CI lower ends, min of the upper ends
+    for (int c : f->figure.components)
+      for (const FigureVerification& g : report.figures)
+        if (g.figure.kind == FigureKind::kComponent && g.figure.components[0] == c) {
+          member_low = std::max(member_low, g.estimate.interval.lower);
+          member_high = std::min(member_high, g.estimate.interval.upper);
+        }
+    int count = 0;
+    for (const AnalyticCheck& c : f->checks) {
+      if (c.basis != CheckBasis::kEstimate) continue;
+      ++count;
+      EXPECT_LE(c.value.lower, c.value.upper) << name << " " << c.method;
+      // A union is at least each member; an intersection at most each.
+      if (f->figure.kind == FigureKind::kSeries) {
+        EXPECT_GE(c.value.lower, member_low * (1 - 1e-12)) << c.method;
+      } else {
+        EXPECT_LE(c.value.upper, member_high * (1 + 1e-12)) << c.method;
+      }
+      EXPECT_EQ(c.verdict, verdictOf(f->estimate, c.value));
+      EXPECT_EQ(c.label(), "estimate " + c.method);
+    }
+    EXPECT_EQ(count, f->figure.kind == FigureKind::kSeries ? 4 : 3) << name;  // lp3 needs three components
+  }
+}
+
+// The check: importance sampling's score-function dPf/dsigma against the analytic (linear-exact)
+// ones within 4 standard errors, at 0.05 deg where the linearization is accurate (R1: linear-exact
+// 4.41e-5 against a sampled 4.36e-5), for the inputs that drive R1 (elasticity above 0.5).
+TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
+  VerifyOptions o;
+  o.estimator = Estimator::kImportanceSampling;
+  o.threads = 2;
+  const VerificationReport report = verify(clearanceScenario(), o);
+  const FigureVerification* r1 = report.figure("R1");
+  ASSERT_NE(r1, nullptr);
+  ASSERT_TRUE(r1->rare && r1->rare->importance);
+  const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
+  int compared = 0;
+  EXPECT_EQ(r1->sensitivities.size(), r1->rare->importance->sensitivities.size());
+  for (const SampledSensitivity& s : r1->sensitivities) {
+    for (const InputSensitivity& a : analytic) {
+      if (a.input != s.input || std::abs(a.elasticity) < 0.5) continue;
+      ++compared;
+      EXPECT_NEAR(s.dpf_dsigma, a.dpf_dsigma, 4.0 * s.standard_error) << a.name;
+      EXPECT_LT(s.standard_error, 0.25 * std::abs(a.dpf_dsigma)) << a.name << ": the sample must resolve it";
+    }
+  }
+  EXPECT_GE(compared, 4);
+}
+
+// The same from crude sampling's own samples (the batched kernel sums each failing sample's scores):
+// 2^24 samples see about 740 failures of R1 (4.4e-5), which resolve the inputs that drive it.
+TEST(Verify, CrudeSampledSensitivitiesAgreeWithTheAnalyticOnes) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1u << 24;
+  o.seed = 21;
+  o.threads = 2;
+  o.sampled_sensitivities = true;
+  const VerificationReport report = verify(clearanceScenario(), o);
+  const FigureVerification* r1 = report.figure("R1");
+  ASSERT_NE(r1, nullptr);
+  ASSERT_GT(r1->estimate.failures, 500u);
+  const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
+  ASSERT_EQ(r1->sensitivities.size(), analytic.size());  // every active input of R1, in stacked order
+  int compared = 0;
+  for (std::size_t k = 0; k < analytic.size(); ++k) {
+    const SampledSensitivity& s = r1->sensitivities[k];
+    EXPECT_EQ(s.input, analytic[k].input);
+    if (std::abs(analytic[k].elasticity) < 0.5) continue;
+    ++compared;
+    EXPECT_NEAR(s.dpf_dsigma, analytic[k].dpf_dsigma, 4.0 * s.standard_error) << analytic[k].name;
+    EXPECT_LT(s.standard_error, 0.25 * std::abs(analytic[k].dpf_dsigma)) << analytic[k].name;
+  }
+  EXPECT_GE(compared, 4);
+  // The system figures carry them too, over every arm's inputs; by default (off), nobody does.
+  const FigureVerification* series = report.figure("series");
+  ASSERT_NE(series, nullptr);
+  EXPECT_EQ(series->sensitivities.size(), 3 * analytic.size());
+  o.sampled_sensitivities = false;
+  o.samples = 1u << 16;
+  for (const FigureVerification& f : verify(clearanceScenario(), o).figures)
+    EXPECT_TRUE(f.sensitivities.empty()) << f.figure.name;
+}
+
+// mmrel sensitivity's library call: the component tables gain the run's sampled estimates, by input;
+// subset simulation, which has none, is refused by name.
+TEST(Verify, TheSensitivityReportCarriesTheSampledEstimates) {
+  SensitivityOptions o;
+  VerifyOptions& v = o.sample.emplace();
+  v.estimator = Estimator::kCrude;
+  v.samples = 1u << 18;
+  v.seed = 4;
+  v.threads = 2;
+  const SensitivityReport report = analyzeSensitivity(defaultScenario(), o);
+  ASSERT_EQ(report.estimator, Estimator::kCrude);
+  v.sampled_sensitivities = true;
+  const VerificationReport direct = verify(defaultScenario(), v);
+  const FigureVerification* r2 = direct.figure("R2");
+  ASSERT_NE(r2, nullptr);
+  const ComponentSensitivity& c = report.components[1];
+  EXPECT_EQ(c.name, "R2");
+  ASSERT_TRUE(c.estimate.has_value());
+  EXPECT_EQ(c.estimate->p, r2->estimate.p);
+  for (const RankedInput& input : c.inputs) {
+    ASSERT_TRUE(input.sampled.has_value()) << input.analytic.name;
+    EXPECT_EQ(input.sampled->input, input.analytic.input);
+    bool found = false;
+    for (const SampledSensitivity& s : r2->sensitivities)
+      if (s.input == input.analytic.input) {
+        found = true;
+        EXPECT_EQ(s.dpf_dsigma, input.sampled->dpf_dsigma);
+      }
+    EXPECT_TRUE(found) << input.analytic.name;
+  }
+  EXPECT_EQ(report.figures.size(), direct.figures.size() - report.components.size());
+  for (const FigureSensitivity& f : report.figures)
+    for (std::size_t k = 1; k < f.inputs.size(); ++k)
+      EXPECT_GE(std::abs(f.inputs[k - 1].elasticity), std::abs(f.inputs[k].elasticity)) << f.name;
+  v.estimator = Estimator::kSubsetSimulation;
+  test::expectInputError([&] { analyzeSensitivity(defaultScenario(), o); }, {"sample.estimator", "subset"});
+}
+
+// One arm at two configurations in one system (R2 and its own follower R2'): the first-order model
+// joins them through their shared inputs, so the model's P(both fail) is far above the product of the
+// marginals and agrees with a sample of the system within 4 standard errors and the model's error (at
+// 0.05 deg the linearization is accurate); the paper's rho between them is their errors' correlation.
+TEST(Verify, AnArmAndItsOwnFollowerInOneSystemAreJoinedByTheirSharedInputs) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["system"] = {{"name", "R2 at both configurations"}, {"k_out_of_n", {{"k", 1}, {"of", {"R2", "R2'"}}}}};
+  const Scenario scenario = parseScenario(j.dump());
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1u << 24;
+  o.seed = 8;
+  o.threads = 2;
+  const VerificationReport report = verify(scenario, o);
+  ASSERT_TRUE(report.analytic.general_system && report.analytic.general_system->own);
+  const SystemAnalysis& own = *report.analytic.general_system->own;
+  ASSERT_EQ(own.components.size(), 2u);
+  EXPECT_EQ(own.components[0].arm, own.components[1].arm);
+  const ComponentProbabilities& p = own.model.probabilities;
+  EXPECT_GT(p.pf_pair(0, 1), 10.0 * p.pf[0] * p.pf[1]);
+  EXPECT_GT(own.rho(0, 1), 0.3);
+  EXPECT_LT(own.rho(0, 1), 1.0);
+  const FigureVerification* system = report.figure("R2 at both configurations");
+  ASSERT_NE(system, nullptr);
+  ASSERT_GT(system->estimate.failures, 300u);
+  const AnalyticCheck* lp = system->check("lp", CheckBasis::kFirstOrderModel);
+  ASSERT_NE(lp, nullptr);
+  EXPECT_NEAR(lp->value.lower, lp->value.upper, 1e-12 + 1e-9 * lp->value.upper);  // two components: exact
+  EXPECT_NEAR(system->estimate.p, lp->value.lower, 4.0 * system->estimate.standard_error + lp->error);
+  EXPECT_NE(lp->verdict, Verdict::kOutside);
+}
+
+TEST(Verify, TheReportKeepsNoCallerCallback) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.samples = 1u << 18;
+  int polls = 0, progress_calls = 0;
+  o.interrupted = [&] { return ++polls < 0; };
+  o.progress = [&](const SamplerProgress&) { ++progress_calls; };
+  const VerificationReport report = verify(defaultScenario(), o);
+  EXPECT_GE(polls, 1);
+  EXPECT_GE(progress_calls, 1);
+  EXPECT_FALSE(report.options.interrupted);
+  EXPECT_FALSE(report.options.progress);
+  ASSERT_TRUE(report.crude.has_value());
+  EXPECT_FALSE(report.crude->options.progress);
+  EXPECT_FALSE(report.crude->options.interrupted);
+}
+
+}  // namespace
+}  // namespace mmrel::mc

@@ -39,8 +39,10 @@ add_library(mmrel_validation STATIC ${MMREL_VALIDATION_SOURCES} ${CMAKE_CURRENT_
 target_link_libraries(mmrel_validation PUBLIC mmrel_mc PRIVATE nlohmann_json::nlohmann_json mmrel_warnings)
 
 # The `mmrel` command line: the front of the verification engine. It holds no math.
-file(GLOB MMREL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+# cli/commands: one file per subcommand; cli/text: the text reports.
+file(GLOB_RECURSE MMREL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(mmrel ${MMREL_CLI_SOURCES})
+target_include_directories(mmrel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(mmrel PRIVATE mmrel_mc mmrel_validation nlohmann_json::nlohmann_json CLI11::CLI11 mmrel_warnings)
 target_compile_definitions(mmrel PRIVATE MMREL_VERSION="${PROJECT_VERSION}")
 set_target_properties(mmrel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -65,10 +65,10 @@ struct JointExceedance {
 /// two differences between levels are within relative_tolerance:
 /// - a pair with a joint density in block polar coordinates: the radii in closed form along rays, the two
 ///   blocks' directions by product rules whose poles follow the integrand's peaks
-///   (core/src/block_polar_pair.hpp);
+///   (core/first_order/detail/block_polar_pair.hpp);
 /// - three blocks with a joint density by Laplace inversion of the closed-form joint moment generating
 ///   function of the |e_b|^2: trapezoid rules on Bromwich lines near the saddle point, aliasing bounded by
-///   Chernoff bounds, Euler summation (core/src/laplace_inversion.hpp).
+///   Chernoff bounds, Euler summation (core/first_order/detail/laplace_inversion.hpp).
 /// Otherwise a correlated group is split e = g + h into independent isotropic noise per block (whose
 /// exceedance given h is closed form) and a Gaussian h of lower rank r; E_h[prod_b P(|h_b + g_b| > delta)]
 /// is then, for a pair, an adaptive cubature over the directions of h (hcubature; r - 1 <= 4 dimensions)

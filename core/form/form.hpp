@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/form/limit_state.hpp"
+#include "mmrel/core/form/sorm.hpp"
 
 namespace mmrel {
 
@@ -42,18 +43,6 @@ struct FormOptions {
 
   /// Empty when every option is valid, else a message naming the first bad option and its value.
   std::string validationError() const;
-};
-
-/// Second-order estimates at one design point. A formula whose square roots are not real
-/// (1 + beta kappa_i <= 0 for Breitung and Tvedt, 1 + psi kappa_i <= 0 for Hohenbichler-Rackwitz, or
-/// 1 + (beta + 1) kappa_i <= 0 for Tvedt's second term) is NaN; `note` says which and why.
-struct SormResult {
-  Eigen::VectorXd curvatures;  ///< the n - 1 principal curvatures kappa_i, ascending
-  double breitung = 0.0;       ///< Phi(-beta) prod (1 + beta kappa_i)^-1/2
-  double hohenbichler = 0.0;   ///< Phi(-beta) prod (1 + psi kappa_i)^-1/2, psi = phi(beta) / Phi(-beta)
-  double tvedt = 0.0;          ///< Tvedt's three-term formula
-  bool valid = false;          ///< all three formulas are defined
-  std::string note;
 };
 
 struct DesignPoint {
@@ -88,9 +77,6 @@ DesignPoint designPoint(const LimitState& limit_state, const Eigen::VectorXd& st
 /// Ascending; empty for n = 1.
 Eigen::VectorXd principalCurvatures(const LimitState& limit_state, const Eigen::VectorXd& u,
                                     const Eigen::VectorXd& gradient, const FormOptions& options = {});
-
-/// The three SORM formulas for reliability index beta and principal curvatures kappa.
-SormResult sormProbabilities(double beta, const Eigen::VectorXd& curvatures);
 
 /// P(union of the half-spaces {alpha_k . u >= beta_k}), u ~ N(0, I).
 struct HalfSpaceUnion {

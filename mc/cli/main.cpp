@@ -13,7 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "commands.hpp"
+#include "commands/commands.hpp"
 #include "mmrel/core/base/error.hpp"
 #ifdef MMREL_WITH_MPI
 #include "mmrel/mc/mpi/mpi.hpp"

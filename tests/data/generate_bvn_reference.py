@@ -3,7 +3,7 @@
 
     Phi2(h, k; rho) = P(X <= h, Y <= k),   X, Y standard normal with correlation rho,
 
-for tests/test_normal.cpp. Run it with `python3 tests/data/generate_bvn_reference.py` (needs only
+for tests/core/normal/test_normal.cpp. Run it with `python3 tests/data/generate_bvn_reference.py` (needs only
 mpmath, Debian python3-mpmath; about 15 minutes on one core).
 
 Everything is computed with mpmath at mp.dps = 40, by two methods of different character, and the

@@ -3,7 +3,7 @@
 
     Phi3(h1, h2, h3; r12, r13, r23) = P(X1 <= h1, X2 <= h2, X3 <= h3)
 
-for standard normals with the correlations r12, r13, r23, for tests/test_trivariate_normal.cpp. Run it
+for standard normals with the correlations r12, r13, r23, for tests/core/normal/test_trivariate_normal.cpp. Run it
 with `python3 tests/data/generate_tvn_reference.py` (needs only mpmath, Debian python3-mpmath; about
 10 minutes on one core).
 

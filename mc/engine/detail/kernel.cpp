@@ -159,7 +159,7 @@ struct KernelAccess {
   }
 
   // Position of the tool point of one component for the batch: the backward recursion of Eq. 1-2 on
-  // the point only (the SIMD form of toolPoint in core/src/arm.cpp, tested equal to it).
+  // the point only (the SIMD form of toolPoint in core/kinematics/arm.cpp, tested equal to it).
   MMREL_ALWAYS_INLINE static void toolPoints(const BatchedKernel::PreparedComponent& p, const double* inputs,
                                              double* __restrict x, double* __restrict y,
                                              double* __restrict z) {

@@ -6,9 +6,10 @@
 // operation or an fma evaluated in a fixed order, so the results are bit-identical on every
 // instruction set and for any thread count. The distributions are exact: normals by Box-Muller from
 // 52-bit uniforms (the tail is cut at 8.49 sigma, probability 2e-17), sin/cos/log accurate to about
-// 1 ulp (mc/src/kernel_math.hpp; the largest errors are measured in tests/test_kernel_math.cpp). A
+// 1 ulp (kernel_math.hpp; the largest errors are measured in tests/mc/engine/test_kernel_math.cpp). A
 // joint's sin and cos come from its nominal angle's and short polynomials in the clearance, with the
-// full sincos for a sample whose clearance exceeds 1/8 rad.
+// full sincos for a sample whose clearance exceeds 1/8 rad. The layout is kernel_setup.cpp's, the
+// arithmetic kernel.cpp's.
 #include <array>
 #include <cstddef>
 #include <cstdint>

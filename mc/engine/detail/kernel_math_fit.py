@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Coefficients of the kernel's polynomials (mc/src/kernel_math.hpp), as C++ hexadecimal literals.
+"""Coefficients of the kernel's polynomials (mc/engine/detail/kernel_math.hpp), as C++ hexadecimal literals.
 
 Each polynomial is a Chebyshev fit (near-minimax) computed with mpmath at 60 digits, then rounded to
-double. Rerun to check the literals: python3 mc/src/kernel_math_fit.py (python3-mpmath).
+double. Rerun to check the literals: python3 mc/engine/detail/kernel_math_fit.py (python3-mpmath).
 """
 import mpmath as mp
 

@@ -1,0 +1,116 @@
+#include "commands/command_support.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <iostream>
+
+#include "mmrel/core/io/input_file.hpp"
+#include "mmrel/mc/validation/default_scenario.hpp"
+
+namespace mmrel::cli {
+
+namespace {
+
+std::string numberError(std::string_view text) {
+  return text.empty() ? "expected a number, got an empty value"
+                      : "expected a finite number, got \"" + std::string(text) + "\"";
+}
+
+}  // namespace
+
+Scenario load(const CommonOptions& o) {
+  return o.scenario_path.empty() ? defaultScenario() : loadScenarioFile(o.scenario_path);
+}
+
+// Text goes to stdout unless the JSON does.
+std::ostream* textStream(const CommonOptions& o) {
+  static std::ostream null_stream(nullptr);
+  return o.json_target == "-" ? &null_stream : &std::cout;
+}
+
+// Strict number syntax for options whose CLI11 conversion is lenient: an empty text (--beta "" became
+// one beta of 0, --beta 1,,2 two), a sign on an unsigned integer (--seed -1 wrapped to 2^64 - 1) or one
+// out of range (--seed 2^64 was clipped) is an error naming the text. Each element of a
+// comma-separated list is checked on its own.
+std::optional<double> parseFiniteNumber(std::string_view text) {
+  if (text.size() > 1 && text[0] == '+') text.remove_prefix(1);  // from_chars takes no '+'
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+const CLI::Validator& finiteNumber() {
+  static const CLI::Validator validator(
+      [](std::string& text) { return parseFiniteNumber(text) ? std::string() : numberError(text); },
+      "NUMBER");
+  return validator;
+}
+
+// "1,2,3" into numbers; an empty element (",", "1,,2", "1,") is an error naming its position.
+std::vector<double> parseNumberList(const std::string& flag, const std::string& text) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  for (std::size_t element = 1;; ++element) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item(text.data() + start, comma - start);
+    const std::optional<double> value = parseFiniteNumber(item);
+    if (!value) throw InputError(flag + ": element " + std::to_string(element) + ": " + numberError(item));
+    values.push_back(*value);
+    if (comma == text.size()) return values;
+    start = comma + 1;
+  }
+}
+
+const CLI::Validator& unsignedInteger() {
+  static const CLI::Validator validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (ec != std::errc() || ptr != end || text.empty())
+          return "expected an integer in [0, 18446744073709551615], got \"" + text + "\"";
+        return std::string();
+      },
+      "UINT");
+  return validator;
+}
+
+void addJsonOption(CLI::App* sub, CommonOptions& o) {
+  sub->add_option("--json", o.json_target, "Also write the report as JSON to FILE, or to stdout with '-'")
+      ->type_name("FILE|-");
+}
+
+// A library option error ("target_cov: ...") in the command line's terms ("--target-cov: ...").
+InputError optionError(const std::string& message) {
+  std::string text = "--" + message;
+  const std::size_t colon = text.find(':');
+  for (std::size_t i = 0; i < colon && i < text.size(); ++i) {
+    if (text[i] == '_') text[i] = '-';
+  }
+  return InputError(text);
+}
+
+std::shared_ptr<const mc::ProcessGroup>& processGroup() {
+  static std::shared_ptr<const mc::ProcessGroup> group;
+  return group;
+}
+
+// Rank 0 of the processes, or this process alone: the one that renders and writes files.
+bool renders() {
+  return !processGroup() || processGroup()->rank() == 0;
+}
+
+// Options live as long as the app; each subcommand's runner is looked up by name after parsing.
+std::map<std::string, std::function<int()>>& runners() {
+  static std::map<std::string, std::function<int()>> table;
+  return table;
+}
+
+std::string scenarioText(const CommonOptions& o) {
+  return o.scenario_path.empty() ? std::string(defaultScenarioText()) : readInputFile(o.scenario_path);
+}
+
+}  // namespace mmrel::cli

@@ -3,8 +3,8 @@
 // them (branch-free, always inlined) and so that every result is bit-identical on any instruction
 // set: only IEEE basic operations and std::fma (correctly rounded), evaluated in a fixed order
 // (the kernel's translation unit is compiled with -ffp-contract=off). Accuracy: about 1 ulp, like libm;
-// tests/mc/engine/test_kernel_math.cpp measures each function's largest error against long double over its
-// domain. The polynomials' coefficients come from mc/engine/detail/kernel_math_fit.py (mpmath Chebyshev fits).
+// tests/mc/engine/test_kernel_math.cpp measures each function's largest error against long double
+// over its domain. The polynomials' coefficients come from kernel_math_fit.py (mpmath Chebyshev fits).
 #include <bit>
 #include <cmath>
 #include <cstdint>

@@ -281,13 +281,13 @@ std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& a
   return kept;
 }
 
-std::string AnalysisOptions::validationError() const {
-  if (const std::string e = model.validationError(); !e.empty()) return "model." + e;
-  if (const std::string e = step_pairs.validationError(); !e.empty()) return "step_pairs." + e;
+Validation AnalysisOptions::validationError() const {
+  if (const Validation e = model.validationError()) return e->within("model");
+  if (const Validation e = step_pairs.validationError()) return e->within("step_pairs");
   if (max_all_pair_steps > 16)
-    return "max_all_pair_steps: must be at most 16 (the LP has 2^K atoms), got " +
-           std::to_string(max_all_pair_steps);
-  return {};
+    return ValidationError{"max_all_pair_steps", "must be at most 16 (the LP has 2^K atoms)",
+                           std::to_string(max_all_pair_steps)};
+  return std::nullopt;
 }
 
 SystemAtConfigurations analyzeSystemAt(const Scenario& s, const std::vector<int>& arms,
@@ -302,7 +302,7 @@ SystemAtConfigurations analyzeSystemAt(const Scenario& s, const std::vector<int>
 
 SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g,
                                            const AnalysisOptions& options) {
-  if (const std::string e = options.validationError(); !e.empty()) throw InputError("analysis options: " + e);
+  if (const Validation e = options.validationError()) throw InputError(e->within("analysis"));
   SystemReliability r;
   r.rho_source = s.correlation.kind == CorrelationSpec::Kind::kCommon    ? "given"
                  : s.correlation.kind == CorrelationSpec::Kind::kMatrix  ? "matrix"

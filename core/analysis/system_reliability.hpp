@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
@@ -141,7 +142,7 @@ struct AnalysisOptions {
   /// Kounias, Hunter, LP over 2^K atoms); longer ones the chain of consecutive steps. At most 16.
   std::size_t max_all_pair_steps = 16;
   /// Empty if valid, else the violated constraint, starting with the option's name ("model. ...").
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 /// One system at given configurations: the series system of these arms, or the parallel system of these

@@ -412,7 +412,7 @@ void analyzeGeneralTask(const Scenario& s, const TaskGeometry& task, TaskReliabi
 
 TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task,
                                        const AnalysisOptions& options) {
-  if (const std::string e = options.validationError(); !e.empty()) throw InputError("analysis options: " + e);
+  if (const Validation e = options.validationError()) throw InputError(e->within("analysis"));
   const StepPairIntegrator pairs(options.step_pairs);
   TaskReliability r;
   r.t = task.t;

@@ -109,14 +109,13 @@ bool solve(glp_prob* lp, int direction, bool exact_polish) {
     status = glp_simplex(lp, &parm);
   }
   if (status == GLP_EITLIM) {
-    throw std::runtime_error("lp bounds: GLPK's simplex made no progress in " + std::to_string(parm.it_lim) +
-                             " iterations, from a warm start, a fresh start and by the dual simplex");
+    throw LpError("lp bounds: GLPK's simplex made no progress in " + std::to_string(parm.it_lim) +
+                  " iterations, from a warm start, a fresh start and by the dual simplex");
   }
   if (status == GLP_ENOPFS || (status == 0 && glp_get_status(lp) == GLP_NOFEAS)) {
     throw InputError("lp bounds: the given probabilities are inconsistent (no joint distribution has them)");
   }
-  if (status != 0 || glp_get_status(lp) != GLP_OPT)
-    throw std::runtime_error("lp bounds: GLPK did not find an optimum");
+  if (status != 0 || glp_get_status(lp) != GLP_OPT) throw LpError("lp bounds: GLPK did not find an optimum");
   if (!exact_polish) return true;  // a column-generation round: the duals are enough
   if (glp_get_num_rows(lp) > kMaxExactRows) return false;
   glp_smcp exact;
@@ -133,7 +132,7 @@ bool solve(glp_prob* lp, int direction, bool exact_polish) {
     return false;
   }
   if (status_exact != 0 || glp_get_status(lp) != GLP_OPT) {
-    throw std::runtime_error("lp bounds: GLPK's exact simplex did not confirm the optimum");
+    throw LpError("lp bounds: GLPK's exact simplex did not confirm the optimum");
   }
   return true;
 }

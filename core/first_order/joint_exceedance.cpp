@@ -23,15 +23,17 @@
 
 namespace mmrel {
 
-std::string JointExceedanceOptions::validationError() const {
+Validation JointExceedanceOptions::validationError() const {
   if (!(relative_tolerance >= 1e-12 && relative_tolerance <= 0.1))
-    return "relative_tolerance: must lie in [1e-12, 0.1], got " + formatValue(relative_tolerance);
+    return ValidationError{"relative_tolerance", "must lie in [1e-12, 0.1]", formatValue(relative_tolerance)};
   if (max_evaluations < 1000)
-    return "max_evaluations: must be at least 1000, got " + std::to_string(max_evaluations);
+    return ValidationError{"max_evaluations", "must be at least 1000", std::to_string(max_evaluations)};
   if (max_triple_evaluations < 1000)
-    return "max_triple_evaluations: must be at least 1000, got " + std::to_string(max_triple_evaluations);
-  if (qmc_points < 4096) return "qmc_points: must be at least 4096, got " + std::to_string(qmc_points);
-  return {};
+    return ValidationError{"max_triple_evaluations", "must be at least 1000",
+                           std::to_string(max_triple_evaluations)};
+  if (qmc_points < 4096)
+    return ValidationError{"qmc_points", "must be at least 4096", std::to_string(qmc_points)};
+  return std::nullopt;
 }
 
 const char* toString(JointExceedanceStatus status) {
@@ -475,8 +477,7 @@ void checkCovariance(const Eigen::MatrixXd& covariance) {
 
 JointExceedance jointErrorNormExceedance(const Eigen::MatrixXd& covariance, double delta,
                                          const JointExceedanceOptions& options) {
-  if (const std::string e = options.validationError(); !e.empty())
-    throw InputError("joint exceedance options: " + e);
+  if (const Validation e = options.validationError()) throw InputError(e->within("joint_exceedance"));
   if (!std::isfinite(delta) || !(delta > 0.0))
     throw InputError("delta: must be finite and > 0, got " + formatValue(delta));
   checkCovariance(covariance);

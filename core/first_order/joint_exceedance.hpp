@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 
 namespace mmrel {
@@ -27,7 +28,7 @@ struct JointExceedanceOptions {
   /// triples without a joint density: quasi-Monte Carlo points (16 shifted replicates)
   std::size_t qmc_points = 1 << 18;
   /// Empty if the options are usable, else which constraint is violated and by what value.
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 enum class JointExceedanceStatus {

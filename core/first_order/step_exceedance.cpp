@@ -13,9 +13,10 @@
 
 namespace mmrel {
 
-std::string StepPairOptions::validationError() const {
-  if (qmc_points < 1024) return "qmc_points: must be at least 1024, got " + std::to_string(qmc_points);
-  return {};
+Validation StepPairOptions::validationError() const {
+  if (qmc_points < 1024)
+    return ValidationError{"qmc_points", "must be at least 1024", std::to_string(qmc_points)};
+  return std::nullopt;
 }
 
 double chiSquareSurvival(int r, double x) {
@@ -109,7 +110,7 @@ std::size_t pointsOf(std::size_t per_replicate, int c) {
 }  // namespace
 
 StepPairIntegrator::StepPairIntegrator(const StepPairOptions& options) {
-  if (const std::string e = options.validationError(); !e.empty()) throw InputError("StepPairOptions." + e);
+  if (const Validation e = options.validationError()) throw InputError(e->within("step_pairs"));
   per_replicate_ = std::max<std::size_t>(64, options.qmc_points / kReplicates);
   for (int r = 1; r <= 6; ++r) {
     std::vector<double>& points = points_.emplace_back();

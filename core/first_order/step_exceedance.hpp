@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 
 namespace mmrel {
@@ -18,7 +19,7 @@ namespace mmrel {
 struct StepPairOptions {
   std::size_t qmc_points = 1 << 13;  ///< directions per pair, over 16 shifted replicates
   /// Empty if usable, else the violated constraint and its value.
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 struct StepPairExceedance {

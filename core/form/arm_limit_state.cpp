@@ -153,8 +153,7 @@ std::string whyNoDesignPoint(double first_order_distance) {
 
 ArmFormAnalysis analyzeArmForm(const ArmModel& model, const RandomModel& random, const Eigen::VectorXd& q,
                                double delta, const FormOptions& options) {
-  const std::string option_error = options.validationError();
-  if (!option_error.empty()) throw InputError(option_error);
+  throwIfInvalid(options.validationError());
   const ArmLimitState limit_state(model, random, q, delta);
   ArmFormAnalysis analysis;
   analysis.active_inputs = limit_state.activeInputs();

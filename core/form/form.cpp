@@ -49,22 +49,23 @@ constexpr double kContinuedFractionFrom = 4.0;
 
 }  // namespace
 
-std::string FormOptions::validationError() const {
+Validation FormOptions::validationError() const {
   auto positiveFinite = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (max_iterations < 1) return "max_iterations: must be >= 1, got " + std::to_string(max_iterations);
+  if (max_iterations < 1)
+    return ValidationError{"max_iterations", "must be >= 1", std::to_string(max_iterations)};
   if (!positiveFinite(step_tolerance))
-    return "step_tolerance: must be finite and > 0, got " + formatValue(step_tolerance);
+    return ValidationError{"step_tolerance", "must be finite and > 0", formatValue(step_tolerance)};
   if (!positiveFinite(value_tolerance))
-    return "value_tolerance: must be finite and > 0, got " + formatValue(value_tolerance);
+    return ValidationError{"value_tolerance", "must be finite and > 0", formatValue(value_tolerance)};
   if (!positiveFinite(difference_step))
-    return "difference_step: must be finite and > 0, got " + formatValue(difference_step);
+    return ValidationError{"difference_step", "must be finite and > 0", formatValue(difference_step)};
   if (!positiveFinite(hessian_step))
-    return "hessian_step: must be finite and > 0, got " + formatValue(hessian_step);
+    return ValidationError{"hessian_step", "must be finite and > 0", formatValue(hessian_step)};
   if (!positiveFinite(distinct_tolerance))
-    return "distinct_tolerance: must be finite and > 0, got " + formatValue(distinct_tolerance);
+    return ValidationError{"distinct_tolerance", "must be finite and > 0", formatValue(distinct_tolerance)};
   if (max_design_points < 1)
-    return "max_design_points: must be >= 1, got " + std::to_string(max_design_points);
-  return {};
+    return ValidationError{"max_design_points", "must be >= 1", std::to_string(max_design_points)};
+  return std::nullopt;
 }
 
 namespace {

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/form/limit_state.hpp"
 #include "mmrel/core/form/sorm.hpp"
 
@@ -42,7 +43,7 @@ struct FormOptions {
   int max_design_points = 16;  ///< form() stops collecting distinct design points at this many
 
   /// Empty when every option is valid, else a message naming the first bad option and its value.
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 struct DesignPoint {

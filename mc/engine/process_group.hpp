@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "mmrel/core/base/error.hpp"
+
 namespace mmrel::mc {
 
 class ProcessGroup {
@@ -33,10 +35,10 @@ struct SpreadSummary {
 };
 
 /// Another process of the group failed while the run sampled: every process ends the run with it.
-class RankFailed : public std::runtime_error {
+class RankFailed : public Error {
  public:
   RankFailed(int rank, const std::string& what)
-      : std::runtime_error("rank " + std::to_string(rank) + " failed: " + what), rank_(rank) {}
+      : Error("rank " + std::to_string(rank) + " failed: " + what), rank_(rank) {}
   int rank() const { return rank_; }
 
  private:

@@ -117,15 +117,15 @@ Estimates estimatesOf(const BlockSums& s, const LinearControl* control) {
 
 }  // namespace
 
-std::string ImportanceOptions::validationError() const {
-  if (max_samples < 2) return "max_samples: must be >= 2, got " + std::to_string(max_samples);
-  if (block_size == 0) return "block_size: must be >= 1, got 0";
+Validation ImportanceOptions::validationError() const {
+  if (max_samples < 2) return ValidationError{"max_samples", "must be >= 2", std::to_string(max_samples)};
+  if (block_size == 0) return ValidationError{"block_size", "must be >= 1", "0"};
   if (!std::isfinite(target_cov) || target_cov < 0.0)
-    return "target_cov: must be >= 0 (0: off), got " + formatValue(target_cov);
-  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+    return ValidationError{"target_cov", "must be >= 0 (0: off)", formatValue(target_cov)};
+  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
-    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
-  return "";
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
+  return std::nullopt;
 }
 
 namespace {
@@ -295,8 +295,7 @@ void summarize(const BlockSums& sums, const LinearControl* control, const Import
 
 ImportanceSummary runImportanceSampling(const SystemLimitState& g, const ImportanceProposal& proposal,
                                         const LinearControl* control, const ImportanceOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
+  throwIfInvalid(options.validationError());
   validateProposal(g, proposal, control);
   const auto started = std::chrono::steady_clock::now();
   const int n = g.dimension();

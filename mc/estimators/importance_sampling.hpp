@@ -60,7 +60,7 @@ struct ImportanceOptions {
   InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
   /// The processes the blocks are spread over (SamplerOptions::processes); null: this process alone.
   std::shared_ptr<const ProcessGroup> processes;
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 struct ImportanceSummary {

@@ -199,30 +199,29 @@ double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormA
   return std::min(sum, 1.0);
 }
 
-std::string RareEventOptions::validationError() const {
+Validation RareEventOptions::validationError() const {
   if (estimator == Estimator::kAuto)
-    return "estimator: must be is, subset or crude (verify() resolves auto), got auto";
+    return ValidationError{"estimator", "must be is, subset or crude (verify() resolves auto)", "auto"};
   if (!std::isfinite(target_cov) || target_cov < 0.0)
-    return "target_cov: must be >= 0 (0: off), got " + formatValue(target_cov);
+    return ValidationError{"target_cov", "must be >= 0 (0: off)", formatValue(target_cov)};
   if (max_samples < kMinRareEventSamples)
-    return "max_samples: must be >= " + std::to_string(kMinRareEventSamples) + ", got " +
-           std::to_string(max_samples);
+    return ValidationError{"max_samples", "must be >= " + std::to_string(kMinRareEventSamples) + "",
+                           std::to_string(max_samples)};
   if (subset_initial_samples < 100 || subset_initial_samples % 10 != 0)
-    return "subset_initial_samples: must be a multiple of 10 and >= 100, got " +
-           std::to_string(subset_initial_samples);
-  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+    return ValidationError{"subset_initial_samples", "must be a multiple of 10 and >= 100",
+                           std::to_string(subset_initial_samples)};
+  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
-    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
   if (!std::isfinite(merge_radius) || merge_radius < 0.0)
-    return "merge_radius: must be >= 0 (0: off), got " + formatValue(merge_radius);
-  return "";
+    return ValidationError{"merge_radius", "must be >= 0 (0: off)", formatValue(merge_radius)};
+  return std::nullopt;
 }
 
 FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& figure,
                               const std::vector<ComponentFormAnalysis>& forms,
                               const RareEventOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
+  throwIfInvalid(options.validationError());
   const SystemLimitState g(system, figure);
   FigureEstimate e;
   e.figure = figure;

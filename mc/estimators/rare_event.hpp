@@ -75,7 +75,7 @@ struct RareEventOptions {
   /// The processes the blocks (subset: each level's samples and chains) are spread over
   /// (SamplerOptions::processes). Null: this process alone.
   std::shared_ptr<const ProcessGroup> processes;
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 /// One figure's rare-event estimate with the estimator's own summary.

@@ -22,20 +22,21 @@ Estimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
 
 }  // namespace
 
-std::string SamplerOptions::validationError() const {
-  if (samples == 0) return "samples: must be >= 1, got 0";
+Validation SamplerOptions::validationError() const {
+  if (samples == 0) return ValidationError{"samples", "must be >= 1", "0"};
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
-    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
   }
-  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0) {
-    return "target_rel_halfwidth: must be >= 0 (0: off), got " + formatValue(target_rel_halfwidth);
+    return ValidationError{"target_rel_halfwidth", "must be >= 0 (0: off)",
+                           formatValue(target_rel_halfwidth)};
   }
   if (block_size == 0 || block_size % kBatchSize != 0) {
-    return "block_size: must be a positive multiple of " + std::to_string(kBatchSize) + ", got " +
-           std::to_string(block_size);
+    return ValidationError{"block_size", "must be a positive multiple of " + std::to_string(kBatchSize) + "",
+                           std::to_string(block_size)};
   }
-  return "";
+  return std::nullopt;
 }
 
 namespace {
@@ -66,18 +67,21 @@ Target resolveTarget(const VerificationSystem& system, const std::string& asked)
   }
   if (t.name == "parallel") {
     if (!has_parallel)
-      throw InputError("target_quantity: \"parallel\" but the system has no parallel part (no leader)");
+      throw InputError(ValidationError{"target_quantity",
+                                       "\"parallel\" but the system has no parallel part (no leader)", ""});
     t.system = systemIndex(system, FigureKind::kParallel);
     return t;
   }
   if (t.name == "system") {
     t.system = systemIndex(system, FigureKind::kSystem);
     if (t.system < 0)
-      throw InputError("target_quantity: \"system\" but the scenario defines no general system");
+      throw InputError(
+          ValidationError{"target_quantity", "\"system\" but the scenario defines no general system", ""});
     return t;
   }
   t.component = system.componentIndex(t.name);
-  if (t.component < 0) throw InputError("target_quantity: no such quantity \"" + t.name + "\"");
+  if (t.component < 0)
+    throw InputError(ValidationError{"target_quantity", "no such quantity \"" + t.name + "\"", ""});
   return t;
 }
 
@@ -194,8 +198,7 @@ const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
 }
 
 SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
+  throwIfInvalid(options.validationError());
   system.validate();
   const Target target = resolveTarget(system, options.target_quantity);
 

@@ -74,8 +74,8 @@ struct SamplerOptions {
   bool sampled_sensitivities = false;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
-  std::string validationError() const;
-  bool isValid() const { return validationError().empty(); }
+  Validation validationError() const;
+  bool isValid() const { return !validationError(); }
 };
 
 struct ComponentEstimate {

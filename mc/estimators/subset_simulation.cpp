@@ -106,35 +106,39 @@ double chainCorrelationFactor(const std::vector<unsigned char>& indicator, std::
 
 }  // namespace
 
-std::string SubsetOptions::validationError() const {
+Validation SubsetOptions::validationError() const {
   if (!std::isfinite(level_probability) || !(level_probability > 0.0) || !(level_probability <= 0.5)) {
-    return "level_probability: must lie in (0, 0.5] (chains of length 1 / level_probability >= 2), got " +
-           formatValue(level_probability);
+    return ValidationError{"level_probability",
+                           "must lie in (0, 0.5] (chains of length 1 / level_probability >= 2)",
+                           formatValue(level_probability)};
   }
   const std::uint64_t chains = chainCount(*this);
   if (chains == 0) {
-    return "samples_per_level x level_probability: must be an integer >= 1 (the chain count), got " +
-           std::to_string(samples_per_level) + " x " + formatValue(level_probability) + " = " +
-           formatValue(static_cast<double>(samples_per_level) * level_probability);
+    return ValidationError{
+        "samples_per_level x level_probability", "must be an integer >= 1 (the chain count)",
+        std::to_string(samples_per_level) + " x " + formatValue(level_probability) + " = " +
+            formatValue(static_cast<double>(samples_per_level) * level_probability)};
   }
   if (samples_per_level % chains != 0) {
-    return "samples_per_level: must be a multiple of samples_per_level x level_probability (equal chain "
-           "lengths), got " +
-           std::to_string(samples_per_level) + " with " + std::to_string(chains) + " chains";
+    return ValidationError{
+        "samples_per_level",
+        "must be a multiple of samples_per_level x level_probability (equal chain lengths)",
+        std::to_string(samples_per_level) + " with " + std::to_string(chains) + " chains"};
   }
-  if (max_levels < 1) return "max_levels: must be >= 1, got " + std::to_string(max_levels);
-  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+  if (max_levels < 1) return ValidationError{"max_levels", "must be >= 1", std::to_string(max_levels)};
+  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (proposal != kConditionalNormal && proposal != kModifiedMetropolis) {
-    return "proposal: must be \"conditional-normal\" or \"modified-metropolis\", got \"" + proposal + "\"";
+    return ValidationError{"proposal", "must be \"conditional-normal\" or \"modified-metropolis\"",
+                           "\"" + proposal + "\""};
   }
   if (!std::isfinite(proposal_correlation) || !(proposal_correlation >= 0.0) ||
       !(proposal_correlation < 1.0)) {
-    return "proposal_correlation: must lie in [0, 1), got " + formatValue(proposal_correlation);
+    return ValidationError{"proposal_correlation", "must lie in [0, 1)", formatValue(proposal_correlation)};
   }
   if (!std::isfinite(proposal_spread) || !(proposal_spread > 0.0)) {
-    return "proposal_spread: must be finite and > 0, got " + formatValue(proposal_spread);
+    return ValidationError{"proposal_spread", "must be finite and > 0", formatValue(proposal_spread)};
   }
-  return "";
+  return std::nullopt;
 }
 
 namespace {
@@ -356,8 +360,7 @@ class SubsetRun {
 }  // namespace
 
 SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
+  throwIfInvalid(options.validationError());
   const int dimension = g.dimension();
   if (dimension < 1) throw InputError("g.dimension(): must be >= 1, got " + std::to_string(dimension));
   const auto start = std::chrono::steady_clock::now();

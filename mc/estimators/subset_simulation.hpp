@@ -50,8 +50,8 @@ struct SubsetOptions {
   std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
-  std::string validationError() const;
-  bool isValid() const { return validationError().empty(); }
+  Validation validationError() const;
+  bool isValid() const { return !validationError(); }
 };
 
 /// One level's samples (level 0: direct Monte Carlo; level i >= 1: the chains conditioned on g <= the

@@ -25,12 +25,15 @@ std::optional<ToleranceScope> parseToleranceScope(std::string_view name) {
   return std::nullopt;
 }
 
-std::string DesignOptions::validationError() const {
+Validation DesignOptions::validationError() const {
   if (!(target_pf > 0.0 && target_pf < 1.0))
-    return "target_pf: must lie in (0, 1), got " + formatValue(target_pf);
-  if (figure.empty()) return "figure: must name series, parallel, system or a component";
-  if (verify) return verify_options.validationError();
-  return {};
+    return ValidationError{"target_pf", "must lie in (0, 1)", formatValue(target_pf)};
+  if (figure.empty())
+    return ValidationError{"figure", "must name series, parallel, system or a component", ""};
+  if (verify) {
+    if (const Validation e = verify_options.validationError()) return e->within("verify_options");
+  }
+  return std::nullopt;
 }
 
 Scenario withScaledTolerances(const Scenario& scenario, double s, ToleranceScope scope) {
@@ -81,7 +84,7 @@ double modelProbability(const Scenario& scenario, const SystemGeometry& geometry
 }  // namespace
 
 DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions& options) {
-  if (const std::string e = options.validationError(); !e.empty()) throw InputError("design: " + e);
+  if (const Validation e = options.validationError()) throw InputError(e->within("design"));
   const SystemGeometry geometry = computeSystemGeometry(scenario);  // sigmas do not move the geometry
   DesignResult d;
   d.options = options;

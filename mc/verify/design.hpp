@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
@@ -23,7 +24,7 @@ struct DesignOptions {
   bool verify = true;  ///< sample the scaled scenario (verify() with `verify_options`)
   VerifyOptions verify_options;
   /// Empty if valid, else the violated constraint naming the option.
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 struct DesignResult {

@@ -60,17 +60,18 @@ SampledInUnits inScenarioUnits(const SampledSensitivity& sampled, int dof, doubl
           value.unit};
 }
 
-std::string SensitivityOptions::validationError() const {
-  if (!sample) return "";
+Validation SensitivityOptions::validationError() const {
+  if (!sample) return std::nullopt;
   if (sample->estimator == Estimator::kSubsetSimulation)
-    return "sample.estimator: subset simulation gives no sampled sensitivities; use crude, is or auto";
-  if (sample->analytic_only) return "sample.analytic_only: sampling needs it false";
-  return sample->validationError();
+    return ValidationError{"sample.estimator",
+                           "subset simulation gives no sampled sensitivities; use crude, is or auto", ""};
+  if (sample->analytic_only) return ValidationError{"sample.analytic_only", "sampling needs it false", ""};
+  if (const Validation e = sample->validationError()) return e->within("sample");
+  return std::nullopt;
 }
 
 SensitivityReport analyzeSensitivity(const Scenario& scenario, const SensitivityOptions& options) {
-  const std::string invalid = options.validationError();
-  if (!invalid.empty()) throw InputError(invalid);
+  throwIfInvalid(options.validationError());
   const VerificationSystem system = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(system);
   SensitivityReport report;

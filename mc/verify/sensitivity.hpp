@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
@@ -60,7 +61,7 @@ struct SensitivityOptions {
   /// sensitivities and is refused; auto resolves as in verify().
   std::optional<VerifyOptions> sample;
   /// Empty if usable, else the violated constraint ("sample.estimator: ...", or verify()'s own).
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 struct SensitivityReport {

@@ -19,10 +19,12 @@ namespace mmrel::mc {
 namespace {
 
 // The rare-event estimators' sample limit is per figure and must allow a first subset level.
-std::string rareEventSamplesError(const VerifyOptions& options, Estimator estimator) {
-  if (!options.samples || *options.samples >= kMinRareEventSamples) return "";
-  return "samples: must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " +
-         toString(estimator) + ", got " + std::to_string(*options.samples);
+Validation rareEventSamplesError(const VerifyOptions& options, Estimator estimator) {
+  if (!options.samples || *options.samples >= kMinRareEventSamples) return std::nullopt;
+  return ValidationError{
+      "samples",
+      "must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " + toString(estimator),
+      std::to_string(*options.samples)};
 }
 
 std::string scientificText(double v) {
@@ -407,25 +409,25 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
 
 }  // namespace
 
-std::string VerifyOptions::validationError() const {
-  if (samples && *samples == 0) return "samples: must be >= 1, got 0";
+Validation VerifyOptions::validationError() const {
+  if (samples && *samples == 0) return ValidationError{"samples", "must be >= 1", "0"};
   const bool rare = estimator == Estimator::kImportanceSampling || estimator == Estimator::kSubsetSimulation;
   if (rare) {
-    const std::string error = rareEventSamplesError(*this, estimator);
-    if (!error.empty()) return error;
+    if (Validation error = rareEventSamplesError(*this, estimator)) return error;
   }
-  if (threads < 0) return "threads: must be >= 0 (0: all cores), got " + std::to_string(threads);
+  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
-    return "confidence: must lie in (0, 1), got " + formatValue(confidence);
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
   if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0)
-    return "target_rel_halfwidth: must be >= 0 (0: off), got " + formatValue(target_rel_halfwidth);
+    return ValidationError{"target_rel_halfwidth", "must be >= 0 (0: off)",
+                           formatValue(target_rel_halfwidth)};
   if (target_cov && (!std::isfinite(*target_cov) || *target_cov < 0.0))
-    return "target_cov: must be >= 0 (0: off), got " + formatValue(*target_cov);
-  if (const std::string e = analysis.validationError(); !e.empty()) return "analysis." + e;
-  if (task_samples == 0) return "task_samples: must be >= 1, got 0";
+    return ValidationError{"target_cov", "must be >= 0 (0: off)", formatValue(*target_cov)};
+  if (const Validation e = analysis.validationError()) return e->within("analysis");
+  if (task_samples == 0) return ValidationError{"task_samples", "must be >= 1", "0"};
   if (task_estimator == Estimator::kSubsetSimulation)
-    return "task_estimator: must be crude, is or auto, got subset";
-  return "";
+    return ValidationError{"task_estimator", "must be crude, is or auto", "subset"};
+  return std::nullopt;
 }
 
 const AnalyticCheck* FigureVerification::check(std::string_view method, CheckBasis basis) const {
@@ -461,8 +463,7 @@ SamplerOptions crudeSamplerOptions(const VerifyOptions& options) {
 }
 
 VerificationReport verify(const Scenario& scenario, const VerifyOptions& options) {
-  const std::string invalid = options.validationError();
-  if (!invalid.empty()) throw InputError(invalid);
+  throwIfInvalid(options.validationError());
   VerificationReport report;
   report.options = options;
   // The caller's callbacks may not outlive the call: the report keeps none.
@@ -496,9 +497,7 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
         (report.estimator == Estimator::kCrude ? "crude with the control variate"
                                                : toString(report.estimator)));
   }
-  const std::string samples_error =
-      rareEventSamplesError(options, report.estimator);  // also where auto chose is
-  if (!samples_error.empty()) throw InputError(samples_error);
+  throwIfInvalid(rareEventSamplesError(options, report.estimator));  // also where auto chose is
   verifyRareEvent(report, options);
   return report;
 }

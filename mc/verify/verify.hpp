@@ -92,7 +92,7 @@ struct VerifyOptions {
   std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
-  std::string validationError() const;
+  Validation validationError() const;
 };
 
 inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;

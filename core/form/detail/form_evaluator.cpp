@@ -36,8 +36,7 @@ void checkLimitState(const FormEvaluator& limit_state) {
 }
 
 void checkOptions(const FormOptions& options) {
-  const std::string error = options.validationError();
-  if (!error.empty()) throw InputError(error);
+  throwIfInvalid(options.validationError());
 }
 
 void checkPoint(const FormEvaluator& limit_state, const Eigen::VectorXd& u, const std::string& name) {

@@ -1,5 +1,6 @@
 #include "commands/command_support.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -83,14 +84,17 @@ void addJsonOption(CLI::App* sub, CommonOptions& o) {
       ->type_name("FILE|-");
 }
 
-// A library option error ("target_cov: ...") in the command line's terms ("--target-cov: ...").
-InputError optionError(const std::string& message) {
-  std::string text = "--" + message;
-  const std::size_t colon = text.find(':');
-  for (std::size_t i = 0; i < colon && i < text.size(); ++i) {
-    if (text[i] == '_') text[i] = '-';
-  }
-  return InputError(text);
+std::string flagOf(const std::string& field) {
+  if (field == "target_quantity") return "--target";  // the crude sampler's name of --target
+  std::string flag = "--" + field;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
+InputError optionError(const ValidationError& violation) {
+  ValidationError in_flags = violation;
+  in_flags.field = flagOf(violation.field);
+  return InputError(in_flags);
 }
 
 std::shared_ptr<const mc::ProcessGroup>& processGroup() {

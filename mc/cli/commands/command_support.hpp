@@ -39,8 +39,10 @@ const CLI::Validator& unsignedInteger();
 /// "1,2,3" into numbers; an empty element (",", "1,,2", "1,") is an error naming its position.
 std::vector<double> parseNumberList(const std::string& flag, const std::string& text);
 
+/// The flag of a library option: "target_cov" is --target-cov.
+std::string flagOf(const std::string& field);
 /// A library option error ("target_cov: ...") in the command line's terms ("--target-cov: ...").
-InputError optionError(const std::string& message);
+InputError optionError(const ValidationError& violation);
 
 /// The processes a run is spread over (null: this process alone), and whether this one renders.
 std::shared_ptr<const mc::ProcessGroup>& processGroup();

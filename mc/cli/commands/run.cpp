@@ -34,15 +34,14 @@ struct RunOptions {
   std::string resume_path;  // --resume; empty: from the start
 };
 
-// verify(), with the option errors it raises itself ("samples: ...", the sampler's
-// "target_quantity: ...") in the command line's terms.
+// verify(), with the option errors it raises itself once it knows the scenario (samples below the
+// rare-event estimators' least, a target the system does not have) in the command line's terms.
 mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const mc::VerifyOptions& options) {
   try {
     return mc::verify(scenario, options);
   } catch (const InputError& e) {
-    const std::string what = e.what();
-    if (what.rfind("samples:", 0) == 0) throw optionError(what);
-    if (what.rfind("target_quantity:", 0) == 0) throw InputError("--target:" + what.substr(16));
+    const ValidationError* v = e.violation();
+    if (v != nullptr && (v->field == "samples" || v->field == "target_quantity")) throw optionError(*v);
     throw;
   }
 }
@@ -135,8 +134,7 @@ int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
   run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the names
   run.verify.task_estimator = *mc::parseEstimator(run.task_estimator);
-  const std::string invalid = run.verify.validationError();
-  if (!invalid.empty()) throw optionError(invalid);
+  if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
   const Scenario scenario = load(o);
   run.verify.processes = processGroup();
   std::optional<Checkpointing> checkpointing;

@@ -535,7 +535,9 @@ TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
   EXPECT_LT(arm.first_passage->cov, 0.05);
   EXPECT_NEAR(arm.first_passage->p, exact, 4.0 * arm.first_passage->standard_error) << "exact " << exact;
   o.task_estimator = mc::Estimator::kSubsetSimulation;
-  EXPECT_NE(o.validationError().find("task_estimator"), std::string::npos);
+  ASSERT_TRUE(o.validationError());
+  EXPECT_EQ(o.validationError()->field, "task_estimator");
+  EXPECT_EQ(o.validationError()->value, "subset");
 }
 
 // With coupled arms the mixture lives in the joint space with its shared block: the importance-sampled

@@ -351,7 +351,7 @@ TEST(HalfSpaceUnion, ExactForUpToThreeAndBoundsBeyond) {
 }
 
 TEST(FormOptions, ValidationNamesTheOptionAndValue) {
-  EXPECT_EQ(FormOptions{}.validationError(), "");
+  EXPECT_FALSE(FormOptions{}.validationError());
   struct Case {
     FormOptions options;
     std::string name, value;
@@ -366,9 +366,10 @@ TEST(FormOptions, ValidationNamesTheOptionAndValue) {
   cases[6].options.max_design_points = -4, cases[6].name = "max_design_points", cases[6].value = "-4";
   const FunctionLimitState ls = linearLimitState(Eigen::Vector2d(1, 0), 2.0, true);
   for (const Case& c : cases) {
-    const std::string message = c.options.validationError();
-    EXPECT_NE(message.find(c.name), std::string::npos) << message;
-    EXPECT_NE(message.find(c.value), std::string::npos) << message;
+    const Validation violation = c.options.validationError();
+    ASSERT_TRUE(violation) << c.name;
+    EXPECT_EQ(violation->field, c.name);
+    EXPECT_EQ(violation->value, c.value);
     expectInputError([&] { designPoint(ls, Eigen::Vector2d(1, 1), c.options); }, {c.name, c.value});
     expectInputError([&] { form(ls, {Eigen::Vector2d(1, 1)}, c.options); }, {c.name, c.value});
   }

@@ -196,8 +196,9 @@ TEST(ImportanceSampling, BadInputIsAClearError) {
                          {"target_cov", "-1"});
   RareEventOptions r;
   r.max_samples = 50;
-  EXPECT_NE(r.validationError().find("max_samples"), std::string::npos);
-  EXPECT_NE(r.validationError().find("50"), std::string::npos);
+  ASSERT_TRUE(r.validationError());
+  EXPECT_EQ(r.validationError()->field, "max_samples");
+  EXPECT_EQ(r.validationError()->value, "50");
 }
 
 }  // namespace

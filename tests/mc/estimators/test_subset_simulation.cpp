@@ -317,8 +317,10 @@ TEST(SubsetSimulation, OptionValidationNamesTheOptionAndTheValue) {
   EXPECT_TRUE(SubsetOptions{}.isValid());
   SubsetOptions o;
   o.level_probability = 0.75;
-  EXPECT_NE(o.validationError().find("level_probability: must lie in (0, 0.5]"), std::string::npos);
-  EXPECT_NE(o.validationError().find("got 0.75"), std::string::npos);
+  ASSERT_TRUE(o.validationError());
+  EXPECT_EQ(o.validationError()->field, "level_probability");
+  EXPECT_NE(o.validationError()->constraint.find("must lie in (0, 0.5]"), std::string::npos);
+  EXPECT_EQ(o.validationError()->value, "0.75");
   o = {};
   o.samples_per_level = 1005;
   o.level_probability = 0.5;

@@ -304,10 +304,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
                                            const AnalysisOptions& options) {
   if (const Validation e = options.validationError()) throw InputError(e->within("analysis"));
   SystemReliability r;
-  r.rho_source = s.correlation.kind == CorrelationSpec::Kind::kCommon    ? "given"
-                 : s.correlation.kind == CorrelationSpec::Kind::kMatrix  ? "matrix"
-                 : s.correlation.kind == CorrelationSpec::Kind::kImplied ? "implied"
-                                                                         : "derived";
+  r.rho_source = s.correlation.kind;
   std::vector<int> all;
   std::vector<Eigen::VectorXd> desired;
   for (std::size_t i = 0; i < s.arms.size(); ++i) {

@@ -103,8 +103,8 @@ struct GeneralSystemAnalysis {
 };
 
 struct SystemReliability {
-  /// "given" (a number), "matrix", "derived" (from input_coupling), "implied" (from the model's P_ij)
-  std::string rho_source;
+  /// Where the paper's rho comes from (the scenario's correlation setting).
+  CorrelationSpec::Kind rho_source = CorrelationSpec::Kind::kDerived;
   SystemAnalysis series_system;
   SeriesBounds series;
   std::vector<NamedInterval> series_methods;  ///< every method's interval (bound_methods.hpp)

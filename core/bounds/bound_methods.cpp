@@ -48,37 +48,6 @@ TripleProbabilities normalTripleProbabilities(const Eigen::VectorXd& beta, const
   return t;
 }
 
-const char* toString(BoundMethod method) {
-  switch (method) {
-    case BoundMethod::kWide:
-      return "wide";
-    case BoundMethod::kNarrow:
-      return "narrow";
-    case BoundMethod::kNarrowDecreasingPf:
-      return "narrow_decreasing_pf";
-    case BoundMethod::kNarrowBestOrder:
-      return "narrow_best_order";
-    case BoundMethod::kKounias:
-      return "kounias";
-    case BoundMethod::kHunter:
-      return "hunter";
-    case BoundMethod::kFirstOrder:
-      return "first_order";
-    case BoundMethod::kLp:
-      return "lp";
-    case BoundMethod::kLp3:
-      return "lp3";
-  }
-  return "wide";
-}
-
-std::optional<BoundMethod> parseBoundMethod(std::string_view name) {
-  for (int m = 0; m <= static_cast<int>(BoundMethod::kLp3); ++m) {
-    if (name == toString(static_cast<BoundMethod>(m))) return static_cast<BoundMethod>(m);
-  }
-  return std::nullopt;
-}
-
 namespace {
 
 // lp and, with triples, lp3 of a structure over the components of `p` (m <= kMaxLpComponents only).
@@ -143,17 +112,6 @@ std::vector<NamedInterval> lpFigureBounds(const ComponentProbabilities& p, const
 
 AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* triples) {
   return {seriesSystemBounds(p, triples), parallelSystemBounds(p, triples)};
-}
-
-const char* toString(BoundsMethods methods) {
-  return methods == BoundsMethods::kAll ? "all" : "classic";
-}
-
-std::optional<BoundsMethods> parseBoundsMethods(std::string_view name) {
-  for (BoundsMethods m : {BoundsMethods::kClassic, BoundsMethods::kAll}) {
-    if (name == toString(m)) return m;
-  }
-  return std::nullopt;
 }
 
 BoundsReport computeBounds(const Eigen::VectorXd& beta, const Eigen::MatrixXd& rho, BoundsMethods methods) {

@@ -2,11 +2,13 @@
 // The bounds vocabulary: the bounds of a figure from its components' marginal, pairwise (and triple)
 // probabilities and its structure, by every method that applies, as named intervals with eta (Eq. 32:
 // the reduction of the interval length against the widest interval of the same information).
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/lp_bounds.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 
@@ -25,10 +27,18 @@ enum class BoundMethod {
   kLp,          ///< LP with the pairs
   kLp3,         ///< LP with the pairs and triples
 };
+constexpr std::array<Named<BoundMethod>, 9> nameTable(BoundMethod) {
+  return {{{BoundMethod::kWide, "wide"},
+           {BoundMethod::kNarrow, "narrow"},
+           {BoundMethod::kNarrowDecreasingPf, "narrow_decreasing_pf"},
+           {BoundMethod::kNarrowBestOrder, "narrow_best_order"},
+           {BoundMethod::kKounias, "kounias"},
+           {BoundMethod::kHunter, "hunter"},
+           {BoundMethod::kFirstOrder, "first_order"},
+           {BoundMethod::kLp, "lp"},
+           {BoundMethod::kLp3, "lp3"}}};
+}
 /// "wide", "narrow", "narrow_decreasing_pf", "narrow_best_order", "kounias", "hunter", "first_order",
-/// "lp", "lp3": the JSON keys and CLI names.
-const char* toString(BoundMethod method);
-std::optional<BoundMethod> parseBoundMethod(std::string_view name);
 
 struct NamedInterval {
   BoundMethod method = BoundMethod::kWide;
@@ -70,8 +80,9 @@ AllBounds allBounds(const ComponentProbabilities& p, const TripleProbabilities* 
 /// Which methods `computeBounds` runs: the paper's wide and narrow bounds (with Ditlevsen over
 /// orderings), or every method (Kounias, Hunter, LP; lp3 for 3 to kMaxLp3ReportComponents components).
 enum class BoundsMethods { kClassic, kAll };
-const char* toString(BoundsMethods methods);  ///< "classic", "all"
-std::optional<BoundsMethods> parseBoundsMethods(std::string_view name);
+constexpr std::array<Named<BoundsMethods>, 2> nameTable(BoundsMethods) {
+  return {{{BoundsMethods::kClassic, "classic"}, {BoundsMethods::kAll, "all"}}};
+}
 
 /// The bounds of the series and the parallel system of components with these reliability indices
 /// and correlations, by the normal model (Pf_i = Phi(-beta_i), P_ij by Eq. 28).

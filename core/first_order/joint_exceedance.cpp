@@ -36,32 +36,6 @@ Validation JointExceedanceOptions::validationError() const {
   return std::nullopt;
 }
 
-const char* toString(JointExceedanceStatus status) {
-  switch (status) {
-    case JointExceedanceStatus::kConverged:
-      return "converged";
-    case JointExceedanceStatus::kNotConverged:
-      return "not_converged";
-  }
-  return "?";
-}
-
-const char* toString(JointExceedanceMethod method) {
-  switch (method) {
-    case JointExceedanceMethod::kProduct:
-      return "product";
-    case JointExceedanceMethod::kProductRule:
-      return "product_rule";
-    case JointExceedanceMethod::kCubature:
-      return "cubature";
-    case JointExceedanceMethod::kQuasiMonteCarlo:
-      return "quasi_monte_carlo";
-    case JointExceedanceMethod::kLaplaceInversion:
-      return "laplace_inversion";
-  }
-  return "?";
-}
-
 namespace {
 
 using boost::math::quadrature::gauss_kronrod;

@@ -6,6 +6,7 @@
 // same random inputs) or when the arms' inputs are coupled (input_coupling c: input k of every arm is
 // sqrt(c) Z_k + sqrt(1 - c) Z_ik). Components with no correlation factor: the probability is then the
 // product of the marginals, exactly.
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 
 namespace mmrel {
@@ -35,8 +37,10 @@ enum class JointExceedanceStatus {
   kConverged,     ///< the relative tolerance was reached
   kNotConverged,  ///< the evaluation limit was reached first; relative_error says how far it got
 };
-
-const char* toString(JointExceedanceStatus status);
+constexpr std::array<Named<JointExceedanceStatus>, 2> nameTable(JointExceedanceStatus) {
+  return {{{JointExceedanceStatus::kConverged, "converged"},
+           {JointExceedanceStatus::kNotConverged, "not_converged"}}};
+}
 
 /// How a correlated group was integrated.
 enum class JointExceedanceMethod {
@@ -47,7 +51,13 @@ enum class JointExceedanceMethod {
   kLaplaceInversion,  ///< three blocks: Laplace inversion of the joint moment generating function at rising
                       ///< levels
 };
-const char* toString(JointExceedanceMethod method);
+constexpr std::array<Named<JointExceedanceMethod>, 5> nameTable(JointExceedanceMethod) {
+  return {{{JointExceedanceMethod::kProduct, "product"},
+           {JointExceedanceMethod::kProductRule, "product_rule"},
+           {JointExceedanceMethod::kCubature, "cubature"},
+           {JointExceedanceMethod::kQuasiMonteCarlo, "quasi_monte_carlo"},
+           {JointExceedanceMethod::kLaplaceInversion, "laplace_inversion"}}};
+}
 
 struct JointExceedance {
   double probability = 0.0;

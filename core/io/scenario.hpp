@@ -1,6 +1,7 @@
 #pragma once
 // A whole multi-manipulator system as read from a scenario file (JSON; format in README.md), validated
 // on load: every error names the JSON path of the field and its value.
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "mmrel/core/bounds/system_structure.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
+#include "mmrel/core/kinematics/calibration.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
 #include "mmrel/core/kinematics/random_model.hpp"
 #include "mmrel/core/kinematics/trajectory.hpp"
@@ -54,14 +56,28 @@ struct CorrelationSpec {
   double input_coupling = 0.0;  ///< common-cause weight c in [0, 1) of the sampled model
 };
 
+/// How the scenario gives the paper's rho: "given" (one number), "matrix", "derived" (from
+/// input_coupling), "implied" (from the first-order model's P_ij): the reports' correlation source.
+constexpr std::array<Named<CorrelationSpec::Kind>, 4> nameTable(CorrelationSpec::Kind) {
+  using Kind = CorrelationSpec::Kind;
+  return {{{Kind::kCommon, "given"},
+           {Kind::kMatrix, "matrix"},
+           {Kind::kDerived, "derived"},
+           {Kind::kImplied, "implied"}}};
+}
+
 /// One calibration: measured point pairs, or a given pose T_first^second.
 struct CalibrationSpec {
   std::string first, second;
   std::vector<Eigen::Vector3d> points_in_first, points_in_second;
   std::optional<Pose6> pose;
-  /// "two-point" (the paper's projection method, the default for 2 pairs), "least-squares" (rotation
+
   /// about z, the default for more pairs) or "umeyama" (full 6-DOF, >= 3 pairs).
-  std::string method;
+
+  /// From point pairs: the two-point method (the paper's, the default for 2 pairs), least squares
+  /// (a rotation about z, the default for more pairs) or Umeyama's (full 6-DOF, >= 3 pairs); kGiven
+  /// with a pose.
+  CalibrationMethod method = CalibrationMethod::kGiven;
 };
 
 struct LeaderSpec {

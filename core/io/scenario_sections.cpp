@@ -81,13 +81,10 @@ CorrelationSpec parseCorrelation(const Node& node, std::size_t arm_count) {
   if (!node.has("rho")) return c;  // derived from the coupling
   const Node rho = node.at("rho");
   if (rho.raw().is_string()) {
-    if (rho.string() == "derived") {
-      c.kind = CorrelationSpec::Kind::kDerived;
-    } else if (rho.string() == "implied") {
-      c.kind = CorrelationSpec::Kind::kImplied;
-    } else {
+    const std::optional<CorrelationSpec::Kind> kind = parseName<CorrelationSpec::Kind>(rho.string());
+    if (kind != CorrelationSpec::Kind::kDerived && kind != CorrelationSpec::Kind::kImplied)
       rho.fail("expected a number in [-1, 1], a matrix, \"derived\" or \"implied\"");
-    }
+    c.kind = *kind;
   } else if (rho.raw().is_number()) {
     c.kind = CorrelationSpec::Kind::kCommon;
     c.rho = rho.number();
@@ -161,16 +158,13 @@ CalibrationSpec parseCalibration(const Node& node, const Scenario& s) {
               ")");
   }
   if (c.points_in_first.size() < 2) node.at("points_in_first").fail("expected at least 2 points");
-  c.method = c.points_in_first.size() == 2 ? "two-point" : "least-squares";
+  c.method = c.points_in_first.size() == 2 ? CalibrationMethod::kTwoPoint : CalibrationMethod::kLeastSquares;
   if (node.has("method")) {
     const Node method = node.at("method");
-    c.method = method.string();
-    if (c.method != "two-point" && c.method != "least-squares" && c.method != "umeyama") {
-      method.fail("expected \"two-point\", \"least-squares\" or \"umeyama\"");
-    }
-    if (c.method == "two-point" && c.points_in_first.size() != 2)
+    c.method = method.choice({CalibrationMethod::kGiven});
+    if (c.method == CalibrationMethod::kTwoPoint && c.points_in_first.size() != 2)
       method.fail("two-point takes exactly 2 point pairs");
-    if (c.method == "umeyama" && c.points_in_first.size() < 3)
+    if (c.method == CalibrationMethod::kUmeyama && c.points_in_first.size() < 3)
       method.fail("umeyama needs at least 3 point pairs");
   }
   return c;
@@ -305,27 +299,16 @@ Trajectory parseTrajectory(const Node& node, std::size_t dof) {
     list.fail("expected 2 to " + std::to_string(kMaxTrajectorySteps) + " waypoints");
   std::vector<Eigen::VectorXd> waypoints;
   for (std::size_t k = 0; k < n; ++k) waypoints.push_back(degreesToRadians(list.at(k).numbers(dof)));
-  const std::string profile = node.at("profile").string();
-  if (profile != "linear" && profile != "quintic")
-    node.at("profile").fail("expected \"linear\" or \"quintic\"");
+  const TrajectoryProfile profile = node.at("profile").choice({TrajectoryProfile::kSamples});
   const double duration = node.at("duration").positive();
-  return interpolateWaypoints(waypoints,
-                              profile == "linear" ? TrajectoryProfile::kLinear : TrajectoryProfile::kQuintic,
-                              waypointSteps(node, duration), duration);
+  return interpolateWaypoints(waypoints, profile, waypointSteps(node, duration), duration);
 }
 
 TimeModel parseTimeModel(const Node& node) {
   node.allowOnly({"clearance", "correlation_time"});
   TimeModel m;
   if (node.has("clearance")) {
-    const Node clearance = node.at("clearance");
-    const std::string name = clearance.string();
-    if (name == "independent")
-      m.clearance = ClearanceInTime::kIndependent;
-    else if (name == "correlated")
-      m.clearance = ClearanceInTime::kCorrelated;
-    else if (name != "fixed")
-      clearance.fail("expected \"fixed\", \"independent\" or \"correlated\"");
+    m.clearance = node.at("clearance").choice<ClearanceInTime>();
   }
   if (m.clearance == ClearanceInTime::kCorrelated)
     m.correlation_time = node.at("correlation_time").positive();

@@ -10,12 +10,24 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
 
 namespace mmrel {
 
 /// Every intermediate quantity of Table 6 (angles in degrees, lengths in mm), named as there.
 /// Points A and B are the two calibration points, O1 and O2 the two base origins, projected on XY.
+/// How a base transform is known: given as a pose, or estimated from point pairs by the paper's
+/// projection-based two-point method (Table 6), by least squares with a rotation about z, or by the
+/// full 6-DOF fit of Umeyama.
+enum class CalibrationMethod { kGiven, kTwoPoint, kLeastSquares, kUmeyama };
+constexpr std::array<Named<CalibrationMethod>, 4> nameTable(CalibrationMethod) {
+  return {{{CalibrationMethod::kGiven, "given"},
+           {CalibrationMethod::kTwoPoint, "two-point"},
+           {CalibrationMethod::kLeastSquares, "least-squares"},
+           {CalibrationMethod::kUmeyama, "umeyama"}}};
+}
+
 struct TwoPointCalibration {
   double AO1 = 0, BO1 = 0, angle1 = 0, angle2 = 0, angle_BO1A = 0;
   double AB = 0, angle3 = 0;

@@ -102,10 +102,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
 
 }  // namespace
 
-const char* toString(IkMethod method) {
-  return method == IkMethod::kClosedForm ? "closed-form" : "numerical";
-}
-
 double jointDistance(const Eigen::VectorXd& lhs, const Eigen::VectorXd& rhs) {
   double sum = 0.0;
   for (int i = 0; i < lhs.size(); ++i) {

@@ -1,11 +1,13 @@
 #pragma once
 // Inverse kinematics: closed form (Pieper) for 6R arms with a spherical wrist, every branch; damped
 // least squares for any other arm. An unreachable pose throws UnreachablePoseError, never a NaN.
+#include <array>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
 
@@ -25,7 +27,9 @@ struct IkOptions {
 };
 
 enum class IkMethod { kClosedForm, kNumerical };
-const char* toString(IkMethod method);
+constexpr std::array<Named<IkMethod>, 2> nameTable(IkMethod) {
+  return {{{IkMethod::kClosedForm, "closed-form"}, {IkMethod::kNumerical, "numerical"}}};
+}
 
 struct IkSolution {
   Eigen::VectorXd q;  ///< radians

@@ -13,14 +13,14 @@ std::vector<CalibrationOutcome> computeCalibrations(const Scenario& scenario) {
     c.second = spec.second;
     try {
       if (spec.pose) {
-        c.method = "given";
+        c.method = CalibrationMethod::kGiven;
         c.transform = transformFromPose(*spec.pose);
       } else {
         c.method = spec.method;
-        if (spec.method == "two-point") {
+        if (spec.method == CalibrationMethod::kTwoPoint) {
           c.two_point = calibrateTwoPoint(spec.points_in_first, spec.points_in_second);
           c.transform = c.two_point->transform;
-        } else if (spec.method == "least-squares") {
+        } else if (spec.method == CalibrationMethod::kLeastSquares) {
           c.transform = calibrateLeastSquaresZ(spec.points_in_first, spec.points_in_second);
         } else {
           c.transform = calibrateUmeyama(spec.points_in_first, spec.points_in_second);

@@ -19,7 +19,7 @@ struct ArmGeometry {
 
 struct CalibrationOutcome {
   std::string first, second;
-  std::string method;                            ///< "given", "two-point", "least-squares", "umeyama"
+  CalibrationMethod method = CalibrationMethod::kGiven;
   Transform transform = Transform::Identity();   ///< T_first^second
   std::optional<TwoPointCalibration> two_point;  ///< the Table 6 quantities, for "two-point"
   double residual_rms_mm = 0.0;                  ///< fit of the points (0 for a given pose)

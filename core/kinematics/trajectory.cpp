@@ -7,30 +7,6 @@
 
 namespace mmrel {
 
-const char* toString(TrajectoryProfile profile) {
-  switch (profile) {
-    case TrajectoryProfile::kSamples:
-      return "samples";
-    case TrajectoryProfile::kLinear:
-      return "linear";
-    case TrajectoryProfile::kQuintic:
-      return "quintic";
-  }
-  return "?";
-}
-
-const char* toString(ClearanceInTime clearance) {
-  switch (clearance) {
-    case ClearanceInTime::kFixed:
-      return "fixed";
-    case ClearanceInTime::kIndependent:
-      return "independent";
-    case ClearanceInTime::kCorrelated:
-      return "correlated";
-  }
-  return "?";
-}
-
 double TimeModel::carry(double dt) const {
   switch (clearance) {
     case ClearanceInTime::kFixed:

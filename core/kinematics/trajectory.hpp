@@ -5,23 +5,32 @@
 // same along the whole task; its clearances are the same ("fixed"), drawn afresh at every step
 // ("independent") or a stationary Gaussian process with correlation time tau ("correlated", AR(1) on
 // the step grid).
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/names.hpp"
+
 namespace mmrel {
 
 /// How a trajectory was given: explicit samples, or waypoints joined linearly or by the quintic
 /// s(u) = 10u^3 - 15u^4 + 6u^5 (zero velocity and acceleration at every waypoint).
 enum class TrajectoryProfile { kSamples, kLinear, kQuintic };
-/// "samples", "linear", "quintic".
-const char* toString(TrajectoryProfile profile);
+constexpr std::array<Named<TrajectoryProfile>, 3> nameTable(TrajectoryProfile) {
+  return {{{TrajectoryProfile::kSamples, "samples"},
+           {TrajectoryProfile::kLinear, "linear"},
+           {TrajectoryProfile::kQuintic, "quintic"}}};
+}
 
 enum class ClearanceInTime { kFixed, kIndependent, kCorrelated };
-/// "fixed", "independent", "correlated".
-const char* toString(ClearanceInTime clearance);
+constexpr std::array<Named<ClearanceInTime>, 3> nameTable(ClearanceInTime) {
+  return {{{ClearanceInTime::kFixed, "fixed"},
+           {ClearanceInTime::kIndependent, "independent"},
+           {ClearanceInTime::kCorrelated, "correlated"}}};
+}
 
 /// The scenario's `time_model`.
 struct TimeModel {

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   const mmrel::mc::VerificationReport report = mmrel::mc::verify(scenario, options);
   for (const mmrel::mc::FigureVerification& f : report.figures) {
     for (const mmrel::mc::AnalyticCheck& c : f.checks)
-      std::printf("%-12s %-20s %-10s p = %.4e\n", f.figure.name.c_str(), c.method.c_str(),
+      std::printf("%-12s %-20s %-10s p = %.4e\n", f.figure.name.c_str(), c.name(),
                   mmrel::mc::toString(c.verdict), f.estimate.p);
   }
   return report.figures.empty() ? 1 : 0;

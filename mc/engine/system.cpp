@@ -13,22 +13,6 @@ namespace {
 constexpr double kMaxClearanceSigmaRad = kPi / 2.0;
 }  // namespace
 
-const char* toString(FigureKind kind) {
-  switch (kind) {
-    case FigureKind::kComponent:
-      return "component";
-    case FigureKind::kPair:
-      return "pair";
-    case FigureKind::kSeries:
-      return "series";
-    case FigureKind::kParallel:
-      return "parallel";
-    case FigureKind::kSystem:
-      return "system";
-  }
-  return "?";
-}
-
 void VerificationSystem::validate() const {
   if (!std::isfinite(delta) || !(delta > 0.0))
     throw InputError("delta: must be finite and > 0, got " + formatValue(delta));

@@ -3,6 +3,7 @@
 // configuration), and the systems over them, each a structure over some components: the series system
 // (every arm at its desired configuration), the parallel system (the followers at their IK
 // configurations after the leader-follower conversion) and the scenario's general system.
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -10,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/system_structure.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
@@ -38,8 +40,13 @@ struct Component {
 /// What a figure is: one component, a pair's joint failure, the series system, the parallel system
 /// (the followers), or the scenario's general system.
 enum class FigureKind { kComponent, kPair, kSeries, kParallel, kSystem };
-/// "component", "pair", "series", "parallel", "system".
-const char* toString(FigureKind kind);
+constexpr std::array<Named<FigureKind>, 5> nameTable(FigureKind) {
+  return {{{FigureKind::kComponent, "component"},
+           {FigureKind::kPair, "pair"},
+           {FigureKind::kSeries, "series"},
+           {FigureKind::kParallel, "parallel"},
+           {FigureKind::kSystem, "system"}}};
+}
 
 /// A system over some components: kSeries, kParallel or kSystem.
 struct SampledSystem {

@@ -21,28 +21,6 @@ void checkConfidence(double confidence) {
 }
 }  // namespace
 
-const char* toString(Estimator estimator) {
-  switch (estimator) {
-    case Estimator::kAuto:
-      return "auto";
-    case Estimator::kCrude:
-      return "crude";
-    case Estimator::kImportanceSampling:
-      return "is";
-    case Estimator::kSubsetSimulation:
-      return "subset";
-  }
-  return "crude";
-}
-
-std::optional<Estimator> parseEstimator(std::string_view name) {
-  for (Estimator e :
-       {Estimator::kAuto, Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
-    if (name == toString(e)) return e;
-  }
-  return std::nullopt;
-}
-
 double Estimate::relativeHalfWidth() const {
   if (!(p > 0.0)) return std::numeric_limits<double>::infinity();
   return 0.5 * interval.length() / p;
@@ -87,38 +65,6 @@ Estimate crudeEstimate(std::uint64_t k, std::uint64_t n, double confidence) {
   e.ess = static_cast<double>(n);
   e.reliable = true;
   return e;
-}
-
-const char* toString(StopReason reason) {
-  switch (reason) {
-    case StopReason::kSamples:
-      return "samples";
-    case StopReason::kTarget:
-      return "target";
-    case StopReason::kTargetCov:
-      return "target_cov";
-    case StopReason::kMaxSamples:
-      return "max_samples";
-    case StopReason::kFailureLevel:
-      return "failure level reached";
-    case StopReason::kMaxLevels:
-      return "max_levels";
-    case StopReason::kInterrupted:
-      return "interrupted";
-  }
-  return "samples";
-}
-
-const char* toString(Verdict v) {
-  switch (v) {
-    case Verdict::kInside:
-      return "inside";
-    case Verdict::kOutside:
-      return "outside";
-    case Verdict::kUndecided:
-      return "undecided";
-  }
-  return "undecided";
 }
 
 Verdict verdictOf(const Estimate& estimate, const Interval& analytic) {

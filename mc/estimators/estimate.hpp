@@ -1,19 +1,24 @@
 #pragma once
 // One estimate of a probability, whatever estimator made it (crude Monte Carlo, importance sampling,
 // subset simulation), and the one rule that checks it against an analytic value or interval.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
 
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 
 namespace mmrel::mc {
 
 /// kAuto is a choice, not an estimator: verify() resolves it (verify.hpp) and no estimate carries it.
 enum class Estimator { kAuto, kCrude, kImportanceSampling, kSubsetSimulation };
-/// "auto", "crude", "is", "subset": the names of the command line and the JSON.
-const char* toString(Estimator estimator);
-std::optional<Estimator> parseEstimator(std::string_view name);
+constexpr std::array<Named<Estimator>, 4> nameTable(Estimator) {
+  return {{{Estimator::kCrude, "crude"},
+           {Estimator::kImportanceSampling, "is"},
+           {Estimator::kSubsetSimulation, "subset"},
+           {Estimator::kAuto, "auto"}}};
+}
 
 struct Estimate {
   Estimator estimator = Estimator::kCrude;
@@ -55,11 +60,20 @@ Interval wilsonInterval(std::uint64_t failures, std::uint64_t samples, double co
 /// Why a run stopped; kInterrupted: its caller's interrupt check, with the blocks reduced so far
 /// (SamplerOptions::report_when_interrupted).
 enum class StopReason { kSamples, kTarget, kTargetCov, kMaxSamples, kFailureLevel, kMaxLevels, kInterrupted };
-/// "samples", "target", "target_cov", "max_samples", "failure level reached", "max_levels" (the JSON's).
-const char* toString(StopReason reason);
+constexpr std::array<Named<StopReason>, 7> nameTable(StopReason) {
+  return {{{StopReason::kSamples, "samples"},
+           {StopReason::kTarget, "target"},
+           {StopReason::kTargetCov, "target_cov"},
+           {StopReason::kMaxSamples, "max_samples"},
+           {StopReason::kFailureLevel, "failure level reached"},
+           {StopReason::kMaxLevels, "max_levels"},
+           {StopReason::kInterrupted, "interrupted"}}};
+}
 
 enum class Verdict { kInside, kOutside, kUndecided };
-const char* toString(Verdict v);
+constexpr std::array<Named<Verdict>, 3> nameTable(Verdict) {
+  return {{{Verdict::kInside, "inside"}, {Verdict::kOutside, "outside"}, {Verdict::kUndecided, "undecided"}}};
+}
 /// The estimate's interval against an analytic interval (a single value when lower == upper).
 /// undecided: the estimate is not reliable or the analytic value is not finite or not in [0, 1] (not a
 /// probability, as a SORM value above 1); for a single value,

@@ -18,9 +18,6 @@ namespace mmrel::mc {
 
 namespace {
 
-constexpr const char* kConditionalNormal = "conditional-normal";
-constexpr const char* kModifiedMetropolis = "modified-metropolis";
-
 /// The chain count p0 N if it is an integer (to 1e-9 relative), else 0.
 std::uint64_t chainCount(const SubsetOptions& options) {
   const double chains = static_cast<double>(options.samples_per_level) * options.level_probability;
@@ -127,10 +124,6 @@ Validation SubsetOptions::validationError() const {
   }
   if (max_levels < 1) return ValidationError{"max_levels", "must be >= 1", std::to_string(max_levels)};
   if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
-  if (proposal != kConditionalNormal && proposal != kModifiedMetropolis) {
-    return ValidationError{"proposal", "must be \"conditional-normal\" or \"modified-metropolis\"",
-                           "\"" + proposal + "\""};
-  }
   if (!std::isfinite(proposal_correlation) || !(proposal_correlation >= 0.0) ||
       !(proposal_correlation < 1.0)) {
     return ValidationError{"proposal_correlation", "must lie in [0, 1)", formatValue(proposal_correlation)};
@@ -155,7 +148,7 @@ class SubsetRun {
         samples_(options.samples_per_level),
         chains_(chainCount(options)),
         chain_length_(samples_ / chains_),
-        modified_metropolis_(options.proposal == kModifiedMetropolis),
+        modified_metropolis_(options.proposal == SubsetProposal::kModifiedMetropolis),
         normal_slots_((n_ + 1) / 2 * 2),
         stream_(options.seed, normal_slots_ + (modified_metropolis_ ? n_ : 0)),
         u_(samples_ * n_),

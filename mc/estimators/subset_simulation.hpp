@@ -24,6 +24,13 @@
 
 namespace mmrel::mc {
 
+/// The Markov chain move of subset simulation (SubsetOptions::proposal).
+enum class SubsetProposal { kConditionalNormal, kModifiedMetropolis };
+constexpr std::array<Named<SubsetProposal>, 2> nameTable(SubsetProposal) {
+  return {{{SubsetProposal::kConditionalNormal, "conditional-normal"},
+           {SubsetProposal::kModifiedMetropolis, "modified-metropolis"}}};
+}
+
 struct SubsetOptions {
   std::uint64_t samples_per_level = 10000;  ///< N
   /// p0, the target conditional probability of each intermediate level. samples_per_level x
@@ -34,16 +41,16 @@ struct SubsetOptions {
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores
   /// The Markov chain move:
-  ///  "conditional-normal": u' = r u + sqrt(1 - r^2) xi, xi ~ N(0, I), accepted iff g(u') <= b. The
+  ///  kConditionalNormal: u' = r u + sqrt(1 - r^2) xi, xi ~ N(0, I), accepted iff g(u') <= b. The
   ///    move is reversible with respect to N(0, I), so accepting on the threshold alone leaves the
   ///    conditional normal invariant (Papaioannou et al. 2015, Probabilistic Engineering Mechanics
   ///    41:89-103, "conditional sampling").
-  ///  "modified-metropolis": Au & Beck's component-wise Metropolis (Sect. 4): each component moves by
+  ///  kModifiedMetropolis: Au & Beck's component-wise Metropolis (Sect. 4): each component moves by
   ///    a N(0, proposal_spread^2) step accepted with probability min(1, phi(u'_k) / phi(u_k)); the
   ///    candidate is then accepted iff g <= b.
-  std::string proposal = "conditional-normal";
-  double proposal_correlation = 0.8;  ///< r of "conditional-normal", in [0, 1)
-  double proposal_spread = 1.0;       ///< step standard deviation of "modified-metropolis", > 0
+  SubsetProposal proposal = SubsetProposal::kConditionalNormal;
+  double proposal_correlation = 0.8;  ///< r of kConditionalNormal, in [0, 1)
+  double proposal_spread = 1.0;       ///< step standard deviation of kModifiedMetropolis, > 0
   InterruptCheck interrupted;         ///< polled after every wave of every level (block_runner.hpp)
   /// The processes each level's samples and chains are spread over (SamplerOptions::processes);
   /// null: this process alone.

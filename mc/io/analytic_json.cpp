@@ -141,7 +141,7 @@ json calibrationJson(const std::vector<CalibrationOutcome>& calibrations) {
   json list = json::array();
   for (const CalibrationOutcome& c : calibrations) {
     json entry = {{"frames", {c.first, c.second}},
-                  {"method", c.method},
+                  {"method", toString(c.method)},
                   {"pose", poseJson(c.transform)},
                   {"residual_rms_mm", c.residual_rms_mm}};
     if (c.two_point) {
@@ -215,7 +215,7 @@ void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometr
 
 void addReliabilityJson(json& report, const SystemReliability& r) {
   mergeComponents(report["arms"], r.series_system);
-  report["correlation"] = {{"source", r.rho_source}};
+  report["correlation"] = {{"source", toString(r.rho_source)}};
   report["pairs"] = pairsJson(r.series_system);
   report["series"] = seriesJson(r.series);
   addMethodsJson(report["series"], r.series_methods);

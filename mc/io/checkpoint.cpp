@@ -68,7 +68,7 @@ json contentOf(const CheckpointFile& c) {
           {"run",
            {{"scenario_crc32", r.scenario_crc32},
             {"program_version", r.program_version},
-            {"estimator", r.estimator},
+            {"estimator", toString(r.estimator)},
             {"seed", r.seed},
             {"samples", r.samples},
             {"block_size", r.block_size},
@@ -95,7 +95,11 @@ CheckpointFile fromContent(const json& j) {
   if (crc > 0xffffffffu) throw InputError("scenario_crc32 is not a CRC-32: " + std::to_string(crc));
   c.run.scenario_crc32 = static_cast<std::uint32_t>(crc);
   c.run.program_version = r.at("program_version").get<std::string>();
-  c.run.estimator = r.at("estimator").get<std::string>();
+  const std::string estimator = r.at("estimator").get<std::string>();
+  const std::optional<Estimator> parsed = parseName<Estimator>(estimator);
+  if (!parsed)
+    throw InputError("estimator: must be " + nameList<Estimator>() + ", got \"" + estimator + "\"");
+  c.run.estimator = *parsed;
   c.run.seed = unsignedAt(r, "seed");
   c.run.samples = unsignedAt(r, "samples");
   c.run.block_size = unsignedAt(r, "block_size");
@@ -131,6 +135,8 @@ std::string RunIdentity::differenceFrom(const RunIdentity& run) const {
     auto text = [](const auto& v) {
       if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>)
         return "\"" + v + "\"";
+      else if constexpr (std::is_enum_v<std::decay_t<decltype(v)>>)
+        return "\"" + std::string(toString(v)) + "\"";
       else if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
         return formatValue(v);
       else

@@ -15,7 +15,7 @@ namespace mmrel::mc {
 struct RunIdentity {
   std::uint32_t scenario_crc32 = 0;  ///< of the scenario text (the file's bytes, or the embedded default)
   std::string program_version;       ///< another version may sample other numbers
-  std::string estimator = "crude";
+  Estimator estimator = Estimator::kCrude;
   std::uint64_t seed = 0, samples = 0, block_size = 0;
   std::string target;  ///< the stopping rule's quantity ("" without one)
   double target_rel_halfwidth = 0.0;

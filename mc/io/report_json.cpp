@@ -130,10 +130,10 @@ void addFigureJson(json& report, const VerificationReport& r) {
     json verdicts = json::object(), model = json::object(), estimate = json::object(),
          estimate_bounds = json::object();
     for (const AnalyticCheck& c : f.checks) {
-      if (c.basis == CheckBasis::kEstimate) estimate_bounds[c.method] = json_detail::intervalJson(c.value);
+      if (c.basis == CheckBasis::kEstimate) estimate_bounds[c.name()] = json_detail::intervalJson(c.value);
       (c.basis == CheckBasis::kFirstOrderModel ? model
        : c.basis == CheckBasis::kEstimate      ? estimate
-                                               : verdicts)[c.method] = toString(c.verdict);
+                                               : verdicts)[c.name()] = toString(c.verdict);
     }
     if (!estimate.empty()) {
       (*entry)["estimate_bounds"] = estimate_bounds;
@@ -227,8 +227,8 @@ json firstPassageJson(const TaskFigureVerification& f) {
   if (f.first_passage) j["mc"] = estimateJson(*f.first_passage);
   if (f.crude_first_passage) j["crude"] = estimateJson(*f.crude_first_passage);
   for (const AnalyticCheck& c : f.checks) {
-    j["bounds"][c.method] = json_detail::intervalJson(c.value);
-    if (f.first_passage) j["verdict"][c.method] = toString(c.verdict);
+    j["bounds"][c.name()] = json_detail::intervalJson(c.value);
+    if (f.first_passage) j["verdict"][c.name()] = toString(c.verdict);
   }
   const Outcrossing& o = f.outcrossing;
   j["outcrossing"] = {{"applies", o.applies}};
@@ -256,8 +256,8 @@ json systemStepsJson(const std::vector<double>& t, const std::vector<std::vector
     for (const AnalyticCheck& c :
          k < f.step_checks.size() ? f.step_checks[k] : std::vector<AnalyticCheck>{}) {
       const bool paper = c.basis == CheckBasis::kPaper;
-      step[paper ? "paper_bounds" : "model_bounds"][c.method] = json_detail::intervalJson(c.value);
-      if (k < f.steps.size()) step[paper ? "paper_verdict" : "model_verdict"][c.method] = toString(c.verdict);
+      step[paper ? "paper_bounds" : "model_bounds"][c.name()] = json_detail::intervalJson(c.value);
+      if (k < f.steps.size()) step[paper ? "paper_verdict" : "model_verdict"][c.name()] = toString(c.verdict);
     }
     if (json mc = stepMcJson(f.steps, k); !mc.is_null()) step["mc"] = mc;
     steps.push_back(step);
@@ -326,7 +326,7 @@ std::string toJson(const VerificationReport& r, int indent) {
   if (r.options.analytic_only) return json_detail::dumpReport(report, indent);
   addFigureJson(report, r);
   if (r.crude) {
-    report["correlation"]["assumed_by_bounds"] = r.analytic.rho_source;
+    report["correlation"]["assumed_by_bounds"] = toString(r.analytic.rho_source);
     report["correlation"]["sampled_input_coupling"] = r.system.input_coupling;
   }
   report["run"] = runJson(r);

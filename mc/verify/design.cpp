@@ -15,16 +15,6 @@
 
 namespace mmrel::mc {
 
-const char* toString(ToleranceScope scope) {
-  return scope == ToleranceScope::kClearances ? "clearance" : "all";
-}
-
-std::optional<ToleranceScope> parseToleranceScope(std::string_view name) {
-  if (name == "clearance") return ToleranceScope::kClearances;
-  if (name == "all") return ToleranceScope::kAll;
-  return std::nullopt;
-}
-
 Validation DesignOptions::validationError() const {
   if (!(target_pf > 0.0 && target_pf < 1.0))
     return ValidationError{"target_pf", "must lie in (0, 1)", formatValue(target_pf)};

@@ -2,10 +2,12 @@
 // The tolerance-scale design question (`mmrel sensitivity --target-pf`): the largest common scale s of
 // the clearance sigmas (or of every sigma) for which a figure's failure probability under the
 // first-order model is at most a target, then that probability verified by sampling at s.
+#include <array>
 #include <optional>
 #include <string>
 
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
@@ -13,8 +15,9 @@ namespace mmrel::mc {
 
 /// Which sigmas the scale multiplies.
 enum class ToleranceScope { kClearances, kAll };
-const char* toString(ToleranceScope scope);  ///< "clearance", "all"
-std::optional<ToleranceScope> parseToleranceScope(std::string_view name);
+constexpr std::array<Named<ToleranceScope>, 2> nameTable(ToleranceScope) {
+  return {{{ToleranceScope::kClearances, "clearance"}, {ToleranceScope::kAll, "all"}}};
+}
 
 struct DesignOptions {
   double target_pf = 1e-6;

@@ -54,21 +54,21 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
   const Figure& figure = f.figure;
   const FigureEstimate* rare = f.rare ? &*f.rare : nullptr;
   std::vector<AnalyticCheck>& values = f.checks;
-  auto point = [&](const std::string& method, double v) { values.push_back({method, {v, v}, {}}); };
+  auto point = [&](CheckMethod method, double v) { values.push_back(AnalyticCheck::valueOf(method, v)); };
   const SystemReliability& analytic = report.analytic;
   switch (figure.kind) {
     case FigureKind::kComponent: {
       const int c = figure.components[0];
       const auto [host, k] = hostOf(analytic, report.system, c);
-      point("fosm", host->components[k].reliability.fosm.pf);
-      point("linear_exact", host->components[k].reliability.linear_exact.pf);
+      point(CheckMethod::kFosm, host->components[k].reliability.fosm.pf);
+      point(CheckMethod::kLinearExact, host->components[k].reliability.linear_exact.pf);
       if (rare == nullptr) break;
       const FormResult& form = report.forms[static_cast<std::size_t>(c)].form.form;
-      point("form_single", form.pf_single);
-      point("form_multi", form.pf_multi);
-      point("sorm_breitung", form.sorm_multi_breitung);
-      point("sorm_hohenbichler", form.sorm_multi_hohenbichler);
-      point("sorm_tvedt", form.sorm_multi_tvedt);
+      point(CheckMethod::kFormSingle, form.pf_single);
+      point(CheckMethod::kFormMulti, form.pf_multi);
+      point(CheckMethod::kSormBreitung, form.sorm_multi_breitung);
+      point(CheckMethod::kSormHohenbichler, form.sorm_multi_hohenbichler);
+      point(CheckMethod::kSormTvedt, form.sorm_multi_tvedt);
       break;
     }
     case FigureKind::kPair: {
@@ -76,13 +76,14 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
       const std::size_t b = hostOf(analytic, report.system, figure.components[1]).second;
       for (const PairFailure& p : host->pairs) {
         if (static_cast<std::size_t>(p.first) != a || static_cast<std::size_t>(p.second) != b) continue;
-        point("eq28", p.pf);
+        point(CheckMethod::kEq28, p.pf);
         f.rho_assumed = p.rho;
         // The model's value, with its stated numerical error.
         const double model = host->model.probabilities.pf_pair(p.first, p.second);
         const double error = host->model.pair_relative_error(p.first, p.second) * model;
         if (std::isfinite(model))
-          values.push_back({"pf", {model, model}, {}, CheckBasis::kFirstOrderModel, error});
+          values.push_back(
+              AnalyticCheck::valueOf(CheckMethod::kModelPair, model, CheckBasis::kFirstOrderModel, error));
       }
       break;
     }
@@ -95,18 +96,18 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
                                                   : figure.kind == FigureKind::kParallel
                                                       ? analytic.parallel_methods
                                                       : analytic.general_system->methods;
-      for (const NamedInterval& n : methods) values.push_back({n.name(), n.interval, {}});
+      for (const NamedInterval& n : methods) values.push_back(AnalyticCheck::boundOf(n, CheckBasis::kPaper));
       const FirstOrderModel& host = figure.kind == FigureKind::kSeries     ? analytic.series_system.model
                                     : figure.kind == FigureKind::kParallel ? analytic.parallel_system->model
                                                                            : analytic.generalSystemModel();
       const std::vector<NamedInterval>& model =
           figure.kind == FigureKind::kSystem ? analytic.general_system->model_methods : host.methods;
       for (const NamedInterval& n : model)
-        values.push_back({n.name(), n.interval, {}, CheckBasis::kFirstOrderModel, host.absolute_error});
+        values.push_back(AnalyticCheck::boundOf(n, CheckBasis::kFirstOrderModel, host.absolute_error));
       break;
     }
   }
-  if (rare != nullptr) point("first_order", rare->first_order_pf);
+  if (rare != nullptr) point(CheckMethod::kFirstOrderEstimate, rare->first_order_pf);
   for (AnalyticCheck& c : values) c.verdict = verdictOf(f.estimate, c.value, c.error);
 }
 
@@ -212,8 +213,9 @@ void addEstimateChecks(VerificationReport& report) {
     for (std::size_t n = 0; n < at_low.size() && n < at_high.size(); ++n) {
       const Interval bounds{std::min(at_low[n].interval.lower, at_high[n].interval.lower),
                             std::max(at_low[n].interval.upper, at_high[n].interval.upper)};
-      f.checks.push_back(
-          {at_low[n].name(), bounds, verdictOf(f.estimate, bounds), CheckBasis::kEstimate, 0.0});
+      AnalyticCheck c = AnalyticCheck::boundOf({at_low[n].method, bounds, 0.0}, CheckBasis::kEstimate);
+      c.verdict = verdictOf(f.estimate, bounds);
+      f.checks.push_back(c);
     }
   }
 }
@@ -222,7 +224,7 @@ void addEstimateChecks(VerificationReport& report) {
 void addTaskChecks(std::vector<AnalyticCheck>& checks, const std::vector<NamedInterval>& bounds,
                    const std::optional<Estimate>& e, CheckBasis basis = CheckBasis::kFirstOrderModel) {
   for (const NamedInterval& n : bounds) {
-    AnalyticCheck c{n.name(), n.interval, Verdict::kUndecided, basis, 0.0};
+    AnalyticCheck c = AnalyticCheck::boundOf(n, basis);
     if (e) c.verdict = verdictOf(*e, c.value);
     checks.push_back(c);
   }
@@ -430,10 +432,21 @@ Validation VerifyOptions::validationError() const {
   return std::nullopt;
 }
 
-const AnalyticCheck* FigureVerification::check(std::string_view method, CheckBasis basis) const {
-  for (const AnalyticCheck& c : checks) {
+const AnalyticCheck* FigureVerification::check(CheckMethod method, CheckBasis basis) const {
+  for (const AnalyticCheck& c : checks)
     if (c.method == method && c.basis == basis) return &c;
-  }
+  return nullptr;
+}
+
+const AnalyticCheck* FigureVerification::check(BoundMethod bound, CheckBasis basis) const {
+  for (const AnalyticCheck& c : checks)
+    if (c.method == CheckMethod::kBound && c.bound == bound && c.basis == basis) return &c;
+  return nullptr;
+}
+
+const AnalyticCheck* FigureVerification::check(std::string_view name, CheckBasis basis) const {
+  for (const AnalyticCheck& c : checks)
+    if (c.name() == name && c.basis == basis) return &c;
   return nullptr;
 }
 

@@ -10,6 +10,7 @@
 // conversion, IK), the analytic reliability (FOSM, linear-exact, every bound), FORM/SORM of every
 // component, the estimator choice (`auto`), the estimates of every figure and their verdicts against
 // every analytic value. toJson() (report_json.hpp) writes the command line's JSON report.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -101,14 +102,47 @@ inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;
 /// first-order error model's own marginals, pairs and triples (FirstOrderModel), or (is / subset) the
 /// run's own estimates of the marginals joined by the model's implied normal copula (kEstimate).
 enum class CheckBasis { kPaper, kFirstOrderModel, kEstimate };
+constexpr std::array<Named<CheckBasis>, 3> nameTable(CheckBasis) {
+  return {{{CheckBasis::kPaper, "paper"},
+           {CheckBasis::kFirstOrderModel, "first_order_model"},
+           {CheckBasis::kEstimate, "estimate"}}};
+}
+
+/// Which analytic value a check holds: a component's (fosm, linear-exact, FORM, SORM), a pair's (Eq. 28,
+/// the first-order model's P_ij), the rare-event paths' first-order estimate (the product of the
+/// linear-exact Pf over minimal cut sets), or a system's bound (AnalyticCheck::bound says which).
+enum class CheckMethod {
+  kFosm,
+  kLinearExact,
+  kFormSingle,
+  kFormMulti,
+  kSormBreitung,
+  kSormHohenbichler,
+  kSormTvedt,
+  kEq28,
+  kModelPair,
+  kFirstOrderEstimate,
+  kBound,
+};
+constexpr std::array<Named<CheckMethod>, 11> nameTable(CheckMethod) {
+  return {{{CheckMethod::kFosm, "fosm"},
+           {CheckMethod::kLinearExact, "linear_exact"},
+           {CheckMethod::kFormSingle, "form_single"},
+           {CheckMethod::kFormMulti, "form_multi"},
+           {CheckMethod::kSormBreitung, "sorm_breitung"},
+           {CheckMethod::kSormHohenbichler, "sorm_hohenbichler"},
+           {CheckMethod::kSormTvedt, "sorm_tvedt"},
+           {CheckMethod::kEq28, "eq28"},
+           {CheckMethod::kModelPair, "pf"},
+           {CheckMethod::kFirstOrderEstimate, "first_order"},
+           {CheckMethod::kBound, "bound"}}};
+}
 
 /// One analytic value a figure's estimate is checked against.
 struct AnalyticCheck {
-  /// fosm, linear_exact, form_single, form_multi, sorm_*, eq28 (a pair), a bounding method (wide,
-  /// narrow, ..., lp, lp3, first_order for general systems), or first_order (the rare-event paths'
-  /// product over minimal cut sets)
-  std::string method;
-  Interval value;  ///< a single value has lower == upper
+  CheckMethod method = CheckMethod::kBound;
+  BoundMethod bound = BoundMethod::kWide;  ///< with CheckMethod::kBound: which bound
+  Interval value;                          ///< a single value has lower == upper
   Verdict verdict = Verdict::kUndecided;
   /// kFirstOrderModel: JSON model_verdict, text "model <method>"; kEstimate: JSON estimate_bounds and
   /// estimate_verdict, text "estimate <method>".
@@ -116,11 +150,22 @@ struct AnalyticCheck {
   /// The value's stated numerical error (the first-order model's: its pairs' level differences and its
   /// triples' QMC errors, summed for a bound); the verdict allows for it (verdictOf with an error).
   double error = 0.0;
-  /// "model lp", "estimate lp", or the method.
+  /// A single value of a component or pair method.
+  static AnalyticCheck valueOf(CheckMethod method, double value, CheckBasis basis = CheckBasis::kPaper,
+                               double error = 0.0) {
+    return {method, BoundMethod::kWide, {value, value}, Verdict::kUndecided, basis, error};
+  }
+  /// A bound of a system.
+  static AnalyticCheck boundOf(const NamedInterval& bound, CheckBasis basis, double error = 0.0) {
+    return {CheckMethod::kBound, bound.method, bound.interval, Verdict::kUndecided, basis, error};
+  }
+  /// The method's name, the JSON reports' key: "fosm", "eq28", "pf", "lp3", ...
+  const char* name() const { return method == CheckMethod::kBound ? toString(bound) : toString(method); }
+  /// "model lp", "estimate lp", or the name.
   std::string label() const {
-    return basis == CheckBasis::kFirstOrderModel ? "model " + method
-           : basis == CheckBasis::kEstimate      ? "estimate " + method
-                                                 : method;
+    return basis == CheckBasis::kFirstOrderModel ? std::string("model ") + name()
+           : basis == CheckBasis::kEstimate      ? std::string("estimate ") + name()
+                                                 : std::string(name());
   }
 };
 
@@ -141,7 +186,10 @@ struct FigureVerification {
   std::vector<SampledSensitivity> sensitivities;
 
   /// The check of that method (on that basis), or nullptr.
-  const AnalyticCheck* check(std::string_view method, CheckBasis basis = CheckBasis::kPaper) const;
+  const AnalyticCheck* check(CheckMethod method, CheckBasis basis = CheckBasis::kPaper) const;
+  const AnalyticCheck* check(BoundMethod bound, CheckBasis basis = CheckBasis::kPaper) const;
+  /// By the method's name ("fosm", "lp3"): the first check of that name on that basis, or nullptr.
+  const AnalyticCheck* check(std::string_view name, CheckBasis basis = CheckBasis::kPaper) const;
 };
 
 /// One figure of a task: an arm's first passage (it fails the task if it fails at any step), or the

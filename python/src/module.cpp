@@ -320,16 +320,26 @@ py::dict armReliability(const Scenario& scenario, const py::object& arm,
   return d;
 }
 
+// A choice by name from an enum's name table; an unknown (or refused) name is a ValueError naming the
+// argument and every choice.
+template <NamedEnum E>
+E choice(const char* argument, const std::string& name, std::initializer_list<E> except = {}) {
+  const std::optional<E> value = parseName<E>(name);
+  bool refused = !value;
+  for (E e : except) refused = refused || *value == e;
+  if (refused)
+    throw InputError(ValidationError{argument, "must be " + nameList<E>(except), "\"" + name + "\""});
+  return *value;
+}
+
 // `mmrel sensitivity --sample --estimator E --samples N --seed S --threads T` as options.
 mc::SensitivityOptions sensitivityOptions(bool sample, const std::string& estimator,
                                           std::optional<std::uint64_t> samples, std::uint64_t seed,
                                           int threads) {
   mc::SensitivityOptions o;
   if (!sample) return o;
-  const std::optional<mc::Estimator> chosen = mc::parseEstimator(estimator);
-  if (!chosen) throw InputError("estimator: must be auto, crude or is, got \"" + estimator + "\"");
   mc::VerifyOptions& v = o.sample.emplace();
-  v.estimator = *chosen;
+  v.estimator = choice<mc::Estimator>("estimator", estimator);  // the library refuses subset, naming why
   v.samples = samples;
   v.seed = seed;
   v.threads = threads;
@@ -346,13 +356,8 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
                                       const std::string& task_estimator, bool sampled_sensitivities,
                                       const py::object& progress) {
   mc::VerifyOptions o;
-  const std::optional<mc::Estimator> chosen = mc::parseEstimator(estimator);
-  if (!chosen) throw InputError("estimator: must be auto, crude, is or subset, got \"" + estimator + "\"");
-  o.estimator = *chosen;
-  const std::optional<mc::Estimator> task_chosen = mc::parseEstimator(task_estimator);
-  if (!task_chosen || *task_chosen == mc::Estimator::kSubsetSimulation)
-    throw InputError("task_estimator: must be crude, is or auto, got \"" + task_estimator + "\"");
-  o.task_estimator = *task_chosen;
+  o.estimator = choice<mc::Estimator>("estimator", estimator);
+  o.task_estimator = choice("task_estimator", task_estimator, {mc::Estimator::kSubsetSimulation});
   o.samples = samples;
   o.seed = seed;
   o.threads = threads;
@@ -378,7 +383,7 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
 py::dict verdictsOn(const mc::FigureVerification& f, mc::CheckBasis basis) {
   py::dict d;
   for (const mc::AnalyticCheck& c : f.checks)
-    if (c.basis == basis) d[py::str(c.method)] = mc::toString(c.verdict);
+    if (c.basis == basis) d[py::str(c.name())] = mc::toString(c.verdict);
   return d;
 }
 
@@ -405,13 +410,8 @@ void bindReport(py::module_& m) {
                ", interval=[" + formatValue(e.interval.lower) + ", " + formatValue(e.interval.upper) + "])";
       });
   py::class_<mc::AnalyticCheck>(m, "Check", "One analytic value of a figure and its verdict")
-      .def_readonly("method", &mc::AnalyticCheck::method)
-      .def_property_readonly("basis",
-                             [](const mc::AnalyticCheck& c) {
-                               return c.basis == mc::CheckBasis::kFirstOrderModel ? "first_order_model"
-                                      : c.basis == mc::CheckBasis::kEstimate      ? "estimate"
-                                                                                  : "paper";
-                             })
+      .def_property_readonly("method", [](const mc::AnalyticCheck& c) { return c.name(); })
+      .def_property_readonly("basis", [](const mc::AnalyticCheck& c) { return mc::toString(c.basis); })
       .def_property_readonly("value", [](const mc::AnalyticCheck& c) { return intervalTuple(c.value); })
       .def_property_readonly("verdict", [](const mc::AnalyticCheck& c) { return mc::toString(c.verdict); })
       .def("__repr__", [](const mc::AnalyticCheck& c) {
@@ -525,14 +525,13 @@ PYBIND11_MODULE(_mmrel, m) {
   m.def(
       "_bounds_json",
       [](const Eigen::VectorXd& beta, const py::object& rho, const std::string& method) {
-        const std::optional<BoundsMethods> methods = parseBoundsMethods(method);
-        if (!methods) throw InputError("method: must be classic or all, got \"" + method + "\"");
+        const BoundsMethods methods = choice<BoundsMethods>("method", method);
         const Eigen::MatrixXd matrix =
             py::isinstance<py::float_>(rho) || py::isinstance<py::int_>(rho)
                 ? commonCorrelation(static_cast<int>(beta.size()), rho.cast<double>())
                 : rho.cast<Eigen::MatrixXd>();
         py::gil_scoped_release release;
-        return mc::toJson(computeBounds(beta, matrix, *methods));
+        return mc::toJson(computeBounds(beta, matrix, methods));
       },
       py::arg("beta"), py::arg("rho"), py::arg("method"));
   m.def("tool_points", &toolPoints, py::arg("scenario"), py::arg("arm"), py::arg("q") = py::none(),
@@ -582,13 +581,11 @@ PYBIND11_MODULE(_mmrel, m) {
          bool verify, std::optional<std::uint64_t> samples, std::uint64_t seed, int threads, bool sample,
          const std::string& estimator) {
         const mc::SensitivityOptions sampling = sensitivityOptions(sample, estimator, samples, seed, threads);
-        const std::optional<mc::ToleranceScope> scope = mc::parseToleranceScope(tolerances);
-        if (!scope)
-          throw InputError("tolerances: expected \"clearance\" or \"all\", got \"" + tolerances + "\"");
+        const mc::ToleranceScope scope = choice<mc::ToleranceScope>("tolerances", tolerances);
         mc::DesignOptions o;
         o.target_pf = target_pf;
         o.figure = figure;
-        o.scope = *scope;
+        o.scope = scope;
         o.verify = verify;
         o.verify_options.samples = samples;
         o.verify_options.seed = seed;

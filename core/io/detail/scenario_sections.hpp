@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
 
@@ -114,6 +115,15 @@ class Node {
     std::copy(v.begin(), v.end(), p.begin());
     for (std::size_t i = 0; i < 3; ++i) p[i] = at(i).length();
     return p;
+  }
+  /// One of an enum's names (not those in `except`); an error lists them, quoted.
+  template <NamedEnum E>
+  E choice(std::initializer_list<E> except = {}) const {
+    const std::optional<E> value = parseName<E>(string());
+    bool refused = !value;
+    for (E e : except) refused = refused || *value == e;
+    if (refused) fail("expected " + quotedNameList<E>(except));
+    return *value;
   }
   Eigen::Vector3d point() const {
     requireArraySize(3);

@@ -49,7 +49,7 @@ int boundsCommand(const BoundsOptions& o) {
     }
     rho = commonCorrelation(static_cast<int>(m), *o.rho);
   }
-  const BoundsReport report = computeBounds(beta, rho, *parseBoundsMethods(o.method));
+  const BoundsReport report = computeBounds(beta, rho, *parseName<BoundsMethods>(o.method));
   if (o.json_target != "-") printBounds(std::cout, report);
   if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
   return 0;
@@ -85,7 +85,7 @@ void registerBounds(CLI::App& app) {
           "--method", bounds_options.method,
           "classic: the paper's wide and narrow bounds (with Ditlevsen over orderings); all: also Kounias, "
           "Hunter and the LP bounds, with eta of each")
-      ->check(CLI::IsMember({"classic", "all"}))
+      ->check(CLI::IsMember(namesOf<BoundsMethods>()))
       ->capture_default_str();
   runners()["bounds"] = [] { return boundsCommand(bounds_options); };
 }

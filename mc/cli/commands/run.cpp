@@ -132,8 +132,8 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
 
 int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
-  run.verify.estimator = *mc::parseEstimator(run.estimator);  // CLI11 checked the names
-  run.verify.task_estimator = *mc::parseEstimator(run.task_estimator);
+  run.verify.estimator = *parseName<mc::Estimator>(run.estimator);  // CLI11 checked the names
+  run.verify.task_estimator = *parseName<mc::Estimator>(run.task_estimator);
   if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
   const Scenario scenario = load(o);
   run.verify.processes = processGroup();
@@ -211,7 +211,7 @@ void registerRun(CLI::App& app) {
          "crude: the batched kernel; is: importance sampling at the design points; subset: subset "
          "simulation; auto: crude unless the smallest first-order probability to verify is below 1e-5, "
          "then is")
-      ->check(CLI::IsMember({"crude", "is", "subset", "auto"}))
+      ->check(CLI::IsMember(namesOf<mc::Estimator>()))
       ->capture_default_str();
   run->add_option("--target-cov", run_options.verify.target_cov,
                   "is / subset: stop each figure at this coefficient of variation (default 0.02 for is, 0.05 "
@@ -235,7 +235,7 @@ void registerRun(CLI::App& app) {
   run->add_option("--task-estimator", run_options.task_estimator,
                   "A task's first passages: crude (the task run's counts), is (importance sampling at the "
                   "design points of the steps), auto (is where the crude run saw fewer than 100 failures)")
-      ->check(CLI::IsMember({"crude", "is", "auto"}))
+      ->check(CLI::IsMember(namesOf({mc::Estimator::kSubsetSimulation})))
       ->capture_default_str();
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
   run->add_option("--checkpoint", run_options.checkpoint_path,

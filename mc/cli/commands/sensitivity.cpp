@@ -32,7 +32,7 @@ int sensitivityCommand(const SensitivityOptions& o) {
   mc::SensitivityOptions options;
   if (o.sample) {
     mc::VerifyOptions& v = options.sample.emplace();
-    v.estimator = *mc::parseEstimator(o.estimator);  // CLI11 checked the name
+    v.estimator = *parseName<mc::Estimator>(o.estimator);  // CLI11 checked the name
     v.samples = o.samples;
     v.seed = o.seed;
     v.threads = o.threads;
@@ -47,7 +47,7 @@ int sensitivityCommand(const SensitivityOptions& o) {
   mc::DesignOptions d;
   d.target_pf = *o.target_pf;
   d.figure = o.figure;
-  d.scope = *mc::parseToleranceScope(o.tolerances);  // CLI11 checked the name
+  d.scope = *parseName<mc::ToleranceScope>(o.tolerances);  // CLI11 checked the name
   d.verify = !o.no_verify;
   d.verify_options.samples = o.samples;
   d.verify_options.seed = o.seed;
@@ -82,7 +82,7 @@ void registerSensitivity(CLI::App& app) {
       ->add_option("--tolerances", sensitivity_options.tolerances,
                    "--target-pf: which sigmas s scales: clearance (the joint clearances) or all")
       ->capture_default_str()
-      ->check(CLI::IsMember({"clearance", "all"}));
+      ->check(CLI::IsMember(namesOf<mc::ToleranceScope>()));
   sensitivity->add_flag("--no-verify", sensitivity_options.no_verify, "--target-pf: do not sample at s");
   sensitivity->add_flag("--sample", sensitivity_options.sample,
                         "Also sample (as mmrel run) and show each figure's score-function dPf/dsigma from "
@@ -90,7 +90,7 @@ void registerSensitivity(CLI::App& app) {
   sensitivity
       ->add_option("--estimator", sensitivity_options.estimator,
                    "--sample: crude, is or auto (as run --estimator; subset gives no sensitivities)")
-      ->check(CLI::IsMember({"crude", "is", "auto"}))
+      ->check(CLI::IsMember(namesOf({mc::Estimator::kSubsetSimulation})))
       ->capture_default_str();
   sensitivity->add_option("--samples", sensitivity_options.samples,
                           "--sample and --target-pf: samples of the runs (as run --samples)");

@@ -8,8 +8,10 @@ void printCalibrations(std::ostream& out, const std::vector<CalibrationOutcome>&
   out << "Base-frame calibration (T_first^second: pose of the second base in the first)\n";
   if (calibrations.empty()) out << "  none\n";
   for (const CalibrationOutcome& c : calibrations) {
-    out << "  " << c.first << " <- " << c.second << "  " << c.method << "  " << poseText(c.transform);
-    if (c.method != "given") out << "  rms residual " << fixed(c.residual_rms_mm, 4) << " mm";
+    out << "  " << c.first << " <- " << c.second << "  " << toString(c.method) << "  "
+        << poseText(c.transform);
+    if (c.method != CalibrationMethod::kGiven)
+      out << "  rms residual " << fixed(c.residual_rms_mm, 4) << " mm";
     out << "\n";
     if (c.two_point) {
       const TwoPointCalibration& t = *c.two_point;

@@ -39,7 +39,7 @@ void figureRows(std::ostream& out, const mc::VerificationReport& r, const Figure
     case FigureKind::kComponent: {
       const std::string& name = componentName(r, f.figure.components[0]);
       for (const AnalyticCheck& c : f.checks) {
-        row(out, name + (c.method == "fosm" ? " Pf, fosm" : " Pf, linear-exact"),
+        row(out, name + (c.method == mc::CheckMethod::kFosm ? " Pf, fosm" : " Pf, linear-exact"),
             scientific(c.value.lower, 4), f.estimate, c.verdict);
       }
       break;
@@ -92,7 +92,7 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
                                                                 : "")
       << "\n";
   out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling
-      << "; the bounds assume rho: " << r.analytic.rho_source << "\n";
+      << "; the bounds assume rho: " << toString(r.analytic.rho_source) << "\n";
   out << "  verdicts: inside = the confidence interval lies within the analytic interval (for a single "
          "value: the\n"
          "  interval contains it), outside = disjoint, undecided = overlapping\n";

@@ -67,7 +67,8 @@ void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
 }
 
 void printReliability(std::ostream& out, const SystemReliability& r) {
-  out << "\nSeries system: every arm at its desired configuration (correlation: " << r.rho_source << ")\n";
+  out << "\nSeries system: every arm at its desired configuration (correlation: " << toString(r.rho_source)
+      << ")\n";
   printComponents(out, r.series_system);
   printSeries(out, r.series);
   if (r.parallel_system) {

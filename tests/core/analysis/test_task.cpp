@@ -343,7 +343,7 @@ TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
        {&f.task->components[0], &f.task->components[1], &f.task->components[2], &f.task->series}) {
     ASSERT_TRUE(figure->first_passage);
     for (const mc::AnalyticCheck& check : figure->checks)
-      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << figure->name << " " << check.method;
+      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << figure->name << " " << check.name();
     for (const mc::Estimate& step : figure->steps) EXPECT_LE(step.failures, figure->first_passage->failures);
   }
   for (std::size_t a = 0; a < 3; ++a)

@@ -91,7 +91,7 @@ TEST(DerivedCorrelation, ADerivedScenarioTakesEachPairsRhoFromItsTwoArms) {
   j["correlation"] = {{"rho", "derived"}, {"input_coupling", 0.5}};
   const Scenario scenario = parseScenario(j.dump());
   const SystemReliability r = analyzeSystemReliability(scenario, computeSystemGeometry(scenario));
-  EXPECT_EQ(r.rho_source, "derived");
+  EXPECT_EQ(r.rho_source, CorrelationSpec::Kind::kDerived);
   ASSERT_TRUE(r.parallel_system.has_value());
   for (const SystemAnalysis* system : {&r.series_system, &*r.parallel_system}) {
     const std::vector<ComponentReliability>& c = system->components;

@@ -360,7 +360,7 @@ Scenario coupledScenario(const char* rho, double coupling) {
 TEST(FirstOrderModel, AnImpliedScenarioReproducesTheModelsPairsThroughEq28) {
   const Scenario s = coupledScenario("implied", 0.5);
   const SystemReliability r = analyzeSystemReliability(s, computeSystemGeometry(s));
-  EXPECT_EQ(r.rho_source, "implied");
+  EXPECT_EQ(r.rho_source, CorrelationSpec::Kind::kImplied);
   for (const PairFailure& pair : r.series_system.pairs) {
     const FirstOrderModel& m = r.series_system.model;
     const auto& c = r.series_system.components;

@@ -45,7 +45,7 @@ TEST(Scenario, DefaultParsesToThePaperExample) {
   EXPECT_EQ(s.correlation.kind, CorrelationSpec::Kind::kCommon);
   EXPECT_DOUBLE_EQ(s.correlation.rho, 0.8);
   ASSERT_EQ(s.calibration.size(), 2u);
-  EXPECT_EQ(s.calibration[0].method, "two-point");
+  EXPECT_EQ(s.calibration[0].method, CalibrationMethod::kTwoPoint);
   EXPECT_TRUE(s.calibration[1].pose.has_value());
   ASSERT_TRUE(s.leader.has_value());
   EXPECT_EQ(s.leader->arm, "R1");
@@ -185,7 +185,7 @@ TEST(Scenario, EveryCalibrationMethodRecoversTheTransformFromExactPoints) {
     j["calibration"][0]["points_in_second"] = two ? json{second[0], second[1]} : second;
     j["calibration"][0]["method"] = method;
     const CalibrationOutcome c = computeSystemGeometry(parseScenario(j.dump())).calibrations.at(0);
-    EXPECT_EQ(c.method, method);
+    EXPECT_STREQ(toString(c.method), method);
     EXPECT_EQ(c.two_point.has_value(), two) << method;
     EXPECT_LT(c.residual_rms_mm, 1e-9) << method;
     EXPECT_LT((c.transform.matrix() - t.matrix()).cwiseAbs().maxCoeff(), 1e-9) << method;

@@ -572,8 +572,8 @@ TEST(Estimators, Verdicts) {
 
 TEST(Estimators, EstimatorNames) {
   for (Estimator e : {Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation})
-    EXPECT_EQ(parseEstimator(toString(e)), e);
-  EXPECT_FALSE(parseEstimator("magic").has_value());
+    EXPECT_EQ(parseName<Estimator>(toString(e)), e);
+  EXPECT_FALSE(parseName<Estimator>("magic").has_value());
 }
 
 TEST(Estimators, ImpliedCorrelationInvertsPhi2) {

@@ -232,7 +232,7 @@ TEST(SubsetSimulation, ModifiedMetropolisMatchesTheClosedForm) {
   SubsetOptions o;
   o.samples_per_level = 2000;
   o.seed = 9;
-  o.proposal = "modified-metropolis";
+  o.proposal = SubsetProposal::kModifiedMetropolis;
   const SubsetSummary r = runSubsetSimulation(g, o);
   expectWithin3Cov(r, exact, "modified Metropolis");
 }
@@ -255,7 +255,8 @@ TEST(SubsetSimulation, BitIdenticalForAnyThreadCount) {
   // TBB caps its workers at the core count by default; lift the cap so that 16 threads really run.
   const tbb::global_control allow_oversubscription(tbb::global_control::max_allowed_parallelism, 16);
   const LinearLimitState g(normalSfQuantile(1e-7), fixedDirection());
-  for (const char* proposal : {"conditional-normal", "modified-metropolis"}) {
+  for (const SubsetProposal proposal :
+       {SubsetProposal::kConditionalNormal, SubsetProposal::kModifiedMetropolis}) {
     SubsetOptions o;
     o.samples_per_level = 5000;
     o.seed = 42;
@@ -268,7 +269,7 @@ TEST(SubsetSimulation, BitIdenticalForAnyThreadCount) {
       const SubsetSummary many = runSubsetSimulation(g, o);
       EXPECT_EQ(many.threads_given, threads);
       EXPECT_LE(many.threads_used, threads);
-      std::printf("%s, %d threads: %d used\n", proposal, threads, many.threads_used);
+      std::printf("%s, %d threads: %d used\n", toString(proposal), threads, many.threads_used);
       expectIdentical(one, many, threads);
     }
   }
@@ -340,10 +341,8 @@ TEST(SubsetSimulation, OptionValidationNamesTheOptionAndTheValue) {
   o.threads = -2;
   EXPECT_NE(errorOf(o).find("threads: must be >= 0 (0: all cores), got -2"), std::string::npos);
   o = {};
-  o.proposal = "gibbs";
-  EXPECT_NE(errorOf(o).find("proposal: must be"), std::string::npos);
-  EXPECT_NE(errorOf(o).find("\"gibbs\""), std::string::npos);
-  o = {};
+  EXPECT_FALSE(parseName<SubsetProposal>("gibbs"));  // a name outside the table has no value
+  EXPECT_EQ(parseName<SubsetProposal>("modified-metropolis"), SubsetProposal::kModifiedMetropolis);
   o.proposal_correlation = 1.0;
   EXPECT_NE(errorOf(o).find("proposal_correlation: must lie in [0, 1), got 1"), std::string::npos);
   o = {};

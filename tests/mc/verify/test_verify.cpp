@@ -86,15 +86,15 @@ TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
     for (const AnalyticCheck& c : f->checks) {
       if (c.basis != CheckBasis::kEstimate) continue;
       ++count;
-      EXPECT_LE(c.value.lower, c.value.upper) << name << " " << c.method;
+      EXPECT_LE(c.value.lower, c.value.upper) << name << " " << c.name();
       // A union is at least each member; an intersection at most each.
       if (f->figure.kind == FigureKind::kSeries) {
-        EXPECT_GE(c.value.lower, member_low * (1 - 1e-12)) << c.method;
+        EXPECT_GE(c.value.lower, member_low * (1 - 1e-12)) << c.name();
       } else {
-        EXPECT_LE(c.value.upper, member_high * (1 + 1e-12)) << c.method;
+        EXPECT_LE(c.value.upper, member_high * (1 + 1e-12)) << c.name();
       }
       EXPECT_EQ(c.verdict, verdictOf(f->estimate, c.value));
-      EXPECT_EQ(c.label(), "estimate " + c.method);
+      EXPECT_EQ(c.label(), std::string("estimate ") + c.name());
     }
     EXPECT_EQ(count, f->figure.kind == FigureKind::kSeries ? 4 : 3) << name;  // lp3 needs three components
   }

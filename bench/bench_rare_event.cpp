@@ -39,16 +39,17 @@ const mmrel::mc::Figure& figure(const std::string& name) {
 void run(benchmark::State& state, const std::string& name, mmrel::mc::Estimator estimator, double target) {
   mmrel::mc::RareEventOptions o;
   o.estimator = estimator;
-  o.target_cov = target;
-  o.max_samples = 100'000'000;
+  o.importance.target_cov = o.subset.target_cov = target;
+  o.max_samples_per_figure = 100'000'000;
+  mmrel::mc::RunControl control;
   double cov = 0.0, pf = 0.0, evaluations = 0.0;
   for (auto _ : state) {
     const mmrel::mc::FigureEstimate e =
-        mmrel::mc::estimateFigure(setup().system, figure(name), setup().forms, o);
+        mmrel::mc::estimateFigure(setup().system, figure(name), setup().forms, o, control);
     cov = e.estimate.cov;
     pf = e.estimate.p;
     evaluations = static_cast<double>(e.estimate.evaluations);
-    ++o.seed;  // a fresh seed each repetition
+    ++control.seed;  // a fresh seed each repetition
   }
   state.counters["pf"] = pf;
   state.counters["cov"] = cov;

@@ -41,9 +41,11 @@ BENCHMARK(BM_ScalarReference)->Unit(benchmark::kMillisecond);
 void BM_SamplerThreads(benchmark::State& state) {
   const mc::VerificationSystem system = bench::paperArmR1();
   mc::SamplerOptions options;
+  mc::RunControl options_run;
   options.samples = 1 << 25;
-  options.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
+  options_run.threads = static_cast<int>(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(mc::runSampler(system, options, options_run).tally.system_failures);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * options.samples));
 }
 BENCHMARK(BM_SamplerThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -55,10 +57,12 @@ void samplePaperSystem(benchmark::State& state, bool scores) {
   const Scenario s = defaultScenario();
   const mc::VerificationSystem system = mc::makeVerificationSystem(s, computeSystemGeometry(s));
   mc::SamplerOptions options;
+  mc::RunControl options_run;
   options.samples = 1 << 23;
-  options.threads = static_cast<int>(state.range(0));
+  options_run.threads = static_cast<int>(state.range(0));
   options.sampled_sensitivities = scores;
-  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(mc::runSampler(system, options, options_run).tally.system_failures);
   state.SetItemsProcessed(
       static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
 }
@@ -87,9 +91,11 @@ void BM_SamplerTask(benchmark::State& state) {
   const mc::VerificationSystem system =
       mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s)));
   mc::SamplerOptions options;
+  mc::RunControl options_run;
   options.samples = 1 << 17;
-  options.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(mc::runSampler(system, options).tally.system_failures);
+  options_run.threads = static_cast<int>(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(mc::runSampler(system, options, options_run).tally.system_failures);
   state.SetItemsProcessed(
       static_cast<std::int64_t>(state.iterations() * options.samples * system.components.size()));
 }

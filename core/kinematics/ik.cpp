@@ -215,8 +215,28 @@ std::optional<IkSolution> numericalIk(const ArmModel& model, const Transform& ta
   return IkSolution{q, r};
 }
 
+Validation IkOptions::validationError() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(position_tolerance_mm))
+    return ValidationError{"position_tolerance_mm", "must be finite and > 0",
+                           formatValue(position_tolerance_mm)};
+  if (!positive(orientation_tolerance_rad))
+    return ValidationError{"orientation_tolerance_rad", "must be finite and > 0",
+                           formatValue(orientation_tolerance_rad)};
+  if (max_iterations < 1)
+    return ValidationError{"max_iterations", "must be >= 1", std::to_string(max_iterations)};
+  if (!positive(damping_mm))
+    return ValidationError{"damping_mm", "must be finite and > 0", formatValue(damping_mm)};
+  if (extra_starts < 0) return ValidationError{"extra_starts", "must be >= 0", std::to_string(extra_starts)};
+  if (!positive(orientation_weight_mm))
+    return ValidationError{"orientation_weight_mm", "must be finite and > 0",
+                           formatValue(orientation_weight_mm)};
+  return std::nullopt;
+}
+
 IkResult inverseKinematics(const ArmModel& model, const Transform& target, const Eigen::VectorXd& q_reference,
                            const IkOptions& options) {
+  if (Validation e = options.validationError()) throw InputError(e->within("ik"));
   if (q_reference.size() != model.dof()) {
     throw InputError("inverseKinematics: reference configuration has " + std::to_string(q_reference.size()) +
                      " angles, the arm " + std::to_string(model.dof()));

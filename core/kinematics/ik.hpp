@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/base/names.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
@@ -24,6 +25,9 @@ struct IkOptions {
   int extra_starts = 64;
   /// Orientation error is weighted by this length (mm per radian) against position error.
   double orientation_weight_mm = 300.0;
+
+  /// The violated constraint: tolerances, damping and weight finite and > 0, iterations >= 1, starts >= 0.
+  Validation validationError() const;
 };
 
 enum class IkMethod { kClosedForm, kNumerical };

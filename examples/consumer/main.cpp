@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   }
   const mmrel::Scenario scenario = mmrel::loadScenarioFile(argv[1]);
   mmrel::mc::VerifyOptions options;
-  options.samples = 1 << 20;
+  options.setSamples(1 << 20);
   const mmrel::mc::VerificationReport report = mmrel::mc::verify(scenario, options);
   for (const mmrel::mc::FigureVerification& f : report.figures) {
     for (const mmrel::mc::AnalyticCheck& c : f.checks)

@@ -117,12 +117,21 @@ Estimates estimatesOf(const BlockSums& s, const LinearControl* control) {
 
 }  // namespace
 
-Validation ImportanceOptions::validationError() const {
-  if (max_samples < 2) return ValidationError{"max_samples", "must be >= 2", std::to_string(max_samples)};
+Validation ImportanceSettings::validationError() const {
   if (block_size == 0) return ValidationError{"block_size", "must be >= 1", "0"};
   if (!std::isfinite(target_cov) || target_cov < 0.0)
     return ValidationError{"target_cov", "must be >= 0 (0: off)", formatValue(target_cov)};
-  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
+  if (!(defensive_weight > 0.0) || !(defensive_weight <= 1.0))
+    return ValidationError{"defensive_weight", "must lie in (0, 1]", formatValue(defensive_weight)};
+  if (max_centres < 1) return ValidationError{"max_centres", "must be >= 1", "0"};
+  if (!std::isfinite(merge_radius) || merge_radius < 0.0)
+    return ValidationError{"merge_radius", "must be >= 0 (0: off)", formatValue(merge_radius)};
+  return std::nullopt;
+}
+
+Validation ImportanceOptions::validationError() const {
+  if (max_samples < 2) return ValidationError{"max_samples", "must be >= 2", std::to_string(max_samples)};
+  if (Validation e = ImportanceSettings::validationError()) return e;
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
     return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
   return std::nullopt;
@@ -257,7 +266,7 @@ void scoresAt(const SystemLimitState& g, const std::vector<int>& shared_count, S
 // where exact and linearized failure disagree for its variance to be trusted.
 bool controlIsHeadline(const BlockSums& sums, const LinearControl* control,
                        const ImportanceOptions& options) {
-  return options.use_control_variate && control != nullptr && sums.discordant >= kMinDiscordantSamples;
+  return options.control_variate && control != nullptr && sums.discordant >= kMinDiscordantSamples;
 }
 
 // The headline estimate, its interval, and the plain and control-variate ones, from the sums.
@@ -294,15 +303,17 @@ void summarize(const BlockSums& sums, const LinearControl* control, const Import
 }  // namespace
 
 ImportanceSummary runImportanceSampling(const SystemLimitState& g, const ImportanceProposal& proposal,
-                                        const LinearControl* control, const ImportanceOptions& options) {
+                                        const LinearControl* control, const ImportanceOptions& options,
+                                        const RunControl& run_control) {
   throwIfInvalid(options.validationError());
+  throwIfInvalid(run_control.validationError());
   validateProposal(g, proposal, control);
   const auto started = std::chrono::steady_clock::now();
   const int n = g.dimension();
   const std::size_t nc = g.figure().components.size();
   // Dimension 0 picks the mixture component, 1..n feed Box-Muller pairs; an odd n needs one spare
   // dimension so that the last pair does not read the next sample's dimension 0.
-  const CounterStream stream(options.seed,
+  const CounterStream stream(run_control.seed,
                              static_cast<std::uint64_t>(n) + 1 + static_cast<std::uint64_t>(n & 1));
   const Mixture mixture(proposal, n);
   int max_block = 0;
@@ -363,11 +374,9 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
 
   ImportanceSummary r;
   r.options = options;
-  r.options.interrupted = nullptr;  // the summary keeps no caller callback
-  r.options.processes = nullptr;
-  r.threads_given = options.threads;
-  BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, options.threads};
-  plan.processes = options.processes.get();
+  r.threads_given = run_control.threads;
+  BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, run_control.threads};
+  plan.processes = run_control.processes.get();
   r.threads_used = plan.workers();
   BlockSums total_sums;
   // Stop at the first block boundary where the headline estimate's CoV reaches the target.
@@ -381,7 +390,7 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     return p > 0.0 && std::sqrt(var) / p <= options.target_cov;
   };
   const BlockRun run =
-      runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce, {}, options.interrupted);
+      runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce, {}, run_control.interrupted);
   r.stop_reason = run.stopped ? StopReason::kTargetCov : StopReason::kMaxSamples;
   r.spread = run.spread;
   summarize(total_sums, control, options, r);

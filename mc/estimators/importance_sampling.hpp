@@ -26,6 +26,7 @@
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/mc/engine/process_group.hpp"
+#include "mmrel/mc/engine/run_control.hpp"
 #include "mmrel/mc/engine/system_limit_state.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
 
@@ -48,23 +49,33 @@ struct LinearControl {
   double mean = 0.0;                       ///< E[C] under the nominal density, exact
 };
 
-struct ImportanceOptions {
-  std::uint64_t max_samples = 4'000'000;
-  std::uint64_t min_samples = 8192;  ///< before the target CoV may stop a run
+/// How importance sampling runs, apart from its sample limit and confidence (ImportanceOptions) and
+/// how it is carried out (RunControl): verify() holds these as VerifyOptions::rare.importance. The
+/// proposal's settings (the defensive weight, the centres kept, the merge radius) are
+/// designPointProposal's (rare_event.hpp).
+struct ImportanceSettings {
   double target_cov = 0.02;          ///< stop at the first block boundary with CoV <= this (0: off)
-  std::uint64_t seed = 1;
-  int threads = 0;  ///< 0: all cores
+  std::uint64_t min_samples = 8192;  ///< before the target CoV may stop a run
   std::uint64_t block_size = 4096;
-  bool use_control_variate = false;  ///< the headline estimate is the control-variate one
+  bool control_variate = false;   ///< the headline estimate is the control-variate one (where reliable)
+  double defensive_weight = 0.1;  ///< w_0 of the proposal, in (0, 1]
+  std::size_t max_centres = 256;  ///< the proposal's heaviest centres kept
+  /// Centres closer than this to a heavier one are merged into it (0: off; a task's first passages use
+  /// kTaskMergeRadius).
+  double merge_radius = 0.0;
+
+  Validation validationError() const;
+};
+
+struct ImportanceOptions : ImportanceSettings {
+  std::uint64_t max_samples = 4'000'000;
   double confidence = 0.95;
-  InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
-  /// The processes the blocks are spread over (SamplerOptions::processes); null: this process alone.
-  std::shared_ptr<const ProcessGroup> processes;
+
   Validation validationError() const;
 };
 
 struct ImportanceSummary {
-  ImportanceOptions options;
+  ImportanceOptions options;  ///< as asked
   std::uint64_t samples = 0;
   std::uint64_t failures = 0;             ///< samples in the failure domain
   double pf = 0.0;                        ///< the headline estimate, in [0, 1]
@@ -93,6 +104,6 @@ struct ImportanceSummary {
 /// Throws InputError for invalid options or a proposal whose weights do not sum to 1.
 ImportanceSummary runImportanceSampling(const SystemLimitState& limit_state,
                                         const ImportanceProposal& proposal, const LinearControl* control,
-                                        const ImportanceOptions& options);
+                                        const ImportanceOptions& options, const RunControl& run = {});
 
 }  // namespace mmrel::mc

@@ -14,13 +14,14 @@
 
 namespace mmrel::mc {
 
-std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSystem& system) {
+std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSystem& system,
+                                                         const FormOptions& options) {
   std::vector<ComponentFormAnalysis> forms;
   for (const Component& c : system.components) {
     const SampledArm& arm = system.arms[static_cast<std::size_t>(c.arm)];
     ComponentFormAnalysis f;
     f.name = c.name;
-    f.form = analyzeArmForm(arm.model, arm.random, c.q, system.delta);
+    f.form = analyzeArmForm(arm.model, arm.random, c.q, system.delta, options);
     // Only the first-order error and its exceedance (linear-exact) are needed, not the FOSM moments.
     const FirstOrderError error = firstOrderError(arm.model, arm.random, c.q);
     f.linear_exact_pf = errorNormExceedance(error.eigenvalues, system.delta);
@@ -199,29 +200,48 @@ double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormA
   return std::min(sum, 1.0);
 }
 
-Validation RareEventOptions::validationError() const {
-  if (estimator == Estimator::kAuto)
-    return ValidationError{"estimator", "must be is, subset or crude (verify() resolves auto)", "auto"};
+Validation SubsetSettings::validationError() const {
   if (!std::isfinite(target_cov) || target_cov < 0.0)
     return ValidationError{"target_cov", "must be >= 0 (0: off)", formatValue(target_cov)};
-  if (max_samples < kMinRareEventSamples)
-    return ValidationError{"max_samples", "must be >= " + std::to_string(kMinRareEventSamples) + "",
-                           std::to_string(max_samples)};
-  if (subset_initial_samples < 100 || subset_initial_samples % 10 != 0)
-    return ValidationError{"subset_initial_samples", "must be a multiple of 10 and >= 100",
-                           std::to_string(subset_initial_samples)};
-  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
-  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
-    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
-  if (!std::isfinite(merge_radius) || merge_radius < 0.0)
-    return ValidationError{"merge_radius", "must be >= 0 (0: off)", formatValue(merge_radius)};
+  if (first_run.samples_per_level < kMinRareEventSamples)
+    return ValidationError{"first_run.samples_per_level",
+                           "must be >= " + std::to_string(kMinRareEventSamples),
+                           std::to_string(first_run.samples_per_level)};
+  if (Validation e = first_run.validationError()) return e->within("first_run");
   return std::nullopt;
 }
 
+Validation RareEventSettings::validationError() const {
+  if (max_samples_per_figure < kMinRareEventSamples)
+    return ValidationError{"max_samples_per_figure", "must be >= " + std::to_string(kMinRareEventSamples),
+                           std::to_string(max_samples_per_figure)};
+  if (Validation e = importance.validationError()) return e->within("importance");
+  if (Validation e = subset.validationError()) return e->within("subset");
+  return std::nullopt;
+}
+
+Validation RareEventOptions::validationError() const {
+  if (estimator == Estimator::kAuto)
+    return ValidationError{"estimator", "must be is, subset or crude (verify() resolves auto)", "auto"};
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
+  return RareEventSettings::validationError();
+}
+
+namespace {
+
+// The samples per level that the levels' chains divide evenly: multiples of 1 / p0 (10 for p0 = 0.1).
+std::uint64_t samplesPerLevelUnit(const SubsetOptions& o) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1.0 / o.level_probability)));
+}
+
+}  // namespace
+
 FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& figure,
                               const std::vector<ComponentFormAnalysis>& forms,
-                              const RareEventOptions& options) {
+                              const RareEventOptions& options, const RunControl& run) {
   throwIfInvalid(options.validationError());
+  throwIfInvalid(run.validationError());
   const SystemLimitState g(system, figure);
   FigureEstimate e;
   e.figure = figure;
@@ -231,20 +251,15 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
   const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
   if (options.estimator != Estimator::kSubsetSimulation) {
     // crude: the same estimator with no centres (every weight 1), for the control variate.
-    const ImportanceProposal proposal = options.estimator == Estimator::kImportanceSampling
-                                            ? designPointProposal(g, forms, 0.1, 256, options.merge_radius)
-                                            : ImportanceProposal{};
+    const ImportanceSettings& is = options.importance;
+    const ImportanceProposal proposal =
+        options.estimator == Estimator::kImportanceSampling
+            ? designPointProposal(g, forms, is.defensive_weight, is.max_centres, is.merge_radius)
+            : ImportanceProposal{};
     const std::optional<LinearControl> control = linearControl(g, forms);
-    ImportanceOptions o;
-    o.max_samples = options.max_samples;
-    o.target_cov = options.target_cov;
-    o.seed = options.seed;
-    o.threads = options.threads;
-    o.confidence = options.confidence;
-    o.use_control_variate = options.control_variate && control.has_value();
-    o.interrupted = options.interrupted;
-    o.processes = options.processes;
-    const ImportanceSummary s = runImportanceSampling(g, proposal, control ? &*control : nullptr, o);
+    ImportanceOptions o{is, options.max_samples_per_figure, options.confidence};
+    o.control_variate = is.control_variate && control.has_value();
+    const ImportanceSummary s = runImportanceSampling(g, proposal, control ? &*control : nullptr, o, run);
     Estimate& est = e.estimate;
     est.p = s.pf;
     est.standard_error = s.standard_error;
@@ -261,25 +276,26 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
     e.importance = s;
     return e;
   }
-  // Subset simulation: a first run at subset_initial_samples per level; if its CoV misses the target,
-  // one more run sized by CoV ~ 1 / sqrt(N) (its result alone is reported, not a mix of both).
-  SubsetOptions o;
-  o.samples_per_level = std::min(options.subset_initial_samples, options.max_samples / 10 * 10);
-  o.seed = options.seed;
-  o.threads = options.threads;
-  o.interrupted = options.interrupted;
-  o.processes = options.processes;
-  SubsetSummary s = runSubsetSimulation(g, o);
+  // Subset simulation: a first run; if its CoV misses the target, one more run sized by CoV ~ 1 / sqrt(N)
+  // (its result alone is reported, not a mix of both).
+  const SubsetSettings& settings = options.subset;
+  SubsetOptions o = settings.first_run;
+  const std::uint64_t unit = samplesPerLevelUnit(o);
+  const std::uint64_t most = options.max_samples_per_figure / unit * unit;
+  o.samples_per_level = std::min(o.samples_per_level, most);
+  SubsetSummary s = runSubsetSimulation(g, o, run);
   std::uint64_t evaluations = s.evaluations;
   double seconds = s.seconds;
-  if (options.target_cov > 0.0 && s.cov_upper > options.target_cov && std::isfinite(s.cov_upper)) {
-    const double scale = 1.2 * (s.cov_upper / options.target_cov) * (s.cov_upper / options.target_cov);
-    std::uint64_t n =
-        static_cast<std::uint64_t>(std::ceil(static_cast<double>(o.samples_per_level) * scale / 10.0)) * 10;
-    n = std::min<std::uint64_t>(n, options.max_samples / 10 * 10);
+  const double target_cov = settings.target_cov;
+  if (target_cov > 0.0 && s.cov_upper > target_cov && std::isfinite(s.cov_upper)) {
+    const double scale = 1.2 * (s.cov_upper / target_cov) * (s.cov_upper / target_cov);
+    std::uint64_t n = static_cast<std::uint64_t>(std::ceil(static_cast<double>(o.samples_per_level) * scale /
+                                                           static_cast<double>(unit))) *
+                      unit;
+    n = std::min<std::uint64_t>(n, most);
     if (n > o.samples_per_level) {
       o.samples_per_level = n;
-      s = runSubsetSimulation(g, o);
+      s = runSubsetSimulation(g, o, run);
       evaluations += s.evaluations;
       seconds += s.seconds;
     }

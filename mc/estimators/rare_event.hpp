@@ -34,7 +34,8 @@ struct ComponentFormAnalysis {
 };
 
 /// Multi-point FORM of every component of the system (core analyzeArmForm).
-std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSystem& system);
+std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSystem& system,
+                                                         const FormOptions& options = {});
 
 /// The defensive mixture for a figure: one centre per (minimal cut set, choice of a design point per
 /// member), the member arms' blocks at their design points (with coupling c, sqrt(1-c) u* in the
@@ -58,23 +59,33 @@ inline constexpr double kTaskMergeRadius = 0.1;
 /// The least sample limit per figure of the rare-event estimators (room for a first subset level).
 inline constexpr std::uint64_t kMinRareEventSamples = 100;
 
-struct RareEventOptions {
+/// How subset simulation estimates a figure: a first run and, where its CoV misses the target, one
+/// more run sized by CoV ~ 1 / sqrt(N) (its result alone is reported, not a mix of both).
+struct SubsetSettings {
+  double target_cov = 0.05;  ///< 0: the first run alone
+  /// The first run (its samples_per_level at most the sample limit) and the chains' move of both.
+  SubsetOptions first_run{.samples_per_level = 2000};
+
+  Validation validationError() const;
+};
+
+/// What the rare-event estimators run with, figure by figure, apart from the estimator, the confidence
+/// (RareEventOptions) and how they run (RunControl): verify() holds these as VerifyOptions::rare.
+struct RareEventSettings {
+  /// The most samples of one figure: importance sampling's samples, subset simulation's per level.
+  std::uint64_t max_samples_per_figure = 4'000'000;
+  ImportanceSettings importance;  ///< also the scalar crude path's (no centres): its control variate
+  SubsetSettings subset;
+
+  Validation validationError() const;
+};
+
+struct RareEventOptions : RareEventSettings {
   /// kImportanceSampling, kSubsetSimulation, or kCrude (scalar crude sampling, for its control variate;
   /// the batched kernel is runSampler's)
   Estimator estimator = Estimator::kImportanceSampling;
-  double target_cov = 0.02;
-  std::uint64_t max_samples = 4'000'000;  ///< per figure: IS samples, or subset samples per level
-  std::uint64_t seed = 1;
-  int threads = 0;
   double confidence = 0.95;
-  bool control_variate = false;                 ///< IS: the headline estimate uses the control variate
-  std::uint64_t subset_initial_samples = 2000;  ///< per level, the first subset run
-  /// IS: designPointProposal's merge_radius (0: off; a task's first passages use kTaskMergeRadius).
-  double merge_radius = 0.0;
-  InterruptCheck interrupted;  ///< polled after every wave (block_runner.hpp)
-  /// The processes the blocks (subset: each level's samples and chains) are spread over
-  /// (SamplerOptions::processes). Null: this process alone.
-  std::shared_ptr<const ProcessGroup> processes;
+
   Validation validationError() const;
 };
 
@@ -97,7 +108,7 @@ double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormA
 /// p (1 +- z cov_upper) (Au-Beck's bound with fully correlated levels, the honest one).
 FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& figure,
                               const std::vector<ComponentFormAnalysis>& forms,
-                              const RareEventOptions& options);
+                              const RareEventOptions& options, const RunControl& run = {});
 
 /// Below this first-order probability `auto` leaves crude Monte Carlo: 2e8 crude samples give a CoV of
 /// 2.2 % at 1e-5.

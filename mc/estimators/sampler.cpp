@@ -22,20 +22,23 @@ Estimate estimateOf(std::uint64_t k, std::uint64_t n, double confidence) {
 
 }  // namespace
 
-Validation SamplerOptions::validationError() const {
+Validation CrudeSettings::validationError() const {
   if (samples == 0) return ValidationError{"samples", "must be >= 1", "0"};
-  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0)) {
-    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
-  }
-  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0) {
     return ValidationError{"target_rel_halfwidth", "must be >= 0 (0: off)",
                            formatValue(target_rel_halfwidth)};
   }
   if (block_size == 0 || block_size % kBatchSize != 0) {
-    return ValidationError{"block_size", "must be a positive multiple of " + std::to_string(kBatchSize) + "",
+    return ValidationError{"block_size", "must be a positive multiple of " + std::to_string(kBatchSize),
                            std::to_string(block_size)};
   }
+  return std::nullopt;
+}
+
+Validation SamplerOptions::validationError() const {
+  if (Validation e = CrudeSettings::validationError()) return e;
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
   return std::nullopt;
 }
 
@@ -56,7 +59,8 @@ int systemIndex(const VerificationSystem& system, FigureKind kind) {
   return found == nullptr ? -1 : static_cast<int>(found - system.systems.data());
 }
 
-// Throws InputError naming target_quantity when the system has no such quantity.
+// Throws InputError naming target_quantity (the sampler's name of CrudeSettings::target in its errors,
+// which the command line reads as --target) when the system has no such quantity.
 Target resolveTarget(const VerificationSystem& system, const std::string& asked) {
   Target t;
   const bool has_parallel = systemIndex(system, FigureKind::kParallel) >= 0;
@@ -147,7 +151,7 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
       t.sum_g2.size() != shape.sum_g2.size() || t.sum_gg.size() != shape.sum_gg.size() ||
       t.score_sum.size() != shape.score_sum.size() || t.score_sum2.size() != shape.score_sum2.size()) {
     throw InputError(
-        "resume_from: the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
+        "resume: the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
         " components, " + std::to_string(t.pair_failures.size()) + " pairs and " +
         std::to_string(t.system_failures.size()) + " systems and " + std::to_string(t.score_sum.size()) +
         " score sums (sampled_sensitivities); this run has " +
@@ -156,7 +160,7 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
         std::to_string(shape.score_sum.size()));
   }
   if (c.next_block > plan.blockCount()) {
-    throw InputError("resume_from: next_block " + std::to_string(c.next_block) + " is beyond this run's " +
+    throw InputError("resume: next_block " + std::to_string(c.next_block) + " is beyond this run's " +
                      std::to_string(plan.blockCount()) + " blocks (samples " + std::to_string(plan.items) +
                      ")");
   }
@@ -164,20 +168,19 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
        {&t.component_failures, &t.pair_failures, &t.system_failures}) {
     for (std::uint64_t k : *counts) {
       if (k > t.samples) {
-        throw InputError("resume_from: the checkpoint counts " + std::to_string(k) + " failures in " +
+        throw InputError("resume: the checkpoint counts " + std::to_string(k) + " failures in " +
                          std::to_string(t.samples) + " samples");
       }
     }
   }
   for (const std::vector<double>* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) {
     for (double v : *sums) {
-      if (!std::isfinite(v))
-        throw InputError("resume_from: the checkpoint's sums of g hold " + formatValue(v));
+      if (!std::isfinite(v)) throw InputError("resume: the checkpoint's sums of g hold " + formatValue(v));
     }
   }
   const std::uint64_t expected = std::min(plan.items, c.next_block * plan.block_size);
   if (t.samples != expected) {
-    throw InputError("resume_from: the checkpoint holds " + std::to_string(t.samples) + " samples in " +
+    throw InputError("resume: the checkpoint holds " + std::to_string(t.samples) + " samples in " +
                      std::to_string(c.next_block) + " blocks; blocks of " + std::to_string(plan.block_size) +
                      " (block_size) give " + std::to_string(expected));
   }
@@ -197,28 +200,28 @@ const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
   return s == nullptr ? nullptr : &s->estimate;
 }
 
-SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options) {
+SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options,
+                          const RunControl& run_control) {
   throwIfInvalid(options.validationError());
+  throwIfInvalid(run_control.validationError());
   system.validate();
-  const Target target = resolveTarget(system, options.target_quantity);
+  const Target target = resolveTarget(system, options.target);
 
-  const BatchedKernel kernel(system, options.seed, options.sampled_sensitivities);
+  const BatchedKernel kernel(system, run_control.seed, options.sampled_sensitivities);
   SamplerSummary summary;
   summary.options = options;
-  summary.options.progress = nullptr;  // the summary keeps no caller callback
-  summary.options.interrupted = nullptr;
-  summary.options.checkpoint = nullptr;
-  summary.options.processes = nullptr;
-  summary.threads_given = options.threads;
-  summary.target_quantity = options.target_rel_halfwidth > 0.0 ? target.name : "";
+  summary.seed = run_control.seed;
+  summary.threads_given = run_control.threads;
+  summary.target = options.target_rel_halfwidth > 0.0 ? target.name : "";
   summary.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount(), kernel.scoreCount());
-  BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, options.threads};
-  plan.processes = options.processes.get();
-  plan.return_when_interrupted = options.report_when_interrupted;
-  if (options.resume_from) {
-    checkResumable(*options.resume_from, summary.tally, plan);
-    summary.tally = options.resume_from->tally;
-    plan.first_block = options.resume_from->next_block;
+  BlockPlan plan{options.samples, options.block_size, kBlocksPerWave, run_control.threads};
+  plan.processes = run_control.processes.get();
+  plan.return_when_interrupted = run_control.report_when_interrupted;
+  const std::optional<SamplerCheckpoint>& resume = run_control.resume;
+  if (resume) {
+    checkResumable(*resume, summary.tally, plan);
+    summary.tally = resume->tally;
+    plan.first_block = resume->next_block;
     // Ranks resuming different tallies could disagree on whether the target is already met, and then
     // one would skip the exchanges the others wait in: all refuse instead.
     if (plan.processes != nullptr) {
@@ -245,7 +248,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   BlockRun run;
   run.blocks = plan.first_block;
   run.items = summary.tally.samples;
-  run.stopped = options.resume_from && target_met(summary.tally);
+  run.stopped = resume && target_met(summary.tally);
   if (!run.stopped) {
     run = runBlocks<Tally, KernelWorkspace>(
         plan, [&] { return KernelWorkspace(kernel); },
@@ -257,10 +260,10 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
           return target_met(summary.tally);
         },
         [&](std::uint64_t done) {
-          if (options.progress) options.progress({done, options.samples, seconds()});
-          if (options.checkpoint) options.checkpoint({ceilDiv(done, plan.block_size), summary.tally});
+          if (run_control.progress) run_control.progress({done, options.samples, seconds()});
+          if (run_control.checkpoint) run_control.checkpoint({ceilDiv(done, plan.block_size), summary.tally});
         },
-        options.interrupted);
+        run_control.interrupted);
   }
   summary.seconds = seconds();
   summary.samples = summary.tally.samples;
@@ -272,7 +275,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
                         : run.interrupted ? StopReason::kInterrupted
                                           : StopReason::kSamples;
   const std::uint64_t sampled_here =  // a resumed run's rate counts its own samples
-      summary.samples - (options.resume_from ? options.resume_from->tally.samples : 0);
+      summary.samples - (resume ? resume->tally.samples : 0);
   summary.samples_per_second =
       summary.seconds > 0 ? static_cast<double>(sampled_here) / summary.seconds : 0.0;
   summary.arm_samples_per_second = summary.samples_per_second * static_cast<double>(kernel.componentCount());
@@ -281,11 +284,10 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   return summary;
 }
 
-void sampleErrorNorms(const VerificationSystem& system, int component, std::uint64_t seed,
-                      std::span<double> out, int threads, const InterruptCheck& interrupted,
-                      std::span<double> deviations) {
+void sampleErrorNorms(const VerificationSystem& system, int component, std::span<double> out,
+                      const RunControl& run, std::span<double> deviations) {
   system.validate();
-  if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
+  throwIfInvalid(run.validationError());
   if (component < 0 || component >= static_cast<int>(system.components.size())) {
     throw InputError("component: index " + std::to_string(component) + " outside [0, " +
                      std::to_string(system.components.size()) + ")");
@@ -296,16 +298,16 @@ void sampleErrorNorms(const VerificationSystem& system, int component, std::uint
     throw InputError("deviations: expected " + std::to_string(out.size() * row) + " values, got " +
                      std::to_string(deviations.size()));
   }
-  const BatchedKernel kernel(system, seed);
+  const BatchedKernel kernel(system, run.seed);
   struct Nothing {};
-  const BlockPlan plan{out.size(), SamplerOptions{}.block_size, kBlocksPerWave, threads};
+  const BlockPlan plan{out.size(), SamplerOptions{}.block_size, kBlocksPerWave, run.threads};
   runBlocks<Nothing, KernelWorkspace>(
       plan, [&] { return KernelWorkspace(kernel); },
       [&](std::uint64_t first, std::uint64_t count, KernelWorkspace& workspace, Nothing&) {
         kernel.errorNorms(first, count, static_cast<std::size_t>(component), workspace, out.data() + first,
                           deviations.empty() ? nullptr : deviations.data() + first * row);
       },
-      [](const Nothing&) { return false; }, {}, interrupted);
+      [](const Nothing&) { return false; }, {}, run.interrupted);
 }
 
 }  // namespace mmrel::mc

@@ -123,7 +123,6 @@ Validation SubsetOptions::validationError() const {
         std::to_string(samples_per_level) + " with " + std::to_string(chains) + " chains"};
   }
   if (max_levels < 1) return ValidationError{"max_levels", "must be >= 1", std::to_string(max_levels)};
-  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(proposal_correlation) || !(proposal_correlation >= 0.0) ||
       !(proposal_correlation < 1.0)) {
     return ValidationError{"proposal_correlation", "must lie in [0, 1)", formatValue(proposal_correlation)};
@@ -141,16 +140,17 @@ namespace {
 // step) owns its own counters.
 class SubsetRun {
  public:
-  SubsetRun(const LimitState& g, const SubsetOptions& options)
+  SubsetRun(const LimitState& g, const SubsetOptions& options, const RunControl& run)
       : g_(g),
         options_(options),
+        run_(run),
         n_(static_cast<std::size_t>(g.dimension())),
         samples_(options.samples_per_level),
         chains_(chainCount(options)),
         chain_length_(samples_ / chains_),
         modified_metropolis_(options.proposal == SubsetProposal::kModifiedMetropolis),
         normal_slots_((n_ + 1) / 2 * 2),
-        stream_(options.seed, normal_slots_ + (modified_metropolis_ ? n_ : 0)),
+        stream_(run.seed, normal_slots_ + (modified_metropolis_ ? n_ : 0)),
         u_(samples_ * n_),
         next_u_(samples_ * n_),
         g_values_(samples_),
@@ -179,7 +179,7 @@ class SubsetRun {
           store(block, u_, g_values_);
           return false;
         },
-        {}, options_.interrupted);
+        {}, run_.interrupted);
   }
 
   // The level's threshold, failures and conditional probability, with F_{i+1} in indicator_ and, for
@@ -261,7 +261,7 @@ class SubsetRun {
           evaluations += block.tally.evaluations;
           return false;
         },
-        {}, options_.interrupted);
+        {}, run_.interrupted);
     u_.swap(next_u_);
     g_values_.swap(next_g_values_);
     return static_cast<double>(accepted) / static_cast<double>(chains_ * (chain_length_ - 1));
@@ -269,11 +269,11 @@ class SubsetRun {
 
  private:
   BlockPlan levelZeroPlan() const {
-    return spread({samples_, kLevelZeroBlock, kBlocksPerWave, options_.threads});
+    return spread({samples_, kLevelZeroBlock, kBlocksPerWave, run_.threads});
   }
-  BlockPlan chainPlan() const { return spread({chains_, 1, kBlocksPerWave, options_.threads}); }
+  BlockPlan chainPlan() const { return spread({chains_, 1, kBlocksPerWave, run_.threads}); }
   BlockPlan spread(BlockPlan plan) const {
-    plan.processes = options_.processes.get();
+    plan.processes = run_.processes.get();
     return plan;
   }
   // A block's rows and g values into a level's arrays.
@@ -337,6 +337,7 @@ class SubsetRun {
 
   const LimitState& g_;
   const SubsetOptions& options_;
+  const RunControl& run_;
   const std::size_t n_;
   const std::uint64_t samples_, chains_, chain_length_;
   const bool modified_metropolis_;
@@ -352,18 +353,18 @@ class SubsetRun {
 
 }  // namespace
 
-SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options) {
+SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options,
+                                  const RunControl& run_control) {
   throwIfInvalid(options.validationError());
+  throwIfInvalid(run_control.validationError());
   const int dimension = g.dimension();
   if (dimension < 1) throw InputError("g.dimension(): must be >= 1, got " + std::to_string(dimension));
   const auto start = std::chrono::steady_clock::now();
-  SubsetRun run(g, options);
+  SubsetRun run(g, options, run_control);
   SubsetSummary summary;
   summary.options = options;
-  summary.options.interrupted = nullptr;  // the summary keeps no caller callback
-  summary.options.processes = nullptr;
-  summary.threads_given = options.threads;
-  summary.ranks = options.processes ? options.processes->size() : 1;
+  summary.threads_given = run_control.threads;
+  summary.ranks = run_control.processes ? run_control.processes->size() : 1;
   summary.chains_per_level = run.chains();
   run.levelZero();
   summary.evaluations = options.samples_per_level;

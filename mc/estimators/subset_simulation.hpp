@@ -20,6 +20,7 @@
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/form/limit_state.hpp"
 #include "mmrel/mc/engine/process_group.hpp"
+#include "mmrel/mc/engine/run_control.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
 
 namespace mmrel::mc {
@@ -38,8 +39,6 @@ struct SubsetOptions {
   /// (so every chain has the same length 1 / p0 >= 2).
   double level_probability = 0.1;
   int max_levels = 30;  ///< levels including level 0 (direct Monte Carlo)
-  std::uint64_t seed = 1;
-  int threads = 0;  ///< 0: all cores
   /// The Markov chain move:
   ///  kConditionalNormal: u' = r u + sqrt(1 - r^2) xi, xi ~ N(0, I), accepted iff g(u') <= b. The
   ///    move is reversible with respect to N(0, I), so accepting on the threshold alone leaves the
@@ -51,10 +50,6 @@ struct SubsetOptions {
   SubsetProposal proposal = SubsetProposal::kConditionalNormal;
   double proposal_correlation = 0.8;  ///< r of kConditionalNormal, in [0, 1)
   double proposal_spread = 1.0;       ///< step standard deviation of kModifiedMetropolis, > 0
-  InterruptCheck interrupted;         ///< polled after every wave of every level (block_runner.hpp)
-  /// The processes each level's samples and chains are spread over (SamplerOptions::processes);
-  /// null: this process alone.
-  std::shared_ptr<const ProcessGroup> processes;
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   Validation validationError() const;
@@ -92,9 +87,9 @@ struct SubsetSummary {
   std::vector<SubsetLevel> levels;
   std::uint64_t chains_per_level = 0;  ///< p0 N
   std::uint64_t evaluations = 0;       ///< calls of g (seeds are not re-evaluated)
-  int threads_given = 0;               ///< the option
+  int threads_given = 0;               ///< RunControl::threads
   int threads_used = 0;                ///< the worker count that ran (per process)
-  int ranks = 1;                       ///< the processes (SubsetOptions::processes)
+  int ranks = 1;                       ///< the processes (RunControl::processes)
   double seconds = 0.0;
   /// "failure level reached" if the last level had >= p0 N failed samples, else "max_levels" (the
   /// last level then contributes its failed fraction, possibly 0, and pf is a rough estimate).
@@ -103,6 +98,7 @@ struct SubsetSummary {
 
 /// Runs subset simulation. Throws InputError for invalid options, a limit state of dimension < 1, or a
 /// g that returns NaN.
-SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options);
+SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options,
+                                  const RunControl& run = {});
 
 }  // namespace mmrel::mc

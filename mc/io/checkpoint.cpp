@@ -157,14 +157,14 @@ std::string RunIdentity::differenceFrom(const RunIdentity& run) const {
   return "";
 }
 
-RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options) {
+RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options, std::uint64_t seed) {
   RunIdentity r;
   r.scenario_crc32 = crc32(scenario_text);
   r.program_version = MMREL_VERSION;
-  r.seed = options.seed;
+  r.seed = seed;
   r.samples = options.samples;
   r.block_size = options.block_size;
-  r.target = options.target_rel_halfwidth > 0.0 ? options.target_quantity : "";
+  r.target = options.target_rel_halfwidth > 0.0 ? options.target : "";
   r.target_rel_halfwidth = options.target_rel_halfwidth;
   r.confidence = options.confidence;
   return r;

@@ -26,8 +26,9 @@ struct RunIdentity {
   std::string differenceFrom(const RunIdentity& run) const;
 };
 
-/// The identity of a crude run of `scenario_text` with these sampler options (as runSampler uses them).
-RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options);
+/// The identity of a crude run of `scenario_text` with these sampler options (as runSampler uses them)
+/// and seed.
+RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options, std::uint64_t seed);
 
 struct CheckpointFile {
   RunIdentity run;

@@ -161,14 +161,14 @@ json runJson(const VerificationReport& r) {
             {"ranks", s.spread.ranks},
             {"exchange", spreadJson(s.spread)},
             {"samples_requested", s.options.samples},
-            {"seed", s.options.seed},
+            {"seed", s.seed},
             {"threads_given", s.threads_given},
             {"threads_used", s.threads_used},
             {"block_size", s.options.block_size},
             {"blocks", s.blocks},
             {"confidence", s.options.confidence},
             {"stop_reason", toString(s.stop_reason)},
-            {"target_quantity", s.target_quantity},
+            {"target_quantity", s.target},
             {"target_rel_halfwidth", s.options.target_rel_halfwidth},
             {"seconds", s.seconds},
             {"samples_per_second", s.samples_per_second},
@@ -176,10 +176,16 @@ json runJson(const VerificationReport& r) {
             {"estimator", toString(r.estimator)}};
   }
   const RareEventOptions& o = *r.rare_options;
-  json run = {{"estimator", toString(o.estimator)},   {"target_cov", o.target_cov},
-              {"max_samples", o.max_samples},         {"seed", o.seed},
-              {"threads_given", o.threads},           {"confidence", o.confidence},
-              {"control_variate", o.control_variate}, {"seconds", r.rare_seconds}};
+  const double target_cov =
+      o.estimator == Estimator::kSubsetSimulation ? o.subset.target_cov : o.importance.target_cov;
+  json run = {{"estimator", toString(o.estimator)},
+              {"target_cov", target_cov},
+              {"max_samples", o.max_samples_per_figure},
+              {"seed", r.seed},
+              {"threads_given", r.threads},
+              {"confidence", o.confidence},
+              {"control_variate", o.importance.control_variate},
+              {"seconds", r.rare_seconds}};
   if (!r.figures.empty() && r.figures.front().rare) {
     const FigureEstimate& first = *r.figures.front().rare;
     if (first.importance) {

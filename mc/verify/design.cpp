@@ -73,7 +73,8 @@ double modelProbability(const Scenario& scenario, const SystemGeometry& geometry
 
 }  // namespace
 
-DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions& options) {
+DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions& options,
+                                  const RunControl& run) {
   if (const Validation e = options.validationError()) throw InputError(e->within("design"));
   const SystemGeometry geometry = computeSystemGeometry(scenario);  // sigmas do not move the geometry
   DesignResult d;
@@ -115,7 +116,7 @@ DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions&
   d.scale = 0.5 * (a + b);
   d.scaled = withScaledTolerances(scenario, d.scale, options.scope);
   d.pf_linear_exact = pfAt(d.scale);
-  if (options.verify) d.mc = verify(d.scaled, options.verify_options);
+  if (options.verify) d.mc = verify(d.scaled, options.verify_options, run);
   return d;
 }
 

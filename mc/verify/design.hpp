@@ -47,7 +47,8 @@ Scenario withScaledTolerances(const Scenario& scenario, double s, ToleranceScope
 
 /// Throws InputError for invalid options, an unknown figure, or a target the model cannot reach for
 /// s in [1e-6, 1e6].
-DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions& options);
+DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions& options,
+                                  const RunControl& run = {});
 
 /// design.{target_pf, figure, tolerances, scale, pf_linear_exact, pf_at_unit_scale, mc: {pf, ci,
 /// estimator, verdict}} as a JSON object (text).

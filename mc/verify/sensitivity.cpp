@@ -70,7 +70,8 @@ Validation SensitivityOptions::validationError() const {
   return std::nullopt;
 }
 
-SensitivityReport analyzeSensitivity(const Scenario& scenario, const SensitivityOptions& options) {
+SensitivityReport analyzeSensitivity(const Scenario& scenario, const SensitivityOptions& options,
+                                     const RunControl& run) {
   throwIfInvalid(options.validationError());
   const VerificationSystem system = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(system);
@@ -98,8 +99,8 @@ SensitivityReport analyzeSensitivity(const Scenario& scenario, const Sensitivity
   }
   if (options.sample) {
     VerifyOptions o = *options.sample;
-    o.sampled_sensitivities = true;
-    addSampled(verify(scenario, o), report);
+    o.crude.sampled_sensitivities = true;
+    addSampled(verify(scenario, o, run), report);
   }
   return report;
 }

@@ -74,7 +74,8 @@ struct SensitivityReport {
 
 /// The sensitivities of every component of the scenario's system, and with options.sample every
 /// figure's sampled ones. Throws InputError as the analysis, or for options that fail validationError().
-SensitivityReport analyzeSensitivity(const Scenario& scenario, const SensitivityOptions& options = {});
+SensitivityReport analyzeSensitivity(const Scenario& scenario, const SensitivityOptions& options = {},
+                                     const RunControl& run = {});
 
 /// The report as JSON: {"mmrel_version", "scenario", "arms": [...], "followers": [...]}, each entry
 /// {"name", "pf_linear_exact", "sensitivity": [...]} with the keys of a run report's arms[].sensitivity[];

@@ -20,11 +20,12 @@ namespace {
 
 // The rare-event estimators' sample limit is per figure and must allow a first subset level.
 Validation rareEventSamplesError(const VerifyOptions& options, Estimator estimator) {
-  if (!options.samples || *options.samples >= kMinRareEventSamples) return std::nullopt;
+  const std::uint64_t samples = options.rare.max_samples_per_figure;
+  if (samples >= kMinRareEventSamples) return std::nullopt;
   return ValidationError{
-      "samples",
+      "rare.max_samples_per_figure",
       "must be >= " + std::to_string(kMinRareEventSamples) + " with estimator " + toString(estimator),
-      std::to_string(*options.samples)};
+      std::to_string(samples)};
 }
 
 std::string scientificText(double v) {
@@ -112,15 +113,8 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f) 
 }
 
 // The batched crude kernel's estimates of every figure.
-void verifyCrude(VerificationReport& report, const VerifyOptions& callbacks) {
-  SamplerOptions o = crudeSamplerOptions(report.options);
-  o.progress = callbacks.progress;
-  o.interrupted = callbacks.interrupted;
-  o.checkpoint = callbacks.checkpoint;
-  o.resume_from = callbacks.resume_from;
-  o.processes = callbacks.processes;
-  o.report_when_interrupted = callbacks.report_when_interrupted;
-  report.crude = runSampler(report.system, o);
+void verifyCrude(VerificationReport& report, const RunControl& run) {
+  report.crude = runSampler(report.system, crudeSamplerOptions(report.options), run);
   const SamplerSummary& s = *report.crude;
   if (s.stop_reason == StopReason::kInterrupted) {
     report.notes.push_back("interrupted after " + std::to_string(s.samples) + " of " +
@@ -249,7 +243,9 @@ bool rareFirstPassage(Estimator estimator, const Estimate& crude) {
          (estimator == Estimator::kAuto && crude.failures < kMinCrudeTaskFailures);
 }
 
-RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator);
+RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
+  return {options.rare, estimator, options.confidence};
+}
 
 // Whether system `system` of the task can be importance-sampled. The mixture is centred on the minimal
 // cut sets: given as cut sets, or found over the 2^n failure states (the other reading of the parallel
@@ -265,35 +261,34 @@ bool importanceSamplable(const VerificationSystem& task, std::size_t system) {
 // step of its members (designPointProposal over the figure's minimal cut sets, at most 256 centres).
 Estimate importanceSampledPassage(const VerificationSystem& task, std::size_t system,
                                   std::optional<std::vector<ComponentFormAnalysis>>& forms,
-                                  const VerifyOptions& options) {
-  if (!forms) forms = analyzeComponentForms(task);
+                                  const VerifyOptions& options, const RunControl& run) {
+  if (!forms) forms = analyzeComponentForms(task, options.form);
   const SampledSystem& s = task.systems[system];
   const Figure figure{s.name, FigureKind::kSystem, s.components, s.structure};
   RareEventOptions rare = rareEventOptions(options, Estimator::kImportanceSampling);
-  rare.max_samples = options.task_samples;  // the task's budget, not the single pose's
-  rare.merge_radius = kTaskMergeRadius;
-  return estimateFigure(task, figure, *forms, rare).estimate;
+  rare.max_samples_per_figure = options.task.samples;  // the task's budget, not the single pose's
+  rare.importance.merge_radius = kTaskMergeRadius;
+  return estimateFigure(task, figure, *forms, rare, run).estimate;
 }
 
 // The task: its analytic values and, unless analytic_only, one crude run of the task system (every
 // arm at every step per sample) for the per-step and first-passage estimates.
 TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geometry,
-                            const VerifyOptions& options) {
+                            const VerifyOptions& options, const RunControl& run_control) {
   TaskVerification task;
-  task.geometry = computeTaskGeometry(scenario, geometry);
+  task.geometry = computeTaskGeometry(scenario, geometry, options.ik);
   task.analytic = analyzeTaskReliability(scenario, task.geometry, options.analysis);
   std::optional<SamplerSummary> run;
   std::optional<VerificationSystem> task_system;
   if (!options.analytic_only) {
-    SamplerOptions o = crudeSamplerOptions(options);  // seed, threads, confidence
-    o.sampled_sensitivities = false;                  // a task's clearances may change in time
-    o.samples = options.task_samples;
-    o.target_rel_halfwidth = 0.0;  // the main run's stopping rule and target are not the task's
-    o.target_quantity.clear();
-    o.interrupted = options.interrupted;
-    o.processes = options.processes;
+    // The task's own sample count, without the main run's stopping rule and target or sampled
+    // sensitivities (a task's clearances may change in time), at the main run's block size.
+    SamplerOptions o;
+    o.samples = options.task.samples;
+    o.block_size = options.crude.block_size;
+    o.confidence = options.confidence;
     task_system = makeTaskSystem(scenario, task.geometry);
-    run = runSampler(*task_system, o);
+    run = runSampler(*task_system, o, run_control);
     task.samples = run->samples;
     task.threads_used = run->threads_used;
     task.seconds = run->seconds;
@@ -312,10 +307,10 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
     if (run) {
       for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
       f.first_passage = run->systems[system].estimate;
-      if (rareFirstPassage(options.task_estimator, *f.first_passage) &&
+      if (rareFirstPassage(options.task.estimator, *f.first_passage) &&
           importanceSamplable(*task_system, system)) {
         f.crude_first_passage = f.first_passage;
-        f.first_passage = importanceSampledPassage(*task_system, system, forms, options);
+        f.first_passage = importanceSampledPassage(*task_system, system, forms, options, run_control);
       }
     }
     addTaskChecks(f.checks, bounds, f.first_passage);
@@ -357,20 +352,8 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
   return task;
 }
 
-RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
-  RareEventOptions rare;
-  rare.estimator = estimator;
-  rare.seed = options.seed;
-  rare.threads = options.threads;
-  rare.confidence = options.confidence;
-  rare.control_variate = options.control_variate;
-  rare.target_cov = options.target_cov.value_or(estimator == Estimator::kSubsetSimulation ? 0.05 : 0.02);
-  if (options.samples) rare.max_samples = *options.samples;
-  return rare;
-}
-
 // Importance sampling, subset simulation or scalar crude sampling, figure by figure.
-void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks) {
+void verifyRareEvent(VerificationReport& report, const RunControl& run) {
   const VerifyOptions& options = report.options;
   report.rare_options = rareEventOptions(options, report.estimator);
   if (options.estimator == Estimator::kAuto && report.estimator != Estimator::kCrude) {
@@ -378,12 +361,12 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
                            scientificText(report.smallest_first_order_pf) + " < " +
                            scientificText(kCrudeFloorProbability) + ", so " + toString(report.estimator));
   }
-  if (options.target_rel_halfwidth > 0.0 || !options.target.empty()) {
+  if (options.crude.target_rel_halfwidth > 0.0 || !options.crude.target.empty()) {
     report.notes.push_back(
         "the relative half-width target applies to the batched crude sampler only; here the target CoV "
         "stops each figure");
   }
-  if (options.control_variate && report.estimator == Estimator::kSubsetSimulation)
+  if (options.rare.importance.control_variate && report.estimator == Estimator::kSubsetSimulation)
     report.notes.push_back("the control variate does not apply to subset");
   const auto started = std::chrono::steady_clock::now();
   auto seconds = [&] {
@@ -391,10 +374,8 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
   };
   const std::vector<Figure> figures = figuresOf(report.system);
   for (const Figure& figure : figures) {
-    RareEventOptions rare = *report.rare_options;
-    rare.interrupted = callbacks.interrupted;
-    rare.processes = callbacks.processes;
-    FigureEstimate e = estimateFigure(report.system, figure, report.forms, rare);
+    FigureEstimate e =
+        estimateFigure(report.system, figure, report.forms, *report.rare_options, run.withoutHooks());
     FigureVerification f;
     f.figure = figure;
     f.estimate = e.estimate;
@@ -403,7 +384,7 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
     addAnalyticValues(report, f);
     report.figures.push_back(std::move(f));
     // The rare-event estimators stop each figure at its target CoV, so figures are the unit of progress.
-    if (callbacks.progress) callbacks.progress({report.figures.size(), figures.size(), seconds(), "figures"});
+    if (run.progress) run.progress({report.figures.size(), figures.size(), seconds(), "figures"});
   }
   addEstimateChecks(report);
   report.rare_seconds = seconds();
@@ -412,23 +393,22 @@ void verifyRareEvent(VerificationReport& report, const VerifyOptions& callbacks)
 }  // namespace
 
 Validation VerifyOptions::validationError() const {
-  if (samples && *samples == 0) return ValidationError{"samples", "must be >= 1", "0"};
-  const bool rare = estimator == Estimator::kImportanceSampling || estimator == Estimator::kSubsetSimulation;
-  if (rare) {
+  if (Validation e = crude.validationError()) return e->within("crude");
+  const bool rare_event =
+      estimator == Estimator::kImportanceSampling || estimator == Estimator::kSubsetSimulation;
+  if (rare_event) {
     if (Validation error = rareEventSamplesError(*this, estimator)) return error;
   }
-  if (threads < 0) return ValidationError{"threads", "must be >= 0 (0: all cores)", std::to_string(threads)};
   if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
     return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
-  if (!std::isfinite(target_rel_halfwidth) || target_rel_halfwidth < 0.0)
-    return ValidationError{"target_rel_halfwidth", "must be >= 0 (0: off)",
-                           formatValue(target_rel_halfwidth)};
-  if (target_cov && (!std::isfinite(*target_cov) || *target_cov < 0.0))
-    return ValidationError{"target_cov", "must be >= 0 (0: off)", formatValue(*target_cov)};
-  if (const Validation e = analysis.validationError()) return e->within("analysis");
-  if (task_samples == 0) return ValidationError{"task_samples", "must be >= 1", "0"};
-  if (task_estimator == Estimator::kSubsetSimulation)
-    return ValidationError{"task_estimator", "must be crude, is or auto", "subset"};
+  if (Validation e = rare.importance.validationError()) return e->within("rare.importance");
+  if (Validation e = rare.subset.validationError()) return e->within("rare.subset");
+  if (Validation e = analysis.validationError()) return e->within("analysis");
+  if (Validation e = form.validationError()) return e->within("form");
+  if (Validation e = ik.validationError()) return e->within("ik");
+  if (task.samples == 0) return ValidationError{"task.samples", "must be >= 1", "0"};
+  if (task.estimator == Estimator::kSubsetSimulation)
+    return ValidationError{"task.estimator", "must be crude, is or auto", "subset"};
   return std::nullopt;
 }
 
@@ -464,54 +444,44 @@ Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf) {
 }
 
 SamplerOptions crudeSamplerOptions(const VerifyOptions& options) {
-  SamplerOptions o;
-  o.samples = options.samples.value_or(kDefaultCrudeSamples);
-  o.seed = options.seed;
-  o.threads = options.threads;
-  o.confidence = options.confidence;
-  o.target_rel_halfwidth = options.target_rel_halfwidth;
-  o.target_quantity = options.target;
-  o.sampled_sensitivities = options.sampled_sensitivities;
-  return o;
+  return {options.crude, options.confidence};
 }
 
-VerificationReport verify(const Scenario& scenario, const VerifyOptions& options) {
+VerificationReport verify(const Scenario& scenario, const VerifyOptions& options, const RunControl& run) {
   throwIfInvalid(options.validationError());
+  throwIfInvalid(run.validationError());
   VerificationReport report;
   report.options = options;
-  // The caller's callbacks may not outlive the call: the report keeps none.
-  report.options.progress = nullptr;
-  report.options.interrupted = nullptr;
-  report.options.processes = nullptr;
-  report.options.checkpoint = nullptr;
+  report.seed = run.seed;
+  report.threads = run.threads;
   report.scenario = scenario;
-  report.geometry = computeSystemGeometry(scenario);
+  report.geometry = computeSystemGeometry(scenario, options.ik);
   // The model's pairs, triples and systems are computed concurrently, on the threads the sampler may use.
-  tbb::task_arena arena(threadsOnThisMachine(options.threads));
+  tbb::task_arena arena(threadsOnThisMachine(run.threads));
   report.analytic =
       arena.execute([&] { return analyzeSystemReliability(scenario, report.geometry, options.analysis); });
   report.system = makeVerificationSystem(scenario, report.geometry);
-  report.forms = analyzeComponentForms(report.system);
+  report.forms = analyzeComponentForms(report.system, options.form);
   for (const Figure& f : figuresOf(report.system))
     report.smallest_first_order_pf =
         std::min(report.smallest_first_order_pf, firstOrderEstimate(f, report.forms));
   report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
   // The task's run reports no progress: the caller's progress counts the main run's samples.
-  if (scenario.hasTask()) report.task = verifyTask(scenario, report.geometry, options);
+  if (scenario.hasTask()) report.task = verifyTask(scenario, report.geometry, options, run.withoutHooks());
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
-  if (report.estimator == Estimator::kCrude && !options.control_variate) {
-    verifyCrude(report, options);
+  if (report.estimator == Estimator::kCrude && !options.rare.importance.control_variate) {
+    verifyCrude(report, run);
     return report;
   }
-  if (options.resume_from || options.checkpoint) {
+  if (run.resume || run.checkpoint) {
     throw InputError(
         std::string("checkpoints continue crude sampling (the batched kernel); this run's estimator is ") +
         (report.estimator == Estimator::kCrude ? "crude with the control variate"
                                                : toString(report.estimator)));
   }
   throwIfInvalid(rareEventSamplesError(options, report.estimator));  // also where auto chose is
-  verifyRareEvent(report, options);
+  verifyRareEvent(report, run);
   return report;
 }
 

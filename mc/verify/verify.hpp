@@ -22,9 +22,12 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/analysis/task_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/form/form.hpp"
 #include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/ik.hpp"
 #include "mmrel/core/kinematics/system_geometry.hpp"
 #include "mmrel/mc/engine/process_group.hpp"
+#include "mmrel/mc/engine/run_control.hpp"
 #include "mmrel/mc/engine/system.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
 #include "mmrel/mc/estimators/rare_event.hpp"
@@ -32,71 +35,51 @@
 
 namespace mmrel::mc {
 
-/// Below this first-order probability of some figure, `auto` leaves crude Monte Carlo for importance
-/// sampling (kCrudeFloorProbability, rare_event.hpp).
-struct VerifyOptions {
-  Estimator estimator = Estimator::kAuto;
-  /// crude: the sample count (the maximum with a target), default kDefaultCrudeSamples; is / subset:
-  /// the maximum per figure (IS samples, subset samples per level), default 4e6, at least 100.
-  std::optional<std::uint64_t> samples;
-  std::uint64_t seed = 1;
-  int threads = 0;  ///< 0: all cores
-  double confidence = 0.95;
-  /// crude: stop at the first block boundary where the interval half-width of `target`, relative to
-  /// its estimate, is at most this (0: off).
-  double target_rel_halfwidth = 0.0;
-  /// crude: "series", "parallel", "system", or a component name ("R1", "R2'" for a follower); empty:
-  /// "parallel" if the system has one, else "series".
-  std::string target;
-  /// is / subset: stop each figure at this coefficient of variation (0: run to the sample limit);
-  /// default 0.02 for is, 0.05 for subset.
-  std::optional<double> target_cov;
-  /// is: the control-variate estimate is the headline where it is reliable; crude: sample on the
-  /// scalar path, which evaluates the linearized failure too.
-  bool control_variate = false;
-  bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
-  /// crude (the batched kernel): also the score-function dPf/dsigma of every figure from the same
-  /// samples (FigureVerification::sensitivities). Off by default: where most samples fail most
-  /// figures (the default scenario) it costs about 3.8x the sampling time, where failures are rare
-  /// next to nothing. Importance sampling always gives them; subset simulation and the scalar crude
-  /// path do not.
-  bool sampled_sensitivities = false;
-  /// The analytic part's own options: the first-order model's accuracy and budget.
-  AnalysisOptions analysis;
-  /// A task (arms with trajectories): the samples of its crude run, each evaluating every arm at every
-  /// step with that sample's inputs (default 1e6, at least 1).
-  std::uint64_t task_samples = 1'000'000;
-  /// A task's first passages: crude (the task run's counts), is (importance sampling of each first
-  /// passage, a mixture over the design points of its steps, at target_cov, default 0.02), or auto (is
-  /// for a first passage the crude run saw fail fewer than kMinCrudeTaskFailures times). subset is
-  /// refused. Crude stays for clearances that change in time and for link-set figures beyond 16
-  /// components (the parallel task's other reading), whose mixtures are not built.
-  Estimator task_estimator = Estimator::kCrude;
-  /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
-  /// is / subset after every figure (figures done and planned: each stops at its own target CoV).
-  std::function<void(const SamplerProgress&)> progress;
-  /// Every estimator: polled from the calling thread after every wave of blocks; true ends the run at
-  /// that block boundary and verify() throws mmrel::Interrupted, with no worker left running.
-  InterruptCheck interrupted;
-  /// crude: an interrupt ends the run with the report of the blocks sampled so far (run stop_reason
-  /// `interrupted`, a note, honest intervals and verdicts) instead of mmrel::Interrupted.
-  bool report_when_interrupted = false;
-  /// crude: called after every wave, before `interrupted`, with the run's state (SamplerOptions::checkpoint).
-  std::function<void(const SamplerCheckpoint&)> checkpoint;
-  /// crude: continue the run this state came from (SamplerOptions::resume_from); another estimator
-  /// with it is an InputError.
-  std::optional<SamplerCheckpoint> resume_from;
-  /// The processes the sample blocks (subset: each level's samples and chains) are spread over (MPI
-  /// ranks, mmrel/mc/mpi.hpp); every process calls verify() with the same scenario and options and
-  /// gets the report of one process, bit for bit (timing and spread fields aside). Null: this
-  /// process alone.
-  std::shared_ptr<const ProcessGroup> processes;
-
-  /// Empty if valid, else the violated constraint, starting with the option's name ("samples: ...").
-  Validation validationError() const;
+/// A task's run (arms with trajectories).
+struct TaskSettings {
+  /// The samples of its crude run, each evaluating every arm at every step with that sample's inputs.
+  std::uint64_t samples = 1'000'000;
+  /// Its first passages: crude (the task run's counts), is (importance sampling of each first passage,
+  /// a mixture over the design points of its steps, at rare.importance.target_cov), or auto (is for a
+  /// first passage the crude run saw fail fewer than kMinCrudeTaskFailures times). subset is refused.
+  /// Crude stays for clearances that change in time and for link-set figures beyond 16 components (the
+  /// parallel task's other reading), whose mixtures are not built.
+  Estimator estimator = Estimator::kCrude;
 };
 
-inline constexpr std::uint64_t kDefaultCrudeSamples = 200'000'000;
+/// Every setting of a verification; how it runs (seed, threads, processes, hooks) is RunControl's.
+struct VerifyOptions {
+  /// auto: crude unless the smallest first-order probability of a figure is below
+  /// kCrudeFloorProbability (rare_event.hpp), then importance sampling.
+  Estimator estimator = Estimator::kAuto;
+  double confidence = 0.95;    ///< of every interval and verdict
+  bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
+  /// The batched crude kernel: the sample count, the relative half-width target and its figure, the
+  /// block size, and the score-function dPf/dsigma of every figure from the same samples
+  /// (FigureVerification::sensitivities; off by default: where most samples fail most figures, as in
+  /// the default scenario, it costs about 3.8x the sampling time, where failures are rare next to
+  /// nothing).
+  CrudeSettings crude;
+  /// is / subset, figure by figure: the sample limit per figure, importance sampling (its target CoV,
+  /// control variate and proposal) and subset simulation (its target CoV and first run). With
+  /// rare.importance.control_variate and estimator crude, crude samples on the scalar path, which
+  /// evaluates the linearized failure too.
+  RareEventSettings rare;
+  /// The analytic part: the first-order model's accuracy and budget, a task's step pairs.
+  AnalysisOptions analysis;
+  FormOptions form;  ///< every component's multi-point FORM / SORM
+  IkOptions ik;      ///< the followers' inverse kinematics (and along a task)
+  TaskSettings task;
+
+  /// The front ends' one sample count (--samples, samples=): crude's count and is / subset's limit per
+  /// figure.
+  void setSamples(std::uint64_t samples) { crude.samples = rare.max_samples_per_figure = samples; }
+  /// The front ends' one target CoV (--target-cov, target_cov=): importance sampling's and subset's.
+  void setTargetCov(double cov) { rare.importance.target_cov = rare.subset.target_cov = cov; }
+
+  /// The violated constraint, naming the option by its path ("crude.samples", "rare.importance.target_cov").
+  Validation validationError() const;
+};
 
 /// What an analytic value rests on: the paper's model (FOSM indices and an assumed rho), the
 /// first-order error model's own marginals, pairs and triples (FirstOrderModel), or (is / subset) the
@@ -232,7 +215,9 @@ struct TaskVerification {
 };
 
 struct VerificationReport {
-  VerifyOptions options;  ///< as asked
+  VerifyOptions options;   ///< as asked
+  std::uint64_t seed = 1;  ///< RunControl::seed
+  int threads = 0;         ///< RunControl::threads, as given
   Scenario scenario;
   SystemGeometry geometry;
   SystemReliability analytic;
@@ -243,8 +228,8 @@ struct VerificationReport {
   double smallest_first_order_pf = 1.0;
   /// What verify() chose and why, for people ("estimator auto: ...", options that did not apply).
   std::vector<std::string> notes;
-  std::optional<SamplerSummary> crude;  ///< the batched kernel's run
-  std::optional<RareEventOptions> rare_options;
+  std::optional<SamplerSummary> crude;           ///< the batched kernel's run
+  std::optional<RareEventOptions> rare_options;  ///< what the rare-event estimators ran with
   double rare_seconds = 0.0;
   /// Every figure (figuresOf order) with its estimate and verdicts; empty with analytic_only.
   std::vector<FigureVerification> figures;
@@ -261,12 +246,13 @@ struct VerificationReport {
 /// small CoV, else importance sampling. Other choices are returned as they are.
 Estimator resolveEstimator(Estimator choice, double smallest_first_order_pf);
 
-/// Throws InputError for invalid options (naming the option) or an invalid scenario, and
+/// Throws InputError for invalid options or control (naming the option) or an invalid scenario, and
 /// UnreachablePoseError when a follower's target cannot be reached.
-VerificationReport verify(const Scenario& scenario, const VerifyOptions& options = {});
+VerificationReport verify(const Scenario& scenario, const VerifyOptions& options = {},
+                          const RunControl& run = {});
 
-/// The sampler options a crude verify() runs with (no callbacks): what a checkpoint's run identity is
-/// computed from (checkpoint.hpp).
+/// The sampler options a crude verify() runs with: what a checkpoint's run identity is computed from
+/// (checkpoint.hpp).
 SamplerOptions crudeSamplerOptions(const VerifyOptions& options);
 
 }  // namespace mmrel::mc

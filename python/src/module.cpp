@@ -273,7 +273,11 @@ py::object sampleErrors(const Scenario& scenario, const std::string& component, 
   }
   const std::span<double> values(out.mutable_data(), samples);
   releasingGil([&] {
-    mc::sampleErrorNorms(system, index, seed, values, threads, keyboardInterruptPending, deviations);
+    mc::RunControl run;
+    run.seed = seed;
+    run.threads = threads;
+    run.interrupted = keyboardInterruptPending;
+    mc::sampleErrorNorms(system, index, values, run, deviations);
     return 0;
   });
   if (with_inputs) return py::make_tuple(out, inputs);
@@ -332,17 +336,14 @@ E choice(const char* argument, const std::string& name, std::initializer_list<E>
   return *value;
 }
 
-// `mmrel sensitivity --sample --estimator E --samples N --seed S --threads T` as options.
+// `mmrel sensitivity --sample --estimator E --samples N` as options.
 mc::SensitivityOptions sensitivityOptions(bool sample, const std::string& estimator,
-                                          std::optional<std::uint64_t> samples, std::uint64_t seed,
-                                          int threads) {
+                                          std::optional<std::uint64_t> samples) {
   mc::SensitivityOptions o;
   if (!sample) return o;
   mc::VerifyOptions& v = o.sample.emplace();
   v.estimator = choice<mc::Estimator>("estimator", estimator);  // the library refuses subset, naming why
-  v.samples = samples;
-  v.seed = seed;
-  v.threads = threads;
+  if (samples) v.setSamples(*samples);
   return o;
 }
 
@@ -357,26 +358,25 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
                                       const py::object& progress) {
   mc::VerifyOptions o;
   o.estimator = choice<mc::Estimator>("estimator", estimator);
-  o.task_estimator = choice("task_estimator", task_estimator, {mc::Estimator::kSubsetSimulation});
-  o.samples = samples;
-  o.seed = seed;
-  o.threads = threads;
-  o.target_cov = target_cov;
+  o.task.estimator = choice("task_estimator", task_estimator, {mc::Estimator::kSubsetSimulation});
+  if (samples) o.setSamples(*samples);
+  if (target_cov) o.setTargetCov(*target_cov);
   o.confidence = confidence;
-  o.target_rel_halfwidth = target_rel_halfwidth;
-  o.target = target;
-  o.control_variate = control_variate;
+  o.crude.target_rel_halfwidth = target_rel_halfwidth;
+  o.crude.target = target;
+  o.rare.importance.control_variate = control_variate;
   o.analytic_only = analytic_only;
-  o.task_samples = task_samples;
-  o.sampled_sensitivities = sampled_sensitivities;
-  o.interrupted = keyboardInterruptPending;
+  o.task.samples = task_samples;
+  o.crude.sampled_sensitivities = sampled_sensitivities;
+  mc::RunControl run = mc::RunControl::of(seed, threads);
+  run.interrupted = keyboardInterruptPending;
   if (!progress.is_none()) {
-    o.progress = [&progress](const mc::SamplerProgress& p) {
+    run.progress = [&progress](const mc::SamplerProgress& p) {
       py::gil_scoped_acquire gil;
       progress(p.samples_done, p.samples_planned, p.seconds);
     };
   }
-  return releasingGil([&] { return mc::verify(scenario, o); });
+  return releasingGil([&] { return mc::verify(scenario, o, run); });
 }
 
 // {method: verdict} of a figure's checks on one basis.
@@ -569,9 +569,9 @@ PYBIND11_MODULE(_mmrel, m) {
       "_sensitivity_json",
       [](const Scenario& scenario, bool sample, const std::string& estimator,
          std::optional<std::uint64_t> samples, std::uint64_t seed, int threads) {
-        const mc::SensitivityOptions o = sensitivityOptions(sample, estimator, samples, seed, threads);
+        const mc::SensitivityOptions o = sensitivityOptions(sample, estimator, samples);
         py::gil_scoped_release release;
-        return mc::toJson(mc::analyzeSensitivity(scenario, o), scenario);
+        return mc::toJson(mc::analyzeSensitivity(scenario, o, mc::RunControl::of(seed, threads)), scenario);
       },
       py::arg("scenario"), py::arg("sample"), py::arg("estimator"), py::arg("samples"), py::arg("seed"),
       py::arg("threads"));
@@ -580,19 +580,18 @@ PYBIND11_MODULE(_mmrel, m) {
       [](const Scenario& scenario, double target_pf, const std::string& figure, const std::string& tolerances,
          bool verify, std::optional<std::uint64_t> samples, std::uint64_t seed, int threads, bool sample,
          const std::string& estimator) {
-        const mc::SensitivityOptions sampling = sensitivityOptions(sample, estimator, samples, seed, threads);
+        const mc::SensitivityOptions sampling = sensitivityOptions(sample, estimator, samples);
+        const mc::RunControl run = mc::RunControl::of(seed, threads);
         const mc::ToleranceScope scope = choice<mc::ToleranceScope>("tolerances", tolerances);
         mc::DesignOptions o;
         o.target_pf = target_pf;
         o.figure = figure;
         o.scope = scope;
         o.verify = verify;
-        o.verify_options.samples = samples;
-        o.verify_options.seed = seed;
-        o.verify_options.threads = threads;
+        if (samples) o.verify_options.setSamples(*samples);
         py::gil_scoped_release release;
-        const mc::SensitivityReport report = mc::analyzeSensitivity(scenario, sampling);
-        return mc::toJson(report, scenario, mc::designToleranceScale(scenario, o));
+        const mc::SensitivityReport report = mc::analyzeSensitivity(scenario, sampling, run);
+        return mc::toJson(report, scenario, mc::designToleranceScale(scenario, o, run));
       },
       py::arg("scenario"), py::arg("target_pf"), py::arg("figure"), py::arg("tolerances"), py::arg("verify"),
       py::arg("samples"), py::arg("seed"), py::arg("threads"), py::arg("sample"), py::arg("estimator"));

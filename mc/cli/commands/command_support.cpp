@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <map>
 
 #include "mmrel/core/io/input_file.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
@@ -85,7 +86,21 @@ void addJsonOption(CLI::App* sub, CommonOptions& o) {
 }
 
 std::string flagOf(const std::string& field) {
-  if (field == "target_quantity") return "--target";  // the crude sampler's name of --target
+  // The options one flag sets: --samples is crude's count and is / subset's limit per figure,
+  // --target-cov both rare-event estimators'; the crude sampler names --target target_quantity.
+  static const std::map<std::string, std::string> flags = {
+      {"crude.samples", "--samples"},
+      {"rare.max_samples_per_figure", "--samples"},
+      {"crude.target", "--target"},
+      {"target_quantity", "--target"},
+      {"crude.target_rel_halfwidth", "--target-rel-halfwidth"},
+      {"rare.importance.target_cov", "--target-cov"},
+      {"rare.subset.target_cov", "--target-cov"},
+      {"rare.importance.control_variate", "--control-variate"},
+      {"crude.sampled_sensitivities", "--sampled-sensitivities"},
+      {"task.samples", "--task-samples"},
+      {"task.estimator", "--task-estimator"}};
+  if (const auto it = flags.find(field); it != flags.end()) return it->second;
   std::string flag = "--" + field;
   std::replace(flag.begin(), flag.end(), '_', '-');
   return flag;

@@ -25,9 +25,11 @@ namespace {
 struct RunOptions {
   CommonOptions common;
   mc::VerifyOptions verify;
-  std::uint64_t samples = mc::kDefaultCrudeSamples;
-  std::string estimator = "auto";        // crude | is | subset | auto
-  std::string task_estimator = "crude";  // crude | is | auto
+  mc::RunControl control;
+  std::uint64_t samples = mc::kDefaultCrudeSamples;  // crude's count and is / subset's limit per figure
+  std::optional<double> target_cov;                  // is's and subset's
+  std::string estimator = "auto";                    // crude | is | subset | auto
+  std::string task_estimator = "crude";              // crude | is | auto
   bool quiet = false;
   std::string checkpoint_path;  // --checkpoint; empty: none
   double checkpoint_every = 60.0;
@@ -36,12 +38,13 @@ struct RunOptions {
 
 // verify(), with the option errors it raises itself once it knows the scenario (samples below the
 // rare-event estimators' least, a target the system does not have) in the command line's terms.
-mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const mc::VerifyOptions& options) {
+mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const RunOptions& run) {
   try {
-    return mc::verify(scenario, options);
+    return mc::verify(scenario, run.verify, run.control);
   } catch (const InputError& e) {
     const ValidationError* v = e.violation();
-    if (v != nullptr && (v->field == "samples" || v->field == "target_quantity")) throw optionError(*v);
+    if (v != nullptr && (v->field == "rare.max_samples_per_figure" || v->field == "target_quantity"))
+      throw optionError(*v);
     throw;
   }
 }
@@ -63,20 +66,20 @@ class Checkpointing {
       const std::string difference = file.run.differenceFrom(identity);
       if (!difference.empty())
         throw InputError("--resume " + run.resume_path + ": the checkpoint of another run; " + difference);
-      run.verify.resume_from = file.state;
+      run.control.resume = file.state;
     }
     if (path_.empty()) return;
     const double every = run.checkpoint_every;
-    run.verify.checkpoint = [this, every](const mc::SamplerCheckpoint& state) {
+    run.control.checkpoint = [this, every](const mc::SamplerCheckpoint& state) {
       last_ = state;
       if (std::chrono::duration<double>(Clock::now() - written_at_).count() >= every) save();
     };
-    run.verify.interrupted = [this] {
+    run.control.interrupted = [this] {
       if (stop_signal == 0) return false;
       save();
       return true;
     };
-    run.verify.report_when_interrupted = true;  // the partial report, then status 128 + the signal
+    run.control.report_when_interrupted = true;  // the partial report, then status 128 + the signal
     std::signal(SIGINT, onStopSignal);
     std::signal(SIGTERM, onStopSignal);
   }
@@ -133,18 +136,21 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
 int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
   run.verify.estimator = *parseName<mc::Estimator>(run.estimator);  // CLI11 checked the names
-  run.verify.task_estimator = *parseName<mc::Estimator>(run.task_estimator);
+  run.verify.task.estimator = *parseName<mc::Estimator>(run.task_estimator);
+  if (run.target_cov) run.verify.setTargetCov(*run.target_cov);
   if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
   const Scenario scenario = load(o);
-  run.verify.processes = processGroup();
+  run.control.processes = processGroup();
   std::optional<Checkpointing> checkpointing;
-  if (!run.checkpoint_path.empty() || !run.resume_path.empty())
-    checkpointing.emplace(run, mc::runIdentityOf(scenarioText(o), mc::crudeSamplerOptions(run.verify)));
+  if (!run.checkpoint_path.empty() || !run.resume_path.empty()) {
+    checkpointing.emplace(
+        run, mc::runIdentityOf(scenarioText(o), mc::crudeSamplerOptions(run.verify), run.control.seed));
+  }
   ProgressBar bar(!run.quiet && !run.verify.analytic_only && renders());
-  if (bar.enabled()) run.verify.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
+  if (bar.enabled()) run.control.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
   std::optional<mc::VerificationReport> verified;
   try {
-    verified = verifyWithFlagNames(scenario, run.verify);
+    verified = verifyWithFlagNames(scenario, run);
   } catch (const Interrupted& e) {  // is / subset, which end an interrupted run without a report
     bar.finish();
     if (!checkpointing || checkpointing->path().empty()) throw;
@@ -180,10 +186,10 @@ void registerRun(CLI::App& app) {
       ->capture_default_str()
       ->check(unsignedInteger())
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
-  run->add_option("--seed", run_options.verify.seed, "Seed of the counter-based random stream")
+  run->add_option("--seed", run_options.control.seed, "Seed of the counter-based random stream")
       ->capture_default_str()
       ->check(unsignedInteger());
-  run->add_option("--threads", run_options.verify.threads, "Worker threads (0: all cores)")
+  run->add_option("--threads", run_options.control.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   run->add_option("--confidence", run_options.verify.confidence,
@@ -196,13 +202,13 @@ void registerRun(CLI::App& app) {
           },
           "(0, 1)"));
   run->add_option(
-         "--target-rel-halfwidth", run_options.verify.target_rel_halfwidth,
+         "--target-rel-halfwidth", run_options.verify.crude.target_rel_halfwidth,
          "Stop when the interval half-width of the target quantity, relative to its estimate, is at most X "
          "(checked at block boundaries; 0: off)")
       ->type_name("X")
       ->check(CLI::NonNegativeNumber);
   run->add_option(
-         "--target", run_options.verify.target,
+         "--target", run_options.verify.crude.target,
          "The quantity the target applies to: series, parallel, or an arm (R2' for follower R2); default: "
          "parallel if there is one, else series")
       ->type_name("QUANTITY");
@@ -213,20 +219,20 @@ void registerRun(CLI::App& app) {
          "then is")
       ->check(CLI::IsMember(namesOf<mc::Estimator>()))
       ->capture_default_str();
-  run->add_option("--target-cov", run_options.verify.target_cov,
+  run->add_option("--target-cov", run_options.target_cov,
                   "is / subset: stop each figure at this coefficient of variation (default 0.02 for is, 0.05 "
                   "for subset; 0: run to the sample limit)")
       ->type_name("X")
       ->check(CLI::NonNegativeNumber);
   run->add_flag(
-      "--control-variate", run_options.verify.control_variate,
+      "--control-variate", run_options.verify.rare.importance.control_variate,
       "is: make the control-variate estimate (linearized failure, known mean from linear-exact) the "
       "headline where it is reliable");
   run->add_flag("--analytic-only", run_options.verify.analytic_only, "Skip the Monte Carlo verification");
-  run->add_flag("--sampled-sensitivities", run_options.verify.sampled_sensitivities,
+  run->add_flag("--sampled-sensitivities", run_options.verify.crude.sampled_sensitivities,
                 "crude: also every figure's score-function dPf/dsigma from the same samples (is always "
                 "gives them); costs up to about 4x the sampling time where most samples fail");
-  run->add_option("--task-samples", run_options.verify.task_samples,
+  run->add_option("--task-samples", run_options.verify.task.samples,
                   "A task (arms with trajectories): samples of its first-passage run, each evaluating every "
                   "arm at every step")
       ->capture_default_str()
@@ -255,7 +261,7 @@ void registerRun(CLI::App& app) {
       ->type_name("FILE")
       ->check(CLI::ExistingFile);
   runners()["run"] = [run] {
-    if (run->get_option("--samples")->count() > 0) run_options.verify.samples = run_options.samples;
+    if (run->get_option("--samples")->count() > 0) run_options.verify.setSamples(run_options.samples);
     return runCommand(run_options);
   };
 }

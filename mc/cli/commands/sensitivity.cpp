@@ -29,15 +29,14 @@ struct SensitivityOptions {
 
 int sensitivityCommand(const SensitivityOptions& o) {
   const Scenario scenario = load(o.common);
+  const mc::RunControl run = mc::RunControl::of(o.seed, o.threads);
   mc::SensitivityOptions options;
   if (o.sample) {
     mc::VerifyOptions& v = options.sample.emplace();
     v.estimator = *parseName<mc::Estimator>(o.estimator);  // CLI11 checked the name
-    v.samples = o.samples;
-    v.seed = o.seed;
-    v.threads = o.threads;
+    if (o.samples) v.setSamples(*o.samples);
   }
-  const mc::SensitivityReport report = mc::analyzeSensitivity(scenario, options);
+  const mc::SensitivityReport report = mc::analyzeSensitivity(scenario, options, run);
   std::ostream& out = *textStream(o.common);
   printSensitivity(out, report);
   if (!o.target_pf) {
@@ -49,10 +48,8 @@ int sensitivityCommand(const SensitivityOptions& o) {
   d.figure = o.figure;
   d.scope = *parseName<mc::ToleranceScope>(o.tolerances);  // CLI11 checked the name
   d.verify = !o.no_verify;
-  d.verify_options.samples = o.samples;
-  d.verify_options.seed = o.seed;
-  d.verify_options.threads = o.threads;
-  const mc::DesignResult design = mc::designToleranceScale(scenario, d);
+  if (o.samples) d.verify_options.setSamples(*o.samples);
+  const mc::DesignResult design = mc::designToleranceScale(scenario, d, run);
   printDesign(out, design);
   if (!o.common.json_target.empty()) writeJson(mc::toJson(report, scenario, design), o.common.json_target);
   return 0;

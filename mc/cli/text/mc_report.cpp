@@ -83,8 +83,8 @@ void table(std::ostream& out, const mc::VerificationReport& r, bool followers, F
 
 void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
   const mc::SamplerSummary& summary = *r.crude;
-  out << "\nMonte Carlo verification: " << summary.samples << " samples, seed " << summary.options.seed
-      << ", " << (summary.spread.ranks > 1 ? std::to_string(summary.spread.ranks) + " ranks x " : "")
+  out << "\nMonte Carlo verification: " << summary.samples << " samples, seed " << summary.seed << ", "
+      << (summary.spread.ranks > 1 ? std::to_string(summary.spread.ranks) + " ranks x " : "")
       << summary.threads_used << " thread(s), " << fixed(summary.seconds, 2) << " s ("
       << scientific(summary.arm_samples_per_second, 3) << " arm-samples/s)"
       << (summary.stop_reason == mc::StopReason::kTarget        ? ", stopped at the target half-width"
@@ -141,12 +141,16 @@ void printForm(std::ostream& out, const mc::VerificationReport& r) {
 
 void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {
   const mc::RareEventOptions& options = *r.rare_options;
-  const std::string name =
-      options.estimator == mc::Estimator::kImportanceSampling ? "importance sampling at the design points"
-      : options.estimator == mc::Estimator::kCrude            ? "crude Monte Carlo on the scalar path"
-                                                   : "subset simulation (Au-Beck, conditional-normal moves)";
-  out << "\nRare-event verification: " << name << ", target CoV " << options.target_cov << ", seed "
-      << options.seed << ", " << fixed(r.rare_seconds, 2) << " s\n";
+  const bool subset = options.estimator == mc::Estimator::kSubsetSimulation;
+  const std::string name = options.estimator == mc::Estimator::kImportanceSampling
+                               ? "importance sampling at the design points"
+                           : options.estimator == mc::Estimator::kCrude
+                               ? "crude Monte Carlo on the scalar path"
+                               : std::string("subset simulation (Au-Beck, ") +
+                                     toString(options.subset.first_run.proposal) + " moves)";
+  out << "\nRare-event verification: " << name << ", target CoV "
+      << (subset ? options.subset.target_cov : options.importance.target_cov) << ", seed " << r.seed << ", "
+      << fixed(r.rare_seconds, 2) << " s\n";
   out << "  exact nonlinear forward kinematics; CI: " << fixed(options.confidence * 100, 0)
       << (options.estimator != mc::Estimator::kSubsetSimulation
               ? "% normal interval of the estimate"

@@ -169,7 +169,7 @@ TEST(Hardening, MinimalCutSetsOfCutSetStructuresNeedNoEnumeration) {
 TEST(Hardening, SeventeenArmsInSeriesVerify) {
   mc::VerifyOptions o;
   o.estimator = mc::Estimator::kCrude;
-  o.samples = 20000;
+  o.setSamples(20000);
   const mc::VerificationReport r = mc::verify(scenarioFrom(repeatedSeries(17)), o);
   ASSERT_NE(r.figure("series"), nullptr);
   EXPECT_EQ(r.figure("series")->figure.components.size(), 17u);
@@ -247,10 +247,11 @@ TEST(Hardening, ImportanceSamplingEstimatesStayProbabilities) {
   json j = paperScenarioJson();
   j["robots"]["six-axis"]["clearance_sigma"] = 90;
   mc::VerifyOptions o;
+  mc::RunControl run;
   o.estimator = mc::Estimator::kImportanceSampling;
-  o.samples = 20000;
-  o.seed = 1;
-  const mc::VerificationReport r = mc::verify(scenarioFrom(j), o);
+  o.setSamples(20000);
+  run.seed = 1;
+  const mc::VerificationReport r = mc::verify(scenarioFrom(j), o, run);
   bool clipped = false;
   for (const mc::FigureVerification& f : r.figures) {
     EXPECT_GE(f.estimate.p, 0.0) << f.figure.name;
@@ -310,12 +311,13 @@ TEST(Hardening, AnyThreadCountGivesTheOneThreadNumbers) {
   const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
   for (mc::Estimator estimator : {mc::Estimator::kImportanceSampling, mc::Estimator::kSubsetSimulation}) {
     mc::VerifyOptions o;
+    mc::RunControl run;
     o.estimator = estimator;
-    o.samples = 4000;
-    o.threads = 1;
-    const mc::VerificationReport one = mc::verify(s, o);
-    o.threads = INT_MAX;
-    const mc::VerificationReport many = mc::verify(s, o);
+    o.setSamples(4000);
+    run.threads = 1;
+    const mc::VerificationReport one = mc::verify(s, o, run);
+    run.threads = INT_MAX;
+    const mc::VerificationReport many = mc::verify(s, o, run);
     ASSERT_EQ(one.figures.size(), many.figures.size());
     for (std::size_t k = 0; k < one.figures.size(); ++k)
       EXPECT_EQ(one.figures[k].estimate.p, many.figures[k].estimate.p) << mc::toString(estimator);

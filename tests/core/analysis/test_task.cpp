@@ -62,8 +62,8 @@ json waypoints(const std::vector<std::vector<double>>& w, const char* profile, i
 mc::VerificationReport verifyCrudely(const Scenario& s) {
   mc::VerifyOptions o;
   o.estimator = mc::Estimator::kCrude;
-  o.samples = 1000;
-  o.task_samples = 200'000;
+  o.setSamples(1000);
+  o.task.samples = 200'000;
   return mc::verify(s, o);
 }
 
@@ -195,11 +195,12 @@ TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
     for (const Eigen::VectorXd& q : task.followers[f].q) EXPECT_EQ(q, geometry.followers[f].ik.best().q);
   }
   mc::SamplerOptions o;
+  mc::RunControl run;
   o.samples = 100'000;
-  o.seed = 3;
-  const mc::SamplerSummary sampled = mc::runSampler(mc::makeTaskSystem(s, task), o);
+  run.seed = 3;
+  const mc::SamplerSummary sampled = mc::runSampler(mc::makeTaskSystem(s, task), o, run);
   const mc::VerificationSystem pose = mc::makeVerificationSystem(s, geometry);
-  const mc::SamplerSummary single = mc::runSampler(pose, o);
+  const mc::SamplerSummary single = mc::runSampler(pose, o, run);
   const mc::TaskLayout layout = mc::taskLayout(task);
   const auto parallel = static_cast<std::size_t>(pose.find(mc::FigureKind::kParallel) - pose.systems.data());
   EXPECT_GT(single.tally.system_failures[parallel], 1000u);
@@ -283,8 +284,8 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   ASSERT_TRUE(a.components[0].outcrossing.applies);
   EXPECT_NEAR(a.components[0].outcrossing.pf, le[0].pf, 1e-6 * le[0].pf);
   mc::VerifyOptions o;
-  o.samples = 1000;
-  o.task_samples = 200'000;
+  o.setSamples(1000);
+  o.task.samples = 200'000;
   const mc::VerificationReport r = mc::verify(s, o);
   ASSERT_TRUE(r.task);
   const mc::TaskFigureVerification& arm = r.task->components[0];
@@ -300,11 +301,12 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
 TEST(Task, AStepSamplesLikeTheSinglePoseEngineAtItsConfiguration) {
   const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-waypoints.json");
   mc::SamplerOptions o;
+  mc::RunControl run;
   o.samples = 100'000;
-  o.seed = 7;
-  o.threads = 2;
+  run.seed = 7;
+  run.threads = 2;
   const TaskGeometry geometry = computeTaskGeometry(s, computeSystemGeometry(s));
-  const mc::SamplerSummary task = mc::runSampler(mc::makeTaskSystem(s, geometry), o);
+  const mc::SamplerSummary task = mc::runSampler(mc::makeTaskSystem(s, geometry), o, run);
   const mc::TaskLayout layout = mc::taskLayout(geometry);
   for (std::size_t k : {std::size_t{0}, std::size_t{57}, layout.steps - 1}) {
     Scenario pose = s;
@@ -312,9 +314,9 @@ TEST(Task, AStepSamplesLikeTheSinglePoseEngineAtItsConfiguration) {
       arm.q = arm.trajectory->q[k];
       arm.trajectory.reset();
     }
-    o.threads = 1;  // and for any thread count
+    run.threads = 1;  // and for any thread count
     const mc::SamplerSummary single =
-        mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), o);
+        mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), o, run);
     for (std::size_t a = 0; a < layout.arms; ++a) {
       EXPECT_EQ(task.tally.component_failures[static_cast<std::size_t>(layout.component(a, k))],
                 single.tally.component_failures[a])
@@ -334,8 +336,8 @@ TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
   for (auto& arm : coarse["arms"]) arm["trajectory"]["steps"] = 101;
   mc::VerifyOptions o;
   o.analytic_only = false;
-  o.samples = 1000;
-  o.task_samples = 400'000;
+  o.setSamples(1000);
+  o.task.samples = 400'000;
   const mc::VerificationReport f = mc::verify(parseScenario(fine.dump()), o);
   const mc::VerificationReport c = mc::verify(parseScenario(coarse.dump()), o);
   ASSERT_TRUE(f.task && c.task);
@@ -419,12 +421,13 @@ TEST(Task, AGeneralSystemAppliesAtEveryStepAndOverTheTask) {
   pose.arms[0].q = pose.arms[0].trajectory->q.back();
   pose.arms[0].trajectory.reset();
   mc::SamplerOptions so;
+  mc::RunControl so_run;
   so.samples = 200'000;
-  so.seed = r.options.seed;
+  so_run.seed = r.seed;
   const mc::SamplerSummary single =
-      mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), so);
+      mc::runSampler(mc::makeVerificationSystem(pose, computeSystemGeometry(pose)), so, so_run);
   const mc::SamplerSummary task =
-      mc::runSampler(mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s))), so);
+      mc::runSampler(mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s))), so, so_run);
   const mc::VerificationSystem single_system = mc::makeVerificationSystem(pose, computeSystemGeometry(pose));
   const auto general =
       static_cast<std::size_t>(single_system.find(mc::FigureKind::kSystem) - single_system.systems.data());
@@ -502,10 +505,11 @@ double oneJointStepPf(double* threshold = nullptr) {
 
 mc::Estimate firstPassageOf(const Scenario& s, std::uint64_t samples) {
   mc::SamplerOptions o;
+  mc::RunControl run;
   o.samples = samples;
-  o.seed = 17;
+  run.seed = 17;
   const TaskGeometry task = computeTaskGeometry(s, computeSystemGeometry(s));
-  const mc::SamplerSummary r = mc::runSampler(mc::makeTaskSystem(s, task), o);
+  const mc::SamplerSummary r = mc::runSampler(mc::makeTaskSystem(s, task), o, run);
   for (std::size_t k = 0; k < task.t.size(); ++k) {  // every step keeps its marginal
     const mc::Estimate& step = r.components[k].pf;
     EXPECT_NEAR(step.p, oneJointStepPf(), 4.0 * step.standard_error) << "step " << k;
@@ -523,9 +527,9 @@ TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
   ASSERT_LT(exact, 2e-6);
   mc::VerifyOptions o;
   o.estimator = mc::Estimator::kCrude;
-  o.samples = 1000;
-  o.task_samples = 100'000;
-  o.task_estimator = mc::Estimator::kAuto;
+  o.setSamples(1000);
+  o.task.samples = 100'000;
+  o.task.estimator = mc::Estimator::kAuto;
   const mc::VerificationReport r = mc::verify(s, o);
   ASSERT_TRUE(r.task);
   const mc::TaskFigureVerification& arm = r.task->components[0];
@@ -534,9 +538,9 @@ TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
   EXPECT_EQ(arm.first_passage->estimator, mc::Estimator::kImportanceSampling);
   EXPECT_LT(arm.first_passage->cov, 0.05);
   EXPECT_NEAR(arm.first_passage->p, exact, 4.0 * arm.first_passage->standard_error) << "exact " << exact;
-  o.task_estimator = mc::Estimator::kSubsetSimulation;
+  o.task.estimator = mc::Estimator::kSubsetSimulation;
   ASSERT_TRUE(o.validationError());
-  EXPECT_EQ(o.validationError()->field, "task_estimator");
+  EXPECT_EQ(o.validationError()->field, "task.estimator");
   EXPECT_EQ(o.validationError()->value, "subset");
 }
 
@@ -550,11 +554,11 @@ TEST(Task, ImportanceSamplingOfCoupledArmsAgreesWithCrudeSampling) {
   const Scenario s = parseScenario(j.dump(), "coupled waypoints");
   mc::VerifyOptions o;
   o.estimator = mc::Estimator::kCrude;
-  o.samples = 1000;
-  o.task_samples = 2'000'000;
+  o.setSamples(1000);
+  o.task.samples = 2'000'000;
   const mc::VerificationReport crude = mc::verify(s, o);
-  o.task_samples = 200'000;
-  o.task_estimator = mc::Estimator::kImportanceSampling;
+  o.task.samples = 200'000;
+  o.task.estimator = mc::Estimator::kImportanceSampling;
   const mc::VerificationReport is = mc::verify(s, o);
   ASSERT_TRUE(crude.task && is.task);
   std::vector<std::pair<const mc::TaskFigureVerification*, const mc::TaskFigureVerification*>> figures = {

@@ -217,9 +217,10 @@ TEST(SystemStructure, SamplerCountsTheGeneralSystem) {
     const Scenario s = parseScenario(j.dump());
     const VerificationSystem v = makeVerificationSystem(s, computeSystemGeometry(s));
     SamplerOptions o;
+    RunControl o_run;
     o.samples = 1u << 20;
-    o.seed = 5;
-    return runSampler(v, o);
+    o_run.seed = 5;
+    return runSampler(v, o, o_run);
   };
   SamplerSummary r = run({{"cut_sets", {{"R1"}, {"R2"}, {"R3"}}}});
   auto failures = [&](FigureKind kind) { return r.systemEstimate(kind)->failures; };

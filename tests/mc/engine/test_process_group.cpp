@@ -238,10 +238,11 @@ TEST(ProcessGroup, RanksResumingDifferentStatesEndWithAnError) {
   const BatchedKernel kernel(system, 1);
   const std::vector<std::string> errors = onRanks<std::string>(2, [&](const ProcessGroup& g) {
     SamplerOptions o;
+    RunControl run;
     o.samples = 1 << 20;
-    o.threads = 1;
+    run.threads = 1;
     o.target_rel_halfwidth = 0.05;
-    o.processes = std::shared_ptr<const ProcessGroup>(&g, [](const ProcessGroup*) {});
+    run.processes = std::shared_ptr<const ProcessGroup>(&g, [](const ProcessGroup*) {});
     SamplerCheckpoint c;
     c.next_block = 2;
     c.tally.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
@@ -251,9 +252,9 @@ TEST(ProcessGroup, RanksResumingDifferentStatesEndWithAnError) {
         std::fill(counts->begin(), counts->end(), c.tally.samples / 2);
       std::fill(c.tally.pair_failures.begin(), c.tally.pair_failures.end(), c.tally.samples / 4);
     }
-    o.resume_from = c;
+    run.resume = c;
     try {
-      runSampler(system, o);
+      runSampler(system, o, run);
     } catch (const std::exception& e) {
       return std::string(e.what());
     }
@@ -305,16 +306,18 @@ TEST(ProcessGroup, VerifyOnThreeRanksIsOneProcessBitForBit) {
   for (Estimator estimator :
        {Estimator::kCrude, Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     VerifyOptions o;
+    RunControl o_run;
     o.estimator = estimator;
-    o.samples = estimator == Estimator::kCrude ? 3'000'000 : 60'000;
-    o.seed = 11;
-    o.threads = 1;
-    if (estimator == Estimator::kCrude) o.target_rel_halfwidth = 0.2;  // stops mid-run
-    const VerificationReport one = verify(defaultScenario(), o);
+    o.setSamples(estimator == Estimator::kCrude ? 3'000'000 : 60'000);
+    o_run.seed = 11;
+    o_run.threads = 1;
+    if (estimator == Estimator::kCrude) o.crude.target_rel_halfwidth = 0.2;  // stops mid-run
+    const VerificationReport one = verify(defaultScenario(), o, o_run);
     const auto spread = onRanks<VerificationReport>(3, [&](const ProcessGroup& g) {
       VerifyOptions mine = o;
-      mine.processes = std::shared_ptr<const ProcessGroup>(&g, [](const ProcessGroup*) {});
-      return verify(defaultScenario(), mine);
+      RunControl mine_run = o_run;
+      mine_run.processes = std::shared_ptr<const ProcessGroup>(&g, [](const ProcessGroup*) {});
+      return verify(defaultScenario(), mine, mine_run);
     });
     for (const VerificationReport& r : spread) {
       EXPECT_EQ(reportBits(r), reportBits(one)) << toString(estimator);

@@ -41,7 +41,8 @@ TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
   const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
   RareEventOptions o;
-  o.seed = 3;
+  RunControl run;
+  run.seed = 3;
   const std::vector<Figure> figures = figuresOf(s);
   struct Case {
     std::string figure;
@@ -49,9 +50,9 @@ TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
   };
   for (const Case& c :
        {Case{"A", pa}, Case{"B'", pb}, Case{"series", pa + pb - pa * pb}, Case{"parallel", pa * pb}}) {
-    const FigureEstimate e = estimateFigure(s, figureNamed(figures, c.figure), forms, o);
+    const FigureEstimate e = estimateFigure(s, figureNamed(figures, c.figure), forms, o, run);
     EXPECT_NEAR(e.estimate.p, c.exact, 3.0 * e.estimate.standard_error) << c.figure;
-    EXPECT_LE(e.estimate.cov, o.target_cov) << c.figure;
+    EXPECT_LE(e.estimate.cov, o.importance.target_cov) << c.figure;
     EXPECT_GT(e.estimate.ess, 100.0) << c.figure;
     EXPECT_LE(e.estimate.interval.lower, c.exact) << c.figure;
     EXPECT_GE(e.estimate.interval.upper, c.exact) << c.figure;
@@ -63,12 +64,13 @@ TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
   const VerificationSystem s = twoOneJointArms(sa, sb);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
   RareEventOptions o;
+  RunControl run;
   o.estimator = Estimator::kSubsetSimulation;
-  o.target_cov = 0.1;
-  o.seed = 8;
+  o.importance.target_cov = 0.1;
+  run.seed = 8;
   const double exact = oneJointPf(500.0, sa, 10.0) * oneJointPf(300.0, sb, 10.0);  // 4.3e-10
   const std::vector<Figure> figures = figuresOf(s);
-  const FigureEstimate e = estimateFigure(s, figureNamed(figures, "parallel"), forms, o);
+  const FigureEstimate e = estimateFigure(s, figureNamed(figures, "parallel"), forms, o, run);
   EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error);
   EXPECT_LE(e.estimate.cov, 0.1);
   EXPECT_TRUE(std::isnan(e.estimate.ess));
@@ -87,15 +89,16 @@ TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
   const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
   for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     RareEventOptions o;
+    RunControl run;
     o.estimator = estimator;
-    o.target_cov = 0.05;
-    o.seed = 12;
+    o.importance.target_cov = 0.05;
+    run.seed = 12;
     for (const auto& [name, exact] :
          {std::pair{std::string("parallel"), joint}, std::pair{std::string("A"), pa},
           std::pair{std::string("series"), pa + pb - joint}}) {
-      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
+      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o, run);
       EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error) << toString(estimator) << " " << name;
-      EXPECT_LE(e.estimate.cov, o.target_cov) << toString(estimator) << " " << name;
+      EXPECT_LE(e.estimate.cov, o.importance.target_cov) << toString(estimator) << " " << name;
     }
   }
 }
@@ -117,12 +120,13 @@ TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance
   // The control's mean is the linear-exact Pf: for one joint P(|L sigma u| > delta) = 2 Phi(-3).
   EXPECT_NEAR(control->mean, 2.0 * normalSf(3.0), 1e-9 * control->mean);
   ImportanceOptions o;
-  o.seed = 5;
+  RunControl run;
+  run.seed = 5;
   o.max_samples = 400'000;
   o.target_cov = 0.0;
-  o.use_control_variate = true;
+  o.control_variate = true;
   // Crude sampling (no centres) with the control.
-  const ImportanceSummary r = runImportanceSampling(g, ImportanceProposal{}, &*control, o);
+  const ImportanceSummary r = runImportanceSampling(g, ImportanceProposal{}, &*control, o, run);
   const double exact = oneJointPf(length, sigma, 10.0);
   EXPECT_TRUE(r.control_used);
   EXPECT_GE(r.control_discordant, 30u);
@@ -137,20 +141,22 @@ TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
   scenario.robots.at("six-axis").random.sigma_clearance *= 0.1;
   const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   SamplerOptions crude_options;
+  RunControl crude_options_run;
   crude_options.samples = std::uint64_t{1} << 24;
-  crude_options.seed = 21;
-  const SamplerSummary crude = runSampler(s, crude_options);
+  crude_options_run.seed = 21;
+  const SamplerSummary crude = runSampler(s, crude_options, crude_options_run);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
   const std::vector<Figure> figures = figuresOf(s);
   for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     RareEventOptions o;
+    RunControl run;
     o.estimator = estimator;
-    o.seed = 4;
-    o.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
+    run.seed = 4;
+    o.importance.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
     for (const auto& [name, reference] :
          {std::pair{std::string("R1"), crude.components[0].pf},
           std::pair{std::string("series"), *crude.systemEstimate(FigureKind::kSeries)}}) {
-      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o);
+      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o, run);
       const double combined = std::hypot(e.estimate.standard_error, reference.standard_error);
       EXPECT_NEAR(e.estimate.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;
     }
@@ -164,12 +170,13 @@ TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
   const std::vector<Figure> figures = figuresOf(s);
   const Figure& figure = figureNamed(figures, "parallel");
   RareEventOptions o;
-  o.seed = 9;
-  o.threads = 1;
-  const FigureEstimate one = estimateFigure(s, figure, forms, o);
+  RunControl run;
+  run.seed = 9;
+  run.threads = 1;
+  const FigureEstimate one = estimateFigure(s, figure, forms, o, run);
   for (int threads : {2, 16}) {
-    o.threads = threads;
-    const FigureEstimate other = estimateFigure(s, figure, forms, o);
+    run.threads = threads;
+    const FigureEstimate other = estimateFigure(s, figure, forms, o, run);
     EXPECT_EQ(other.estimate.p, one.estimate.p);
     EXPECT_EQ(other.estimate.standard_error, one.estimate.standard_error);
     EXPECT_EQ(other.estimate.evaluations, one.estimate.evaluations);
@@ -195,9 +202,9 @@ TEST(ImportanceSampling, BadInputIsAClearError) {
   test::expectInputError([&] { runImportanceSampling(g, ImportanceProposal{}, nullptr, o); },
                          {"target_cov", "-1"});
   RareEventOptions r;
-  r.max_samples = 50;
+  r.max_samples_per_figure = 50;
   ASSERT_TRUE(r.validationError());
-  EXPECT_EQ(r.validationError()->field, "max_samples");
+  EXPECT_EQ(r.validationError()->field, "max_samples_per_figure");
   EXPECT_EQ(r.validationError()->value, "50");
 }
 

@@ -37,9 +37,10 @@ VerificationSystem twoIndependentOneJointArms(double coupling = 0.0) {
 TEST(Sampler, OneJointArmMatchesTheClosedForm) {
   const VerificationSystem s = twoIndependentOneJointArms();
   SamplerOptions o;
+  RunControl run;
   o.samples = 4'000'000;
-  o.seed = 11;
-  const SamplerSummary r = runSampler(s, o);
+  run.seed = 11;
+  const SamplerSummary r = runSampler(s, o, run);
   const double pa = oneJointPf(500, 0.02, 10), pb = oneJointPf(300, 0.03, 10);
   expectWithin4Se(r.components[0].pf, pa, "A");
   expectWithin4Se(r.components[1].pf, pb, "B");
@@ -59,9 +60,10 @@ TEST(Sampler, RandomLinkLengthClosedForm) {
   s.components = {{"L", 0, Eigen::VectorXd::Zero(1)}};
   s.systems = {SampledSystem::series({0})};
   SamplerOptions o;
+  RunControl run;
   o.samples = 2'000'000;
-  o.seed = 3;
-  const SamplerSummary r = runSampler(s, o);
+  run.seed = 3;
+  const SamplerSummary r = runSampler(s, o, run);
   expectWithin4Se(r.components[0].pf, 2.0 * normalCdf(-0.5 / 0.25), "eps = |delta a|");
 }
 
@@ -70,9 +72,10 @@ TEST(Sampler, CommonCauseCouplingGivesTheBivariateJointProbability) {
   const double c = 0.6;
   const VerificationSystem s = twoIndependentOneJointArms(c);
   SamplerOptions o;
+  RunControl run;
   o.samples = 4'000'000;
-  o.seed = 5;
-  const SamplerSummary r = runSampler(s, o);
+  run.seed = 5;
+  const SamplerSummary r = runSampler(s, o, run);
   const double ta = 2 * std::asin(10.0 / 1000.0) / 0.02, tb = 2 * std::asin(10.0 / 600.0) / 0.03;
   // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)].
   const double joint = 2 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
@@ -102,9 +105,10 @@ TEST(Sampler, PaperArmWithSmallErrorsMatchesLinearExact) {
   s.components = {{"R1", 0, scenario.arms[0].q}};
   s.systems = {SampledSystem::series({0})};
   SamplerOptions o;
+  RunControl run;
   o.samples = 2'000'000;
-  o.seed = 2024;
-  const SamplerSummary r = runSampler(s, o);
+  run.seed = 2024;
+  const SamplerSummary r = runSampler(s, o, run);
   expectWithin4Se(r.components[0].pf, exact.linear_exact.pf, "linear-exact");
   // The scalar reference path samples the same model.
   const ScalarReferenceCount ref =
@@ -139,7 +143,7 @@ TEST(Sampler, LargeClearancesStayExactSampleBySample) {
   s.systems = {SampledSystem::series({0})};
   const std::size_t n = 4096;
   std::vector<double> eps(n), deviations(3 * n);
-  sampleErrorNorms(s, 0, 11, eps, 1, {}, deviations);
+  sampleErrorNorms(s, 0, eps, RunControl::of(11, 1), deviations);
   int large = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double zeta = deviations[3 * i + 2];
@@ -159,7 +163,7 @@ TEST(Sampler, LargeClearancesStayExactSampleBySample) {
   s.components = {{"R", 0, scenario.arms[0].q}};
   const auto row = static_cast<std::size_t>(3 * links.size());
   std::vector<double> arm_eps(n), arm_deviations(n * row);
-  sampleErrorNorms(s, 0, 12, arm_eps, 1, {}, arm_deviations);
+  sampleErrorNorms(s, 0, arm_eps, RunControl::of(12, 1), arm_deviations);
   const ArmModel& model = s.arms[0].model;
   const Eigen::Vector3d nominal = toolPoint(model, scenario.arms[0].q);
   const int dof = model.dof();
@@ -175,14 +179,15 @@ TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
   VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   s.input_coupling = 0.3;  // the shared factors too
   SamplerOptions o;
+  RunControl run;
   o.samples = 2 * (1 << 16) + 777;  // a partial last block and batch
-  o.seed = 21;
-  o.threads = 2;
-  const SamplerSummary summary = runSampler(s, o);
+  run.seed = 21;
+  run.threads = 2;
+  const SamplerSummary summary = runSampler(s, o, run);
   for (std::size_t c = 0; c < s.components.size(); ++c) {
     std::vector<double> eps(o.samples), again(o.samples);
-    sampleErrorNorms(s, static_cast<int>(c), o.seed, eps, 2);
-    sampleErrorNorms(s, static_cast<int>(c), o.seed, again, 1);
+    sampleErrorNorms(s, static_cast<int>(c), eps, RunControl::of(run.seed, 2));
+    sampleErrorNorms(s, static_cast<int>(c), again, RunControl::of(run.seed, 1));
     EXPECT_EQ(eps, again) << "the thread count changed the numbers";
     const auto failures = static_cast<std::uint64_t>(
         std::count_if(eps.begin(), eps.end(), [&](double e) { return e > s.delta; }));
@@ -199,7 +204,7 @@ TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
   const int n = arm.model.dof();
   const auto row = static_cast<std::size_t>(3 * n);
   std::vector<double> eps(500), deviations(500 * row);
-  sampleErrorNorms(s, component, o.seed, eps, 2, {}, deviations);
+  sampleErrorNorms(s, component, eps, RunControl::of(run.seed, 2), deviations);
   const Eigen::Vector3d nominal = toolPoint(arm.model, comp.q);
   for (std::size_t i = 0; i < eps.size(); i += 37) {
     ArmDeviation d{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
@@ -207,7 +212,8 @@ TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
     EXPECT_NEAR((toolPoint(arm.model, comp.q, &d) - nominal).norm(), eps[i], 1e-9) << i;
   }
   std::vector<double> none(10);
-  EXPECT_THROW(sampleErrorNorms(s, static_cast<int>(s.components.size()), 1, none), InputError);
+  EXPECT_THROW(sampleErrorNorms(s, static_cast<int>(s.components.size()), none, RunControl::of(1)),
+               InputError);
 }
 
 bool sameTally(const Tally& a, const Tally& b) {
@@ -222,21 +228,22 @@ TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
   VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   s.input_coupling = 0.3;  // exercise the shared factors too
   SamplerOptions o;
+  RunControl run;
   o.samples = 3 * (1 << 16) + 1000;  // a partial last block and batch
-  o.seed = 77;
-  o.threads = 1;
+  run.seed = 77;
+  run.threads = 1;
   o.sampled_sensitivities = true;
-  const SamplerSummary one = runSampler(s, o);
+  const SamplerSummary one = runSampler(s, o, run);
   ASSERT_FALSE(one.tally.score_sum.empty());
   for (int threads : {2, 16, 1}) {
-    o.threads = threads;
-    const SamplerSummary other = runSampler(s, o);
+    run.threads = threads;
+    const SamplerSummary other = runSampler(s, o, run);
     EXPECT_TRUE(sameTally(one.tally, other.tally)) << threads << " threads";
     EXPECT_EQ(one.systems[0].estimate.interval.upper, other.systems[0].estimate.interval.upper);
     EXPECT_EQ(one.pairs[0].g_correlation, other.pairs[0].g_correlation);
   }
-  o.seed = 78;
-  const SamplerSummary reseeded = runSampler(s, o);
+  run.seed = 78;
+  const SamplerSummary reseeded = runSampler(s, o, run);
   EXPECT_NE(one.tally.component_failures, reseeded.tally.component_failures);
   EXPECT_NE(one.tally.sum_g, reseeded.tally.sum_g);
 }
@@ -260,11 +267,12 @@ TEST(Sampler, ACoupledPairsSampledSensitivityEqualsACommonRandomNumberDifference
   s.input_coupling = 0.5;
   s.delta *= 2.0;  // a pair probability of a few percent
   SamplerOptions o;
+  RunControl run;
   o.samples = 1 << 21;
-  o.seed = 5;
-  o.threads = 2;
+  run.seed = 5;
+  run.threads = 2;
   o.sampled_sensitivities = true;
-  const SamplerSummary r = runSampler(s, o);
+  const SamplerSummary r = runSampler(s, o, run);
   const PairEstimate& pair = r.pairs[0];
   ASSERT_GT(pair.pf.failures, 5000u);
   ASSERT_LT(pair.pf.p, 0.5);
@@ -282,8 +290,8 @@ TEST(Sampler, ACoupledPairsSampledSensitivityEqualsACommonRandomNumberDifference
     VerificationSystem scaled = s;
     sigmaOf(scaled.arms[static_cast<std::size_t>(arm)].random, best->input) *= scale;
     std::vector<double> ea(n), eb(n);
-    sampleErrorNorms(scaled, pair.first, 6, ea, 2);
-    sampleErrorNorms(scaled, pair.second, 6, eb, 2);
+    sampleErrorNorms(scaled, pair.first, ea, RunControl::of(6, 2));
+    sampleErrorNorms(scaled, pair.second, eb, RunControl::of(6, 2));
     std::vector<std::uint8_t> failed(n);
     for (std::size_t i = 0; i < n; ++i) failed[i] = ea[i] > s.delta && eb[i] > s.delta ? 1 : 0;
     return failed;
@@ -307,10 +315,11 @@ TEST(Sampler, ResultsDoNotDependOnWhereARunStops) {
   // A shorter run is a prefix of a longer one: the first blocks are the same samples.
   const VerificationSystem s = twoIndependentOneJointArms();
   SamplerOptions o;
+  RunControl o_run;
   o.block_size = 1024;
   o.samples = 1024 * 10;
-  const SamplerSummary shorter = runSampler(s, o);
-  const BatchedKernel kernel(s, o.seed);
+  const SamplerSummary shorter = runSampler(s, o, o_run);
+  const BatchedKernel kernel(s, o_run.seed);
   KernelWorkspace w(kernel);
   Tally total, block;
   total.reset(kernel.componentCount(), kernel.pairCount(), kernel.systemCount());
@@ -327,38 +336,40 @@ TEST(Sampler, TargetRelativeHalfWidthStopsAtABlockBoundary) {
   o.samples = 100'000'000;
   o.block_size = 1 << 14;
   o.target_rel_halfwidth = 0.05;
-  o.target_quantity = "A";
+  o.target = "A";
   const SamplerSummary r = runSampler(s, o);
   EXPECT_EQ(r.stop_reason, StopReason::kTarget);
   EXPECT_EQ(r.samples % o.block_size, 0u);
   EXPECT_LT(r.samples, o.samples);
   EXPECT_LE(r.components[0].pf.relativeHalfWidth(), 0.05);
-  EXPECT_EQ(r.target_quantity, "A");
+  EXPECT_EQ(r.target, "A");
 }
 
 TEST(Sampler, AResumedRunEqualsTheUninterruptedOneBitForBit) {
   const Scenario& scenario = test::paperScenario();
   const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   SamplerOptions o;
+  RunControl o_run;
   o.block_size = 1 << 12;
   o.samples = 200 * o.block_size + 100;  // 201 blocks: waves end at blocks 64, 128, 192 and 201
-  o.seed = 31;
-  o.threads = 2;
+  o_run.seed = 31;
+  o_run.threads = 2;
   o.sampled_sensitivities = true;  // the score sums are part of the state
   std::vector<SamplerCheckpoint> checkpoints;
-  o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
-  const SamplerSummary full = runSampler(s, o);
+  o_run.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
+  const SamplerSummary full = runSampler(s, o, o_run);
   ASSERT_EQ(checkpoints.size(), 4u);
   EXPECT_EQ(checkpoints[0].next_block, 64u);
   EXPECT_EQ(checkpoints[3].next_block, 201u);
   EXPECT_TRUE(sameTally(checkpoints[3].tally, full.tally));
   for (std::size_t k = 0; k < checkpoints.size(); ++k) {
     SamplerOptions resumed = o;
-    resumed.threads = 1;  // another thread count: the same numbers
-    resumed.resume_from = checkpoints[k];
+    RunControl resumed_run = o_run;
+    resumed_run.threads = 1;  // another thread count: the same numbers
+    resumed_run.resume = checkpoints[k];
     std::vector<std::uint64_t> later;
-    resumed.checkpoint = [&](const SamplerCheckpoint& c) { later.push_back(c.next_block); };
-    const SamplerSummary r = runSampler(s, resumed);
+    resumed_run.checkpoint = [&](const SamplerCheckpoint& c) { later.push_back(c.next_block); };
+    const SamplerSummary r = runSampler(s, resumed, resumed_run);
     EXPECT_TRUE(sameTally(r.tally, full.tally)) << "from block " << checkpoints[k].next_block;
     EXPECT_EQ(r.blocks, full.blocks);
     EXPECT_EQ(r.stop_reason, StopReason::kSamples);
@@ -367,34 +378,38 @@ TEST(Sampler, AResumedRunEqualsTheUninterruptedOneBitForBit) {
   }
   // An interrupted run leaves its last checkpoint, and that resumes to the same run.
   SamplerOptions interrupted = o;
+  RunControl interrupted_run = o_run;
   std::vector<SamplerCheckpoint> left;
-  interrupted.checkpoint = [&](const SamplerCheckpoint& c) { left.push_back(c); };
-  interrupted.interrupted = [&] { return left.size() == 2; };
-  EXPECT_THROW(runSampler(s, interrupted), Interrupted);
+  interrupted_run.checkpoint = [&](const SamplerCheckpoint& c) { left.push_back(c); };
+  interrupted_run.interrupted = [&] { return left.size() == 2; };
+  EXPECT_THROW(runSampler(s, interrupted, interrupted_run), Interrupted);
   ASSERT_EQ(left.size(), 2u);
   SamplerOptions resumed = o;
-  resumed.checkpoint = nullptr;
-  resumed.resume_from = left.back();
-  EXPECT_TRUE(sameTally(runSampler(s, resumed).tally, full.tally));
+  RunControl resumed_run = o_run;
+  resumed_run.checkpoint = nullptr;
+  resumed_run.resume = left.back();
+  EXPECT_TRUE(sameTally(runSampler(s, resumed, resumed_run).tally, full.tally));
 }
 
 TEST(Sampler, AResumedTargetRunStopsAtTheSameBlock) {
   const VerificationSystem s = twoIndependentOneJointArms();
   SamplerOptions o;
+  RunControl o_run;
   o.samples = 100'000'000;
   o.block_size = 1 << 12;
   o.target_rel_halfwidth = 0.002;  // P_A = 0.32: about 2e6 samples, 8 waves
-  o.target_quantity = "A";
+  o.target = "A";
   std::vector<SamplerCheckpoint> checkpoints;
-  o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
-  const SamplerSummary full = runSampler(s, o);
+  o_run.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
+  const SamplerSummary full = runSampler(s, o, o_run);
   ASSERT_EQ(full.stop_reason, StopReason::kTarget);
   ASSERT_GE(checkpoints.size(), 2u);
   for (const SamplerCheckpoint& c : {checkpoints.front(), checkpoints.back()}) {
     SamplerOptions resumed = o;
-    resumed.checkpoint = nullptr;
-    resumed.resume_from = c;
-    const SamplerSummary r = runSampler(s, resumed);
+    RunControl resumed_run = o_run;
+    resumed_run.checkpoint = nullptr;
+    resumed_run.resume = c;
+    const SamplerSummary r = runSampler(s, resumed, resumed_run);
     EXPECT_TRUE(sameTally(r.tally, full.tally)) << "from block " << c.next_block;
     EXPECT_EQ(r.stop_reason, StopReason::kTarget);
     EXPECT_EQ(r.blocks, full.blocks);
@@ -404,44 +419,50 @@ TEST(Sampler, AResumedTargetRunStopsAtTheSameBlock) {
 TEST(Sampler, ACheckpointOfAnotherRunIsRefusedNamingWhatDiffers) {
   const VerificationSystem s = twoIndependentOneJointArms();
   SamplerOptions o;
+  RunControl o_run;
   o.block_size = 1 << 12;
   o.samples = 130 * o.block_size;
   std::vector<SamplerCheckpoint> checkpoints;
-  o.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
-  runSampler(s, o);
-  o.checkpoint = nullptr;
-  o.resume_from = checkpoints.front();
+  o_run.checkpoint = [&](const SamplerCheckpoint& c) { checkpoints.push_back(c); };
+  runSampler(s, o, o_run);
+  o_run.checkpoint = nullptr;
+  o_run.resume = checkpoints.front();
   const Scenario& scenario = test::paperScenario();
   const VerificationSystem paper = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
-  test::expectInputError([&] { runSampler(paper, o); }, {"resume_from", "4 components", "this run has 5"});
+  test::expectInputError([&] { runSampler(paper, o, o_run); }, {"resume", "4 components", "this run has 5"});
   SamplerOptions other = o;
+  RunControl other_run = o_run;
   other.block_size = 1 << 13;
-  test::expectInputError([&] { runSampler(s, other); },
-                         {"resume_from", "block_size", "262144 samples in 64 blocks"});
+  test::expectInputError([&] { runSampler(s, other, other_run); },
+                         {"resume", "block_size", "262144 samples in 64 blocks"});
   other = o;
-  other.resume_from->tally.component_failures[1] = other.resume_from->tally.samples + 1;
-  test::expectInputError([&] { runSampler(s, other); }, {"resume_from", "failures in 262144 samples"});
+  other_run = o_run;
+  other_run.resume->tally.component_failures[1] = other_run.resume->tally.samples + 1;
+  test::expectInputError([&] { runSampler(s, other, other_run); }, {"resume", "failures in 262144 samples"});
   other = o;
-  other.resume_from->tally.sum_g2[0] = test::kInf;
-  test::expectInputError([&] { runSampler(s, other); }, {"resume_from", "sums of g", "inf"});
+  other_run = o_run;
+  other_run.resume->tally.sum_g2[0] = test::kInf;
+  test::expectInputError([&] { runSampler(s, other, other_run); }, {"resume", "sums of g", "inf"});
   other = o;
+  other_run = o_run;
   other.samples = 10 * o.block_size;
-  test::expectInputError([&] { runSampler(s, other); },
-                         {"resume_from", "next_block 64", "beyond this run's 10 blocks"});
+  test::expectInputError([&] { runSampler(s, other, other_run); },
+                         {"resume", "next_block 64", "beyond this run's 10 blocks"});
 }
 
 TEST(Sampler, ClopperPearsonCoversInAtLeast93PercentOfRuns) {
   const VerificationSystem s = twoIndependentOneJointArms();
   const double pa = oneJointPf(500, 0.02, 10);
   SamplerOptions o;
+  RunControl o_run;
   o.samples = 4096;
   o.block_size = 4096;
-  o.threads = 1;
+  o_run.threads = 1;
   int covered = 0;
   const int runs = 500;
   for (int run = 0; run < runs; ++run) {
-    o.seed = 1000 + static_cast<std::uint64_t>(run);
-    const SamplerSummary r = runSampler(s, o);
+    o_run.seed = 1000 + static_cast<std::uint64_t>(run);
+    const SamplerSummary r = runSampler(s, o, o_run);
     covered += r.components[0].pf.interval.contains(pa);
   }
   EXPECT_GE(covered, runs * 93 / 100) << covered << " of " << runs;
@@ -462,11 +483,12 @@ TEST(Sampler, ZeroFailuresGiveAValidUpperLimit) {
 TEST(Sampler, BadOptionsAreClearErrors) {
   const VerificationSystem s = twoIndependentOneJointArms();
   SamplerOptions o;
+  RunControl o_run;
   o.samples = 0;
   ASSERT_TRUE(o.validationError());
   EXPECT_EQ(o.validationError()->field, "samples");
   EXPECT_EQ(o.validationError()->value, "0");
-  EXPECT_THROW(runSampler(s, o), InputError);
+  EXPECT_THROW(runSampler(s, o, o_run), InputError);
   o = SamplerOptions{};
   o.confidence = 1.0;
   ASSERT_TRUE(o.validationError());
@@ -475,15 +497,16 @@ TEST(Sampler, BadOptionsAreClearErrors) {
   o.confidence = 0.0;
   EXPECT_FALSE(o.isValid());
   o = SamplerOptions{};
-  o.threads = -1;
-  ASSERT_TRUE(o.validationError());
-  EXPECT_EQ(o.validationError()->field, "threads");
-  EXPECT_EQ(o.validationError()->message(), "threads: must be >= 0 (0: all cores), got -1");
-  EXPECT_THROW(runSampler(s, o), InputError);
+  o_run.threads = -1;  // a run control's constraint, checked by every estimator
+  ASSERT_TRUE(o_run.validationError());
+  EXPECT_EQ(o_run.validationError()->field, "threads");
+  EXPECT_EQ(o_run.validationError()->message(), "threads: must be >= 0 (0: all cores), got -1");
+  EXPECT_THROW(runSampler(s, o, o_run), InputError);
+  o_run.threads = 0;
   o = SamplerOptions{};
-  o.target_quantity = "nope";
+  o.target = "nope";
   o.target_rel_halfwidth = 0.1;
-  EXPECT_THROW(runSampler(s, o), InputError);
+  EXPECT_THROW(runSampler(s, o, o_run), InputError);
 }
 
 TEST(Sampler, AHandBuiltSystemThatBreaksAConstraintIsRefusedByName) {

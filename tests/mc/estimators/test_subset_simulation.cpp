@@ -124,9 +124,10 @@ TEST(SubsetSimulation, LinearLimitStateInTwentyDimensions) {
   for (const auto& c : cases) {
     const LinearLimitState g(normalSfQuantile(c.exact), a);
     SubsetOptions o;
+    RunControl run;
     o.samples_per_level = samples;
-    o.seed = 7;
-    const SubsetSummary r = runSubsetSimulation(g, o);
+    run.seed = 7;
+    const SubsetSummary r = runSubsetSimulation(g, o, run);
     const std::string what = "linear Pf " + std::to_string(c.exact);
     expectWithin3Cov(r, c.exact, what);
     EXPECT_EQ(r.stop_reason, StopReason::kFailureLevel) << what;
@@ -159,10 +160,11 @@ TEST(SubsetSimulation, ReportedCovMatchesTheSpreadOfIndependentRuns) {
   double sum_reported_cov = 0.0;
   for (int run = 1; run <= runs; ++run) {
     SubsetOptions o;
+    RunControl o_run;
     o.samples_per_level = 1000;
-    o.seed = static_cast<std::uint64_t>(run);
-    o.threads = 1;
-    const SubsetSummary r = runSubsetSimulation(g, o);
+    o_run.seed = static_cast<std::uint64_t>(run);
+    o_run.threads = 1;
+    const SubsetSummary r = runSubsetSimulation(g, o, o_run);
     estimates.push_back(r.pf);
     sum_reported_cov += r.cov;
   }
@@ -194,9 +196,10 @@ AveragedRuns averageOfTenRuns(const LimitState& g, std::uint64_t samples_per_lev
   double variance_sum = 0.0;
   for (int run = 1; run <= runs; ++run) {
     SubsetOptions o;
+    RunControl o_run;
     o.samples_per_level = samples_per_level;
-    o.seed = static_cast<std::uint64_t>(run);
-    const SubsetSummary r = runSubsetSimulation(g, o);
+    o_run.seed = static_cast<std::uint64_t>(run);
+    const SubsetSummary r = runSubsetSimulation(g, o, o_run);
     EXPECT_EQ(r.stop_reason, StopReason::kFailureLevel);
     a.mean += r.pf / runs;
     variance_sum += (r.cov * r.pf) * (r.cov * r.pf);
@@ -230,10 +233,11 @@ TEST(SubsetSimulation, ModifiedMetropolisMatchesTheClosedForm) {
   const double exact = 1e-6;
   const LinearLimitState g(normalSfQuantile(exact), fixedDirection());
   SubsetOptions o;
+  RunControl o_run;
   o.samples_per_level = 2000;
-  o.seed = 9;
+  o_run.seed = 9;
   o.proposal = SubsetProposal::kModifiedMetropolis;
-  const SubsetSummary r = runSubsetSimulation(g, o);
+  const SubsetSummary r = runSubsetSimulation(g, o, o_run);
   expectWithin3Cov(r, exact, "modified Metropolis");
 }
 
@@ -258,15 +262,16 @@ TEST(SubsetSimulation, BitIdenticalForAnyThreadCount) {
   for (const SubsetProposal proposal :
        {SubsetProposal::kConditionalNormal, SubsetProposal::kModifiedMetropolis}) {
     SubsetOptions o;
+    RunControl o_run;
     o.samples_per_level = 5000;
-    o.seed = 42;
+    o_run.seed = 42;
     o.proposal = proposal;
-    o.threads = 1;
-    const SubsetSummary one = runSubsetSimulation(g, o);
+    o_run.threads = 1;
+    const SubsetSummary one = runSubsetSimulation(g, o, o_run);
     EXPECT_EQ(one.threads_used, 1);
     for (const int threads : {2, 16}) {
-      o.threads = threads;
-      const SubsetSummary many = runSubsetSimulation(g, o);
+      o_run.threads = threads;
+      const SubsetSummary many = runSubsetSimulation(g, o, o_run);
       EXPECT_EQ(many.threads_given, threads);
       EXPECT_LE(many.threads_used, threads);
       std::printf("%s, %d threads: %d used\n", toString(proposal), threads, many.threads_used);
@@ -278,10 +283,11 @@ TEST(SubsetSimulation, BitIdenticalForAnyThreadCount) {
 TEST(SubsetSimulation, SeedsChangeTheEstimate) {
   const LinearLimitState g(normalSfQuantile(1e-5), fixedDirection());
   SubsetOptions o;
+  RunControl o_run;
   o.samples_per_level = 1000;
-  const double first = runSubsetSimulation(g, o).pf;
-  o.seed = 2;
-  EXPECT_NE(runSubsetSimulation(g, o).pf, first);
+  const double first = runSubsetSimulation(g, o, o_run).pf;
+  o_run.seed = 2;
+  EXPECT_NE(runSubsetSimulation(g, o, o_run).pf, first);
 }
 
 TEST(SubsetSimulation, StoppingRules) {
@@ -317,6 +323,7 @@ std::string errorOf(const SubsetOptions& o) {
 TEST(SubsetSimulation, OptionValidationNamesTheOptionAndTheValue) {
   EXPECT_TRUE(SubsetOptions{}.isValid());
   SubsetOptions o;
+  RunControl run;
   o.level_probability = 0.75;
   ASSERT_TRUE(o.validationError());
   EXPECT_EQ(o.validationError()->field, "level_probability");
@@ -338,8 +345,9 @@ TEST(SubsetSimulation, OptionValidationNamesTheOptionAndTheValue) {
   o.max_levels = 0;
   EXPECT_NE(errorOf(o).find("max_levels: must be >= 1, got 0"), std::string::npos);
   o = {};
-  o.threads = -2;
-  EXPECT_NE(errorOf(o).find("threads: must be >= 0 (0: all cores), got -2"), std::string::npos);
+  EXPECT_THROW(runSubsetSimulation(ConstantLimitState(1.0), o, RunControl::of(1, -2)), InputError);
+  EXPECT_EQ(RunControl::of(1, -2).validationError()->message(),
+            "threads: must be >= 0 (0: all cores), got -2");
   o = {};
   EXPECT_FALSE(parseName<SubsetProposal>("gibbs"));  // a name outside the table has no value
   EXPECT_EQ(parseName<SubsetProposal>("modified-metropolis"), SubsetProposal::kModifiedMetropolis);

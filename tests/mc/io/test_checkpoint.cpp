@@ -36,8 +36,7 @@ CheckpointFile someCheckpoint() {
   CheckpointFile c;
   SamplerOptions o;
   o.samples = 1 << 22;
-  o.seed = 9;
-  c.run = runIdentityOf(defaultScenarioText(), o);
+  c.run = runIdentityOf(defaultScenarioText(), o, 9);
   c.state.next_block = 3;
   c.state.tally.samples = 3 << 16;
   c.state.tally.component_failures = {5, 7};
@@ -123,19 +122,19 @@ TEST(Checkpoint, TheFirstDifferingFieldOfTheRunIsNamed) {
   EXPECT_EQ(a.differenceFrom(b), "block_size: the checkpoint's 65536, this run's 4096");
   SamplerOptions o;
   o.samples = 1 << 22;
-  o.seed = 9;
-  EXPECT_NE(a.differenceFrom(runIdentityOf(std::string(defaultScenarioText()) + " ", o)).find("scenario"),
+  EXPECT_NE(a.differenceFrom(runIdentityOf(std::string(defaultScenarioText()) + " ", o, 9)).find("scenario"),
             std::string::npos);
   o.target_rel_halfwidth = 0.1;
-  o.target_quantity = "series";
-  EXPECT_NE(a.differenceFrom(runIdentityOf(defaultScenarioText(), o)).find("target"), std::string::npos);
+  o.target = "series";
+  EXPECT_NE(a.differenceFrom(runIdentityOf(defaultScenarioText(), o, 9)).find("target"), std::string::npos);
 }
 
 TEST(Checkpoint, VerifyRefusesACheckpointForAnotherEstimator) {
   VerifyOptions o;
+  RunControl run;
   o.estimator = Estimator::kImportanceSampling;
-  o.resume_from = SamplerCheckpoint{};
-  test::expectInputError([&] { verify(defaultScenario(), o); },
+  run.resume = SamplerCheckpoint{};
+  test::expectInputError([&] { verify(defaultScenario(), o, run); },
                          {"checkpoints continue crude sampling", "is"});
 }
 

@@ -26,35 +26,38 @@ Scenario clearanceScenario() {
 
 TEST(Verify, AnInterruptStopsCrudeSamplingAtABlockBoundary) {
   VerifyOptions o;
+  RunControl run;
   o.estimator = Estimator::kCrude;
-  o.samples = 1ull << 40;  // hours of sampling if the interrupt were ignored
-  o.threads = 2;
+  o.setSamples(1ull << 40);  // hours of sampling if the interrupt were ignored
+  run.threads = 2;
   int polls = 0;
-  o.interrupted = [&] { return ++polls == 3; };
-  EXPECT_THROW(verify(defaultScenario(), o), Interrupted);
+  run.interrupted = [&] { return ++polls == 3; };
+  EXPECT_THROW(verify(defaultScenario(), o, run), Interrupted);
   EXPECT_EQ(polls, 3);
 }
 
 TEST(Verify, AnInterruptStopsImportanceSamplingAndSubsetSimulation) {
   for (Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     VerifyOptions o;
+    RunControl o_run;
     o.estimator = estimator;
-    o.samples = 4'000'000;
-    o.target_cov = 0.0;  // run to the sample limit unless interrupted
+    o.setSamples(4'000'000);
+    o.setTargetCov(0.0);  // run to the sample limit unless interrupted
     int polls = 0;
-    o.interrupted = [&] { return ++polls == 2; };
-    EXPECT_THROW(verify(clearanceScenario(), o), Interrupted) << toString(estimator);
+    o_run.interrupted = [&] { return ++polls == 2; };
+    EXPECT_THROW(verify(clearanceScenario(), o, o_run), Interrupted) << toString(estimator);
     EXPECT_EQ(polls, 2) << toString(estimator);
   }
 }
 
 TEST(Verify, RareEventProgressCountsFigures) {
   VerifyOptions o;
+  RunControl o_run;
   o.estimator = Estimator::kImportanceSampling;
-  o.samples = 20000;
+  o.setSamples(20000);
   std::vector<SamplerProgress> calls;
-  o.progress = [&](const SamplerProgress& p) { calls.push_back(p); };
-  const VerificationReport report = verify(clearanceScenario(), o);
+  o_run.progress = [&](const SamplerProgress& p) { calls.push_back(p); };
+  const VerificationReport report = verify(clearanceScenario(), o, o_run);
   ASSERT_EQ(calls.size(), report.figures.size());
   for (std::size_t k = 0; k < calls.size(); ++k) {
     EXPECT_EQ(calls[k].samples_done, k + 1);
@@ -68,10 +71,11 @@ TEST(Verify, RareEventProgressCountsFigures) {
 // confidence intervals carried into the bounds.
 TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
   VerifyOptions o;
+  RunControl o_run;
   o.estimator = Estimator::kImportanceSampling;
-  o.samples = 20000;
-  o.threads = 2;
-  const VerificationReport report = verify(clearanceScenario(), o);
+  o.setSamples(20000);
+  o_run.threads = 2;
+  const VerificationReport report = verify(clearanceScenario(), o, o_run);
   for (const char* name : {"series", "parallel"}) {
     const FigureVerification* f = report.figure(name);
     ASSERT_NE(f, nullptr);
@@ -105,9 +109,10 @@ TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
 // 4.41e-5 against a sampled 4.36e-5), for the inputs that drive R1 (elasticity above 0.5).
 TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
   VerifyOptions o;
+  RunControl run;
   o.estimator = Estimator::kImportanceSampling;
-  o.threads = 2;
-  const VerificationReport report = verify(clearanceScenario(), o);
+  run.threads = 2;
+  const VerificationReport report = verify(clearanceScenario(), o, run);
   const FigureVerification* r1 = report.figure("R1");
   ASSERT_NE(r1, nullptr);
   ASSERT_TRUE(r1->rare && r1->rare->importance);
@@ -129,12 +134,13 @@ TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
 // 2^24 samples see about 740 failures of R1 (4.4e-5), which resolve the inputs that drive it.
 TEST(Verify, CrudeSampledSensitivitiesAgreeWithTheAnalyticOnes) {
   VerifyOptions o;
+  RunControl run;
   o.estimator = Estimator::kCrude;
-  o.samples = 1u << 24;
-  o.seed = 21;
-  o.threads = 2;
-  o.sampled_sensitivities = true;
-  const VerificationReport report = verify(clearanceScenario(), o);
+  o.setSamples(1u << 24);
+  run.seed = 21;
+  run.threads = 2;
+  o.crude.sampled_sensitivities = true;
+  const VerificationReport report = verify(clearanceScenario(), o, run);
   const FigureVerification* r1 = report.figure("R1");
   ASSERT_NE(r1, nullptr);
   ASSERT_GT(r1->estimate.failures, 500u);
@@ -154,9 +160,9 @@ TEST(Verify, CrudeSampledSensitivitiesAgreeWithTheAnalyticOnes) {
   const FigureVerification* series = report.figure("series");
   ASSERT_NE(series, nullptr);
   EXPECT_EQ(series->sensitivities.size(), 3 * analytic.size());
-  o.sampled_sensitivities = false;
-  o.samples = 1u << 16;
-  for (const FigureVerification& f : verify(clearanceScenario(), o).figures)
+  o.crude.sampled_sensitivities = false;
+  o.setSamples(1u << 16);
+  for (const FigureVerification& f : verify(clearanceScenario(), o, run).figures)
     EXPECT_TRUE(f.sensitivities.empty()) << f.figure.name;
 }
 
@@ -166,13 +172,12 @@ TEST(Verify, TheSensitivityReportCarriesTheSampledEstimates) {
   SensitivityOptions o;
   VerifyOptions& v = o.sample.emplace();
   v.estimator = Estimator::kCrude;
-  v.samples = 1u << 18;
-  v.seed = 4;
-  v.threads = 2;
-  const SensitivityReport report = analyzeSensitivity(defaultScenario(), o);
+  v.setSamples(1u << 18);
+  const RunControl run = RunControl::of(4, 2);
+  const SensitivityReport report = analyzeSensitivity(defaultScenario(), o, run);
   ASSERT_EQ(report.estimator, Estimator::kCrude);
-  v.sampled_sensitivities = true;
-  const VerificationReport direct = verify(defaultScenario(), v);
+  v.crude.sampled_sensitivities = true;
+  const VerificationReport direct = verify(defaultScenario(), v, run);
   const FigureVerification* r2 = direct.figure("R2");
   ASSERT_NE(r2, nullptr);
   const ComponentSensitivity& c = report.components[1];
@@ -208,11 +213,12 @@ TEST(Verify, AnArmAndItsOwnFollowerInOneSystemAreJoinedByTheirSharedInputs) {
   j["system"] = {{"name", "R2 at both configurations"}, {"k_out_of_n", {{"k", 1}, {"of", {"R2", "R2'"}}}}};
   const Scenario scenario = parseScenario(j.dump());
   VerifyOptions o;
+  RunControl run;
   o.estimator = Estimator::kCrude;
-  o.samples = 1u << 24;
-  o.seed = 8;
-  o.threads = 2;
-  const VerificationReport report = verify(scenario, o);
+  o.setSamples(1u << 24);
+  run.seed = 8;
+  run.threads = 2;
+  const VerificationReport report = verify(scenario, o, run);
   ASSERT_TRUE(report.analytic.general_system && report.analytic.general_system->own);
   const SystemAnalysis& own = *report.analytic.general_system->own;
   ASSERT_EQ(own.components.size(), 2u);
@@ -231,21 +237,27 @@ TEST(Verify, AnArmAndItsOwnFollowerInOneSystemAreJoinedByTheirSharedInputs) {
   EXPECT_NE(lp->verdict, Verdict::kOutside);
 }
 
-TEST(Verify, TheReportKeepsNoCallerCallback) {
+// The caller's hooks are RunControl's, which no report holds; the report records the seed and the
+// threads it was given, and the hooks were called.
+TEST(Verify, TheReportRecordsTheRunControlItWasGiven) {
   VerifyOptions o;
+  RunControl run;
   o.estimator = Estimator::kCrude;
-  o.samples = 1u << 18;
+  o.setSamples(1u << 18);
+  run.seed = 5;
+  run.threads = 1;
   int polls = 0, progress_calls = 0;
-  o.interrupted = [&] { return ++polls < 0; };
-  o.progress = [&](const SamplerProgress&) { ++progress_calls; };
-  const VerificationReport report = verify(defaultScenario(), o);
+  run.interrupted = [&] { return ++polls < 0; };
+  run.progress = [&](const SamplerProgress&) { ++progress_calls; };
+  const VerificationReport report = verify(defaultScenario(), o, run);
   EXPECT_GE(polls, 1);
   EXPECT_GE(progress_calls, 1);
-  EXPECT_FALSE(report.options.interrupted);
-  EXPECT_FALSE(report.options.progress);
+  EXPECT_EQ(report.seed, 5u);
+  EXPECT_EQ(report.threads, 1);
   ASSERT_TRUE(report.crude.has_value());
-  EXPECT_FALSE(report.crude->options.progress);
-  EXPECT_FALSE(report.crude->options.interrupted);
+  EXPECT_EQ(report.crude->seed, 5u);
+  EXPECT_EQ(report.crude->threads_given, 1);
+  EXPECT_EQ(report.crude->threads_used, 1);
 }
 
 }  // namespace

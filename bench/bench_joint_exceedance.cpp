@@ -12,8 +12,8 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/first_order/joint_exceedance.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace {

@@ -1,9 +1,9 @@
 // Forward kinematics, Jacobian and inverse kinematics of the paper's arm (the analytic path, Eigen).
 #include <benchmark/benchmark.h>
 
-#include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
 #include "mmrel/core/kinematics/ik.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace {

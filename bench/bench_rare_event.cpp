@@ -3,8 +3,8 @@
 // importance sampling at the design points and by subset simulation; FORM of every component.
 #include <benchmark/benchmark.h>
 
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/estimators/rare_event.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 
@@ -13,7 +13,7 @@ namespace {
 struct Setup {
   mmrel::mc::VerificationSystem system;
   std::vector<mmrel::mc::ComponentFormAnalysis> forms;
-  std::vector<mmrel::mc::Figure> figures;
+  std::vector<mmrel::System> figures;
 };
 
 const Setup& setup() {
@@ -29,7 +29,7 @@ const Setup& setup() {
   return s;
 }
 
-const mmrel::mc::Figure& figure(const std::string& name) {
+const mmrel::System& figure(const std::string& name) {
   for (const auto& f : setup().figures) {
     if (f.name == name) return f;
   }
@@ -44,11 +44,11 @@ void run(benchmark::State& state, const std::string& name, mmrel::mc::Estimator 
   mmrel::mc::RunControl control;
   double cov = 0.0, pf = 0.0, evaluations = 0.0;
   for (auto _ : state) {
-    const mmrel::mc::FigureEstimate e =
+    const mmrel::mc::Estimate e =
         mmrel::mc::estimateFigure(setup().system, figure(name), setup().forms, o, control);
-    cov = e.estimate.cov;
-    pf = e.estimate.p;
-    evaluations = static_cast<double>(e.estimate.evaluations);
+    cov = e.cov;
+    pf = e.p;
+    evaluations = static_cast<double>(e.evaluations);
     ++control.seed;  // a fresh seed each repetition
   }
   state.counters["pf"] = pf;

@@ -3,8 +3,8 @@
 #include <benchmark/benchmark.h>
 
 #include "kernel_benchmark.hpp"
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/detail/kernel.hpp"
 #include "mmrel/mc/engine/task.hpp"
 #include "mmrel/mc/estimators/sampler.hpp"

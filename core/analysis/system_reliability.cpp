@@ -19,9 +19,10 @@ namespace {
 
 // The correlation matrix of the given components (indices into scenario.arms) under the scenario's
 // correlation setting.
-Eigen::MatrixXd betweenArmsCorrelation(const Scenario& s, const std::vector<int>& arm_indices,
+Eigen::MatrixXd betweenArmsCorrelation(const Scenario& s,
                                        const std::vector<ComponentReliability>& components) {
-  const int m = static_cast<int>(arm_indices.size());
+  const int m = static_cast<int>(components.size());
+  auto arm = [&](int i) { return components[static_cast<std::size_t>(i)].component.id.arm; };
   const CorrelationSpec& c = s.correlation;
   switch (c.kind) {
     case CorrelationSpec::Kind::kCommon:
@@ -29,7 +30,7 @@ Eigen::MatrixXd betweenArmsCorrelation(const Scenario& s, const std::vector<int>
     case CorrelationSpec::Kind::kMatrix: {
       Eigen::MatrixXd r(m, m);
       for (int i = 0; i < m; ++i) {
-        for (int j = 0; j < m; ++j) r(i, j) = c.matrix(arm_indices[i], arm_indices[j]);
+        for (int j = 0; j < m; ++j) r(i, j) = c.matrix(arm(i), arm(j));
       }
       return r;
     }
@@ -41,8 +42,9 @@ Eigen::MatrixXd betweenArmsCorrelation(const Scenario& s, const std::vector<int>
   Eigen::MatrixXd r = Eigen::MatrixXd::Identity(m, m);
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < i; ++j) {
-      r(i, j) = r(j, i) = derivedCorrelation(components[i].reliability.error, components[j].reliability.error,
-                                             c.input_coupling);
+      r(i, j) = r(j, i) =
+          derivedCorrelation(components[static_cast<std::size_t>(i)].reliability.error,
+                             components[static_cast<std::size_t>(j)].reliability.error, c.input_coupling);
     }
   }
   return r;
@@ -51,13 +53,12 @@ Eigen::MatrixXd betweenArmsCorrelation(const Scenario& s, const std::vector<int>
 // The paper's rho of the components: the scenario's between different arms; one arm at two
 // configurations (a general system of an arm and its own follower) shares every input, which no rho of
 // the scenario describes, so those pairs get the correlation of their linearized errors.
-Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<int>& arm_indices,
-                                     const std::vector<ComponentReliability>& components) {
-  Eigen::MatrixXd r = betweenArmsCorrelation(s, arm_indices, components);
+Eigen::MatrixXd componentCorrelation(const Scenario& s, const std::vector<ComponentReliability>& components) {
+  Eigen::MatrixXd r = betweenArmsCorrelation(s, components);
   if (r.size() == 0) return r;  // implied: from the first-order model, which has these pairs
-  for (std::size_t i = 0; i < arm_indices.size(); ++i)
+  for (std::size_t i = 0; i < components.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (arm_indices[i] == arm_indices[j]) {
+      if (components[i].component.id.arm == components[j].component.id.arm) {
         const auto a = static_cast<Eigen::Index>(i), b = static_cast<Eigen::Index>(j);
         r(a, b) = r(b, a) =
             sameArmCorrelation(components[i].reliability.error, components[j].reliability.error);
@@ -72,7 +73,7 @@ Eigen::MatrixXd covarianceOf(const std::vector<ComponentReliability>& components
   std::vector<int> arms;
   for (int i : which) {
     errors.push_back(&components[static_cast<std::size_t>(i)].reliability.error);
-    arms.push_back(components[static_cast<std::size_t>(i)].arm);
+    arms.push_back(components[static_cast<std::size_t>(i)].component.id.arm);
   }
   return jointErrorCovariance(errors, arms, coupling);
 }
@@ -202,18 +203,26 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
   return model;
 }
 
-SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_indices,
-                                 const std::vector<Eigen::VectorXd>& configurations,
-                                 const AnalysisOptions& options) {
+// Every pair of the system's components by Eq. 28.
+void addPairs(SystemAnalysis& a) {
+  const auto m = static_cast<Eigen::Index>(a.components.size());
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = i + 1; j < m; ++j)
+      a.pairs.push_back({a.components[static_cast<std::size_t>(i)].component.id,
+                         a.components[static_cast<std::size_t>(j)].component.id, a.rho(i, j),
+                         a.probabilities.pf_pair(i, j)});
+}
+
+// The components' reliability at their configurations, the first-order model, the paper's rho and the
+// FOSM probabilities with the Eq. 28 pairs.
+SystemAnalysis analyzeComponents(const Scenario& s, const System& system,
+                                 const std::vector<Component>& components, const AnalysisOptions& options) {
   SystemAnalysis a;
-  for (std::size_t k = 0; k < arm_indices.size(); ++k) {
-    const ArmSpec& arm = s.arms[static_cast<std::size_t>(arm_indices[k])];
-    const RobotSpec& robot = s.robotOf(arm);
-    ComponentReliability c{arm.name,
-                           arm_indices[k],
-                           configurations[k],
-                           analyzeArmReliability(robot.model(), robot.random, configurations[k], s.delta),
-                           {}};
+  a.system = system;
+  for (const Component& component : components) {
+    const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(component.id.arm)]);
+    ComponentReliability c{
+        component, analyzeArmReliability(robot.model(), robot.random, component.q, s.delta), {}};
     c.sensitivities =
         linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
     a.components.push_back(std::move(c));
@@ -221,52 +230,150 @@ SystemAnalysis analyzeComponents(const Scenario& s, const std::vector<int>& arm_
   a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta, options);
   if (s.correlation.kind == CorrelationSpec::Kind::kImplied && !a.model.implied_rho.allFinite())
     throw InputError("correlation.rho: \"implied\": " + a.model.note);
-  a.rho = s.correlation.kind == CorrelationSpec::Kind::kImplied
-              ? a.model.implied_rho
-              : componentCorrelation(s, arm_indices, a.components);
+  a.rho = s.correlation.kind == CorrelationSpec::Kind::kImplied ? a.model.implied_rho
+                                                                : componentCorrelation(s, a.components);
   validateCorrelationMatrix(a.rho, "/correlation/rho");
   Eigen::VectorXd beta(static_cast<Eigen::Index>(a.components.size()));
   for (std::size_t k = 0; k < a.components.size(); ++k) {
     const double b = a.components[k].reliability.fosm.beta;
     if (!std::isfinite(b)) {
-      throw InputError("arm \"" + a.components[k].name + "\": the FOSM reliability index is not finite (" +
-                       formatValue(b) + "): its inputs have no randomness");
+      throw InputError("arm \"" + s.armName(a.components[k].component.id) +
+                       "\": the FOSM reliability index is not finite (" + formatValue(b) +
+                       "): its inputs have no randomness");
     }
     beta[static_cast<Eigen::Index>(k)] = b;
   }
   a.probabilities = normalComponentProbabilities(beta, a.rho);
-  for (Eigen::Index i = 0; i < beta.size(); ++i) {
-    for (Eigen::Index j = i + 1; j < beta.size(); ++j) {
-      a.pairs.push_back(
-          {static_cast<int>(i), static_cast<int>(j), a.rho(i, j), a.probabilities.pf_pair(i, j)});
-    }
-  }
+  addPairs(a);
   return a;
 }
 
-// Every bounding method; with three or more components also lp3 from the trivariate probabilities.
-std::vector<NamedInterval> methodsOf(const SystemAnalysis& a, bool series) {
+// The paper's triples, Phi3 of the FOSM indices and rho, for lp3 (3 to kMaxLp3ReportComponents components).
+std::optional<TripleProbabilities> paperTriples(const SystemAnalysis& a) {
   const Eigen::Index m = a.probabilities.pf.size();
-  std::optional<TripleProbabilities> triples;
-  if (m >= 3 && m <= kMaxLp3ReportComponents) {
-    Eigen::VectorXd beta(m);
-    for (Eigen::Index i = 0; i < m; ++i)
-      beta[i] = a.components[static_cast<std::size_t>(i)].reliability.fosm.beta;
-    triples = normalTripleProbabilities(beta, a.rho);
-  }
-  return series ? seriesSystemBounds(a.probabilities, triples ? &*triples : nullptr)
-                : parallelSystemBounds(a.probabilities, triples ? &*triples : nullptr);
+  if (m < 3 || m > kMaxLp3ReportComponents) return std::nullopt;
+  Eigen::VectorXd beta(m);
+  for (Eigen::Index i = 0; i < m; ++i)
+    beta[i] = a.components[static_cast<std::size_t>(i)].reliability.fosm.beta;
+  return normalTripleProbabilities(beta, a.rho);
 }
 
-void addModelMethods(FirstOrderModel& model, bool series) {
+// Every bounding method of the system's kind: the series or parallel methods (with lp3 from the
+// triples), or the LP family of a general structure.
+std::vector<NamedInterval> boundsByKind(const System& system, const ComponentProbabilities& p,
+                                        const TripleProbabilities* triples) {
+  switch (system.kind) {
+    case SystemKind::kSeries:
+      return seriesSystemBounds(p, triples);
+    case SystemKind::kParallel:
+      return parallelSystemBounds(p, triples);
+    default:
+      return lpFigureBounds(p, system.structure,
+                            p.pf.size() >= 3 ? triples : static_cast<const TripleProbabilities*>(nullptr));
+  }
+}
+
+// The paper's intervals, the series or parallel bounds' detail, and the model's intervals.
+void addBounds(SystemAnalysis& a) {
+  const std::optional<TripleProbabilities> triples = paperTriples(a);
+  a.methods = boundsByKind(a.system, a.probabilities, triples ? &*triples : nullptr);
+  if (a.system.kind == SystemKind::kSeries) a.series = seriesBounds(a.probabilities);
+  if (a.system.kind == SystemKind::kParallel) a.parallel = parallelBounds(a.probabilities);
+  FirstOrderModel& model = a.model;
   if (!model.probabilities.pf_pair.allFinite()) return;  // not available (model.note)
-  const TripleProbabilities* triples = model.triples ? &*model.triples : nullptr;
-  model.methods = modelBoundMethods(series ? seriesSystemBounds(model.probabilities, triples)
-                                           : parallelSystemBounds(model.probabilities, triples));
+  model.methods = modelBoundMethods(
+      boundsByKind(a.system, model.probabilities, model.triples ? &*model.triples : nullptr));
+}
+
+// The first-order model of some of the host's components (positions into it, in order): the pairs'
+// and triples' submatrices; the note and the stated errors are the host's, whose numbers these are.
+FirstOrderModel modelWithin(const FirstOrderModel& host, const std::vector<int>& at) {
+  const auto m = static_cast<Eigen::Index>(at.size());
+  FirstOrderModel model;
+  model.note = host.note;
+  model.triple_relative_error = host.triple_relative_error;
+  model.absolute_error = host.absolute_error;
+  ComponentProbabilities& p = model.probabilities;
+  p.pf.resize(m);
+  p.pf_pair.resize(m, m);
+  model.implied_rho.resize(m, m);
+  model.pair_relative_error.resize(m, m);
+  p.nonnegative_correlation = host.probabilities.nonnegative_correlation;
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Eigen::Index a = at[static_cast<std::size_t>(i)], b = at[static_cast<std::size_t>(j)];
+      p.pf_pair(i, j) = host.probabilities.pf_pair(a, b);
+      model.implied_rho(i, j) = host.implied_rho(a, b);
+      model.pair_relative_error(i, j) = host.pair_relative_error(a, b);
+    }
+  for (Eigen::Index i = 0; i < m; ++i) p.pf[i] = p.pf_pair(i, i);
+  if (!host.triples) return model;
+  const int hm = static_cast<int>(host.probabilities.pf.size());
+  model.triples.emplace();
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = i + 1; j < m; ++j)
+      for (Eigen::Index k = j + 1; k < m; ++k) {
+        std::array<int, 3> h = {at[static_cast<std::size_t>(i)], at[static_cast<std::size_t>(j)],
+                                at[static_cast<std::size_t>(k)]};
+        std::sort(h.begin(), h.end());
+        model.triples->values.push_back(
+            host.triples->values[TripleProbabilities::index(hm, h[0], h[1], h[2])]);
+      }
+  return model;
 }
 
 PercentMetric percent(const Interval& reference, const Interval& other) {
   return {lengthReductionPercent(reference, other), lengthReductionPercentRounded(reference, other)};
+}
+
+// A system with its components at their configurations: analyzeSystem's arguments.
+struct ConfiguredSystem {
+  System system;
+  std::vector<Component> components;
+};
+
+// The series system of every arm at its desired configuration; the parallel system of the followers
+// at their IK configurations (none without a leader).
+ConfiguredSystem seriesOfArms(const Scenario& s) {
+  std::vector<Component> components;
+  std::vector<ComponentId> ids;
+  for (std::size_t i = 0; i < s.arms.size(); ++i) {
+    components.push_back({{static_cast<int>(i)}, s.arms[i].q});
+    ids.push_back(components.back().id);
+  }
+  return {System::series(ids), components};
+}
+
+ConfiguredSystem parallelOfFollowers(const Scenario& s, const SystemGeometry& g) {
+  std::vector<Component> components;
+  std::vector<ComponentId> ids;
+  if (g.leader)
+    for (const FollowerSolution& f : g.followers) {
+      components.push_back({{s.armIndex(f.name), ComponentRole::kFollower}, f.ik.best().q});
+      ids.push_back(components.back().id);
+    }
+  return {System::parallel(ids), components};
+}
+
+// The scenario's general system on its own components (an arm's desired configuration, a follower's IK
+// one), where it mixes arms and followers: the first-order model then joins an arm and its own follower
+// through their shared inputs, and the paper's rho between them is their errors' correlation.
+SystemAnalysis analyzeMixedSystem(const Scenario& s, const SystemGeometry& geometry,
+                                  const AnalysisOptions& options) {
+  std::vector<Component> components;
+  for (const ComponentId& id : s.system->components) {
+    const ArmSpec& arm = s.arms[static_cast<std::size_t>(id.arm)];
+    if (!id.follower()) {
+      components.push_back({id, arm.q});
+      continue;
+    }
+    const auto f = std::find_if(geometry.followers.begin(), geometry.followers.end(),
+                                [&](const FollowerSolution& x) { return x.name == arm.name; });
+    if (f == geometry.followers.end())
+      throw InputError("system: follower \"" + arm.name + "'\" has no IK configuration");
+    components.push_back({id, f->ik.best().q});
+  }
+  return analyzeSystem(s, *s.system, components, options);
 }
 
 }  // namespace
@@ -290,14 +397,55 @@ Validation AnalysisOptions::validationError() const {
   return std::nullopt;
 }
 
-SystemAtConfigurations analyzeSystemAt(const Scenario& s, const std::vector<int>& arms,
-                                       const std::vector<Eigen::VectorXd>& configurations, bool series,
-                                       const AnalysisOptions& options) {
-  SystemAtConfigurations r;
-  r.analysis = analyzeComponents(s, arms, configurations, options);
-  r.methods = methodsOf(r.analysis, series);
-  addModelMethods(r.analysis.model, series);
-  return r;
+const ComponentReliability* SystemAnalysis::component(const ComponentId& id) const {
+  const int at = system.positionOf(id);
+  return at < 0 ? nullptr : &components[static_cast<std::size_t>(at)];
+}
+
+const SystemAnalysis* SystemReliability::find(SystemKind kind) const {
+  for (const SystemAnalysis& a : systems)
+    if (a.system.kind == kind) return &a;
+  return nullptr;
+}
+
+const SystemAnalysis* SystemReliability::hostOf(const ComponentId& id) const {
+  for (const SystemAnalysis& a : systems)
+    if (a.component(id) != nullptr) return &a;
+  return nullptr;
+}
+
+SystemAnalysis analyzeSystem(const Scenario& s, const System& system,
+                             const std::vector<Component>& components, const AnalysisOptions& options) {
+  SystemAnalysis a = analyzeComponents(s, system, components, options);
+  addBounds(a);
+  return a;
+}
+
+SystemAnalysis analyzeWithin(const Scenario& scenario, const SystemAnalysis& host, const System& system) {
+  std::vector<int> at;
+  for (const ComponentId& id : system.components) {
+    const int position = host.system.positionOf(id);
+    if (position < 0)
+      throw InputError("system: component \"" + scenario.componentName(id) +
+                       "\" is not part of the analysed system");
+    at.push_back(position);
+  }
+  SystemAnalysis a;
+  a.system = system;
+  const auto m = static_cast<Eigen::Index>(at.size());
+  Eigen::VectorXd beta(m);
+  a.rho.resize(m, m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const int h = at[static_cast<std::size_t>(i)];
+    a.components.push_back(host.components[static_cast<std::size_t>(h)]);
+    beta[i] = a.components.back().reliability.fosm.beta;
+    for (Eigen::Index j = 0; j < m; ++j) a.rho(i, j) = host.rho(h, at[static_cast<std::size_t>(j)]);
+  }
+  a.probabilities = normalComponentProbabilities(beta, a.rho);
+  addPairs(a);
+  a.model = modelWithin(host.model, at);
+  addBounds(a);
+  return a;
 }
 
 SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeometry& g,
@@ -305,29 +453,15 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   if (const Validation e = options.validationError()) throw InputError(e->within("analysis"));
   SystemReliability r;
   r.rho_source = s.correlation.kind;
-  std::vector<int> all;
-  std::vector<Eigen::VectorXd> desired;
-  for (std::size_t i = 0; i < s.arms.size(); ++i) {
-    all.push_back(static_cast<int>(i));
-    desired.push_back(s.arms[i].q);
-  }
-  std::vector<int> followers;
-  std::vector<Eigen::VectorXd> adjusted;
-  if (g.leader)
-    for (const FollowerSolution& f : g.followers) {
-      followers.push_back(s.armIndex(f.name));
-      adjusted.push_back(f.ik.best().q);
-    }
+  const ConfiguredSystem arms = seriesOfArms(s), followers = parallelOfFollowers(s, g);
   // The series, the mixed and the parallel system are analysed concurrently (their model pairs
   // dominate); their errors are rethrown in that order, as a sequential run would meet them.
-  const bool mixed = s.system && s.system->mixed();
-  SystemAtConfigurations series;
-  std::optional<GeneralSystemAnalysis> mixed_system;
-  std::optional<SystemAtConfigurations> parallel;
+  const bool mixed = s.system && s.system->mixesRoles();
+  std::optional<SystemAnalysis> series, mixed_system, parallel;
   std::exception_ptr series_error, mixed_error, parallel_error;
   tbb::parallel_invoke(
       [&] {
-        series_error = captured([&] { series = analyzeSystemAt(s, all, desired, /*series=*/true, options); });
+        series_error = captured([&] { series = analyzeSystem(s, arms.system, arms.components, options); });
       },
       [&] {
         mixed_error = captured([&] {
@@ -336,127 +470,33 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
       },
       [&] {
         parallel_error = captured([&] {
-          if (!followers.empty())
-            parallel = analyzeSystemAt(s, followers, adjusted, /*series=*/false, options);
+          if (!followers.components.empty())
+            parallel = analyzeSystem(s, followers.system, followers.components, options);
         });
       });
   if (series_error) std::rethrow_exception(series_error);
-  r.series_system = std::move(series.analysis);
-  r.series = seriesBounds(r.series_system.probabilities);
-  r.series_methods = std::move(series.methods);
-
+  r.systems.push_back(std::move(*series));
   if (mixed_error) std::rethrow_exception(mixed_error);
-  if (mixed)
-    r.general_system = std::move(mixed_system);
-  else if (s.system && !s.system->followers)
-    r.general_system = analyzeGeneralSystem(s, r.series_system);
   if (parallel_error) std::rethrow_exception(parallel_error);
-  if (!parallel) return r;
-  r.parallel_system = std::move(parallel->analysis);
-  r.parallel = parallelBounds(r.parallel_system->probabilities);
-  r.parallel_methods = std::move(parallel->methods);
-  ReliabilityMetrics m;
-  m.eta_series = percent(r.series.wide, r.series.narrow);
-  m.eta_parallel = percent(r.parallel->wide, r.parallel->narrow);
-  m.lambda_wide = percent(r.series.wide, r.parallel->wide);
-  m.lambda_narrow = percent(r.series.narrow, r.parallel->narrow);
-  r.metrics = m;
-  if (s.system && s.system->followers) r.general_system = analyzeGeneralSystem(s, *r.parallel_system);
+  if (parallel) {
+    r.systems.push_back(std::move(*parallel));
+    const SeriesBounds& sb = *r.systems.front().series;
+    const ParallelBounds& pb = *r.systems.back().parallel;
+    ReliabilityMetrics m;
+    m.eta_series = percent(sb.wide, sb.narrow);
+    m.eta_parallel = percent(pb.wide, pb.narrow);
+    m.lambda_wide = percent(sb.wide, pb.wide);
+    m.lambda_narrow = percent(sb.narrow, pb.narrow);
+    r.metrics = m;
+  }
+  if (mixed) {
+    r.systems.push_back(std::move(*mixed_system));
+  } else if (s.system) {
+    const SystemAnalysis* host =
+        r.find(s.system->allFollowers() ? SystemKind::kParallel : SystemKind::kSeries);
+    r.systems.push_back(analyzeWithin(s, *host, *s.system));
+  }
   return r;
-}
-
-GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host) {
-  std::vector<int> indices;
-  for (const ComponentRef& component : scenario.system->components) {
-    int index = -1;
-    for (std::size_t c = 0; c < host.components.size(); ++c) {
-      if (host.components[c].name == scenario.arms[static_cast<std::size_t>(component.arm)].name)
-        index = static_cast<int>(c);
-    }
-    if (index < 0)
-      throw InputError("system: component \"" + scenario.componentName(component) +
-                       "\" is not part of the analysed system");
-    indices.push_back(index);
-  }
-  return generalSystemOver(scenario, host, indices);
-}
-
-GeneralSystemAnalysis analyzeMixedSystem(const Scenario& s, const SystemGeometry& geometry,
-                                         const AnalysisOptions& options) {
-  std::vector<int> arms, indices;
-  std::vector<Eigen::VectorXd> configurations;
-  for (const ComponentRef& component : s.system->components) {
-    const ArmSpec& arm = s.arms[static_cast<std::size_t>(component.arm)];
-    arms.push_back(component.arm);
-    indices.push_back(static_cast<int>(indices.size()));
-    if (!component.follower) {
-      configurations.push_back(arm.q);
-      continue;
-    }
-    const auto f = std::find_if(geometry.followers.begin(), geometry.followers.end(),
-                                [&](const FollowerSolution& x) { return x.name == arm.name; });
-    if (f == geometry.followers.end())
-      throw InputError("system: follower \"" + arm.name + "'\" has no IK configuration");
-    configurations.push_back(f->ik.best().q);
-  }
-  SystemAtConfigurations own = analyzeSystemAt(s, arms, configurations, /*series=*/true, options);
-  GeneralSystemAnalysis g = generalSystemOver(s, own.analysis, indices);
-  g.own = std::move(own.analysis);
-  return g;
-}
-
-GeneralSystemAnalysis generalSystemOver(const Scenario& scenario, const SystemAnalysis& host,
-                                        const std::vector<int>& indices) {
-  const SystemSpec& spec = *scenario.system;
-  GeneralSystemAnalysis g;
-  g.name = spec.name;
-  g.structure = spec.structure;
-  g.followers = spec.followers;
-  g.components = indices;
-  for (const ComponentRef& component : spec.components)
-    g.component_names.push_back(scenario.componentName(component));
-  const auto m = static_cast<Eigen::Index>(g.components.size());
-  Eigen::VectorXd beta(m);
-  Eigen::MatrixXd rho(m, m);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    const int a = g.components[static_cast<std::size_t>(i)];
-    beta[i] = host.components[static_cast<std::size_t>(a)].reliability.fosm.beta;
-    for (Eigen::Index j = 0; j < m; ++j) rho(i, j) = host.rho(a, g.components[static_cast<std::size_t>(j)]);
-  }
-  g.probabilities = normalComponentProbabilities(beta, rho);
-  std::optional<TripleProbabilities> triples;
-  if (m >= 3 && m <= kMaxLp3ReportComponents) triples = normalTripleProbabilities(beta, rho);
-  g.methods = lpFigureBounds(g.probabilities, spec.structure, triples ? &*triples : nullptr);
-  // The same LPs from the host's first-order model, where it has its pairs.
-  const FirstOrderModel& model = host.model;
-  if (!model.probabilities.pf_pair.allFinite()) return g;
-  ComponentProbabilities mp;
-  mp.pf.resize(m);
-  mp.pf_pair.resize(m, m);
-  mp.nonnegative_correlation = model.probabilities.nonnegative_correlation;
-  for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = 0; j < m; ++j)
-      mp.pf_pair(i, j) = model.probabilities.pf_pair(g.components[static_cast<std::size_t>(i)],
-                                                     g.components[static_cast<std::size_t>(j)]);
-  for (Eigen::Index i = 0; i < m; ++i) mp.pf[i] = mp.pf_pair(i, i);
-  std::optional<TripleProbabilities> model_triples;
-  if (model.triples && m >= 3) {
-    const int hm = static_cast<int>(host.components.size());
-    model_triples.emplace();
-    for (Eigen::Index i = 0; i < m; ++i)
-      for (Eigen::Index j = i + 1; j < m; ++j)
-        for (Eigen::Index k = j + 1; k < m; ++k) {
-          std::array<int, 3> h = {g.components[static_cast<std::size_t>(i)],
-                                  g.components[static_cast<std::size_t>(j)],
-                                  g.components[static_cast<std::size_t>(k)]};
-          std::sort(h.begin(), h.end());
-          model_triples->values.push_back(
-              model.triples->values[TripleProbabilities::index(hm, h[0], h[1], h[2])]);
-        }
-  }
-  g.model_methods =
-      modelBoundMethods(lpFigureBounds(mp, spec.structure, model_triples ? &*model_triples : nullptr));
-  return g;
 }
 
 }  // namespace mmrel

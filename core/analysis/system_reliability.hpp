@@ -16,21 +16,24 @@
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/first_order/joint_exceedance.hpp"
 #include "mmrel/core/first_order/step_exceedance.hpp"
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/component.hpp"
+#include "mmrel/core/model/scenario.hpp"
+#include "mmrel/core/model/system.hpp"
 
 namespace mmrel {
 
+/// One component's reliability at its configuration (Section 2.2): the first-order error, FOSM and the
+/// linear-exact Pf, and which tolerance drives the latter.
 struct ComponentReliability {
-  std::string name;
-  int arm = 0;        ///< index into Scenario::arms: the components of one arm share its random inputs
-  Eigen::VectorXd q;  ///< configuration analysed, radians
+  Component component;  ///< its identity and configuration; the components of one arm share its inputs
   ArmReliability reliability;
   std::vector<InputSensitivity> sensitivities;  ///< of reliability.linear_exact.pf (linearExactSensitivities)
 };
 
+/// The paper's joint failure of two components of a system.
 struct PairFailure {
-  int first = 0, second = 0;  ///< component indices
+  ComponentId first, second;
   double rho = 0.0;
   double pf = 0.0;  ///< P(E_i E_j), Eq. 28
 };
@@ -38,7 +41,7 @@ struct PairFailure {
 /// The joint probabilities the first-order error model itself implies (the sampler's model, linearized),
 /// and the bounds they give: the marginals are the linear-exact Pf, the pairs and triples
 /// jointErrorNormExceedance of the components' joint error covariance (shared inputs of one arm, the
-/// scenario's input_coupling between arms).
+/// scenario's input_coupling between arms). Matrices are over the positions of the system's components.
 struct FirstOrderModel {
   ComponentProbabilities probabilities;  ///< pf: linear-exact; pf_pair: P(|e_i| > delta, |e_j| > delta)
   Eigen::MatrixXd implied_rho;           ///< impliedCorrelation(beta_i, beta_j, P_ij), beta linear-exact
@@ -51,8 +54,8 @@ struct FirstOrderModel {
   /// Ditlevsen, Hunter and (for three components) lp3 move by at most this much when they move; the
   /// verdicts of the model's intervals widen them by it on each side.
   double absolute_error = 0.0;
-  /// narrow_best_order, hunter, lp, lp3 (series and parallel structures) or lp, lp3 (general ones) from
-  /// these probabilities.
+  /// The model's intervals: narrow_best_order, hunter, lp, lp3 (series and parallel structures) or lp,
+  /// lp3 (general ones) from these probabilities.
   std::vector<NamedInterval> methods;
   std::string note;  ///< why lp3 is missing, where it is
 };
@@ -66,13 +69,23 @@ std::vector<NamedInterval> modelBoundMethods(const std::vector<NamedInterval>& a
 inline constexpr int kMaxModelTripleComponents = 6;
 inline constexpr double kModelTripleTolerance = 1e-2;
 
-/// One system (series of arms, or parallel of followers) with its bounds from the FOSM indices.
+/// One system's analytic reliability: its components at their configurations, the paper's model (FOSM
+/// indices, the scenario's rho, Eq. 28) with its bounds by every method, and the first-order model's.
 struct SystemAnalysis {
-  std::vector<ComponentReliability> components;
-  Eigen::MatrixXd rho;
-  std::vector<PairFailure> pairs;
-  ComponentProbabilities probabilities;
+  System system;                                 ///< the definition
+  std::vector<ComponentReliability> components;  ///< one per system.components, in its order
+  Eigen::MatrixXd rho;                           ///< the paper's rho between the components
+  std::vector<PairFailure> pairs;                ///< every pair, Eq. 28
+  ComponentProbabilities probabilities;          ///< Phi(-beta_i) of FOSM and the pairs
+  /// The paper's intervals by every method that applies (bound_methods.hpp): the series or parallel
+  /// methods, or the LP family of a general structure (first_order, lp, lp3).
+  std::vector<NamedInterval> methods;
+  std::optional<SeriesBounds> series;      ///< kSeries: the wide and narrow bounds with their orderings
+  std::optional<ParallelBounds> parallel;  ///< kParallel
   FirstOrderModel model;
+
+  /// The reliability of a component of the system, or nullptr.
+  const ComponentReliability* component(const ComponentId& id) const;
 };
 
 struct PercentMetric {
@@ -85,49 +98,20 @@ struct ReliabilityMetrics {
   PercentMetric lambda_wide, lambda_narrow;  ///< Eq. 33: parallel vs series
 };
 
-/// The scenario's general system (cut sets, link sets or k-out-of-n) with its LP bounds: `first_order`
-/// (the marginals only, the wide-bounds analogue and eta's reference), `lp` (with the pairs) and `lp3`
-/// (with the triples, for 3 or more components; exact for 3).
-struct GeneralSystemAnalysis {
-  std::string name;
-  SystemStructure structure;
-  std::vector<std::string> component_names;  ///< for people and JSON (Scenario::componentName)
-  std::vector<int> components;  ///< indices into the series (or, for followers, the parallel) system
-  bool followers = false;
-  ComponentProbabilities probabilities;
-  std::vector<NamedInterval> methods;
-  std::vector<NamedInterval> model_methods;  ///< lp, lp3 from the host's FirstOrderModel
-  /// A system mixing arms and followers (SystemSpec::mixed): its own components at their
-  /// configurations, whose first-order model joins one arm's two configurations; `components` index it.
-  std::optional<SystemAnalysis> own;
-};
-
 struct SystemReliability {
   /// Where the paper's rho comes from (the scenario's correlation setting).
   CorrelationSpec::Kind rho_source = CorrelationSpec::Kind::kDerived;
-  SystemAnalysis series_system;
-  SeriesBounds series;
-  std::vector<NamedInterval> series_methods;  ///< every method's interval (bound_methods.hpp)
-  std::optional<SystemAnalysis> parallel_system;
-  std::optional<ParallelBounds> parallel;
-  std::vector<NamedInterval> parallel_methods;
-  std::optional<ReliabilityMetrics> metrics;
-  std::optional<GeneralSystemAnalysis> general_system;
+  /// The series system of the arms at their desired configurations; with a leader, the parallel system
+  /// of the followers at their IK configurations; the scenario's general system, if any.
+  std::vector<SystemAnalysis> systems;
+  std::optional<ReliabilityMetrics> metrics;  ///< with a leader
 
-  /// The first-order model of the system the general system's components come from (the series
-  /// system, or the followers' parallel one).
-  const FirstOrderModel& generalSystemModel() const {
-    if (general_system && general_system->own) return general_system->own->model;
-    return general_system && general_system->followers ? parallel_system->model : series_system.model;
-  }
+  /// The system of that kind, or nullptr.
+  const SystemAnalysis* find(SystemKind kind) const;
+  /// The system whose components include this one: the series system for an arm, the parallel system
+  /// for a follower (then a general system mixing both), or nullptr.
+  const SystemAnalysis* hostOf(const ComponentId& id) const;
 };
-
-/// The LP bounds of the scenario's general system from the probabilities (and FOSM indices, for the
-/// triples) of its components in `host` (the series system, or the followers' parallel system).
-GeneralSystemAnalysis analyzeGeneralSystem(const Scenario& scenario, const SystemAnalysis& host);
-/// The same over the given indices of `host`'s components, one per component of the scenario's system.
-GeneralSystemAnalysis generalSystemOver(const Scenario& scenario, const SystemAnalysis& host,
-                                        const std::vector<int>& indices);
 
 /// How the analytic part is computed (beyond the scenario itself).
 struct AnalysisOptions {
@@ -145,24 +129,17 @@ struct AnalysisOptions {
   Validation validationError() const;
 };
 
-/// One system at given configurations: the series system of these arms, or the parallel system of these
-/// followers; `methods` are the paper's (FOSM and the scenario's rho, every method), analysis.model.methods
-/// the first-order model's. The building block of analyzeSystemReliability, which a task calls at every
-/// step. Throws InputError like analyzeSystemReliability.
-struct SystemAtConfigurations {
-  SystemAnalysis analysis;
-  std::vector<NamedInterval> methods;
-};
-SystemAtConfigurations analyzeSystemAt(const Scenario& scenario, const std::vector<int>& arms,
-                                       const std::vector<Eigen::VectorXd>& configurations, bool series,
-                                       const AnalysisOptions& options = {});
+/// One system of components at their configurations (components: one per system.components, in its
+/// order): the paper's intervals by the methods of its kind (series, parallel, or the LP family of a
+/// general structure) and the first-order model's. The building block of analyzeSystemReliability,
+/// which a task calls at every step. Throws InputError like analyzeSystemReliability.
+SystemAnalysis analyzeSystem(const Scenario& scenario, const System& system,
+                             const std::vector<Component>& components, const AnalysisOptions& options = {});
 
-/// The scenario's general system when it mixes arms and followers (SystemSpec::mixed): analysed as its
-/// own system of its components at their configurations (an arm's desired one, a follower's IK one),
-/// so that the first-order model joins an arm and its own follower through their shared inputs, and
-/// the paper's rho between them is their errors' correlation (sameArmCorrelation).
-GeneralSystemAnalysis analyzeMixedSystem(const Scenario& s, const SystemGeometry& geometry,
-                                         const AnalysisOptions& options);
+/// A general system over some components of `host` (an analysed series or parallel system): their
+/// reliability, the paper's rho and the first-order model's pairs and triples taken from the host, and
+/// the LP family's intervals on both. Throws InputError for a component the host does not have.
+SystemAnalysis analyzeWithin(const Scenario& scenario, const SystemAnalysis& host, const System& system);
 
 /// Throws InputError (bad correlation, invalid options) like the functions it calls.
 SystemReliability analyzeSystemReliability(const Scenario& scenario, const SystemGeometry& geometry,

@@ -86,7 +86,7 @@ StepPairExceedance laterFailures(const Scenario& s, const TaskPath& path, const 
                                  const std::vector<FirstOrderError>& errors, const StepPairIntegrator& pairs,
                                  std::size_t a, std::size_t b) {
   const double carry = s.time_model.carry(t[b] - t[a]);
-  if (carry == 1.0 && path.q[a] == path.q[b]) return {};
+  if (carry == 1.0 && path[a].q == path[b].q) return {};
   return pairs(stepPairCovariance(errors[a], errors[b], carry), s.delta);
 }
 
@@ -131,16 +131,16 @@ std::vector<NamedInterval> allPairBounds(const Scenario& s, const TaskPath& path
 
 TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, const std::vector<double>& t,
                                      const StepPairIntegrator& pairs, const AnalysisOptions& options) {
-  const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.arm)]);
+  const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.front().id.arm)]);
   const ArmModel model = robot.model();
   TaskComponentReliability c;
-  c.name = path.name;
-  c.arm = path.arm;
-  c.follower = path.follower;
+  c.component = path.front().id;
   std::vector<double> pf;
   std::vector<FirstOrderError> errors;
-  for (const Eigen::VectorXd& q : path.q) {
-    ArmReliability a = analyzeArmReliability(model, robot.random, q, s.delta);
+  std::vector<Eigen::VectorXd> q;  // the path's configurations
+  for (const Component& step : path) {
+    q.push_back(step.q);
+    ArmReliability a = analyzeArmReliability(model, robot.random, step.q, s.delta);
     c.fosm.push_back(a.fosm);
     c.linear_exact.push_back(a.linear_exact);
     pf.push_back(a.linear_exact.pf);
@@ -156,7 +156,7 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, co
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> jacobians, velocities;
   for (std::size_t k = 0; s.time_model.clearance == ClearanceInTime::kFixed && k < errors.size(); ++k) {
     jacobians.push_back(errors[k].scaled_jacobian);
-    velocities.push_back(jacobianVelocity(model, robot.random, path.q, t, k));
+    velocities.push_back(jacobianVelocity(model, robot.random, q, t, k));
   }
   c.outcrossing = pathOutcrossing(jacobians, velocities, t, s.delta, pf[0], s.time_model.clearance);
   c.worst_step = static_cast<std::size_t>(std::max_element(pf.begin(), pf.end()) - pf.begin());
@@ -280,40 +280,64 @@ Outcrossing parallelOutcrossing(const std::vector<TaskComponentReliability>& c, 
   return o;
 }
 
+// The paths [first, last) as a system's components.
+std::vector<ComponentId> pathIds(const std::vector<TaskComponentReliability>& c, std::size_t first,
+                                 std::size_t last) {
+  std::vector<ComponentId> ids;
+  for (std::size_t i = first; i < last; ++i) ids.push_back(c[i].component);
+  return ids;
+}
+
 // The series task over the arms [0, arms) and the series system at each step.
-void analyzeSeriesTask(TaskReliability& r, std::size_t arms, bool independent) {
+TaskSystemReliability seriesTask(const TaskReliability& r, std::size_t arms, bool independent) {
+  TaskSystemReliability series;
+  series.system = System::series(pathIds(r.components, 0, arms));
+  series.system.scope = TaskScope::kFirstPassage;
   std::vector<double> every;
   std::vector<Interval> hunter;
   for (std::size_t i = 0; i < arms; ++i) {
-    for (const ReliabilityEstimate& e : r.components[i].linear_exact) every.push_back(e.pf);
+    for (const ReliabilityIndex& e : r.components[i].linear_exact) every.push_back(e.pf);
     hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
   }
-  r.series_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
+  series.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(every)});
   // Independent arms: exactly 1 - prod(1 - P_a); else the union bound over the arms.
-  r.series_first_passage.push_back(
+  series.first_passage.push_back(
       {BoundMethod::kHunter, independent ? independentUnion(hunter) : unionFirstOrderBounds(hunter)});
-  r.series_outcrossing = seriesOutcrossing(r.components, arms, independent);
+  series.outcrossing = seriesOutcrossing(r.components, arms, independent);
   for (std::size_t k = 0; k < r.t.size(); ++k)
-    r.series_steps.push_back(
+    series.steps.push_back(
         {{BoundMethod::kFirstOrder, unionFirstOrderBounds(atStep(r.components, 0, arms, k))}});
+  return series;
 }
 
-// The parallel task over the followers [arms, all), the parallel system at each step, and the other
-// reading (every follower fails at some step).
-void analyzeParallelTask(TaskReliability& r, std::size_t arms, std::size_t all, bool independent) {
+// The parallel task over the followers [arms, all) and the parallel system at each step.
+TaskSystemReliability parallelTask(const TaskReliability& r, std::size_t arms, std::size_t all,
+                                   bool independent) {
+  TaskSystemReliability parallel;
+  parallel.system = System::parallel(pathIds(r.components, arms, all));
+  parallel.system.scope = TaskScope::kFirstPassage;
   std::vector<Interval> steps;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     steps.push_back(intersectionFirstOrderBounds(atStep(r.components, arms, all, k)));
-    r.parallel_steps.push_back({{BoundMethod::kFirstOrder, steps.back()}});
+    parallel.steps.push_back({{BoundMethod::kFirstOrder, steps.back()}});
   }
   // Fréchet for the union over steps of the intersections, from each step's bounds.
-  r.parallel_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(steps)});
+  parallel.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(steps)});
   if (independent)
-    r.parallel_first_passage.push_back(
+    parallel.first_passage.push_back(
         {BoundMethod::kHunter, independentParallelChain(r.components, arms, all, r.t.size())});
-  r.parallel_outcrossing = parallelOutcrossing(r.components, arms, all, r.t, independent);
-  // The intersection of the followers' first passages, from their bounds: Fréchet (first_order), and
-  // the products of their hunter bounds and of their outcrossing estimates when they are independent.
+  parallel.outcrossing = parallelOutcrossing(r.components, arms, all, r.t, independent);
+  return parallel;
+}
+
+// The parallel task's other reading: every follower [arms, all) fails at some step, the intersection of
+// their first passages, from their bounds: Fréchet (first_order), and the products of their hunter
+// bounds and of their outcrossing estimates when they are independent.
+TaskSystemReliability eachAtSomeStep(const TaskReliability& r, std::size_t arms, std::size_t all,
+                                     bool independent) {
+  TaskSystemReliability each;
+  each.system = System::parallel(pathIds(r.components, arms, all), "parallel, each at some step");
+  each.system.scope = TaskScope::kEachAtSomeStep;
   std::vector<Interval> first_order, hunter;
   std::vector<double> rice;
   for (std::size_t i = arms; i < all; ++i) {
@@ -321,33 +345,25 @@ void analyzeParallelTask(TaskReliability& r, std::size_t arms, std::size_t all, 
     hunter.push_back(passageBounds(r.components[i], BoundMethod::kHunter));
     rice.push_back(r.components[i].outcrossing.pf);
   }
-  r.parallel_each_at_some_step.push_back(
-      {BoundMethod::kFirstOrder, intersectionFirstOrderBounds(first_order)});
+  each.first_passage.push_back({BoundMethod::kFirstOrder, intersectionFirstOrderBounds(first_order)});
   if (!independent) {
-    r.parallel_each_at_some_step_outcrossing = notForCoupledArms();
-    return;
+    each.outcrossing = notForCoupledArms();
+    return each;
   }
   const auto [hunter_lows, hunter_highs] = endsOf(hunter);
-  r.parallel_each_at_some_step.push_back(
+  each.first_passage.push_back(
       {BoundMethod::kHunter, {intersectionProduct(hunter_lows), intersectionProduct(hunter_highs)}});
   if (const Outcrossing* no = inapplicable(r.components, arms, all)) {
-    r.parallel_each_at_some_step_outcrossing = *no;
+    each.outcrossing = *no;
   } else {
-    r.parallel_each_at_some_step_outcrossing.applies = true;
-    r.parallel_each_at_some_step_outcrossing.pf = intersectionProduct(rice);
+    each.outcrossing.applies = true;
+    each.outcrossing.pf = intersectionProduct(rice);
   }
+  return each;
 }
 
-// The scenario's general system at one step, from that step's host system (the series of the arms, or
-// the parallel of the followers): the paper's and the model's intervals.
-void addGeneralStep(const Scenario& s, const SystemAnalysis& host, TaskReliability& r) {
-  GeneralSystemAnalysis g = analyzeGeneralSystem(s, host);
-  r.system_paper_steps.push_back(std::move(g.methods));
-  r.system_model_steps.push_back(std::move(g.model_methods));
-}
-
-// The systems at every step by the paper's and the model's intervals: the arms in series, and the
-// followers in parallel.
+// The systems at every step by the paper's and the model's intervals: the arms in series, the followers
+// in parallel, and the scenario's general system within the one of its kind.
 void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliability& r,
                         const AnalysisOptions& options) {
   AnalysisOptions per_step = options;
@@ -359,38 +375,52 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
       return;
     }
   }
-  auto system = [&](const std::vector<TaskPath>& paths, std::size_t k, bool series) {
-    std::vector<int> arms;
-    std::vector<Eigen::VectorXd> q;
-    for (const TaskPath& p : paths) {
-      arms.push_back(p.arm);
-      q.push_back(p.q[k]);
+  // The system of the paths [first, last) at step k.
+  auto system = [&](std::size_t first, std::size_t last, std::size_t k, bool series) {
+    std::vector<Component> components;
+    std::vector<ComponentId> ids;
+    for (std::size_t p = first; p < last; ++p) {
+      components.push_back(task.path(p)[k]);
+      ids.push_back(components.back().id);
     }
     try {
-      return analyzeSystemAt(s, arms, q, series, per_step);
+      return analyzeSystem(s, series ? System::series(ids) : System::parallel(ids), components, per_step);
     } catch (const InputError& e) {
       throw InputError("at t = " + formatValue(r.t[k]) + " s (step " + std::to_string(k) + "): " + e.what());
     }
   };
+  TaskSystemReliability *series = nullptr, *parallel = nullptr, *general = nullptr;
+  for (TaskSystemReliability& y : r.systems) {
+    if (y.system.scope != TaskScope::kFirstPassage) continue;
+    (y.system.kind == SystemKind::kSeries     ? series
+     : y.system.kind == SystemKind::kParallel ? parallel
+                                              : general) = &y;
+  }
+  auto addStep = [](TaskSystemReliability& y, SystemAnalysis&& a) {
+    y.paper_steps.push_back(std::move(a.methods));
+    y.model_steps.push_back(std::move(a.model.methods));
+  };
   for (std::size_t k = 0; k < r.t.size(); ++k) {
-    SystemAtConfigurations series = system(task.arms, k, true);
-    if (s.system && !s.system->followers) addGeneralStep(s, series.analysis, r);
-    r.series_paper_steps.push_back(std::move(series.methods));
-    r.series_model_steps.push_back(std::move(series.analysis.model.methods));
-    if (task.followers.empty()) continue;
-    SystemAtConfigurations parallel = system(task.followers, k, false);
-    if (s.system && s.system->followers) addGeneralStep(s, parallel.analysis, r);
-    r.parallel_paper_steps.push_back(std::move(parallel.methods));
-    r.parallel_model_steps.push_back(std::move(parallel.analysis.model.methods));
+    SystemAnalysis arms = system(0, task.arms, k, true);
+    if (general && !s.system->allFollowers()) addStep(*general, analyzeWithin(s, arms, s.system->atStep(k)));
+    addStep(*series, std::move(arms));
+    if (task.followers() == 0) continue;
+    SystemAnalysis followers = system(task.arms, task.pathCount(), k, false);
+    if (general && s.system->allFollowers())
+      addStep(*general, analyzeWithin(s, followers, s.system->atStep(k)));
+    addStep(*parallel, std::move(followers));
   }
 }
 
 // The general system along the task from the linear-exact marginals alone: at each step the LP's
 // first_order bounds, and over the steps the union's.
-void analyzeGeneralTask(const Scenario& s, const TaskGeometry& task, TaskReliability& r) {
-  const SystemSpec& spec = *s.system;
+TaskSystemReliability generalTask(const Scenario& s, const TaskGeometry& task, const TaskReliability& r) {
+  TaskSystemReliability general;
+  general.system = *s.system;
+  general.system.scope = TaskScope::kFirstPassage;
+  general.outcrossing.reason = "a general system's outcrossing is not computed";
   std::vector<std::size_t> members;  // indices into r.components
-  for (const ComponentRef& ref : spec.components) members.push_back(task.pathOf(ref));
+  for (const ComponentId& id : s.system->components) members.push_back(task.pathOf(id));
   std::vector<Interval> steps;
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     ComponentProbabilities p;
@@ -399,13 +429,14 @@ void analyzeGeneralTask(const Scenario& s, const TaskGeometry& task, TaskReliabi
       p.pf[static_cast<Eigen::Index>(i)] = r.components[members[i]].linear_exact[k].pf;
     p.pf_pair = p.pf * p.pf.transpose();  // consistent pairs; first_order does not read them
     p.pf_pair.diagonal() = p.pf;
-    for (const NamedInterval& n : lpFigureBounds(p, spec.structure))
+    for (const NamedInterval& n : lpFigureBounds(p, s.system->structure))
       if (n.method == BoundMethod::kFirstOrder) {
-        r.system_steps.push_back({n});
+        general.steps.push_back({n});
         steps.push_back(n.interval);
       }
   }
-  r.system_first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(steps)});
+  general.first_passage.push_back({BoundMethod::kFirstOrder, unionFirstOrderBounds(steps)});
+  return general;
 }
 
 }  // namespace
@@ -420,11 +451,26 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
   for (std::size_t c = 0; c < task.pathCount(); ++c)
     r.components.push_back(analyzePath(s, task.path(c), task.t, pairs, options));
   const bool independent = s.correlation.input_coupling == 0.0;
-  analyzeSeriesTask(r, task.arms.size(), independent);
-  if (!task.followers.empty()) analyzeParallelTask(r, task.arms.size(), r.components.size(), independent);
-  if (s.system) analyzeGeneralTask(s, task, r);
+  r.systems.push_back(seriesTask(r, task.arms, independent));
+  if (task.followers() > 0) {
+    r.systems.push_back(parallelTask(r, task.arms, r.components.size(), independent));
+    r.systems.push_back(eachAtSomeStep(r, task.arms, r.components.size(), independent));
+  }
+  if (s.system) r.systems.push_back(generalTask(s, task, r));
   analyzeStepSystems(s, task, r, options);
   return r;
+}
+
+const TaskSystemReliability* TaskReliability::find(SystemKind kind, TaskScope scope) const {
+  for (const TaskSystemReliability& y : systems)
+    if (y.system.kind == kind && y.system.scope == scope) return &y;
+  return nullptr;
+}
+
+const TaskComponentReliability* TaskReliability::component(const ComponentId& path) const {
+  for (const TaskComponentReliability& c : components)
+    if (c.component.samePath(path)) return &c;
+  return nullptr;
 }
 
 }  // namespace mmrel

@@ -12,18 +12,16 @@
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/first_order/outcrossing.hpp"
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/task_geometry.hpp"
+#include "mmrel/core/geometry/task_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 
 namespace mmrel {
 
-/// One component (an arm along its path, or a follower) along the task.
+/// One component along the task (an arm along its path, or a follower).
 struct TaskComponentReliability {
-  std::string name;  ///< "R1", or "R2'" for a follower
-  int arm = 0;       ///< index into Scenario::arms
-  bool follower = false;
-  std::vector<ReliabilityEstimate> fosm, linear_exact;  ///< per step
-  std::size_t worst_step = 0;                           ///< the step of the largest linear-exact Pf
+  ComponentId component;                             ///< the path's identity (its arm and role; step 0)
+  std::vector<ReliabilityIndex> fosm, linear_exact;  ///< per step
+  std::size_t worst_step = 0;                        ///< the step of the largest linear-exact Pf
   /// Per step k, under the first-order model: P(fails at t_k but not at t_(k-1)) (StepPairIntegrator;
   /// at step 0 its Pf), and the numerical standard error of that integral.
   std::vector<double> new_failures, new_failures_error;
@@ -38,41 +36,46 @@ struct TaskComponentReliability {
   Outcrossing outcrossing;
 };
 
+/// A system along the task: the series system of the arms (the series task fails when any arm fails at
+/// any step), the parallel system of the followers (the parallel task: at some step every follower has
+/// failed at that same step, when the carried object is lost) and its other reading (every follower
+/// fails at some step, not necessarily the same one), the scenario's general system.
+struct TaskSystemReliability {
+  /// Scope kFirstPassage (kEachAtSomeStep: the parallel task's other reading); its components the
+  /// paths it is over (step 0).
+  System system;
+  /// Per step, from the linear-exact marginals alone (first_order): the series system's
+  /// [max P_i, min(1, sum P_i)], the parallel's [max(0, sum P_i - (n - 1)), min P_i], the general
+  /// system's LP with the marginals only. Empty for the other reading.
+  std::vector<std::vector<NamedInterval>> steps;
+  /// Per step, the paper's intervals (FOSM and the scenario's rho, every method) and the first-order
+  /// model's (narrow_best_order, hunter, lp, lp3, or the general system's lp, lp3). The model's are left
+  /// out (empty) when the arms are coupled, and the paper's too when its rho is then "implied":
+  /// TaskReliability::step_systems_note says so.
+  std::vector<std::vector<NamedInterval>> paper_steps, model_steps;
+  /// The task (the system fails at some step), by method: first_order from the steps' first_order,
+  /// [max_k lower_k, min(1, sum_k upper_k)]; hunter where the components are independent.
+  std::vector<NamedInterval> first_passage;
+  /// Rice's estimates with independent arms (input_coupling 0): the series task
+  /// 1 - prod_a(1 - P_a(t_0)) + sum_a int nu_a dt (every outcrossing of the series safe set is one
+  /// arm's); the parallel task prod_f P_f(t_0) + int sum_f nu_f prod_(g != f) P_g dt (a follower crossing
+  /// out while every other one is failed); the other reading prod_f of the followers' estimates.
+  Outcrossing outcrossing;
+};
+
 struct TaskReliability {
   std::vector<double> t;  ///< the steps, s
   TimeModel time_model;
   std::vector<TaskComponentReliability> components;  ///< the arms in scenario order, then the followers
-  /// Per step: the series system of the arms at that step, by method (first_order as above).
-  std::vector<std::vector<NamedInterval>> series_steps;
-  /// Per step, the series system of the arms by the paper's intervals (FOSM and the scenario's rho, every
-  /// method) and by the first-order model's (narrow_best_order, hunter, lp, lp3 from the linear-exact
-  /// marginals and the model's pairs and triples); the same for the parallel system of the followers.
-  /// The model's are left out (empty) when the arms are coupled, and the paper's too when its rho is
-  /// then "implied": step_systems_note says so.
-  std::vector<std::vector<NamedInterval>> series_paper_steps, series_model_steps;
-  std::vector<std::vector<NamedInterval>> parallel_paper_steps, parallel_model_steps;
+  /// The series system; with a leader, the parallel system and its other reading; the scenario's general
+  /// system, if any.
+  std::vector<TaskSystemReliability> systems;
   std::string step_systems_note;
-  /// With the scenario's general system (Scenario::system): per step its first_order bounds (the LP with
-  /// the linear-exact marginals only), its paper's (first_order, lp, lp3 from FOSM and rho) and its
-  /// model's (lp, lp3) intervals; and the system task (the system fails at some step) from the steps'
-  /// first_order, [max_k lower_k, min(1, sum_k upper_k)].
-  std::vector<std::vector<NamedInterval>> system_steps, system_paper_steps, system_model_steps;
-  std::vector<NamedInterval> system_first_passage;
-  /// The series task (any arm at any step), by method.
-  std::vector<NamedInterval> series_first_passage;
-  /// With a leader, per step: the parallel system of the followers at that step (first_order:
-  /// max(0, sum_i P_i - (n - 1)) <= P <= min_i P_i); and the parallel task (at some step every
-  /// follower fails): max_t of the steps' lower bounds <= P <= min(1, sum_t of their upper bounds).
-  std::vector<std::vector<NamedInterval>> parallel_steps;
-  std::vector<NamedInterval> parallel_first_passage;
-  /// The other reading (every follower fails at some step, not necessarily the same one): the
-  /// intersection of the followers' first passages, first_order from their bounds.
-  std::vector<NamedInterval> parallel_each_at_some_step;
-  /// Rice's estimates of the systems, with independent arms (input_coupling 0): the series task
-  /// 1 - prod_a(1 - P_a(t_0)) + sum_a int nu_a dt (every outcrossing of the series safe set is one arm's);
-  /// the parallel task prod_f P_f(t_0) + int sum_f nu_f prod_(g != f) P_g dt (a follower crossing out
-  /// while every other one is failed); the other reading prod_f of the followers' estimates.
-  Outcrossing series_outcrossing, parallel_outcrossing, parallel_each_at_some_step_outcrossing;
+
+  /// The system of that kind and scope, or nullptr.
+  const TaskSystemReliability* find(SystemKind kind, TaskScope scope = TaskScope::kFirstPassage) const;
+  /// The component along the task of that path (its arm and role), or nullptr.
+  const TaskComponentReliability* component(const ComponentId& path) const;
 };
 
 /// The bounds of a union of events of these probabilities from the marginals alone (BoundMethod::

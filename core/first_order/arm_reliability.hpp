@@ -47,7 +47,9 @@ Eigen::Vector3d errorNormExceedanceGradient(const Eigen::Vector3d& eigenvalues, 
 /// sin^2))). Used to cross-check errorNormExceedance.
 double errorNormExceedanceCylindrical(const Eigen::Vector3d& eigenvalues, double delta);
 
-struct ReliabilityEstimate {
+/// One method's reliability index of an arm (FOSM's, or the linear-exact one of the first-order error):
+/// the mean and standard deviation of the margin g, beta and the failure probability.
+struct ReliabilityIndex {
   double mu_rho = 0.0;     ///< mean of g = delta - eps, mm
   double sigma_rho = 0.0;  ///< standard deviation of g, mm
   double beta = 0.0;       ///< reliability index
@@ -85,8 +87,8 @@ struct ArmReliability {
   FirstOrderError error;
   double delta = 0.0;
   double mean_error_mm = 0.0;  ///< E[eps]
-  ReliabilityEstimate fosm;
-  ReliabilityEstimate linear_exact;
+  ReliabilityIndex fosm;
+  ReliabilityIndex linear_exact;
 };
 
 /// Both estimates for one arm at configuration q (radians). Throws InputError for delta <= 0 or a bad

@@ -122,7 +122,7 @@ Scenario parseRoot(const Node& root) {
     throw InputError("/contacts: contact offsets given but no /leader");
   }
   if (root.has("system")) s.system = parseSystem(root.at("system"), s);
-  if (s.system && s.system->mixed() && s.hasTask())
+  if (s.system && s.system->mixesRoles() && s.hasTask())
     root.at("system").fail(
         "mixes arms at their desired configurations and followers (\"R2'\"), which a task (arms with "
         "trajectories) does not analyse along its steps yet; use one kind");
@@ -130,38 +130,6 @@ Scenario parseRoot(const Node& root) {
 }
 
 }  // namespace
-
-int Scenario::armIndex(const std::string& name) const {
-  for (std::size_t i = 0; i < arms.size(); ++i) {
-    if (arms[i].name == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-bool Scenario::hasTask() const {
-  return !taskTimes().empty();
-}
-
-const std::vector<double>& Scenario::taskTimes() const {
-  static const std::vector<double> none;
-  for (const ArmSpec& a : arms)
-    if (a.trajectory) return a.trajectory->t;
-  return leader && leader->trajectory ? leader->trajectory->t : none;
-}
-
-const Eigen::VectorXd& Scenario::leaderConfigurationAt(std::size_t step) const {
-  return leader->trajectory ? leader->trajectory->q.at(step) : leader->q_actual;
-}
-
-const Eigen::VectorXd& Scenario::configurationAt(int arm, std::size_t step) const {
-  const ArmSpec& a = arms.at(static_cast<std::size_t>(arm));
-  return a.trajectory ? a.trajectory->q.at(step) : a.q;
-}
-
-std::string Scenario::componentName(const ComponentRef& component) const {
-  const std::string& arm = arms.at(static_cast<std::size_t>(component.arm)).name;
-  return component.follower ? arm + "'" : arm;
-}
 
 Scenario parseScenario(std::string_view json_text, const std::string& source) {
   checkJsonStructure(json_text, source);

@@ -172,14 +172,14 @@ CalibrationSpec parseCalibration(const Node& node, const Scenario& s) {
 
 // The general system: exactly one of cut_sets, link_sets or k_out_of_n, over arm names ("R1") or
 // follower names ("R2'", with a leader), not both kinds.
-SystemSpec parseSystem(const Node& node, const Scenario& s) {
+System parseSystem(const Node& node, const Scenario& s) {
   node.allowOnly({"name", "cut_sets", "link_sets", "k_out_of_n"});
-  SystemSpec spec;
+  System spec;
+  spec.kind = SystemKind::kGeneral;
   spec.name = node.has("name") ? node.at("name").string() : "system";
   const int given = static_cast<int>(node.has("cut_sets")) + static_cast<int>(node.has("link_sets")) +
                     static_cast<int>(node.has("k_out_of_n"));
   if (given != 1) node.fail("expected exactly one of cut_sets, link_sets, k_out_of_n");
-  bool kind_known = false;
   auto componentIndex = [&](const Node& name_node) {
     const std::string name = name_node.string();
     const bool follower = !name.empty() && name.back() == '\'';
@@ -189,9 +189,7 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
       if (!s.leader) name_node.fail("a follower (\"" + arm + "'\") needs a /leader");
       if (arm == s.leader->arm) name_node.fail("the leader is not a follower component");
     }
-    spec.followers = (kind_known ? spec.followers : true) && follower;
-    kind_known = true;
-    const ComponentRef component{s.armIndex(arm), follower};
+    const ComponentId component{s.armIndex(arm), follower ? ComponentRole::kFollower : ComponentRole::kArm};
     const auto found = std::find(spec.components.begin(), spec.components.end(), component);
     if (found != spec.components.end()) return static_cast<int>(found - spec.components.begin());
     spec.components.push_back(component);
@@ -215,7 +213,7 @@ SystemSpec parseSystem(const Node& node, const Scenario& s) {
     if (kn.has("of")) {
       parseNames(kn.at("of"));
     } else {
-      for (std::size_t a = 0; a < s.arms.size(); ++a) spec.components.push_back({static_cast<int>(a), false});
+      for (std::size_t a = 0; a < s.arms.size(); ++a) spec.components.push_back({static_cast<int>(a)});
     }
     const Node k = kn.at("k");
     const double value = k.number();

@@ -1,22 +1,25 @@
 #pragma once
-// The one model of the sampled system: the arms with their random inputs, the components (an arm at a
-// configuration), and the systems over them, each a structure over some components: the series system
-// (every arm at its desired configuration), the parallel system (the followers at their IK
-// configurations after the leader-follower conversion) and the scenario's general system.
-#include <array>
+// The sampled system: the arms with their random inputs, the components (an arm at a configuration,
+// identified as in the analysis) and the systems over them, each a core System over some components: the
+// series system (every arm at its desired configuration), the parallel system (the followers at their IK
+// configurations after the leader-follower conversion) and the scenario's general system; along a
+// task, every path at every step and the systems over them (task.hpp). The figures a verification
+// estimates are systems too: each component, each counted pair, and these systems (figuresOf).
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/system_structure.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
 #include "mmrel/core/kinematics/random_model.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/model/component.hpp"
+#include "mmrel/core/model/scenario.hpp"
+#include "mmrel/core/model/system.hpp"
 
 namespace mmrel::mc {
 
@@ -24,39 +27,6 @@ struct SampledArm {
   std::string name;
   ArmModel model;
   RandomModel random;
-};
-
-/// An arm at one configuration. The same sample of an arm's inputs drives all of its components
-/// (common random numbers across the series and parallel systems).
-struct Component {
-  std::string name;
-  int arm = 0;
-  Eigen::VectorXd q;  ///< radians
-  /// 0: the arm's own clearances; k >= 1: the arm's clearances at step k of a task whose clearances
-  /// change in time (VerificationSystem::clearance_carry).
-  int clearance_step = 0;
-};
-
-/// What a figure is: one component, a pair's joint failure, the series system, the parallel system
-/// (the followers), or the scenario's general system.
-enum class FigureKind { kComponent, kPair, kSeries, kParallel, kSystem };
-constexpr std::array<Named<FigureKind>, 5> nameTable(FigureKind) {
-  return {{{FigureKind::kComponent, "component"},
-           {FigureKind::kPair, "pair"},
-           {FigureKind::kSeries, "series"},
-           {FigureKind::kParallel, "parallel"},
-           {FigureKind::kSystem, "system"}}};
-}
-
-/// A system over some components: kSeries, kParallel or kSystem.
-struct SampledSystem {
-  std::string name;  ///< "series", "parallel", or the general system's name
-  FigureKind kind = FigureKind::kSeries;
-  std::vector<int> components;  ///< component indices
-  SystemStructure structure;    ///< over positions in `components`
-
-  static SampledSystem series(std::vector<int> components);
-  static SampledSystem parallel(std::vector<int> components);
 };
 
 /// Components of a system that is neither series nor parallel (its structure is counted by a table of
@@ -68,35 +38,54 @@ struct VerificationSystem {
   double input_coupling = 0.0;  ///< c: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik
   /// A task's clearances in time, index k >= 1: the correlation r_k of a clearance at step k with its
   /// value at step k - 1, zeta_k = r_k zeta_(k-1) + sqrt(1 - r_k^2) sigma Z_k (a stationary AR(1); 0:
-  /// drawn afresh). Needed by every component with clearance_step >= 1; index 0 is unused.
+  /// drawn afresh). Empty: clearances fixed in time (every step of an arm shares its inputs).
   std::vector<double> clearance_carry;
   std::vector<SampledArm> arms;
+  /// The same sample of an arm's inputs drives all of its components (common random numbers across the
+  /// series and parallel systems and the steps of a task).
   std::vector<Component> components;
-  /// Component pairs whose joint failures are counted: every pair within the series and within the
-  /// parallel system.
+  /// Component pairs whose joint failures are counted (indices into `components`): every pair within
+  /// the series and within the parallel system.
   std::vector<std::pair<int, int>> pairs;
-  /// The series system first, then the parallel system (with a leader), then the general system.
-  std::vector<SampledSystem> systems;
+  /// Over the components: the series system first, then the parallel system (with a leader), then the
+  /// general system; a task's systems in makeTaskSystem's order.
+  std::vector<System> systems;
 
-  /// The system of that kind, or nullptr.
-  const SampledSystem* find(FigureKind kind) const;
-  /// Its components (empty when there is none).
-  const std::vector<int>& membersOf(FigureKind kind) const;
+  /// The system of that kind and scope, or nullptr.
+  const System* find(SystemKind kind, TaskScope scope = TaskScope::kAtStep) const;
+  /// The index of a component in `components`, or -1.
+  int indexOf(const ComponentId& id) const;
+  /// The indices of a system's components, in its order. Throws InputError for a component that is
+  /// not sampled.
+  std::vector<int> indicesOf(const System& system) const;
+  /// indicesOf of every system, in order (one index of the components for all).
+  std::vector<std::vector<int>> systemIndices() const;
+  /// The task step whose clearances a component's sample uses: its step where clearances change in
+  /// time, else 0 (the arm's own).
+  std::size_t clearanceStepOf(int component) const;
+  /// A component's name: its arm's, a prime for a follower ("R2'"), "@k" at a task's step k > 0.
+  std::string nameOf(const ComponentId& id) const;
+  /// The component of that name ("R1", "R2'" for a follower), or -1.
+  int componentIndex(std::string_view name) const;
 
   /// Throws InputError naming the violated constraint.
   void validate() const;
-  /// Whether a component is a follower at its IK configuration (one of the parallel system's).
-  bool isFollower(int component) const;
-  /// The component of that name ("R1", "R2'" for a follower), or -1.
-  int componentIndex(std::string_view name) const;
-  /// The name of a component's arm ("R2" for both R2 and the follower R2').
-  const std::string& armNameOf(int component) const;
 };
 
 /// The scenario's arms with their random inputs, delta and coupling; no component or system yet.
 VerificationSystem armsOf(const Scenario& scenario);
 
-/// The series system of the scenario and, with a leader, the parallel system of its followers.
+/// The series system of the scenario and, with a leader, the parallel system of its followers, with
+/// the scenario's general system.
 VerificationSystem makeVerificationSystem(const Scenario& scenario, const SystemGeometry& geometry);
+
+/// The figure a name addresses, as the command line, the Python module and the reports name it:
+/// "series", "parallel", "system" (the general system), or a component ("R1", "R2'" for a follower);
+/// nothing where the system has no such figure.
+std::optional<System> figureNamed(const VerificationSystem& system, std::string_view name);
+
+/// Every figure the estimators report, as a system: each component, each counted pair ("P(R1 R2)"), then
+/// the system's systems in order.
+std::vector<System> figuresOf(const VerificationSystem& system);
 
 }  // namespace mmrel::mc

@@ -18,34 +18,15 @@ struct Workspace final : LimitStateWorkspace {
 
 }  // namespace
 
-std::vector<Figure> figuresOf(const VerificationSystem& system) {
-  std::vector<Figure> figures;
-  for (std::size_t c = 0; c < system.components.size(); ++c) {
-    figures.push_back({system.components[c].name,
-                       FigureKind::kComponent,
-                       {static_cast<int>(c)},
-                       SystemStructure::series(1)});
-  }
-  for (const auto& [a, b] : system.pairs) {
-    figures.push_back({"P(" + system.components[static_cast<std::size_t>(a)].name + " " +
-                           system.components[static_cast<std::size_t>(b)].name + ")",
-                       FigureKind::kPair,
-                       {a, b},
-                       SystemStructure::parallel(2)});
-  }
-  for (const SampledSystem& sys : system.systems)
-    figures.push_back({sys.name, sys.kind, sys.components, sys.structure});
-  return figures;
-}
-
-SystemLimitState::SystemLimitState(const VerificationSystem& system, const Figure& figure)
+SystemLimitState::SystemLimitState(const VerificationSystem& system, const System& figure)
     : system_(&system),
       figure_(figure),
+      indices_(system.indicesOf(figure)),
       minimal_cut_sets_(figure.structure.minimalCutSets()),
       coupling_(system.input_coupling) {
   std::vector<int> shared_inputs;  // stacked input indices that some involved arm draws
-  for (int c : figure_.components) {
-    const int arm = system.components[static_cast<std::size_t>(c)].arm;
+  for (int c : indices_) {
+    const int arm = system.components[static_cast<std::size_t>(c)].id.arm;
     auto found =
         std::find_if(blocks_.begin(), blocks_.end(), [&](const ArmBlock& b) { return b.arm == arm; });
     if (found == blocks_.end()) {
@@ -113,9 +94,9 @@ void SystemLimitState::componentValues(std::span<const double> u, LimitStateWork
     for (int j = 0; j < block.size; ++j)
       dev.setStacked(block.active_inputs[static_cast<std::size_t>(j)], block.active_sigma[j] * z[j]);
   }
-  for (std::size_t i = 0; i < figure_.components.size(); ++i) {
-    const Component& component = system_->components[static_cast<std::size_t>(figure_.components[i])];
-    const ArmModel& model = system_->arms[static_cast<std::size_t>(component.arm)].model;
+  for (std::size_t i = 0; i < indices_.size(); ++i) {
+    const Component& component = system_->components[static_cast<std::size_t>(indices_[i])];
+    const ArmModel& model = system_->arms[static_cast<std::size_t>(component.id.arm)].model;
     const Eigen::Vector3d p =
         toolPoint(model, component.q, &w.deviation[static_cast<std::size_t>(component_block_[i])]);
     g[i] = system_->delta - (p - nominal_[i]).norm();

@@ -19,18 +19,6 @@
 
 namespace mmrel::mc {
 
-/// What to estimate: a structure over some components of the system.
-struct Figure {
-  std::string name;  ///< "R1", "P(R1 R2)", "series", "parallel", or the general system's name
-  FigureKind kind = FigureKind::kComponent;
-  std::vector<int> components;  ///< component indices into VerificationSystem::components
-  SystemStructure structure;    ///< over positions in `components`
-};
-
-/// Every figure the crude sampler reports: each component, each counted pair, the series system, the
-/// parallel system (if any) and the general system (if any).
-std::vector<Figure> figuresOf(const VerificationSystem& system);
-
 class SystemLimitState final : public LimitState {
  public:
   /// A block of the joint space: [offset, offset + size).
@@ -44,9 +32,9 @@ class SystemLimitState final : public LimitState {
 
   /// Throws InputError if a figure component has no random input. The limit state refers to `system`,
   /// which must outlive it; a temporary system is refused at compile time.
-  SystemLimitState(const VerificationSystem& system, const Figure& figure);
-  SystemLimitState(VerificationSystem&& system, const Figure& figure) = delete;
-  SystemLimitState(const VerificationSystem&& system, const Figure& figure) = delete;
+  SystemLimitState(const VerificationSystem& system, const System& figure);
+  SystemLimitState(VerificationSystem&& system, const System& figure) = delete;
+  SystemLimitState(const VerificationSystem&& system, const System& figure) = delete;
 
   int dimension() const override { return dimension_; }
   std::unique_ptr<LimitStateWorkspace> makeWorkspace() const override;
@@ -58,7 +46,9 @@ class SystemLimitState final : public LimitState {
   /// shared), into `out` (size blocks()[block].size).
   void armInputs(std::span<const double> u, int block, std::span<double> out) const;
 
-  const Figure& figure() const { return figure_; }
+  const System& figure() const { return figure_; }
+  /// The index into VerificationSystem::components of each figure component, in figure order.
+  const std::vector<int>& componentIndices() const { return indices_; }
   /// The figure's minimal cut sets (over figure positions), enumerated once.
   const std::vector<std::vector<int>>& minimalCutSets() const { return minimal_cut_sets_; }
   const std::vector<ArmBlock>& blocks() const { return blocks_; }
@@ -71,7 +61,8 @@ class SystemLimitState final : public LimitState {
 
  private:
   const VerificationSystem* system_;
-  Figure figure_;
+  System figure_;
+  std::vector<int> indices_;
   std::vector<std::vector<int>> minimal_cut_sets_;
   std::vector<ArmBlock> blocks_;
   std::vector<int> component_block_;

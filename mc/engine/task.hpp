@@ -7,8 +7,8 @@
 // of one arm (an arm and its follower configurations included).
 #include <cstddef>
 
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/task_geometry.hpp"
+#include "mmrel/core/geometry/task_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/system.hpp"
 
 namespace mmrel::mc {

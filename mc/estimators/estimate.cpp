@@ -53,7 +53,7 @@ Estimate crudeEstimate(std::uint64_t k, std::uint64_t n, double confidence) {
   Estimate e;
   e.estimator = Estimator::kCrude;
   e.interval = clopperPearson(k, n, confidence);
-  e.wilson = wilsonInterval(k, n, confidence);
+  e.detail = CrudeDetail{wilsonInterval(k, n, confidence)};
   e.failures = k;
   e.samples = n;
   e.evaluations = n;

@@ -3,11 +3,15 @@
 // subset simulation), and the one rule that checks it against an analytic value or interval.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
+#include <variant>
+#include <vector>
 
 #include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
 
 namespace mmrel::mc {
 
@@ -20,6 +24,96 @@ constexpr std::array<Named<Estimator>, 4> nameTable(Estimator) {
            {Estimator::kAuto, "auto"}}};
 }
 
+/// Why a sampling run stopped: crude at the sample count or the relative half-width target; importance
+/// sampling at the target CoV or the sample limit; subset simulation at the failure level or the level
+/// limit; kInterrupted: its caller's interrupt check, with the blocks reduced so far
+/// (RunControl::report_when_interrupted).
+enum class StopReason { kSamples, kTarget, kTargetCov, kMaxSamples, kFailureLevel, kMaxLevels, kInterrupted };
+constexpr std::array<Named<StopReason>, 7> nameTable(StopReason) {
+  return {{{StopReason::kSamples, "samples"},
+           {StopReason::kTarget, "target"},
+           {StopReason::kTargetCov, "target_cov"},
+           {StopReason::kMaxSamples, "max_samples"},
+           {StopReason::kFailureLevel, "failure level reached"},
+           {StopReason::kMaxLevels, "max_levels"},
+           {StopReason::kInterrupted, "interrupted"}}};
+}
+
+/// A score-function estimate of dPf/dsigma for one random input, from a run's own samples:
+/// E[y (z_k (R^-1 z)_k - 1)] / sigma_k, with y the sample's failure indicator (crude) or its weighted
+/// indicator w 1_F (importance sampling), and z the standardized inputs of the figure's arms, with
+/// correlation R (the identity without coupling, where the score is z_k^2 - 1).
+struct SampledSensitivity {
+  int arm = 0;    ///< index into VerificationSystem::arms
+  int input = 0;  ///< stacked input index (randomInputName)
+  double sigma = 0.0;
+  double dpf_dsigma = 0.0;  ///< per mm, or per radian
+  double standard_error = 0.0;
+};
+
+/// What crude sampling adds to an estimate: the Wilson interval beside the exact one, and the sample
+/// moments the batched kernel keeps (NaN where they do not apply).
+struct CrudeDetail {
+  Interval wilson;
+  double mean_g = std::numeric_limits<double>::quiet_NaN();  ///< a component: mean of g = delta - eps
+  double sd_g = mean_g;                                      ///< and its standard deviation
+  /// A pair: the rho implied by Phi2 with the sampled marginals, and the sample correlation of the g.
+  double rho_implied = mean_g, g_correlation = mean_g;
+};
+
+/// What importance sampling adds: the plain and the control-variate estimates, and how it ran.
+struct ImportanceDetail {
+  double pf_plain = 0.0, standard_error_plain = 0.0;  ///< without the control variate
+  bool clipped_to_unit_interval = false;  ///< the raw headline lay outside [0, 1] and p is clipped
+  bool has_control = false;
+  double pf_control = 0.0, standard_error_control = 0.0;
+  double control_coefficient = 0.0;  ///< b
+  double variance_reduction = 1.0;   ///< Var(plain) / Var(control variate)
+  /// Samples where the exact and the linearized failure disagree; the control-variate estimate is the
+  /// headline only with ImportanceSettings::control_variate and at least 30 of them.
+  std::uint64_t control_discordant = 0;
+  bool control_used = false;
+  int threads_used = 0;
+  SpreadSummary spread;
+};
+
+/// One level of subset simulation (level 0: direct Monte Carlo; level i >= 1: the chains conditioned on
+/// g <= the previous level's threshold).
+struct SubsetLevel {
+  /// The threshold this level's samples define: b_{i+1} for an intermediate level, 0 for the last.
+  double threshold = 0.0;
+  /// P(F_{i+1} | F_i): level_probability for an intermediate level (F_{i+1} is the p0 N samples
+  /// selected as seeds, also when repeated g values tie at the threshold), the fraction of samples
+  /// with g <= 0 for the last.
+  double conditional_probability = 0.0;
+  /// gamma_i of Au & Beck Eq. 29, from the estimated autocorrelation of the indicator g <= threshold
+  /// along the chains (Eqs. 27-28). 0 for level 0 (independent samples).
+  double gamma = 0.0;
+  /// delta_i = sqrt((1 - p_i) / (p_i N) (1 + gamma_i)) (Au & Beck Eq. 25, 29).
+  double cov = 0.0;
+  /// Accepted chain moves / proposed moves of the chains that produced this level; 1 for level 0.
+  double acceptance_rate = 1.0;
+  std::uint64_t failures = 0;  ///< samples in F_{i+1}: p0 N, or those with g <= 0 for the last level
+};
+
+/// What subset simulation adds: its levels and both of Au & Beck's c.o.v.s.
+struct SubsetDetail {
+  std::vector<SubsetLevel> levels;
+  /// sqrt(sum_i delta_i^2): the c.o.v. of Au & Beck Sect. 5 when the correlation between the levels'
+  /// estimates (through the seeds they share) is neglected, so it can understate the true c.o.v.
+  double cov_au_beck = 0.0;
+  /// sum_i delta_i: Au & Beck's bound delta^2 <= sum_ij delta_i delta_j, the c.o.v. if the levels'
+  /// estimates were fully correlated (the estimate's cov and interval).
+  double cov_upper = 0.0;
+  std::uint64_t samples_per_level = 0;  ///< N
+  std::uint64_t chains_per_level = 0;   ///< p0 N
+  int threads_given = 0;                ///< RunControl::threads
+  int threads_used = 0;                 ///< the worker count that ran (per process)
+  int ranks = 1;
+};
+
+/// One estimate of a probability, whatever estimator made it. Each estimator builds its interval and
+/// decides `reliable` itself; what only one estimator has is its detail.
 struct Estimate {
   Estimator estimator = Estimator::kCrude;
   double p = 0.0;
@@ -38,10 +132,19 @@ struct Estimate {
   /// normal interval of a handful of weighted failures understates the error); subset: p > 0 and a
   /// finite, positive cov.
   bool reliable = false;
-  std::optional<Interval> wilson;  ///< crude only
+  StopReason stop_reason = StopReason::kSamples;
+  double seconds = 0.0;  ///< is / subset: this estimate's; crude: the run's are SamplerSummary's
+  /// The score-function dPf/dsigma of every active input of the figure's arms, from the same samples
+  /// (crude with CrudeSettings::sampled_sensitivities, importance sampling always).
+  std::vector<SampledSensitivity> sensitivities;
+  std::variant<std::monostate, CrudeDetail, ImportanceDetail, SubsetDetail> detail;
 
   /// Half-width of the interval relative to p (infinite when p = 0).
   double relativeHalfWidth() const;
+  /// The estimator's detail, or nullptr.
+  const CrudeDetail* crude() const { return std::get_if<CrudeDetail>(&detail); }
+  const ImportanceDetail* importance() const { return std::get_if<ImportanceDetail>(&detail); }
+  const SubsetDetail* subset() const { return std::get_if<SubsetDetail>(&detail); }
 };
 
 inline constexpr std::uint64_t kMinFailuresForVerdict = 30;
@@ -53,22 +156,6 @@ Estimate crudeEstimate(std::uint64_t failures, std::uint64_t samples, double con
 /// Exact two-sided Clopper-Pearson interval: [B(a/2; k, n-k+1), B(1-a/2; k+1, n-k)], with 0 / 1 at k = 0 / n.
 Interval clopperPearson(std::uint64_t failures, std::uint64_t samples, double confidence);
 Interval wilsonInterval(std::uint64_t failures, std::uint64_t samples, double confidence);
-
-/// Why a sampling run stopped: crude at the sample count or the relative half-width target; importance
-/// sampling at the target CoV or the sample limit; subset simulation at the failure level or the level
-/// limit.
-/// Why a run stopped; kInterrupted: its caller's interrupt check, with the blocks reduced so far
-/// (SamplerOptions::report_when_interrupted).
-enum class StopReason { kSamples, kTarget, kTargetCov, kMaxSamples, kFailureLevel, kMaxLevels, kInterrupted };
-constexpr std::array<Named<StopReason>, 7> nameTable(StopReason) {
-  return {{{StopReason::kSamples, "samples"},
-           {StopReason::kTarget, "target"},
-           {StopReason::kTargetCov, "target_cov"},
-           {StopReason::kMaxSamples, "max_samples"},
-           {StopReason::kFailureLevel, "failure level reached"},
-           {StopReason::kMaxLevels, "max_levels"},
-           {StopReason::kInterrupted, "interrupted"}}};
-}
 
 enum class Verdict { kInside, kOutside, kUndecided };
 constexpr std::array<Named<Verdict>, 3> nameTable(Verdict) {
@@ -84,18 +171,6 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic);
 /// v +- error is inside when the interval contains all of [v - error, v + error], outside when they are
 /// disjoint, undecided otherwise; an interval is widened by `error` on each side. error = 0 is verdictOf.
 Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double error);
-
-/// A score-function estimate of dPf/dsigma for one random input, from a run's own samples:
-/// E[y (z_k (R^-1 z)_k - 1)] / sigma_k, with y the sample's failure indicator (crude) or its weighted
-/// indicator w 1_F (importance sampling), and z the standardized inputs of the figure's arms, with
-/// correlation R (the identity without coupling, where the score is z_k^2 - 1).
-struct SampledSensitivity {
-  int arm = 0;    ///< index into VerificationSystem::arms
-  int input = 0;  ///< stacked input index (randomInputName)
-  double sigma = 0.0;
-  double dpf_dsigma = 0.0;  ///< per mm, or per radian
-  double standard_error = 0.0;
-};
 
 /// The score of one input, d log p / d sigma_k times sigma_k, at the standardized input z: z^2 - 1
 /// without coupling (c = 0); with it, z (z - shrink S) / (1 - c) - 1, where S sums z over the m arms of

@@ -270,41 +270,52 @@ bool controlIsHeadline(const BlockSums& sums, const LinearControl* control,
 }
 
 // The headline estimate, its interval, and the plain and control-variate ones, from the sums.
-void summarize(const BlockSums& sums, const LinearControl* control, const ImportanceOptions& options,
-               ImportanceSummary& r) {
+// The estimate from the run's sums: the headline (the control-variate one where it is used), clipped to
+// [0, 1], with its normal interval; reliable with at least kMinFailuresForVerdict failed samples and a
+// finite, positive standard error (the normal interval of a handful of weighted failures understates
+// the error).
+Estimate estimateOf(const BlockSums& sums, const LinearControl* control, const ImportanceOptions& options) {
   const Estimates e = estimatesOf(sums, control);
-  r.samples = sums.samples;
+  Estimate r;
+  r.estimator = Estimator::kImportanceSampling;
+  r.confidence = options.confidence;
+  r.samples = r.evaluations = sums.samples;
   r.failures = sums.failures;
-  r.pf_plain = e.pf_plain;
-  r.standard_error_plain = std::sqrt(e.var_plain);
-  r.has_control = control != nullptr;
-  if (r.has_control) {
-    r.pf_control = e.pf_cv;
-    r.standard_error_control = std::sqrt(e.var_cv);
-    r.control_coefficient = e.b;
-    r.variance_reduction = e.var_cv > 0.0 ? e.var_plain / e.var_cv : 1.0;
+  ImportanceDetail d;
+  d.pf_plain = e.pf_plain;
+  d.standard_error_plain = std::sqrt(e.var_plain);
+  d.has_control = control != nullptr;
+  if (d.has_control) {
+    d.pf_control = e.pf_cv;
+    d.standard_error_control = std::sqrt(e.var_cv);
+    d.control_coefficient = e.b;
+    d.variance_reduction = e.var_cv > 0.0 ? e.var_plain / e.var_cv : 1.0;
   }
-  r.control_discordant = sums.discordant;
+  d.control_discordant = sums.discordant;
   const bool cv = controlIsHeadline(sums, control, options);
-  r.control_used = cv;
-  r.pf = cv ? r.pf_control : r.pf_plain;
+  d.control_used = cv;
+  r.p = cv ? d.pf_control : d.pf_plain;
   // The weighted mean is unbiased but not bounded: where nearly every sample fails, the weights' own
   // sampling error can carry it past 1 (clearance_sigma 90 deg: 1.00000007), and a control variate can
   // carry it below 0. The headline is a probability, clipped; pf_plain / pf_control keep the raw value.
-  r.clipped_to_unit_interval = r.pf < 0.0 || r.pf > 1.0;
-  r.pf = std::clamp(r.pf, 0.0, 1.0);
-  r.standard_error = cv ? r.standard_error_control : r.standard_error_plain;
-  r.cov = r.pf > 0.0 ? r.standard_error / r.pf : std::numeric_limits<double>::infinity();
+  d.clipped_to_unit_interval = r.p < 0.0 || r.p > 1.0;
+  r.p = std::clamp(r.p, 0.0, 1.0);
+  r.standard_error = cv ? d.standard_error_control : d.standard_error_plain;
+  r.cov = r.p > 0.0 ? r.standard_error / r.p : std::numeric_limits<double>::infinity();
   r.ess = sums.w2 > 0.0 ? sums.w * sums.w / sums.w2 : 0.0;
   const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
-  r.interval = {std::max(0.0, r.pf - z * r.standard_error), std::min(1.0, r.pf + z * r.standard_error)};
+  r.interval = {std::max(0.0, r.p - z * r.standard_error), std::min(1.0, r.p + z * r.standard_error)};
+  r.reliable = r.failures >= kMinFailuresForVerdict && r.p > 0.0 && r.standard_error > 0.0 &&
+               std::isfinite(r.standard_error);
+  r.detail = d;
+  return r;
 }
 
 }  // namespace
 
-ImportanceSummary runImportanceSampling(const SystemLimitState& g, const ImportanceProposal& proposal,
-                                        const LinearControl* control, const ImportanceOptions& options,
-                                        const RunControl& run_control) {
+Estimate runImportanceSampling(const SystemLimitState& g, const ImportanceProposal& proposal,
+                               const LinearControl* control, const ImportanceOptions& options,
+                               const RunControl& run_control) {
   throwIfInvalid(options.validationError());
   throwIfInvalid(run_control.validationError());
   validateProposal(g, proposal, control);
@@ -372,12 +383,8 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
     }
   };
 
-  ImportanceSummary r;
-  r.options = options;
-  r.threads_given = run_control.threads;
   BlockPlan plan{options.max_samples, options.block_size, kBlocksPerWave, run_control.threads};
   plan.processes = run_control.processes.get();
-  r.threads_used = plan.workers();
   BlockSums total_sums;
   // Stop at the first block boundary where the headline estimate's CoV reaches the target.
   auto reduce = [&](const BlockSums& block) {
@@ -391,9 +398,11 @@ ImportanceSummary runImportanceSampling(const SystemLimitState& g, const Importa
   };
   const BlockRun run =
       runBlocks<BlockSums, Scratch>(plan, makeScratch, evaluateBlock, reduce, {}, run_control.interrupted);
+  Estimate r = estimateOf(total_sums, control, options);
   r.stop_reason = run.stopped ? StopReason::kTargetCov : StopReason::kMaxSamples;
-  r.spread = run.spread;
-  summarize(total_sums, control, options, r);
+  ImportanceDetail& detail = std::get<ImportanceDetail>(r.detail);
+  detail.threads_used = plan.workers();
+  detail.spread = run.spread;
   // dPf/dsigma_k = E_q[w 1_F s_k] / sigma_k, with the standard error of that sample mean.
   std::size_t k = 0;
   for (const auto& b : g.blocks())

@@ -74,36 +74,13 @@ struct ImportanceOptions : ImportanceSettings {
   Validation validationError() const;
 };
 
-struct ImportanceSummary {
-  ImportanceOptions options;  ///< as asked
-  std::uint64_t samples = 0;
-  std::uint64_t failures = 0;             ///< samples in the failure domain
-  double pf = 0.0;                        ///< the headline estimate, in [0, 1]
-  bool clipped_to_unit_interval = false;  ///< the raw headline lay outside [0, 1] and pf is clipped
-  double standard_error = 0.0;
-  double cov = 0.0;
-  double ess = 0.0;  ///< Kish's effective sample size (sum w)^2 / sum w^2 over all samples
-  double pf_plain = 0.0, standard_error_plain = 0.0;  ///< without the control variate
-  bool has_control = false;
-  double pf_control = 0.0, standard_error_control = 0.0;
-  double control_coefficient = 0.0;  ///< b
-  double variance_reduction = 1.0;   ///< Var(plain) / Var(control variate)
-  /// Samples where the exact and the linearized failure disagree; the control-variate estimate is the
-  /// headline only with use_control_variate and at least 30 of them (its variance comes from them).
-  std::uint64_t control_discordant = 0;
-  bool control_used = false;
-  Interval interval;  ///< normal-approximation interval of the headline estimate
-  /// dPf/dsigma of every active input of every arm of the figure (plain IS weights, not the control).
-  std::vector<SampledSensitivity> sensitivities;
-  StopReason stop_reason = StopReason::kMaxSamples;
-  int threads_given = 0, threads_used = 0;
-  SpreadSummary spread;
-  double seconds = 0.0;
-};
-
 /// Throws InputError for invalid options or a proposal whose weights do not sum to 1.
-ImportanceSummary runImportanceSampling(const SystemLimitState& limit_state,
-                                        const ImportanceProposal& proposal, const LinearControl* control,
-                                        const ImportanceOptions& options, const RunControl& run = {});
+/// The estimate (with its ImportanceDetail) of the figure's failure probability: the plain weighted
+/// mean, or with options.control_variate the control-variate one where it is reliable; the normal
+/// interval at options.confidence; reliable with at least kMinFailuresForVerdict failed samples and a
+/// finite, positive standard error; the sampled dPf/dsigma of every active input (plain weights).
+Estimate runImportanceSampling(const SystemLimitState& limit_state, const ImportanceProposal& proposal,
+                               const LinearControl* control, const ImportanceOptions& options,
+                               const RunControl& run = {});
 
 }  // namespace mmrel::mc

@@ -18,9 +18,9 @@ std::vector<ComponentFormAnalysis> analyzeComponentForms(const VerificationSyste
                                                          const FormOptions& options) {
   std::vector<ComponentFormAnalysis> forms;
   for (const Component& c : system.components) {
-    const SampledArm& arm = system.arms[static_cast<std::size_t>(c.arm)];
+    const SampledArm& arm = system.arms[static_cast<std::size_t>(c.id.arm)];
     ComponentFormAnalysis f;
-    f.name = c.name;
+    f.component = c.id;
     f.form = analyzeArmForm(arm.model, arm.random, c.q, system.delta, options);
     // Only the first-order error and its exceedance (linear-exact) are needed, not the FOSM moments.
     const FirstOrderError error = firstOrderError(arm.model, arm.random, c.q);
@@ -53,7 +53,7 @@ namespace {
 
 const ComponentFormAnalysis& formOf(const SystemLimitState& g,
                                     const std::vector<ComponentFormAnalysis>& forms, std::size_t position) {
-  return forms.at(static_cast<std::size_t>(g.figure().components[position]));
+  return forms.at(static_cast<std::size_t>(g.componentIndices()[position]));
 }
 
 struct CentrePoint {
@@ -188,13 +188,14 @@ std::optional<LinearControl> linearControl(const SystemLimitState& g,
   return control;
 }
 
-double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormAnalysis>& forms) {
+double firstOrderEstimate(const VerificationSystem& system, const System& figure,
+                          const std::vector<ComponentFormAnalysis>& forms) {
+  const std::vector<int> indices = system.indicesOf(figure);
   double sum = 0.0;
   for (const std::vector<int>& cut : figure.structure.minimalCutSets()) {
     double product = 1.0;
     for (int i : cut)
-      product *=
-          forms.at(static_cast<std::size_t>(figure.components[static_cast<std::size_t>(i)])).linear_exact_pf;
+      product *= forms.at(static_cast<std::size_t>(indices[static_cast<std::size_t>(i)])).linear_exact_pf;
     sum += product;
   }
   return std::min(sum, 1.0);
@@ -237,18 +238,12 @@ std::uint64_t samplesPerLevelUnit(const SubsetOptions& o) {
 
 }  // namespace
 
-FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& figure,
-                              const std::vector<ComponentFormAnalysis>& forms,
-                              const RareEventOptions& options, const RunControl& run) {
+Estimate estimateFigure(const VerificationSystem& system, const System& figure,
+                        const std::vector<ComponentFormAnalysis>& forms, const RareEventOptions& options,
+                        const RunControl& run) {
   throwIfInvalid(options.validationError());
   throwIfInvalid(run.validationError());
   const SystemLimitState g(system, figure);
-  FigureEstimate e;
-  e.figure = figure;
-  e.estimate.estimator = options.estimator;
-  e.estimate.confidence = options.confidence;
-  e.first_order_pf = firstOrderEstimate(figure, forms);
-  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
   if (options.estimator != Estimator::kSubsetSimulation) {
     // crude: the same estimator with no centres (every weight 1), for the control variate.
     const ImportanceSettings& is = options.importance;
@@ -259,61 +254,35 @@ FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& fi
     const std::optional<LinearControl> control = linearControl(g, forms);
     ImportanceOptions o{is, options.max_samples_per_figure, options.confidence};
     o.control_variate = is.control_variate && control.has_value();
-    const ImportanceSummary s = runImportanceSampling(g, proposal, control ? &*control : nullptr, o, run);
-    Estimate& est = e.estimate;
-    est.p = s.pf;
-    est.standard_error = s.standard_error;
-    est.cov = s.cov;
-    est.ess = s.ess;
-    est.interval = s.interval;
-    est.samples = s.samples;
-    est.failures = s.failures;
-    est.evaluations = s.samples;
-    est.reliable = s.failures >= kMinFailuresForVerdict && s.pf > 0.0 && s.standard_error > 0.0 &&
-                   std::isfinite(s.standard_error);
-    e.seconds = s.seconds;
-    e.stop_reason = s.stop_reason;
-    e.importance = s;
+    Estimate e = runImportanceSampling(g, proposal, control ? &*control : nullptr, o, run);
+    e.estimator = options.estimator;
     return e;
   }
   // Subset simulation: a first run; if its CoV misses the target, one more run sized by CoV ~ 1 / sqrt(N)
-  // (its result alone is reported, not a mix of both).
+  // (its result alone is reported, with the evaluations and time of both).
   const SubsetSettings& settings = options.subset;
   SubsetOptions o = settings.first_run;
+  o.confidence = options.confidence;
   const std::uint64_t unit = samplesPerLevelUnit(o);
   const std::uint64_t most = options.max_samples_per_figure / unit * unit;
   o.samples_per_level = std::min(o.samples_per_level, most);
-  SubsetSummary s = runSubsetSimulation(g, o, run);
-  std::uint64_t evaluations = s.evaluations;
-  double seconds = s.seconds;
-  const double target_cov = settings.target_cov;
-  if (target_cov > 0.0 && s.cov_upper > target_cov && std::isfinite(s.cov_upper)) {
-    const double scale = 1.2 * (s.cov_upper / target_cov) * (s.cov_upper / target_cov);
+  Estimate e = runSubsetSimulation(g, o, run);
+  const double target_cov = settings.target_cov, cov = e.subset()->cov_upper;
+  if (target_cov > 0.0 && cov > target_cov && std::isfinite(cov)) {
+    const double scale = 1.2 * (cov / target_cov) * (cov / target_cov);
     std::uint64_t n = static_cast<std::uint64_t>(std::ceil(static_cast<double>(o.samples_per_level) * scale /
                                                            static_cast<double>(unit))) *
                       unit;
     n = std::min<std::uint64_t>(n, most);
     if (n > o.samples_per_level) {
       o.samples_per_level = n;
-      s = runSubsetSimulation(g, o, run);
-      evaluations += s.evaluations;
-      seconds += s.seconds;
+      const std::uint64_t first_evaluations = e.evaluations;
+      const double first_seconds = e.seconds;
+      e = runSubsetSimulation(g, o, run);
+      e.samples = e.evaluations = e.evaluations + first_evaluations;
+      e.seconds += first_seconds;
     }
   }
-  Estimate& est = e.estimate;
-  est.p = s.pf;
-  est.cov = s.cov_upper;
-  est.standard_error = s.pf * s.cov_upper;
-  est.ess = std::numeric_limits<double>::quiet_NaN();
-  est.reliable = s.pf > 0.0 && std::isfinite(s.cov_upper) && s.cov_upper > 0.0;
-  est.interval = est.reliable ? Interval{std::max(0.0, s.pf * (1.0 - z * s.cov_upper)),
-                                         std::min(1.0, s.pf * (1.0 + z * s.cov_upper))}
-                              : Interval{0.0, 1.0};
-  est.samples = evaluations;
-  est.evaluations = evaluations;
-  e.seconds = seconds;
-  e.stop_reason = s.stop_reason;
-  e.subset = s;
   return e;
 }
 

@@ -22,7 +22,7 @@ namespace mmrel::mc {
 /// FORM of one component (an arm at a configuration) in its own standard space, and its first-order
 /// error for the control variate.
 struct ComponentFormAnalysis {
-  std::string name;
+  ComponentId component;
   ArmFormAnalysis form;
   Eigen::Matrix<double, 3, Eigen::Dynamic> scaled_jacobian;  ///< active columns of J diag(sigma)
   double linear_exact_pf = 0.0;
@@ -89,26 +89,16 @@ struct RareEventOptions : RareEventSettings {
   Validation validationError() const;
 };
 
-/// One figure's rare-event estimate with the estimator's own summary.
-struct FigureEstimate {
-  Figure figure;
-  Estimate estimate;
-  double seconds = 0.0;
-  StopReason stop_reason = StopReason::kMaxSamples;  ///< the estimator's
-  std::optional<ImportanceSummary> importance;
-  std::optional<SubsetSummary> subset;
-  double first_order_pf = 0.0;  ///< the analytic first-order estimate that `auto` looks at
-};
-
 /// The first-order estimate of a figure: sum over minimal cut sets of the product of the members'
 /// linear-exact Pf (exact for the linearized model with independent arms).
-double firstOrderEstimate(const Figure& figure, const std::vector<ComponentFormAnalysis>& forms);
+double firstOrderEstimate(const VerificationSystem& system, const System& figure,
+                          const std::vector<ComponentFormAnalysis>& forms);
 
 /// Estimates one figure. The confidence interval is the normal one for IS and, for subset simulation,
 /// p (1 +- z cov_upper) (Au-Beck's bound with fully correlated levels, the honest one).
-FigureEstimate estimateFigure(const VerificationSystem& system, const Figure& figure,
-                              const std::vector<ComponentFormAnalysis>& forms,
-                              const RareEventOptions& options, const RunControl& run = {});
+Estimate estimateFigure(const VerificationSystem& system, const System& figure,
+                        const std::vector<ComponentFormAnalysis>& forms, const RareEventOptions& options,
+                        const RunControl& run = {});
 
 /// Below this first-order probability `auto` leaves crude Monte Carlo: 2e8 crude samples give a CoV of
 /// 2.2 % at 1e-5.

@@ -54,80 +54,64 @@ struct Target {
   }
 };
 
-int systemIndex(const VerificationSystem& system, FigureKind kind) {
-  const SampledSystem* found = system.find(kind);
-  return found == nullptr ? -1 : static_cast<int>(found - system.systems.data());
-}
-
 // Throws InputError naming target_quantity (the sampler's name of CrudeSettings::target in its errors,
 // which the command line reads as --target) when the system has no such quantity.
 Target resolveTarget(const VerificationSystem& system, const std::string& asked) {
   Target t;
-  const bool has_parallel = systemIndex(system, FigureKind::kParallel) >= 0;
+  const bool has_parallel = system.find(SystemKind::kParallel) != nullptr;
   t.name = asked.empty() ? (has_parallel ? "parallel" : "series") : asked;
-  if (t.name == "series") {
-    t.system = systemIndex(system, FigureKind::kSeries);
-    return t;
+  const std::optional<System> figure = figureNamed(system, t.name);
+  if (!figure) {
+    const std::string constraint =
+        t.name == "parallel" ? "\"parallel\" but the system has no parallel part (no leader)"
+        : t.name == "system" ? "\"system\" but the scenario defines no general system"
+                             : "no such quantity \"" + t.name + "\"";
+    throw InputError(ValidationError{"target_quantity", constraint, ""});
   }
-  if (t.name == "parallel") {
-    if (!has_parallel)
-      throw InputError(ValidationError{"target_quantity",
-                                       "\"parallel\" but the system has no parallel part (no leader)", ""});
-    t.system = systemIndex(system, FigureKind::kParallel);
-    return t;
+  if (figure->kind == SystemKind::kComponent) {
+    t.component = system.indexOf(figure->components[0]);
+  } else {
+    t.system = static_cast<int>(system.find(figure->kind) - system.systems.data());
   }
-  if (t.name == "system") {
-    t.system = systemIndex(system, FigureKind::kSystem);
-    if (t.system < 0)
-      throw InputError(
-          ValidationError{"target_quantity", "\"system\" but the scenario defines no general system", ""});
-    return t;
-  }
-  t.component = system.componentIndex(t.name);
-  if (t.component < 0)
-    throw InputError(ValidationError{"target_quantity", "no such quantity \"" + t.name + "\"", ""});
   return t;
 }
 
-// Every estimate of the summary from its reduced tally.
+// Every estimate of the summary from its reduced tally, in figuresOf order.
 void addEstimates(const VerificationSystem& system, double confidence, SamplerSummary& summary) {
   const Tally& t = summary.tally;
   const double n = static_cast<double>(t.samples);
+  summary.figures = figuresOf(system);
+  summary.component_count = system.components.size();
+  summary.pair_count = system.pairs.size();
   for (std::size_t c = 0; c < system.components.size(); ++c) {
-    ComponentEstimate e;
-    e.name = system.components[c].name;
-    e.pf = estimateOf(t.component_failures[c], t.samples, confidence);
-    e.mean_g = t.sum_g[c] / n;
-    e.sd_g = std::sqrt(std::max(0.0, t.sum_g2[c] / n - e.mean_g * e.mean_g));
-    summary.components.push_back(e);
+    Estimate e = estimateOf(t.component_failures[c], t.samples, confidence);
+    CrudeDetail& d = std::get<CrudeDetail>(e.detail);
+    d.mean_g = t.sum_g[c] / n;
+    d.sd_g = std::sqrt(std::max(0.0, t.sum_g2[c] / n - d.mean_g * d.mean_g));
+    summary.estimates.push_back(std::move(e));
   }
   for (std::size_t p = 0; p < system.pairs.size(); ++p) {
-    PairEstimate e;
-    e.first = system.pairs[p].first;
-    e.second = system.pairs[p].second;
-    e.pf = estimateOf(t.pair_failures[p], t.samples, confidence);
-    const ComponentEstimate& a = summary.components[static_cast<std::size_t>(e.first)];
-    const ComponentEstimate& b = summary.components[static_cast<std::size_t>(e.second)];
-    e.rho_implied = impliedCorrelation(a.pf.p, b.pf.p, e.pf.p);
-    const double cov = t.sum_gg[p] / n - a.mean_g * b.mean_g;
-    e.g_correlation = a.sd_g > 0 && b.sd_g > 0 ? cov / (a.sd_g * b.sd_g) : std::nan("");
-    summary.pairs.push_back(e);
+    Estimate e = estimateOf(t.pair_failures[p], t.samples, confidence);
+    const Estimate& a = summary.component(static_cast<std::size_t>(system.pairs[p].first));
+    const Estimate& b = summary.component(static_cast<std::size_t>(system.pairs[p].second));
+    const CrudeDetail &da = *a.crude(), &db = *b.crude();
+    CrudeDetail& d = std::get<CrudeDetail>(e.detail);
+    d.rho_implied = impliedCorrelation(a.p, b.p, e.p);
+    const double cov = t.sum_gg[p] / n - da.mean_g * db.mean_g;
+    d.g_correlation = da.sd_g > 0 && db.sd_g > 0 ? cov / (da.sd_g * db.sd_g) : std::nan("");
+    summary.estimates.push_back(std::move(e));
   }
-  for (std::size_t i = 0; i < system.systems.size(); ++i) {
-    const SampledSystem& s = system.systems[i];
-    summary.systems.push_back({s.name, s.kind, estimateOf(t.system_failures[i], t.samples, confidence), {}});
-  }
+  for (std::size_t i = 0; i < system.systems.size(); ++i)
+    summary.estimates.push_back(estimateOf(t.system_failures[i], t.samples, confidence));
 }
 
 // The score-function dPf/dsigma of every score figure (components, pairs, systems) from its sums.
 void addSensitivities(const BatchedKernel& kernel, SamplerSummary& summary) {
   const Tally& t = summary.tally;
   const std::vector<BatchedKernel::ScoreFigure>& figures = kernel.scoreFigures();
-  const std::size_t nc = summary.components.size(), np = summary.pairs.size();
   for (std::size_t f = 0; f < figures.size(); ++f) {
-    std::vector<SampledSensitivity>& out = f < nc        ? summary.components[f].sensitivities
-                                           : f < nc + np ? summary.pairs[f - nc].sensitivities
-                                                         : summary.systems[f - nc - np].sensitivities;
+    // The kernel's score figures are the components, the pairs, the systems: figuresOf order.
+    std::vector<SampledSensitivity>& out = summary.estimates[f].sensitivities;
     for (std::size_t j = 0; j < figures[f].inputs.size(); ++j) {
       const BatchedKernel::ScoreInput& in = figures[f].inputs[j];
       const std::size_t at = figures[f].offset + j;
@@ -188,16 +172,10 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
 
 }  // namespace
 
-const SystemEstimate* SamplerSummary::systemOf(FigureKind kind) const {
-  for (const SystemEstimate& s : systems) {
-    if (s.kind == kind) return &s;
-  }
+const Estimate* SamplerSummary::find(SystemKind kind, TaskScope scope) const {
+  for (std::size_t f = component_count + pair_count; f < figures.size(); ++f)
+    if (figures[f].kind == kind && figures[f].scope == scope) return &estimates[f];
   return nullptr;
-}
-
-const Estimate* SamplerSummary::systemEstimate(FigureKind kind) const {
-  const SystemEstimate* s = systemOf(kind);
-  return s == nullptr ? nullptr : &s->estimate;
 }
 
 SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions& options,
@@ -293,7 +271,7 @@ void sampleErrorNorms(const VerificationSystem& system, int component, std::span
                      std::to_string(system.components.size()) + ")");
   }
   const auto& comp = system.components[static_cast<std::size_t>(component)];
-  const std::size_t row = 3 * system.arms[static_cast<std::size_t>(comp.arm)].model.links().size();
+  const std::size_t row = 3 * system.arms[static_cast<std::size_t>(comp.id.arm)].model.links().size();
   if (!deviations.empty() && deviations.size() != out.size() * row) {
     throw InputError("deviations: expected " + std::to_string(out.size() * row) + " values, got " +
                      std::to_string(deviations.size()));

@@ -54,29 +54,6 @@ struct SamplerOptions : CrudeSettings {
   bool isValid() const { return !validationError(); }
 };
 
-struct ComponentEstimate {
-  std::string name;
-  Estimate pf;
-  double mean_g = 0.0, sd_g = 0.0;  ///< sample moments of g = delta - eps
-  /// With SamplerOptions::sampled_sensitivities: dPf/dsigma of every active input of the arm.
-  std::vector<SampledSensitivity> sensitivities;
-};
-
-struct PairEstimate {
-  int first = 0, second = 0;  ///< component indices
-  Estimate pf;
-  double rho_implied = 0.0;    ///< from Phi2(-beta_i, -beta_j; rho) = P_ij with the sampled marginals
-  double g_correlation = 0.0;  ///< sample correlation of g_i and g_j
-  std::vector<SampledSensitivity> sensitivities;  ///< as ComponentEstimate's, over both arms
-};
-
-struct SystemEstimate {
-  std::string name;
-  FigureKind kind = FigureKind::kSeries;
-  Estimate estimate;
-  std::vector<SampledSensitivity> sensitivities;  ///< as ComponentEstimate's, over the system's arms
-};
-
 struct SamplerSummary {
   SamplerOptions options;     ///< as asked
   std::uint64_t seed = 1;     ///< RunControl::seed
@@ -91,13 +68,18 @@ struct SamplerSummary {
   StopReason stop_reason = StopReason::kSamples;
   std::string target;  ///< the quantity the target applied to, if any
   Tally tally;
-  std::vector<ComponentEstimate> components;
-  std::vector<PairEstimate> pairs;
-  std::vector<SystemEstimate> systems;  ///< per VerificationSystem::systems entry, in its order
+  /// Every figure the run estimated (figuresOf): the components, the counted pairs, then the systems;
+  /// and each one's estimate, in the same order (each with its CrudeDetail).
+  std::vector<System> figures;
+  std::vector<Estimate> estimates;
+  std::size_t component_count = 0, pair_count = 0;
 
-  /// The estimate of the system of that kind (kSeries, kParallel, kSystem), or nullptr.
-  const Estimate* systemEstimate(FigureKind kind) const;
-  const SystemEstimate* systemOf(FigureKind kind) const;
+  const Estimate& component(std::size_t c) const { return estimates.at(c); }
+  const Estimate& pair(std::size_t p) const { return estimates.at(component_count + p); }
+  /// The estimate of VerificationSystem::systems[s].
+  const Estimate& system(std::size_t s) const { return estimates.at(component_count + pair_count + s); }
+  /// The estimate of the first system of that kind and scope, or nullptr.
+  const Estimate* find(SystemKind kind, TaskScope scope = TaskScope::kAtStep) const;
 };
 
 /// Runs the sampler. Throws InputError for invalid options, control or system.

@@ -9,6 +9,8 @@
 #include <numeric>
 #include <span>
 
+#include <boost/math/distributions/normal.hpp>
+
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/stream.hpp"
@@ -130,6 +132,8 @@ Validation SubsetOptions::validationError() const {
   if (!std::isfinite(proposal_spread) || !(proposal_spread > 0.0)) {
     return ValidationError{"proposal_spread", "must be finite and > 0", formatValue(proposal_spread)};
   }
+  if (!std::isfinite(confidence) || !(confidence > 0.0) || !(confidence < 1.0))
+    return ValidationError{"confidence", "must lie in (0, 1)", formatValue(confidence)};
   return std::nullopt;
 }
 
@@ -353,21 +357,45 @@ class SubsetRun {
 
 }  // namespace
 
-SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options,
-                                  const RunControl& run_control) {
+namespace {
+
+// The estimate of a run's levels: p with Au-Beck's bound on its c.o.v. and the interval p (1 +- z cov).
+Estimate subsetEstimate(SubsetDetail detail, double pf, std::uint64_t evaluations, double confidence) {
+  Estimate e;
+  e.estimator = Estimator::kSubsetSimulation;
+  e.confidence = confidence;
+  e.p = pf;
+  e.cov = detail.cov_upper;
+  e.standard_error = pf * detail.cov_upper;
+  e.ess = std::numeric_limits<double>::quiet_NaN();
+  e.reliable = pf > 0.0 && std::isfinite(detail.cov_upper) && detail.cov_upper > 0.0;
+  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * confidence);
+  e.interval = e.reliable
+                   ? Interval{std::max(0.0, pf * (1.0 - z * e.cov)), std::min(1.0, pf * (1.0 + z * e.cov))}
+                   : Interval{0.0, 1.0};
+  e.samples = e.evaluations = evaluations;
+  e.failures = detail.levels.empty() ? 0 : detail.levels.back().failures;
+  e.detail = std::move(detail);
+  return e;
+}
+
+}  // namespace
+
+Estimate runSubsetSimulation(const LimitState& g, const SubsetOptions& options,
+                             const RunControl& run_control) {
   throwIfInvalid(options.validationError());
   throwIfInvalid(run_control.validationError());
   const int dimension = g.dimension();
   if (dimension < 1) throw InputError("g.dimension(): must be >= 1, got " + std::to_string(dimension));
   const auto start = std::chrono::steady_clock::now();
   SubsetRun run(g, options, run_control);
-  SubsetSummary summary;
-  summary.options = options;
-  summary.threads_given = run_control.threads;
-  summary.ranks = run_control.processes ? run_control.processes->size() : 1;
-  summary.chains_per_level = run.chains();
+  SubsetDetail detail;
+  detail.samples_per_level = options.samples_per_level;
+  detail.ranks = run_control.processes ? run_control.processes->size() : 1;
+  detail.chains_per_level = run.chains();
   run.levelZero();
-  summary.evaluations = options.samples_per_level;
+  std::uint64_t evaluations = options.samples_per_level;
+  StopReason stop_reason = StopReason::kMaxLevels;
   double acceptance_rate = 1.0, sum_delta_squared = 0.0, sum_delta = 0.0, pf = 1.0;
   for (int level = 0;; ++level) {
     const bool failure_level = run.failures() >= run.chains();
@@ -385,19 +413,21 @@ SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& opti
     sum_delta_squared += delta_squared;
     sum_delta += record.cov;
     pf *= p;
-    summary.levels.push_back(record);
+    detail.levels.push_back(record);
     if (last) {
-      summary.stop_reason = failure_level ? StopReason::kFailureLevel : StopReason::kMaxLevels;
+      stop_reason = failure_level ? StopReason::kFailureLevel : StopReason::kMaxLevels;
       break;
     }
-    acceptance_rate = run.runChains(level, record.threshold, summary.evaluations);
+    acceptance_rate = run.runChains(level, record.threshold, evaluations);
   }
-  summary.pf = pf;
-  summary.cov = std::sqrt(sum_delta_squared);
-  summary.cov_upper = sum_delta;
-  summary.threads_used = run.workers();
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return summary;
+  detail.cov_au_beck = std::sqrt(sum_delta_squared);
+  detail.cov_upper = sum_delta;
+  detail.threads_given = run_control.threads;
+  detail.threads_used = run.workers();
+  Estimate e = subsetEstimate(std::move(detail), pf, evaluations, options.confidence);
+  e.stop_reason = stop_reason;
+  e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return e;
 }
 
 }  // namespace mmrel::mc

@@ -50,55 +50,19 @@ struct SubsetOptions {
   SubsetProposal proposal = SubsetProposal::kConditionalNormal;
   double proposal_correlation = 0.8;  ///< r of kConditionalNormal, in [0, 1)
   double proposal_spread = 1.0;       ///< step standard deviation of kModifiedMetropolis, > 0
+  double confidence = 0.95;           ///< of the estimate's interval
 
   /// Empty if valid, else the violated constraint, naming the option and the value.
   Validation validationError() const;
   bool isValid() const { return !validationError(); }
 };
 
-/// One level's samples (level 0: direct Monte Carlo; level i >= 1: the chains conditioned on g <= the
-/// previous level's threshold).
-struct SubsetLevel {
-  /// The threshold this level's samples define: b_{i+1} for an intermediate level, 0 for the last.
-  double threshold = 0.0;
-  /// P(F_{i+1} | F_i): level_probability for an intermediate level (F_{i+1} is the p0 N samples
-  /// selected as seeds, also when repeated g values tie at the threshold), the fraction of samples
-  /// with g <= 0 for the last.
-  double conditional_probability = 0.0;
-  /// gamma_i of Au & Beck Eq. 29, from the estimated autocorrelation of the indicator g <= threshold
-  /// along the chains (Eqs. 27-28). 0 for level 0 (independent samples).
-  double gamma = 0.0;
-  /// delta_i = sqrt((1 - p_i) / (p_i N) (1 + gamma_i)) (Au & Beck Eq. 25, 29).
-  double cov = 0.0;
-  /// Accepted chain moves / proposed moves of the chains that produced this level; 1 for level 0.
-  double acceptance_rate = 1.0;
-  std::uint64_t failures = 0;  ///< samples in F_{i+1}: p0 N, or those with g <= 0 for the last level
-};
-
-struct SubsetSummary {
-  SubsetOptions options;  ///< as asked
-  double pf = 0.0;        ///< the product of the levels' conditional probabilities
-  /// sqrt(sum_i delta_i^2): the c.o.v. of Au & Beck Sect. 5 when the correlation between the levels'
-  /// estimates (through the seeds they share) is neglected, so it can understate the true c.o.v.
-  double cov = 0.0;
-  /// sum_i delta_i: Au & Beck's bound delta^2 <= sum_ij delta_i delta_j, the c.o.v. if the levels'
-  /// estimates were fully correlated.
-  double cov_upper = 0.0;
-  std::vector<SubsetLevel> levels;
-  std::uint64_t chains_per_level = 0;  ///< p0 N
-  std::uint64_t evaluations = 0;       ///< calls of g (seeds are not re-evaluated)
-  int threads_given = 0;               ///< RunControl::threads
-  int threads_used = 0;                ///< the worker count that ran (per process)
-  int ranks = 1;                       ///< the processes (RunControl::processes)
-  double seconds = 0.0;
-  /// "failure level reached" if the last level had >= p0 N failed samples, else "max_levels" (the
-  /// last level then contributes its failed fraction, possibly 0, and pf is a rough estimate).
-  StopReason stop_reason = StopReason::kMaxLevels;
-};
-
-/// Runs subset simulation. Throws InputError for invalid options, a limit state of dimension < 1, or a
-/// g that returns NaN.
-SubsetSummary runSubsetSimulation(const LimitState& g, const SubsetOptions& options,
-                                  const RunControl& run = {});
+/// Runs subset simulation: the estimate p (the product of the levels' conditional probabilities) with
+/// cov = Au-Beck's bound with fully correlated levels and the interval p (1 +- z cov) at
+/// options.confidence, reliable when p > 0 and cov is finite and positive; its levels in SubsetDetail.
+/// It stops at kFailureLevel when the last level had >= p0 N failed samples, else at kMaxLevels (the
+/// last level then contributes its failed fraction, possibly 0, and p is a rough estimate). Throws
+/// InputError for invalid options, a limit state of dimension < 1, or a g that returns NaN.
+Estimate runSubsetSimulation(const LimitState& g, const SubsetOptions& options, const RunControl& run = {});
 
 }  // namespace mmrel::mc

@@ -9,42 +9,40 @@ namespace mmrel::mc::json_detail {
 
 namespace {
 
-json estimateJson(const ReliabilityEstimate& e) {
+json indexJson(const ReliabilityIndex& e) {
   return {{"mu_rho", e.mu_rho}, {"sigma_rho", e.sigma_rho}, {"beta", e.beta}, {"pf", e.pf}};
 }
 
-json componentJson(const ComponentReliability& c) {
+json componentJson(const Scenario& s, const ComponentReliability& c) {
   const ArmReliability& r = c.reliability;
-  return {{"name", c.name},
-          {"q", degreesJson(c.q)},
+  return {{"name", s.armName(c.component.id)},
+          {"q", degreesJson(c.component.q)},
           {"mean_error_mm", r.mean_error_mm},
           {"error_covariance_eigenvalues_mm2",
            {r.error.eigenvalues[0], r.error.eigenvalues[1], r.error.eigenvalues[2]}},
-          {"fosm", estimateJson(r.fosm)},
-          {"linear_exact", estimateJson(r.linear_exact)},
-          {"sensitivity", sensitivityJson(c.sensitivities, static_cast<int>(c.q.size()))}};
+          {"fosm", indexJson(r.fosm)},
+          {"linear_exact", indexJson(r.linear_exact)},
+          {"sensitivity", sensitivityJson(c.sensitivities, static_cast<int>(c.component.q.size()))}};
 }
 
-json pairsJson(const SystemAnalysis& a) {
+json pairsJson(const Scenario& s, const SystemAnalysis& a) {
   json pairs = json::array();
   for (const PairFailure& p : a.pairs) {
-    pairs.push_back({{"arms",
-                      {a.components[static_cast<std::size_t>(p.first)].name,
-                       a.components[static_cast<std::size_t>(p.second)].name}},
+    const int i = a.system.positionOf(p.first), j = a.system.positionOf(p.second);
+    pairs.push_back({{"arms", {s.armName(p.first), s.armName(p.second)}},
                      {"rho", p.rho},
                      {"pf", p.pf},
-                     {"model_pf", a.model.probabilities.pf_pair(p.first, p.second)},
-                     {"model_pf_relative_error", a.model.pair_relative_error(p.first, p.second)},
-                     {"model_rho", a.model.implied_rho(p.first, p.second)}});
+                     {"model_pf", a.model.probabilities.pf_pair(i, j)},
+                     {"model_pf_relative_error", a.model.pair_relative_error(i, j)},
+                     {"model_rho", a.model.implied_rho(i, j)}});
   }
   return pairs;
 }
 
 // model_bounds.<method> of a figure, and the model's note.
-void addModelBoundsJson(json& figure, const std::vector<NamedInterval>& methods,
-                        const FirstOrderModel& model) {
+void addModelBoundsJson(json& figure, const FirstOrderModel& model) {
   json bounds = json::object();
-  for (const NamedInterval& n : methods) bounds[n.name()] = intervalJson(n.interval);
+  for (const NamedInterval& n : model.methods) bounds[n.name()] = intervalJson(n.interval);
   figure["model_bounds"] = bounds;
   if (!model.note.empty()) figure["model_note"] = model.note;
   if (model.triples) figure["model_triple_relative_error"] = model.triple_relative_error;
@@ -52,13 +50,13 @@ void addModelBoundsJson(json& figure, const std::vector<NamedInterval>& methods,
 }
 
 // Merges per-component reliability into the existing arms[] / followers[] entries by name.
-void mergeComponents(json& list, const SystemAnalysis& a) {
+void mergeComponents(json& list, const Scenario& s, const SystemAnalysis& a) {
   if (!list.is_array()) list = json::array();
   for (const ComponentReliability& c : a.components) {
-    json entry = componentJson(c);
+    json entry = componentJson(s, c);
     bool merged = false;
     for (json& existing : list) {
-      if (existing.value("name", "") == c.name) {
+      if (existing.value("name", "") == s.armName(c.component.id)) {
         for (auto& item : entry.items()) {
           if (item.key() != "q" || !existing.contains("q")) existing[item.key()] = item.value();
         }
@@ -70,23 +68,27 @@ void mergeComponents(json& list, const SystemAnalysis& a) {
   }
 }
 
-json generalSystemJson(const GeneralSystemAnalysis& g) {
-  json j = {{"name", g.name},
-            {"kind", g.structure.kindName()},
-            {"components", g.component_names},
-            {"followers", g.followers},
-            {"description", structureDescription(g)}};
-  if (g.own) j["mixed"] = true;  // only then, so that the reports of one-kind systems stay as they were
-  if (g.structure.kind == SystemStructure::Kind::kKOutOfN) {
-    j["k"] = g.structure.k;
+json generalSystemJson(const Scenario& s, const SystemAnalysis& g) {
+  const System& system = g.system;
+  std::vector<std::string> names;
+  for (const ComponentId& id : system.components) names.push_back(s.componentName(id));
+  json j = {{"name", system.name},
+            {"kind", system.structure.kindName()},
+            {"components", names},
+            {"followers", system.allFollowers()},
+            {"description", structureDescription(system, names)}};
+  if (system.mixesRoles())
+    j["mixed"] = true;  // only then, so that the reports of one-kind systems stay as they were
+  if (system.structure.kind == SystemStructure::Kind::kKOutOfN) {
+    j["k"] = system.structure.k;
   } else {
     json sets = json::array();
-    for (const auto& set : g.structure.sets) {
-      json names = json::array();
-      for (int c : set) names.push_back(g.component_names[static_cast<std::size_t>(c)]);
-      sets.push_back(names);
+    for (const auto& set : system.structure.sets) {
+      json members = json::array();
+      for (int c : set) members.push_back(names[static_cast<std::size_t>(c)]);
+      sets.push_back(members);
     }
-    j[g.structure.kindName()] = sets;
+    j[system.structure.kindName()] = sets;
   }
   addMethodsJson(j, g.methods);
   return j;
@@ -213,23 +215,24 @@ void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometr
   }
 }
 
-void addReliabilityJson(json& report, const SystemReliability& r) {
-  mergeComponents(report["arms"], r.series_system);
+void addReliabilityJson(json& report, const Scenario& s, const SystemReliability& r) {
+  const SystemAnalysis& series = *r.find(SystemKind::kSeries);
+  mergeComponents(report["arms"], s, series);
   report["correlation"] = {{"source", toString(r.rho_source)}};
-  report["pairs"] = pairsJson(r.series_system);
-  report["series"] = seriesJson(r.series);
-  addMethodsJson(report["series"], r.series_methods);
-  addModelBoundsJson(report["series"], r.series_system.model.methods, r.series_system.model);
-  if (r.parallel_system) {
-    mergeComponents(report["followers"], *r.parallel_system);
-    report["follower_pairs"] = pairsJson(*r.parallel_system);
-    report["parallel"] = parallelJson(*r.parallel);
-    addMethodsJson(report["parallel"], r.parallel_methods);
-    addModelBoundsJson(report["parallel"], r.parallel_system->model.methods, r.parallel_system->model);
+  report["pairs"] = pairsJson(s, series);
+  report["series"] = seriesJson(*series.series);
+  addMethodsJson(report["series"], series.methods);
+  addModelBoundsJson(report["series"], series.model);
+  if (const SystemAnalysis* parallel = r.find(SystemKind::kParallel)) {
+    mergeComponents(report["followers"], s, *parallel);
+    report["follower_pairs"] = pairsJson(s, *parallel);
+    report["parallel"] = parallelJson(*parallel->parallel);
+    addMethodsJson(report["parallel"], parallel->methods);
+    addModelBoundsJson(report["parallel"], parallel->model);
   }
-  if (r.general_system) {
-    report["system"] = generalSystemJson(*r.general_system);
-    addModelBoundsJson(report["system"], r.general_system->model_methods, r.generalSystemModel());
+  if (const SystemAnalysis* general = r.find(SystemKind::kGeneral)) {
+    report["system"] = generalSystemJson(s, *general);
+    addModelBoundsJson(report["system"], general->model);
   }
   if (r.metrics) {
     const ReliabilityMetrics& m = *r.metrics;
@@ -295,10 +298,10 @@ void addFormJson(json& report, const VerificationSystem& system,
                  const std::vector<ComponentFormAnalysis>& forms) {
   for (std::size_t c = 0; c < system.components.size(); ++c) {
     const json j = formJson(forms[c].form.form);
-    const int component = static_cast<int>(c);
+    const ComponentId& id = system.components[c].id;
     const std::vector<double> importance = forms[c].form.form.importanceFactors();
-    for (json& entry : report[system.isFollower(component) ? "followers" : "arms"]) {
-      if (entry.value("name", "") != system.armNameOf(component)) continue;
+    for (json& entry : report[id.follower() ? "followers" : "arms"]) {
+      if (entry.value("name", "") != system.arms[static_cast<std::size_t>(id.arm)].name) continue;
       entry["form"] = j;
       // FORM's standard space holds the same inputs (sigma > 0) in the same stacked order.
       json& sensitivity = entry["sensitivity"];

@@ -127,6 +127,14 @@ std::string systemError(const std::string& what, const std::string& path) {
   return "checkpoint " + path + ": " + what + ": " + std::strerror(errno);
 }
 
+// "text", appended piecewise (GCC 12 warns, wrongly, of an overlapping memcpy in "\"" + s + "\"").
+std::string inQuotes(std::string_view text) {
+  std::string q;
+  q.reserve(text.size() + 2);
+  q.append(1, '"').append(text).append(1, '"');
+  return q;
+}
+
 }  // namespace
 
 std::string RunIdentity::differenceFrom(const RunIdentity& run) const {
@@ -134,9 +142,9 @@ std::string RunIdentity::differenceFrom(const RunIdentity& run) const {
     if (mine == theirs) return "";
     auto text = [](const auto& v) {
       if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::string>)
-        return "\"" + v + "\"";
+        return inQuotes(v);
       else if constexpr (std::is_enum_v<std::decay_t<decltype(v)>>)
-        return "\"" + std::string(toString(v)) + "\"";
+        return inQuotes(toString(v));
       else if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>)
         return formatValue(v);
       else

@@ -12,63 +12,61 @@ using json_detail::json;
 namespace {
 
 // The estimate of a figure with what its estimator adds: the crude counts and Wilson interval, or
-// the rare-event estimator's evaluations, stop reason and summary.
+// the rare-event estimator's evaluations, stop reason and detail.
 json estimateJson(const FigureVerification& f) {
   const Estimate& e = f.estimate;
   json j = {
       {"estimator", toString(e.estimator)}, {"p", e.p},     {"pf", e.p},
       {"standard_error", e.standard_error}, {"cov", e.cov}, {"ci", json_detail::intervalJson(e.interval)},
       {"confidence", e.confidence}};
-  if (!f.rare) {  // the batched crude kernel
+  if (const CrudeDetail* crude = e.crude()) {  // the batched crude kernel
     j["ess"] = e.samples;
     j["failures"] = e.failures;
     j["samples"] = e.samples;
-    if (e.wilson) j["wilson"] = json_detail::intervalJson(*e.wilson);
-    if (f.figure.kind == FigureKind::kComponent) {
-      j["mean_g"] = f.mean_g;
-      j["sd_g"] = f.sd_g;
-    } else if (f.figure.kind == FigureKind::kPair) {
-      j["rho_implied"] = f.rho_implied;
-      j["g_correlation"] = f.g_correlation;
+    j["wilson"] = json_detail::intervalJson(crude->wilson);
+    if (f.figure.kind == SystemKind::kComponent) {
+      j["mean_g"] = crude->mean_g;
+      j["sd_g"] = crude->sd_g;
+    } else if (f.figure.kind == SystemKind::kPair) {
+      j["rho_implied"] = crude->rho_implied;
+      j["g_correlation"] = crude->g_correlation;
     }
     return j;
   }
-  const FigureEstimate& r = *f.rare;
   j["ess"] = e.ess;
   j["evaluations"] = e.evaluations;
-  j["seconds"] = r.seconds;
-  j["stop_reason"] = toString(r.stop_reason);
-  j["first_order_pf"] = r.first_order_pf;
+  j["seconds"] = e.seconds;
+  j["stop_reason"] = toString(e.stop_reason);
+  if (const AnalyticCheck* first_order = f.check(CheckMethod::kFirstOrderEstimate))
+    j["first_order_pf"] = first_order->value.lower;
   j["interval_reliable"] = e.reliable;
-  if (r.importance) {
-    const ImportanceSummary& s = *r.importance;
-    j["samples"] = s.samples;
-    j["failures"] = s.failures;
-    j["pf_plain"] = s.pf_plain;
-    j["clipped_to_unit_interval"] = s.clipped_to_unit_interval;
-    j["standard_error_plain"] = s.standard_error_plain;
-    if (s.has_control) {
-      j["control_variate"] = {{"pf", s.pf_control},
-                              {"standard_error", s.standard_error_control},
-                              {"coefficient", s.control_coefficient},
-                              {"variance_reduction", s.variance_reduction},
-                              {"discordant_samples", s.control_discordant},
-                              {"used", s.control_used}};
+  if (const ImportanceDetail* s = e.importance()) {
+    j["samples"] = e.samples;
+    j["failures"] = e.failures;
+    j["pf_plain"] = s->pf_plain;
+    j["clipped_to_unit_interval"] = s->clipped_to_unit_interval;
+    j["standard_error_plain"] = s->standard_error_plain;
+    if (s->has_control) {
+      j["control_variate"] = {{"pf", s->pf_control},
+                              {"standard_error", s->standard_error_control},
+                              {"coefficient", s->control_coefficient},
+                              {"variance_reduction", s->variance_reduction},
+                              {"discordant_samples", s->control_discordant},
+                              {"used", s->control_used}};
     }
   }
-  if (r.subset) {
-    const SubsetSummary& s = *r.subset;
-    j["samples_per_level"] = s.options.samples_per_level;
-    j["levels"] = s.levels.size();
-    j["cov_au_beck"] = s.cov;
-    j["cov_upper"] = s.cov_upper;
+  if (const SubsetDetail* s = e.subset()) {
+    j["samples_per_level"] = s->samples_per_level;
+    j["levels"] = s->levels.size();
+    j["cov_au_beck"] = s->cov_au_beck;
+    j["cov_upper"] = s->cov_upper;
   }
   return j;
 }
 
 // The report entry a figure's estimate and verdicts go to: arms[] / followers[] by arm name,
 // pairs[] / follower_pairs[] by the pair's arm names, or series / parallel / system.
-json* entryFor(json& report, const Figure& f, const VerificationSystem& system) {
+json* entryFor(json& report, const System& f, const Scenario& scenario) {
   auto byName = [](json& list, const std::string& name) -> json* {
     if (!list.is_array()) return nullptr;
     for (json& entry : list) {
@@ -76,22 +74,22 @@ json* entryFor(json& report, const Figure& f, const VerificationSystem& system) 
     }
     return nullptr;
   };
-  const bool follower = system.isFollower(f.components[0]);
+  const bool follower = f.components[0].follower();
   switch (f.kind) {
-    case FigureKind::kComponent:
-      return byName(report[follower ? "followers" : "arms"], system.armNameOf(f.components[0]));
-    case FigureKind::kPair:
+    case SystemKind::kComponent:
+      return byName(report[follower ? "followers" : "arms"], scenario.armName(f.components[0]));
+    case SystemKind::kPair:
       for (json& entry : report[follower ? "follower_pairs" : "pairs"]) {
-        if (entry["arms"][0] == system.armNameOf(f.components[0]) &&
-            entry["arms"][1] == system.armNameOf(f.components[1]))
+        if (entry["arms"][0] == scenario.armName(f.components[0]) &&
+            entry["arms"][1] == scenario.armName(f.components[1]))
           return &entry;
       }
       return nullptr;
-    case FigureKind::kSeries:
+    case SystemKind::kSeries:
       return &report["series"];
-    case FigureKind::kParallel:
+    case SystemKind::kParallel:
       return &report["parallel"];
-    case FigureKind::kSystem:
+    case SystemKind::kGeneral:
       return &report["system"];
   }
   return nullptr;
@@ -100,13 +98,14 @@ json* entryFor(json& report, const Figure& f, const VerificationSystem& system) 
 // The run's score-function dPf/dsigma (SampledSensitivity), in the scenario's units: into a component's
 // sensitivity[].sampled, or as the figure's own sensitivity[] list.
 void addSampledSensitivityJson(json& entry, const FigureVerification& f, const VerificationSystem& system) {
-  if (f.sensitivities.empty()) return;
+  const std::vector<SampledSensitivity>& sensitivities = f.estimate.sensitivities;
+  if (sensitivities.empty()) return;
   json list = json::array();
-  for (const SampledSensitivity& s : f.sensitivities) {
+  for (const SampledSensitivity& s : sensitivities) {
     const int dof = system.arms[static_cast<std::size_t>(s.arm)].model.dof();
     const std::string name = randomInputName(s.input, dof);
     const json sampled = json_detail::sampledSensitivityJson(s, dof);
-    if (f.figure.kind == FigureKind::kComponent && entry.contains("sensitivity")) {
+    if (f.figure.kind == SystemKind::kComponent && entry.contains("sensitivity")) {
       for (json& k : entry["sensitivity"])
         if (k["input"] == name) k["sampled"] = sampled;
       continue;
@@ -118,12 +117,12 @@ void addSampledSensitivityJson(json& entry, const FigureVerification& f, const V
                     {"sigma_unit", value.unit},
                     {"sampled", sampled}});
   }
-  if (f.figure.kind != FigureKind::kComponent) entry["sensitivity"] = list;
+  if (f.figure.kind != SystemKind::kComponent) entry["sensitivity"] = list;
 }
 
 void addFigureJson(json& report, const VerificationReport& r) {
   for (const FigureVerification& f : r.figures) {
-    json* entry = entryFor(report, f.figure, r.system);
+    json* entry = entryFor(report, f.figure, r.scenario);
     if (entry == nullptr) continue;
     (*entry)["mc"] = estimateJson(f);
     addSampledSensitivityJson(*entry, f, r.system);
@@ -140,7 +139,7 @@ void addFigureJson(json& report, const VerificationReport& r) {
       (*entry)["estimate_verdict"] = estimate;
     }
     // A pair has one analytic value of each basis (Eq. 28, the model's P_ij); its verdicts are single words.
-    const bool pair = f.figure.kind == FigureKind::kPair;
+    const bool pair = f.figure.kind == SystemKind::kPair;
     (*entry)["verdict"] = pair ? verdicts["eq28"] : verdicts;
     if (!model.empty()) (*entry)["model_verdict"] = pair ? model["pf"] : model;
   }
@@ -186,15 +185,15 @@ json runJson(const VerificationReport& r) {
               {"confidence", o.confidence},
               {"control_variate", o.importance.control_variate},
               {"seconds", r.rare_seconds}};
-  if (!r.figures.empty() && r.figures.front().rare) {
-    const FigureEstimate& first = *r.figures.front().rare;
-    if (first.importance) {
-      run["threads_used"] = first.importance->threads_used;
-      run["ranks"] = first.importance->spread.ranks;
+  if (!r.figures.empty()) {
+    const Estimate& first = r.figures.front().estimate;
+    if (const ImportanceDetail* is = first.importance()) {
+      run["threads_used"] = is->threads_used;
+      run["ranks"] = is->spread.ranks;
     }
-    if (first.subset) {
-      run["threads_used"] = first.subset->threads_used;
-      run["ranks"] = first.subset->ranks;
+    if (const SubsetDetail* subset = first.subset()) {
+      run["threads_used"] = subset->threads_used;
+      run["ranks"] = subset->ranks;
     }
   }
   return run;
@@ -227,16 +226,16 @@ json briefEstimateJson(const Estimate& e) {
 }  // namespace json_detail
 
 // A task figure's first passage: the sampled estimate, the bounds by method and their verdicts.
-json firstPassageJson(const TaskFigureVerification& f) {
+json firstPassageJson(const FigureVerification& f) {
   json j = {{"bounds", json::object()}, {"verdict", json::object()}};
   const auto estimateJson = json_detail::briefEstimateJson;
-  if (f.first_passage) j["mc"] = estimateJson(*f.first_passage);
+  if (f.sampled) j["mc"] = estimateJson(f.estimate);
   if (f.crude_first_passage) j["crude"] = estimateJson(*f.crude_first_passage);
   for (const AnalyticCheck& c : f.checks) {
     j["bounds"][c.name()] = json_detail::intervalJson(c.value);
-    if (f.first_passage) j["verdict"][c.name()] = toString(c.verdict);
+    if (f.sampled) j["verdict"][c.name()] = toString(c.verdict);
   }
-  const Outcrossing& o = f.outcrossing;
+  const Outcrossing& o = *f.outcrossing;
   j["outcrossing"] = {{"applies", o.applies}};
   if (o.applies) {
     j["outcrossing"]["pf"] = o.pf;
@@ -247,32 +246,33 @@ json firstPassageJson(const TaskFigureVerification& f) {
   return j;
 }
 
-json stepMcJson(const std::vector<Estimate>& steps, std::size_t k) {
-  if (k >= steps.size()) return nullptr;
-  return {{"pf", steps[k].p}, {"ci", json_detail::intervalJson(steps[k].interval)}};
+json stepMcJson(const FigureVerification& step) {
+  return {{"pf", step.estimate.p}, {"ci", json_detail::intervalJson(step.estimate.interval)}};
 }
 
-// The series or parallel system of the task: per step its bounds and sampled P, and its first passage.
-json systemStepsJson(const std::vector<double>& t, const std::vector<std::vector<NamedInterval>>& bounds,
-                     const TaskFigureVerification& f) {
+// A system of the task: per step its bounds (first_order, from the marginals), the paper's and the
+// model's intervals with their verdicts, and its sampled P; and its first passage.
+json systemStepsJson(const std::vector<double>& t, const TaskSystemReliability& analytic,
+                     const FigureVerification& f) {
   json steps = json::array();
   for (std::size_t k = 0; k < t.size(); ++k) {
     json step = {{"t", t[k]}, {"bounds", json::object()}};
-    for (const NamedInterval& n : bounds[k]) step["bounds"][n.name()] = json_detail::intervalJson(n.interval);
-    for (const AnalyticCheck& c :
-         k < f.step_checks.size() ? f.step_checks[k] : std::vector<AnalyticCheck>{}) {
+    for (const NamedInterval& n : analytic.steps[k])
+      step["bounds"][n.name()] = json_detail::intervalJson(n.interval);
+    const FigureVerification& at = f.steps[k];
+    for (const AnalyticCheck& c : at.checks) {
       const bool paper = c.basis == CheckBasis::kPaper;
       step[paper ? "paper_bounds" : "model_bounds"][c.name()] = json_detail::intervalJson(c.value);
-      if (k < f.steps.size()) step[paper ? "paper_verdict" : "model_verdict"][c.name()] = toString(c.verdict);
+      if (at.sampled) step[paper ? "paper_verdict" : "model_verdict"][c.name()] = toString(c.verdict);
     }
-    if (json mc = stepMcJson(f.steps, k); !mc.is_null()) step["mc"] = mc;
+    if (at.sampled) step["mc"] = stepMcJson(at);
     steps.push_back(step);
   }
   return {{"steps", steps}, {"first_passage", firstPassageJson(f)}};
 }
 
 // The `trajectory` block: the steps, every arm's P(t) and first passage, the series task.
-json trajectoryJson(const TaskVerification& task) {
+json trajectoryJson(const TaskVerification& task, const Scenario& scenario) {
   const TaskReliability& a = task.analytic;
   json j;
   j["time_model"] = {{"clearance", toString(a.time_model.clearance)}};
@@ -287,32 +287,34 @@ json trajectoryJson(const TaskVerification& task) {
   j["components"] = json::array();
   for (std::size_t c = 0; c < a.components.size(); ++c) {
     const TaskComponentReliability& r = a.components[c];
+    const FigureVerification& f = *task.component(r.component);
     json steps = json::array();
     for (std::size_t k = 0; k < a.t.size(); ++k) {
       json step = {{"t", a.t[k]},
-                   {"q", json_detail::degreesJson(task.geometry.path(c).q[k])},
+                   {"q", json_detail::degreesJson(task.geometry.path(c)[k].q)},
                    {"pf_fosm", r.fosm[k].pf},
                    {"pf_linear_exact", r.linear_exact[k].pf},
                    {"new_failures", r.new_failures[k]},
                    {"new_failures_error", r.new_failures_error[k]}};
       if (r.outcrossing.applies) step["outcrossing_rate"] = r.outcrossing.rate[k];
-      if (json mc = stepMcJson(task.components[c].steps, k); !mc.is_null()) step["mc"] = mc;
+      if (f.steps[k].sampled) step["mc"] = stepMcJson(f.steps[k]);
       steps.push_back(step);
     }
-    j["components"].push_back({{"name", r.name},
-                               {"follower", r.follower},
+    j["components"].push_back({{"name", scenario.componentName(r.component)},
+                               {"follower", r.component.follower()},
                                {"worst_step", r.worst_step},
                                {"steps", steps},
-                               {"first_passage", firstPassageJson(task.components[c])}});
+                               {"first_passage", firstPassageJson(f)}});
   }
   if (!a.step_systems_note.empty()) j["step_systems_note"] = a.step_systems_note;
-  j["series"] = systemStepsJson(a.t, a.series_steps, task.series);
-  if (task.parallel) j["parallel"] = systemStepsJson(a.t, a.parallel_steps, *task.parallel);
-  if (task.parallel_each_at_some_step)
-    j["parallel_each_at_some_step"] = {{"first_passage", firstPassageJson(*task.parallel_each_at_some_step)}};
-  if (task.system) {
-    j["system"] = systemStepsJson(a.t, a.system_steps, *task.system);
-    j["system"]["name"] = task.system->name;
+  j["series"] = systemStepsJson(a.t, *a.find(SystemKind::kSeries), *task.find(SystemKind::kSeries));
+  if (const FigureVerification* parallel = task.find(SystemKind::kParallel))
+    j["parallel"] = systemStepsJson(a.t, *a.find(SystemKind::kParallel), *parallel);
+  if (const FigureVerification* each = task.find(SystemKind::kParallel, TaskScope::kEachAtSomeStep))
+    j["parallel_each_at_some_step"] = {{"first_passage", firstPassageJson(*each)}};
+  if (const FigureVerification* general = task.find(SystemKind::kGeneral)) {
+    j["system"] = systemStepsJson(a.t, *a.find(SystemKind::kGeneral), *general);
+    j["system"]["name"] = general->figure.name;
   }
   return j;
 }
@@ -326,9 +328,9 @@ std::string toJson(const VerificationReport& r, int indent) {
   report["mmrel_version"] = mmrelVersion();
   report["scenario"] = json_detail::scenarioJson(r.scenario);
   json_detail::addGeometryJson(report, r.scenario, r.geometry);
-  json_detail::addReliabilityJson(report, r.analytic);
+  json_detail::addReliabilityJson(report, r.scenario, r.analytic);
   json_detail::addFormJson(report, r.system, r.forms);
-  if (r.task) report["trajectory"] = trajectoryJson(*r.task);
+  if (r.task) report["trajectory"] = trajectoryJson(*r.task, r.scenario);
   if (r.options.analytic_only) return json_detail::dumpReport(report, indent);
   addFigureJson(report, r);
   if (r.crude) {
@@ -380,12 +382,12 @@ std::string calibrationReportJson(const Scenario& scenario,
   return json_detail::dumpReport(report, indent);
 }
 
-std::string structureDescription(const GeneralSystemAnalysis& g) {
-  const SystemStructure& s = g.structure;
-  auto name = [&](int c) { return g.component_names[static_cast<std::size_t>(c)]; };
+std::string structureDescription(const System& system, const std::vector<std::string>& names) {
+  const SystemStructure& s = system.structure;
+  auto name = [&](int c) { return names[static_cast<std::size_t>(c)]; };
   if (s.kind == SystemStructure::Kind::kKOutOfN) {
     std::string list;
-    for (const std::string& n : g.component_names) list += (list.empty() ? "" : ", ") + n;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
     return "works while " + std::to_string(s.k) + " of {" + list + "} work";
   }
   const bool cuts = s.kind == SystemStructure::Kind::kCutSets;

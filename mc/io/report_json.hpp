@@ -9,8 +9,8 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/form/form.hpp"
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
 namespace mmrel::mc {
@@ -33,6 +33,7 @@ std::string calibrationReportJson(const Scenario& scenario,
                                   const std::vector<CalibrationOutcome>& calibrations, int indent = 2);
 
 /// "fails when (R1) or (R2 and R3) fail"-style description of a general system, for people.
-std::string structureDescription(const GeneralSystemAnalysis& system);
+/// `names` are the system's components' names, in its order.
+std::string structureDescription(const System& system, const std::vector<std::string>& names);
 
 }  // namespace mmrel::mc

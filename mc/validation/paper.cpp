@@ -5,9 +5,9 @@
 
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/kinematics/calibration.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 
 namespace mmrel {
 

@@ -8,7 +8,7 @@
 
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/mc/io/detail/json_support.hpp"
 #include "mmrel/mc/io/report_json.hpp"
 #include "mmrel/mc/verify/sensitivity.hpp"
@@ -50,25 +50,19 @@ double tightestUpper(const std::vector<NamedInterval>& methods, const std::strin
 
 // The figure's probability under the first-order model (DesignResult::pf_linear_exact).
 double modelProbability(const Scenario& scenario, const SystemGeometry& geometry, const std::string& figure) {
+  const std::optional<System> named = figureNamed(makeVerificationSystem(scenario, geometry), figure);
+  if (!named) {
+    if (figure == "parallel") throw InputError("design figure \"parallel\": the scenario has no followers");
+    if (figure == "system") throw InputError("design figure \"system\": the scenario has no general system");
+    throw InputError("design figure \"" + figure +
+                     "\": not series, parallel, system or a component of the scenario");
+  }
   const SystemReliability r = analyzeSystemReliability(scenario, geometry);
-  if (figure == "series") return tightestUpper(r.series_system.model.methods, figure);
-  if (figure == "parallel") {
-    if (!r.parallel_system) throw InputError("design figure \"parallel\": the scenario has no followers");
-    return tightestUpper(r.parallel_system->model.methods, figure);
+  if (named->kind == SystemKind::kComponent) {
+    const SystemAnalysis* host = r.hostOf(named->components[0]);
+    return host->component(named->components[0])->reliability.linear_exact.pf;
   }
-  if (figure == "system") {
-    if (!r.general_system) throw InputError("design figure \"system\": the scenario has no general system");
-    return tightestUpper(r.general_system->model_methods, figure);
-  }
-  const bool follower = figure.back() == '\'';
-  const std::string arm = follower ? figure.substr(0, figure.size() - 1) : figure;
-  const SystemAnalysis* host =
-      follower ? (r.parallel_system ? &*r.parallel_system : nullptr) : &r.series_system;
-  if (host != nullptr)
-    for (const ComponentReliability& c : host->components)
-      if (c.name == arm) return c.reliability.linear_exact.pf;
-  throw InputError("design figure \"" + figure +
-                   "\": not series, parallel, system or a component of the scenario");
+  return tightestUpper(r.find(named->kind)->model.methods, figure);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/base/names.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
 namespace mmrel::mc {

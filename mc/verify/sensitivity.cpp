@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/mc/engine/system.hpp"
 #include "mmrel/mc/estimators/rare_event.hpp"
 #include "mmrel/mc/io/detail/json_support.hpp"
@@ -26,16 +26,17 @@ void addSampled(const VerificationReport& sampled, SensitivityReport& report) {
   report.estimator = sampled.estimator;
   report.confidence = sampled.options.confidence;
   for (const FigureVerification& f : sampled.figures) {
-    if (f.figure.kind == FigureKind::kComponent) {
-      ComponentSensitivity& c = report.components[static_cast<std::size_t>(f.figure.components[0])];
+    if (f.figure.kind == SystemKind::kComponent) {
+      ComponentSensitivity& c =
+          report.components[static_cast<std::size_t>(sampled.system.indexOf(f.figure.components[0]))];
       c.estimate = f.estimate;
       for (RankedInput& input : c.inputs)
-        for (const SampledSensitivity& s : f.sensitivities)
+        for (const SampledSensitivity& s : f.estimate.sensitivities)
           if (s.input == input.analytic.input) input.sampled = s;
       continue;
     }
     FigureSensitivity out{f.figure.name, f.estimate, {}};
-    for (const SampledSensitivity& s : f.sensitivities) {
+    for (const SampledSensitivity& s : f.estimate.sensitivities) {
       const SampledArm& arm = sampled.system.arms[static_cast<std::size_t>(s.arm)];
       const double elasticity = f.estimate.p > 0.0 ? s.sigma * s.dpf_dsigma / f.estimate.p : 0.0;
       out.inputs.push_back({arm.name, arm.model.dof(), s, elasticity});
@@ -78,13 +79,13 @@ SensitivityReport analyzeSensitivity(const Scenario& scenario, const Sensitivity
   SensitivityReport report;
   for (std::size_t c = 0; c < system.components.size(); ++c) {
     const Component& component = system.components[c];
-    const SampledArm& arm = system.arms[static_cast<std::size_t>(component.arm)];
+    const SampledArm& arm = system.arms[static_cast<std::size_t>(component.id.arm)];
     const ArmReliability r = analyzeArmReliability(arm.model, arm.random, component.q, system.delta);
     const std::vector<InputSensitivity> sensitivities =
         linearExactSensitivities(r.error, arm.random, system.delta, r.linear_exact.pf);
     ComponentSensitivity out;
-    out.name = system.armNameOf(static_cast<int>(c));
-    out.follower = system.isFollower(static_cast<int>(c));
+    out.component = component.id;
+    out.name = arm.name;
     out.dof = arm.model.dof();
     out.pf_linear_exact = r.linear_exact.pf;
     // FORM's standard space holds the same inputs (sigma > 0) in the same stacked order.
@@ -119,7 +120,7 @@ json sensitivityDocument(const SensitivityReport& report, const Scenario& scenar
     }
     json entry = {{"name", c.name}, {"pf_linear_exact", c.pf_linear_exact}, {"sensitivity", list}};
     if (c.estimate) entry["mc"] = briefEstimateJson(*c.estimate);
-    (c.follower ? followers : arms).push_back(std::move(entry));
+    (c.component.follower() ? followers : arms).push_back(std::move(entry));
   }
   json document = {{"mmrel_version", mmrelVersion()}, {"scenario", scenarioJson(scenario)}, {"arms", arms}};
   if (!followers.empty()) document["followers"] = followers;

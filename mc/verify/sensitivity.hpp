@@ -11,7 +11,7 @@
 
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
@@ -24,8 +24,8 @@ struct RankedInput {
 };
 
 struct ComponentSensitivity {
+  ComponentId component;
   std::string name;  ///< the arm's name (a follower's too, as in a run report's followers[])
-  bool follower = false;
   int dof = 0;
   double pf_linear_exact = 0.0;
   std::vector<RankedInput> inputs;   ///< inputs with sigma > 0, largest |elasticity| first

@@ -13,6 +13,7 @@
 #include "mmrel/core/normal/normal.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/task.hpp"
+#include "mmrel/mc/verify/detail/task_verification.hpp"
 
 namespace mmrel::mc {
 
@@ -34,82 +35,78 @@ std::string scientificText(double v) {
   return buffer;
 }
 
-// The analytic system that holds a component (the followers' parallel system, else the series
-// system) and the component's position in it.
-std::pair<const SystemAnalysis*, std::size_t> hostOf(const SystemReliability& analytic,
-                                                     const VerificationSystem& system, int component) {
-  const bool follower = system.isFollower(component) && analytic.parallel_system;
-  const std::vector<int>& members = system.membersOf(follower ? FigureKind::kParallel : FigureKind::kSeries);
-  const auto position =
-      static_cast<std::size_t>(std::find(members.begin(), members.end(), component) - members.begin());
-  const SystemAnalysis* host = follower ? &*analytic.parallel_system : &analytic.series_system;
-  if (position >= host->components.size())  // the analytic and the sampled models disagree
-    throw std::logic_error("verify: component " + std::to_string(component) + " has no analytic value");
-  return {host, position};
+// The analytic system that holds a component and the component's reliability there.
+const ComponentReliability& reliabilityOf(const SystemReliability& analytic, const ComponentId& id) {
+  const SystemAnalysis* host = analytic.hostOf(id);
+  if (host == nullptr) throw std::logic_error("verify: a component has no analytic value");
+  return *host->component(id);
 }
 
-// The analytic values a figure is checked against, into f.checks (and a pair's rho). The rare-event
-// paths add the FORM / SORM values of a component and every figure's first-order estimate, which the
-// crude report does not list.
-void addAnalyticValues(const VerificationReport& report, FigureVerification& f) {
-  const Figure& figure = f.figure;
-  const FigureEstimate* rare = f.rare ? &*f.rare : nullptr;
-  std::vector<AnalyticCheck>& values = f.checks;
+// A component's values: fosm and linear-exact; the rare-event paths add its FORM / SORM values.
+void addComponentValues(const VerificationReport& report, const System& figure, bool rare,
+                        std::vector<AnalyticCheck>& values) {
   auto point = [&](CheckMethod method, double v) { values.push_back(AnalyticCheck::valueOf(method, v)); };
-  const SystemReliability& analytic = report.analytic;
-  switch (figure.kind) {
-    case FigureKind::kComponent: {
-      const int c = figure.components[0];
-      const auto [host, k] = hostOf(analytic, report.system, c);
-      point(CheckMethod::kFosm, host->components[k].reliability.fosm.pf);
-      point(CheckMethod::kLinearExact, host->components[k].reliability.linear_exact.pf);
-      if (rare == nullptr) break;
-      const FormResult& form = report.forms[static_cast<std::size_t>(c)].form.form;
-      point(CheckMethod::kFormSingle, form.pf_single);
-      point(CheckMethod::kFormMulti, form.pf_multi);
-      point(CheckMethod::kSormBreitung, form.sorm_multi_breitung);
-      point(CheckMethod::kSormHohenbichler, form.sorm_multi_hohenbichler);
-      point(CheckMethod::kSormTvedt, form.sorm_multi_tvedt);
-      break;
-    }
-    case FigureKind::kPair: {
-      const auto [host, a] = hostOf(analytic, report.system, figure.components[0]);
-      const std::size_t b = hostOf(analytic, report.system, figure.components[1]).second;
-      for (const PairFailure& p : host->pairs) {
-        if (static_cast<std::size_t>(p.first) != a || static_cast<std::size_t>(p.second) != b) continue;
-        point(CheckMethod::kEq28, p.pf);
-        f.rho_assumed = p.rho;
-        // The model's value, with its stated numerical error.
-        const double model = host->model.probabilities.pf_pair(p.first, p.second);
-        const double error = host->model.pair_relative_error(p.first, p.second) * model;
-        if (std::isfinite(model))
-          values.push_back(
-              AnalyticCheck::valueOf(CheckMethod::kModelPair, model, CheckBasis::kFirstOrderModel, error));
-      }
-      break;
-    }
-    case FigureKind::kSeries:
-    case FigureKind::kParallel:
-    case FigureKind::kSystem: {
-      if (figure.kind == FigureKind::kSystem && !analytic.general_system)
-        throw std::logic_error("verify: the general system has no analytic value");
-      const std::vector<NamedInterval>& methods = figure.kind == FigureKind::kSeries ? analytic.series_methods
-                                                  : figure.kind == FigureKind::kParallel
-                                                      ? analytic.parallel_methods
-                                                      : analytic.general_system->methods;
-      for (const NamedInterval& n : methods) values.push_back(AnalyticCheck::boundOf(n, CheckBasis::kPaper));
-      const FirstOrderModel& host = figure.kind == FigureKind::kSeries     ? analytic.series_system.model
-                                    : figure.kind == FigureKind::kParallel ? analytic.parallel_system->model
-                                                                           : analytic.generalSystemModel();
-      const std::vector<NamedInterval>& model =
-          figure.kind == FigureKind::kSystem ? analytic.general_system->model_methods : host.methods;
-      for (const NamedInterval& n : model)
-        values.push_back(AnalyticCheck::boundOf(n, CheckBasis::kFirstOrderModel, host.absolute_error));
-      break;
-    }
+  const ComponentId& id = figure.components[0];
+  const ComponentReliability& c = reliabilityOf(report.analytic, id);
+  point(CheckMethod::kFosm, c.reliability.fosm.pf);
+  point(CheckMethod::kLinearExact, c.reliability.linear_exact.pf);
+  if (!rare) return;
+  const FormResult& form = report.forms[static_cast<std::size_t>(report.system.indexOf(id))].form.form;
+  point(CheckMethod::kFormSingle, form.pf_single);
+  point(CheckMethod::kFormMulti, form.pf_multi);
+  point(CheckMethod::kSormBreitung, form.sorm_multi_breitung);
+  point(CheckMethod::kSormHohenbichler, form.sorm_multi_hohenbichler);
+  point(CheckMethod::kSormTvedt, form.sorm_multi_tvedt);
+}
+
+// A pair's values: Eq. 28 with the paper's rho, and the first-order model's P_ij with its stated error.
+void addPairValues(const SystemReliability& analytic, FigureVerification& f) {
+  const ComponentId &a = f.figure.components[0], &b = f.figure.components[1];
+  const SystemAnalysis* host = analytic.hostOf(a);
+  for (const PairFailure& p : host->pairs) {
+    if (p.first != a || p.second != b) continue;
+    f.checks.push_back(AnalyticCheck::valueOf(CheckMethod::kEq28, p.pf));
+    f.rho_assumed = p.rho;
+    const int i = host->system.positionOf(a), j = host->system.positionOf(b);
+    const double model = host->model.probabilities.pf_pair(i, j);
+    const double error = host->model.pair_relative_error(i, j) * model;
+    if (std::isfinite(model))
+      f.checks.push_back(
+          AnalyticCheck::valueOf(CheckMethod::kModelPair, model, CheckBasis::kFirstOrderModel, error));
   }
-  if (rare != nullptr) point(CheckMethod::kFirstOrderEstimate, rare->first_order_pf);
-  for (AnalyticCheck& c : values) c.verdict = verdictOf(f.estimate, c.value, c.error);
+}
+
+// A system's intervals: the paper's by every method and the first-order model's, with its stated error.
+void addSystemValues(const SystemReliability& analytic, FigureVerification& f) {
+  const SystemAnalysis* a = analytic.find(f.figure.kind);
+  if (a == nullptr) throw std::logic_error("verify: a system has no analytic value");
+  for (const NamedInterval& n : a->methods) f.checks.push_back(AnalyticCheck::boundOf(n, CheckBasis::kPaper));
+  for (const NamedInterval& n : a->model.methods)
+    f.checks.push_back(AnalyticCheck::boundOf(n, CheckBasis::kFirstOrderModel, a->model.absolute_error));
+}
+
+// The analytic values a figure is checked against, with their verdicts. The rare-event paths add the
+// FORM / SORM values of a component and every figure's first-order estimate, which the crude report
+// does not list.
+void addAnalyticValues(const VerificationReport& report, FigureVerification& f, bool rare) {
+  switch (f.figure.kind) {
+    case SystemKind::kComponent:
+      addComponentValues(report, f.figure, rare, f.checks);
+      break;
+    case SystemKind::kPair:
+      addPairValues(report.analytic, f);
+      break;
+    case SystemKind::kSeries:
+    case SystemKind::kParallel:
+    case SystemKind::kGeneral:
+      addSystemValues(report.analytic, f);
+      break;
+  }
+  if (rare) {
+    f.checks.push_back(AnalyticCheck::valueOf(CheckMethod::kFirstOrderEstimate,
+                                              firstOrderEstimate(report.system, f.figure, report.forms)));
+  }
+  for (AnalyticCheck& c : f.checks) c.verdict = verdictOf(f.estimate, c.value, c.error);
 }
 
 // The batched crude kernel's estimates of every figure.
@@ -122,37 +119,11 @@ void verifyCrude(VerificationReport& report, const RunControl& run) {
                            " samples: a partial report, whose estimates and intervals are those of the "
                            "samples so far");
   }
-  std::size_t pair = 0;
-  for (const Figure& figure : figuresOf(report.system)) {
+  for (std::size_t i = 0; i < s.figures.size(); ++i) {
     FigureVerification f;
-    f.figure = figure;
-    switch (figure.kind) {
-      case FigureKind::kComponent: {
-        const ComponentEstimate& c = s.components[static_cast<std::size_t>(figure.components[0])];
-        f.estimate = c.pf;
-        f.mean_g = c.mean_g;
-        f.sd_g = c.sd_g;
-        f.sensitivities = c.sensitivities;
-        break;
-      }
-      case FigureKind::kPair: {
-        const PairEstimate& p = s.pairs[pair++];
-        f.estimate = p.pf;
-        f.rho_implied = p.rho_implied;
-        f.g_correlation = p.g_correlation;
-        f.sensitivities = p.sensitivities;
-        break;
-      }
-      case FigureKind::kSeries:
-      case FigureKind::kParallel:
-      case FigureKind::kSystem: {
-        const SystemEstimate& system = *s.systemOf(figure.kind);
-        f.estimate = system.estimate;
-        f.sensitivities = system.sensitivities;
-        break;
-      }
-    }
-    addAnalyticValues(report, f);
+    f.figure = s.figures[i];
+    f.estimate = s.estimates[i];
+    addAnalyticValues(report, f, /*rare=*/false);
     report.figures.push_back(std::move(f));
   }
 }
@@ -176,32 +147,28 @@ std::vector<NamedInterval> copulaBounds(const Eigen::VectorXd& p, const Eigen::M
 // The marginals' sampling error enters: the lower bound is taken at the lower ends of their confidence
 // intervals, the upper bound at the upper ends (both bounds increase with every marginal).
 void addEstimateChecks(VerificationReport& report) {
-  const SystemReliability& analytic = report.analytic;
   for (FigureVerification& f : report.figures) {
-    if (f.figure.kind != FigureKind::kSeries && f.figure.kind != FigureKind::kParallel) continue;
+    if (f.figure.kind != SystemKind::kSeries && f.figure.kind != SystemKind::kParallel) continue;
+    const SystemAnalysis* host = report.analytic.find(f.figure.kind);
     const auto m = static_cast<Eigen::Index>(f.figure.components.size());
     Eigen::VectorXd low(m), high(m);
     Eigen::MatrixXd rho(m, m);
     bool usable = true;
     for (Eigen::Index i = 0; i < m && usable; ++i) {
-      const int c = f.figure.components[static_cast<std::size_t>(i)];
-      const FigureVerification* member = nullptr;
-      for (const FigureVerification& g : report.figures)
-        if (g.figure.kind == FigureKind::kComponent && g.figure.components[0] == c) member = &g;
+      const ComponentId& id = f.figure.components[static_cast<std::size_t>(i)];
+      const FigureVerification* member = report.componentFigure(id);
       usable =
           member != nullptr && member->estimate.interval.lower > 0.0 && member->estimate.interval.upper < 1.0;
       if (!usable) break;
       low[i] = member->estimate.interval.lower;
       high[i] = member->estimate.interval.upper;
-      const auto [host, k] = hostOf(analytic, report.system, c);
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const std::size_t kj =
-            hostOf(analytic, report.system, f.figure.components[static_cast<std::size_t>(j)]).second;
-        rho(i, j) = host->model.implied_rho(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(kj));
-      }
+      for (Eigen::Index j = 0; j < m; ++j)
+        rho(i, j) = host->model.implied_rho(
+            host->system.positionOf(id),
+            host->system.positionOf(f.figure.components[static_cast<std::size_t>(j)]));
     }
     if (!usable || !rho.allFinite()) continue;
-    const bool series = f.figure.kind == FigureKind::kSeries;
+    const bool series = f.figure.kind == SystemKind::kSeries;
     const std::vector<NamedInterval> at_low = copulaBounds(low, rho, series),
                                      at_high = copulaBounds(high, rho, series);
     for (std::size_t n = 0; n < at_low.size() && n < at_high.size(); ++n) {
@@ -214,142 +181,8 @@ void addEstimateChecks(VerificationReport& report) {
   }
 }
 
-// A task figure's checks of one basis: a first passage's (the first-order model's) or one step's.
-void addTaskChecks(std::vector<AnalyticCheck>& checks, const std::vector<NamedInterval>& bounds,
-                   const std::optional<Estimate>& e, CheckBasis basis = CheckBasis::kFirstOrderModel) {
-  for (const NamedInterval& n : bounds) {
-    AnalyticCheck c = AnalyticCheck::boundOf(n, basis);
-    if (e) c.verdict = verdictOf(*e, c.value);
-    checks.push_back(c);
-  }
-}
-
-// The paper's and the model's intervals of a task's system at every step, against its sampled P(t).
-void addStepChecks(TaskFigureVerification& f, const std::vector<std::vector<NamedInterval>>& paper,
-                   const std::vector<std::vector<NamedInterval>>& model) {
-  for (std::size_t k = 0; k < std::max(paper.size(), model.size()); ++k) {
-    std::optional<Estimate> e;
-    if (k < f.steps.size()) e = f.steps[k];
-    std::vector<AnalyticCheck>& checks = f.step_checks.emplace_back();
-    if (k < paper.size()) addTaskChecks(checks, paper[k], e, CheckBasis::kPaper);
-    if (k < model.size()) addTaskChecks(checks, model[k], e);
-  }
-}
-
-// Whether a task's first passage is importance-sampled: always with is, with auto when the crude run saw
-// it fail fewer than kMinCrudeTaskFailures times.
-bool rareFirstPassage(Estimator estimator, const Estimate& crude) {
-  return estimator == Estimator::kImportanceSampling ||
-         (estimator == Estimator::kAuto && crude.failures < kMinCrudeTaskFailures);
-}
-
 RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
   return {options.rare, estimator, options.confidence};
-}
-
-// Whether system `system` of the task can be importance-sampled. The mixture is centred on the minimal
-// cut sets: given as cut sets, or found over the 2^n failure states (the other reading of the parallel
-// task, link sets over every follower step, stays crude). Its joint space holds each arm's inputs once,
-// so clearances that change in time stay crude too.
-bool importanceSamplable(const VerificationSystem& task, std::size_t system) {
-  const SystemStructure& structure = task.systems[system].structure;
-  return task.clearance_carry.empty() && (structure.kind == SystemStructure::Kind::kCutSets ||
-                                          structure.components <= SystemStructure::kMaxEnumeratedComponents);
-}
-
-// System `system` of the task system by importance sampling: a mixture over the design points of every
-// step of its members (designPointProposal over the figure's minimal cut sets, at most 256 centres).
-Estimate importanceSampledPassage(const VerificationSystem& task, std::size_t system,
-                                  std::optional<std::vector<ComponentFormAnalysis>>& forms,
-                                  const VerifyOptions& options, const RunControl& run) {
-  if (!forms) forms = analyzeComponentForms(task, options.form);
-  const SampledSystem& s = task.systems[system];
-  const Figure figure{s.name, FigureKind::kSystem, s.components, s.structure};
-  RareEventOptions rare = rareEventOptions(options, Estimator::kImportanceSampling);
-  rare.max_samples_per_figure = options.task.samples;  // the task's budget, not the single pose's
-  rare.importance.merge_radius = kTaskMergeRadius;
-  return estimateFigure(task, figure, *forms, rare, run).estimate;
-}
-
-// The task: its analytic values and, unless analytic_only, one crude run of the task system (every
-// arm at every step per sample) for the per-step and first-passage estimates.
-TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geometry,
-                            const VerifyOptions& options, const RunControl& run_control) {
-  TaskVerification task;
-  task.geometry = computeTaskGeometry(scenario, geometry, options.ik);
-  task.analytic = analyzeTaskReliability(scenario, task.geometry, options.analysis);
-  std::optional<SamplerSummary> run;
-  std::optional<VerificationSystem> task_system;
-  if (!options.analytic_only) {
-    // The task's own sample count, without the main run's stopping rule and target or sampled
-    // sensitivities (a task's clearances may change in time), at the main run's block size.
-    SamplerOptions o;
-    o.samples = options.task.samples;
-    o.block_size = options.crude.block_size;
-    o.confidence = options.confidence;
-    task_system = makeTaskSystem(scenario, task.geometry);
-    run = runSampler(*task_system, o, run_control);
-    task.samples = run->samples;
-    task.threads_used = run->threads_used;
-    task.seconds = run->seconds;
-    task.step_evaluations_per_second = run->arm_samples_per_second;
-  }
-  const TaskLayout layout = taskLayout(task.geometry);
-  std::optional<std::vector<ComponentFormAnalysis>> forms;  // made on the first importance-sampled figure
-  // A figure's first passage (system `system` of the task) and its checks; with `step`, its sampled
-  // P(t) at every step too.
-  auto figure = [&](std::string name, std::size_t system, const std::vector<NamedInterval>& bounds,
-                    const Outcrossing& outcrossing,
-                    const std::function<const Estimate&(std::size_t)>& step = nullptr) {
-    TaskFigureVerification f;
-    f.name = std::move(name);
-    f.outcrossing = outcrossing;
-    if (run) {
-      for (std::size_t k = 0; step && k < layout.steps; ++k) f.steps.push_back(step(k));
-      f.first_passage = run->systems[system].estimate;
-      if (rareFirstPassage(options.task.estimator, *f.first_passage) &&
-          importanceSamplable(*task_system, system)) {
-        f.crude_first_passage = f.first_passage;
-        f.first_passage = importanceSampledPassage(*task_system, system, forms, options, run_control);
-      }
-    }
-    addTaskChecks(f.checks, bounds, f.first_passage);
-    return f;
-  };
-  auto component = [&](int c) -> const Estimate& { return run->components[static_cast<std::size_t>(c)].pf; };
-  const std::vector<TaskComponentReliability>& analytic = task.analytic.components;
-  for (std::size_t a = 0; a < layout.arms; ++a)
-    task.components.push_back(
-        figure(analytic[a].name, layout.firstPassage(a), analytic[a].first_passage, analytic[a].outcrossing,
-               [&](std::size_t k) -> const Estimate& { return component(layout.component(a, k)); }));
-  for (std::size_t f = 0; f < layout.followers; ++f) {
-    const TaskComponentReliability& r = analytic[layout.arms + f];
-    task.components.push_back(
-        figure(r.name, layout.followerPassage(f), r.first_passage, r.outcrossing,
-               [&](std::size_t k) -> const Estimate& { return component(layout.follower(f, k)); }));
-  }
-  auto system = [&](std::size_t s) -> const Estimate& { return run->systems[s].estimate; };
-  const TaskReliability& a = task.analytic;
-  task.series = figure("series", layout.seriesTask(), a.series_first_passage, a.series_outcrossing,
-                       [&](std::size_t k) -> const Estimate& { return system(layout.seriesAt(k)); });
-  addStepChecks(task.series, a.series_paper_steps, a.series_model_steps);
-  if (layout.followers > 0) {
-    task.parallel =
-        figure("parallel", layout.parallelTask(), a.parallel_first_passage, a.parallel_outcrossing,
-               [&](std::size_t k) -> const Estimate& { return system(layout.parallelAt(k)); });
-    addStepChecks(*task.parallel, a.parallel_paper_steps, a.parallel_model_steps);
-    task.parallel_each_at_some_step = figure("parallel, each at some step", layout.parallelEachAtSomeStep(),
-                                             task.analytic.parallel_each_at_some_step,
-                                             task.analytic.parallel_each_at_some_step_outcrossing);
-  }
-  if (scenario.system) {
-    Outcrossing none;
-    none.reason = "a general system's outcrossing is not computed";
-    task.system = figure(scenario.system->name, layout.generalTask(), a.system_first_passage, none,
-                         [&](std::size_t k) -> const Estimate& { return system(layout.generalAt(k)); });
-    addStepChecks(*task.system, a.system_paper_steps, a.system_model_steps);
-  }
-  return task;
 }
 
 // Importance sampling, subset simulation or scalar crude sampling, figure by figure.
@@ -372,16 +205,13 @@ void verifyRareEvent(VerificationReport& report, const RunControl& run) {
   auto seconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   };
-  const std::vector<Figure> figures = figuresOf(report.system);
-  for (const Figure& figure : figures) {
-    FigureEstimate e =
-        estimateFigure(report.system, figure, report.forms, *report.rare_options, run.withoutHooks());
+  const std::vector<System> figures = figuresOf(report.system);
+  for (const System& figure : figures) {
     FigureVerification f;
     f.figure = figure;
-    f.estimate = e.estimate;
-    if (e.importance) f.sensitivities = e.importance->sensitivities;
-    f.rare = std::move(e);
-    addAnalyticValues(report, f);
+    f.estimate =
+        estimateFigure(report.system, figure, report.forms, *report.rare_options, run.withoutHooks());
+    addAnalyticValues(report, f, /*rare=*/true);
     report.figures.push_back(std::move(f));
     // The rare-event estimators stop each figure at its target CoV, so figures are the unit of progress.
     if (run.progress) run.progress({report.figures.size(), figures.size(), seconds(), "figures"});
@@ -430,10 +260,34 @@ const AnalyticCheck* FigureVerification::check(std::string_view name, CheckBasis
   return nullptr;
 }
 
+const FigureVerification* TaskVerification::find(SystemKind kind, TaskScope scope) const {
+  for (const FigureVerification& f : figures)
+    if (f.figure.kind == kind && f.figure.scope == scope) return &f;
+  return nullptr;
+}
+
+const FigureVerification* TaskVerification::component(const ComponentId& path) const {
+  for (const FigureVerification& f : figures)
+    if (f.figure.kind == SystemKind::kComponent && f.figure.components[0].samePath(path)) return &f;
+  return nullptr;
+}
+
 const FigureVerification* VerificationReport::figure(std::string_view name) const {
   for (const FigureVerification& f : figures) {
     if (f.figure.name == name) return &f;
   }
+  return nullptr;
+}
+
+const FigureVerification* VerificationReport::componentFigure(const ComponentId& id) const {
+  for (const FigureVerification& f : figures)
+    if (f.figure.kind == SystemKind::kComponent && f.figure.components[0] == id) return &f;
+  return nullptr;
+}
+
+const FigureVerification* VerificationReport::systemFigure(SystemKind kind) const {
+  for (const FigureVerification& f : figures)
+    if (f.figure.kind == kind) return &f;
   return nullptr;
 }
 
@@ -462,12 +316,13 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
       arena.execute([&] { return analyzeSystemReliability(scenario, report.geometry, options.analysis); });
   report.system = makeVerificationSystem(scenario, report.geometry);
   report.forms = analyzeComponentForms(report.system, options.form);
-  for (const Figure& f : figuresOf(report.system))
+  for (const System& f : figuresOf(report.system))
     report.smallest_first_order_pf =
-        std::min(report.smallest_first_order_pf, firstOrderEstimate(f, report.forms));
+        std::min(report.smallest_first_order_pf, firstOrderEstimate(report.system, f, report.forms));
   report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
   // The task's run reports no progress: the caller's progress counts the main run's samples.
-  if (scenario.hasTask()) report.task = verifyTask(scenario, report.geometry, options, run.withoutHooks());
+  if (scenario.hasTask())
+    report.task = verify_detail::verifyTask(scenario, report.geometry, options, run.withoutHooks());
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.rare.importance.control_variate) {

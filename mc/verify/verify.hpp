@@ -23,9 +23,9 @@
 #include "mmrel/core/analysis/task_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/form/form.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/ik.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
 #include "mmrel/mc/engine/process_group.hpp"
 #include "mmrel/mc/engine/run_control.hpp"
 #include "mmrel/mc/engine/system.hpp"
@@ -152,21 +152,24 @@ struct AnalyticCheck {
   }
 };
 
-/// A figure, its estimate and the verdict of every analytic value.
+/// A figure (a system: one component, a pair, the series, parallel or general system; along a task,
+/// a first passage), its estimate and the verdict of every analytic value.
 struct FigureVerification {
-  Figure figure;
+  System figure;
+  /// Whether `estimate` holds a run's estimate: false where nothing was sampled (a task's figures with
+  /// analytic_only), whose checks then carry no verdict.
+  bool sampled = true;
   Estimate estimate;
   std::vector<AnalyticCheck> checks;
-  /// crude, a component: sample moments of g = delta - eps; a pair: the rho implied by Phi2 with the
-  /// sampled marginals and the sample correlation of g (NaN elsewhere).
-  double mean_g = std::numeric_limits<double>::quiet_NaN(), sd_g = mean_g;
-  double rho_implied = mean_g, g_correlation = mean_g;
-  double rho_assumed = mean_g;  ///< a pair: the rho of its analytic value (Eq. 28)
-  /// is, subset, or crude on the scalar path: the estimator's own summary.
-  std::optional<FigureEstimate> rare;
-  /// crude (with VerifyOptions::sampled_sensitivities) and is: the score-function dPf/dsigma of every
-  /// active input of the figure's arms, from the run's own samples; empty otherwise.
-  std::vector<SampledSensitivity> sensitivities;
+  double rho_assumed = std::numeric_limits<double>::quiet_NaN();  ///< a pair: the rho of Eq. 28
+  /// A task's first passage: the figure at every step, with its sampled P(t) and, for the systems, the
+  /// paper's and the first-order model's intervals of that step.
+  std::vector<FigureVerification> steps;
+  /// A first passage importance-sampled (task.estimator is, or auto choosing it): the crude run's,
+  /// kept beside it.
+  std::optional<Estimate> crude_first_passage;
+  /// A first passage: Rice's outcrossing estimate (an estimate, not a bound: no verdict).
+  std::optional<Outcrossing> outcrossing;
 
   /// The check of that method (on that basis), or nullptr.
   const AnalyticCheck* check(CheckMethod method, CheckBasis basis = CheckBasis::kPaper) const;
@@ -175,26 +178,8 @@ struct FigureVerification {
   const AnalyticCheck* check(std::string_view name, CheckBasis basis = CheckBasis::kPaper) const;
 };
 
-/// One figure of a task: an arm's first passage (it fails the task if it fails at any step), or the
-/// series task (any arm at any step); or at one step, the series system of the arms at that step.
-/// task_estimator auto: below this many crude failures a first passage is importance-sampled.
+/// task.estimator auto: below this many crude failures a first passage is importance-sampled.
 inline constexpr std::uint64_t kMinCrudeTaskFailures = 100;
-
-struct TaskFigureVerification {
-  std::string name;                       ///< "R1", a follower "R2'", "series" or "parallel"
-  std::vector<Estimate> steps;            ///< sampled P(t) at every step (empty with analytic_only)
-  std::optional<Estimate> first_passage;  ///< sampled (empty with analytic_only): crude or is
-  /// With task_estimator is (or auto choosing it): the crude run's first passage, kept beside it.
-  std::optional<Estimate> crude_first_passage;
-  /// The first passage's analytic bounds by method (TaskReliability), each with a verdict when sampled.
-  std::vector<AnalyticCheck> checks;
-  /// Rice's outcrossing estimate of the first passage (an estimate, not a bound: no verdict).
-  Outcrossing outcrossing;
-  /// The series and parallel tasks: per step, the system at that step by the paper's intervals
-  /// (CheckBasis::kPaper) and the first-order model's (kFirstOrderModel), each with a verdict against the
-  /// sampled P(t) when sampled (TaskReliability::series_paper_steps, ...).
-  std::vector<std::vector<AnalyticCheck>> step_checks;
-};
 
 struct TaskVerification {
   TaskGeometry geometry;  ///< every component's configurations along the task
@@ -203,15 +188,16 @@ struct TaskVerification {
   int threads_used = 0;
   double seconds = 0.0;
   double step_evaluations_per_second = 0.0;  ///< samples x arms x steps per second
-  /// One per arm in scenario order, then one per follower (TaskReliability::components).
-  std::vector<TaskFigureVerification> components;
-  TaskFigureVerification series;
-  /// With a leader: the parallel task (at some step every follower fails).
-  std::optional<TaskFigureVerification> parallel;
-  /// With a leader: the other reading, every follower fails at some step (not necessarily the same).
-  std::optional<TaskFigureVerification> parallel_each_at_some_step;
-  /// With the scenario's general system: the system task (the system fails at some step).
-  std::optional<TaskFigureVerification> system;
+  /// Every figure's first passage (scope kFirstPassage; kEachAtSomeStep for the parallel task's other
+  /// reading) with its bounds (TaskReliability) and verdicts: each component along its path (the arms in
+  /// scenario order, then the followers), the series task, with a leader the parallel task and its other
+  /// reading, with the scenario's general system its task.
+  std::vector<FigureVerification> figures;
+
+  /// The task of that system kind and scope, or nullptr.
+  const FigureVerification* find(SystemKind kind, TaskScope scope = TaskScope::kFirstPassage) const;
+  /// The first passage of a component's path (its arm and role), or nullptr.
+  const FigureVerification* component(const ComponentId& path) const;
 };
 
 struct VerificationReport {
@@ -240,6 +226,9 @@ struct VerificationReport {
   bool batched() const { return crude.has_value(); }
   /// The figure of that name ("R1", "R2'", "P(R1 R2)", "series", ...), or nullptr.
   const FigureVerification* figure(std::string_view name) const;
+  /// The figure of a component, or of a system of that kind, or nullptr.
+  const FigureVerification* componentFigure(const ComponentId& id) const;
+  const FigureVerification* systemFigure(SystemKind kind) const;
 };
 
 /// `auto`: crude if its samples reach the smallest first-order probability of every figure with a

@@ -22,11 +22,11 @@
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/form/arm_limit_state.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
 #include "mmrel/core/kinematics/ik.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
 #include "mmrel/core/normal/bivariate_normal.hpp"
 #include "mmrel/core/normal/normal.hpp"
 #include "mmrel/core/normal/trivariate_normal.hpp"
@@ -258,7 +258,7 @@ py::object sampleErrors(const Scenario& scenario, const std::string& component, 
   const int index = system.componentIndex(component);
   if (index < 0) {
     std::string names;
-    for (const mc::Component& c : system.components) names += (names.empty() ? "" : ", ") + c.name;
+    for (const Component& c : system.components) names += (names.empty() ? "" : ", ") + system.nameOf(c.id);
     throw InputError("arm: no component \"" + component + "\" (the scenario has " + names + ")");
   }
   py::array_t<double> out(static_cast<py::ssize_t>(samples));
@@ -266,7 +266,7 @@ py::object sampleErrors(const Scenario& scenario, const std::string& component, 
   std::span<double> deviations;
   if (with_inputs) {
     const auto row = static_cast<py::ssize_t>(
-        3 * system.arms[static_cast<std::size_t>(system.components[static_cast<std::size_t>(index)].arm)]
+        3 * system.arms[static_cast<std::size_t>(system.components[static_cast<std::size_t>(index)].id.arm)]
                 .model.dof());
     inputs = py::array_t<double>({static_cast<py::ssize_t>(samples), row});
     deviations = std::span<double>(inputs.mutable_data(), samples * static_cast<std::size_t>(row));

@@ -8,8 +8,8 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/analysis/task_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
 
 namespace {
 
@@ -30,15 +30,18 @@ mmrel::AnalysisOptions smallBudget() {
   return o;
 }
 
-void checkAnalysis(const mmrel::SystemAnalysis& a, const char* system) {
+// Every system of the analysis: its components' and pairs' probabilities and its intervals.
+void checkAnalysis(const mmrel::Scenario& scenario, const mmrel::SystemAnalysis& a) {
   using mmrel::fuzz::requireProbability;
+  const std::string system = a.system.name;
   for (const mmrel::ComponentReliability& c : a.components) {
-    requireProbability(std::string(system) + " " + c.name + " fosm.pf", c.reliability.fosm.pf);
-    requireProbability(std::string(system) + " " + c.name + " linear_exact.pf",
-                       c.reliability.linear_exact.pf);
+    const std::string name = system + " " + scenario.componentName(c.component.id);
+    requireProbability(name + " fosm.pf", c.reliability.fosm.pf);
+    requireProbability(name + " linear_exact.pf", c.reliability.linear_exact.pf);
   }
-  for (const mmrel::PairFailure& p : a.pairs) requireProbability(std::string(system) + " pair pf", p.pf);
+  for (const mmrel::PairFailure& p : a.pairs) requireProbability(system + " pair pf", p.pf);
   mmrel::fuzz::requireProbabilities(a.probabilities);
+  mmrel::fuzz::requireMethods(system, a.methods);
 }
 
 // A task's per-step analysis, where its size keeps a run short (each step is one arm analysis).
@@ -49,13 +52,13 @@ void checkTask(const mmrel::Scenario& scenario, const mmrel::SystemGeometry& geo
   const mmrel::TaskReliability task =
       mmrel::analyzeTaskReliability(scenario, mmrel::computeTaskGeometry(scenario, geometry), smallBudget());
   for (const mmrel::TaskComponentReliability& c : task.components) {
-    for (const mmrel::ReliabilityEstimate& step : c.linear_exact)
-      mmrel::fuzz::requireProbability(c.name + " pf(t)", step.pf);
-    mmrel::fuzz::requireMethods(c.name + " first passage", c.first_passage);
+    const std::string name = scenario.componentName(c.component);
+    for (const mmrel::ReliabilityIndex& step : c.linear_exact)
+      mmrel::fuzz::requireProbability(name + " pf(t)", step.pf);
+    mmrel::fuzz::requireMethods(name + " first passage", c.first_passage);
   }
-  mmrel::fuzz::requireMethods("series task", task.series_first_passage);
-  mmrel::fuzz::requireMethods("parallel task", task.parallel_first_passage);
-  mmrel::fuzz::requireMethods("system task", task.system_first_passage);
+  for (const mmrel::TaskSystemReliability& system : task.systems)
+    mmrel::fuzz::requireMethods(system.system.name + " task", system.first_passage);
 }
 
 }  // namespace
@@ -73,14 +76,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const mmrel::SystemGeometry geometry = mmrel::computeSystemGeometry(scenario);
     const mmrel::SystemReliability r = mmrel::analyzeSystemReliability(scenario, geometry, smallBudget());
-    checkAnalysis(r.series_system, "series");
-    mmrel::fuzz::requireMethods("series", r.series_methods);
-    if (r.parallel_system) {
-      checkAnalysis(*r.parallel_system, "parallel");
-      mmrel::fuzz::requireMethods("parallel", r.parallel_methods);
-      mmrel::fuzz::requireSeriesAndParallel(r.series, *r.parallel);
-    }
-    if (r.general_system) mmrel::fuzz::requireMethods("system", r.general_system->methods);
+    for (const mmrel::SystemAnalysis& a : r.systems) checkAnalysis(scenario, a);
+    const mmrel::SystemAnalysis* series = r.find(mmrel::SystemKind::kSeries);
+    const mmrel::SystemAnalysis* parallel = r.find(mmrel::SystemKind::kParallel);
+    if (parallel != nullptr) mmrel::fuzz::requireSeriesAndParallel(*series->series, *parallel->parallel);
     checkTask(scenario, geometry);
   } catch (const mmrel::InputError&) {
   } catch (const mmrel::UnreachablePoseError&) {

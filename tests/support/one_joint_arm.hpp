@@ -34,8 +34,10 @@ inline mc::VerificationSystem twoOneJointArms(double sigma_a, double sigma_b, do
   Eigen::VectorXd q0(1), q1(1);
   q0 << 0.0;
   q1 << 1.0;
-  s.components = {{"A", 0, q0}, {"B", 1, q0}, {"A'", 0, q1}, {"B'", 1, q1}};
-  s.systems = {mc::SampledSystem::series({0, 1}), mc::SampledSystem::parallel({2, 3})};
+  const ComponentId a{0}, b{1}, a_follower{0, ComponentRole::kFollower},
+      b_follower{1, ComponentRole::kFollower};
+  s.components = {{a, q0}, {b, q0}, {a_follower, q1}, {b_follower, q1}};
+  s.systems = {System::series({a, b}), System::parallel({a_follower, b_follower})};
   s.pairs = {{0, 1}, {2, 3}};
   return s;
 }

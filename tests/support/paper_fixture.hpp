@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 
-#include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace mmrel::test {

@@ -12,8 +12,8 @@
 
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/base/names.hpp"
-#include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
+#include "mmrel/core/model/scenario.hpp"
 
 namespace mmrel::io_detail {
 
@@ -142,7 +142,7 @@ CorrelationSpec parseCorrelation(const Node& node, std::size_t arm_count);
 CalibrationSpec parseCalibration(const Node& node, const Scenario& s);
 /// The general system: exactly one of cut_sets, link_sets or k_out_of_n, over arm names ("R1") or
 /// follower names ("R2'", with a leader), not both kinds.
-SystemSpec parseSystem(const Node& node, const Scenario& s);
+System parseSystem(const Node& node, const Scenario& s);
 /// {"samples": [{"t", "q"}, ...]} or {"waypoints": [...], "profile", "steps" | "time_step", "duration"};
 /// degrees in, radians out.
 Trajectory parseTrajectory(const Node& node, std::size_t dof);

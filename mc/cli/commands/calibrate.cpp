@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "commands/command_support.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/mc/io/report_json.hpp"
 #include "text/geometry_report.hpp"
 #include "text/output.hpp"

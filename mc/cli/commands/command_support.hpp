@@ -14,7 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "mmrel/core/base/error.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/process_group.hpp"
 
 namespace mmrel::cli {

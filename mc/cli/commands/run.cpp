@@ -119,7 +119,7 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
   out << "mmrel " << mc::mmrelVersion() << "  scenario \"" << scenario.name << "\" (" << scenario.source
       << ")  delta " << scenario.delta << " mm, " << scenario.arms.size() << " arms\n\n";
   printGeometry(out, scenario, report.geometry);
-  printReliability(out, report.analytic);
+  printReliability(out, scenario, report.analytic);
   printForm(out, report);
   if (!report.options.analytic_only) {
     for (const std::string& note : report.notes) out << "\nnote: " << note << "\n";

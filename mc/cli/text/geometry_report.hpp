@@ -3,8 +3,8 @@
 #include <ostream>
 #include <vector>
 
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 
 namespace mmrel::cli {
 

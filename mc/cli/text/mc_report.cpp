@@ -11,7 +11,6 @@ namespace mmrel::cli {
 namespace {
 
 using mc::AnalyticCheck;
-using mc::FigureKind;
 using mc::FigureVerification;
 
 void row(std::ostream& out, const std::string& quantity, const std::string& analytic, const mc::Estimate& e,
@@ -29,22 +28,22 @@ void header(std::ostream& out, double confidence) {
   out << line;
 }
 
-const std::string& componentName(const mc::VerificationReport& r, int c) {
-  return r.system.components[static_cast<std::size_t>(c)].name;
+std::string componentName(const mc::VerificationReport& r, const ComponentId& id) {
+  return r.system.nameOf(id);
 }
 
 void figureRows(std::ostream& out, const mc::VerificationReport& r, const FigureVerification& f,
                 const std::string& system_label) {
   switch (f.figure.kind) {
-    case FigureKind::kComponent: {
-      const std::string& name = componentName(r, f.figure.components[0]);
+    case SystemKind::kComponent: {
+      const std::string name = componentName(r, f.figure.components[0]);
       for (const AnalyticCheck& c : f.checks) {
         row(out, name + (c.method == mc::CheckMethod::kFosm ? " Pf, fosm" : " Pf, linear-exact"),
             scientific(c.value.lower, 4), f.estimate, c.verdict);
       }
       break;
     }
-    case FigureKind::kPair:
+    case SystemKind::kPair: {
       for (const AnalyticCheck& c : f.checks) {
         const bool model = c.basis == mc::CheckBasis::kFirstOrderModel;
         row(out,
@@ -53,10 +52,12 @@ void figureRows(std::ostream& out, const mc::VerificationReport& r, const Figure
             scientific(c.value.lower, 4) + (model ? "" : " (rho " + fixed(f.rho_assumed, 2) + ")"),
             f.estimate, c.verdict);
       }
+      const mc::CrudeDetail& d = *f.estimate.crude();
       out << "      sampled: rho implied by Phi2 "
-          << (std::isnan(f.rho_implied) ? "n/a" : fixed(f.rho_implied, 4)) << ", correlation of g "
-          << (std::isnan(f.g_correlation) ? "n/a" : fixed(f.g_correlation, 4)) << "\n";
+          << (std::isnan(d.rho_implied) ? "n/a" : fixed(d.rho_implied, 4)) << ", correlation of g "
+          << (std::isnan(d.g_correlation) ? "n/a" : fixed(d.g_correlation, 4)) << "\n";
       break;
+    }
     default:
       for (const AnalyticCheck& c : f.checks)
         row(out, "P(" + system_label + "), " + c.label(), intervalText(c.value, 3), f.estimate, c.verdict);
@@ -65,13 +66,12 @@ void figureRows(std::ostream& out, const mc::VerificationReport& r, const Figure
 
 // One table: the figures of the series system (arms at their desired configurations), of the
 // parallel system (the followers), or the general system.
-void table(std::ostream& out, const mc::VerificationReport& r, bool followers, FigureKind system_kind,
+void table(std::ostream& out, const mc::VerificationReport& r, bool followers, SystemKind system_kind,
            const std::string& system_label) {
   header(out, r.options.confidence);
   for (const FigureVerification& f : r.figures) {
-    const bool member = f.figure.kind == FigureKind::kComponent || f.figure.kind == FigureKind::kPair;
-    if (member && system_kind != FigureKind::kSystem &&
-        r.system.isFollower(f.figure.components[0]) == followers)
+    const bool member = f.figure.kind == SystemKind::kComponent || f.figure.kind == SystemKind::kPair;
+    if (member && system_kind != SystemKind::kGeneral && f.figure.components[0].follower() == followers)
       figureRows(out, r, f, system_label);
   }
   for (const FigureVerification& f : r.figures) {
@@ -97,15 +97,15 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
          "value: the\n"
          "  interval contains it), outside = disjoint, undecided = overlapping\n";
   out << "\nSeries system\n";
-  table(out, r, /*followers=*/false, FigureKind::kSeries, "series");
-  if (r.analytic.parallel_system && r.system.find(mc::FigureKind::kParallel) != nullptr) {
+  table(out, r, /*followers=*/false, SystemKind::kSeries, "series");
+  if (r.analytic.find(SystemKind::kParallel) != nullptr && r.system.find(SystemKind::kParallel) != nullptr) {
     out << "\nParallel system (followers)\n";
-    table(out, r, /*followers=*/true, FigureKind::kParallel, "parallel");
+    table(out, r, /*followers=*/true, SystemKind::kParallel, "parallel");
   }
-  if (r.analytic.general_system && r.system.find(mc::FigureKind::kSystem) != nullptr) {
-    out << "\nSystem \"" << r.analytic.general_system->name << "\" ("
-        << r.analytic.general_system->structure.kindName() << ")\n";
-    table(out, r, /*followers=*/false, FigureKind::kSystem, "system");
+  const SystemAnalysis* general = r.analytic.find(SystemKind::kGeneral);
+  if (general != nullptr && r.system.find(SystemKind::kGeneral) != nullptr) {
+    out << "\nSystem \"" << general->system.name << "\" (" << general->system.structure.kindName() << ")\n";
+    table(out, r, /*followers=*/false, SystemKind::kGeneral, "system");
   }
 }
 
@@ -119,18 +119,18 @@ void printForm(std::ostream& out, const mc::VerificationReport& r) {
   std::vector<std::string> notes;
   for (std::size_t c = 0; c < r.system.components.size(); ++c) {
     const FormResult& form = r.forms[c].form.form;
-    if (!form.note.empty()) notes.push_back(r.system.components[c].name + ": " + form.note);
+    const std::string name = r.system.nameOf(r.system.components[c].id);
+    if (!form.note.empty()) notes.push_back(name + ": " + form.note);
     std::string betas;
     for (const DesignPoint& p : form.design_points) {
       if (!betas.empty()) betas.append(" ");
       betas.append(fixed(p.beta, 3)).append(p.local_minimum ? "" : "s");
     }
     char line[400];
-    std::snprintf(line, sizeof line, "  %-5s  %-28s  %-12s  %-11s  %-11s  %-12s  %-11s  %s\n",
-                  r.system.components[c].name.c_str(), betas.c_str(), scientific(form.pf_single).c_str(),
-                  scientific(form.pf_multi).c_str(), sorm(form.sorm_multi_breitung).c_str(),
-                  sorm(form.sorm_multi_hohenbichler).c_str(), sorm(form.sorm_multi_tvedt).c_str(),
-                  scientific(r.forms[c].linear_exact_pf).c_str());
+    std::snprintf(line, sizeof line, "  %-5s  %-28s  %-12s  %-11s  %-11s  %-12s  %-11s  %s\n", name.c_str(),
+                  betas.c_str(), scientific(form.pf_single).c_str(), scientific(form.pf_multi).c_str(),
+                  sorm(form.sorm_multi_breitung).c_str(), sorm(form.sorm_multi_hohenbichler).c_str(),
+                  sorm(form.sorm_multi_tvedt).c_str(), scientific(r.forms[c].linear_exact_pf).c_str());
     out << line;
   }
   out << "  (s: a saddle point of the distance, kept for inspection, not in the multi-point union; !: "
@@ -170,7 +170,7 @@ void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {
         mc::toString(e.estimator), scientific(e.p, 4).c_str(), intervalText(e.interval, 3).c_str(),
         std::isfinite(e.cov) ? fixed(e.cov * 100, 2).append("%").c_str() : "inf",
         std::isfinite(e.ess) ? fixed(e.ess, 0).c_str() : "-", static_cast<unsigned long long>(e.evaluations),
-        fixed(f.rare->seconds, 3).c_str(), verdicts.c_str());
+        fixed(e.seconds, 3).c_str(), verdicts.c_str());
     out << line;
   }
 }

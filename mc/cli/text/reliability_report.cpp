@@ -12,20 +12,19 @@ namespace mmrel::cli {
 
 namespace {
 
-void printComponents(std::ostream& out, const SystemAnalysis& a) {
+void printComponents(std::ostream& out, const Scenario& scenario, const SystemAnalysis& a) {
   out << "  arm    E[eps] mm   mu_rho    sigma_rho   fosm beta   fosm Pf       linear-exact Pf   (beta)\n";
   for (const ComponentReliability& c : a.components) {
     const ArmReliability& r = c.reliability;
     char line[256];
     std::snprintf(line, sizeof line, "  %-5s  %9.4f  %9.4f  %9.4f  %10.4f   %.4e    %.4e        (%.4f)\n",
-                  c.name.c_str(), r.mean_error_mm, r.fosm.mu_rho, r.fosm.sigma_rho, r.fosm.beta, r.fosm.pf,
-                  r.linear_exact.pf, r.linear_exact.beta);
+                  scenario.armName(c.component.id).c_str(), r.mean_error_mm, r.fosm.mu_rho, r.fosm.sigma_rho,
+                  r.fosm.beta, r.fosm.pf, r.linear_exact.pf, r.linear_exact.beta);
     out << line;
   }
   for (const PairFailure& p : a.pairs) {
-    out << "  P(E_" << a.components[static_cast<std::size_t>(p.first)].name << " E_"
-        << a.components[static_cast<std::size_t>(p.second)].name << ") = " << scientific(p.pf) << "   (rho "
-        << fixed(p.rho, 4) << ", Eq. 28)\n";
+    out << "  P(E_" << scenario.armName(p.first) << " E_" << scenario.armName(p.second)
+        << ") = " << scientific(p.pf) << "   (rho " << fixed(p.rho, 4) << ", Eq. 28)\n";
   }
 }
 
@@ -52,9 +51,11 @@ void printParallel(std::ostream& out, const ParallelBounds& b) {
 
 }  // namespace
 
-void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
-  out << "\nSystem \"" << g.name << "\" (" << g.structure.kindName() << "): " << mc::structureDescription(g)
-      << "\n";
+void printGeneralSystem(std::ostream& out, const Scenario& scenario, const SystemAnalysis& g) {
+  std::vector<std::string> names;
+  for (const ComponentId& id : g.system.components) names.push_back(scenario.componentName(id));
+  out << "\nSystem \"" << g.system.name << "\" (" << g.system.structure.kindName()
+      << "): " << mc::structureDescription(g.system, names) << "\n";
   for (const NamedInterval& n : g.methods) {
     char label[64];
     std::snprintf(label, sizeof label, "  %-12s", n.name());
@@ -66,15 +67,17 @@ void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& g) {
   }
 }
 
-void printReliability(std::ostream& out, const SystemReliability& r) {
-  out << "\nSeries system: every arm at its desired configuration (correlation: " << toString(r.rho_source)
-      << ")\n";
-  printComponents(out, r.series_system);
-  printSeries(out, r.series);
-  if (r.parallel_system) {
+void printReliability(std::ostream& out, const Scenario& scenario, const SystemReliability& r) {
+  if (const SystemAnalysis* series = r.find(SystemKind::kSeries)) {
+    out << "\nSeries system: every arm at its desired configuration (correlation: " << toString(r.rho_source)
+        << ")\n";
+    printComponents(out, scenario, *series);
+    printSeries(out, *series->series);
+  }
+  if (const SystemAnalysis* parallel = r.find(SystemKind::kParallel)) {
     out << "\nParallel system: the followers at their IK configurations (the leader's Pf is 0)\n";
-    printComponents(out, *r.parallel_system);
-    printParallel(out, *r.parallel);
+    printComponents(out, scenario, *parallel);
+    printParallel(out, *parallel->parallel);
   }
   if (r.metrics) {
     const ReliabilityMetrics& m = *r.metrics;
@@ -86,7 +89,8 @@ void printReliability(std::ostream& out, const SystemReliability& r) {
         << ")   narrow   " << fixed(m.lambda_narrow.full, 4) << " % (" << fixed(m.lambda_narrow.rounded, 2)
         << ")\n";
   }
-  if (r.general_system) printGeneralSystem(out, *r.general_system);
+  if (const SystemAnalysis* general = r.find(SystemKind::kGeneral))
+    printGeneralSystem(out, scenario, *general);
 }
 
 void printAllBounds(std::ostream& out, const AllBounds& all) {
@@ -219,8 +223,8 @@ void printSensitivity(std::ostream& out, const mc::SensitivityReport& report) {
   }
   for (const mc::ComponentSensitivity& c : report.components) {
     char line[240];
-    std::snprintf(line, sizeof line, "\n%s%s  Pf %.4e", c.name.c_str(), c.follower ? " (follower)" : "",
-                  c.pf_linear_exact);
+    std::snprintf(line, sizeof line, "\n%s%s  Pf %.4e", c.name.c_str(),
+                  c.component.follower() ? " (follower)" : "", c.pf_linear_exact);
     out << line;
     if (c.estimate) {
       std::snprintf(line, sizeof line, "   sampled %.4e [%.4e, %.4e]", c.estimate->p,

@@ -13,8 +13,9 @@
 
 namespace mmrel::cli {
 
-void printGeneralSystem(std::ostream& out, const GeneralSystemAnalysis& system);
-void printReliability(std::ostream& out, const SystemReliability& reliability);
+/// The scenario's general system: its structure and the LP family's intervals.
+void printGeneralSystem(std::ostream& out, const Scenario& scenario, const SystemAnalysis& system);
+void printReliability(std::ostream& out, const Scenario& scenario, const SystemReliability& reliability);
 void printBounds(std::ostream& out, const BoundsReport& report);
 /// A table of every method's interval and eta, series and parallel side by side.
 void printAllBounds(std::ostream& out, const AllBounds& all);

@@ -10,48 +10,49 @@ namespace mmrel::cli {
 
 namespace {
 
-void firstPassageRows(std::ostream& out, const mc::TaskFigureVerification& f) {
+void firstPassageRows(std::ostream& out, const mc::FigureVerification& f) {
+  const std::string& name = f.figure.name;
+  const mc::Estimate& e = f.estimate;
   for (const mc::AnalyticCheck& c : f.checks) {
     char line[400];
-    std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", (f.name + ", " + c.label()).c_str(),
-                  intervalText(c.value, 3).c_str(),
-                  f.first_passage ? scientific(f.first_passage->p, 4).c_str() : "-",
-                  f.first_passage ? intervalText(f.first_passage->interval, 3).c_str() : "-",
-                  f.first_passage ? mc::toString(c.verdict) : "-");
+    std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", (name + ", " + c.label()).c_str(),
+                  intervalText(c.value, 3).c_str(), f.sampled ? scientific(e.p, 4).c_str() : "-",
+                  f.sampled ? intervalText(e.interval, 3).c_str() : "-",
+                  f.sampled ? mc::toString(c.verdict) : "-");
     out << line;
   }
-  if (f.crude_first_passage && f.first_passage) {
-    const mc::Estimate& e = *f.first_passage;
-    out << "  " << f.name << ": importance sampling, " << e.samples << " samples, CoV "
-        << fixed(100 * e.cov, 1) << " %; the crude run saw " << f.crude_first_passage->failures
-        << " failures in " << f.crude_first_passage->samples << "\n";
+  if (f.crude_first_passage && f.sampled) {
+    out << "  " << name << ": importance sampling, " << e.samples << " samples, CoV " << fixed(100 * e.cov, 1)
+        << " %; the crude run saw " << f.crude_first_passage->failures << " failures in "
+        << f.crude_first_passage->samples << "\n";
   }
-  if (!f.outcrossing.applies) return;
+  if (!f.outcrossing || !f.outcrossing->applies) return;
   // Rice's estimate: not a bound, so its ratio to the sampled value stands where a verdict would.
+  const double rice = f.outcrossing->pf;
   char ratio[32] = "-", line[400];
-  if (f.first_passage && f.first_passage->p > 0.0)
-    std::snprintf(ratio, sizeof ratio, "x%.3f", f.outcrossing.pf / f.first_passage->p);
+  if (f.sampled && e.p > 0.0) std::snprintf(ratio, sizeof ratio, "x%.3f", rice / e.p);
   std::snprintf(line, sizeof line, "  %-44s ~ %-24s %-11s %-24s %s\n",
-                (f.name + ", outcrossing (Rice)").c_str(), scientific(f.outcrossing.pf, 4).c_str(),
-                f.first_passage ? scientific(f.first_passage->p, 4).c_str() : "-",
-                f.first_passage ? intervalText(f.first_passage->interval, 3).c_str() : "-", ratio);
+                (name + ", outcrossing (Rice)").c_str(), scientific(rice, 4).c_str(),
+                f.sampled ? scientific(e.p, 4).c_str() : "-",
+                f.sampled ? intervalText(e.interval, 3).c_str() : "-", ratio);
   out << line;
 }
 
 // Per method, in how many steps the system's interval holds its sampled P(t).
-void stepVerdictRows(std::ostream& out, const mc::TaskFigureVerification& f) {
-  if (f.step_checks.empty() || f.steps.empty()) return;
-  for (std::size_t m = 0; m < f.step_checks.front().size(); ++m) {
+void stepVerdictRows(std::ostream& out, const mc::FigureVerification* f) {
+  if (f == nullptr || !f->sampled || f->steps.empty() || f->steps.front().checks.empty()) return;
+  for (std::size_t m = 0; m < f->steps.front().checks.size(); ++m) {
     std::array<int, 3> counts{};  // inside, undecided, outside
-    for (const std::vector<mc::AnalyticCheck>& step : f.step_checks) {
-      const mc::Verdict v = step[m].verdict;
+    for (const mc::FigureVerification& step : f->steps) {
+      const mc::Verdict v = step.checks[m].verdict;
       ++counts[v == mc::Verdict::kInside ? 0 : v == mc::Verdict::kUndecided ? 1 : 2];
     }
-    const mc::AnalyticCheck& c = f.step_checks.front()[m];
+    const mc::AnalyticCheck& c = f->steps.front().checks[m];
     char line[300];
-    std::snprintf(line, sizeof line, "    %-44s %5d %9d %7d\n",
-                  (f.name + ", " + (c.basis == mc::CheckBasis::kPaper ? "paper " : "") + c.label()).c_str(),
-                  counts[0], counts[1], counts[2]);
+    std::snprintf(
+        line, sizeof line, "    %-44s %5d %9d %7d\n",
+        (f->figure.name + ", " + (c.basis == mc::CheckBasis::kPaper ? "paper " : "") + c.label()).c_str(),
+        counts[0], counts[1], counts[2]);
     out << line;
   }
 }
@@ -65,14 +66,15 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   out << "\nTask: " << a.t.size() << " steps over t = [" << fixed(a.t.front(), 3) << ", "
       << fixed(a.t.back(), 3) << "] s, clearances " << toString(a.time_model.clearance) << " in time\n";
   out << "  worst step of each arm and follower (largest linear-exact Pf):\n";
-  for (std::size_t c = 0; c < a.components.size(); ++c) {
-    const TaskComponentReliability& r = a.components[c];
+  for (const TaskComponentReliability& r : a.components) {
     const std::size_t k = r.worst_step;
-    out << "    " << r.name << ": step " << k << " (t = " << fixed(a.t[k], 3) << " s)  fosm "
-        << scientific(r.fosm[k].pf, 4) << "  linear-exact " << scientific(r.linear_exact[k].pf, 4);
-    if (!task.components[c].steps.empty())
-      out << "  sampled " << scientific(task.components[c].steps[k].p, 4) << " "
-          << intervalText(task.components[c].steps[k].interval, 3);
+    out << "    " << report.scenario.componentName(r.component) << ": step " << k
+        << " (t = " << fixed(a.t[k], 3) << " s)  fosm " << scientific(r.fosm[k].pf, 4) << "  linear-exact "
+        << scientific(r.linear_exact[k].pf, 4);
+    const mc::FigureVerification* sampled = task.component(r.component);
+    if (sampled != nullptr && sampled->sampled && k < sampled->steps.size())
+      out << "  sampled " << scientific(sampled->steps[k].estimate.p, 4) << " "
+          << intervalText(sampled->steps[k].estimate.interval, 3);
     out << "\n";
   }
   out << "  first passage (fails at any step):";
@@ -85,18 +87,16 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", "quantity", "bounds", "sampled",
                 (fixed(report.options.confidence * 100, 0) + "% CI").c_str(), "verdict");
   out << line;
-  for (const mc::TaskFigureVerification& f : task.components) firstPassageRows(out, f);
-  firstPassageRows(out, task.series);
-  if (task.parallel) firstPassageRows(out, *task.parallel);
-  if (task.parallel_each_at_some_step) firstPassageRows(out, *task.parallel_each_at_some_step);
-  if (task.system) firstPassageRows(out, *task.system);
-  if (task.samples == 0 || task.series.step_checks.empty()) return;
+  for (const mc::FigureVerification& f : task.figures) firstPassageRows(out, f);
+  const mc::FigureVerification* series = task.find(SystemKind::kSeries);
+  if (task.samples == 0 || series == nullptr || series->steps.empty() || series->steps.front().checks.empty())
+    return;
   out << "  the system at each step against its sampled P(t), steps by verdict (of " << a.t.size() << "):\n";
   std::snprintf(line, sizeof line, "    %-44s %5s %9s %7s\n", "intervals", "inside", "undecided", "outside");
   out << line;
-  stepVerdictRows(out, task.series);
-  if (task.parallel) stepVerdictRows(out, *task.parallel);
-  if (task.system) stepVerdictRows(out, *task.system);
+  stepVerdictRows(out, series);
+  stepVerdictRows(out, task.find(SystemKind::kParallel));
+  stepVerdictRows(out, task.find(SystemKind::kGeneral));
   if (!a.step_systems_note.empty()) out << "  (" << a.step_systems_note << ")\n";
 }
 

@@ -422,11 +422,11 @@ struct KernelAccess {
 void BatchedKernel::prepareArithmetic(const VerificationSystem& system,
                                       const std::vector<std::vector<int>>& slot_of) {
   delta2_ = delta_ * delta_;
-  for (const Component& c : system.components) {
-    const auto arm = static_cast<std::size_t>(c.arm);
-    const std::vector<int>& slots = c.clearance_step == 0
-                                        ? slot_of[arm]
-                                        : step_slots_[arm][static_cast<std::size_t>(c.clearance_step - 1)];
+  for (std::size_t i = 0; i < system.components.size(); ++i) {
+    const Component& c = system.components[i];
+    const auto arm = static_cast<std::size_t>(c.id.arm);
+    const std::size_t clearance_step = system.clearanceStepOf(static_cast<int>(i));
+    const std::vector<int>& slots = clearance_step == 0 ? slot_of[arm] : step_slots_[arm][clearance_step - 1];
     components_.push_back(prepareComponent(c, system.arms[arm], slots));
   }
   // Nominal positions by the kernel's own recursion with every input at 0, so that zero deviations

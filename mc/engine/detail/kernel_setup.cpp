@@ -40,9 +40,11 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   delta_ = system.delta;
   coupling_ = system.input_coupling;
   pairs_ = system.pairs;
-  for (const SampledSystem& s : system.systems) {
+  const std::vector<std::vector<int>> indices = system.systemIndices();
+  for (std::size_t y = 0; y < system.systems.size(); ++y) {
+    const System& s = system.systems[y];
     SystemCount count;
-    count.components = s.components;
+    count.components = indices[y];
     // Beyond the table's size only cut and link sets are accepted (VerificationSystem::validate).
     const bool large = s.components.size() > kMaxGeneralComponents;
     const bool link = s.structure.kind == SystemStructure::Kind::kLinkSets;
@@ -54,7 +56,7 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
     if (count.rule == SystemCount::Rule::kCutSets || count.rule == SystemCount::Rule::kLinkSets) {
       for (const std::vector<int>& set : s.structure.sets) {
         std::vector<int>& members = count.sets.emplace_back();
-        for (int position : set) members.push_back(s.components[static_cast<std::size_t>(position)]);
+        for (int position : set) members.push_back(count.components[static_cast<std::size_t>(position)]);
       }
     }
     if (count.rule == SystemCount::Rule::kTable) {
@@ -125,9 +127,11 @@ void BatchedKernel::addClearanceSteps(const VerificationSystem& system,
                                       std::vector<std::pair<std::uint64_t, int>>& wanted) {
   // Per arm, the last task step any of its components is at; without one the dimensions stay as they
   // are (a task with clearances fixed in time samples like the single-pose system).
-  std::vector<int> last(system.arms.size(), 0);
-  for (const Component& c : system.components)
-    last[static_cast<std::size_t>(c.arm)] = std::max(last[static_cast<std::size_t>(c.arm)], c.clearance_step);
+  std::vector<std::size_t> last(system.arms.size(), 0);
+  for (std::size_t c = 0; c < system.components.size(); ++c) {
+    const auto arm = static_cast<std::size_t>(system.components[c].id.arm);
+    last[arm] = std::max(last[arm], system.clearanceStepOf(static_cast<int>(c)));
+  }
   if (*std::max_element(last.begin(), last.end()) == 0) return;
   // Fresh clearance inputs for steps 1.. after every other dimension (the old spare one left unused),
   // then a new spare dimension last.
@@ -135,10 +139,10 @@ void BatchedKernel::addClearanceSteps(const VerificationSystem& system,
   step_slots_.resize(system.arms.size());
   for (std::size_t a = 0; a < system.arms.size(); ++a) {
     const int n = system.arms[a].model.dof();
-    for (int step = 1; step <= last[a]; ++step) {
+    for (std::size_t step = 1; step <= last[a]; ++step) {
       std::vector<int> slots = slot_of[a];
       const std::vector<int>& before = step == 1 ? slot_of[a] : step_slots_[a].back();
-      const double carry = system.clearance_carry[static_cast<std::size_t>(step)];
+      const double carry = system.clearance_carry[step];
       for (int j = 0; j < n; ++j) {
         const auto input = static_cast<std::size_t>(2 * n + j);
         if (slots[input] < 0) continue;  // no randomness
@@ -159,7 +163,7 @@ void BatchedKernel::prepareScores(const VerificationSystem& system,
   auto addFigure = [&](const std::vector<int>& components) {
     std::vector<int> arms;  // in the order of the figure's components
     for (int c : components) {
-      const int arm = system.components[static_cast<std::size_t>(c)].arm;
+      const int arm = system.components[static_cast<std::size_t>(c)].id.arm;
       if (std::find(arms.begin(), arms.end(), arm) == arms.end()) arms.push_back(arm);
     }
     ScoreFigure figure;

@@ -11,9 +11,9 @@
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/form/form.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/system.hpp"
 #include "mmrel/mc/estimators/rare_event.hpp"
 #include "mmrel/mc/verify/sensitivity.hpp"
@@ -33,7 +33,7 @@ json calibrationJson(const std::vector<CalibrationOutcome>& calibrations);
 /// Adds arms[].name/tool_pose, calibration[], base_frames, leader and followers[] to `report`.
 void addGeometryJson(json& report, const Scenario& scenario, const SystemGeometry& geometry);
 /// Adds fosm / linear_exact to arms[] and followers[], and pairs, series, parallel, metrics.
-void addReliabilityJson(json& report, const SystemReliability& reliability);
+void addReliabilityJson(json& report, const Scenario& scenario, const SystemReliability& reliability);
 /// Adds arms[].form and followers[].form (single- and multi-point FORM, SORM).
 /// A FORM / SORM result as the report's "form" block of a component.
 json formJson(const FormResult& form);

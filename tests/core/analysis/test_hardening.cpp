@@ -203,9 +203,9 @@ TEST(Hardening, LinearExactAtAnOverflowingDelta) {
     o.analytic_only = true;
     return o;
   }());
-  for (const ComponentReliability& arm : r.analytic.series_system.components) {
-    EXPECT_EQ(arm.reliability.linear_exact.pf, 0.0) << arm.name;
-    EXPECT_EQ(arm.reliability.fosm.pf, 0.0) << arm.name;
+  for (const ComponentReliability& arm : r.analytic.find(SystemKind::kSeries)->components) {
+    EXPECT_EQ(arm.reliability.linear_exact.pf, 0.0) << arm.component.id.arm;
+    EXPECT_EQ(arm.reliability.fosm.pf, 0.0) << arm.component.id.arm;
   }
 }
 
@@ -257,10 +257,11 @@ TEST(Hardening, ImportanceSamplingEstimatesStayProbabilities) {
     EXPECT_GE(f.estimate.p, 0.0) << f.figure.name;
     EXPECT_LE(f.estimate.p, 1.0) << f.figure.name;
     EXPECT_LE(f.estimate.interval.upper, 1.0) << f.figure.name;
-    ASSERT_TRUE(f.rare && f.rare->importance);
-    if (f.rare->importance->clipped_to_unit_interval) {
+    const mc::ImportanceDetail* importance = f.estimate.importance();
+    ASSERT_NE(importance, nullptr);
+    if (importance->clipped_to_unit_interval) {
       clipped = true;
-      EXPECT_GT(f.rare->importance->pf_plain, 1.0);  // the raw mean is kept
+      EXPECT_GT(importance->pf_plain, 1.0);  // the raw mean is kept
     }
   }
   EXPECT_TRUE(clipped);  // seed 1 gives raw means above 1 (R1: 1.00000007)

@@ -12,11 +12,11 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/analysis/task_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/geometry/task_geometry.hpp"
 #include "mmrel/core/io/input_file.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
-#include "mmrel/core/kinematics/task_geometry.hpp"
 #include "mmrel/core/kinematics/trajectory.hpp"
 #include "mmrel/core/normal/bivariate_normal.hpp"
 #include "mmrel/core/normal/normal.hpp"
@@ -189,10 +189,14 @@ TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
   const Scenario s = parseScenario(j.dump());
   const SystemGeometry geometry = computeSystemGeometry(s);
   const TaskGeometry task = computeTaskGeometry(s, geometry);
-  ASSERT_EQ(task.followers.size(), geometry.followers.size());
-  for (std::size_t f = 0; f < task.followers.size(); ++f) {
-    EXPECT_EQ(task.followers[f].name, s.componentName({task.followers[f].arm, true}));
-    for (const Eigen::VectorXd& q : task.followers[f].q) EXPECT_EQ(q, geometry.followers[f].ik.best().q);
+  ASSERT_EQ(task.followers(), geometry.followers.size());
+  for (std::size_t f = 0; f < task.followers(); ++f) {
+    const TaskPath& path = task.path(task.arms + f);
+    EXPECT_EQ(s.componentName(path.front().id), geometry.followers[f].name + "'");
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      EXPECT_EQ(path[k].id, path.front().id.atStep(k));
+      EXPECT_EQ(path[k].q, geometry.followers[f].ik.best().q);
+    }
   }
   mc::SamplerOptions o;
   mc::RunControl run;
@@ -202,24 +206,25 @@ TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
   const mc::VerificationSystem pose = mc::makeVerificationSystem(s, geometry);
   const mc::SamplerSummary single = mc::runSampler(pose, o, run);
   const mc::TaskLayout layout = mc::taskLayout(task);
-  const auto parallel = static_cast<std::size_t>(pose.find(mc::FigureKind::kParallel) - pose.systems.data());
+  const auto parallel = static_cast<std::size_t>(pose.find(SystemKind::kParallel) - pose.systems.data());
   EXPECT_GT(single.tally.system_failures[parallel], 1000u);
   EXPECT_EQ(sampled.tally.system_failures[layout.parallelTask()], single.tally.system_failures[parallel]);
   EXPECT_EQ(sampled.tally.system_failures[layout.parallelAt(6)], single.tally.system_failures[parallel]);
   const TaskReliability a = analyzeTaskReliability(s, task);
-  ASSERT_EQ(a.components.size(), s.arms.size() + task.followers.size());
-  EXPECT_TRUE(a.components.back().follower);
-  ASSERT_EQ(a.parallel_first_passage.size(), 2u);  // first_order, hunter
-  EXPECT_LE(a.parallel_first_passage[0].interval.lower, a.parallel_first_passage[0].interval.upper);
+  ASSERT_EQ(a.components.size(), s.arms.size() + task.followers());
+  EXPECT_TRUE(a.components.back().component.follower());
+  const std::vector<NamedInterval>& parallel_passage = a.find(SystemKind::kParallel)->first_passage;
+  ASSERT_EQ(parallel_passage.size(), 2u);  // first_order, hunter
+  EXPECT_LE(parallel_passage[0].interval.lower, parallel_passage[0].interval.upper);
   // Every step is the single-pose parallel system of independent arms: the hunter bounds close on the
   // product of the followers' Pf.
-  ASSERT_EQ(a.parallel_first_passage[1].method, BoundMethod::kHunter);
+  ASSERT_EQ(parallel_passage[1].method, BoundMethod::kHunter);
   ASSERT_EQ(s.correlation.input_coupling, 0.0);
   double product = 1.0;
   for (std::size_t f = s.arms.size(); f < a.components.size(); ++f)
     product *= a.components[f].linear_exact[0].pf;
-  EXPECT_NEAR(a.parallel_first_passage[1].interval.lower, product, 1e-12 * product);
-  EXPECT_NEAR(a.parallel_first_passage[1].interval.upper, product, 1e-12 * product);
+  EXPECT_NEAR(parallel_passage[1].interval.lower, product, 1e-12 * product);
+  EXPECT_NEAR(parallel_passage[1].interval.upper, product, 1e-12 * product);
   // Every step's systems are the single-pose ones, by the paper's intervals and by the model's, bit for
   // bit.
   const SystemReliability pose_analysis = analyzeSystemReliability(s, geometry);
@@ -231,16 +236,20 @@ TEST(Task, FollowersOfALeaderStandingStillAreTheSinglePoseFollowers) {
       EXPECT_EQ(x[i].interval.upper, y[i].interval.upper) << x[i].name();
     }
   };
-  ASSERT_EQ(a.series_paper_steps.size(), task.t.size());
-  ASSERT_EQ(a.parallel_model_steps.size(), task.t.size());
+  const TaskSystemReliability& series_task = *a.find(SystemKind::kSeries);
+  const TaskSystemReliability& parallel_task = *a.find(SystemKind::kParallel);
+  const SystemAnalysis& series = *pose_analysis.find(SystemKind::kSeries);
+  const SystemAnalysis& parallel_system = *pose_analysis.find(SystemKind::kParallel);
+  ASSERT_EQ(series_task.paper_steps.size(), task.t.size());
+  ASSERT_EQ(parallel_task.model_steps.size(), task.t.size());
   EXPECT_TRUE(a.step_systems_note.empty());
   for (std::size_t k = 0; k < task.t.size(); ++k) {
-    same(a.series_paper_steps[k], pose_analysis.series_methods);
-    same(a.series_model_steps[k], pose_analysis.series_system.model.methods);
-    same(a.parallel_paper_steps[k], pose_analysis.parallel_methods);
-    same(a.parallel_model_steps[k], pose_analysis.parallel_system->model.methods);
+    same(series_task.paper_steps[k], series.methods);
+    same(series_task.model_steps[k], series.model.methods);
+    same(parallel_task.paper_steps[k], parallel_system.methods);
+    same(parallel_task.model_steps[k], parallel_system.model.methods);
   }
-  EXPECT_FALSE(pose_analysis.series_system.model.methods.empty());
+  EXPECT_FALSE(series.model.methods.empty());
 }
 
 // A leader path that moves the object far enough (joint 2 by 60 deg) that a follower's nearest IK solution
@@ -271,8 +280,8 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   q1[0] = q0[0].get<double>() + 120.0;
   const Scenario s = withTrajectory(waypoints({q0, q1}, "quintic", 25, 4.0));
   const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
-  const std::vector<ReliabilityEstimate>& le = a.components[0].linear_exact;
-  for (const ReliabilityEstimate& step : le) EXPECT_NEAR(step.pf, le[0].pf, 1e-12 * le[0].pf);
+  const std::vector<ReliabilityIndex>& le = a.components[0].linear_exact;
+  for (const ReliabilityIndex& step : le) EXPECT_NEAR(step.pf, le[0].pf, 1e-12 * le[0].pf);
   // No step adds a failure to the one before (the errors only turn), so the hunter bounds of the first
   // passage close on the single-step probability.
   for (double fresh : a.components[0].new_failures) EXPECT_LE(fresh, le[0].pf);
@@ -288,12 +297,13 @@ TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   o.task.samples = 200'000;
   const mc::VerificationReport r = mc::verify(s, o);
   ASSERT_TRUE(r.task);
-  const mc::TaskFigureVerification& arm = r.task->components[0];
-  ASSERT_TRUE(arm.first_passage);
-  EXPECT_GT(arm.steps[0].failures, 1000u);
+  const mc::FigureVerification& arm = *r.task->component(ComponentId{0});
+  ASSERT_TRUE(arm.sampled);
+  EXPECT_GT(arm.steps[0].estimate.failures, 1000u);
   // The same events up to the rounding of |e| in the last bit.
-  EXPECT_LE(arm.first_passage->failures - arm.steps[0].failures, 2u);
-  for (const mc::Estimate& step : arm.steps) EXPECT_LE(step.failures, arm.first_passage->failures);
+  EXPECT_LE(arm.estimate.failures - arm.steps[0].estimate.failures, 2u);
+  for (const mc::FigureVerification& step : arm.steps)
+    EXPECT_LE(step.estimate.failures, arm.estimate.failures);
 }
 
 // With clearances fixed in time, step k of the task is the single-pose system at that configuration:
@@ -341,17 +351,20 @@ TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
   const mc::VerificationReport f = mc::verify(parseScenario(fine.dump()), o);
   const mc::VerificationReport c = mc::verify(parseScenario(coarse.dump()), o);
   ASSERT_TRUE(f.task && c.task);
-  for (const mc::TaskFigureVerification* figure :
-       {&f.task->components[0], &f.task->components[1], &f.task->components[2], &f.task->series}) {
-    ASSERT_TRUE(figure->first_passage);
+  const mc::FigureVerification& series = *f.task->find(SystemKind::kSeries);
+  for (const mc::FigureVerification* figure :
+       {f.task->component(ComponentId{0}), f.task->component(ComponentId{1}),
+        f.task->component(ComponentId{2}), &series}) {
+    ASSERT_TRUE(figure->sampled);
     for (const mc::AnalyticCheck& check : figure->checks)
-      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << figure->name << " " << check.name();
-    for (const mc::Estimate& step : figure->steps) EXPECT_LE(step.failures, figure->first_passage->failures);
+      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << figure->figure.name << " " << check.name();
+    for (const mc::FigureVerification& step : figure->steps)
+      EXPECT_LE(step.estimate.failures, figure->estimate.failures);
   }
-  for (std::size_t a = 0; a < 3; ++a)
-    EXPECT_LE(f.task->components[a].first_passage->failures, f.task->series.first_passage->failures);
-  const std::uint64_t fine_count = f.task->series.first_passage->failures;
-  const std::uint64_t coarse_count = c.task->series.first_passage->failures;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_LE(f.task->component(ComponentId{a})->estimate.failures, series.estimate.failures);
+  const std::uint64_t fine_count = series.estimate.failures;
+  const std::uint64_t coarse_count = c.task->find(SystemKind::kSeries)->estimate.failures;
   EXPECT_GE(fine_count, coarse_count);  // the same samples, more steps
   EXPECT_LE(static_cast<double>(fine_count - coarse_count), std::sqrt(static_cast<double>(fine_count)));
 }
@@ -362,35 +375,44 @@ TEST(Task, FirstPassageBoundsHoldAndRefiningTheGridConverges) {
 TEST(Task, TheTransportTaskIsVerifiedAndItsParallelTaskNestsInTheFollowers) {
   const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/trajectory-transport.json");
   const mc::VerificationReport r = verifyCrudely(s);
-  ASSERT_TRUE(r.task && r.task->parallel && r.task->parallel->first_passage);
+  ASSERT_TRUE(r.task);
   const mc::TaskVerification& task = *r.task;
-  ASSERT_EQ(task.components.size(), 5u);  // R1, R2, R3, R2', R3'
-  const std::uint64_t parallel = task.parallel->first_passage->failures;
-  EXPECT_GT(parallel, 10u);
-  for (std::size_t f = 3; f < 5; ++f) {
-    EXPECT_EQ(task.components[f].name.back(), '\'');
-    EXPECT_LE(parallel, task.components[f].first_passage->failures);
+  const mc::FigureVerification* parallel_task = task.find(SystemKind::kParallel);
+  ASSERT_TRUE(parallel_task != nullptr && parallel_task->sampled);
+  std::vector<const mc::FigureVerification*> followers, components;
+  for (const mc::FigureVerification& figure : task.figures) {
+    if (figure.figure.kind != SystemKind::kComponent) continue;
+    components.push_back(&figure);
+    if (figure.figure.components[0].follower()) followers.push_back(&figure);
   }
-  for (const mc::Estimate& step : task.parallel->steps) EXPECT_LE(step.failures, parallel);
+  ASSERT_EQ(components.size(), 5u);  // R1, R2, R3, R2', R3'
+  ASSERT_EQ(followers.size(), 2u);
+  const std::uint64_t parallel = parallel_task->estimate.failures;
+  EXPECT_GT(parallel, 10u);
+  for (const mc::FigureVerification* f : followers) {
+    EXPECT_EQ(f->figure.name.back(), '\'');
+    EXPECT_LE(parallel, f->estimate.failures);
+  }
+  for (const mc::FigureVerification& step : parallel_task->steps) EXPECT_LE(step.estimate.failures, parallel);
   // The other reading (each follower fails at some step) holds the same-step one and lies within each
   // follower's first passage.
-  ASSERT_TRUE(task.parallel_each_at_some_step && task.parallel_each_at_some_step->first_passage);
-  const std::uint64_t each = task.parallel_each_at_some_step->first_passage->failures;
-  EXPECT_GE(each, parallel);
-  for (std::size_t f = 3; f < 5; ++f) EXPECT_LE(each, task.components[f].first_passage->failures);
-  for (const mc::TaskFigureVerification* figure : {&task.series, &*task.parallel})
-    for (const mc::AnalyticCheck& check : figure->checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
-  for (const mc::TaskFigureVerification& figure : task.components)
-    for (const mc::AnalyticCheck& check : figure.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
-  // Rice's estimate bounds the continuous first passage of the linear model from above, and here the
-  // linear model's marginals agree with the sampled ones (the worst steps above): it lies above the
-  // sampled first passage, up to the linearization (2 %) and the sample's interval.
-  std::vector<const mc::TaskFigureVerification*> figures = {&task.series, &*task.parallel,
-                                                            &*task.parallel_each_at_some_step};
-  for (const mc::TaskFigureVerification& figure : task.components) figures.push_back(&figure);
-  for (const mc::TaskFigureVerification* figure : figures) {
-    ASSERT_TRUE(figure->outcrossing.applies) << figure->name << ": " << figure->outcrossing.reason;
-    EXPECT_GE(figure->outcrossing.pf, 0.98 * figure->first_passage->interval.lower) << figure->name;
+  const mc::FigureVerification* each = task.find(SystemKind::kParallel, TaskScope::kEachAtSomeStep);
+  ASSERT_TRUE(each != nullptr && each->sampled);
+  EXPECT_GE(each->estimate.failures, parallel);
+  for (const mc::FigureVerification* f : followers) EXPECT_LE(each->estimate.failures, f->estimate.failures);
+  // Every figure (the components, the series and parallel tasks and the other reading): every bound
+  // holds its sampled value. Rice's estimate bounds the continuous first passage of the linear model
+  // from above, and here the linear model's marginals agree with the sampled ones (the worst steps
+  // above): it lies above the sampled first passage, up to the linearization (2 %) and the sample's
+  // interval.
+  ASSERT_EQ(task.figures.size(), 8u);
+  for (const mc::FigureVerification& figure : task.figures) {
+    const std::string& name = figure.figure.name;
+    for (const mc::AnalyticCheck& check : figure.checks)
+      EXPECT_NE(check.verdict, mc::Verdict::kOutside) << name << " " << check.name();
+    ASSERT_TRUE(figure.outcrossing && figure.outcrossing->applies)
+        << name << ": " << (figure.outcrossing ? figure.outcrossing->reason : "none");
+    EXPECT_GE(figure.outcrossing->pf, 0.98 * figure.estimate.interval.lower) << name;
   }
 }
 
@@ -406,16 +428,17 @@ TEST(Task, AGeneralSystemAppliesAtEveryStepAndOverTheTask) {
   j["arms"][0]["trajectory"] = waypoints({q0, q1}, "quintic", 21, 2.0);
   const Scenario s = parseScenario(j.dump(), "two-out-of-three task");
   const mc::VerificationReport r = verifyCrudely(s);
-  ASSERT_TRUE(r.task && r.task->system && r.task->system->first_passage);
-  const mc::TaskFigureVerification& system = *r.task->system;
-  EXPECT_EQ(system.name, "any 2 of 3 arms");
+  ASSERT_TRUE(r.task && r.task->find(SystemKind::kGeneral) && r.task->find(SystemKind::kGeneral)->sampled);
+  const mc::FigureVerification& system = *r.task->find(SystemKind::kGeneral);
+  EXPECT_EQ(system.figure.name, "any 2 of 3 arms");
   ASSERT_EQ(system.steps.size(), 21u);
-  EXPECT_GT(system.first_passage->failures, 1000u);
-  for (const mc::Estimate& step : system.steps) EXPECT_LE(step.failures, system.first_passage->failures);
-  EXPECT_LE(system.first_passage->failures, r.task->series.first_passage->failures);
+  EXPECT_GT(system.estimate.failures, 1000u);
+  for (const mc::FigureVerification& step : system.steps)
+    EXPECT_LE(step.estimate.failures, system.estimate.failures);
+  EXPECT_LE(system.estimate.failures, r.task->find(SystemKind::kSeries)->estimate.failures);
   for (const mc::AnalyticCheck& check : system.checks) EXPECT_NE(check.verdict, mc::Verdict::kOutside);
-  ASSERT_EQ(system.step_checks.size(), 21u);
-  EXPECT_FALSE(system.step_checks[0].empty());  // the paper's and the model's LPs at each step
+  for (const mc::FigureVerification& step : system.steps) EXPECT_EQ(step.figure.scope, TaskScope::kAtStep);
+  EXPECT_FALSE(system.steps[0].checks.empty());  // the paper's and the model's LPs at each step
   // Step 20 of the task against the single-pose system there, with the same seed.
   Scenario pose = s;
   pose.arms[0].q = pose.arms[0].trajectory->q.back();
@@ -430,7 +453,7 @@ TEST(Task, AGeneralSystemAppliesAtEveryStepAndOverTheTask) {
       mc::runSampler(mc::makeTaskSystem(s, computeTaskGeometry(s, computeSystemGeometry(s))), so, so_run);
   const mc::VerificationSystem single_system = mc::makeVerificationSystem(pose, computeSystemGeometry(pose));
   const auto general =
-      static_cast<std::size_t>(single_system.find(mc::FigureKind::kSystem) - single_system.systems.data());
+      static_cast<std::size_t>(single_system.find(SystemKind::kGeneral) - single_system.systems.data());
   const mc::TaskLayout layout = mc::taskLayout(r.task->geometry);
   EXPECT_GT(single.tally.system_failures[general], 100u);
   EXPECT_EQ(task.tally.system_failures[layout.generalAt(20)], single.tally.system_failures[general]);
@@ -446,17 +469,18 @@ TEST(Task, CoupledArmsKeepThePapersIntervalsPerStepAndSayWhyNotTheModels) {
   correlation["input_coupling"] = 0.5;
   const Scenario s = withTrajectory(waypoints({q0, q1}, "linear", 5, 1.0), {{"correlation", correlation}});
   const TaskReliability a = analyzeTaskReliability(s, computeTaskGeometry(s, computeSystemGeometry(s)));
-  ASSERT_EQ(a.series_paper_steps.size(), 5u);
-  EXPECT_FALSE(a.series_paper_steps[0].empty());
-  EXPECT_TRUE(a.series_model_steps[0].empty());
+  const TaskSystemReliability& series = *a.find(SystemKind::kSeries);
+  ASSERT_EQ(series.paper_steps.size(), 5u);
+  EXPECT_FALSE(series.paper_steps[0].empty());
+  EXPECT_TRUE(series.model_steps[0].empty());
   EXPECT_NE(a.step_systems_note.find("coupled arms"), std::string::npos);
-  EXPECT_FALSE(a.series_outcrossing.applies);
+  EXPECT_FALSE(series.outcrossing.applies);
   std::vector<double> lows, highs;
   for (std::size_t i = 0; i < s.arms.size(); ++i) {
     lows.push_back(boundOf(a.components[i].first_passage, BoundMethod::kHunter).lower);
     highs.push_back(boundOf(a.components[i].first_passage, BoundMethod::kHunter).upper);
   }
-  const Interval hunter = boundOf(a.series_first_passage, BoundMethod::kHunter);
+  const Interval hunter = boundOf(series.first_passage, BoundMethod::kHunter);
   EXPECT_EQ(hunter.lower, *std::max_element(lows.begin(), lows.end()));
   EXPECT_EQ(hunter.upper, std::min(1.0, highs[0] + highs[1] + highs[2]));
   // Five steps get every pair's methods (lp too where the pairs, within their numerical error, admit a
@@ -511,10 +535,10 @@ mc::Estimate firstPassageOf(const Scenario& s, std::uint64_t samples) {
   const TaskGeometry task = computeTaskGeometry(s, computeSystemGeometry(s));
   const mc::SamplerSummary r = mc::runSampler(mc::makeTaskSystem(s, task), o, run);
   for (std::size_t k = 0; k < task.t.size(); ++k) {  // every step keeps its marginal
-    const mc::Estimate& step = r.components[k].pf;
+    const mc::Estimate& step = r.component(k);
     EXPECT_NEAR(step.p, oneJointStepPf(), 4.0 * step.standard_error) << "step " << k;
   }
-  return r.systems[mc::taskLayout(task).firstPassage(0)].estimate;
+  return r.system(mc::taskLayout(task).firstPassage(0));
 }
 
 // A rare first passage (P about 1e-6: the one-joint arm with fixed clearances fails at every step or at
@@ -532,12 +556,12 @@ TEST(Task, ImportanceSamplingVerifiesARareFirstPassage) {
   o.task.estimator = mc::Estimator::kAuto;
   const mc::VerificationReport r = mc::verify(s, o);
   ASSERT_TRUE(r.task);
-  const mc::TaskFigureVerification& arm = r.task->components[0];
-  ASSERT_TRUE(arm.first_passage && arm.crude_first_passage);
+  const mc::FigureVerification& arm = *r.task->component(ComponentId{0});
+  ASSERT_TRUE(arm.sampled && arm.crude_first_passage);
   EXPECT_LT(arm.crude_first_passage->failures, mc::kMinCrudeTaskFailures);
-  EXPECT_EQ(arm.first_passage->estimator, mc::Estimator::kImportanceSampling);
-  EXPECT_LT(arm.first_passage->cov, 0.05);
-  EXPECT_NEAR(arm.first_passage->p, exact, 4.0 * arm.first_passage->standard_error) << "exact " << exact;
+  EXPECT_EQ(arm.estimate.estimator, mc::Estimator::kImportanceSampling);
+  EXPECT_LT(arm.estimate.cov, 0.05);
+  EXPECT_NEAR(arm.estimate.p, exact, 4.0 * arm.estimate.standard_error) << "exact " << exact;
   o.task.estimator = mc::Estimator::kSubsetSimulation;
   ASSERT_TRUE(o.validationError());
   EXPECT_EQ(o.validationError()->field, "task.estimator");
@@ -561,18 +585,17 @@ TEST(Task, ImportanceSamplingOfCoupledArmsAgreesWithCrudeSampling) {
   o.task.estimator = mc::Estimator::kImportanceSampling;
   const mc::VerificationReport is = mc::verify(s, o);
   ASSERT_TRUE(crude.task && is.task);
-  std::vector<std::pair<const mc::TaskFigureVerification*, const mc::TaskFigureVerification*>> figures = {
-      {&crude.task->series, &is.task->series}};
-  for (std::size_t a = 0; a < 3; ++a)
-    figures.emplace_back(&crude.task->components[a], &is.task->components[a]);
+  std::vector<std::pair<const mc::FigureVerification*, const mc::FigureVerification*>> figures = {
+      {crude.task->find(SystemKind::kSeries), is.task->find(SystemKind::kSeries)}};
+  for (int a = 0; a < 3; ++a)
+    figures.emplace_back(crude.task->component(ComponentId{a}), is.task->component(ComponentId{a}));
   for (const auto& [c, i] : figures) {
-    ASSERT_TRUE(c->first_passage && i->first_passage && i->crude_first_passage);
-    EXPECT_EQ(i->first_passage->estimator, mc::Estimator::kImportanceSampling);
-    EXPECT_LT(i->first_passage->cov, 0.05) << i->name;
-    if (c->first_passage->failures < 100) continue;  // R3: too rare for the crude reference
-    EXPECT_NEAR(i->first_passage->p, c->first_passage->p,
-                4.0 * std::hypot(i->first_passage->standard_error, c->first_passage->standard_error))
-        << i->name;
+    ASSERT_TRUE(c->sampled && i->sampled && i->crude_first_passage);
+    const mc::Estimate &ce = c->estimate, &ie = i->estimate;
+    EXPECT_EQ(ie.estimator, mc::Estimator::kImportanceSampling);
+    EXPECT_LT(ie.cov, 0.05) << i->figure.name;
+    if (ce.failures < 100) continue;  // R3: too rare for the crude reference
+    EXPECT_NEAR(ie.p, ce.p, 4.0 * std::hypot(ie.standard_error, ce.standard_error)) << i->figure.name;
   }
 }
 

@@ -8,10 +8,10 @@
 #include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/first_order/joint_exceedance.hpp"
-#include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/calibration.hpp"
 #include "mmrel/core/kinematics/ik.hpp"
 #include "mmrel/core/kinematics/trajectory.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/system.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
 #include "mmrel/mc/estimators/subset_simulation.hpp"
@@ -48,7 +48,9 @@ TEST(Names, EveryTableNamesEveryValueOnce) {
   expectCompleteTable<JointExceedanceMethod>("JointExceedanceMethod");
   expectCompleteTable<CalibrationMethod>("CalibrationMethod");
   expectCompleteTable<CorrelationSpec::Kind>("CorrelationSpec::Kind");
-  expectCompleteTable<mc::FigureKind>("FigureKind");
+  expectCompleteTable<SystemKind>("SystemKind");
+  expectCompleteTable<TaskScope>("TaskScope");
+  expectCompleteTable<ComponentRole>("ComponentRole");
   expectCompleteTable<mc::Estimator>("Estimator");
   expectCompleteTable<mc::StopReason>("StopReason");
   expectCompleteTable<mc::Verdict>("Verdict");

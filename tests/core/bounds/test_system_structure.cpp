@@ -135,16 +135,19 @@ TEST(SystemStructure, ScenarioField) {
   Scenario s = parseScenario(j.dump());
   ASSERT_TRUE(s.system.has_value());
   EXPECT_EQ(s.system->name, "R1, or R2 and R3");
-  EXPECT_EQ(s.system->components, (std::vector<ComponentRef>{{0, false}, {1, false}, {2, false}}));
+  EXPECT_EQ(s.system->kind, SystemKind::kGeneral);
+  const ComponentId r1{0}, r2{1}, r3{2}, r2_follower{1, ComponentRole::kFollower},
+      r3_follower{2, ComponentRole::kFollower};
+  EXPECT_EQ(s.system->components, (std::vector<ComponentId>{r1, r2, r3}));
   EXPECT_EQ(s.componentName(s.system->components[2]), "R3");
   EXPECT_EQ(s.system->structure.sets, (std::vector<std::vector<int>>{{0}, {1, 2}}));
-  EXPECT_FALSE(s.system->followers);
+  EXPECT_FALSE(s.system->allFollowers());
 
   j["system"] = {{"k_out_of_n", {{"k", 1}, {"of", {"R3'", "R2'"}}}}};
   s = parseScenario(j.dump());
-  EXPECT_TRUE(s.system->followers);
+  EXPECT_TRUE(s.system->allFollowers());
   EXPECT_EQ(s.system->structure.kind, SystemStructure::Kind::kKOutOfN);
-  EXPECT_EQ(s.system->components, (std::vector<ComponentRef>{{2, true}, {1, true}}));
+  EXPECT_EQ(s.system->components, (std::vector<ComponentId>{r3_follower, r2_follower}));
   EXPECT_EQ(s.componentName(s.system->components[0]), "R3'");
 
   j["system"] = {{"k_out_of_n", {{"k", 2}}}};  // default: every arm
@@ -153,9 +156,9 @@ TEST(SystemStructure, ScenarioField) {
   // An arm and a follower in one system, even an arm and its own follower (R2 at two configurations).
   j["system"] = {{"link_sets", json::array({json::array({"R1", "R2'"}), json::array({"R2", "R2'"})})}};
   s = parseScenario(j.dump());
-  EXPECT_TRUE(s.system->mixed());
-  EXPECT_FALSE(s.system->followers);
-  EXPECT_EQ(s.system->components, (std::vector<ComponentRef>{{0, false}, {1, true}, {1, false}}));
+  EXPECT_TRUE(s.system->mixesRoles());
+  EXPECT_FALSE(s.system->allFollowers());
+  EXPECT_EQ(s.system->components, (std::vector<ComponentId>{r1, r2_follower, r2}));
   EXPECT_EQ(s.componentName(s.system->components[1]), "R2'");
   j["system"] = {{"cut_sets", json::array({json::array({"R1", "R9"})})}};
   expectRejected(j, "/system/cut_sets/0/1", "\"R9\"");
@@ -184,19 +187,20 @@ TEST(SystemStructure, AnalysisOfTheScenarioSystemMatchesTheDirectLp) {
   const Scenario s = parseScenario(j.dump());
   const SystemGeometry geometry = computeSystemGeometry(s);
   const SystemReliability r = analyzeSystemReliability(s, geometry);
-  ASSERT_TRUE(r.general_system.has_value());
-  const GeneralSystemAnalysis& g = *r.general_system;
+  ASSERT_NE(r.find(SystemKind::kGeneral), nullptr);
+  const SystemAnalysis& g = *r.find(SystemKind::kGeneral);
+  const SystemAnalysis& series = *r.find(SystemKind::kSeries);
   ASSERT_EQ(g.methods.size(), 3u);
   EXPECT_EQ(g.methods[0].method, BoundMethod::kFirstOrder);
   EXPECT_EQ(g.methods[1].method, BoundMethod::kLp);
   EXPECT_EQ(g.methods[2].method, BoundMethod::kLp3);
-  const ComponentProbabilities& p = r.series_system.probabilities;
-  const Eigen::Vector3d beta(r.series_system.components[0].reliability.fosm.beta,
-                             r.series_system.components[1].reliability.fosm.beta,
-                             r.series_system.components[2].reliability.fosm.beta);
-  const double exact = p.pf[0] + p.pf_pair(1, 2) -
-                       trivariateNormalCdf(-beta[0], -beta[1], -beta[2], r.series_system.rho(0, 1),
-                                           r.series_system.rho(0, 2), r.series_system.rho(1, 2));
+  const ComponentProbabilities& p = series.probabilities;
+  const Eigen::Vector3d beta(series.components[0].reliability.fosm.beta,
+                             series.components[1].reliability.fosm.beta,
+                             series.components[2].reliability.fosm.beta);
+  const double exact =
+      p.pf[0] + p.pf_pair(1, 2) -
+      trivariateNormalCdf(-beta[0], -beta[1], -beta[2], series.rho(0, 1), series.rho(0, 2), series.rho(1, 2));
   EXPECT_NEAR(g.methods[2].interval.lower, exact, 1e-9);
   EXPECT_NEAR(g.methods[2].interval.upper, exact, 1e-9);
   EXPECT_TRUE(g.methods[1].interval.contains(exact));
@@ -212,28 +216,35 @@ namespace {
 // from the sampled marginals (the arms are sampled independently) within 5 standard errors.
 TEST(SystemStructure, SamplerCountsTheGeneralSystem) {
   json j = json::parse(defaultScenarioText());
+  VerificationSystem v;
+  SamplerSummary r;
   auto run = [&](const json& system) {
     j["system"] = system;
     const Scenario s = parseScenario(j.dump());
-    const VerificationSystem v = makeVerificationSystem(s, computeSystemGeometry(s));
+    v = makeVerificationSystem(s, computeSystemGeometry(s));
     SamplerOptions o;
     RunControl o_run;
     o.samples = 1u << 20;
     o_run.seed = 5;
-    return runSampler(v, o, o_run);
+    r = runSampler(v, o, o_run);
   };
-  SamplerSummary r = run({{"cut_sets", {{"R1"}, {"R2"}, {"R3"}}}});
-  auto failures = [&](FigureKind kind) { return r.systemEstimate(kind)->failures; };
-  ASSERT_NE(r.systemEstimate(FigureKind::kSystem), nullptr);
-  EXPECT_EQ(failures(FigureKind::kSystem), failures(FigureKind::kSeries));
-  r = run({{"k_out_of_n", {{"k", 1}, {"of", {"R2'", "R3'"}}}}});
-  EXPECT_EQ(failures(FigureKind::kSystem), failures(FigureKind::kParallel));
-  r = run({{"k_out_of_n", {{"k", 2}}}});
-  const double p1 = r.components[0].pf.p, p2 = r.components[1].pf.p, p3 = r.components[2].pf.p;
+  // The estimate of the system of that kind (VerificationSystem::systems and the summary's systems
+  // share their order).
+  auto estimateOf = [&](SystemKind kind) -> const Estimate& {
+    return r.system(static_cast<std::size_t>(v.find(kind) - v.systems.data()));
+  };
+  auto failures = [&](SystemKind kind) { return estimateOf(kind).failures; };
+  run({{"cut_sets", {{"R1"}, {"R2"}, {"R3"}}}});
+  ASSERT_NE(v.find(SystemKind::kGeneral), nullptr);
+  EXPECT_EQ(failures(SystemKind::kGeneral), failures(SystemKind::kSeries));
+  run({{"k_out_of_n", {{"k", 1}, {"of", {"R2'", "R3'"}}}}});
+  EXPECT_EQ(failures(SystemKind::kGeneral), failures(SystemKind::kParallel));
+  run({{"k_out_of_n", {{"k", 2}}}});
+  const double p1 = r.component(0).p, p2 = r.component(1).p, p3 = r.component(2).p;
   const double expected = p1 * p2 + p1 * p3 + p2 * p3 - 2.0 * p1 * p2 * p3;
-  const Estimate& general = *r.systemEstimate(FigureKind::kSystem);
+  const Estimate& general = estimateOf(SystemKind::kGeneral);
   EXPECT_NEAR(general.p, expected, 5.0 * general.standard_error);
-  EXPECT_GT(general.failures, failures(FigureKind::kParallel));
+  EXPECT_GT(general.failures, failures(SystemKind::kParallel));
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/correlation.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 
 namespace mmrel {
@@ -92,17 +92,17 @@ TEST(DerivedCorrelation, ADerivedScenarioTakesEachPairsRhoFromItsTwoArms) {
   const Scenario scenario = parseScenario(j.dump());
   const SystemReliability r = analyzeSystemReliability(scenario, computeSystemGeometry(scenario));
   EXPECT_EQ(r.rho_source, CorrelationSpec::Kind::kDerived);
-  ASSERT_TRUE(r.parallel_system.has_value());
-  for (const SystemAnalysis* system : {&r.series_system, &*r.parallel_system}) {
-    const std::vector<ComponentReliability>& c = system->components;
+  ASSERT_NE(r.find(SystemKind::kParallel), nullptr);
+  for (const SystemAnalysis* system : {r.find(SystemKind::kSeries), r.find(SystemKind::kParallel)}) {
     ASSERT_FALSE(system->pairs.empty());
     for (const PairFailure& pair : system->pairs) {
+      const int i = system->system.positionOf(pair.first), j = system->system.positionOf(pair.second);
       // The quasi-Monte Carlo rule's stated accuracy (1e-3): it is not exactly symmetric in its arguments.
-      const double rho =
-          derivedCorrelation(c[pair.first].reliability.error, c[pair.second].reliability.error, 0.5);
-      EXPECT_NEAR(system->rho(pair.first, pair.second), rho, 1e-3);
-      EXPECT_EQ(system->rho(pair.second, pair.first), system->rho(pair.first, pair.second));
-      EXPECT_EQ(pair.rho, system->rho(pair.first, pair.second));
+      const double rho = derivedCorrelation(system->component(pair.first)->reliability.error,
+                                            system->component(pair.second)->reliability.error, 0.5);
+      EXPECT_NEAR(system->rho(i, j), rho, 1e-3);
+      EXPECT_EQ(system->rho(j, i), system->rho(i, j));
+      EXPECT_EQ(pair.rho, system->rho(i, j));
       EXPECT_GT(rho, 0.05);
       EXPECT_LT(rho, 0.5);  // at most the coupling: the arms share only that part of their inputs
     }

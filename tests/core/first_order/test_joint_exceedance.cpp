@@ -361,14 +361,15 @@ TEST(FirstOrderModel, AnImpliedScenarioReproducesTheModelsPairsThroughEq28) {
   const Scenario s = coupledScenario("implied", 0.5);
   const SystemReliability r = analyzeSystemReliability(s, computeSystemGeometry(s));
   EXPECT_EQ(r.rho_source, CorrelationSpec::Kind::kImplied);
-  for (const PairFailure& pair : r.series_system.pairs) {
-    const FirstOrderModel& m = r.series_system.model;
-    const auto& c = r.series_system.components;
-    EXPECT_EQ(pair.rho, m.implied_rho(pair.first, pair.second));
+  const SystemAnalysis& series = *r.find(SystemKind::kSeries);
+  for (const PairFailure& pair : series.pairs) {
+    const FirstOrderModel& m = series.model;
+    const int i = series.system.positionOf(pair.first), j = series.system.positionOf(pair.second);
+    EXPECT_EQ(pair.rho, m.implied_rho(i, j));
     EXPECT_GT(pair.rho, 0.0);
-    EXPECT_NEAR(bivariateNormalCdf(-c[pair.first].reliability.linear_exact.beta,
-                                   -c[pair.second].reliability.linear_exact.beta, pair.rho),
-                m.probabilities.pf_pair(pair.first, pair.second), 1e-9);
+    EXPECT_NEAR(bivariateNormalCdf(-series.component(pair.first)->reliability.linear_exact.beta,
+                                   -series.component(pair.second)->reliability.linear_exact.beta, pair.rho),
+                m.probabilities.pf_pair(i, j), 1e-9);
   }
 }
 
@@ -377,7 +378,7 @@ TEST(FirstOrderModel, AnImpliedScenarioReproducesTheModelsPairsThroughEq28) {
 TEST(FirstOrderModel, Lp3OfThreeCoupledArmsEqualsASampleOfTheLinearizedSystem) {
   const Scenario s = coupledScenario("derived", 0.5);
   const SystemReliability r = analyzeSystemReliability(s, computeSystemGeometry(s));
-  const FirstOrderModel& m = r.series_system.model;
+  const FirstOrderModel& m = r.find(SystemKind::kSeries)->model;
   ASSERT_TRUE(m.triples.has_value()) << m.note;
   const NamedInterval* lp3 = nullptr;
   for (const NamedInterval& n : m.methods) lp3 = n.method == BoundMethod::kLp3 ? &n : lp3;
@@ -422,12 +423,15 @@ TEST(FirstOrderModel, TheModelIsTheSameOnOneThreadAsOnAll) {
     const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
     return analyzeSystemReliability(s, g, small);
   }();
-  ASSERT_TRUE(all.parallel_system.has_value() && one.parallel_system.has_value());
+  ASSERT_TRUE(all.find(SystemKind::kParallel) != nullptr && one.find(SystemKind::kParallel) != nullptr);
   // The series system has three components (three pairs and a triple), the parallel one two followers.
-  ASSERT_TRUE(all.series_system.model.triples.has_value() && one.series_system.model.triples.has_value());
-  EXPECT_EQ(all.series_system.model.triples->values, one.series_system.model.triples->values);
-  for (const auto& [a, b] : {std::pair{&all.series_system.model, &one.series_system.model},
-                             std::pair{&all.parallel_system->model, &one.parallel_system->model}}) {
+  ASSERT_TRUE(all.find(SystemKind::kSeries)->model.triples.has_value() &&
+              one.find(SystemKind::kSeries)->model.triples.has_value());
+  EXPECT_EQ(all.find(SystemKind::kSeries)->model.triples->values,
+            one.find(SystemKind::kSeries)->model.triples->values);
+  for (const auto& [a, b] :
+       {std::pair{&all.find(SystemKind::kSeries)->model, &one.find(SystemKind::kSeries)->model},
+        std::pair{&all.find(SystemKind::kParallel)->model, &one.find(SystemKind::kParallel)->model}}) {
     EXPECT_GT(a->probabilities.pf_pair(0, 1), a->probabilities.pf[0] * a->probabilities.pf[1]);
     EXPECT_EQ(a->probabilities.pf_pair, b->probabilities.pf_pair);
     EXPECT_EQ(a->pair_relative_error, b->pair_relative_error);
@@ -448,11 +452,11 @@ TEST(FirstOrderModel, TheAnalysisOptionsSetTheModelsBudget) {
   larger.model.max_evaluations = 200'000;
   const SystemReliability coarse = analyzeSystemReliability(s, g, small);
   const SystemReliability fine = analyzeSystemReliability(s, g, larger);
-  const Eigen::MatrixXd& e_coarse = coarse.series_system.model.pair_relative_error;
-  const Eigen::MatrixXd& e_fine = fine.series_system.model.pair_relative_error;
+  const Eigen::MatrixXd& e_coarse = coarse.find(SystemKind::kSeries)->model.pair_relative_error;
+  const Eigen::MatrixXd& e_fine = fine.find(SystemKind::kSeries)->model.pair_relative_error;
   EXPECT_GT(e_coarse(0, 1), 3.0 * e_fine(0, 1));
-  const double p_coarse = coarse.series_system.model.probabilities.pf_pair(0, 1);
-  const double p_fine = fine.series_system.model.probabilities.pf_pair(0, 1);
+  const double p_coarse = coarse.find(SystemKind::kSeries)->model.probabilities.pf_pair(0, 1);
+  const double p_fine = fine.find(SystemKind::kSeries)->model.probabilities.pf_pair(0, 1);
   EXPECT_NEAR(p_coarse, p_fine, 4.0 * (e_coarse(0, 1) * p_coarse + e_fine(0, 1) * p_fine));
   AnalysisOptions bad;
   bad.model.max_evaluations = 10;

@@ -13,7 +13,7 @@
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/form/arm_limit_state.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "test_support.hpp"
 

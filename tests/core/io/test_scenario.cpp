@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "test_support.hpp"
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "paper_fixture.hpp"
 
 namespace mmrel {

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/detail/kernel.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 

@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "mmrel/core/io/scenario.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/kernel.hpp"
 #include "mmrel/mc/estimators/sampler.hpp"
@@ -295,9 +295,12 @@ std::vector<std::uint64_t> reportBits(const VerificationReport& r) {
   for (const FigureVerification& f : r.figures) {
     bits.push_back(f.estimate.failures);
     bits.push_back(f.estimate.samples);
-    for (double v : {f.estimate.p, f.estimate.interval.lower, f.estimate.interval.upper, f.mean_g, f.sd_g,
-                     f.rho_implied, f.g_correlation})
+    for (double v : {f.estimate.p, f.estimate.interval.lower, f.estimate.interval.upper})
       bits.push_back(std::bit_cast<std::uint64_t>(v));
+    if (const CrudeDetail* d = f.estimate.crude()) {
+      for (double v : {d->mean_g, d->sd_g, d->rho_implied, d->g_correlation})
+        bits.push_back(std::bit_cast<std::uint64_t>(v));
+    }
   }
   return bits;
 }
@@ -322,16 +325,16 @@ TEST(ProcessGroup, VerifyOnThreeRanksIsOneProcessBitForBit) {
     for (const VerificationReport& r : spread) {
       EXPECT_EQ(reportBits(r), reportBits(one)) << toString(estimator);
       for (std::size_t f = 0; f < r.figures.size(); ++f) {
-        if (!r.figures[f].rare || !r.figures[f].rare->subset) continue;
-        const SubsetSummary& mine = *r.figures[f].rare->subset;
-        const SubsetSummary& alone = *one.figures[f].rare->subset;
-        EXPECT_EQ(mine.ranks, 3);
-        EXPECT_EQ(mine.evaluations, alone.evaluations);
-        ASSERT_EQ(mine.levels.size(), alone.levels.size());
-        for (std::size_t l = 0; l < mine.levels.size(); ++l) {
-          EXPECT_EQ(std::bit_cast<std::uint64_t>(mine.levels[l].threshold),
+        const SubsetDetail* mine = r.figures[f].estimate.subset();
+        if (mine == nullptr) continue;
+        const SubsetDetail& alone = *one.figures[f].estimate.subset();
+        EXPECT_EQ(mine->ranks, 3);
+        EXPECT_EQ(r.figures[f].estimate.evaluations, one.figures[f].estimate.evaluations);
+        ASSERT_EQ(mine->levels.size(), alone.levels.size());
+        for (std::size_t l = 0; l < mine->levels.size(); ++l) {
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(mine->levels[l].threshold),
                     std::bit_cast<std::uint64_t>(alone.levels[l].threshold));
-          EXPECT_EQ(mine.levels[l].acceptance_rate, alone.levels[l].acceptance_rate);
+          EXPECT_EQ(mine->levels[l].acceptance_rate, alone.levels[l].acceptance_rate);
         }
       }
       if (r.crude) {

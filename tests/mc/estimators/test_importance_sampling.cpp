@@ -27,13 +27,6 @@ VerificationSystem twoOneJointArms(double sigma_a, double sigma_b) {
   return mmrel::test::twoOneJointArms(sigma_a, sigma_b);
 }
 
-const Figure& figureNamed(const std::vector<Figure>& figures, const std::string& name) {
-  for (const Figure& f : figures) {
-    if (f.name == name) return f;
-  }
-  throw std::runtime_error("no figure " + name);
-}
-
 TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
   // beta = 2 asin(delta / 2L) / sigma = 5.0 and 5.5: Pf_A = 5.7e-7, Pf_B = 7.6e-8, parallel 4.4e-14.
   const double sa = 2.0 * std::asin(10.0 / 1000.0) / 5.0, sb = 2.0 * std::asin(10.0 / 600.0) / 5.5;
@@ -43,19 +36,18 @@ TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
   RareEventOptions o;
   RunControl run;
   run.seed = 3;
-  const std::vector<Figure> figures = figuresOf(s);
   struct Case {
     std::string figure;
     double exact;
   };
   for (const Case& c :
        {Case{"A", pa}, Case{"B'", pb}, Case{"series", pa + pb - pa * pb}, Case{"parallel", pa * pb}}) {
-    const FigureEstimate e = estimateFigure(s, figureNamed(figures, c.figure), forms, o, run);
-    EXPECT_NEAR(e.estimate.p, c.exact, 3.0 * e.estimate.standard_error) << c.figure;
-    EXPECT_LE(e.estimate.cov, o.importance.target_cov) << c.figure;
-    EXPECT_GT(e.estimate.ess, 100.0) << c.figure;
-    EXPECT_LE(e.estimate.interval.lower, c.exact) << c.figure;
-    EXPECT_GE(e.estimate.interval.upper, c.exact) << c.figure;
+    const Estimate e = estimateFigure(s, *figureNamed(s, c.figure), forms, o, run);
+    EXPECT_NEAR(e.p, c.exact, 3.0 * e.standard_error) << c.figure;
+    EXPECT_LE(e.cov, o.importance.target_cov) << c.figure;
+    EXPECT_GT(e.ess, 100.0) << c.figure;
+    EXPECT_LE(e.interval.lower, c.exact) << c.figure;
+    EXPECT_GE(e.interval.upper, c.exact) << c.figure;
   }
 }
 
@@ -69,11 +61,10 @@ TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
   o.importance.target_cov = 0.1;
   run.seed = 8;
   const double exact = oneJointPf(500.0, sa, 10.0) * oneJointPf(300.0, sb, 10.0);  // 4.3e-10
-  const std::vector<Figure> figures = figuresOf(s);
-  const FigureEstimate e = estimateFigure(s, figureNamed(figures, "parallel"), forms, o, run);
-  EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error);
-  EXPECT_LE(e.estimate.cov, 0.1);
-  EXPECT_TRUE(std::isnan(e.estimate.ess));
+  const Estimate e = estimateFigure(s, *figureNamed(s, "parallel"), forms, o, run);
+  EXPECT_NEAR(e.p, exact, 3.0 * e.standard_error);
+  EXPECT_LE(e.cov, 0.1);
+  EXPECT_TRUE(std::isnan(e.ess));
 }
 
 TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
@@ -84,7 +75,6 @@ TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
   const double sa = 2.0 * std::asin(10.0 / 1000.0) / ta, sb = 2.0 * std::asin(10.0 / 600.0) / tb;
   const VerificationSystem s = mmrel::test::twoOneJointArms(sa, sb, c);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const std::vector<Figure> figures = figuresOf(s);
   const double joint = 2.0 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
   const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
   for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
@@ -96,9 +86,9 @@ TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
     for (const auto& [name, exact] :
          {std::pair{std::string("parallel"), joint}, std::pair{std::string("A"), pa},
           std::pair{std::string("series"), pa + pb - joint}}) {
-      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o, run);
-      EXPECT_NEAR(e.estimate.p, exact, 3.0 * e.estimate.standard_error) << toString(estimator) << " " << name;
-      EXPECT_LE(e.estimate.cov, o.importance.target_cov) << toString(estimator) << " " << name;
+      const Estimate e = estimateFigure(s, *figureNamed(s, name), forms, o, run);
+      EXPECT_NEAR(e.p, exact, 3.0 * e.standard_error) << toString(estimator) << " " << name;
+      EXPECT_LE(e.cov, o.importance.target_cov) << toString(estimator) << " " << name;
     }
   }
 }
@@ -110,11 +100,10 @@ TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance
   VerificationSystem s;
   s.delta = 10.0;
   s.arms = {oneJointArm("A", length, sigma)};
-  s.components = {{"A", 0, Eigen::VectorXd::Zero(1)}};
-  s.systems = {SampledSystem::series({0})};
+  s.components = {{ComponentId{0}, Eigen::VectorXd::Zero(1)}};
+  s.systems = {System::series({ComponentId{0}})};
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const std::vector<Figure> figures = figuresOf(s);
-  const SystemLimitState g(s, figureNamed(figures, "A"));
+  const SystemLimitState g(s, *figureNamed(s, "A"));
   const std::optional<LinearControl> control = linearControl(g, forms);
   ASSERT_TRUE(control.has_value());
   // The control's mean is the linear-exact Pf: for one joint P(|L sigma u| > delta) = 2 Phi(-3).
@@ -126,13 +115,14 @@ TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance
   o.target_cov = 0.0;
   o.control_variate = true;
   // Crude sampling (no centres) with the control.
-  const ImportanceSummary r = runImportanceSampling(g, ImportanceProposal{}, &*control, o, run);
+  const Estimate r = runImportanceSampling(g, ImportanceProposal{}, &*control, o, run);
+  const ImportanceDetail& d = *r.importance();
   const double exact = oneJointPf(length, sigma, 10.0);
-  EXPECT_TRUE(r.control_used);
-  EXPECT_GE(r.control_discordant, 30u);
-  EXPECT_NEAR(r.pf, exact, 3.0 * r.standard_error);
-  EXPECT_GT(r.variance_reduction, 5.0);
-  EXPECT_NEAR(r.pf_plain, exact, 4.0 * r.standard_error_plain);
+  EXPECT_TRUE(d.control_used);
+  EXPECT_GE(d.control_discordant, 30u);
+  EXPECT_NEAR(r.p, exact, 3.0 * r.standard_error);
+  EXPECT_GT(d.variance_reduction, 5.0);
+  EXPECT_NEAR(d.pf_plain, exact, 4.0 * d.standard_error_plain);
 }
 
 TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
@@ -146,7 +136,6 @@ TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
   crude_options_run.seed = 21;
   const SamplerSummary crude = runSampler(s, crude_options, crude_options_run);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const std::vector<Figure> figures = figuresOf(s);
   for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
     RareEventOptions o;
     RunControl run;
@@ -154,11 +143,11 @@ TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
     run.seed = 4;
     o.importance.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
     for (const auto& [name, reference] :
-         {std::pair{std::string("R1"), crude.components[0].pf},
-          std::pair{std::string("series"), *crude.systemEstimate(FigureKind::kSeries)}}) {
-      const FigureEstimate e = estimateFigure(s, figureNamed(figures, name), forms, o, run);
-      const double combined = std::hypot(e.estimate.standard_error, reference.standard_error);
-      EXPECT_NEAR(e.estimate.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;
+         {std::pair{std::string("R1"), crude.component(0)},
+          std::pair{std::string("series"), *crude.find(SystemKind::kSeries)}}) {
+      const Estimate e = estimateFigure(s, *figureNamed(s, name), forms, o, run);
+      const double combined = std::hypot(e.standard_error, reference.standard_error);
+      EXPECT_NEAR(e.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;
     }
   }
 }
@@ -167,31 +156,30 @@ TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
   const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.0;
   const VerificationSystem s = twoOneJointArms(sa, sa);
   const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const std::vector<Figure> figures = figuresOf(s);
-  const Figure& figure = figureNamed(figures, "parallel");
+  const System figure = *figureNamed(s, "parallel");
   RareEventOptions o;
   RunControl run;
   run.seed = 9;
   run.threads = 1;
-  const FigureEstimate one = estimateFigure(s, figure, forms, o, run);
+  const Estimate one = estimateFigure(s, figure, forms, o, run);
   for (int threads : {2, 16}) {
     run.threads = threads;
-    const FigureEstimate other = estimateFigure(s, figure, forms, o, run);
-    EXPECT_EQ(other.estimate.p, one.estimate.p);
-    EXPECT_EQ(other.estimate.standard_error, one.estimate.standard_error);
-    EXPECT_EQ(other.estimate.evaluations, one.estimate.evaluations);
+    const Estimate other = estimateFigure(s, figure, forms, o, run);
+    EXPECT_EQ(other.p, one.p);
+    EXPECT_EQ(other.standard_error, one.standard_error);
+    EXPECT_EQ(other.evaluations, one.evaluations);
   }
 }
 
 // A limit state refers to its system: one made from a temporary system would dangle, so that does
 // not compile.
-static_assert(!std::is_constructible_v<SystemLimitState, VerificationSystem&&, const Figure&>);
-static_assert(!std::is_constructible_v<SystemLimitState, const VerificationSystem&&, const Figure&>);
-static_assert(std::is_constructible_v<SystemLimitState, const VerificationSystem&, const Figure&>);
+static_assert(!std::is_constructible_v<SystemLimitState, VerificationSystem&&, const System&>);
+static_assert(!std::is_constructible_v<SystemLimitState, const VerificationSystem&&, const System&>);
+static_assert(std::is_constructible_v<SystemLimitState, const VerificationSystem&, const System&>);
 
 TEST(ImportanceSampling, BadInputIsAClearError) {
   const VerificationSystem s = twoOneJointArms(0.01, 0.01);
-  const std::vector<Figure> figures = figuresOf(s);
+  const std::vector<System> figures = figuresOf(s);
   const SystemLimitState g(s, figures[0]);
   ImportanceProposal bad;
   bad.defensive_weight = 0.5;

@@ -42,13 +42,13 @@ TEST(Sampler, OneJointArmMatchesTheClosedForm) {
   run.seed = 11;
   const SamplerSummary r = runSampler(s, o, run);
   const double pa = oneJointPf(500, 0.02, 10), pb = oneJointPf(300, 0.03, 10);
-  expectWithin4Se(r.components[0].pf, pa, "A");
-  expectWithin4Se(r.components[1].pf, pb, "B");
-  expectWithin4Se(r.components[2].pf, pa, "A'");
+  expectWithin4Se(r.component(0), pa, "A");
+  expectWithin4Se(r.component(1), pb, "B");
+  expectWithin4Se(r.component(2), pa, "A'");
   // Independent arms: series and parallel are products.
-  expectWithin4Se(*r.systemEstimate(FigureKind::kSeries), 1 - (1 - pa) * (1 - pb), "series");
-  expectWithin4Se(*r.systemEstimate(FigureKind::kParallel), pa * pb, "parallel");
-  expectWithin4Se(r.pairs[0].pf, pa * pb, "pair");
+  expectWithin4Se(*r.find(SystemKind::kSeries), 1 - (1 - pa) * (1 - pb), "series");
+  expectWithin4Se(*r.find(SystemKind::kParallel), pa * pb, "parallel");
+  expectWithin4Se(r.pair(0), pa * pb, "pair");
   EXPECT_EQ(r.samples, o.samples);
   EXPECT_EQ(r.stop_reason, StopReason::kSamples);
 }
@@ -57,14 +57,14 @@ TEST(Sampler, RandomLinkLengthClosedForm) {
   VerificationSystem s;
   s.delta = 0.5;
   s.arms = {oneJointArm("L", 200.0, 0.0, 0.25)};
-  s.components = {{"L", 0, Eigen::VectorXd::Zero(1)}};
-  s.systems = {SampledSystem::series({0})};
+  s.components = {{ComponentId{0}, Eigen::VectorXd::Zero(1)}};
+  s.systems = {System::series({ComponentId{0}})};
   SamplerOptions o;
   RunControl run;
   o.samples = 2'000'000;
   run.seed = 3;
   const SamplerSummary r = runSampler(s, o, run);
-  expectWithin4Se(r.components[0].pf, 2.0 * normalCdf(-0.5 / 0.25), "eps = |delta a|");
+  expectWithin4Se(r.component(0), 2.0 * normalCdf(-0.5 / 0.25), "eps = |delta a|");
 }
 
 TEST(Sampler, CommonCauseCouplingGivesTheBivariateJointProbability) {
@@ -79,11 +79,11 @@ TEST(Sampler, CommonCauseCouplingGivesTheBivariateJointProbability) {
   const double ta = 2 * std::asin(10.0 / 1000.0) / 0.02, tb = 2 * std::asin(10.0 / 600.0) / 0.03;
   // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)].
   const double joint = 2 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
-  expectWithin4Se(r.pairs[0].pf, joint, "coupled pair");
-  expectWithin4Se(*r.systemEstimate(FigureKind::kParallel), joint, "coupled parallel");
-  expectWithin4Se(r.components[0].pf, oneJointPf(500, 0.02, 10), "marginal unchanged");
-  EXPECT_GT(r.pairs[0].rho_implied, 0.1);
-  EXPECT_GT(r.pairs[0].g_correlation, 0.1);
+  expectWithin4Se(r.pair(0), joint, "coupled pair");
+  expectWithin4Se(*r.find(SystemKind::kParallel), joint, "coupled parallel");
+  expectWithin4Se(r.component(0), oneJointPf(500, 0.02, 10), "marginal unchanged");
+  EXPECT_GT(r.pair(0).crude()->rho_implied, 0.1);
+  EXPECT_GT(r.pair(0).crude()->g_correlation, 0.1);
 }
 
 TEST(Sampler, PaperArmWithSmallErrorsMatchesLinearExact) {
@@ -102,14 +102,14 @@ TEST(Sampler, PaperArmWithSmallErrorsMatchesLinearExact) {
   VerificationSystem s;
   s.delta = delta;
   s.arms = {{"R1", model, robot.random}};
-  s.components = {{"R1", 0, scenario.arms[0].q}};
-  s.systems = {SampledSystem::series({0})};
+  s.components = {{ComponentId{0}, scenario.arms[0].q}};
+  s.systems = {System::series({ComponentId{0}})};
   SamplerOptions o;
   RunControl run;
   o.samples = 2'000'000;
   run.seed = 2024;
   const SamplerSummary r = runSampler(s, o, run);
-  expectWithin4Se(r.components[0].pf, exact.linear_exact.pf, "linear-exact");
+  expectWithin4Se(r.component(0), exact.linear_exact.pf, "linear-exact");
   // The scalar reference path samples the same model.
   const ScalarReferenceCount ref =
       scalarReferenceFailures(model, robot.random, scenario.arms[0].q, delta, 400'000, 9);
@@ -123,10 +123,10 @@ TEST(Sampler, KernelNominalPositionIsForwardKinematics) {
   const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
   const BatchedKernel kernel(s, 1);
   for (std::size_t c = 0; c < s.components.size(); ++c) {
-    const SampledArm& arm = s.arms[static_cast<std::size_t>(s.components[c].arm)];
+    const SampledArm& arm = s.arms[static_cast<std::size_t>(s.components[c].id.arm)];
     const Eigen::Vector3d p = toolPose(arm.model, s.components[c].q).translation();
     const auto k = kernel.nominalPosition(c);
-    EXPECT_LT((p - Eigen::Vector3d(k[0], k[1], k[2])).norm(), 1e-10) << s.components[c].name;
+    EXPECT_LT((p - Eigen::Vector3d(k[0], k[1], k[2])).norm(), 1e-10) << s.nameOf(s.components[c].id);
   }
 }
 
@@ -139,8 +139,8 @@ TEST(Sampler, LargeClearancesStayExactSampleBySample) {
   s.arms = {test::oneJointArm("A", 500.0, 0.1)};
   Eigen::VectorXd q(1);
   q << 0.3;
-  s.components = {{"A", 0, q}};
-  s.systems = {SampledSystem::series({0})};
+  s.components = {{ComponentId{0}, q}};
+  s.systems = {System::series({ComponentId{0}})};
   const std::size_t n = 4096;
   std::vector<double> eps(n), deviations(3 * n);
   sampleErrorNorms(s, 0, eps, RunControl::of(11, 1), deviations);
@@ -160,7 +160,7 @@ TEST(Sampler, LargeClearancesStayExactSampleBySample) {
   RandomModel random = robot.random;
   random.sigma_clearance.setConstant(5.0 * kPi / 180.0);
   s.arms = {{"R", ArmModel(links, robot.model().tool()), random}};
-  s.components = {{"R", 0, scenario.arms[0].q}};
+  s.components = {{ComponentId{0}, scenario.arms[0].q}};
   const auto row = static_cast<std::size_t>(3 * links.size());
   std::vector<double> arm_eps(n), arm_deviations(n * row);
   sampleErrorNorms(s, 0, arm_eps, RunControl::of(12, 1), arm_deviations);
@@ -191,16 +191,16 @@ TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
     EXPECT_EQ(eps, again) << "the thread count changed the numbers";
     const auto failures = static_cast<std::uint64_t>(
         std::count_if(eps.begin(), eps.end(), [&](double e) { return e > s.delta; }));
-    EXPECT_EQ(failures, summary.components[c].pf.failures) << s.components[c].name;
+    EXPECT_EQ(failures, summary.component(c).failures) << s.nameOf(s.components[c].id);
     double sum_g = 0.0;
     for (double e : eps) sum_g += s.delta - e;
-    EXPECT_NEAR(sum_g / static_cast<double>(o.samples), summary.components[c].mean_g, 1e-9);
+    EXPECT_NEAR(sum_g / static_cast<double>(o.samples), summary.component(c).crude()->mean_g, 1e-9);
   }
   // The deviations reproduce |e| through the scalar tool-point recursion (core's toolPoint).
   const int component = 3;  // a follower at its IK configuration
-  ASSERT_TRUE(s.isFollower(component));
   const Component& comp = s.components[component];
-  const SampledArm& arm = s.arms[static_cast<std::size_t>(comp.arm)];
+  ASSERT_TRUE(comp.id.follower());
+  const SampledArm& arm = s.arms[static_cast<std::size_t>(comp.id.arm)];
   const int n = arm.model.dof();
   const auto row = static_cast<std::size_t>(3 * n);
   std::vector<double> eps(500), deviations(500 * row);
@@ -239,8 +239,8 @@ TEST(Sampler, BitIdenticalForAnyThreadCountAndRunToRun) {
     run.threads = threads;
     const SamplerSummary other = runSampler(s, o, run);
     EXPECT_TRUE(sameTally(one.tally, other.tally)) << threads << " threads";
-    EXPECT_EQ(one.systems[0].estimate.interval.upper, other.systems[0].estimate.interval.upper);
-    EXPECT_EQ(one.pairs[0].g_correlation, other.pairs[0].g_correlation);
+    EXPECT_EQ(one.system(0).interval.upper, other.system(0).interval.upper);
+    EXPECT_EQ(one.pair(0).crude()->g_correlation, other.pair(0).crude()->g_correlation);
   }
   run.seed = 78;
   const SamplerSummary reseeded = runSampler(s, o, run);
@@ -273,13 +273,14 @@ TEST(Sampler, ACoupledPairsSampledSensitivityEqualsACommonRandomNumberDifference
   run.threads = 2;
   o.sampled_sensitivities = true;
   const SamplerSummary r = runSampler(s, o, run);
-  const PairEstimate& pair = r.pairs[0];
-  ASSERT_GT(pair.pf.failures, 5000u);
-  ASSERT_LT(pair.pf.p, 0.5);
+  const Estimate& pair_estimate = r.pair(0);
+  const std::pair<int, int> pair = s.pairs[0];
+  ASSERT_GT(pair_estimate.failures, 5000u);
+  ASSERT_LT(pair_estimate.p, 0.5);
   // The best-resolved input of the pair's first arm.
-  const int arm = s.components[static_cast<std::size_t>(pair.first)].arm;
+  const int arm = s.components[static_cast<std::size_t>(pair.first)].id.arm;
   const SampledSensitivity* best = nullptr;
-  for (const SampledSensitivity& k : pair.sensitivities)
+  for (const SampledSensitivity& k : pair_estimate.sensitivities)
     if (k.arm == arm && (best == nullptr || std::abs(k.dpf_dsigma) / k.standard_error >
                                                 std::abs(best->dpf_dsigma) / best->standard_error))
       best = &k;
@@ -341,7 +342,7 @@ TEST(Sampler, TargetRelativeHalfWidthStopsAtABlockBoundary) {
   EXPECT_EQ(r.stop_reason, StopReason::kTarget);
   EXPECT_EQ(r.samples % o.block_size, 0u);
   EXPECT_LT(r.samples, o.samples);
-  EXPECT_LE(r.components[0].pf.relativeHalfWidth(), 0.05);
+  EXPECT_LE(r.component(0).relativeHalfWidth(), 0.05);
   EXPECT_EQ(r.target, "A");
 }
 
@@ -373,7 +374,7 @@ TEST(Sampler, AResumedRunEqualsTheUninterruptedOneBitForBit) {
     EXPECT_TRUE(sameTally(r.tally, full.tally)) << "from block " << checkpoints[k].next_block;
     EXPECT_EQ(r.blocks, full.blocks);
     EXPECT_EQ(r.stop_reason, StopReason::kSamples);
-    EXPECT_EQ(r.systems[0].estimate.interval.upper, full.systems[0].estimate.interval.upper);
+    EXPECT_EQ(r.system(0).interval.upper, full.system(0).interval.upper);
     EXPECT_EQ(later.size(), checkpoints.size() - 1 - k);  // the waves after it, and no others
   }
   // An interrupted run leaves its last checkpoint, and that resumes to the same run.
@@ -463,7 +464,7 @@ TEST(Sampler, ClopperPearsonCoversInAtLeast93PercentOfRuns) {
   for (int run = 0; run < runs; ++run) {
     o_run.seed = 1000 + static_cast<std::uint64_t>(run);
     const SamplerSummary r = runSampler(s, o, o_run);
-    covered += r.components[0].pf.interval.contains(pa);
+    covered += r.component(0).interval.contains(pa);
   }
   EXPECT_GE(covered, runs * 93 / 100) << covered << " of " << runs;
 }
@@ -474,10 +475,10 @@ TEST(Sampler, ZeroFailuresGiveAValidUpperLimit) {
   SamplerOptions o;
   o.samples = 10000;
   const SamplerSummary r = runSampler(s, o);
-  EXPECT_EQ(r.components[0].pf.failures, 0u);
-  EXPECT_EQ(r.components[0].pf.interval.lower, 0.0);
-  EXPECT_NEAR(r.components[0].pf.interval.upper, 1 - std::pow(0.025, 1.0 / 10000), 1e-12);
-  EXPECT_GT(r.components[0].pf.wilson->upper, 0.0);
+  EXPECT_EQ(r.component(0).failures, 0u);
+  EXPECT_EQ(r.component(0).interval.lower, 0.0);
+  EXPECT_NEAR(r.component(0).interval.upper, 1 - std::pow(0.025, 1.0 / 10000), 1e-12);
+  EXPECT_GT(r.component(0).crude()->wilson.upper, 0.0);
 }
 
 TEST(Sampler, BadOptionsAreClearErrors) {
@@ -525,11 +526,16 @@ TEST(Sampler, AHandBuiltSystemThatBreaksAConstraintIsRefusedByName) {
        {"sigma.a", "expected 1 values, got 2"}},
       {[](VerificationSystem& s) { s.arms[0].random.sigma_clearance[0] = 2.0; },
        {"arm \"A\" clearance_sigma[0]", "<= 90 deg"}},
-      {[](VerificationSystem& s) { s.components[1].arm = 7; }, {"component \"B\"", "bad arm"}},
+      {[](VerificationSystem& s) { s.components[1].id.arm = 7; },
+       {"component 1", "bad arm index 7", "2 arms"}},
       {[](VerificationSystem& s) { s.components[2].q.resize(3); }, {"component \"A'\"", "wrong length"}},
       {[](VerificationSystem& s) { s.components[3].q[0] = test::kInf; }, {"component \"B'\"", "not finite"}},
-      {[](VerificationSystem& s) { s.systems[1].components[1] = 9; }, {"system \"parallel\"", "index 9"}},
-      {[](VerificationSystem& s) { s.systems[0].components.push_back(2); }, {"system \"series\"", "got 3"}},
+      {[](VerificationSystem& s) { s.systems[1].components[1].arm = 9; },
+       {"system \"parallel\"", "arm #9'", "not sampled"}},
+      {[](VerificationSystem& s) {
+         s.systems[0].components.push_back(ComponentId{0, ComponentRole::kFollower});
+       },
+       {"system \"series\"", "got 3"}},
   };
   for (const Case& c : cases) {
     VerificationSystem s = twoIndependentOneJointArms();

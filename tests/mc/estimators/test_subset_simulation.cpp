@@ -103,11 +103,19 @@ std::vector<double> fixedDirection(int n = 20) {
   return a;
 }
 
-void expectWithin3Cov(const SubsetSummary& r, double exact, const std::string& what) {
-  EXPECT_NEAR(r.pf, exact, 3.0 * r.cov * exact)
-      << what << ": pf " << r.pf << " exact " << exact << " cov " << r.cov << " levels " << r.levels.size();
+// Subset simulation's detail: its levels and both c.o.v.s (cov_au_beck: Au & Beck's, neglecting the
+// correlation between the levels).
+const SubsetDetail& levelsOf(const Estimate& r) {
+  return *r.subset();
+}
+
+void expectWithin3Cov(const Estimate& r, double exact, const std::string& what) {
+  const SubsetDetail& d = levelsOf(r);
+  EXPECT_NEAR(r.p, exact, 3.0 * d.cov_au_beck * exact)
+      << what << ": pf " << r.p << " exact " << exact << " cov " << d.cov_au_beck << " levels "
+      << d.levels.size();
   std::printf("%s: pf %.4g exact %.4g (ratio %.3f) cov %.3f cov_upper %.3f levels %zu evaluations %llu\n",
-              what.c_str(), r.pf, exact, r.pf / exact, r.cov, r.cov_upper, r.levels.size(),
+              what.c_str(), r.p, exact, r.p / exact, d.cov_au_beck, d.cov_upper, d.levels.size(),
               static_cast<unsigned long long>(r.evaluations));
 }
 
@@ -127,26 +135,28 @@ TEST(SubsetSimulation, LinearLimitStateInTwentyDimensions) {
     RunControl run;
     o.samples_per_level = samples;
     run.seed = 7;
-    const SubsetSummary r = runSubsetSimulation(g, o, run);
+    const Estimate r = runSubsetSimulation(g, o, run);
+    const SubsetDetail& d = levelsOf(r);
     const std::string what = "linear Pf " + std::to_string(c.exact);
     expectWithin3Cov(r, c.exact, what);
     EXPECT_EQ(r.stop_reason, StopReason::kFailureLevel) << what;
     // Pf = 1e-k: the failure level is reached at level k - 1 or k (its p in [p0, 1)).
     const double k = std::round(-std::log10(c.exact));
-    EXPECT_GE(static_cast<double>(r.levels.size()), k) << what;
-    EXPECT_LE(static_cast<double>(r.levels.size()), k + 1.0) << what;
+    EXPECT_GE(static_cast<double>(d.levels.size()), k) << what;
+    EXPECT_LE(static_cast<double>(d.levels.size()), k + 1.0) << what;
     double uncorrelated = 0.0;
-    for (const SubsetLevel& level : r.levels) {
+    for (const SubsetLevel& level : d.levels) {
       const double p = level.conditional_probability;
       uncorrelated += (1.0 - p) / (p * static_cast<double>(samples));
     }
-    EXPECT_GT(r.cov, std::sqrt(uncorrelated)) << what;
-    EXPECT_LT(r.cov, c.cov_bound) << what;
-    EXPECT_GT(r.cov_upper, r.cov) << what;
-    EXPECT_EQ(r.levels[0].gamma, 0.0);
-    for (std::size_t i = 1; i < r.levels.size(); ++i) {
-      EXPECT_GT(r.levels[i].gamma, 0.0) << what << " level " << i;
-      EXPECT_LT(r.levels[i].threshold, r.levels[i - 1].threshold) << what << " level " << i;
+    EXPECT_GT(d.cov_au_beck, std::sqrt(uncorrelated)) << what;
+    EXPECT_LT(d.cov_au_beck, c.cov_bound) << what;
+    EXPECT_GT(d.cov_upper, d.cov_au_beck) << what;
+    EXPECT_EQ(r.cov, d.cov_upper) << what;  // the estimate's c.o.v. is the honest bound
+    EXPECT_EQ(d.levels[0].gamma, 0.0);
+    for (std::size_t i = 1; i < d.levels.size(); ++i) {
+      EXPECT_GT(d.levels[i].gamma, 0.0) << what << " level " << i;
+      EXPECT_LT(d.levels[i].threshold, d.levels[i - 1].threshold) << what << " level " << i;
     }
   }
 }
@@ -164,9 +174,9 @@ TEST(SubsetSimulation, ReportedCovMatchesTheSpreadOfIndependentRuns) {
     o.samples_per_level = 1000;
     o_run.seed = static_cast<std::uint64_t>(run);
     o_run.threads = 1;
-    const SubsetSummary r = runSubsetSimulation(g, o, o_run);
-    estimates.push_back(r.pf);
-    sum_reported_cov += r.cov;
+    const Estimate r = runSubsetSimulation(g, o, o_run);
+    estimates.push_back(r.p);
+    sum_reported_cov += levelsOf(r).cov_au_beck;
   }
   const double mean = std::accumulate(estimates.begin(), estimates.end(), 0.0) / runs;
   double squares = 0.0;
@@ -199,11 +209,12 @@ AveragedRuns averageOfTenRuns(const LimitState& g, std::uint64_t samples_per_lev
     RunControl o_run;
     o.samples_per_level = samples_per_level;
     o_run.seed = static_cast<std::uint64_t>(run);
-    const SubsetSummary r = runSubsetSimulation(g, o, o_run);
+    const Estimate r = runSubsetSimulation(g, o, o_run);
+    const double cov = levelsOf(r).cov_au_beck;
     EXPECT_EQ(r.stop_reason, StopReason::kFailureLevel);
-    a.mean += r.pf / runs;
-    variance_sum += (r.cov * r.pf) * (r.cov * r.pf);
-    a.cov += r.cov / runs;
+    a.mean += r.p / runs;
+    variance_sum += (cov * r.p) * (cov * r.p);
+    a.cov += cov / runs;
   }
   a.standard_error = std::sqrt(variance_sum) / runs;
   return a;
@@ -237,14 +248,16 @@ TEST(SubsetSimulation, ModifiedMetropolisMatchesTheClosedForm) {
   o.samples_per_level = 2000;
   o_run.seed = 9;
   o.proposal = SubsetProposal::kModifiedMetropolis;
-  const SubsetSummary r = runSubsetSimulation(g, o, o_run);
+  const Estimate r = runSubsetSimulation(g, o, o_run);
   expectWithin3Cov(r, exact, "modified Metropolis");
 }
 
-void expectIdentical(const SubsetSummary& a, const SubsetSummary& b, int threads) {
-  EXPECT_EQ(a.pf, b.pf) << threads << " threads";
-  EXPECT_EQ(a.cov, b.cov) << threads << " threads";
-  EXPECT_EQ(a.evaluations, b.evaluations) << threads << " threads";
+void expectIdentical(const Estimate& a_estimate, const Estimate& b_estimate, int threads) {
+  EXPECT_EQ(a_estimate.p, b_estimate.p) << threads << " threads";
+  EXPECT_EQ(a_estimate.cov, b_estimate.cov) << threads << " threads";
+  EXPECT_EQ(a_estimate.evaluations, b_estimate.evaluations) << threads << " threads";
+  const SubsetDetail &a = levelsOf(a_estimate), &b = levelsOf(b_estimate);
+  EXPECT_EQ(a.cov_au_beck, b.cov_au_beck) << threads << " threads";
   ASSERT_EQ(a.levels.size(), b.levels.size()) << threads << " threads";
   for (std::size_t i = 0; i < a.levels.size(); ++i) {
     EXPECT_EQ(a.levels[i].threshold, b.levels[i].threshold) << "level " << i;
@@ -267,14 +280,14 @@ TEST(SubsetSimulation, BitIdenticalForAnyThreadCount) {
     o_run.seed = 42;
     o.proposal = proposal;
     o_run.threads = 1;
-    const SubsetSummary one = runSubsetSimulation(g, o, o_run);
-    EXPECT_EQ(one.threads_used, 1);
+    const Estimate one = runSubsetSimulation(g, o, o_run);
+    EXPECT_EQ(levelsOf(one).threads_used, 1);
     for (const int threads : {2, 16}) {
       o_run.threads = threads;
-      const SubsetSummary many = runSubsetSimulation(g, o, o_run);
-      EXPECT_EQ(many.threads_given, threads);
-      EXPECT_LE(many.threads_used, threads);
-      std::printf("%s, %d threads: %d used\n", toString(proposal), threads, many.threads_used);
+      const Estimate many = runSubsetSimulation(g, o, o_run);
+      EXPECT_EQ(levelsOf(many).threads_given, threads);
+      EXPECT_LE(levelsOf(many).threads_used, threads);
+      std::printf("%s, %d threads: %d used\n", toString(proposal), threads, levelsOf(many).threads_used);
       expectIdentical(one, many, threads);
     }
   }
@@ -285,9 +298,9 @@ TEST(SubsetSimulation, SeedsChangeTheEstimate) {
   SubsetOptions o;
   RunControl o_run;
   o.samples_per_level = 1000;
-  const double first = runSubsetSimulation(g, o, o_run).pf;
+  const double first = runSubsetSimulation(g, o, o_run).p;
   o_run.seed = 2;
-  EXPECT_NE(runSubsetSimulation(g, o, o_run).pf, first);
+  EXPECT_NE(runSubsetSimulation(g, o, o_run).p, first);
 }
 
 TEST(SubsetSimulation, StoppingRules) {
@@ -295,15 +308,18 @@ TEST(SubsetSimulation, StoppingRules) {
   o.samples_per_level = 1000;
   o.max_levels = 4;
   // Every sample fails: level 0 alone, pf = 1.
-  const SubsetSummary all = runSubsetSimulation(ConstantLimitState(-1.0), o);
-  EXPECT_EQ(all.pf, 1.0);
-  EXPECT_EQ(all.levels.size(), 1u);
+  const Estimate all = runSubsetSimulation(ConstantLimitState(-1.0), o);
+  EXPECT_EQ(all.p, 1.0);
+  EXPECT_EQ(levelsOf(all).levels.size(), 1u);
+  EXPECT_EQ(all.failures, 1000u);  // the last level's
   EXPECT_EQ(all.evaluations, 1000u);
   EXPECT_EQ(all.stop_reason, StopReason::kFailureLevel);
   // No sample ever fails: stops at max_levels with pf = 0.
-  const SubsetSummary none = runSubsetSimulation(ConstantLimitState(1.0), o);
-  EXPECT_EQ(none.pf, 0.0);
-  EXPECT_EQ(none.levels.size(), 4u);
+  const Estimate none = runSubsetSimulation(ConstantLimitState(1.0), o);
+  EXPECT_EQ(none.p, 0.0);
+  EXPECT_EQ(levelsOf(none).levels.size(), 4u);
+  EXPECT_EQ(none.failures, 0u);
+  EXPECT_FALSE(none.reliable);
   EXPECT_EQ(none.stop_reason, StopReason::kMaxLevels);
   EXPECT_TRUE(std::isinf(none.cov));
   // N samples at level 0, then N - p0 N new ones per level (the seeds are not re-evaluated).

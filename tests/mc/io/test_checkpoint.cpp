@@ -21,7 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/base/error.hpp"
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/io/checkpoint.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"

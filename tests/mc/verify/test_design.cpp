@@ -7,7 +7,7 @@
 
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/mc/verify/design.hpp"
 #include "paper_fixture.hpp"
 
@@ -16,8 +16,8 @@ namespace {
 
 double linearExactOf(const Scenario& s, const std::string& arm) {
   const SystemReliability r = analyzeSystemReliability(s, computeSystemGeometry(s));
-  for (const ComponentReliability& c : r.series_system.components)
-    if (c.name == arm) return c.reliability.linear_exact.pf;
+  for (const ComponentReliability& c : r.find(SystemKind::kSeries)->components)
+    if (s.armName(c.component.id) == arm) return c.reliability.linear_exact.pf;
   return NAN;
 }
 
@@ -51,7 +51,8 @@ TEST(Design, ASystemFigureUsesTheModelsTightestUpperBound) {
   const Scenario scaled = withScaledTolerances(test::paperScenario(), d.scale, o.scope);
   const SystemReliability r = analyzeSystemReliability(scaled, computeSystemGeometry(scaled));
   double upper = 1.0;
-  for (const NamedInterval& n : r.series_system.model.methods) upper = std::min(upper, n.interval.upper);
+  for (const NamedInterval& n : r.find(SystemKind::kSeries)->model.methods)
+    upper = std::min(upper, n.interval.upper);
   EXPECT_NEAR(upper / 1e-6, 1.0, 1e-6);
   EXPECT_GT(d.scale, 0.0);
   EXPECT_LT(d.scale, 1.0);

@@ -80,9 +80,9 @@ TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
     const FigureVerification* f = report.figure(name);
     ASSERT_NE(f, nullptr);
     double member_low = 0.0, member_high = 1.0;  // max of the members' CI lower ends, min of the upper ends
-    for (int c : f->figure.components)
+    for (const ComponentId& c : f->figure.components)
       for (const FigureVerification& g : report.figures)
-        if (g.figure.kind == FigureKind::kComponent && g.figure.components[0] == c) {
+        if (g.figure.kind == SystemKind::kComponent && g.figure.components[0] == c) {
           member_low = std::max(member_low, g.estimate.interval.lower);
           member_high = std::min(member_high, g.estimate.interval.upper);
         }
@@ -92,7 +92,7 @@ TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
       ++count;
       EXPECT_LE(c.value.lower, c.value.upper) << name << " " << c.name();
       // A union is at least each member; an intersection at most each.
-      if (f->figure.kind == FigureKind::kSeries) {
+      if (f->figure.kind == SystemKind::kSeries) {
         EXPECT_GE(c.value.lower, member_low * (1 - 1e-12)) << c.name();
       } else {
         EXPECT_LE(c.value.upper, member_high * (1 + 1e-12)) << c.name();
@@ -100,7 +100,7 @@ TEST(Verify, RareEventRunsCheckBoundsRestingOnTheirOwnMarginals) {
       EXPECT_EQ(c.verdict, verdictOf(f->estimate, c.value));
       EXPECT_EQ(c.label(), std::string("estimate ") + c.name());
     }
-    EXPECT_EQ(count, f->figure.kind == FigureKind::kSeries ? 4 : 3) << name;  // lp3 needs three components
+    EXPECT_EQ(count, f->figure.kind == SystemKind::kSeries ? 4 : 3) << name;  // lp3 needs three components
   }
 }
 
@@ -115,11 +115,12 @@ TEST(Verify, SampledSensitivitiesAgreeWithTheAnalyticOnes) {
   const VerificationReport report = verify(clearanceScenario(), o, run);
   const FigureVerification* r1 = report.figure("R1");
   ASSERT_NE(r1, nullptr);
-  ASSERT_TRUE(r1->rare && r1->rare->importance);
-  const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
+  ASSERT_NE(r1->estimate.importance(), nullptr);
+  const std::vector<InputSensitivity>& analytic =
+      report.analytic.find(SystemKind::kSeries)->components[0].sensitivities;
   int compared = 0;
-  EXPECT_EQ(r1->sensitivities.size(), r1->rare->importance->sensitivities.size());
-  for (const SampledSensitivity& s : r1->sensitivities) {
+  EXPECT_FALSE(r1->estimate.sensitivities.empty());
+  for (const SampledSensitivity& s : r1->estimate.sensitivities) {
     for (const InputSensitivity& a : analytic) {
       if (a.input != s.input || std::abs(a.elasticity) < 0.5) continue;
       ++compared;
@@ -144,11 +145,13 @@ TEST(Verify, CrudeSampledSensitivitiesAgreeWithTheAnalyticOnes) {
   const FigureVerification* r1 = report.figure("R1");
   ASSERT_NE(r1, nullptr);
   ASSERT_GT(r1->estimate.failures, 500u);
-  const std::vector<InputSensitivity>& analytic = report.analytic.series_system.components[0].sensitivities;
-  ASSERT_EQ(r1->sensitivities.size(), analytic.size());  // every active input of R1, in stacked order
+  const std::vector<InputSensitivity>& analytic =
+      report.analytic.find(SystemKind::kSeries)->components[0].sensitivities;
+  ASSERT_EQ(r1->estimate.sensitivities.size(),
+            analytic.size());  // every active input of R1, in stacked order
   int compared = 0;
   for (std::size_t k = 0; k < analytic.size(); ++k) {
-    const SampledSensitivity& s = r1->sensitivities[k];
+    const SampledSensitivity& s = r1->estimate.sensitivities[k];
     EXPECT_EQ(s.input, analytic[k].input);
     if (std::abs(analytic[k].elasticity) < 0.5) continue;
     ++compared;
@@ -159,11 +162,11 @@ TEST(Verify, CrudeSampledSensitivitiesAgreeWithTheAnalyticOnes) {
   // The system figures carry them too, over every arm's inputs; by default (off), nobody does.
   const FigureVerification* series = report.figure("series");
   ASSERT_NE(series, nullptr);
-  EXPECT_EQ(series->sensitivities.size(), 3 * analytic.size());
+  EXPECT_EQ(series->estimate.sensitivities.size(), 3 * analytic.size());
   o.crude.sampled_sensitivities = false;
   o.setSamples(1u << 16);
   for (const FigureVerification& f : verify(clearanceScenario(), o, run).figures)
-    EXPECT_TRUE(f.sensitivities.empty()) << f.figure.name;
+    EXPECT_TRUE(f.estimate.sensitivities.empty()) << f.figure.name;
 }
 
 // mmrel sensitivity's library call: the component tables gain the run's sampled estimates, by input;
@@ -188,7 +191,7 @@ TEST(Verify, TheSensitivityReportCarriesTheSampledEstimates) {
     ASSERT_TRUE(input.sampled.has_value()) << input.analytic.name;
     EXPECT_EQ(input.sampled->input, input.analytic.input);
     bool found = false;
-    for (const SampledSensitivity& s : r2->sensitivities)
+    for (const SampledSensitivity& s : r2->estimate.sensitivities)
       if (s.input == input.analytic.input) {
         found = true;
         EXPECT_EQ(s.dpf_dsigma, input.sampled->dpf_dsigma);
@@ -219,10 +222,12 @@ TEST(Verify, AnArmAndItsOwnFollowerInOneSystemAreJoinedByTheirSharedInputs) {
   run.seed = 8;
   run.threads = 2;
   const VerificationReport report = verify(scenario, o, run);
-  ASSERT_TRUE(report.analytic.general_system && report.analytic.general_system->own);
-  const SystemAnalysis& own = *report.analytic.general_system->own;
+  const SystemAnalysis* general = report.analytic.find(SystemKind::kGeneral);
+  ASSERT_NE(general, nullptr);
+  ASSERT_TRUE(general->system.mixesRoles());
+  const SystemAnalysis& own = *general;
   ASSERT_EQ(own.components.size(), 2u);
-  EXPECT_EQ(own.components[0].arm, own.components[1].arm);
+  EXPECT_EQ(own.components[0].component.id.arm, own.components[1].component.id.arm);
   const ComponentProbabilities& p = own.model.probabilities;
   EXPECT_GT(p.pf_pair(0, 1), 10.0 * p.pf[0] * p.pf[1]);
   EXPECT_GT(own.rho(0, 1), 0.3);

@@ -1,4 +1,4 @@
-#include "mmrel/core/kinematics/task_geometry.hpp"
+#include "mmrel/core/geometry/task_geometry.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -30,9 +30,9 @@ TaskPath followerPath(const Scenario& s, const SystemGeometry& g, const ArmSpec&
   const Transform base = g.tree.transform(s.leader->arm, arm.name);  // T_B1^Bi, Eq. 23
   const Transform contact = transformFromPose(s.contacts.at(arm.name));
   const int index = s.armIndex(arm.name);
-  TaskPath path{s.componentName({index, true}), index, true, {}};
+  TaskPath path;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    const Eigen::VectorXd& reference = k == 0 ? arm.q : path.q.back();
+    const Eigen::VectorXd& reference = k == 0 ? arm.q : path.back().q;
     Eigen::VectorXd q;
     try {
       q = solveFollower(arm.name, model, reference, base, toolPose(leader, s.leaderConfigurationAt(k)),
@@ -51,7 +51,7 @@ TaskPath followerPath(const Scenario& s, const SystemGeometry& g, const ArmSpec&
             shortValue(kMaxFollowerStepDeg) +
             "): a switch of IK branch or a pass near a singular pose; refine the steps or change the path");
     }
-    path.q.push_back(std::move(q));
+    path.push_back({{index, ComponentRole::kFollower, k}, std::move(q)});
   }
   return path;
 }
@@ -63,14 +63,16 @@ TaskGeometry computeTaskGeometry(const Scenario& s, const SystemGeometry& g, con
   TaskGeometry task;
   task.t = s.taskTimes();
   for (std::size_t i = 0; i < s.arms.size(); ++i) {
-    TaskPath path{s.arms[i].name, static_cast<int>(i), false, {}};
+    TaskPath path;
     for (std::size_t k = 0; k < task.t.size(); ++k)
-      path.q.push_back(s.configurationAt(static_cast<int>(i), k));
-    task.arms.push_back(std::move(path));
+      path.push_back(
+          {{static_cast<int>(i), ComponentRole::kArm, k}, s.configurationAt(static_cast<int>(i), k)});
+    task.paths.push_back(std::move(path));
   }
+  task.arms = task.paths.size();
   if (!s.leader) return task;
   for (const ArmSpec& arm : s.arms)
-    if (arm.name != s.leader->arm) task.followers.push_back(followerPath(s, g, arm, task.t, options));
+    if (arm.name != s.leader->arm) task.paths.push_back(followerPath(s, g, arm, task.t, options));
   return task;
 }
 

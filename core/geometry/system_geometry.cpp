@@ -1,4 +1,4 @@
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 
 #include "mmrel/core/base/error.hpp"
 

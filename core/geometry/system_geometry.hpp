@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "mmrel/core/io/scenario.hpp"
 #include "mmrel/core/kinematics/calibration.hpp"
 #include "mmrel/core/kinematics/ik.hpp"
 #include "mmrel/core/kinematics/leader_follower.hpp"
+#include "mmrel/core/model/scenario.hpp"
 
 namespace mmrel {
 

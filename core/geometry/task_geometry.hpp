@@ -10,33 +10,29 @@
 
 #include <Eigen/Core>
 
-#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/kinematics/ik.hpp"
-#include "mmrel/core/kinematics/system_geometry.hpp"
+#include "mmrel/core/model/scenario.hpp"
 
 namespace mmrel {
 
-/// One component's configurations along the task.
-struct TaskPath {
-  std::string name;  ///< the arm's name, or with a prime a follower's ("R2'")
-  int arm = 0;       ///< index into Scenario::arms
-  bool follower = false;
-  std::vector<Eigen::VectorXd> q;  ///< radians, one per step
-};
+/// A component along the task: the component at every step (its ComponentId::step the step).
+using TaskPath = std::vector<Component>;
 
 struct TaskGeometry {
-  std::vector<double> t;            ///< the steps, s
-  std::vector<TaskPath> arms;       ///< every arm, in scenario order
-  std::vector<TaskPath> followers;  ///< with a leader: every follower, in scenario order
+  std::vector<double> t;  ///< the steps, s
+  /// Every arm's path in scenario order, then with a leader every follower's, in scenario order.
+  std::vector<TaskPath> paths;
+  std::size_t arms = 0;  ///< the arms' paths: [0, arms); the followers': [arms, paths.size())
 
-  /// Path c of the task's order: the arms first, then the followers.
-  const TaskPath& path(std::size_t c) const { return c < arms.size() ? arms[c] : followers[c - arms.size()]; }
-  std::size_t pathCount() const { return arms.size() + followers.size(); }
-  /// The path of a scenario component: its arm's, or with `follower` that arm's tracking path.
-  std::size_t pathOf(const ComponentRef& component) const {
-    for (std::size_t f = 0; component.follower && f < followers.size(); ++f)
-      if (followers[f].arm == component.arm) return arms.size() + f;
-    return static_cast<std::size_t>(component.arm);
+  const TaskPath& path(std::size_t p) const { return paths.at(p); }
+  std::size_t pathCount() const { return paths.size(); }
+  std::size_t followers() const { return paths.size() - arms; }
+  /// The path of a component (its arm and role, at any step), or pathCount() for none.
+  std::size_t pathOf(const ComponentId& component) const {
+    for (std::size_t p = 0; p < paths.size(); ++p)
+      if (paths[p].front().id.samePath(component)) return p;
+    return paths.size();
   }
 };
 

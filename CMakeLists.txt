@@ -114,6 +114,8 @@ install(DIRECTORY core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mmrel/core
         FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE)
 install(DIRECTORY mc/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mmrel/mc
         FILES_MATCHING PATTERN "*.hpp" PATTERN "detail" EXCLUDE PATTERN "cli" EXCLUDE PATTERN "validation" EXCLUDE)
+include(cmake/legacy_headers.cmake)
+mmrel_install_legacy_headers(${PROJECT_BINARY_DIR}/legacy-include)
 install(EXPORT mmrelTargets NAMESPACE mmrel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mmrel)
 if(MMREL_WITH_MPI)  # mmrel::mpi, found by mmrelConfig.cmake when installed
   install(TARGETS mmrel_mpi EXPORT mmrelMpiTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

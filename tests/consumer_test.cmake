@@ -15,6 +15,7 @@ step(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${build}" -G "${G
      "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 step(${CMAKE_COMMAND} --build "${build}")
 step("${build}/consumer" "${SOURCE_DIR}/examples/paper-section-4.json")
+step("${build}/legacy_paths" "${SOURCE_DIR}/examples/paper-section-4.json")
 # The installed Python package imports from the prefix alone.
 if(PYTHON)
   step(${CMAKE_COMMAND} -E env "PYTHONPATH=${prefix}/${PYTHON_DIR}" ${PYTHON} -c

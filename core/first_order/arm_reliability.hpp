@@ -55,6 +55,8 @@ struct ReliabilityIndex {
   double beta = 0.0;       ///< reliability index
   double pf = 0.0;         ///< failure probability
 };
+/// The name before issue 29 (it is an index, not a sampled estimate).
+using ReliabilityEstimate [[deprecated("use mmrel::ReliabilityIndex")]] = ReliabilityIndex;
 
 /// Which tolerance drives an arm's linear-exact Pf: its derivative with respect to one input's sigma.
 struct InputSensitivity {

@@ -9,6 +9,23 @@ function(step)
   endif()
 endfunction()
 step(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+# The installed headers stand alone: no private (detail/) header is installed, and every mmrel header an
+# installed header includes is installed too, so the public API pulls in no kernel internals.
+file(GLOB_RECURSE installed RELATIVE "${prefix}/include" "${prefix}/include/mmrel/*")
+foreach(header ${installed})
+  if(header MATCHES "/detail/" OR header MATCHES "/(kernel|stream|block_runner)\\.hpp$")
+    message(FATAL_ERROR "a private header is installed: ${header}")
+  endif()
+  file(STRINGS "${prefix}/include/${header}" includes REGEX "^#include \"mmrel/")
+  foreach(line ${includes})
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" included "${line}")
+    if(NOT EXISTS "${prefix}/include/${included}")
+      message(FATAL_ERROR "${header} includes ${included}, which is not installed")
+    endif()
+  endforeach()
+endforeach()
+list(LENGTH installed count)
+message(STATUS "${count} installed headers, each including installed headers only")
 step(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumer" -B "${build}" -G "${GENERATOR}"
      -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
      # the same instrumentation as the libraries (the asan preset)

@@ -2,10 +2,12 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/normal/bivariate_normal.hpp"
 #include "mmrel/core/normal/normal.hpp"
+#include "scenario_json.hpp"
 
 namespace mmrel {
 namespace {
@@ -149,6 +151,38 @@ TEST(SystemBounds, InputValidation) {
   Eigen::MatrixXd asymmetric = commonCorrelation(3, 0.5);
   asymmetric(0, 1) = 0.4;
   EXPECT_THROW(validateCorrelationMatrix(asymmetric), InputError);
+}
+
+}  // namespace
+}  // namespace mmrel
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// m = 400: the best-order search took 31 s (m^4 per round); it now ends at a budget of pair terms.
+TEST(SystemBounds, BestOrderSearchEndsAtItsBudget) {
+  const int m = 400;
+  Eigen::VectorXd beta(m);
+  for (int i = 0; i < m; ++i) beta[i] = 2.0 + 1.5 * ((i * 7919) % m) / m;
+  const ComponentProbabilities p = normalComponentProbabilities(beta, commonCorrelation(m, 0.8));
+  const DitlevsenOrdering best = ditlevsenBestOrder(p);
+  EXPECT_TRUE(best.stopped_at_budget);
+  EXPECT_FALSE(best.exhaustive);
+  const SeriesBounds s = seriesBounds(p);
+  EXPECT_TRUE(s.best_order_stopped_at_budget);
+  // The search only improves on its start, the order of decreasing P_i.
+  EXPECT_GE(s.narrow_best_order.lower, s.narrow_decreasing_pf.lower);
+  EXPECT_LE(s.narrow_best_order.upper, s.narrow_decreasing_pf.upper);
+  // A small system never reaches it.
+  const ComponentProbabilities small =
+      normalComponentProbabilities(beta.head(12), commonCorrelation(12, 0.8));
+  EXPECT_FALSE(ditlevsenBestOrder(small).stopped_at_budget);
 }
 
 }  // namespace

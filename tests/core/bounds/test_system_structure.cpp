@@ -18,6 +18,7 @@
 #include "mmrel/mc/estimators/sampler.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "paper_fixture.hpp"
+#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel {
@@ -261,6 +262,46 @@ TEST(SystemStructure, MinimalCutSets) {
   EXPECT_EQ(links.minimalCutSets(), (std::vector<std::vector<int>>{{0}, {1, 2}}));
   const SystemStructure redundant = {SystemStructure::Kind::kCutSets, 3, {{0, 1}, {0}, {1, 2, 0}}, 0};
   EXPECT_EQ(redundant.minimalCutSets(), (std::vector<std::vector<int>>{{0}}));
+}
+
+}  // namespace
+}  // namespace mmrel
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// 17 arms in series: "system: minimal cut sets need n <= 16" although the scenario has no system.
+TEST(SystemStructure, MinimalCutSetsOfCutSetStructuresNeedNoEnumeration) {
+  const std::vector<std::vector<int>> series = SystemStructure::series(17).minimalCutSets();
+  ASSERT_EQ(series.size(), 17u);
+  for (int i = 0; i < 17; ++i) EXPECT_EQ(series[static_cast<std::size_t>(i)], std::vector<int>{i});
+  EXPECT_EQ(SystemStructure::parallel(40).minimalCutSets().size(), 1u);
+  // The same sets in the same order as the enumeration of the failure states, for small n.
+  const SystemStructure s = SystemStructure::cutSets(6, {{4, 1}, {0, 2, 5}, {1, 4, 3}, {2}, {5, 0}, {3, 5}});
+  std::vector<std::vector<int>> enumerated;
+  std::vector<std::uint32_t> states;
+  for (std::uint32_t failed = 1; failed < 64; ++failed) {
+    bool minimal = s.failsWhen(failed);
+    for (int c = 0; c < 6 && minimal; ++c)
+      if ((failed >> c) & 1u) minimal = !s.failsWhen(failed & ~(1u << c));
+    if (minimal) states.push_back(failed);
+  }
+  std::stable_sort(states.begin(), states.end(),
+                   [](std::uint32_t a, std::uint32_t b) { return std::popcount(a) < std::popcount(b); });
+  for (std::uint32_t m : states) {
+    enumerated.emplace_back();
+    for (int c = 0; c < 6; ++c)
+      if ((m >> c) & 1u) enumerated.back().push_back(c);
+  }
+  EXPECT_EQ(s.minimalCutSets(), enumerated);
+  const std::string error = inputErrorOf([] { SystemStructure::kOutOfN(3, 17).minimalCutSets(); });
+  EXPECT_NE(error.find("n <= 16, got 17"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -3,10 +3,14 @@
 #include <cmath>
 #include <random>
 
+#include <nlohmann/json.hpp>
+#include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/normal/normal.hpp"
+#include "mmrel/mc/verify/verify.hpp"
 #include "paper_fixture.hpp"
+#include "scenario_json.hpp"
 
 namespace mmrel {
 namespace {
@@ -195,6 +199,38 @@ TEST(ArmReliability, BadInput) {
   RandomModel bad = robot.random;
   bad.sigma_a[0] = -1;
   EXPECT_THROW(analyzeArmReliability(robot.model(), bad, test::paperScenario().arms[0].q, 2.5), InputError);
+}
+
+}  // namespace
+}  // namespace mmrel
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// delta = 1e155: delta^2 overflows, and the chi-square tail of inf was inf * 0 = NaN, clipped to Pf = 1.
+TEST(ArmReliability, LinearExactAtAnOverflowingDelta) {
+  const Eigen::Vector3d eigenvalues(1.0, 2.0, 5.0);
+  for (double delta : {1e155, 1e200, 1e308}) {
+    EXPECT_EQ(errorNormExceedance(eigenvalues, delta), 0.0) << delta;
+    EXPECT_EQ(errorNormExceedanceCylindrical(eigenvalues, delta), 0.0) << delta;
+  }
+  json j = paperScenarioJson();
+  j["delta"] = 1e155;
+  const mc::VerificationReport r = mc::verify(scenarioFrom(j), [] {
+    mc::VerifyOptions o;
+    o.analytic_only = true;
+    return o;
+  }());
+  for (const ComponentReliability& arm : r.analytic.find(SystemKind::kSeries)->components) {
+    EXPECT_EQ(arm.reliability.linear_exact.pf, 0.0) << arm.component.id.arm;
+    EXPECT_EQ(arm.reliability.fosm.pf, 0.0) << arm.component.id.arm;
+  }
 }
 
 }  // namespace

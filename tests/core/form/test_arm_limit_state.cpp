@@ -10,11 +10,15 @@
 
 #include <Eigen/SVD>
 
+#include <nlohmann/json.hpp>
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/form/arm_limit_state.hpp"
 #include "mmrel/core/model/scenario.hpp"
+#include "mmrel/mc/estimators/estimate.hpp"
+#include "mmrel/mc/io/report_json.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
+#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel {
@@ -213,6 +217,51 @@ TEST(ArmForm, ReportPaperArms) {
       EXPECT_LT(r.pf_single, r.pf_multi);
     }
   }
+}
+
+}  // namespace
+}  // namespace mmrel
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// A FORM analysis without a design point says why (the JSON had null values and no note).
+TEST(ArmForm, FormWithoutADesignPointSaysWhy) {
+  const Scenario s = defaultScenario();
+  const RobotSpec& robot = s.robotOf(s.arms[0]);
+  const ArmModel model = robot.model();
+  for (const auto& [delta, reason] : std::vector<std::pair<double, std::string>>{
+           {1e155, "Phi(-|u|) underflows: Pf is 0"}, {1e-300, "delta is far below the error's spread"}}) {
+    const ArmFormAnalysis a = analyzeArmForm(model, robot.random, s.arms[0].q, delta);
+    ASSERT_TRUE(a.form.design_points.empty()) << delta;
+    EXPECT_TRUE(std::isnan(a.form.pf_single));
+    EXPECT_NE(a.form.note.find("no search converged"), std::string::npos) << a.form.note;
+    EXPECT_NE(a.form.note.find(reason), std::string::npos) << a.form.note;
+    const json form = json::parse(mc::toJson(a.form));
+    EXPECT_EQ(form["note"], a.form.note);
+  }
+}
+
+// The default scenario's multi-point Breitung value of R1 is 1.24: flagged, and no verdict against it.
+TEST(ArmForm, SormValuesOutsideTheUnitIntervalAreFlagged) {
+  const Scenario s = defaultScenario();
+  const RobotSpec& robot = s.robotOf(s.arms[0]);
+  const ArmModel model = robot.model();
+  const FormResult form = analyzeArmForm(model, robot.random, s.arms[0].q, s.delta).form;
+  ASSERT_GT(form.sorm_multi_breitung, 1.0);
+  EXPECT_EQ(form.sormOutsideUnitInterval(), std::vector<std::string>{"breitung"});
+  EXPECT_NE(form.note.find("multi-point SORM outside [0, 1] (breitung)"), std::string::npos) << form.note;
+  const json j = json::parse(mc::toJson(form));
+  EXPECT_EQ(j["sorm_outside_unit_interval"], json::array({"breitung"}));
+  mc::Estimate e = mc::crudeEstimate(900, 1000, 0.95);
+  EXPECT_EQ(mc::verdictOf(e, {1.24, 1.24}), mc::Verdict::kUndecided);
+  EXPECT_EQ(mc::verdictOf(e, {0.9, 0.9}), mc::Verdict::kInside);
 }
 
 }  // namespace

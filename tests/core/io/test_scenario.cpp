@@ -10,7 +10,9 @@
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/pose.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
+#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel {
@@ -259,6 +261,58 @@ TEST(Scenario, AFileWithoutEndIsRefusedAtTheSizeLimit) {
     EXPECT_NE(std::string(e.what()).find("/dev/zero: larger than 64 MiB"), std::string::npos) << e.what();
   }
   EXPECT_THROW(loadScenarioFile("/no/such/file.json"), InputError);
+}
+
+}  // namespace
+}  // namespace mmrel
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// q + 360e15 deg: the clearances (1e-2 rad) vanished next to the angle and the sampler found no
+// failure. Angles are reduced exactly to [-180, 180] on load.
+TEST(Scenario, JointAnglesAreReducedExactly) {
+  for (double deg : {0.0, 22.25, -162.57, 180.0, -180.0, 113.46}) EXPECT_EQ(angleToRad(deg), degToRad(deg));
+  const double turns = 360.0 * 1048576.0;  // exact in double, as is 22.25 + turns
+  json j = paperScenarioJson();
+  j["arms"][0]["q"][1] = 22.25 + turns;
+  j["arms"][1]["q"][2] = -162.57 - 360.0;
+  const Scenario shifted = scenarioFrom(j), plain = scenarioFrom(paperScenarioJson());
+  EXPECT_EQ(shifted.arms[0].q, plain.arms[0].q);
+  EXPECT_NEAR(shifted.arms[1].q[2], plain.arms[1].q[2], 1e-15);
+  j["arms"][0]["q"][1] = 22.25 + 360e15;  // not exact: the reduced angle is that of the double
+  const Scenario huge = scenarioFrom(j);
+  EXPECT_LE(std::fabs(huge.arms[0].q[1]), kPi);
+}
+
+TEST(Scenario, AbsurdMagnitudesAreErrorsNamingTheField) {
+  json j = paperScenarioJson();
+  j["robots"]["six-axis"]["sigma"]["a"][1] = 1e200;
+  std::string error = inputErrorOf([&] { scenarioFrom(j); });
+  EXPECT_NE(error.find("/robots/six-axis/sigma/a/1: expected a magnitude of at most"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("1e+200"), std::string::npos) << error;
+  j = paperScenarioJson();
+  j["robots"]["six-axis"]["dh"][1]["a"] = -2e9;
+  error = inputErrorOf([&] { scenarioFrom(j); });
+  EXPECT_NE(error.find("/robots/six-axis/dh/1/a"), std::string::npos) << error;
+  j = paperScenarioJson();
+  j["robots"]["six-axis"]["clearance_sigma"] = 90.5;
+  error = inputErrorOf([&] { scenarioFrom(j); });
+  EXPECT_NE(error.find("/robots/six-axis/clearance_sigma: expected a magnitude of at most 90 deg"),
+            std::string::npos)
+      << error;
+  // A number beyond a double: the place, not only nlohmann's message.
+  std::string text = paperScenarioJson().dump();
+  text.replace(text.find("\"delta\":2.5"), 11, "\"delta\":1e999");
+  error = inputErrorOf([&] { parseScenario(text, "big.json"); });
+  EXPECT_EQ(error, "big.json: /delta: the number 1e999 is beyond the range of a double (about 1.8e308)");
 }
 
 }  // namespace

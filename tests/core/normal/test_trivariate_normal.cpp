@@ -13,10 +13,14 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/bounds/bound_methods.hpp"
+#include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/normal/bivariate_normal.hpp"
 #include "mmrel/core/normal/normal.hpp"
 #include "mmrel/core/normal/trivariate_normal.hpp"
+#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel {
@@ -247,6 +251,32 @@ TEST(TrivariateNormal, BadInputsThrowNamingTheValue) {
   EXPECT_NO_THROW(trivariateNormalCdf(1.0, 2.0, 3.0, -0.5, -0.5, -0.5));
   EXPECT_NO_THROW(trivariateNormalCdf(1.0, 2.0, 3.0, 1.0, -1.0, -1.0));
   EXPECT_THROW(trivariateNormalCdf(kInf, -kInf, 0.0, 0.9, 0.9, -0.9), InputError);
+}
+
+}  // namespace
+}  // namespace mmrel
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// rho = 1e-310 (denormal) made the trivariate integrand's features overflow: "normalCdf: x must not
+// be NaN". A negligible correlation gives the product of the marginals.
+TEST(TrivariateNormal, DenormalCorrelations) {
+  const double product = normalCdf(-1.0) * normalCdf(-2.0) * normalCdf(-3.0);
+  for (double rho : {1e-310, -1e-310, 1e-300, 1e-100, -1e-30, 1e-21}) {
+    EXPECT_NEAR(trivariateNormalCdf(-1.0, -2.0, -3.0, rho, rho, rho) / product, 1.0, 1e-13) << rho;
+    EXPECT_NEAR(trivariateNormalCdf(-1.0, -2.0, -3.0, 0.5, rho, rho) /
+                    (bivariateNormalCdf(-1.0, -2.0, 0.5) * normalCdf(-3.0)),
+                1.0, 1e-12)
+        << rho;
+  }
+  EXPECT_NO_THROW(computeBounds(Eigen::Vector3d(1, 2, 3), commonCorrelation(3, 1e-310), BoundsMethods::kAll));
 }
 
 }  // namespace

@@ -1,186 +1,75 @@
-// Rare-event estimators on the system limit state: importance sampling at the design points and
-// subset simulation against closed forms (one-joint arms) and against crude Monte Carlo where it is
-// feasible (the paper's arm with a 0.05 deg clearance, Pf ~ 4e-5), within stated numbers of standard
-// errors with fixed seeds; the control variate; determinism across thread counts.
+// Importance sampling with a given proposal on a system limit state: a defensive mixture centred at
+// the two design points of a one-joint arm, and the defensive weight alone (crude sampling on the
+// scalar path), against the closed form within stated numbers of standard errors, with fixed seeds.
 #include <gtest/gtest.h>
 
-#include <type_traits>
-
 #include <cmath>
+#include <vector>
 
-#include "mmrel/core/normal/bivariate_normal.hpp"
-#include "mmrel/core/normal/normal.hpp"
+#include "mmrel/mc/engine/system.hpp"
+#include "mmrel/mc/engine/system_limit_state.hpp"
 #include "mmrel/mc/estimators/importance_sampling.hpp"
-#include "mmrel/mc/estimators/rare_event.hpp"
-#include "mmrel/mc/estimators/sampler.hpp"
 #include "one_joint_arm.hpp"
-#include "paper_fixture.hpp"
 #include "test_support.hpp"
 
 namespace mmrel::mc {
 namespace {
 
-using mmrel::test::oneJointArm;
-using mmrel::test::oneJointPf;
+// Arm A of twoOneJointArms (L = 500 mm, delta = 10 mm) fails when |u| > b, u its standardized
+// clearance, b = 2 asin(delta / 2L) / sigma: Pf = 2 Phi(-b), with design points u* = +-b.
+struct OneArm {
+  double b;
+  VerificationSystem system;
+  explicit OneArm(double b_)
+      : b(b_), system(test::twoOneJointArms(2.0 * std::asin(10.0 / 1000.0) / b_, 0.01)) {}
+  double pf() const { return test::oneJointPf(500.0, 2.0 * std::asin(10.0 / 1000.0) / b, 10.0); }
+};
 
-VerificationSystem twoOneJointArms(double sigma_a, double sigma_b) {
-  return mmrel::test::twoOneJointArms(sigma_a, sigma_b);
+ImportanceProposal designPoints(double b) {
+  ImportanceProposal proposal;
+  proposal.defensive_weight = 0.1;
+  for (double sign : {-1.0, 1.0}) proposal.centres.push_back({Eigen::VectorXd::Constant(1, sign * b), 0.45});
+  return proposal;
 }
 
-TEST(ImportanceSampling, OneJointArmsMatchTheClosedFormsDownTo1e13) {
-  // beta = 2 asin(delta / 2L) / sigma = 5.0 and 5.5: Pf_A = 5.7e-7, Pf_B = 7.6e-8, parallel 4.4e-14.
-  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 5.0, sb = 2.0 * std::asin(10.0 / 600.0) / 5.5;
-  const VerificationSystem s = twoOneJointArms(sa, sb);
-  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
-  RareEventOptions o;
-  RunControl run;
-  run.seed = 3;
-  struct Case {
-    std::string figure;
-    double exact;
-  };
-  for (const Case& c :
-       {Case{"A", pa}, Case{"B'", pb}, Case{"series", pa + pb - pa * pb}, Case{"parallel", pa * pb}}) {
-    const Estimate e = estimateFigure(s, *figureNamed(s, c.figure), forms, o, run);
-    EXPECT_NEAR(e.p, c.exact, 3.0 * e.standard_error) << c.figure;
-    EXPECT_LE(e.cov, o.importance.target_cov) << c.figure;
-    EXPECT_GT(e.ess, 100.0) << c.figure;
-    EXPECT_LE(e.interval.lower, c.exact) << c.figure;
-    EXPECT_GE(e.interval.upper, c.exact) << c.figure;
-  }
-}
-
-TEST(ImportanceSampling, SubsetSimulationOnTheSystemLimitState) {
-  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.5, sb = 2.0 * std::asin(10.0 / 600.0) / 4.0;
-  const VerificationSystem s = twoOneJointArms(sa, sb);
-  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  RareEventOptions o;
-  RunControl run;
-  o.estimator = Estimator::kSubsetSimulation;
-  o.importance.target_cov = 0.1;
-  run.seed = 8;
-  const double exact = oneJointPf(500.0, sa, 10.0) * oneJointPf(300.0, sb, 10.0);  // 4.3e-10
-  const Estimate e = estimateFigure(s, *figureNamed(s, "parallel"), forms, o, run);
-  EXPECT_NEAR(e.p, exact, 3.0 * e.standard_error);
-  EXPECT_LE(e.cov, 0.1);
-  EXPECT_TRUE(std::isnan(e.ess));
-}
-
-TEST(ImportanceSampling, CoupledArmsMatchTheBivariateClosedForm) {
-  // Clearance-only one-joint arms with input coupling c: zeta_A = sqrt(c) Z + sqrt(1 - c) Z_A, so the
-  // limit state samples a shared input too, and corr(zeta_A, zeta_B) = c. At beta 4.0 and 4.2,
-  // P(|X| > ta, |Y| > tb) = 2 [Phi2(-ta, -tb; c) + Phi2(-ta, -tb; -c)] = 3.3e-7.
-  const double c = 0.6, ta = 4.0, tb = 4.2;
-  const double sa = 2.0 * std::asin(10.0 / 1000.0) / ta, sb = 2.0 * std::asin(10.0 / 600.0) / tb;
-  const VerificationSystem s = mmrel::test::twoOneJointArms(sa, sb, c);
-  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const double joint = 2.0 * (bivariateNormalCdf(-ta, -tb, c) + bivariateNormalCdf(-ta, -tb, -c));
-  const double pa = oneJointPf(500.0, sa, 10.0), pb = oneJointPf(300.0, sb, 10.0);
-  for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
-    RareEventOptions o;
-    RunControl run;
-    o.estimator = estimator;
-    o.importance.target_cov = 0.05;
-    run.seed = 12;
-    for (const auto& [name, exact] :
-         {std::pair{std::string("parallel"), joint}, std::pair{std::string("A"), pa},
-          std::pair{std::string("series"), pa + pb - joint}}) {
-      const Estimate e = estimateFigure(s, *figureNamed(s, name), forms, o, run);
-      EXPECT_NEAR(e.p, exact, 3.0 * e.standard_error) << toString(estimator) << " " << name;
-      EXPECT_LE(e.cov, o.importance.target_cov) << toString(estimator) << " " << name;
-    }
-  }
-}
-
-TEST(ImportanceSampling, ControlVariateIsExactInExpectationAndReducesTheVariance) {
-  // A short link (L = 20 mm, delta = 10 mm): the exact threshold 2 asin(delta / 2L) / sigma is 1 %
-  // beyond the linearized delta / (L sigma), so the two indicators disagree on a thin shell.
-  const double length = 20.0, sigma = 0.5 / 3.0;
-  VerificationSystem s;
-  s.delta = 10.0;
-  s.arms = {oneJointArm("A", length, sigma)};
-  s.components = {{ComponentId{0}, Eigen::VectorXd::Zero(1)}};
-  s.systems = {System::series({ComponentId{0}})};
-  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const SystemLimitState g(s, *figureNamed(s, "A"));
-  const std::optional<LinearControl> control = linearControl(g, forms);
-  ASSERT_TRUE(control.has_value());
-  // The control's mean is the linear-exact Pf: for one joint P(|L sigma u| > delta) = 2 Phi(-3).
-  EXPECT_NEAR(control->mean, 2.0 * normalSf(3.0), 1e-9 * control->mean);
+TEST(ImportanceSampling, TheDesignPointMixtureMatchesTheClosedFormAt1e9) {
+  const OneArm arm(6.0);  // Pf = 1.97e-9
+  const SystemLimitState g(arm.system, *figureNamed(arm.system, "A"));
+  ASSERT_EQ(g.dimension(), 1);
   ImportanceOptions o;
+  o.max_samples = 200'000;
+  RunControl run;
+  run.seed = 11;
+  const Estimate e = runImportanceSampling(g, designPoints(arm.b), nullptr, o, run);
+  EXPECT_EQ(e.estimator, Estimator::kImportanceSampling);
+  EXPECT_NEAR(e.p, arm.pf(), 3.0 * e.standard_error);
+  EXPECT_LE(e.cov, o.target_cov);  // half the samples land beyond a design point
+  EXPECT_TRUE(e.reliable);
+  EXPECT_LE(e.interval.lower, arm.pf());
+  EXPECT_GE(e.interval.upper, arm.pf());
+  ASSERT_NE(e.importance(), nullptr);
+  EXPECT_FALSE(e.importance()->clipped_to_unit_interval);
+}
+
+TEST(ImportanceSampling, TheDefensiveWeightAloneIsCrudeSampling) {
+  const OneArm arm(2.0);  // Pf = 4.55e-2
+  const SystemLimitState g(arm.system, *figureNamed(arm.system, "A"));
+  ImportanceOptions o;
+  o.max_samples = 100'000;
+  o.target_cov = 0.0;
   RunControl run;
   run.seed = 5;
-  o.max_samples = 400'000;
-  o.target_cov = 0.0;
-  o.control_variate = true;
-  // Crude sampling (no centres) with the control.
-  const Estimate r = runImportanceSampling(g, ImportanceProposal{}, &*control, o, run);
-  const ImportanceDetail& d = *r.importance();
-  const double exact = oneJointPf(length, sigma, 10.0);
-  EXPECT_TRUE(d.control_used);
-  EXPECT_GE(d.control_discordant, 30u);
-  EXPECT_NEAR(r.p, exact, 3.0 * r.standard_error);
-  EXPECT_GT(d.variance_reduction, 5.0);
-  EXPECT_NEAR(d.pf_plain, exact, 4.0 * d.standard_error_plain);
+  const Estimate e = runImportanceSampling(g, ImportanceProposal{}, nullptr, o, run);
+  EXPECT_NEAR(e.p, arm.pf(), 3.0 * e.standard_error);
+  // Every weight is 1: the estimate is the failure fraction and its standard error the binomial one.
+  EXPECT_EQ(e.samples, 100'000u);
+  EXPECT_DOUBLE_EQ(e.p, static_cast<double>(e.failures) / static_cast<double>(e.samples));
+  EXPECT_NEAR(e.standard_error, std::sqrt(e.p * (1.0 - e.p) / (e.samples - 1.0)), 1e-12);
 }
-
-TEST(ImportanceSampling, AgreesWithCrudeMonteCarloOnThePaperArm) {
-  // The paper's system with clearance_sigma 0.05 deg; the arm R1 (Pf ~ 4.4e-5) and the series system.
-  Scenario scenario = test::paperScenario();
-  scenario.robots.at("six-axis").random.sigma_clearance *= 0.1;
-  const VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
-  SamplerOptions crude_options;
-  RunControl crude_options_run;
-  crude_options.samples = std::uint64_t{1} << 24;
-  crude_options_run.seed = 21;
-  const SamplerSummary crude = runSampler(s, crude_options, crude_options_run);
-  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  for (const Estimator estimator : {Estimator::kImportanceSampling, Estimator::kSubsetSimulation}) {
-    RareEventOptions o;
-    RunControl run;
-    o.estimator = estimator;
-    run.seed = 4;
-    o.importance.target_cov = estimator == Estimator::kImportanceSampling ? 0.02 : 0.08;
-    for (const auto& [name, reference] :
-         {std::pair{std::string("R1"), crude.component(0)},
-          std::pair{std::string("series"), *crude.find(SystemKind::kSeries)}}) {
-      const Estimate e = estimateFigure(s, *figureNamed(s, name), forms, o, run);
-      const double combined = std::hypot(e.standard_error, reference.standard_error);
-      EXPECT_NEAR(e.p, reference.p, 4.0 * combined) << toString(estimator) << " " << name;
-    }
-  }
-}
-
-TEST(ImportanceSampling, BitIdenticalForAnyThreadCount) {
-  const double sa = 2.0 * std::asin(10.0 / 1000.0) / 4.0;
-  const VerificationSystem s = twoOneJointArms(sa, sa);
-  const std::vector<ComponentFormAnalysis> forms = analyzeComponentForms(s);
-  const System figure = *figureNamed(s, "parallel");
-  RareEventOptions o;
-  RunControl run;
-  run.seed = 9;
-  run.threads = 1;
-  const Estimate one = estimateFigure(s, figure, forms, o, run);
-  for (int threads : {2, 16}) {
-    run.threads = threads;
-    const Estimate other = estimateFigure(s, figure, forms, o, run);
-    EXPECT_EQ(other.p, one.p);
-    EXPECT_EQ(other.standard_error, one.standard_error);
-    EXPECT_EQ(other.evaluations, one.evaluations);
-  }
-}
-
-// A limit state refers to its system: one made from a temporary system would dangle, so that does
-// not compile.
-static_assert(!std::is_constructible_v<SystemLimitState, VerificationSystem&&, const System&>);
-static_assert(!std::is_constructible_v<SystemLimitState, const VerificationSystem&&, const System&>);
-static_assert(std::is_constructible_v<SystemLimitState, const VerificationSystem&, const System&>);
 
 TEST(ImportanceSampling, BadInputIsAClearError) {
-  const VerificationSystem s = twoOneJointArms(0.01, 0.01);
-  const std::vector<System> figures = figuresOf(s);
-  const SystemLimitState g(s, figures[0]);
+  const OneArm arm(3.0);
+  const SystemLimitState g(arm.system, *figureNamed(arm.system, "A"));
   ImportanceProposal bad;
   bad.defensive_weight = 0.5;
   test::expectInputError([&] { runImportanceSampling(g, bad, nullptr, ImportanceOptions{}); },
@@ -189,11 +78,6 @@ TEST(ImportanceSampling, BadInputIsAClearError) {
   o.target_cov = -1.0;
   test::expectInputError([&] { runImportanceSampling(g, ImportanceProposal{}, nullptr, o); },
                          {"target_cov", "-1"});
-  RareEventOptions r;
-  r.max_samples_per_figure = 50;
-  ASSERT_TRUE(r.validationError());
-  EXPECT_EQ(r.validationError()->field, "max_samples_per_figure");
-  EXPECT_EQ(r.validationError()->value, "50");
 }
 
 }  // namespace

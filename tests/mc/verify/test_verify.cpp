@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include <climits>
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/io/scenario.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "mmrel/mc/verify/sensitivity.hpp"
 #include "mmrel/mc/verify/verify.hpp"
+#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel::mc {
@@ -267,3 +269,58 @@ TEST(Verify, TheReportRecordsTheRunControlItWasGiven) {
 
 }  // namespace
 }  // namespace mmrel::mc
+
+// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
+namespace mmrel {
+namespace {
+
+using nlohmann::json;
+using test::inputErrorOf;
+using test::paperScenarioJson;
+using test::scenarioFrom;
+
+// The paper's arms repeated n times as a series system (no calibration, no leader).
+json repeatedSeries(int n) {
+  json j = paperScenarioJson();
+  for (const char* key : {"calibration", "leader", "contacts"}) j.erase(key);
+  const json arms = j["arms"];
+  j["arms"] = json::array();
+  for (int i = 0; i < n; ++i) {
+    json arm = arms[static_cast<std::size_t>(i % 3)];
+    std::string name = "A";  // appended: GCC 12 warns falsely (-Wrestrict) on "A" + std::string&&
+    name += std::to_string(i);
+    arm["name"] = name;
+    j["arms"].push_back(arm);
+  }
+  return j;
+}
+
+TEST(Verify, SeventeenArmsInSeries) {
+  mc::VerifyOptions o;
+  o.estimator = mc::Estimator::kCrude;
+  o.setSamples(20000);
+  const mc::VerificationReport r = mc::verify(scenarioFrom(repeatedSeries(17)), o);
+  ASSERT_NE(r.figure("series"), nullptr);
+  EXPECT_EQ(r.figure("series")->figure.components.size(), 17u);
+}
+
+// --threads above 65536 crashed inside TBB with is and subset; the workers are capped by the machine.
+TEST(Verify, AnyThreadCountGivesTheOneThreadNumbers) {
+  const Scenario s = loadScenarioFile(std::string(MMREL_SOURCE_DIR) + "/examples/clearance-0.05.json");
+  for (mc::Estimator estimator : {mc::Estimator::kImportanceSampling, mc::Estimator::kSubsetSimulation}) {
+    mc::VerifyOptions o;
+    mc::RunControl run;
+    o.estimator = estimator;
+    o.setSamples(4000);
+    run.threads = 1;
+    const mc::VerificationReport one = mc::verify(s, o, run);
+    run.threads = INT_MAX;
+    const mc::VerificationReport many = mc::verify(s, o, run);
+    ASSERT_EQ(one.figures.size(), many.figures.size());
+    for (std::size_t k = 0; k < one.figures.size(); ++k)
+      EXPECT_EQ(one.figures[k].estimate.p, many.figures[k].estimate.p) << mc::toString(estimator);
+  }
+}
+
+}  // namespace
+}  // namespace mmrel

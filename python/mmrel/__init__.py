@@ -42,7 +42,7 @@ __all__ = [
     "linear_exact_pf", "load_scenario", "matrix_to_pose", "normal_cdf", "normal_quantile",
     "pose_to_matrix", "random_input_jacobian", "sample_errors", "sensitivity", "tool_points", "tool_poses",
     "trivariate_normal_cdf",
-    "verify",
+    "verify", "verify_settings",
 ]
 
 
@@ -83,7 +83,7 @@ class _TextProgress:
 def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_cov=None,
            confidence=0.95, progress=None, target_rel_halfwidth=0.0, target="",
            control_variate=False, analytic_only=False, task_samples=1000000, task_estimator="crude",
-           sampled_sensitivities=False):
+           sampled_sensitivities=False, settings=None):
     """Verify every analytic interval of the scenario by sampling; returns a Report.
 
     The options are the command line's (``mmrel run``): samples (crude: the sample count, default
@@ -96,6 +96,9 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     its steps, "auto": is where the crude run saw fewer than 100 failures), and
     sampled_sensitivities (crude: also every figure's score-function dPf/dsigma from the same
     samples, as importance sampling always gives; to_dict()["arms"][i]["sensitivity"][k]["sampled"]).
+    settings: any setting of the run by its path, applied after the keywords, as the command line's
+    ``--set PATH=VALUE``: ``{"rare.importance.block_size": 8192, "form.compute_sorm": False}``
+    (verify_settings() lists every path with its type and default).
     progress: None, True for a text bar on stderr, or a callable (done, planned, seconds) called
     after every wave of crude sampling (samples), or after every figure of is / subset (figures).
     The GIL is released while sampling; Ctrl-C stops the run at the next block boundary and raises
@@ -109,7 +112,34 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
         raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
     return _mmrel._verify(scenario, samples, seed, threads, estimator, target_cov, confidence,
                           target_rel_halfwidth, target, control_variate, analytic_only, task_samples,
-                          task_estimator, sampled_sensitivities, progress)
+                          task_estimator, sampled_sensitivities, _setting_texts(settings), progress)
+
+
+def _setting_text(path, value):
+    """A setting's value as the library reads it: true / false, integers, shortest round-trip floats."""
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()  # a numpy scalar
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, str)):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)
+    raise TypeError("settings[%r]: expected a number, a bool or a str, got %r" % (path, value))
+
+
+def _setting_texts(settings):
+    if settings is None:
+        return []
+    if not isinstance(settings, dict):
+        raise TypeError("settings: expected a dict {path: value}, got %s" % type(settings).__name__)
+    return [(str(path), _setting_text(path, value)) for path, value in settings.items()]
+
+
+def verify_settings():
+    """Every setting verify(settings=...) takes: a list of dicts with path, type, default (the text
+    the library reads), names (for a closed set) and description, in the order of the documentation."""
+    return _mmrel._verify_settings()
 
 
 def _report_to_dict(self):

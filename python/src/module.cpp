@@ -36,6 +36,7 @@
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "mmrel/mc/verify/design.hpp"
 #include "mmrel/mc/verify/sensitivity.hpp"
+#include "mmrel/mc/verify/settings.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
 namespace py = pybind11;
@@ -355,6 +356,7 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
                                       double target_rel_halfwidth, const std::string& target,
                                       bool control_variate, bool analytic_only, std::uint64_t task_samples,
                                       const std::string& task_estimator, bool sampled_sensitivities,
+                                      const std::vector<std::pair<std::string, std::string>>& settings,
                                       const py::object& progress) {
   mc::VerifyOptions o;
   o.estimator = choice<mc::Estimator>("estimator", estimator);
@@ -368,6 +370,7 @@ mc::VerificationReport verifyScenario(const Scenario& scenario, std::optional<st
   o.analytic_only = analytic_only;
   o.task.samples = task_samples;
   o.crude.sampled_sensitivities = sampled_sensitivities;
+  for (const auto& [path, value] : settings) mc::applySetting(o, path, value);  // after the keywords
   mc::RunControl run = mc::RunControl::of(seed, threads);
   run.interrupted = keyboardInterruptPending;
   if (!progress.is_none()) {
@@ -521,7 +524,23 @@ PYBIND11_MODULE(_mmrel, m) {
         py::arg("threads"), py::arg("estimator"), py::arg("target_cov"), py::arg("confidence"),
         py::arg("target_rel_halfwidth"), py::arg("target"), py::arg("control_variate"),
         py::arg("analytic_only"), py::arg("task_samples"), py::arg("task_estimator"),
-        py::arg("sampled_sensitivities"), py::arg("progress"));
+        py::arg("sampled_sensitivities"), py::arg("settings"), py::arg("progress"));
+  m.def(
+      "_verify_settings",
+      [] {
+        py::list out;
+        for (const mc::SettingInfo& s : mc::verifySettings()) {
+          py::dict d;
+          d["path"] = s.path;
+          d["type"] = mc::toString(s.type);
+          d["default"] = s.value;
+          d["names"] = s.names;
+          d["description"] = s.description;
+          out.append(d);
+        }
+        return out;
+      },
+      "Every setting of verify(settings=...): path, type, default (as text), names, description");
   m.def(
       "_bounds_json",
       [](const Eigen::VectorXd& beta, const py::object& rho, const std::string& method) {

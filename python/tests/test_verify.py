@@ -133,3 +133,31 @@ def test_a_task_equals_the_cli_json_and_reports_first_passage():
         assert passage["outcrossing"]["applies"] and passage["outcrossing"]["pf"] >= hunter_lower
         # A union fails at least as often as any of its steps.
         assert all(step["mc"]["pf"] <= passage["mc"]["pf"] for step in figure["steps"])
+
+
+def test_settings_reach_every_option_as_the_cli_set_does():
+    settings = {"rare.importance.block_size": 2048, "rare.importance.defensive_weight": 0.2,
+                "form.compute_sorm": False}
+    report = mmrel.verify(mmrel.load_scenario(source_path("examples/clearance-0.05.json")), estimator="is",
+                          samples=20000, seed=3, threads=2, settings=settings)
+    expected = cli_json("run", source_path("examples/clearance-0.05.json"), "--estimator", "is",
+                        "--samples", "20000", "--seed", "3", "--threads", "2", "--quiet",
+                        "--set", "rare.importance.block_size=2048",
+                        "--set", "rare.importance.defensive_weight=0.2", "--set", "form.compute_sorm=false")
+    assert without_timing(report.to_dict()) == without_timing(expected)
+    plain = mmrel.verify(mmrel.load_scenario(source_path("examples/clearance-0.05.json")), estimator="is",
+                         samples=20000, seed=3, threads=2)
+    assert report.figures[0].estimate.p != plain.figures[0].estimate.p  # another proposal, other samples
+
+
+def test_settings_errors_name_the_path_and_the_value():
+    paths = [s["path"] for s in mmrel.verify_settings()]
+    assert "rare.subset.first_run.proposal" in paths and "ik.extra_starts" in paths
+    with pytest.raises(ValueError, match=r"rare\.block_size: no such setting.*rare\.importance\.block_size"):
+        mmrel.verify(mmrel.default_scenario(), analytic_only=True, settings={"rare.block_size": 1})
+    with pytest.raises(ValueError, match=r"form\.max_iterations: expected an integer, got 2\.5"):
+        mmrel.verify(mmrel.default_scenario(), analytic_only=True, settings={"form.max_iterations": 2.5})
+    with pytest.raises(TypeError, match=r"settings\['ik.damping_mm'\]: expected a number"):
+        mmrel.verify(mmrel.default_scenario(), analytic_only=True, settings={"ik.damping_mm": [1]})
+    with pytest.raises(TypeError, match="settings: expected a dict"):
+        mmrel.verify(mmrel.default_scenario(), analytic_only=True, settings=[("ik.damping_mm", 1)])

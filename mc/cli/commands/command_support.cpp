@@ -101,6 +101,7 @@ std::string flagOf(const std::string& field) {
       {"task.samples", "--task-samples"},
       {"task.estimator", "--task-estimator"}};
   if (const auto it = flags.find(field); it != flags.end()) return it->second;
+  if (field.find('.') != std::string::npos) return "--set " + field;  // a setting without a flag of its own
   std::string flag = "--" + field;
   std::replace(flag.begin(), flag.end(), '_', '-');
   return flag;

@@ -10,6 +10,7 @@
 #include "commands/command_support.hpp"
 #include "mmrel/mc/io/checkpoint.hpp"
 #include "mmrel/mc/io/report_json.hpp"
+#include "mmrel/mc/verify/settings.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 #include "text/geometry_report.hpp"
 #include "text/mc_report.hpp"
@@ -33,8 +34,21 @@ struct RunOptions {
   bool quiet = false;
   std::string checkpoint_path;  // --checkpoint; empty: none
   double checkpoint_every = 60.0;
-  std::string resume_path;  // --resume; empty: from the start
+  std::string resume_path;            // --resume; empty: from the start
+  std::vector<std::string> settings;  // --set PATH=VALUE, after the flags
+  bool list_settings = false;
 };
+
+// --set PATH=VALUE, in order, after the flags they may override.
+void applySettings(RunOptions& run) {
+  for (const std::string& assignment : run.settings) {
+    try {
+      mc::applySettingAssignment(run.verify, assignment);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--set ") + e.what());
+    }
+  }
+}
 
 // verify(), with the option errors it raises itself once it knows the scenario (samples below the
 // rare-event estimators' least, a target the system does not have) in the command line's terms.
@@ -138,6 +152,11 @@ int runCommand(RunOptions& run) {
   run.verify.estimator = *parseName<mc::Estimator>(run.estimator);  // CLI11 checked the names
   run.verify.task.estimator = *parseName<mc::Estimator>(run.task_estimator);
   if (run.target_cov) run.verify.setTargetCov(*run.target_cov);
+  applySettings(run);
+  if (run.list_settings) {
+    printSettings(*textStream(o), mc::verifySettings(run.verify));
+    return 0;
+  }
   if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
   const Scenario scenario = load(o);
   run.control.processes = processGroup();
@@ -244,6 +263,13 @@ void registerRun(CLI::App& app) {
       ->check(CLI::IsMember(namesOf({mc::Estimator::kSubsetSimulation})))
       ->capture_default_str();
   run->add_flag("--quiet", run_options.quiet, "No progress bar on stderr");
+  run->add_option(
+         "--set", run_options.settings,
+         "Any setting of the run by its path, after the flags (repeatable): --set "
+         "rare.importance.block_size=8192 --set form.max_design_points=4; --list-settings lists them")
+      ->type_name("PATH=VALUE");
+  run->add_flag("--list-settings", run_options.list_settings,
+                "Print every setting's path, type, the value this run would use and what it does, and exit");
   run->add_option("--checkpoint", run_options.checkpoint_path,
                   "crude: keep the run's state in FILE (written atomically after a wave every "
                   "--checkpoint-every seconds, on SIGINT / SIGTERM, which stop the run at a block boundary "

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <string>
 
 #include "output.hpp"
@@ -172,6 +173,19 @@ void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {
         std::isfinite(e.ess) ? fixed(e.ess, 0).c_str() : "-", static_cast<unsigned long long>(e.evaluations),
         fixed(e.seconds, 3).c_str(), verdicts.c_str());
     out << line;
+  }
+}
+
+void printSettings(std::ostream& out, const std::vector<mc::SettingInfo>& settings) {
+  out << "Every setting of a run (--set PATH=VALUE), with the value this run would use\n";
+  for (const mc::SettingInfo& s : settings) {
+    std::string type = toString(s.type);
+    if (!s.names.empty()) {
+      type.clear();
+      for (const std::string& name : s.names) type += (type.empty() ? "" : "|") + name;
+    }
+    out << "  " << std::left << std::setw(43) << s.path << " " << std::setw(38) << type << " "
+        << std::setw(12) << (s.value.empty() ? "\"\"" : s.value) << "  " << s.description << "\n";
   }
 }
 

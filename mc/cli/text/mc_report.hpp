@@ -3,6 +3,9 @@
 // its verdict (the batched crude kernel), or every figure's rare-event estimate with its verdicts.
 #include <ostream>
 
+#include <vector>
+
+#include "mmrel/mc/verify/settings.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
 namespace mmrel::cli {
@@ -11,5 +14,7 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& report);
 void printRareEvent(std::ostream& out, const mc::VerificationReport& report);
 /// Every component's FORM / SORM values.
 void printForm(std::ostream& out, const mc::VerificationReport& report);
+/// `mmrel run --list-settings`: every setting's path, type, value and description.
+void printSettings(std::ostream& out, const std::vector<mc::SettingInfo>& settings);
 
 }  // namespace mmrel::cli

@@ -145,7 +145,7 @@ void printBounds(std::ostream& out, const BoundsReport& report) {
 }
 
 void printPaper(std::ostream& out, const std::vector<PaperValue>& values) {
-  out << "Reproducible values (REPRODUCTION.md)\n";
+  out << "Reproducible values (docs/reproduction.md)\n";
   char line[320];
   std::snprintf(line, sizeof line, "  %-14s %-38s %14s %14s %10s  %-12s %s\n", "section", "quantity",
                 "printed", "mmrel", "rel diff", "tolerance", "ok");

@@ -88,6 +88,32 @@ TEST(Cli, JsonToAFileKeepsTheTextReport) {
   EXPECT_NEAR(j["calibration"][0]["table6"]["O1O2"].get<double>(), 618.468, 0.01);
 }
 
+// --set reaches every setting by its path; --list-settings shows what a run would use.
+TEST(Cli, SetReachesAnySettingAndListSettingsShowsIt) {
+  const Outcome listed = run("run --samples 5000 --set form.max_design_points=3 --list-settings");
+  EXPECT_EQ(listed.status, 0) << listed.out;
+  EXPECT_NE(listed.out.find("crude.samples"), std::string::npos) << listed.out;
+  EXPECT_NE(listed.out.find("5000"), std::string::npos) << listed.out;
+  EXPECT_NE(listed.out.find("form.max_design_points"), std::string::npos) << listed.out;
+  EXPECT_EQ(listed.out.find("Nominal tool poses"), std::string::npos);  // it does not run
+  const Outcome one = run("run --analytic-only --set form.max_design_points=1 --json -", false);
+  ASSERT_EQ(one.status, 0);
+  const nlohmann::json j = nlohmann::json::parse(one.out);
+  ASSERT_FALSE(j["arms"].empty());
+  for (const nlohmann::json& arm : j["arms"])
+    EXPECT_LE(arm["form"]["design_points"].size(), 1u) << arm["name"];
+  const Outcome bad = run("run --set rare.importance.defensive_weight=2");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("--set rare.importance.defensive_weight: must lie in (0, 1], got 2"),
+            std::string::npos)
+      << bad.out;
+  const Outcome unknown = run("run --set ik.dampng_mm=2");
+  EXPECT_EQ(unknown.status, 1);
+  EXPECT_NE(unknown.out.find("--set ik.dampng_mm: no such setting; the settings are estimator,"),
+            std::string::npos)
+      << unknown.out;
+}
+
 TEST(Cli, BadScenarioExitsOneNamingTheField) {
   const std::string path = writeTemp("bad.json", R"({"delta": -1, "robots": {}, "arms": []})");
   const Outcome o = run("run " + path);

@@ -12,7 +12,7 @@ namespace mmrel {
 
 /// Eq. 30: T_Bi^Pi = (T_B1^Bi)^-1 * T_B1^P1 * (T_Pi^P1)^-1, where contact is the pose printed as
 /// T_p1^pi in the paper and (T_Pi^P1)^-1 is taken as its inverse (the reading that reproduces the
-/// paper's targets, see REPRODUCTION.md).
+/// paper's targets, see docs/reproduction.md).
 Transform followerTargetPose(const Transform& leader_base_T_follower_base, const Transform& leader_tool_pose,
                              const Transform& contact);
 

@@ -2,7 +2,7 @@
 // Rigid transforms and the paper's six-number pose [x, y, z, a, b, c].
 //
 // A pose is a position in mm plus intrinsic X-Y-Z angles in degrees: R = Rx(a) * Ry(b) * Rz(c)
-// (the paper's "RPY" of Section 4, which reproduces its printed numbers; see REPRODUCTION.md).
+// (the paper's "RPY" of Section 4, which reproduces its printed numbers; see docs/reproduction.md).
 // Inside mmrel every angle is in radians; only Pose6 carries degrees.
 #include <array>
 #include <cmath>

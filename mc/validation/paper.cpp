@@ -13,7 +13,7 @@ namespace mmrel {
 
 namespace {
 
-constexpr double kRelTol = 1e-4;  // REPRODUCTION.md: the paper rounds intermediate values
+constexpr double kRelTol = 1e-4;  // docs/reproduction.md: the paper rounds intermediate values
 
 class Collector {
  public:
@@ -101,7 +101,7 @@ std::vector<PaperValue> paperValues() {
   c.absolute("Table 5", "parallel wide length", 0.806e-3, parallel.wide.length(), 0.0005e-3, "");
   c.misprint("Table 5", "parallel narrow length", 0.253e-3, parallel.narrow.length(),
              "the printed 0.253e-3 is the upper bound 2.533e-4; the length is 2.533e-4 - 9.46e-7 = 0.252e-3");
-  // Eta and lambda: the paper computed them from its rounded lengths (REPRODUCTION.md), so each
+  // Eta and lambda: the paper computed them from its rounded lengths (docs/reproduction.md), so each
   // printed percentage is compared, at its printed precision of 0.01 points, with the form that
   // produced it: full precision for eta_series and lambda_wide, Eq. 32/33 on the printed Table 5
   // lengths for eta_parallel and lambda_narrow (which inherit the 0.253e-3 slip).

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's printed numbers beside mmrel's, following REPRODUCTION.md: which reproduce (within
+// The paper's printed numbers beside mmrel's, following docs/reproduction.md: which reproduce (within
 // 1e-4 relative, or the stated tolerance) and which are misprints, with the reason.
 #include <string>
 #include <vector>
@@ -20,7 +20,7 @@ struct PaperValue {
   std::string reason;                ///< misprints: why the printed value cannot be reproduced
 };
 
-/// Every number of REPRODUCTION.md, computed by mmrel's library functions.
+/// Every number of docs/reproduction.md, computed by mmrel's library functions.
 std::vector<PaperValue> paperValues();
 
 /// Every bounding method on the paper's example (not in the paper): the series system from the printed

@@ -12,7 +12,7 @@
 namespace mmrel {
 namespace {
 
-// REPRODUCTION.md: within 1e-4 relative of the printed values.
+// docs/reproduction.md: within 1e-4 relative of the printed values.
 #define EXPECT_PAPER(value, printed) EXPECT_NEAR(value, printed, 1e-4 * std::abs(printed)) << #value
 
 ComponentProbabilities paperSeries() {
@@ -76,10 +76,10 @@ TEST(SystemBounds, Table5Metrics) {
   // eta_series and lambda_wide at full precision agree with the printed percentages at their 2 decimals.
   EXPECT_NEAR(lengthReductionPercent(s.wide, s.narrow), 85.86, 0.015);
   EXPECT_NEAR(lengthReductionPercent(s.wide, b.wide), 59.86, 0.015);
-  // eta_parallel and lambda_narrow come from the printed lengths 0.806 / 0.253 / 0.284 (REPRODUCTION.md).
+  // eta_parallel and lambda_narrow come from the printed lengths 0.806 / 0.253 / 0.284 (docs/reproduction.md).
   EXPECT_NEAR(lengthReductionPercent({0, 0.806e-3}, {0, 0.253e-3}), 68.61, 0.005);
   EXPECT_NEAR(lengthReductionPercent({0, 0.284e-3}, {0, 0.253e-3}), 10.92, 0.005);
-  // At full precision they are about 68.69 % and 11.2 % (REPRODUCTION.md).
+  // At full precision they are about 68.69 % and 11.2 % (docs/reproduction.md).
   EXPECT_NEAR(lengthReductionPercent(b.wide, b.narrow), 68.69, 0.01);
   EXPECT_NEAR(lengthReductionPercent(s.narrow, b.narrow), 11.2, 0.05);
   // The rounded form rounds both lengths to 3 significant digits first.

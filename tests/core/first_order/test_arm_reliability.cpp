@@ -98,13 +98,13 @@ TEST(ArmReliability, FosmIsTheExactMomentsOfTheFirstOrderError) {
   EXPECT_NEAR(r.fosm.sigma_rho * r.fosm.sigma_rho, trace - r.mean_error_mm * r.mean_error_mm, 1e-12);
   EXPECT_NEAR(r.fosm.beta, r.fosm.mu_rho / r.fosm.sigma_rho, 1e-14);
   EXPECT_NEAR(r.fosm.pf, normalCdf(-r.fosm.beta), 1e-16);
-  // REPRODUCTION.md: with a 0.5 deg clearance the position error is about 5 mm, Pf near 0.85.
+  // docs/reproduction.md: with a 0.5 deg clearance the position error is about 5 mm, Pf near 0.85.
   EXPECT_NEAR(r.mean_error_mm, 5.0, 1.0);
   EXPECT_GT(r.linear_exact.pf, 0.75);
   EXPECT_LT(r.linear_exact.pf, 0.95);
 }
 
-// REPRODUCTION.md, "What the normal approximation costs": the same model at smaller clearances.
+// docs/reproduction.md, "What the normal approximation costs": the same model at smaller clearances.
 TEST(ArmReliability, SmallClearancesAsInReproductionTable) {
   const Scenario& s = test::paperScenario();
   struct Row {

@@ -8,7 +8,7 @@
 namespace mmrel {
 namespace {
 
-// REPRODUCTION.md: "reproduces" means within 1e-4 relative of the printed value (the printed points
+// docs/reproduction.md: "reproduces" means within 1e-4 relative of the printed value (the printed points
 // are rounded to 0.01 mm, so the paper's fifth digit is not always right).
 constexpr double kPaperRelTol = 1e-4;
 #define EXPECT_PAPER(value, printed) EXPECT_NEAR(value, printed, kPaperRelTol* std::abs(printed)) << #value
@@ -54,7 +54,7 @@ TEST(Calibration, Table6IntermediatesAndTable3Result) {
 
 TEST(Calibration, Eq23ComposesTheSecondAndThirdFrame) {
   CalibrationTree tree;
-  // REPRODUCTION.md: from the printed T_B1^B2 and T_B1^B3.
+  // docs/reproduction.md: from the printed T_B1^B2 and T_B1^B3.
   tree.add("R1", "R2", transformFromPose({610.33, 100.00, 2.92, 0, 0, -128}));
   tree.add("R1", "R3", transformFromPose({95.12, 331.62, 1.56, 0, 0, -112}));
   const Pose6 p = poseFromTransform(tree.transform("R2", "R3"));

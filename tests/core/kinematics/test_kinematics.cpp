@@ -57,7 +57,7 @@ TEST(Kinematics, ToolPointRecursionEqualsForwardKinematics) {
 }
 
 TEST(Kinematics, LeaderPoseOfSection43) {
-  // REPRODUCTION.md: FK of theta_R1 gives [371.36, 30.88, 511.38, 172.85, -78.55, 11.75] (the paper's
+  // docs/reproduction.md: FK of theta_R1 gives [371.36, 30.88, 511.38, 172.85, -78.55, 11.75] (the paper's
   // printed x = 168.95 is a typo, so x is checked against the recomputed value).
   const Pose6 p = poseFromTransform(toolPose(paperArm(), degrees({4.12, 21.80, 8.01, 3.98, 48.75, 22.57})));
   const Pose6 expected{371.36, 30.88, 511.38, 172.85, -78.55, 11.75};

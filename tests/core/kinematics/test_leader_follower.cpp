@@ -6,7 +6,7 @@
 namespace mmrel {
 namespace {
 
-// REPRODUCTION.md: Eq. 30 reproduces the paper's targets within 0.03 mm / 0.01 deg.
+// docs/reproduction.md: Eq. 30 reproduces the paper's targets within 0.03 mm / 0.01 deg.
 void expectPose(const Transform& t, const Pose6& printed) {
   const Pose6 p = poseFromTransform(t);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(p[i], printed[i], 0.03) << "component " << i;
@@ -21,7 +21,7 @@ TEST(LeaderFollower, Eq30TargetsOfThePaper) {
   EXPECT_EQ(g.followers[1].name, "R3");
   expectPose(g.followers[0].target_pose, {168.95, -150.34, 521.36, 96.29, 46.10, -80.19});
   expectPose(g.followers[1].target_pose, {134.22, 377.37, 536.01, 94.60, 28.04, -81.92});
-  // The leader pose as REPRODUCTION.md recomputes it by FK; the paper prints x = 168.95 (the
+  // The leader pose as docs/reproduction.md recomputes it by FK; the paper prints x = 168.95 (the
   // follower's x, a typo) and rounds the rest slightly differently.
   expectPose(g.leader->tool_pose, {371.36, 30.88, 511.38, 172.85, -78.55, 11.75});
 }
@@ -39,7 +39,7 @@ TEST(LeaderFollower, Eq31FollowerAnglesReachTheTargetsNearestTheDesiredConfigura
       EXPECT_LT(d.rotation_rad, 1e-10);
       EXPECT_LE(jointDistance(f.ik.best().q, arm.q), jointDistance(sol.q, arm.q) + 1e-12);
     }
-    // The paper's printed theta_R2 / theta_R3 do not reach the targets (REPRODUCTION.md): not asserted.
+    // The paper's printed theta_R2 / theta_R3 do not reach the targets (docs/reproduction.md): not asserted.
   }
 }
 

@@ -27,7 +27,7 @@ TEST(Paper, MisprintsAreReallyOff) {
   for (const PaperValue& v : paperValues()) {
     if (v.reproducible) continue;
     if (v.quantity.find("position miss") != std::string::npos) {
-      EXPECT_GT(v.computed, 10.0) << v.quantity;  // hundreds of mm, REPRODUCTION.md
+      EXPECT_GT(v.computed, 10.0) << v.quantity;  // hundreds of mm, docs/reproduction.md
     } else {
       EXPECT_GT(v.relative_difference, 1e-4) << v.quantity;
     }

@@ -1,7 +1,9 @@
 #include "mmrel/core/io/input_file.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <set>
+#include <system_error>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -10,7 +12,40 @@
 
 namespace mmrel {
 
+namespace {
+
+// What a file that is not a regular file is, for a message.
+const char* kindOf(std::filesystem::file_type type) {
+  using std::filesystem::file_type;
+  switch (type) {
+    case file_type::directory:
+      return "a directory";
+    case file_type::symlink:
+      return "a symbolic link";
+    case file_type::block:
+      return "a block device";
+    case file_type::character:
+      return "a character device";
+    case file_type::fifo:
+      return "a FIFO";
+    case file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
+  }
+}
+
+}  // namespace
+
 std::string readInputFile(const std::string& path, std::size_t max_bytes) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) throw InputError(path + ": cannot open the file (it does not exist)");
+  // A FIFO would block the open until a writer comes; character devices (/dev/null, /dev/zero) are
+  // read and refused by what they hold.
+  if (status.type() != std::filesystem::file_type::regular &&
+      status.type() != std::filesystem::file_type::character)
+    throw InputError(path + ": " + kindOf(status.type()) + ", not a file mmrel reads");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
   std::string text(max_bytes + 1, '\0');
@@ -132,6 +167,21 @@ Eigen::MatrixXd parseMatrixJson(std::string_view text, const std::string& source
     }
   }
   return r;
+}
+
+void checkOutputPath(const std::string& what, const std::string& path, std::span<const std::string> inputs) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::symlink_status(path, error);
+  if (!std::filesystem::exists(status)) return;
+  if (status.type() != std::filesystem::file_type::regular) {
+    throw InputError(what + " " + path + ": " + kindOf(status.type()) +
+                     ", which writing would replace or block on; mmrel writes only regular files");
+  }
+  for (const std::string& input : inputs) {
+    if (input.empty() || !std::filesystem::equivalent(path, input, error)) continue;
+    throw InputError(what + " " + path + ": the same file as the run's input " + input +
+                     ", which writing would overwrite");
+  }
 }
 
 }  // namespace mmrel

@@ -212,7 +212,10 @@ CheckpointFile parseCheckpoint(std::string_view text, const std::string& source)
 void writeCheckpointFile(const std::string& path, const CheckpointFile& checkpoint) {
   const std::string text = checkpointText(checkpoint);
   const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // The rename would replace a device, a FIFO or a symbolic link at `path` by a regular file.
+  checkOutputPath("checkpoint", path);
+  checkOutputPath("checkpoint", temporary);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) throw InputError(systemError("cannot create " + temporary, path));
   std::size_t written = 0;
   while (written < text.size()) {

@@ -24,8 +24,11 @@ struct CommonOptions {
   std::string json_target;    // empty: no JSON; "-": stdout
 };
 
-/// The scenario the options name, or the embedded default.
+/// The scenario the options name, or the embedded default; first checkJsonTarget, so that a run does
+/// not fail at its end.
 Scenario load(const CommonOptions& o);
+/// --json names a file mmrel may write: not a device, FIFO, link or directory, not the scenario file.
+void checkJsonTarget(const CommonOptions& o);
 /// The scenario's text (the checkpoint's identity hashes it).
 std::string scenarioText(const CommonOptions& o);
 /// Where the text report goes: stdout, unless the JSON does.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands/command_support.hpp"
+#include "mmrel/core/io/input_file.hpp"
 #include "mmrel/mc/io/checkpoint.hpp"
 #include "mmrel/mc/io/report_json.hpp"
 #include "mmrel/mc/verify/settings.hpp"
@@ -159,6 +160,11 @@ int runCommand(RunOptions& run) {
   }
   if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
   const Scenario scenario = load(o);
+  if (!run.checkpoint_path.empty()) {  // before the run, not at its first checkpoint
+    const std::vector<std::string> inputs = {o.scenario_path};
+    checkOutputPath("--checkpoint", run.checkpoint_path, inputs);
+    checkOutputPath("--checkpoint", run.checkpoint_path + ".tmp", inputs);
+  }
   run.control.processes = processGroup();
   std::optional<Checkpointing> checkpointing;
   if (!run.checkpoint_path.empty() || !run.resume_path.empty()) {

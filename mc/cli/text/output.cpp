@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/io/input_file.hpp"
 
 namespace mmrel::cli {
 
@@ -55,6 +56,7 @@ void writeJson(const std::string& document, const std::string& target) {
     std::cout << text << std::flush;
     return;
   }
+  checkOutputPath("--json", target);
   std::ofstream out(target, std::ios::binary);
   if (!out) throw InputError("--json: cannot open \"" + target + "\" for writing");
   out << text;

@@ -1,10 +1,12 @@
 // The `mmrel` executable end to end: exit codes, report contents, JSON keys.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -112,6 +114,43 @@ TEST(Cli, SetReachesAnySettingAndListSettingsShowsIt) {
   EXPECT_NE(unknown.out.find("--set ik.dampng_mm: no such setting; the settings are estimator,"),
             std::string::npos)
       << unknown.out;
+}
+
+// Found by the second hardening campaign: --checkpoint renamed a regular file over a FIFO, a device or
+// a link (as root over /dev/full), and over the run's own scenario; a FIFO as --resume or as the
+// scenario blocked for ever. Each is now refused before the run, naming the path and the reason.
+TEST(Cli, SpecialFilesAreRefusedAndNeverReplaced) {
+  const std::string dir = ::testing::TempDir() + "cli_special_files/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const Outcome to_fifo = run("run --estimator crude --samples 70000 --quiet --checkpoint " + fifo);
+  EXPECT_EQ(to_fifo.status, 1);
+  EXPECT_NE(to_fifo.out.find("--checkpoint " + fifo + ": a FIFO"), std::string::npos) << to_fifo.out;
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));  // not replaced
+  const std::string scenario = writeTemp("own-scenario.json", "");
+  std::filesystem::copy_file(std::string(MMREL_SOURCE_DIR) + "/examples/paper-section-4.json", scenario,
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto size = std::filesystem::file_size(scenario);
+  const Outcome over_scenario = run("run " + scenario + " --samples 70000 --quiet --checkpoint " + scenario);
+  EXPECT_EQ(over_scenario.status, 1);
+  EXPECT_NE(over_scenario.out.find("the same file as the run's input"), std::string::npos)
+      << over_scenario.out;
+  EXPECT_EQ(std::filesystem::file_size(scenario), size);
+  const Outcome json_over_scenario = run("run " + scenario + " --analytic-only --json " + scenario);
+  EXPECT_EQ(json_over_scenario.status, 1);
+  EXPECT_EQ(std::filesystem::file_size(scenario), size);
+  // A FIFO to read: refused at once (the timeout only keeps a regression from hanging the suite).
+  for (const std::string& args : {"run " + fifo, "run --estimator crude --quiet --resume " + fifo}) {
+    const Outcome o = runShell("timeout 20 " + std::string(MMREL_CLI) + " " + args + " 2>&1");
+    EXPECT_EQ(o.status, 1) << args << "\n" << o.out;
+    EXPECT_NE(o.out.find(fifo + ": a FIFO, not a file mmrel reads"), std::string::npos) << o.out;
+  }
+  std::filesystem::create_symlink(scenario, dir + "link.json");
+  const Outcome json_link = run("run --analytic-only --json " + dir + "link.json");
+  EXPECT_EQ(json_link.status, 1);
+  EXPECT_NE(json_link.out.find("a symbolic link"), std::string::npos) << json_link.out;
 }
 
 TEST(Cli, BadScenarioExitsOneNamingTheField) {

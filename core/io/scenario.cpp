@@ -73,6 +73,13 @@ Scenario parseRoot(const Node& root) {
   if (root.has("time_model")) s.time_model = parseTimeModel(root.at("time_model"));
 
   if (root.has("correlation")) s.correlation = parseCorrelation(root.at("correlation"), m);
+  if (s.time_model.clearance != ClearanceInTime::kFixed && s.correlation.input_coupling > 0.0) {
+    // The common-cause coupling is of one draw per arm; clearances drawn afresh along the task have none.
+    root.at("time_model")
+        .at("clearance")
+        .fail("with correlation.input_coupling " + formatValue(s.correlation.input_coupling) +
+              ", clearances that change in time need an input_coupling of 0");
+  }
 
   if (root.has("calibration")) {
     const Node cal = root.at("calibration");

@@ -73,18 +73,31 @@ std::vector<double> parseNumberList(const std::string& flag, const std::string& 
   }
 }
 
-const CLI::Validator& unsignedInteger() {
-  static const CLI::Validator validator(
-      [](std::string& text) -> std::string {
+CLI::Validator unsignedInteger(std::uint64_t low, std::uint64_t high) {
+  const std::string range = "[" + std::to_string(low) + ", " + std::to_string(high) + "]";
+  return CLI::Validator(
+      [low, high, range](std::string& text) -> std::string {
         std::uint64_t value = 0;
         const char* end = text.data() + text.size();
         const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-        if (ec != std::errc() || ptr != end || text.empty())
-          return "expected an integer in [0, 18446744073709551615], got \"" + text + "\"";
+        if (ec != std::errc() || ptr != end || text.empty() || value < low || value > high)
+          return "expected an integer in " + range + ", got \"" + text + "\"";
         return std::string();
       },
       "UINT");
-  return validator;
+}
+
+CLI::Validator threadCount() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        int value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (ec != std::errc() || ptr != end || text.empty() || value < 0)
+          return "expected a thread count, an integer >= 0 (0: all cores), got \"" + text + "\"";
+        return std::string();
+      },
+      "INT");
 }
 
 void addJsonOption(CLI::App* sub, CommonOptions& o) {

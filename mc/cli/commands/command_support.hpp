@@ -2,6 +2,7 @@
 // What the subcommands share: the scenario and JSON options, strict number syntax for the options
 // CLI11 converts leniently, library option errors in the command line's terms, the processes of a
 // run, and the table of subcommand runners.
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <map>
@@ -38,7 +39,10 @@ void addJsonOption(CLI::App* sub, CommonOptions& o);
 /// A finite number in the strict syntax (no empty text, no trailing characters), or nothing.
 std::optional<double> parseFiniteNumber(std::string_view text);
 const CLI::Validator& finiteNumber();
-const CLI::Validator& unsignedInteger();
+/// An integer in [low, high] in digits only (no sign, no exponent): one message for both ways to be wrong.
+CLI::Validator unsignedInteger(std::uint64_t low = 0, std::uint64_t high = UINT64_MAX);
+/// --threads: an integer >= 0 (workers are capped at the machine's cores).
+CLI::Validator threadCount();
 /// "1,2,3" into numbers; an empty element (",", "1,,2", "1,") is an error naming its position.
 std::vector<double> parseNumberList(const std::string& flag, const std::string& text);
 

@@ -209,14 +209,13 @@ void registerRun(CLI::App& app) {
                   "Monte Carlo samples (the maximum with a target); for is / subset the maximum per figure "
                   "(default 4e6)")
       ->capture_default_str()
-      ->check(unsignedInteger())
-      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
+      ->check(unsignedInteger(1, std::numeric_limits<std::uint64_t>::max() / 1024));
   run->add_option("--seed", run_options.control.seed, "Seed of the counter-based random stream")
       ->capture_default_str()
       ->check(unsignedInteger());
   run->add_option("--threads", run_options.control.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(threadCount());
   run->add_option("--confidence", run_options.verify.confidence,
                   "Confidence level of the intervals, in (0, 1)")
       ->capture_default_str()
@@ -261,8 +260,7 @@ void registerRun(CLI::App& app) {
                   "A task (arms with trajectories): samples of its first-passage run, each evaluating every "
                   "arm at every step")
       ->capture_default_str()
-      ->check(unsignedInteger())
-      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max() / 1024));
+      ->check(unsignedInteger(1, std::numeric_limits<std::uint64_t>::max() / 1024));
   run->add_option("--task-estimator", run_options.task_estimator,
                   "A task's first passages: crude (the task run's counts), is (importance sampling at the "
                   "design points of the steps), auto (is where the crude run saw fewer than 100 failures)")

@@ -66,29 +66,36 @@ void registerSensitivity(CLI::App& app) {
   sensitivity->add_option("scenario", sensitivity_options.common.scenario_path, "Scenario JSON file")
       ->check(CLI::ExistingFile);
   addJsonOption(sensitivity, sensitivity_options.common);
-  sensitivity
-      ->add_option("--target-pf", sensitivity_options.target_pf,
-                   "The design question: the largest common scale s of the tolerances for which the figure's "
-                   "first-order-model probability is at most this, then verified by sampling at s")
-      ->check(CLI::Range(0.0, 1.0));
+  CLI::Option* target_pf =
+      sensitivity
+          ->add_option(
+              "--target-pf", sensitivity_options.target_pf,
+              "The design question: the largest common scale s of the tolerances for which the figure's "
+              "first-order-model probability is at most this, then verified by sampling at s")
+          ->check(CLI::Range(0.0, 1.0));
   sensitivity
       ->add_option("--figure", sensitivity_options.figure,
                    "--target-pf: series, parallel, system, or a component (R1, R2' for follower R2)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(target_pf);  // without it the flag would be ignored
   sensitivity
       ->add_option("--tolerances", sensitivity_options.tolerances,
                    "--target-pf: which sigmas s scales: clearance (the joint clearances) or all")
       ->capture_default_str()
-      ->check(CLI::IsMember(namesOf<mc::ToleranceScope>()));
-  sensitivity->add_flag("--no-verify", sensitivity_options.no_verify, "--target-pf: do not sample at s");
-  sensitivity->add_flag("--sample", sensitivity_options.sample,
-                        "Also sample (as mmrel run) and show each figure's score-function dPf/dsigma from "
-                        "those samples beside the analytic ones, with intervals");
+      ->check(CLI::IsMember(namesOf<mc::ToleranceScope>()))
+      ->needs(target_pf);
+  sensitivity->add_flag("--no-verify", sensitivity_options.no_verify, "--target-pf: do not sample at s")
+      ->needs(target_pf);
+  CLI::Option* sample = sensitivity->add_flag(
+      "--sample", sensitivity_options.sample,
+      "Also sample (as mmrel run) and show each figure's score-function dPf/dsigma from "
+      "those samples beside the analytic ones, with intervals");
   sensitivity
       ->add_option("--estimator", sensitivity_options.estimator,
                    "--sample: crude, is or auto (as run --estimator; subset gives no sensitivities)")
       ->check(CLI::IsMember(namesOf({mc::Estimator::kSubsetSimulation})))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(sample);
   sensitivity->add_option("--samples", sensitivity_options.samples,
                           "--sample and --target-pf: samples of the runs (as run --samples)");
   sensitivity->add_option("--seed", sensitivity_options.seed, "--sample and --target-pf: seed of the runs")
@@ -96,7 +103,7 @@ void registerSensitivity(CLI::App& app) {
   sensitivity
       ->add_option("--threads", sensitivity_options.threads, "--sample, --target-pf: worker threads (0: all)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(threadCount());
   runners()["sensitivity"] = [] { return sensitivityCommand(sensitivity_options); };
 }
 

@@ -151,6 +151,22 @@ TEST(Scenario, RhoOutOfRange) {
   expectRejected(j, "/correlation/rho", "\"guess\"");
 }
 
+// Found by the second hardening campaign: clearances drawn afresh along a task with a common-cause
+// coupling were accepted, and ran with --analytic-only (sampling refused them only later).
+TEST(Scenario, ClearancesThatChangeInTimeRefuseACoupling) {
+  json j = paperJson();
+  j["time_model"] = {{"clearance", "independent"}};
+  j["correlation"] = {{"input_coupling", 0.5}};
+  test::expectInputError([&] { parseScenario(j.dump(), "t.json"); },
+                         {"/time_model/clearance: with correlation.input_coupling 0.5, clearances that "
+                          "change in time need an input_coupling of 0, got \"independent\""});
+  j["correlation"]["input_coupling"] = 0.0;
+  EXPECT_NO_THROW(parseScenario(j.dump(), "t.json"));
+  j["time_model"] = {{"clearance", "fixed"}};
+  j["correlation"]["input_coupling"] = 0.5;
+  EXPECT_NO_THROW(parseScenario(j.dump(), "t.json"));
+}
+
 TEST(Scenario, CouplingOutsideUnitInterval) {
   json j = paperJson();
   j["correlation"]["input_coupling"] = 1.0;

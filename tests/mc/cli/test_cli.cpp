@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -151,6 +153,19 @@ TEST(Cli, SpecialFilesAreRefusedAndNeverReplaced) {
   const Outcome json_link = run("run --analytic-only --json " + dir + "link.json");
   EXPECT_EQ(json_link.status, 1);
   EXPECT_NE(json_link.out.find("a symbolic link"), std::string::npos) << json_link.out;
+}
+
+// Found by the second hardening campaign: --figure and --no-verify without --target-pf were ignored.
+TEST(Cli, SensitivityFlagsOfAQuestionNotAskedAreUsageErrors) {
+  for (const auto& [args, needed] :
+       std::vector<std::pair<std::string, std::string>>{{"--figure parallel --no-verify", "--target-pf"},
+                                                        {"--no-verify", "--target-pf"},
+                                                        {"--tolerances all", "--target-pf"},
+                                                        {"--estimator is", "--sample"}}) {
+    const Outcome o = run("sensitivity " + args);
+    EXPECT_EQ(o.status, 2) << args << "\n" << o.out;
+    EXPECT_NE(o.out.find("requires " + needed), std::string::npos) << args << "\n" << o.out;
+  }
 }
 
 TEST(Cli, BadScenarioExitsOneNamingTheField) {
@@ -513,6 +528,12 @@ TEST(Cli, LenientNumbersAreErrors) {
         Case{"run --analytic-only --seed -1", "--seed: expected an integer in [0, 18446744073709551615]"},
         Case{"run --analytic-only --seed 18446744073709551616", "got \"18446744073709551616\""},
         Case{"run --samples -1", "--samples: expected an integer"},
+        // One message for both ways a count is wrong (there were two), and no 300-digit bound.
+        Case{"run --samples 0", "--samples: expected an integer in [1, 18014398509481983], got \"0\""},
+        Case{"run --samples 18014398509481984", "--samples: expected an integer in [1, 18014398509481983]"},
+        Case{"run --threads -1",
+             "--threads: expected a thread count, an integer >= 0 (0: all cores), got \"-1\""},
+        Case{"sensitivity --threads 1.5", "--threads: expected a thread count"},
         Case{"run --analytic-only --checkpoint c --checkpoint-every nan",
              "--checkpoint-every: expected a finite number, got \"nan\""}}) {
     const Outcome o = run(c.args);

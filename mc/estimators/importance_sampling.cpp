@@ -6,9 +6,8 @@
 #include <limits>
 #include <thread>
 
-#include <boost/math/distributions/normal.hpp>
-
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/normal/normal.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/stream.hpp"
 #include "mmrel/mc/engine/detail/stream_normals.hpp"
@@ -303,7 +302,7 @@ Estimate estimateOf(const BlockSums& sums, const LinearControl* control, const I
   r.standard_error = cv ? d.standard_error_control : d.standard_error_plain;
   r.cov = r.p > 0.0 ? r.standard_error / r.p : std::numeric_limits<double>::infinity();
   r.ess = sums.w2 > 0.0 ? sums.w * sums.w / sums.w2 : 0.0;
-  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * options.confidence);
+  const double z = normalSfQuantile((1.0 - options.confidence) / 2.0);  // not 0.5 + c / 2, which rounds to 1
   r.interval = {std::max(0.0, r.p - z * r.standard_error), std::min(1.0, r.p + z * r.standard_error)};
   r.reliable = r.failures >= kMinFailuresForVerdict && r.p > 0.0 && r.standard_error > 0.0 &&
                std::isfinite(r.standard_error);

@@ -9,9 +9,8 @@
 #include <numeric>
 #include <span>
 
-#include <boost/math/distributions/normal.hpp>
-
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/normal/normal.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/stream.hpp"
 #include "mmrel/mc/engine/detail/stream_normals.hpp"
@@ -369,7 +368,7 @@ Estimate subsetEstimate(SubsetDetail detail, double pf, std::uint64_t evaluation
   e.standard_error = pf * detail.cov_upper;
   e.ess = std::numeric_limits<double>::quiet_NaN();
   e.reliable = pf > 0.0 && std::isfinite(detail.cov_upper) && detail.cov_upper > 0.0;
-  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * confidence);
+  const double z = normalSfQuantile((1.0 - confidence) / 2.0);  // not 0.5 + c / 2, which rounds to 1
   e.interval = e.reliable
                    ? Interval{std::max(0.0, pf * (1.0 - z * e.cov)), std::min(1.0, pf * (1.0 + z * e.cov))}
                    : Interval{0.0, 1.0};

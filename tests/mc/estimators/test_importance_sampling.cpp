@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mmrel/core/normal/normal.hpp"
 #include "mmrel/mc/engine/system.hpp"
 #include "mmrel/mc/engine/system_limit_state.hpp"
 #include "mmrel/mc/estimators/importance_sampling.hpp"
@@ -65,6 +66,22 @@ TEST(ImportanceSampling, TheDefensiveWeightAloneIsCrudeSampling) {
   EXPECT_EQ(e.samples, 100'000u);
   EXPECT_DOUBLE_EQ(e.p, static_cast<double>(e.failures) / static_cast<double>(e.samples));
   EXPECT_NEAR(e.standard_error, std::sqrt(e.p * (1.0 - e.p) / (e.samples - 1.0)), 1e-12);
+}
+
+// Found by the second hardening campaign: a confidence of 0.9999999999999999 (crude accepts it) threw
+// boost's erfc_inv overflow, since 0.5 + c / 2 rounds to 1. z comes from the tail, (1 - c) / 2.
+TEST(ImportanceSampling, AConfidenceNextToOneGivesAFiniteInterval) {
+  const OneArm arm(4.0);
+  const SystemLimitState g(arm.system, *figureNamed(arm.system, "A"));
+  ImportanceOptions o;
+  o.max_samples = 20'000;
+  o.confidence = 0.9999999999999999;
+  const Estimate e = runImportanceSampling(g, designPoints(arm.b), nullptr, o, RunControl::of(5));
+  const double z = normalSfQuantile((1.0 - o.confidence) / 2.0);  // 8.29
+  EXPECT_TRUE(std::isfinite(e.interval.upper));
+  EXPECT_NEAR(e.interval.upper - e.p, z * e.standard_error, 1e-12 * e.p);
+  EXPECT_LE(e.interval.lower, arm.pf());
+  EXPECT_GE(e.interval.upper, arm.pf());
 }
 
 TEST(ImportanceSampling, BadInputIsAClearError) {

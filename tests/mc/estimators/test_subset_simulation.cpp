@@ -161,6 +161,20 @@ TEST(SubsetSimulation, LinearLimitStateInTwentyDimensions) {
   }
 }
 
+// Found by the second hardening campaign: a confidence of 0.9999999999999999 (crude accepts it) threw
+// boost's erfc_inv overflow, since 0.5 + c / 2 rounds to 1. z comes from the tail, (1 - c) / 2.
+TEST(SubsetSimulation, AConfidenceNextToOneGivesAFiniteInterval) {
+  const LinearLimitState g(normalSfQuantile(1e-3), fixedDirection());
+  SubsetOptions o;
+  o.samples_per_level = 1000;
+  o.confidence = 0.9999999999999999;
+  const Estimate r = runSubsetSimulation(g, o, RunControl::of(3));
+  const double z = normalSfQuantile((1.0 - o.confidence) / 2.0);
+  EXPECT_NEAR(z, 8.29, 0.01);
+  EXPECT_TRUE(std::isfinite(r.interval.upper));
+  EXPECT_DOUBLE_EQ(r.interval.upper, r.p * (1.0 + z * r.cov));
+}
+
 // The reported c.o.v. against the spread of 200 independent runs at Pf = 1e-4, N = 1000.
 TEST(SubsetSimulation, ReportedCovMatchesTheSpreadOfIndependentRuns) {
   const double exact = 1e-4;

@@ -127,7 +127,8 @@ std::uint64_t ceilDiv(std::uint64_t a, std::uint64_t b) {
 
 // A checkpoint continues this run only if it has this system's tally shape and holds exactly the
 // samples of its blocks under this plan (another block size or sample count shows there).
-void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockPlan& plan) {
+void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockPlan& plan,
+                    const std::vector<std::pair<int, int>>& pairs) {
   const Tally& t = c.tally;
   if (t.component_failures.size() != shape.component_failures.size() ||
       t.pair_failures.size() != shape.pair_failures.size() ||
@@ -155,6 +156,16 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
         throw InputError("resume: the checkpoint counts " + std::to_string(k) + " failures in " +
                          std::to_string(t.samples) + " samples");
       }
+    }
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {  // both members fail in a pair's failing samples
+    const auto [a, b] = pairs[k];
+    const std::uint64_t fewest = std::min(t.component_failures[static_cast<std::size_t>(a)],
+                                          t.component_failures[static_cast<std::size_t>(b)]);
+    if (t.pair_failures[k] > fewest) {
+      throw InputError("resume: the checkpoint counts " + std::to_string(t.pair_failures[k]) +
+                       " failures of pair " + std::to_string(k) + " (tally.pair_failures), more than its " +
+                       "components' " + std::to_string(fewest));
     }
   }
   for (const std::vector<double>* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) {
@@ -197,7 +208,7 @@ SamplerSummary runSampler(const VerificationSystem& system, const SamplerOptions
   plan.return_when_interrupted = run_control.report_when_interrupted;
   const std::optional<SamplerCheckpoint>& resume = run_control.resume;
   if (resume) {
-    checkResumable(*resume, summary.tally, plan);
+    checkResumable(*resume, summary.tally, plan, system.pairs);
     summary.tally = resume->tally;
     plan.first_block = resume->next_block;
     // Ranks resuming different tallies could disagree on whether the target is already met, and then

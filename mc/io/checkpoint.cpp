@@ -3,8 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -39,26 +41,63 @@ json bitsOf(const std::vector<double>& values) {
   return out;
 }
 
+// Each value is read with its field's name (run.seed, tally.component_failures[2]) for the message.
+const json& fieldOf(const json& object, const std::string& path, const char* key) {
+  if (!object.is_object() || !object.contains(key)) throw InputError(path + key + ": missing");
+  return object.at(key);
+}
+
 // nlohmann converts -1 to 2^64 - 1 on get<std::uint64_t>(); a count or a bit pattern must be unsigned.
-std::uint64_t unsignedOf(const json& value) {
-  if (!value.is_number_unsigned()) throw InputError("expected an unsigned integer, got " + value.dump());
+std::uint64_t unsignedOf(const json& value, const std::string& field) {
+  if (!value.is_number_unsigned())
+    throw InputError(field + ": expected an unsigned integer, got " + value.dump());
   return value.get<std::uint64_t>();
 }
 
-std::uint64_t unsignedAt(const json& object, const char* key) {
-  return unsignedOf(object.at(key));
+std::uint64_t unsignedAt(const json& object, const std::string& path, const char* key) {
+  return unsignedOf(fieldOf(object, path, key), path + key);
 }
 
-std::vector<std::uint64_t> countsAt(const json& object, const char* key) {
+std::string textAt(const json& object, const std::string& path, const char* key) {
+  const json& v = fieldOf(object, path, key);
+  if (!v.is_string()) throw InputError(path + key + ": expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+const json& arrayAt(const json& object, const std::string& path, const char* key) {
+  const json& v = fieldOf(object, path, key);
+  if (!v.is_array()) throw InputError(path + key + ": expected an array, got " + v.dump());
+  return v;
+}
+
+std::vector<std::uint64_t> countsAt(const json& object, const std::string& path, const char* key) {
   std::vector<std::uint64_t> out;
-  for (const json& v : object.at(key)) out.push_back(unsignedOf(v));
+  const json& values = arrayAt(object, path, key);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    out.push_back(unsignedOf(values[i], path + key + "[" + std::to_string(i) + "]"));
   return out;
 }
 
-std::vector<double> doublesAt(const json& object, const char* key) {
+// Sums as bit patterns; a sum that is not a finite number is no sum of finite samples.
+std::vector<double> sumsAt(const json& object, const std::string& path, const char* key) {
   std::vector<double> out;
-  for (const json& b : object.at(key)) out.push_back(std::bit_cast<double>(unsignedOf(b)));
+  const json& values = arrayAt(object, path, key);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::string field = path + key + "[" + std::to_string(i) + "]";
+    const double v = std::bit_cast<double>(unsignedOf(values[i], field));
+    if (!std::isfinite(v)) throw InputError(field + ": not a finite number (" + formatValue(v) + ")");
+    out.push_back(v);
+  }
   return out;
+}
+
+// A forged or foreign key is refused, not skipped.
+void allowOnly(const json& object, const std::string& path, std::initializer_list<const char*> keys) {
+  for (const auto& item : object.items()) {
+    bool known = false;
+    for (const char* key : keys) known = known || item.key() == key;
+    if (!known) throw InputError(path + item.key() + ": not a key of an mmrel checkpoint");
+  }
 }
 
 json contentOf(const CheckpointFile& c) {
@@ -88,38 +127,101 @@ json contentOf(const CheckpointFile& c) {
             {"score_sum2_bits", bitsOf(t.score_sum2)}}}};
 }
 
-CheckpointFile fromContent(const json& j) {
-  CheckpointFile c;
-  const json& r = j.at("run");
-  const std::uint64_t crc = unsignedAt(r, "scenario_crc32");
-  if (crc > 0xffffffffu) throw InputError("scenario_crc32 is not a CRC-32: " + std::to_string(crc));
-  c.run.scenario_crc32 = static_cast<std::uint32_t>(crc);
-  c.run.program_version = r.at("program_version").get<std::string>();
-  const std::string estimator = r.at("estimator").get<std::string>();
+RunIdentity runOf(const json& j) {
+  const json& r = fieldOf(j, "", "run");
+  allowOnly(r, "run.",
+            {"scenario_crc32", "program_version", "estimator", "seed", "samples", "block_size", "target",
+             "target_rel_halfwidth_bits", "confidence_bits"});
+  RunIdentity run;
+  const std::uint64_t crc = unsignedAt(r, "run.", "scenario_crc32");
+  if (crc > 0xffffffffu) throw InputError("run.scenario_crc32: not a CRC-32: " + std::to_string(crc));
+  run.scenario_crc32 = static_cast<std::uint32_t>(crc);
+  run.program_version = textAt(r, "run.", "program_version");
+  const std::string estimator = textAt(r, "run.", "estimator");
   const std::optional<Estimator> parsed = parseName<Estimator>(estimator);
   if (!parsed)
-    throw InputError("estimator: must be " + nameList<Estimator>() + ", got \"" + estimator + "\"");
-  c.run.estimator = *parsed;
-  c.run.seed = unsignedAt(r, "seed");
-  c.run.samples = unsignedAt(r, "samples");
-  c.run.block_size = unsignedAt(r, "block_size");
-  c.run.target = r.at("target").get<std::string>();
-  c.run.target_rel_halfwidth = std::bit_cast<double>(unsignedAt(r, "target_rel_halfwidth_bits"));
-  c.run.confidence = std::bit_cast<double>(unsignedAt(r, "confidence_bits"));
-  c.state.next_block = unsignedAt(j, "next_block");
-  const json& t = j.at("tally");
-  Tally& tally = c.state.tally;
-  tally.samples = unsignedAt(t, "samples");
-  tally.component_failures = countsAt(t, "component_failures");
-  tally.pair_failures = countsAt(t, "pair_failures");
-  tally.system_failures = countsAt(t, "system_failures");
-  tally.sum_g = doublesAt(t, "sum_g_bits");
-  tally.sum_g2 = doublesAt(t, "sum_g2_bits");
-  tally.sum_gg = doublesAt(t, "sum_gg_bits");
-  if (t.contains("score_sum_bits")) {  // written since the sampled sensitivities
-    tally.score_sum = doublesAt(t, "score_sum_bits");
-    tally.score_sum2 = doublesAt(t, "score_sum2_bits");
+    throw InputError("run.estimator: must be " + nameList<Estimator>() + ", got \"" + estimator + "\"");
+  run.estimator = *parsed;
+  run.seed = unsignedAt(r, "run.", "seed");
+  run.samples = unsignedAt(r, "run.", "samples");
+  run.block_size = unsignedAt(r, "run.", "block_size");
+  if (run.block_size == 0) throw InputError("run.block_size: must be at least 1, got 0");
+  run.target = textAt(r, "run.", "target");
+  run.target_rel_halfwidth = std::bit_cast<double>(unsignedAt(r, "run.", "target_rel_halfwidth_bits"));
+  run.confidence = std::bit_cast<double>(unsignedAt(r, "run.", "confidence_bits"));
+  return run;
+}
+
+Tally tallyOf(const json& j) {
+  const json& t = fieldOf(j, "", "tally");
+  allowOnly(t, "tally.",
+            {"samples", "component_failures", "pair_failures", "system_failures", "sum_g_bits", "sum_g2_bits",
+             "sum_gg_bits", "score_sum_bits", "score_sum2_bits"});
+  Tally tally;
+  tally.samples = unsignedAt(t, "tally.", "samples");
+  tally.component_failures = countsAt(t, "tally.", "component_failures");
+  tally.pair_failures = countsAt(t, "tally.", "pair_failures");
+  tally.system_failures = countsAt(t, "tally.", "system_failures");
+  tally.sum_g = sumsAt(t, "tally.", "sum_g_bits");
+  tally.sum_g2 = sumsAt(t, "tally.", "sum_g2_bits");
+  tally.sum_gg = sumsAt(t, "tally.", "sum_gg_bits");
+  if (t.contains("score_sum_bits") || t.contains("score_sum2_bits")) {  // since the sampled sensitivities
+    tally.score_sum = sumsAt(t, "tally.", "score_sum_bits");
+    tally.score_sum2 = sumsAt(t, "tally.", "score_sum2_bits");
   }
+  return tally;
+}
+
+// What any run's tally satisfies: as many sums as counts, no more failures than samples, no negative
+// sum of squares, and the samples the blocks before next_block hold.
+void checkConsistent(const CheckpointFile& c) {
+  const Tally& t = c.state.tally;
+  const auto count = [](std::size_t n) { return std::to_string(n); };
+  if (t.sum_g.size() != t.component_failures.size() || t.sum_g2.size() != t.component_failures.size())
+    throw InputError("tally.sum_g_bits / sum_g2_bits: " + count(t.sum_g.size()) + " / " +
+                     count(t.sum_g2.size()) + " sums for " + count(t.component_failures.size()) +
+                     " components");
+  if (t.sum_gg.size() != t.pair_failures.size())
+    throw InputError("tally.sum_gg_bits: " + count(t.sum_gg.size()) + " sums for " +
+                     count(t.pair_failures.size()) + " pairs");
+  if (t.score_sum.size() != t.score_sum2.size())
+    throw InputError("tally.score_sum2_bits: " + count(t.score_sum2.size()) + " sums beside " +
+                     count(t.score_sum.size()) + " in score_sum_bits");
+  const std::pair<const char*, const std::vector<std::uint64_t>*> counts[] = {
+      {"component_failures", &t.component_failures},
+      {"pair_failures", &t.pair_failures},
+      {"system_failures", &t.system_failures}};
+  for (const auto& [name, values] : counts) {
+    for (std::size_t i = 0; i < values->size(); ++i) {
+      if ((*values)[i] > t.samples)
+        throw InputError(std::string("tally.") + name + "[" + count(i) +
+                         "]: " + std::to_string((*values)[i]) + " failures in " + std::to_string(t.samples) +
+                         " samples (tally.samples)");
+    }
+  }
+  for (std::size_t i = 0; i < t.sum_g2.size(); ++i) {
+    if (t.sum_g2[i] < 0.0)
+      throw InputError("tally.sum_g2_bits[" + count(i) + "]: a sum of squares below 0 (" +
+                       formatValue(t.sum_g2[i]) + ")");
+  }
+  const std::uint64_t blocks = c.run.samples / c.run.block_size + (c.run.samples % c.run.block_size != 0);
+  if (c.state.next_block > blocks)
+    throw InputError("next_block: " + std::to_string(c.state.next_block) + " is beyond the run's " +
+                     std::to_string(blocks) + " blocks (run.samples / run.block_size)");
+  const std::uint64_t held = std::min(c.run.samples, c.state.next_block * c.run.block_size);
+  if (t.samples != held)
+    throw InputError("tally.samples: " + std::to_string(t.samples) + ", but next_block " +
+                     std::to_string(c.state.next_block) + " blocks of run.block_size " +
+                     std::to_string(c.run.block_size) + " hold " + std::to_string(held));
+}
+
+CheckpointFile fromContent(const json& j) {
+  allowOnly(j, "", {"format", "run", "next_block", "tally"});
+  CheckpointFile c;
+  c.run = runOf(j);
+  c.state.next_block = unsignedAt(j, "", "next_block");
+  c.state.tally = tallyOf(j);
+  checkConsistent(c);
   return c;
 }
 
@@ -200,12 +302,12 @@ CheckpointFile parseCheckpoint(std::string_view text, const std::string& source)
   const auto stored = j["crc32"].get<std::uint64_t>();
   j.erase("crc32");
   if (stored != crc32(j.dump())) throw InputError(broken + ": its CRC-32 does not match its content");
-  try {
+  try {  // its CRC holds: what is wrong now was written so (a forged or foreign file), field by field
     return fromContent(j);
   } catch (const json::exception& e) {
-    throw InputError(broken + ": " + e.what());
+    throw InputError("checkpoint " + source + ": " + e.what());
   } catch (const InputError& e) {
-    throw InputError(broken + ": " + e.what());
+    throw InputError("checkpoint " + source + ": " + e.what());
   }
 }
 

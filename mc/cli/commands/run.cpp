@@ -60,6 +60,10 @@ mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const RunOp
     const ValidationError* v = e.violation();
     if (v != nullptr && (v->field == "rare.max_samples_per_figure" || v->field == "target_quantity"))
       throw optionError(*v);
+    // The sampler names the state it resumes "resume"; here it is the file --resume names.
+    const std::string_view message = e.what();
+    if (!run.resume_path.empty() && message.starts_with("resume: "))
+      throw InputError("--resume " + run.resume_path + ": " + std::string(message.substr(8)));
     throw;
   }
 }

@@ -14,17 +14,23 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include <boost/crc.hpp>
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/model/scenario.hpp"
+#include "mmrel/mc/estimators/sampler.hpp"
 #include "mmrel/mc/io/checkpoint.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"
+#include "one_joint_arm.hpp"
 #include "test_support.hpp"
 
 namespace mmrel::mc {
@@ -110,6 +116,74 @@ TEST(Checkpoint, ATruncatedOrAlteredFileIsRefused) {
                          {"checkpoint other", "mmrel-checkpoint-1"});
   test::expectInputError([&] { readCheckpointFile(::testing::TempDir() + "no-such.ckpt"); },
                          {"no-such.ckpt"});
+}
+
+// A forged file: its content changed and its CRC-32 computed again, as the writer does.
+std::string resigned(json j) {
+  j.erase("crc32");
+  boost::crc_32_type crc;
+  const std::string content = j.dump();
+  crc.process_bytes(content.data(), content.size());
+  j["crc32"] = crc.checksum();
+  return j.dump();
+}
+
+// Found by the second hardening campaign: a checkpoint with a correct CRC but an unknown key, or
+// with more failures than samples, was accepted; an inconsistent one was refused naming the internal
+// option resume_from. Each is now refused naming the file and the field.
+TEST(Checkpoint, ForgedContentIsRefusedFieldByField) {
+  const json good = json::parse(checkpointText(someCheckpoint()));
+  EXPECT_NO_THROW(parseCheckpoint(resigned(good), "good"));
+  struct Case {
+    std::function<void(json&)> forge;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](json& j) { j["extra"] = 1; }, "checkpoint forged: extra: not a key of an mmrel checkpoint"},
+      {[](json& j) { j["run"]["seeds"] = 1; }, "run.seeds: not a key of an mmrel checkpoint"},
+      {[](json& j) { j["tally"]["sum_g_bits"] = {0u}; }, "tally.sum_g_bits / sum_g2_bits: 1 / 2 sums for 2"},
+      {[](json& j) { j["tally"]["component_failures"][1] = 3u << 17; },
+       "tally.component_failures[1]: 393216 failures in 196608 samples (tally.samples)"},
+      {[](json& j) { j["tally"]["samples"] = (3u << 16) - 1; },
+       "tally.samples: 196607, but next_block 3 blocks of run.block_size 65536 hold 196608"},
+      {[](json& j) { j["next_block"] = 1000; }, "next_block: 1000 is beyond the run's 64 blocks"},
+      {[](json& j) { j["tally"]["sum_g_bits"][0] = std::bit_cast<std::uint64_t>(std::nan("")); },
+       "tally.sum_g_bits[0]: not a finite number (nan)"},
+      {[](json& j) { j["tally"]["sum_g2_bits"][0] = std::bit_cast<std::uint64_t>(-1.0); },
+       "tally.sum_g2_bits[0]: a sum of squares below 0"},
+      {[](json& j) { j["run"]["seed"] = -1; }, "run.seed: expected an unsigned integer, got -1"},
+      {[](json& j) { j["tally"].erase("pair_failures"); }, "tally.pair_failures: missing"},
+  };
+  for (const Case& c : cases) {
+    json j = good;
+    c.forge(j);
+    test::expectInputError([&] { parseCheckpoint(resigned(j), "forged"); },
+                           {"checkpoint forged: ", c.message});
+  }
+}
+
+// Pair failures above their components' cannot come from any run of this system.
+TEST(Checkpoint, ResumingPairFailuresAboveTheirComponentsIsRefused) {
+  const VerificationSystem system = test::twoOneJointArms(0.004, 0.007);
+  SamplerOptions o;
+  o.samples = 1 << 18;
+  o.block_size = 1 << 14;
+  RunControl run = RunControl::of(3, 1);
+  std::optional<SamplerCheckpoint> saved;
+  run.checkpoint = [&](const SamplerCheckpoint& state) {
+    if (!saved) saved = state;
+  };
+  runSampler(system, o, run);
+  ASSERT_TRUE(saved);
+  SamplerCheckpoint forged = *saved;
+  forged.tally.pair_failures[0] =
+      std::min(forged.tally.component_failures[0], forged.tally.component_failures[1]) + 1;
+  RunControl resumed = RunControl::of(3, 1);
+  resumed.resume = forged;
+  test::expectInputError([&] { runSampler(system, o, resumed); },
+                         {"resume: the checkpoint counts", "failures of pair 0 (tally.pair_failures)"});
+  resumed.resume = *saved;
+  EXPECT_NO_THROW(runSampler(system, o, resumed));
 }
 
 TEST(Checkpoint, TheFirstDifferingFieldOfTheRunIsNamed) {

@@ -79,7 +79,13 @@ const ArmSpec& armOf(const Scenario& scenario, const py::object& arm) {
     if (index < 0) throw InputError("arm: no arm named \"" + name + "\" in the scenario");
     return scenario.arms[static_cast<std::size_t>(index)];
   }
-  const auto index = arm.cast<long long>();
+  // An index: an int or anything with __index__ (numpy integers), not a bool or a float.
+  if (py::isinstance<py::bool_>(arm) || !py::hasattr(arm, "__index__")) {
+    throw py::type_error("arm: expected an arm's name (str) or index (int), got " +
+                         std::string(py::str(py::type::of(arm).attr("__name__"))) + " " +
+                         std::string(py::repr(arm)));
+  }
+  const auto index = py::reinterpret_steal<py::int_>(PyNumber_Index(arm.ptr())).cast<long long>();
   if (index < 0 || index >= static_cast<long long>(scenario.arms.size())) {
     throw InputError("arm: index " + std::to_string(index) + " outside [0, " +
                      std::to_string(scenario.arms.size()) + ")");

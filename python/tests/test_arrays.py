@@ -2,6 +2,7 @@
 # against the committed reference table, shape errors name the expected shape.
 import csv
 import json
+import re
 
 import numpy as np
 import pytest
@@ -172,3 +173,17 @@ def test_form_of_an_arm_equals_the_reports_block():
     assert moved["design_points"] and moved["pf_single"] != expected["pf_single"]
     with pytest.raises(ValueError, match="one configuration"):
         mmrel.form(scenario, "R1", np.zeros((2, 6)))
+
+
+def test_an_arm_is_a_name_or_an_index_and_anything_else_says_so():
+    # Found by the second hardening campaign: tool_points(S, 1.5) gave pybind's "Unable to cast".
+    s = mmrel.default_scenario()
+    by_name = mmrel.tool_points(s, "R2")
+    assert np.array_equal(mmrel.tool_points(s, 1), by_name)
+    assert np.array_equal(mmrel.tool_points(s, np.int64(1)), by_name)
+    for bad, shown in ((1.5, "float 1.5"), (True, "bool True"), (None, "NoneType None"), ([0], "list [0]")):
+        with pytest.raises(TypeError, match=r"arm: expected an arm's name \(str\) or index \(int\), got " +
+                           re.escape(shown)):
+            mmrel.tool_points(s, bad)
+    with pytest.raises(ValueError, match=r"arm: index 7 outside \[0, 3\)"):
+        mmrel.tool_points(s, 7)

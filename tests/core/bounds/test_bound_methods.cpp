@@ -1,20 +1,18 @@
+// computeBounds, what `mmrel bounds` computes: its limits.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
+#include <string>
 
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "scenario_json.hpp"
 
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
 namespace mmrel {
 namespace {
 
-using nlohmann::json;
 using test::inputErrorOf;
-using test::paperScenarioJson;
-using test::scenarioFrom;
 
+// A hardening regression: past the limit, an error instead of minutes of work.
 TEST(BoundMethods, RefuseMoreComponentsThanTheLimit) {
   const Eigen::Index m = kMaxBoundsComponents + 1;
   const std::string error = inputErrorOf([&] {

@@ -5,15 +5,12 @@
 #include <random>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/bounds/detail/boolean_lp.hpp"
 #include "mmrel/core/bounds/lp_bounds.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/bounds/system_structure.hpp"
-#include "scenario_json.hpp"
 
 namespace mmrel {
 namespace {
@@ -100,17 +97,8 @@ TEST(LpBounds, Lp3OfManyComponentsByTheInteriorPointMethod) {
   EXPECT_THROW(lpBounds(p, SystemStructure::series(m), &t), InputError);
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
-using nlohmann::json;
-using test::inputErrorOf;
-using test::paperScenarioJson;
-using test::scenarioFrom;
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 
 // 13 components of probability about 0.85 (the paper's arms, repeated): GLPK's primal simplex stalled
 // in one warm-started solve for over 100 s.

@@ -2,12 +2,10 @@
 
 #include <cmath>
 
-#include <nlohmann/json.hpp>
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/normal/bivariate_normal.hpp"
 #include "mmrel/core/normal/normal.hpp"
-#include "scenario_json.hpp"
 
 namespace mmrel {
 namespace {
@@ -76,7 +74,8 @@ TEST(SystemBounds, Table5Metrics) {
   // eta_series and lambda_wide at full precision agree with the printed percentages at their 2 decimals.
   EXPECT_NEAR(lengthReductionPercent(s.wide, s.narrow), 85.86, 0.015);
   EXPECT_NEAR(lengthReductionPercent(s.wide, b.wide), 59.86, 0.015);
-  // eta_parallel and lambda_narrow come from the printed lengths 0.806 / 0.253 / 0.284 (docs/reproduction.md).
+  // eta_parallel and lambda_narrow come from the printed lengths 0.806 / 0.253 / 0.284
+  // (docs/reproduction.md).
   EXPECT_NEAR(lengthReductionPercent({0, 0.806e-3}, {0, 0.253e-3}), 68.61, 0.005);
   EXPECT_NEAR(lengthReductionPercent({0, 0.284e-3}, {0, 0.253e-3}), 10.92, 0.005);
   // At full precision they are about 68.69 % and 11.2 % (docs/reproduction.md).
@@ -153,17 +152,8 @@ TEST(SystemBounds, InputValidation) {
   EXPECT_THROW(validateCorrelationMatrix(asymmetric), InputError);
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
-using nlohmann::json;
-using test::inputErrorOf;
-using test::paperScenarioJson;
-using test::scenarioFrom;
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 
 // m = 400: the best-order search took 31 s (m^4 per round); it now ends at a budget of pair terms.
 TEST(SystemBounds, BestOrderSearchEndsAtItsBudget) {

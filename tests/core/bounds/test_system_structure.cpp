@@ -264,17 +264,9 @@ TEST(SystemStructure, MinimalCutSets) {
   EXPECT_EQ(redundant.minimalCutSets(), (std::vector<std::vector<int>>{{0}}));
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
-using nlohmann::json;
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 using test::inputErrorOf;
-using test::paperScenarioJson;
-using test::scenarioFrom;
 
 // 17 arms in series: "system: minimal cut sets need n <= 16" although the scenario has no system.
 TEST(SystemStructure, MinimalCutSetsOfCutSetStructuresNeedNoEnumeration) {

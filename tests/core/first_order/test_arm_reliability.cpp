@@ -201,15 +201,9 @@ TEST(ArmReliability, BadInput) {
   EXPECT_THROW(analyzeArmReliability(robot.model(), bad, test::paperScenario().arms[0].q, 2.5), InputError);
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 using nlohmann::json;
-using test::inputErrorOf;
 using test::paperScenarioJson;
 using test::scenarioFrom;
 

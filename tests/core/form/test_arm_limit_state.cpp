@@ -18,7 +18,6 @@
 #include "mmrel/mc/estimators/estimate.hpp"
 #include "mmrel/mc/io/report_json.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
-#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel {
@@ -219,17 +218,9 @@ TEST(ArmForm, ReportPaperArms) {
   }
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 using nlohmann::json;
-using test::inputErrorOf;
-using test::paperScenarioJson;
-using test::scenarioFrom;
 
 // A FORM analysis without a design point says why (the JSON had null values and no note).
 TEST(ArmForm, FormWithoutADesignPointSaysWhy) {

@@ -279,14 +279,8 @@ TEST(Scenario, AFileWithoutEndIsRefusedAtTheSizeLimit) {
   EXPECT_THROW(loadScenarioFile("/no/such/file.json"), InputError);
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
-using nlohmann::json;
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 using test::inputErrorOf;
 using test::paperScenarioJson;
 using test::scenarioFrom;

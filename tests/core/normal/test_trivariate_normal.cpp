@@ -13,14 +13,12 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/bounds/system_bounds.hpp"
 #include "mmrel/core/normal/bivariate_normal.hpp"
 #include "mmrel/core/normal/normal.hpp"
 #include "mmrel/core/normal/trivariate_normal.hpp"
-#include "scenario_json.hpp"
 #include "test_support.hpp"
 
 namespace mmrel {
@@ -253,17 +251,8 @@ TEST(TrivariateNormal, BadInputsThrowNamingTheValue) {
   EXPECT_THROW(trivariateNormalCdf(kInf, -kInf, 0.0, 0.9, 0.9, -0.9), InputError);
 }
 
-}  // namespace
-}  // namespace mmrel
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
-using nlohmann::json;
-using test::inputErrorOf;
-using test::paperScenarioJson;
-using test::scenarioFrom;
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 
 // rho = 1e-310 (denormal) made the trivariate integrand's features overflow: "normalCdf: x must not
 // be NaN". A negligible correlation gives the product of the marginals.

@@ -182,15 +182,9 @@ TEST(RareEvent, BadInputIsAClearError) {
   EXPECT_EQ(r.validationError()->value, "50");
 }
 
-}  // namespace
-}  // namespace mmrel::mc
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 using nlohmann::json;
-using test::inputErrorOf;
 using test::paperScenarioJson;
 using test::scenarioFrom;
 
@@ -220,4 +214,4 @@ TEST(RareEvent, EstimatesStayProbabilities) {
 }
 
 }  // namespace
-}  // namespace mmrel
+}  // namespace mmrel::mc

@@ -267,15 +267,9 @@ TEST(Verify, TheReportRecordsTheRunControlItWasGiven) {
   EXPECT_EQ(report.crude->threads_used, 1);
 }
 
-}  // namespace
-}  // namespace mmrel::mc
-
-// Hostile-input regressions (issue "Hardening"): each failed, crashed or hung before its fix.
-namespace mmrel {
-namespace {
-
+// Regressions of the hostile-input findings (issue "Hardening"): each failed, crashed or hung
+// before its fix.
 using nlohmann::json;
-using test::inputErrorOf;
 using test::paperScenarioJson;
 using test::scenarioFrom;
 
@@ -323,4 +317,4 @@ TEST(Verify, AnyThreadCountGivesTheOneThreadNumbers) {
 }
 
 }  // namespace
-}  // namespace mmrel
+}  // namespace mmrel::mc

@@ -125,6 +125,11 @@ std::uint64_t ceilDiv(std::uint64_t a, std::uint64_t b) {
   return a / b + (a % b != 0 ? 1 : 0);
 }
 
+// A state the run cannot resume from, as a violation of RunControl::resume (front ends name their file).
+[[noreturn]] void refuseResume(std::string why) {
+  throw InputError(ValidationError{"resume", std::move(why), ""});
+}
+
 // A checkpoint continues this run only if it has this system's tally shape and holds exactly the
 // samples of its blocks under this plan (another block size or sample count shows there).
 void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockPlan& plan,
@@ -135,26 +140,25 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
       t.system_failures.size() != shape.system_failures.size() || t.sum_g.size() != shape.sum_g.size() ||
       t.sum_g2.size() != shape.sum_g2.size() || t.sum_gg.size() != shape.sum_gg.size() ||
       t.score_sum.size() != shape.score_sum.size() || t.score_sum2.size() != shape.score_sum2.size()) {
-    throw InputError(
-        "resume: the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
-        " components, " + std::to_string(t.pair_failures.size()) + " pairs and " +
-        std::to_string(t.system_failures.size()) + " systems and " + std::to_string(t.score_sum.size()) +
-        " score sums (sampled_sensitivities); this run has " +
-        std::to_string(shape.component_failures.size()) + ", " + std::to_string(shape.pair_failures.size()) +
-        ", " + std::to_string(shape.system_failures.size()) + " and " +
-        std::to_string(shape.score_sum.size()));
+    refuseResume("the checkpoint's tally has " + std::to_string(t.component_failures.size()) +
+                 " components, " + std::to_string(t.pair_failures.size()) + " pairs and " +
+                 std::to_string(t.system_failures.size()) + " systems and " +
+                 std::to_string(t.score_sum.size()) + " score sums (sampled_sensitivities); this run has " +
+                 std::to_string(shape.component_failures.size()) + ", " +
+                 std::to_string(shape.pair_failures.size()) + ", " +
+                 std::to_string(shape.system_failures.size()) + " and " +
+                 std::to_string(shape.score_sum.size()));
   }
   if (c.next_block > plan.blockCount()) {
-    throw InputError("resume: next_block " + std::to_string(c.next_block) + " is beyond this run's " +
-                     std::to_string(plan.blockCount()) + " blocks (samples " + std::to_string(plan.items) +
-                     ")");
+    refuseResume("next_block " + std::to_string(c.next_block) + " is beyond this run's " +
+                 std::to_string(plan.blockCount()) + " blocks (samples " + std::to_string(plan.items) + ")");
   }
   for (const std::vector<std::uint64_t>* counts :
        {&t.component_failures, &t.pair_failures, &t.system_failures}) {
     for (std::uint64_t k : *counts) {
       if (k > t.samples) {
-        throw InputError("resume: the checkpoint counts " + std::to_string(k) + " failures in " +
-                         std::to_string(t.samples) + " samples");
+        refuseResume("the checkpoint counts " + std::to_string(k) + " failures in " +
+                     std::to_string(t.samples) + " samples");
       }
     }
   }
@@ -163,21 +167,21 @@ void checkResumable(const SamplerCheckpoint& c, const Tally& shape, const BlockP
     const std::uint64_t fewest = std::min(t.component_failures[static_cast<std::size_t>(a)],
                                           t.component_failures[static_cast<std::size_t>(b)]);
     if (t.pair_failures[k] > fewest) {
-      throw InputError("resume: the checkpoint counts " + std::to_string(t.pair_failures[k]) +
-                       " failures of pair " + std::to_string(k) + " (tally.pair_failures), more than its " +
-                       "components' " + std::to_string(fewest));
+      refuseResume("the checkpoint counts " + std::to_string(t.pair_failures[k]) + " failures of pair " +
+                   std::to_string(k) + " (tally.pair_failures), more than its " + "components' " +
+                   std::to_string(fewest));
     }
   }
   for (const std::vector<double>* sums : {&t.sum_g, &t.sum_g2, &t.sum_gg}) {
     for (double v : *sums) {
-      if (!std::isfinite(v)) throw InputError("resume: the checkpoint's sums of g hold " + formatValue(v));
+      if (!std::isfinite(v)) refuseResume("the checkpoint's sums of g hold " + formatValue(v));
     }
   }
   const std::uint64_t expected = std::min(plan.items, c.next_block * plan.block_size);
   if (t.samples != expected) {
-    throw InputError("resume: the checkpoint holds " + std::to_string(t.samples) + " samples in " +
-                     std::to_string(c.next_block) + " blocks; blocks of " + std::to_string(plan.block_size) +
-                     " (block_size) give " + std::to_string(expected));
+    refuseResume("the checkpoint holds " + std::to_string(t.samples) + " samples in " +
+                 std::to_string(c.next_block) + " blocks; blocks of " + std::to_string(plan.block_size) +
+                 " (block_size) give " + std::to_string(expected));
   }
 }
 

@@ -225,6 +225,11 @@ CheckpointFile fromContent(const json& j) {
   return c;
 }
 
+// Where a checkpoint is written before it is renamed over `path`.
+std::string temporaryOf(const std::string& path) {
+  return path + ".tmp";
+}
+
 std::string systemError(const std::string& what, const std::string& path) {
   return "checkpoint " + path + ": " + what + ": " + std::strerror(errno);
 }
@@ -311,12 +316,17 @@ CheckpointFile parseCheckpoint(std::string_view text, const std::string& source)
   }
 }
 
+void checkCheckpointPath(const std::string& what, const std::string& path,
+                         std::span<const std::string> inputs) {
+  // The rename would replace a device, a FIFO or a symbolic link at `path` by a regular file.
+  checkOutputPath(what, path, inputs);
+  checkOutputPath(what, temporaryOf(path), inputs);
+}
+
 void writeCheckpointFile(const std::string& path, const CheckpointFile& checkpoint) {
   const std::string text = checkpointText(checkpoint);
-  const std::string temporary = path + ".tmp";
-  // The rename would replace a device, a FIFO or a symbolic link at `path` by a regular file.
-  checkOutputPath("checkpoint", path);
-  checkOutputPath("checkpoint", temporary);
+  checkCheckpointPath("checkpoint", path);
+  const std::string temporary = temporaryOf(path);
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd < 0) throw InputError(systemError("cannot create " + temporary, path));
   std::size_t written = 0;

@@ -4,6 +4,7 @@
 // rename) and checked on reading (format, CRC-32 of the content, the run's identity), so that a resumed
 // run is the interrupted one, bit for bit, or a clear error; never a wrong number.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -40,6 +41,11 @@ std::string checkpointText(const CheckpointFile& checkpoint);
 /// Throws InputError naming `source` for text that is not a complete, intact checkpoint.
 CheckpointFile parseCheckpoint(std::string_view text, const std::string& source);
 
+/// Checks the files a checkpoint at `path` is written to (the file and its temporary) with
+/// checkOutputPath (what: the option naming it). writeCheckpointFile checks them too; a front end
+/// checks them before its run, so that the run does not fail at its first checkpoint.
+void checkCheckpointPath(const std::string& what, const std::string& path,
+                         std::span<const std::string> inputs = {});
 /// Writes `path` atomically: a reader sees the old file or the new one, never a part. Throws InputError
 /// naming the path and the system's reason when it cannot.
 void writeCheckpointFile(const std::string& path, const CheckpointFile& checkpoint);

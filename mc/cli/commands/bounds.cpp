@@ -36,10 +36,7 @@ Eigen::MatrixXd readRhoMatrix(const std::string& path, std::size_t m) {
 }
 
 int boundsCommand(const BoundsOptions& o) {
-  if (!o.json_target.empty() && o.json_target != "-") {
-    const std::vector<std::string> inputs = {o.rho_matrix_path};
-    checkOutputPath("--json", o.json_target, inputs);
-  }
+  checkJsonTarget(o.json_target, {o.rho_matrix_path});
   const std::vector<double> betas = parseNumberList("--beta", o.beta_text);
   const Eigen::Index m = static_cast<Eigen::Index>(betas.size());
   Eigen::VectorXd beta(m);

@@ -22,14 +22,12 @@ std::string numberError(std::string_view text) {
 }  // namespace
 
 Scenario load(const CommonOptions& o) {
-  checkJsonTarget(o);
+  checkJsonTarget(o.json_target, {o.scenario_path});
   return o.scenario_path.empty() ? defaultScenario() : loadScenarioFile(o.scenario_path);
 }
 
-void checkJsonTarget(const CommonOptions& o) {
-  if (o.json_target.empty() || o.json_target == "-") return;
-  const std::vector<std::string> inputs = {o.scenario_path};
-  checkOutputPath("--json", o.json_target, inputs);
+void checkJsonTarget(const std::string& target, const std::vector<std::string>& inputs) {
+  if (!target.empty() && target != "-") checkOutputPath("--json", target, inputs);
 }
 
 // Text goes to stdout unless the JSON does.

@@ -28,8 +28,8 @@ struct CommonOptions {
 /// The scenario the options name, or the embedded default; first checkJsonTarget, so that a run does
 /// not fail at its end.
 Scenario load(const CommonOptions& o);
-/// --json names a file mmrel may write: not a device, FIFO, link or directory, not the scenario file.
-void checkJsonTarget(const CommonOptions& o);
+/// --json names a file mmrel may write: not a device, FIFO, link or directory, not one of `inputs`.
+void checkJsonTarget(const std::string& target, const std::vector<std::string>& inputs);
 /// The scenario's text (the checkpoint's identity hashes it).
 std::string scenarioText(const CommonOptions& o);
 /// Where the text report goes: stdout, unless the JSON does.

@@ -61,9 +61,8 @@ mc::VerificationReport verifyWithFlagNames(const Scenario& scenario, const RunOp
     if (v != nullptr && (v->field == "rare.max_samples_per_figure" || v->field == "target_quantity"))
       throw optionError(*v);
     // The sampler names the state it resumes "resume"; here it is the file --resume names.
-    const std::string_view message = e.what();
-    if (!run.resume_path.empty() && message.starts_with("resume: "))
-      throw InputError("--resume " + run.resume_path + ": " + std::string(message.substr(8)));
+    if (v != nullptr && v->field == "resume" && !run.resume_path.empty())
+      throw InputError("--resume " + run.resume_path + ": " + v->constraint);
     throw;
   }
 }
@@ -166,8 +165,7 @@ int runCommand(RunOptions& run) {
   const Scenario scenario = load(o);
   if (!run.checkpoint_path.empty()) {  // before the run, not at its first checkpoint
     const std::vector<std::string> inputs = {o.scenario_path};
-    checkOutputPath("--checkpoint", run.checkpoint_path, inputs);
-    checkOutputPath("--checkpoint", run.checkpoint_path + ".tmp", inputs);
+    mc::checkCheckpointPath("--checkpoint", run.checkpoint_path, inputs);
   }
   run.control.processes = processGroup();
   std::optional<Checkpointing> checkpointing;

@@ -7,9 +7,7 @@
 #include <optional>
 #include <string>
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
-
+#include "mmrel/core/base/detail/parallel.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/correlation.hpp"
 
@@ -102,7 +100,7 @@ std::vector<GroupExceedance> groupExceedances(const std::vector<ComponentReliabi
                                               const std::vector<std::vector<int>>& groups, double coupling,
                                               double delta, const JointExceedanceOptions& options) {
   std::vector<GroupExceedance> results(groups.size());
-  tbb::parallel_for(std::size_t{0}, groups.size(), [&](std::size_t g) {
+  detail::parallelFor(groups.size(), [&](std::size_t g) {
     try {
       results[g].value =
           jointErrorNormExceedance(covarianceOf(components, groups[g], coupling), delta, options);
@@ -459,7 +457,7 @@ SystemReliability analyzeSystemReliability(const Scenario& s, const SystemGeomet
   const bool mixed = s.system && s.system->mixesRoles();
   std::optional<SystemAnalysis> series, mixed_system, parallel;
   std::exception_ptr series_error, mixed_error, parallel_error;
-  tbb::parallel_invoke(
+  detail::parallelInvoke(
       [&] {
         series_error = captured([&] { series = analyzeSystem(s, arms.system, arms.components, options); });
       },

@@ -13,8 +13,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include <tbb/parallel_for.h>
-
+#include "mmrel/core/base/detail/parallel.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/first_order/detail/block_polar_pair.hpp"
 #include "mmrel/core/first_order/detail/laplace_inversion.hpp"
@@ -176,7 +175,7 @@ class ShiftedQmc {
     for (std::size_t n : counts) fractions.push_back(static_cast<double>(n) / static_cast<double>(all));
     // Each replicate is a sum in a fixed order over its own points: the same for any thread count.
     std::array<double, kReplicates> totals{};
-    tbb::parallel_for(0, kReplicates, [&](int rep) {
+    detail::parallelFor(kReplicates, [&](int rep) {
       double total = 0.0;
       for (std::size_t c = 0; c < shifts_.size(); ++c) {
         detail::ShiftedSobolNormals sequence(r_, 0x6a09e667f3bcc909ULL, static_cast<std::uint64_t>(rep), c);

@@ -13,8 +13,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-#include <tbb/parallel_for.h>
-
+#include "mmrel/core/base/detail/parallel.hpp"
 #include "mmrel/core/kinematics/pose.hpp"
 
 namespace mmrel::detail {
@@ -355,7 +354,7 @@ std::pair<double, std::size_t> BlockPolarPair::integrate(int nodes) const {
   });
   std::vector<double> parts(points.size());
   std::vector<std::size_t> counts(points.size(), 0);
-  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+  detail::parallelFor(points.size(), [&](std::size_t i) {
     parts[i] = weights[i] * innerIntegral(points[i], nodes, counts[i]);
   });
   double total = 0.0;  // in node order: the same sum for any thread count

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 
-#include <tbb/parallel_for.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "mmrel/core/base/detail/parallel.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 
 namespace mmrel::detail {
@@ -291,7 +291,7 @@ std::complex<double> OrthantProblem::sumFrom(int d, const ComplexMatrix& schur,
   std::vector<Complex> parallel_values;
   if (d == 0) {
     parallel_values.resize(static_cast<std::size_t>(nodes));
-    tbb::parallel_for(0, nodes, [&](int index) {
+    detail::parallelFor(nodes, [&](int index) {
       parallel_values[static_cast<std::size_t>(index)] = node(d, omegaOf(index), schur, log_factor, sum);
     });
   }

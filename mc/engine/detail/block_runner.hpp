@@ -114,7 +114,7 @@ requires std::is_trivially_copyable_v<T> std::span<const std::byte> readBlockByt
   return in.subspan(static_cast<std::size_t>(n) * sizeof(T));
 }
 
-#ifdef MMREL_BLOCK_RUNNER_STD_THREADS
+#ifdef MMREL_STD_THREADS
 /// The tsan preset's workers: std::threads over an atomic block index, one workspace each. Debian's
 /// libtbb is not instrumented, so ThreadSanitizer cannot see TBB's hand-overs and reports each as a
 /// race; with these it sees every synchronization of the runner and checks the estimators' own code.

@@ -1,5 +1,6 @@
 #include "mmrel/core/first_order/correlation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -44,6 +45,15 @@ double errorNormCorrelation(const Eigen::Matrix<double, 6, 6>& cov) {
   return (s12 / n - (s1 / n) * (s2 / n)) / std::sqrt(var_x * var_y);
 }
 
+// A fixed order of two errors (by their scaled Jacobians, entry by entry): the quasi-Monte Carlo rule
+// is not symmetric in its two blocks, so both orders of a pair are evaluated in this one.
+bool inCanonicalOrder(const FirstOrderError& a, const FirstOrderError& b) {
+  const auto& x = a.scaled_jacobian;
+  const auto& y = b.scaled_jacobian;
+  if (x.cols() != y.cols()) return x.cols() < y.cols();
+  return !std::lexicographical_compare(y.data(), y.data() + y.size(), x.data(), x.data() + x.size());
+}
+
 }  // namespace
 
 double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, double coupling) {
@@ -51,10 +61,12 @@ double derivedCorrelation(const FirstOrderError& a, const FirstOrderError& b, do
     throw InputError("correlation.input_coupling: must lie in [0, 1), got " + formatValue(coupling));
   }
   if (coupling == 0.0) return 0.0;  // independent inputs: independent errors
+  if (!inCanonicalOrder(a, b)) return derivedCorrelation(b, a, coupling);
   return errorNormCorrelation(jointErrorCovariance({&a, &b}, {0, 1}, coupling));
 }
 
 double sameArmCorrelation(const FirstOrderError& a, const FirstOrderError& b) {
+  if (!inCanonicalOrder(a, b)) return sameArmCorrelation(b, a);
   return errorNormCorrelation(jointErrorCovariance({&a, &b}, {0, 0}, 0.0));
 }
 

@@ -47,6 +47,22 @@ TEST(DerivedCorrelation, ClosedFormForRankOneErrors) {
   }
 }
 
+// The quasi-Monte Carlo rule treats its two blocks differently; the correlation of a pair must not
+// depend on the order they are given in (issue 33: the orders differed by about 1e-4).
+TEST(DerivedCorrelation, IsExactlySymmetric) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> z;
+  Eigen::Matrix<double, 3, 6> a, b;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 6; ++k) {
+      a(i, k) = z(rng);
+      b(i, k) = z(rng);
+    }
+  const FirstOrderError ea = fromScaledJacobian(a), eb = fromScaledJacobian(b);
+  for (double c : {0.3, 0.9}) EXPECT_EQ(derivedCorrelation(ea, eb, c), derivedCorrelation(eb, ea, c)) << c;
+  EXPECT_EQ(sameArmCorrelation(ea, eb), sameArmCorrelation(eb, ea));
+}
+
 TEST(DerivedCorrelation, MatchesFixedSeedMonteCarlo) {
   std::mt19937_64 rng(31);
   std::normal_distribution<double> z;

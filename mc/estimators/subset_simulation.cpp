@@ -164,16 +164,19 @@ class SubsetRun {
   std::uint64_t chains() const { return chains_; }
   int workers() const { return std::max(levelZeroPlan().workers(), chainPlan().workers()); }
 
-  // Level 0: direct Monte Carlo.
+  // Level 0: direct Monte Carlo. Its blocks carry g alone: a row is a pure function of (seed, sample),
+  // so the chains' seeds are drawn again from the stream (runChains), and a spread run exchanges 8 bytes
+  // per sample rather than 8 (n + 1), which past a few hundred ranks of a large system exceeded MPI's
+  // int counts.
   void levelZero() {
     runBlocks<LevelBlock, WorkerScratch>(
         levelZeroPlan(), scratchFactory(),
         [&](std::uint64_t first, std::uint64_t count, WorkerScratch& local, LevelBlock& block) {
           block.first_row = first;
-          block.u.resize(count * n_);
+          block.u.clear();
           block.g.resize(count);
+          const std::span<double> row(local.candidate);
           for (std::uint64_t i = 0; i < count; ++i) {
-            const std::span<double> row(block.u.data() + i * n_, n_);
             fillNormals(stream_, first + i, row);
             block.g[i] = checkedValue(g_, row, *local.workspace);
           }
@@ -183,6 +186,7 @@ class SubsetRun {
           return false;
         },
         {}, run_.interrupted);
+    rows_from_stream_ = true;
   }
 
   // The level's threshold, failures and conditional probability, with F_{i+1} in indicator_ and, for
@@ -232,8 +236,12 @@ class SubsetRun {
     // Seeds: chain c starts at the c-th smallest sample; its step 0 is the seed itself.
     for (std::uint64_t c = 0; c < chains_; ++c) {
       const std::uint64_t seed_row = order_[c];
-      std::copy_n(u_.begin() + static_cast<std::ptrdiff_t>(seed_row * n_), n_,
-                  next_u_.begin() + static_cast<std::ptrdiff_t>(c * chain_length_ * n_));
+      double* seed = next_u_.data() + c * chain_length_ * n_;
+      if (rows_from_stream_) {
+        fillNormals(stream_, seed_row, std::span<double>(seed, n_));
+      } else {
+        std::copy_n(u_.begin() + static_cast<std::ptrdiff_t>(seed_row * n_), n_, seed);
+      }
       next_g_values_[c * chain_length_] = g_values_[seed_row];
     }
     const std::uint64_t first_sample = (static_cast<std::uint64_t>(level) + 1) * samples_;
@@ -267,6 +275,7 @@ class SubsetRun {
         {}, run_.interrupted);
     u_.swap(next_u_);
     g_values_.swap(next_g_values_);
+    rows_from_stream_ = false;
     return static_cast<double>(accepted) / static_cast<double>(chains_ * (chain_length_ - 1));
   }
 
@@ -350,6 +359,7 @@ class SubsetRun {
   const CounterStream stream_;
   // The current level's samples (row i: u_i) and g values, and the next level's, swapped per level.
   std::vector<double> u_, next_u_, g_values_, next_g_values_;
+  bool rows_from_stream_ = false;  // u_ holds no rows: level 0's are drawn from the stream again
   std::vector<std::uint64_t> order_;
   std::vector<unsigned char> indicator_;
 };

@@ -22,6 +22,7 @@
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/kernel.hpp"
 #include "mmrel/mc/estimators/sampler.hpp"
+#include "mmrel/mc/estimators/subset_simulation.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
 #include "mmrel/mc/verify/verify.hpp"
 
@@ -33,10 +34,12 @@ class ThreadRanks {
  public:
   explicit ThreadRanks(int size) : slots_(static_cast<std::size_t>(size)) {}
   int size() const { return static_cast<int>(slots_.size()); }
+  std::size_t largest() const { return largest_; }  ///< the most bytes one rank gave one gather
   std::vector<std::vector<std::byte>> gather(int rank, std::span<const std::byte> mine) {
     std::unique_lock lock(mutex_);
     const std::uint64_t generation = generation_;
     slots_[static_cast<std::size_t>(rank)].assign(mine.begin(), mine.end());
+    largest_ = std::max(largest_, mine.size());
     if (++arrived_ == size()) {
       gathered_ = slots_;
       arrived_ = 0;
@@ -52,6 +55,7 @@ class ThreadRanks {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::vector<std::vector<std::byte>> slots_, gathered_;
+  std::size_t largest_ = 0;
   int arrived_ = 0;
   std::uint64_t generation_ = 0;
 };
@@ -72,7 +76,8 @@ class ThreadRank final : public ProcessGroup {
 
 // body(group) on `size` ranks at once; each rank's result, in rank order.
 template <class Result>
-std::vector<Result> onRanks(int size, const std::function<Result(const ProcessGroup&)>& body) {
+std::vector<Result> onRanks(int size, const std::function<Result(const ProcessGroup&)>& body,
+                            std::size_t* largest_gather = nullptr) {
   ThreadRanks ranks(size);
   std::vector<std::optional<Result>> results(static_cast<std::size_t>(size));
   std::vector<std::thread> threads;
@@ -83,6 +88,7 @@ std::vector<Result> onRanks(int size, const std::function<Result(const ProcessGr
     });
   }
   for (std::thread& t : threads) t.join();
+  if (largest_gather != nullptr) *largest_gather = ranks.largest();
   std::vector<Result> out;
   for (auto& r : results) out.push_back(*r);
   return out;
@@ -345,6 +351,29 @@ TEST(ProcessGroup, VerifyOnThreeRanksIsOneProcessBitForBit) {
       }
     }
   }
+}
+
+// Issue 33: level 0 of subset simulation sent every sample's row (8 (n + 1) bytes), which past about 220
+// ranks of a 72-input system exceeded MPI's int counts. It sends g alone; the seeds are drawn again.
+TEST(ProcessGroup, SubsetLevelZeroExchangesTheLimitStateValuesAlone) {
+  const FunctionLimitState g(72, [](const Eigen::VectorXd& u) { return 3.0 - u[0]; });
+  SubsetOptions o;
+  o.samples_per_level = 2000;
+  o.max_levels = 1;  // level 0 alone
+  RunControl run = RunControl::of(5, 1);
+  const Estimate alone = runSubsetSimulation(g, o, run);
+  std::size_t largest = 0;
+  const std::vector<Estimate> spread = onRanks<Estimate>(
+      2,
+      [&](const ProcessGroup& group) {
+        RunControl mine = run;
+        mine.processes = std::shared_ptr<const ProcessGroup>(&group, [](const ProcessGroup*) {});
+        return runSubsetSimulation(g, o, mine);
+      },
+      &largest);
+  for (const Estimate& e : spread)
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(e.p), std::bit_cast<std::uint64_t>(alone.p));
+  EXPECT_LT(largest, std::size_t{2000} * 16) << "bytes one rank gave one gather";  // rows: 2000 x 73 x 8 / 2
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include <fcntl.h>
@@ -15,6 +16,7 @@
 
 #include "commands/commands.hpp"
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
 #ifdef MMREL_WITH_MPI
 #include "mmrel/mc/mpi/mpi.hpp"
 #endif
@@ -34,10 +36,15 @@ bool reportWritten() {
 }
 
 // The subcommand, with every error reported as "mmrel: error: ..." and exit status 1.
-int runGuarded(CLI::App& app, const std::string& who) {
+int runGuarded(CLI::App& app, const std::string& who, bool renders, bool& agreed) {
   try {
     const int status = mmrel::cli::runSelected(app);
     return reportWritten() ? status : 1;
+  } catch (const mmrel::mc::SetupFailed& e) {
+    // Every rank has this error, and ends with it: rank 0 says it once.
+    if (renders) std::cerr << ("mmrel: error: " + std::string(e.what()) + "\n") << std::flush;
+    agreed = true;
+    return 1;
   } catch (const std::exception& e) {
     // One write: under mpirun, other ranks' and mpirun's own lines must not split it.
     std::cerr << (who + ": error: " + e.what() + "\n") << std::flush;
@@ -61,6 +68,10 @@ int main(int argc, char** argv) {
     mmrel::cli::setProcessGroup(mpi->world());
   }
 #endif
+  int rank = 0;
+#ifdef MMREL_WITH_MPI
+  if (mpi) rank = mpi->world()->rank();
+#endif
   CLI::App app{
       "mmrel: kinematic reliability of multi-manipulator systems, analytic bounds verified by Monte Carlo"};
   app.set_version_flag("--version", std::string("mmrel ") + MMREL_VERSION);
@@ -69,7 +80,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    // --help, --version and usage errors: every rank parsed the same arguments; rank 0 prints.
+    std::ostringstream quiet;
+    const int code = rank == 0 ? app.exit(e) : app.exit(e, quiet, quiet);
     return code == 0 ? 0 : 2;  // bad usage
   }
   // A closed stdout (>&-) loses the report, and a file opened later would take its descriptor.
@@ -79,12 +92,14 @@ int main(int argc, char** argv) {
   }
   std::string who = "mmrel";
 #ifdef MMREL_WITH_MPI
-  if (mpi && mpi->world()->size() > 1) who += " (rank " + std::to_string(mpi->world()->rank()) + ")";
-  const int status = runGuarded(app, who);
+  if (mpi && mpi->world()->size() > 1) who += " (rank " + std::to_string(rank) + ")";
+  bool agreed = false;  // every rank failed alike (SetupFailed): all end with status 1, no abort
+  const int status = runGuarded(app, who, rank == 0, agreed);
   // An error on some ranks while others may wait in a collective: end every rank's process.
-  if (status == 1 && mpi && mpi->world()->size() > 1) mpi->abort(status);
+  if (status == 1 && !agreed && mpi && mpi->world()->size() > 1) mpi->abort(status);
   return status;
 #else
-  return runGuarded(app, who);
+  bool agreed = false;
+  return runGuarded(app, who, true, agreed);
 #endif
 }

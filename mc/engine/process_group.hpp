@@ -5,6 +5,7 @@
 // which block. A null group is this process alone.
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -44,5 +45,19 @@ class RankFailed : public Error {
  private:
   int rank_;
 };
+
+/// The processes of a spread run could not all set it up (one failed, or they read different inputs):
+/// every process throws it with the same text, so one of them prints it and all end alike.
+class SetupFailed : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Collective, once each process has set up a run (read its inputs, checked its options) and before
+/// any of them samples. `inputs` is a digest of what this process read, `error` its failure (null if
+/// none). If any process failed, or the digests differ, every process throws SetupFailed: the failure's
+/// message if every process had it, else one line per distinct message with its ranks. A null group
+/// (this process alone) rethrows `error`.
+void agreeOnSetup(const ProcessGroup* group, std::uint32_t inputs, const std::exception_ptr& error);
 
 }  // namespace mmrel::mc

@@ -349,4 +349,14 @@ CheckpointFile readCheckpointFile(const std::string& path) {
   return parseCheckpoint(readInputFile(path), path);
 }
 
+std::uint32_t inputsDigest(std::string_view scenario_text, const std::string& resume_path) {
+  boost::crc_32_type crc;
+  crc.process_bytes(scenario_text.data(), scenario_text.size());
+  if (!resume_path.empty()) {
+    const std::string checkpoint = readInputFile(resume_path);
+    crc.process_bytes(checkpoint.data(), checkpoint.size());
+  }
+  return crc.checksum();
+}
+
 }  // namespace mmrel::mc

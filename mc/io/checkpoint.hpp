@@ -52,4 +52,8 @@ void writeCheckpointFile(const std::string& path, const CheckpointFile& checkpoi
 /// Throws InputError naming the path for a file that is missing, truncated or corrupted.
 CheckpointFile readCheckpointFile(const std::string& path);
 
+/// A digest (CRC-32) of what a run reads: the scenario's text and the bytes of the checkpoint it resumes
+/// (`resume_path`; empty: none). The ranks of a spread run compare theirs (agreeOnSetup).
+std::uint32_t inputsDigest(std::string_view scenario_text, const std::string& resume_path);
+
 }  // namespace mmrel::mc

@@ -22,11 +22,12 @@
 namespace mmrel::test {
 
 /// Runs `command` with /bin/sh as a child of this test (use `exec` so that the signal reaches the
-/// program), sends SIGTERM once `file` exists (after at most `seconds`) to the child, or to the
-/// process `signalled(child)` names, and returns the child's exit status (-1 if it did not exit
+/// program), sends SIGTERM (or `signal_number`) once `file` exists (after at most `seconds`) to the child, or
+/// to the process `signalled(child)` names, and returns the child's exit status (-1 if it did not exit
 /// normally). `appeared` says whether the file was there in time.
 inline int terminatedWhenFileAppears(const std::string& command, const std::string& file, double seconds,
-                                     bool& appeared, pid_t (*signalled)(pid_t child) = nullptr) {
+                                     bool& appeared, pid_t (*signalled)(pid_t child) = nullptr,
+                                     int signal_number = SIGTERM) {
   const pid_t child = fork();
   if (child < 0) return -1;
   if (child == 0) {
@@ -37,7 +38,7 @@ inline int terminatedWhenFileAppears(const std::string& command, const std::stri
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   appeared = std::filesystem::exists(file);
   const pid_t target = signalled != nullptr ? signalled(child) : child;
-  if (target <= 0 || kill(target, SIGTERM) != 0) kill(child, SIGKILL);
+  if (target <= 0 || kill(target, signal_number) != 0) kill(child, SIGKILL);
   int raw = 0;
   if (waitpid(child, &raw, 0) != child) return -1;
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

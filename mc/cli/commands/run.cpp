@@ -2,13 +2,17 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <cstring>
+#include <exception>
 #include <iostream>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "commands/command_support.hpp"
 #include "mmrel/core/io/input_file.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
 #include "mmrel/mc/io/checkpoint.hpp"
 #include "mmrel/mc/io/report_json.hpp"
 #include "mmrel/mc/verify/settings.hpp"
@@ -118,12 +122,25 @@ class Checkpointing {
 
 // A signal stopped the checkpointed run: say where its samples are; the status is 128 + the signal
 // (SIGTERM on the ranks that another rank's signal stopped).
+// Every rank ends a stopped run (the ranks agreed on the wave), so each asks which signal stopped it:
+// the one that the lowest rank that got a signal got, and every rank exits with the same status.
+int agreedStopSignal() {
+  const std::shared_ptr<const mc::ProcessGroup>& group = processGroup();
+  if (!group || group->size() == 1) return stop_signal != 0 ? static_cast<int>(stop_signal) : SIGTERM;
+  const std::int32_t mine = stop_signal;
+  int agreed = 0;
+  for (const std::vector<std::byte>& theirs : group->allGather(std::as_bytes(std::span(&mine, 1)))) {
+    std::int32_t value = 0;
+    std::memcpy(&value, theirs.data(), sizeof value);
+    if (agreed == 0) agreed = value;
+  }
+  return agreed != 0 ? agreed : SIGTERM;
+}
+
 int interruptedStatus(const Checkpointing& checkpointing, const std::string& what) {
-  const int signal_number = stop_signal != 0 ? static_cast<int>(stop_signal) : SIGTERM;
+  const int signal_number = agreedStopSignal();
   if (renders()) {
-    const char* cause = stop_signal == 0         ? "a signal to another rank"
-                        : stop_signal == SIGTERM ? "SIGTERM"
-                                                 : "SIGINT";
+    const char* cause = signal_number == SIGTERM ? "SIGTERM" : "SIGINT";
     std::cerr << ("\nmmrel: " + what + " (" + cause + "); the checkpoint " + checkpointing.path() +
                   " holds them: continue with --resume " + checkpointing.path() + "\n")
               << std::flush;  // one write (mpirun)
@@ -161,18 +178,30 @@ int runCommand(RunOptions& run) {
     printSettings(*textStream(o), mc::verifySettings(run.verify));
     return 0;
   }
-  if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
-  const Scenario scenario = load(o);
-  if (!run.checkpoint_path.empty()) {  // before the run, not at its first checkpoint
-    const std::vector<std::string> inputs = {o.scenario_path};
-    mc::checkCheckpointPath("--checkpoint", run.checkpoint_path, inputs);
-  }
-  run.control.processes = processGroup();
+  // The set-up, agreed by every rank before any samples: an error that every rank has is printed once,
+  // and ranks that read other inputs (another checkpoint) stop here rather than in the block loop.
+  std::optional<Scenario> loaded;
   std::optional<Checkpointing> checkpointing;
-  if (!run.checkpoint_path.empty() || !run.resume_path.empty()) {
-    checkpointing.emplace(
-        run, mc::runIdentityOf(scenarioText(o), mc::crudeSamplerOptions(run.verify), run.control.seed));
+  std::uint32_t inputs = 0;
+  std::exception_ptr setup_error;
+  try {
+    if (const Validation invalid = run.verify.validationError()) throw optionError(*invalid);
+    loaded.emplace(load(o));
+    const std::string text = scenarioText(o);
+    inputs = mc::inputsDigest(text, run.resume_path);
+    if (!run.checkpoint_path.empty()) {  // before the run, not at its first checkpoint
+      const std::vector<std::string> scenario_inputs = {o.scenario_path};
+      mc::checkCheckpointPath("--checkpoint", run.checkpoint_path, scenario_inputs);
+    }
+    if (!run.checkpoint_path.empty() || !run.resume_path.empty())
+      checkpointing.emplace(run,
+                            mc::runIdentityOf(text, mc::crudeSamplerOptions(run.verify), run.control.seed));
+  } catch (...) {
+    setup_error = std::current_exception();
   }
+  mc::agreeOnSetup(processGroup().get(), inputs, setup_error);
+  const Scenario& scenario = *loaded;
+  run.control.processes = processGroup();
   ProgressBar bar(!run.quiet && !run.verify.analytic_only && renders());
   if (bar.enabled()) run.control.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
   std::optional<mc::VerificationReport> verified;

@@ -119,20 +119,22 @@ pid_t aRankOf(pid_t launcher) {
 
 TEST(Mpi, ARunStoppedOnThreeRanksResumesOnOneToTheUninterruptedReport) {
   SKIP_WITHOUT_MPI();
-  // 8 waves of 3 x 64 blocks; SIGTERM to one rank once the first checkpoint exists stops every rank
-  // a wave or two later. (Not to mpirun: it forwards the signal, then kills its ranks 1 s later,
-  // odls_base_sigkill_timeout, before a slow build's wave ends.)
+  // 8 waves of 3 x 64 blocks; SIGINT to one rank once the first checkpoint exists stops every rank
+  // a wave or two later, and every rank exits 130 (the others used to exit 143, so mpirun's status
+  // depended on which rank ended first). (Not to mpirun: it forwards the signal, then kills its ranks
+  // 1 s later, odls_base_sigkill_timeout, before a slow build's wave ends.)
   const std::string run = " run --estimator crude --samples 100663296 --seed 4 --quiet ";
   const std::string checkpoint = kDir + "mpi-sigterm.ckpt";
   std::filesystem::remove(checkpoint);
   const std::string command = "exec " + kMpirun + "-np 3 " + MMREL_CLI + run + "--threads 1 --checkpoint " +
                               checkpoint + " --checkpoint-every 0 > /dev/null 2> " + kDir + "mpi-sigterm.err";
   bool appeared = false;
-  const int status = mmrel::test::terminatedWhenFileAppears(command, checkpoint, 60, appeared, &aRankOf);
+  const int status =
+      mmrel::test::terminatedWhenFileAppears(command, checkpoint, 60, appeared, &aRankOf, SIGINT);
   EXPECT_TRUE(appeared);
-  EXPECT_NE(status, 0);  // mpirun's status: its ranks exited with 143
+  EXPECT_EQ(status, 130);  // mpirun's status: every rank exited 128 + SIGINT
   const std::string message = readAll(kDir + "mpi-sigterm.err");
-  EXPECT_NE(message.find("(SIGTERM); the checkpoint " + checkpoint + " holds them"), std::string::npos)
+  EXPECT_NE(message.find("(SIGINT); the checkpoint " + checkpoint + " holds them"), std::string::npos)
       << message;
   EXPECT_EQ(message.find("error"), std::string::npos) << message;
   EXPECT_LT(mmrel::mc::readCheckpointFile(checkpoint).state.next_block, 1536u)
@@ -157,6 +159,61 @@ TEST(Mpi, ARankThatFailsEndsTheRunWithItsError) {
   EXPECT_NE(readAll(err).find("mmrel (rank 0): error: --json: cannot open \"/nonexistent-dir/r.json\""),
             std::string::npos)
       << readAll(err);
+}
+
+// How many times `part` occurs in `text`.
+std::size_t occurrences(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + part.size())) ++n;
+  return n;
+}
+
+TEST(Mpi, HelpVersionAndUsageErrorsArePrintedOnce) {
+  SKIP_WITHOUT_MPI();
+  const std::string out = kDir + "mpi-once.out", err = kDir + "mpi-once.err";
+  EXPECT_EQ(shellStatus(kMpirun + "-np 3 " + MMREL_CLI + " --version > " + out + " 2> " + err), 0);
+  EXPECT_EQ(occurrences(readAll(out), "mmrel "), 1u) << readAll(out);
+  EXPECT_EQ(shellStatus(kMpirun + "-np 3 " + MMREL_CLI + " run --help > " + out + " 2> " + err), 0);
+  EXPECT_EQ(occurrences(readAll(out), "--samples"), 1u) << readAll(out);
+  EXPECT_EQ(shellStatus(kMpirun + "-np 3 " + MMREL_CLI + " run --samples lots > " + out + " 2> " + err), 2);
+  EXPECT_EQ(occurrences(readAll(err), "--samples"), 1u) << readAll(err);
+}
+
+TEST(Mpi, AnErrorEveryRankHasIsPrintedOnceAndEndsEveryRankAlike) {
+  SKIP_WITHOUT_MPI();
+  const std::string scenario = kDir + "mpi-bad.json", err = kDir + "mpi-bad.err";
+  std::ofstream(scenario) << R"({"delta": -1})";
+  const int status =
+      shellStatus(kMpirun + "-np 3 " + MMREL_CLI + " run " + scenario + " --quiet > /dev/null 2> " + err);
+  EXPECT_EQ(status, 1);
+  const std::string message = readAll(err);
+  EXPECT_EQ(occurrences(message, "mmrel: error:"), 1u) << message;
+  EXPECT_EQ(message.find("(rank"), std::string::npos) << message;
+  EXPECT_EQ(message.find("MPI_ABORT"), std::string::npos) << message;  // no rank aborted the others
+}
+
+TEST(Mpi, RanksThatReadDifferentCheckpointsStopBeforeSampling) {
+  SKIP_WITHOUT_MPI();
+  // A checkpoint of the run stopped after its first wave (rank 0's), and one of the finished run
+  // (rank 1's): rank 1 would have skipped the block loop that rank 0 waits in.
+  const std::string run =
+      std::string(MMREL_CLI) + " run --estimator crude --samples 33554432 --seed 5 --quiet ";
+  const std::string partial = kDir + "mpi-ckpt0", finished = kDir + "mpi-ckpt1";
+  std::filesystem::remove(partial);
+  bool appeared = false;
+  mmrel::test::terminatedWhenFileAppears(
+      "exec " + run + "--threads 1 --checkpoint " + partial + " --checkpoint-every 0 > /dev/null 2>&1",
+      partial, 60, appeared);
+  ASSERT_TRUE(appeared);
+  ASSERT_EQ(
+      shellStatus(run + "--threads 2 --resume " + partial + " --checkpoint " + finished + " > /dev/null"), 0);
+  const std::string err = kDir + "mpi-ckpt.err";
+  const int status =
+      shellStatus("timeout 120 " + kMpirun + "-np 2 sh -c 'exec " + run + "--threads 1 --resume " + kDir +
+                  "mpi-ckpt$OMPI_COMM_WORLD_RANK' > /dev/null 2> " + err);
+  EXPECT_EQ(status, 1) << readAll(err);  // 124: the ranks hung
+  EXPECT_NE(readAll(err).find("rank 1 read other inputs than rank 0"), std::string::npos) << readAll(err);
+  EXPECT_EQ(occurrences(readAll(err), "mmrel: error:"), 1u) << readAll(err);
 }
 
 }  // namespace

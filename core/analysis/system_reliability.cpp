@@ -221,8 +221,9 @@ SystemAnalysis analyzeComponents(const Scenario& s, const System& system,
     const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(component.id.arm)]);
     ComponentReliability c{
         component, analyzeArmReliability(robot.model(), robot.random, component.q, s.delta), {}};
-    c.sensitivities =
-        linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
+    if (options.sensitivities)
+      c.sensitivities =
+          linearExactSensitivities(c.reliability.error, robot.random, s.delta, c.reliability.linear_exact.pf);
     a.components.push_back(std::move(c));
   }
   a.model = firstOrderModelOf(a.components, s.correlation.input_coupling, s.delta, options);

@@ -122,6 +122,10 @@ struct AnalysisOptions {
   /// Whether to compute the first-order model's pairs and triples and its bounds. A task's per-step
   /// systems leave them out when the arms are coupled, where each pair is an integral of a second or more.
   bool first_order_model = true;
+  /// Whether to compute each component's sensitivities of its linear-exact Pf (three sphere integrals
+  /// each, slow at tiny Pf): a task's steps and the design's search, which need probabilities only, leave
+  /// them out.
+  bool sensitivities = true;
   /// A task's paths of at most this many steps get bounds from every pair of their steps (Ditlevsen,
   /// Kounias, Hunter, LP over 2^K atoms); longer ones the chain of consecutive steps. At most 16.
   std::size_t max_all_pair_steps = 16;

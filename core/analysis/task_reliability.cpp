@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
+#include "mmrel/core/base/detail/parallel.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/bounds/improved_bounds.hpp"
 
@@ -135,23 +137,30 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, co
   const ArmModel model = robot.model();
   TaskComponentReliability c;
   c.component = path.front().id;
+  // The steps, and then their consecutive pairs, each on its own: in parallel, kept in step order.
+  std::vector<ArmReliability> steps(path.size());
+  detail::parallelFor(path.size(), [&](std::size_t k) {
+    steps[k] = analyzeArmReliability(model, robot.random, path[k].q, s.delta);
+  });
   std::vector<double> pf;
   std::vector<FirstOrderError> errors;
   std::vector<Eigen::VectorXd> q;  // the path's configurations
-  for (const Component& step : path) {
-    q.push_back(step.q);
-    ArmReliability a = analyzeArmReliability(model, robot.random, step.q, s.delta);
-    c.fosm.push_back(a.fosm);
-    c.linear_exact.push_back(a.linear_exact);
-    pf.push_back(a.linear_exact.pf);
-    errors.push_back(std::move(a.error));
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    q.push_back(path[k].q);
+    c.fosm.push_back(steps[k].fosm);
+    c.linear_exact.push_back(steps[k].linear_exact);
+    pf.push_back(steps[k].linear_exact.pf);
+    errors.push_back(std::move(steps[k].error));
   }
+  std::vector<StepPairExceedance> later(pf.size());
+  detail::parallelFor(pf.size() - 1, [&](std::size_t k) {
+    later[k + 1] = laterFailures(s, path, t, errors, pairs, k, k + 1);
+  });
   c.new_failures = {pf[0]};
   c.new_failures_error = {0.0};
   for (std::size_t k = 1; k < pf.size(); ++k) {
-    const StepPairExceedance p = laterFailures(s, path, t, errors, pairs, k - 1, k);
-    c.new_failures.push_back(p.only_later);
-    c.new_failures_error.push_back(p.only_later_error);
+    c.new_failures.push_back(later[k].only_later);
+    c.new_failures_error.push_back(later[k].only_later_error);
   }
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> jacobians, velocities;
   for (std::size_t k = 0; s.time_model.clearance == ClearanceInTime::kFixed && k < errors.size(); ++k) {
@@ -368,6 +377,7 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
                         const AnalysisOptions& options) {
   AnalysisOptions per_step = options;
   per_step.first_order_model = s.correlation.input_coupling == 0.0;
+  per_step.sensitivities = false;  // the steps' reports carry intervals only
   if (!per_step.first_order_model) {
     r.step_systems_note = "coupled arms: the first-order model's intervals are not computed per step";
     if (s.correlation.kind == CorrelationSpec::Kind::kImplied) {
@@ -400,15 +410,25 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
     y.paper_steps.push_back(std::move(a.methods));
     y.model_steps.push_back(std::move(a.model.methods));
   };
-  for (std::size_t k = 0; k < r.t.size(); ++k) {
-    SystemAnalysis arms = system(0, task.arms, k, true);
-    if (general && !s.system->allFollowers()) addStep(*general, analyzeWithin(s, arms, s.system->atStep(k)));
-    addStep(*series, std::move(arms));
-    if (task.followers() == 0) continue;
-    SystemAnalysis followers = system(task.arms, task.pathCount(), k, false);
+  // Every step on its own, in parallel; the steps' systems are kept in step order.
+  struct Step {
+    std::optional<SystemAnalysis> arms, followers, general;
+  };
+  std::vector<Step> steps(r.t.size());
+  detail::parallelFor(r.t.size(), [&](std::size_t k) {
+    Step& step = steps[k];
+    step.arms = system(0, task.arms, k, true);
+    if (general && !s.system->allFollowers())
+      step.general = analyzeWithin(s, *step.arms, s.system->atStep(k));
+    if (task.followers() == 0) return;
+    step.followers = system(task.arms, task.pathCount(), k, false);
     if (general && s.system->allFollowers())
-      addStep(*general, analyzeWithin(s, followers, s.system->atStep(k)));
-    addStep(*parallel, std::move(followers));
+      step.general = analyzeWithin(s, *step.followers, s.system->atStep(k));
+  });
+  for (Step& step : steps) {
+    if (step.general) addStep(*general, std::move(*step.general));
+    addStep(*series, std::move(*step.arms));
+    if (step.followers) addStep(*parallel, std::move(*step.followers));
   }
 }
 

@@ -44,8 +44,6 @@ constexpr double kMeritWeightFactor = 2.0;
 constexpr double kDivergedNorm = 1e3;
 // A unit normal given to halfSpaceUnionProbability may be off unit length by this much (rounding).
 constexpr double kUnitTolerance = 1e-8;
-// Below this beta the direct forms phi(b) / Phi(-b) and b Phi(-b) - phi(b) lose at most two digits.
-constexpr double kContinuedFractionFrom = 4.0;
 
 }  // namespace
 
@@ -327,6 +325,9 @@ static FormResult formOn(const FormEvaluator& limit_state, const std::vector<Eig
   result.pf_multi = result.union_detail.probability;
   result.pf_multi_lower = result.union_detail.lower;
   result.multi_is_upper_bound = result.union_detail.is_upper_bound;
+  if (!std::isfinite(result.pf_multi))  // a report must never show null without saying why
+    appendNote("the union of the " + std::to_string(k) +
+               " design points' half-spaces has no finite probability");
   result.sorm_multi_breitung = result.pf_multi + excess_breitung;
   result.sorm_multi_hohenbichler = result.pf_multi + excess_hohenbichler;
   result.sorm_multi_tvedt = result.pf_multi + excess_tvedt;

@@ -16,8 +16,11 @@
 namespace mmrel::mc {
 
 Validation DesignOptions::validationError() const {
-  if (!(target_pf > 0.0 && target_pf < 1.0))
-    return ValidationError{"target_pf", "must lie in (0, 1)", formatValue(target_pf)};
+  static_assert(kMinDesignTargetPf == 1e-30, "the message below names the least target");
+  if (!(target_pf >= kMinDesignTargetPf && target_pf < 1.0))
+    return ValidationError{"target_pf",
+                           "must lie in [1e-30, 1) (the first-order model's integrals below it take minutes)",
+                           formatValue(target_pf)};
   if (figure.empty())
     return ValidationError{"figure", "must name series, parallel, system or a component", ""};
   if (verify) {
@@ -57,7 +60,9 @@ double modelProbability(const Scenario& scenario, const SystemGeometry& geometry
     throw InputError("design figure \"" + figure +
                      "\": not series, parallel, system or a component of the scenario");
   }
-  const SystemReliability r = analyzeSystemReliability(scenario, geometry);
+  AnalysisOptions probabilities_only;
+  probabilities_only.sensitivities = false;
+  const SystemReliability r = analyzeSystemReliability(scenario, geometry, probabilities_only);
   if (named->kind == SystemKind::kComponent) {
     const SystemAnalysis* host = r.hostOf(named->components[0]);
     return host->component(named->components[0])->reliability.linear_exact.pf;
@@ -73,25 +78,31 @@ DesignResult designToleranceScale(const Scenario& scenario, const DesignOptions&
   const SystemGeometry geometry = computeSystemGeometry(scenario);  // sigmas do not move the geometry
   DesignResult d;
   d.options = options;
+  double last_pf = 0.0;  // the model's probability at the last scale tried
   auto pfAt = [&](double s) {
     ++d.evaluations;
-    return modelProbability(withScaledTolerances(scenario, s, options.scope), geometry, options.figure);
+    return last_pf =
+               modelProbability(withScaledTolerances(scenario, s, options.scope), geometry, options.figure);
   };
-  // log P - log target increases with s: bracket by factors of 2 from s = 1, then a bracketed root.
-  auto residual = [&](double s) { return std::log(pfAt(s)) - std::log(options.target_pf); };
-  d.pf_at_unit_scale = pfAt(1.0);
-  double lo = 1.0, hi = 1.0, f_lo = std::log(d.pf_at_unit_scale) - std::log(options.target_pf), f_hi = f_lo;
+  // log P - log target increases with s: bracket by factors of 2 from s = 1, then a bracketed root. A
+  // probability that underflows to 0 counts as the least double, so that the residual stays finite.
+  auto residual = [&](double s) {
+    return std::log(std::max(pfAt(s), std::numeric_limits<double>::denorm_min())) -
+           std::log(options.target_pf);
+  };
+  double lo = 1.0, hi = 1.0, f_lo = residual(1.0), f_hi = f_lo;
+  d.pf_at_unit_scale = last_pf;
   while (f_lo > 0.0) {
     hi = lo;
     f_hi = f_lo;
     lo /= 2.0;
     if (lo < 1e-6) {
-      throw InputError(
-          "design: target_pf " + formatValue(options.target_pf) + " is out of reach: at scale 1e-6 of the " +
-          toString(options.scope) + " sigmas the model's P(" + options.figure + ") is still " +
-          formatValue(std::exp(f_lo) * options.target_pf) +
-          (options.scope == ToleranceScope::kClearances ? " (the link sigmas alone; try --tolerances all)"
-                                                        : ""));
+      throw InputError("design: target_pf " + formatValue(options.target_pf) +
+                       " is out of reach: at scale 1e-6 of the " + toString(options.scope) +
+                       " sigmas the model's P(" + options.figure + ") is still " + formatValue(last_pf) +
+                       (options.scope == ToleranceScope::kClearances
+                            ? " (the link sigmas alone; try --tolerances all)"
+                            : ""));
     }
     f_lo = residual(lo);
   }

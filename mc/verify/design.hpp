@@ -19,7 +19,13 @@ constexpr std::array<Named<ToleranceScope>, 2> nameTable(ToleranceScope) {
   return {{{ToleranceScope::kClearances, "clearance"}, {ToleranceScope::kAll, "all"}}};
 }
 
+/// The least target of the design question. Below it the first-order model's sphere integrals of the
+/// linear-exact Pf cost minutes per evaluation (1e-40: 2 s for the whole search on the paper's cell;
+/// 1e-60: over 100 s), and no sampler could verify the answer.
+inline constexpr double kMinDesignTargetPf = 1e-30;
+
 struct DesignOptions {
+  /// In [kMinDesignTargetPf, 1).
   double target_pf = 1e-6;
   /// "series", "parallel", "system", or a component ("R1", "R2'" for a follower).
   std::string figure = "series";

@@ -78,6 +78,18 @@ TEST(Design, BadInputIsAnErrorNamingIt) {
   o.target_pf = 1e-6;  // the link sigmas alone already exceed it
   o.scope = ToleranceScope::kClearances;
   EXPECT_NE(message(o).find("out of reach"), std::string::npos);
+  // Issue 33: a target far out of reach names the probability reached, not inf.
+  o.target_pf = 1e-29;
+  EXPECT_NE(message(o).find("out of reach"), std::string::npos);
+  EXPECT_EQ(message(o).find("inf"), std::string::npos) << message(o);
+  // Issue 33: 1e-300 of every sigma ran for minutes and ended in "sigma.a[0]: ... got -nan".
+  o.scope = ToleranceScope::kAll;
+  for (double target : {1e-300, 5e-324}) {
+    o.target_pf = target;
+    const std::string m = message(o);
+    EXPECT_NE(m.find("target_pf: must lie in [1e-30, 1)"), std::string::npos) << m;
+    EXPECT_EQ(m.find("nan"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

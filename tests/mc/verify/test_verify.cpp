@@ -289,6 +289,23 @@ json repeatedSeries(int n) {
   return j;
 }
 
+// Issue 33: a DH offset of 1e308 deg (reduced to [-180, 180], a pose where FORM's search cannot follow
+// the exact limit state) left form.pf_multi null; a value FORM could not give always comes with a note.
+TEST(Verify, AFormValueThatIsNotANumberComesWithANote) {
+  nlohmann::json j = test::paperScenarioJson();
+  j["robots"]["six-axis"]["dh"][1]["offset"] = 1e308;
+  VerifyOptions o;
+  o.analytic_only = true;
+  const VerificationReport report = verify(test::scenarioFrom(j), o, RunControl::of(1, 1));
+  int missing = 0;
+  for (const ComponentFormAnalysis& f : report.forms) {
+    if (std::isfinite(f.form.form.pf_multi)) continue;
+    ++missing;
+    EXPECT_FALSE(f.form.form.note.empty()) << "arm " << f.component.arm;
+  }
+  EXPECT_GE(missing, 1) << "the case no longer reaches the path it tests";
+}
+
 TEST(Verify, SeventeenArmsInSeries) {
   mc::VerifyOptions o;
   o.estimator = mc::Estimator::kCrude;

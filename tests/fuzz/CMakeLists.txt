@@ -2,11 +2,13 @@
 # registered with CTest as Fuzz.<harness>: a fixed number of runs from a fixed seed on its corpus, so
 # that CI is deterministic; a long run is `build/fuzz/tests/fuzz/fuzz_scenario -max_total_time=600
 # tests/fuzz/corpus/scenario` (README, Hardening).
-set(MMREL_FUZZ_HARNESSES fuzz_scenario fuzz_rho_matrix fuzz_bounds fuzz_checkpoint)
+set(MMREL_FUZZ_HARNESSES fuzz_scenario fuzz_rho_matrix fuzz_bounds fuzz_checkpoint fuzz_task fuzz_sensitivity)
 set(MMREL_FUZZ_RUNS_fuzz_scenario 6000)
 set(MMREL_FUZZ_RUNS_fuzz_rho_matrix 60000)
 set(MMREL_FUZZ_RUNS_fuzz_bounds 3000)
 set(MMREL_FUZZ_RUNS_fuzz_checkpoint 60000)
+set(MMREL_FUZZ_RUNS_fuzz_task 1500)
+set(MMREL_FUZZ_RUNS_fuzz_sensitivity 6000)
 foreach(harness ${MMREL_FUZZ_HARNESSES})
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE mmrel_core mmrel_warnings)

@@ -4,12 +4,12 @@
 #include <cstdint>
 #include <string_view>
 
-#include "contract.hpp"
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/analysis/task_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
+#include "pipeline.hpp"
 
 namespace {
 
@@ -17,18 +17,6 @@ namespace {
 // their own; here the parser and the pipeline's handling of odd values are the target.
 constexpr std::size_t kMaxArms = 5;
 constexpr std::size_t kMaxBytes = 16384;
-
-// The first-order model's pairs and triples at the smallest budget: at the default one a coupled
-// scenario's analysis takes about 40 s under the sanitizers (their accuracy is tested on its own).
-mmrel::AnalysisOptions smallBudget() {
-  mmrel::AnalysisOptions o;
-  o.model.max_evaluations = 1000;
-  o.model.max_triple_evaluations = 1000;
-  o.model.qmc_points = 4096;
-  o.step_pairs.qmc_points = 1024;
-  o.max_all_pair_steps = 6;  // the LP of 2^K atoms stays small under the sanitizers
-  return o;
-}
 
 // Every system of the analysis: its components' and pairs' probabilities and its intervals.
 void checkAnalysis(const mmrel::Scenario& scenario, const mmrel::SystemAnalysis& a) {
@@ -42,23 +30,6 @@ void checkAnalysis(const mmrel::Scenario& scenario, const mmrel::SystemAnalysis&
   for (const mmrel::PairFailure& p : a.pairs) requireProbability(system + " pair pf", p.pf);
   mmrel::fuzz::requireProbabilities(a.probabilities);
   mmrel::fuzz::requireMethods(system, a.methods);
-}
-
-// A task's per-step analysis, where its size keeps a run short (each step is one arm analysis).
-constexpr std::size_t kMaxTaskEvaluations = 400;
-
-void checkTask(const mmrel::Scenario& scenario, const mmrel::SystemGeometry& geometry) {
-  if (!scenario.hasTask() || scenario.taskTimes().size() * scenario.arms.size() > kMaxTaskEvaluations) return;
-  const mmrel::TaskReliability task =
-      mmrel::analyzeTaskReliability(scenario, mmrel::computeTaskGeometry(scenario, geometry), smallBudget());
-  for (const mmrel::TaskComponentReliability& c : task.components) {
-    const std::string name = scenario.componentName(c.component);
-    for (const mmrel::ReliabilityIndex& step : c.linear_exact)
-      mmrel::fuzz::requireProbability(name + " pf(t)", step.pf);
-    mmrel::fuzz::requireMethods(name + " first passage", c.first_passage);
-  }
-  for (const mmrel::TaskSystemReliability& system : task.systems)
-    mmrel::fuzz::requireMethods(system.system.name + " task", system.first_passage);
 }
 
 }  // namespace
@@ -75,12 +46,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (scenario.arms.size() > kMaxArms) return -1;
   try {
     const mmrel::SystemGeometry geometry = mmrel::computeSystemGeometry(scenario);
-    const mmrel::SystemReliability r = mmrel::analyzeSystemReliability(scenario, geometry, smallBudget());
+    const mmrel::SystemReliability r =
+        mmrel::analyzeSystemReliability(scenario, geometry, mmrel::fuzz::smallBudget());
     for (const mmrel::SystemAnalysis& a : r.systems) checkAnalysis(scenario, a);
     const mmrel::SystemAnalysis* series = r.find(mmrel::SystemKind::kSeries);
     const mmrel::SystemAnalysis* parallel = r.find(mmrel::SystemKind::kParallel);
     if (parallel != nullptr) mmrel::fuzz::requireSeriesAndParallel(*series->series, *parallel->parallel);
-    checkTask(scenario, geometry);
+    mmrel::fuzz::checkTask(scenario, geometry);
   } catch (const mmrel::InputError&) {
   } catch (const mmrel::UnreachablePoseError&) {
   }

@@ -14,6 +14,8 @@ import os
 import sys
 import time
 
+import functools
+
 from ._mmrel import (  # noqa: F401  (re-exported)
     Check,
     Estimate,
@@ -22,19 +24,10 @@ from ._mmrel import (  # noqa: F401  (re-exported)
     Scenario,
     UnreachablePoseError,
     __version__,
-    bivariate_normal_cdf,
     default_scenario,
-    inverse_kinematics,
-    matrix_to_pose,
-    normal_cdf,
-    normal_quantile,
-    pose_to_matrix,
-    random_input_jacobian,
-    tool_points,
-    tool_poses,
-    trivariate_normal_cdf,
 )
 from . import _mmrel
+from . import _arguments as _a
 
 __all__ = [
     "Check", "Estimate", "Figure", "Report", "Scenario", "UnreachablePoseError", "__version__",
@@ -55,7 +48,12 @@ def load_scenario(path_or_dict):
     if isinstance(path_or_dict, dict):
         return _mmrel._parse_scenario(json.dumps(path_or_dict), "dict")
     if isinstance(path_or_dict, (str, os.PathLike)):
-        return _mmrel._load_scenario_file(os.fspath(path_or_dict))
+        path = os.fspath(path_or_dict)
+        if isinstance(path, bytes):
+            path = os.fsdecode(path)
+        if "\x00" in path:
+            raise ValueError("load_scenario: the path %r contains a NUL character" % path)
+        return _mmrel._load_scenario_file(path)
     raise TypeError("load_scenario: expected a path or a dict, got " + type(path_or_dict).__name__)
 
 
@@ -110,9 +108,14 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
         progress = None
     elif progress is not None and not callable(progress):
         raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
-    return _mmrel._verify(scenario, samples, seed, threads, estimator, target_cov, confidence,
-                          target_rel_halfwidth, target, control_variate, analytic_only, task_samples,
-                          task_estimator, sampled_sensitivities, _setting_texts(settings), progress)
+    return _mmrel._verify(
+        _a.scenario(scenario, load_scenario), _a.count("samples", samples, 1, optional=True), _a.seed(seed),
+        _a.threads(threads), _a.text("estimator", estimator), _a.real("target_cov", target_cov, optional=True),
+        _a.real("confidence", confidence), _a.real("target_rel_halfwidth", target_rel_halfwidth),
+        _a.text("target", target), _a.flag("control_variate", control_variate),
+        _a.flag("analytic_only", analytic_only), _a.count("task_samples", task_samples, 1),
+        _a.text("task_estimator", task_estimator), _a.flag("sampled_sensitivities", sampled_sensitivities),
+        _setting_texts(settings), progress)
 
 
 def _setting_text(path, value):
@@ -156,7 +159,7 @@ def fosm(scenario, arm, q=None):
     q: joint angles in degrees, an (N, n) array or one configuration (default: the arm's desired
     one). Returns a dict of arrays (scalars for one configuration): beta, pf, mu_rho, sigma_rho (mm).
     """
-    r = _mmrel._arm_reliability(scenario, arm, q)
+    r = _arm_reliability(scenario, arm, q)
     return {"beta": r["fosm_beta"], "pf": r["fosm_pf"], "mu_rho": r["mu_rho"], "sigma_rho": r["sigma_rho"]}
 
 
@@ -165,7 +168,7 @@ def linear_exact_pf(scenario, arm, q=None):
 
     q as for fosm(); returns an array of N probabilities (a scalar for one configuration).
     """
-    return _mmrel._arm_reliability(scenario, arm, q)["linear_exact_pf"]
+    return _arm_reliability(scenario, arm, q)["linear_exact_pf"]
 
 
 def form(scenario, arm, q=None):
@@ -175,7 +178,7 @@ def form(scenario, arm, q=None):
     "form" block as a dict: every design point (beta, alpha, local_minimum, pf_form, sorm_breitung,
     sorm_tvedt), pf_single, pf_multi, multi_is_upper_bound, the multi-point SORM values, searches.
     """
-    return json.loads(_mmrel._form_json(scenario, arm, q))
+    return json.loads(_mmrel._form_json(_a.scenario(scenario, load_scenario), _a.arm(arm), _a.array("q", q, True)))
 
 
 def sensitivity(scenario, target_pf=None, figure="series", tolerances="clearance", verify=True, samples=None,
@@ -197,11 +200,14 @@ def sensitivity(scenario, target_pf=None, figure="series", tolerances="clearance
     "mc", "estimator", and "figures" (pairs, series, parallel, system), each {"name", "mc",
     "sensitivity": [{"arm", "input", "sigma", "sigma_unit", "elasticity", "sampled"}]}.
     """
+    scenario = _a.scenario(scenario, load_scenario)
+    sample, estimator = _a.flag("sample", sample), _a.text("estimator", estimator)
+    samples, seed, threads = _a.count("samples", samples, 1, optional=True), _a.seed(seed), _a.threads(threads)
     if target_pf is None:
-        return json.loads(_mmrel._sensitivity_json(scenario, bool(sample), estimator, samples, int(seed),
-                                                   int(threads)))
-    return json.loads(_mmrel._design_json(scenario, float(target_pf), figure, tolerances, bool(verify), samples,
-                                          int(seed), int(threads), bool(sample), estimator))
+        return json.loads(_mmrel._sensitivity_json(scenario, sample, estimator, samples, seed, threads))
+    return json.loads(_mmrel._design_json(scenario, _a.real("target_pf", target_pf), _a.text("figure", figure),
+                                          _a.text("tolerances", tolerances), _a.flag("verify", verify), samples,
+                                          seed, threads, sample, estimator))
 
 
 def sample_errors(scenario, arm, n, seed=1, threads=0, inputs=False):
@@ -215,7 +221,8 @@ def sample_errors(scenario, arm, n, seed=1, threads=0, inputs=False):
     inputs as the kernel applies them, [a_1..a_n, d_1..d_n] in mm and [zeta_1..zeta_n] in radians
     (0 for an input without randomness), the order of random_input_jacobian.
     """
-    return _mmrel._sample_errors(scenario, arm, n, seed, threads, inputs)
+    return _mmrel._sample_errors(_a.scenario(scenario, load_scenario), _a.arm(arm, names_only=True), _a.count("n", n),
+                                 _a.seed(seed), _a.threads(threads), _a.flag("inputs", inputs))
 
 
 def bounds(beta, rho, method="all"):
@@ -225,4 +232,68 @@ def bounds(beta, rho, method="all"):
     (m, m) matrix; method: "classic" (the paper's wide and narrow bounds) or "all" (also Kounias,
     Hunter and the LP bounds).
     """
-    return json.loads(_mmrel._bounds_json(beta, rho, method))
+    beta = _a.array("beta", beta)
+    if beta.ndim != 1:
+        raise ValueError("beta: expected a sequence of m reliability indices, got an array of shape %s"
+                         % (beta.shape,))
+    rho = _a.array("rho", rho)
+    if rho.ndim not in (0, 2):
+        raise ValueError("rho: expected one correlation or an (m, m) matrix, got an array of shape %s" % (rho.shape,))
+    return json.loads(_mmrel._bounds_json(beta, float(rho) if rho.ndim == 0 else rho, _a.text("method", method)))
+
+
+def _arm_reliability(scenario, arm, q):
+    return _mmrel._arm_reliability(_a.scenario(scenario, load_scenario), _a.arm(arm), _a.array("q", q, True))
+
+
+def _with_arm_and_angles(native):
+    """native(scenario, arm, q=None) with its arguments checked, and its documentation."""
+    @functools.wraps(native)
+    def checked(scenario, arm, q=None):
+        return native(_a.scenario(scenario, load_scenario), _a.arm(arm), _a.array("q", q, True))
+    return checked
+
+
+def _with_arrays(native, *names):
+    """native(*arrays) with each converted to a float array, or a TypeError naming it."""
+    @functools.wraps(native)
+    def checked(*values, **named):
+        given = dict(zip(names, values))
+        unknown = [n for n in named if n not in names or n in given]
+        if len(values) > len(names) or unknown:
+            raise TypeError("%s: takes %s, got %d positional and %s" % (
+                native.__name__, ", ".join(names), len(values), sorted(named) or "no keywords"))
+        given.update(named)
+        missing = [n for n in names if n not in given]
+        if missing:
+            raise TypeError("%s: missing %s" % (native.__name__, ", ".join(missing)))
+        arrays = [_a.array(n, given[n]) for n in names]
+        try:
+            return native(*arrays)
+        except ValueError as error:  # the library's name for a single argument may be another one
+            if len(names) == 1 and not str(error).startswith(names[0]):
+                raise ValueError("%s: %s" % (names[0], error)) from None
+            raise
+    return checked
+
+
+tool_points = _with_arm_and_angles(_mmrel.tool_points)
+tool_poses = _with_arm_and_angles(_mmrel.tool_poses)
+random_input_jacobian = _with_arm_and_angles(_mmrel.random_input_jacobian)
+pose_to_matrix = _with_arrays(_mmrel.pose_to_matrix, "pose")
+matrix_to_pose = _with_arrays(_mmrel.matrix_to_pose, "matrix")
+normal_cdf = _with_arrays(_mmrel.normal_cdf, "x")
+normal_quantile = _with_arrays(_mmrel.normal_quantile, "p")
+bivariate_normal_cdf = _with_arrays(_mmrel.bivariate_normal_cdf, "h", "k", "rho")
+trivariate_normal_cdf = _with_arrays(_mmrel.trivariate_normal_cdf, "h1", "h2", "h3", "r12", "r13", "r23")
+
+
+@functools.wraps(_mmrel.inverse_kinematics)
+def inverse_kinematics(scenario, arm, pose, q_reference=None):
+    try:
+        return _mmrel.inverse_kinematics(_a.scenario(scenario, load_scenario), _a.arm(arm), _a.array("pose", pose),
+                                         _a.array("q_reference", q_reference, True))
+    except ValueError as error:  # the library names its joint-angle argument q
+        if str(error).startswith("q: "):
+            raise ValueError("q_reference: " + str(error)[3:]) from None
+        raise

@@ -131,17 +131,37 @@ std::vector<NamedInterval> allPairBounds(const Scenario& s, const TaskPath& path
   return kept;
 }
 
+// The units of work of a task's analysis done so far, reported to the caller's TaskProgress.
+class WorkDone {
+ public:
+  WorkDone(const TaskProgress& progress, std::size_t total) : progress_(progress), total_(total) {}
+  void add(std::size_t units) {
+    done_ += units;
+    if (progress_) progress_(done_, total_);
+  }
+
+ private:
+  const TaskProgress& progress_;
+  std::size_t total_, done_ = 0;
+};
+
+// Indices per parallel chunk between two progress reports.
+constexpr std::size_t kProgressChunk = 64;
+
 TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, const std::vector<double>& t,
-                                     const StepPairIntegrator& pairs, const AnalysisOptions& options) {
+                                     const StepPairIntegrator& pairs, const AnalysisOptions& options,
+                                     WorkDone& work) {
   const RobotSpec& robot = s.robotOf(s.arms[static_cast<std::size_t>(path.front().id.arm)]);
   const ArmModel model = robot.model();
   TaskComponentReliability c;
   c.component = path.front().id;
   // The steps, and then their consecutive pairs, each on its own: in parallel, kept in step order.
   std::vector<ArmReliability> steps(path.size());
-  detail::parallelFor(path.size(), [&](std::size_t k) {
-    steps[k] = analyzeArmReliability(model, robot.random, path[k].q, s.delta);
-  });
+  auto report = [&](std::size_t units) { work.add(units); };
+  detail::parallelForInChunks(
+      path.size(), kProgressChunk,
+      [&](std::size_t k) { steps[k] = analyzeArmReliability(model, robot.random, path[k].q, s.delta); },
+      report);
   std::vector<double> pf;
   std::vector<FirstOrderError> errors;
   std::vector<Eigen::VectorXd> q;  // the path's configurations
@@ -153,9 +173,9 @@ TaskComponentReliability analyzePath(const Scenario& s, const TaskPath& path, co
     errors.push_back(std::move(steps[k].error));
   }
   std::vector<StepPairExceedance> later(pf.size());
-  detail::parallelFor(pf.size() - 1, [&](std::size_t k) {
-    later[k + 1] = laterFailures(s, path, t, errors, pairs, k, k + 1);
-  });
+  detail::parallelForInChunks(
+      pf.size() - 1, kProgressChunk,
+      [&](std::size_t k) { later[k + 1] = laterFailures(s, path, t, errors, pairs, k, k + 1); }, report);
   c.new_failures = {pf[0]};
   c.new_failures_error = {0.0};
   for (std::size_t k = 1; k < pf.size(); ++k) {
@@ -374,7 +394,7 @@ TaskSystemReliability eachAtSomeStep(const TaskReliability& r, std::size_t arms,
 // The systems at every step by the paper's and the model's intervals: the arms in series, the followers
 // in parallel, and the scenario's general system within the one of its kind.
 void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliability& r,
-                        const AnalysisOptions& options) {
+                        const AnalysisOptions& options, WorkDone& work) {
   AnalysisOptions per_step = options;
   per_step.first_order_model = s.correlation.input_coupling == 0.0;
   per_step.sensitivities = false;  // the steps' reports carry intervals only
@@ -415,7 +435,7 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
     std::optional<SystemAnalysis> arms, followers, general;
   };
   std::vector<Step> steps(r.t.size());
-  detail::parallelFor(r.t.size(), [&](std::size_t k) {
+  auto evaluate = [&](std::size_t k) {
     Step& step = steps[k];
     step.arms = system(0, task.arms, k, true);
     if (general && !s.system->allFollowers())
@@ -424,7 +444,9 @@ void analyzeStepSystems(const Scenario& s, const TaskGeometry& task, TaskReliabi
     step.followers = system(task.arms, task.pathCount(), k, false);
     if (general && s.system->allFollowers())
       step.general = analyzeWithin(s, *step.followers, s.system->atStep(k));
-  });
+  };
+  detail::parallelForInChunks(r.t.size(), kProgressChunk, evaluate,
+                              [&](std::size_t units) { work.add(units); });
   for (Step& step : steps) {
     if (step.general) addStep(*general, std::move(*step.general));
     addStep(*series, std::move(*step.arms));
@@ -462,14 +484,17 @@ TaskSystemReliability generalTask(const Scenario& s, const TaskGeometry& task, c
 }  // namespace
 
 TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& task,
-                                       const AnalysisOptions& options) {
+                                       const AnalysisOptions& options, const TaskProgress& progress) {
   if (const Validation e = options.validationError()) throw InputError(e->within("analysis"));
   const StepPairIntegrator pairs(options.step_pairs);
   TaskReliability r;
   r.t = task.t;
   r.time_model = s.time_model;
+  const std::size_t steps = task.t.size();
+  WorkDone work(progress,
+                task.pathCount() * (2 * steps - 1) + steps);  // the paths' steps and pairs, the steps
   for (std::size_t c = 0; c < task.pathCount(); ++c)
-    r.components.push_back(analyzePath(s, task.path(c), task.t, pairs, options));
+    r.components.push_back(analyzePath(s, task.path(c), task.t, pairs, options, work));
   const bool independent = s.correlation.input_coupling == 0.0;
   r.systems.push_back(seriesTask(r, task.arms, independent));
   if (task.followers() > 0) {
@@ -477,7 +502,7 @@ TaskReliability analyzeTaskReliability(const Scenario& s, const TaskGeometry& ta
     r.systems.push_back(eachAtSomeStep(r, task.arms, r.components.size(), independent));
   }
   if (s.system) r.systems.push_back(generalTask(s, task, r));
-  analyzeStepSystems(s, task, r, options);
+  analyzeStepSystems(s, task, r, options, work);
   return r;
 }
 

@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 // The analytic side of a task (a scenario whose arms or leader follow trajectories): every
 // component's fosm and linear-exact failure probability at every step, and bounds on the
 // first-passage probabilities. An arm fails the task if its error exceeds delta at any step; the
@@ -100,7 +101,12 @@ Interval chainBounds(const std::vector<double>& p, const std::vector<double>& fr
 /// systems' hunter bounds combine the components' exactly when the arms' inputs are independent
 /// (input_coupling 0): 1 - prod(1 - P_a) for the series task, products for the parallel task; with
 /// coupling, the series task's is the union bound of the arms' and the parallel task has none.
+/// `progress(done, total)`, if given, is called from the calling thread as the analysis's units of work
+/// (a path's step, a pair of consecutive steps, a step's systems) finish: a long trajectory's analysis
+/// (5000 steps take about 30 s) shows how far it is.
+using TaskProgress = std::function<void(std::size_t done, std::size_t total)>;
 TaskReliability analyzeTaskReliability(const Scenario& scenario, const TaskGeometry& task,
-                                       const AnalysisOptions& options = {});
+                                       const AnalysisOptions& options = {},
+                                       const TaskProgress& progress = {});
 
 }  // namespace mmrel

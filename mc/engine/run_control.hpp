@@ -38,7 +38,8 @@ struct RunControl {
   /// timing and spread fields aside). Null: this process alone.
   std::shared_ptr<const ProcessGroup> processes;
   /// Called from the calling thread: crude after every wave of blocks (samples done and planned);
-  /// verify()'s is / subset after every figure (figures done and planned).
+  /// verify()'s is / subset after every figure (figures done and planned), and a task's analysis after
+  /// every 64 of its units of work ("analysis steps": a path's step, a pair of steps, a step's systems).
   std::function<void(const SamplerProgress&)> progress;
   /// Polled from the calling thread after every wave; true ends the run at that block boundary with
   /// mmrel::Interrupted, no worker left running (crude with report_when_interrupted: a partial result).

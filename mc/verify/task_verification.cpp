@@ -123,10 +123,11 @@ FigureVerification systemPassage(const TaskSystemReliability& y, std::size_t pas
 }  // namespace
 
 TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geometry,
-                            const VerifyOptions& options, const RunControl& control) {
+                            const VerifyOptions& options, const RunControl& control,
+                            const TaskProgress& analysis_progress) {
   TaskVerification task;
   task.geometry = computeTaskGeometry(scenario, geometry, options.ik);
-  task.analytic = analyzeTaskReliability(scenario, task.geometry, options.analysis);
+  task.analytic = analyzeTaskReliability(scenario, task.geometry, options.analysis, analysis_progress);
   TaskRun run{options, control, taskLayout(task.geometry), {}, {}, {}};
   if (!options.analytic_only) {
     // The task's own sample count, without the main run's stopping rule and target or sampled

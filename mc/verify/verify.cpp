@@ -220,6 +220,21 @@ void verifyRareEvent(VerificationReport& report, const RunControl& run) {
   report.rare_seconds = seconds();
 }
 
+// From this many steps a task's analysis takes over 5 s on 2 cores (1000 steps: 6 s).
+constexpr std::size_t kLongTaskSteps = 1000;
+
+// A task whose analysis takes tens of seconds: which setting makes it cheaper. Decided by the task's
+// size, not by the clock, so that the report stays a function of the scenario and the options.
+std::string longTaskNote(const Scenario& scenario, const AnalysisOptions& analysis) {
+  if (!scenario.hasTask()) return "";
+  const std::size_t steps = scenario.taskTimes().size();
+  if (steps < kLongTaskSteps || analysis.step_pairs.qmc_points <= 1024) return "";
+  return "the task's " + std::to_string(steps) + " steps take about 6 ms each to analyse on 2 cores (" +
+         std::to_string(analysis.step_pairs.qmc_points) +
+         " points per step pair); --set analysis.step_pairs.qmc_points=1024 makes the step pairs 8 times "
+         "cheaper, with larger standard errors that widen the first-passage bounds";
+}
+
 }  // namespace
 
 Validation VerifyOptions::validationError() const {
@@ -301,6 +316,21 @@ SamplerOptions crudeSamplerOptions(const VerifyOptions& options) {
   return {options.crude, options.confidence};
 }
 
+namespace {
+
+// The run's progress hook for a task's analysis (a 5000-step trajectory's takes about 30 s): its units
+// of work, in "analysis steps".
+TaskProgress taskAnalysisProgress(const RunControl& run) {
+  if (!run.progress) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return [&run, start](std::size_t done, std::size_t total) {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    run.progress({done, total, seconds, "analysis steps"});
+  };
+}
+
+}  // namespace
+
 VerificationReport verify(const Scenario& scenario, const VerifyOptions& options, const RunControl& run) {
   throwIfInvalid(options.validationError());
   throwIfInvalid(run.validationError());
@@ -322,7 +352,10 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
   // The task's run reports no progress: the caller's progress counts the main run's samples.
   if (scenario.hasTask())
-    report.task = verify_detail::verifyTask(scenario, report.geometry, options, run.withoutHooks());
+    report.task = verify_detail::verifyTask(scenario, report.geometry, options, run.withoutHooks(),
+                                            taskAnalysisProgress(run));
+  if (const std::string note = longTaskNote(scenario, options.analysis); !note.empty())
+    report.notes.push_back(note);
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.rare.importance.control_variate) {

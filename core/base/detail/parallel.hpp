@@ -77,4 +77,15 @@ void parallelInvoke(const Tasks&... tasks) {
 }
 #endif
 
+// body(i) for i in [0, count) in chunks of `chunk` indices, each chunk in parallel, and
+// after_chunk(done) on the calling thread after each: progress reported from the thread that called.
+template <class Index, class Body, class AfterChunk>
+void parallelForInChunks(Index count, Index chunk, const Body& body, const AfterChunk& after_chunk) {
+  for (Index first = 0; first < count; first += chunk) {
+    const Index n = count - first < chunk ? count - first : chunk;
+    parallelFor(n, [&](Index i) { body(first + i); });
+    after_chunk(n);
+  }
+}
+
 }  // namespace mmrel::detail

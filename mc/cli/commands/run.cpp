@@ -156,8 +156,8 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
   printGeometry(out, scenario, report.geometry);
   printReliability(out, scenario, report.analytic);
   printForm(out, report);
+  for (const std::string& note : report.notes) out << "\nnote: " << note << "\n";
   if (!report.options.analytic_only) {
-    for (const std::string& note : report.notes) out << "\nnote: " << note << "\n";
     if (report.batched()) {
       printMonteCarlo(out, report);
     } else {
@@ -202,7 +202,8 @@ int runCommand(RunOptions& run) {
   mc::agreeOnSetup(processGroup().get(), inputs, setup_error);
   const Scenario& scenario = *loaded;
   run.control.processes = processGroup();
-  ProgressBar bar(!run.quiet && !run.verify.analytic_only && renders());
+  // A task's analysis shows its progress too: a long trajectory's takes tens of seconds.
+  ProgressBar bar(!run.quiet && (!run.verify.analytic_only || scenario.hasTask()) && renders());
   if (bar.enabled()) run.control.progress = [&bar](const mc::SamplerProgress& p) { bar.update(p); };
   std::optional<mc::VerificationReport> verified;
   try {

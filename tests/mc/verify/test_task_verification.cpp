@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -146,6 +148,33 @@ TEST(Task, AFollowerSwitchingItsIkBranchIsRefusedNamingTheTime) {
 // Joint 1 turns the whole chain about the base z axis, and every error (a1, d1, the clearance of joint
 // 1 and everything after it) turns with it: |e| is the same at every q1, so the first passage of an
 // arm moving joint 1 alone is its single-step failure, analytically and sample by sample.
+// Issue 33: a 5000-step trajectory's analysis takes about 30 s, and showed nothing. verify()'s progress
+// hook follows it, from the calling thread, to its total.
+TEST(Task, TheAnalysisReportsItsProgressFromTheCallingThread) {
+  json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
+  q1[1] = q0[1].get<double>() + 10.0;
+  const Scenario s = withTrajectory(waypoints({q0, q1}, "quintic", 200, 4.0));
+  mc::VerifyOptions o;
+  o.analytic_only = true;
+  mc::RunControl run = mc::RunControl::of(1, 2);
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<std::uint64_t> done;
+  std::uint64_t total = 0;
+  bool elsewhere = false;
+  run.progress = [&](const mc::SamplerProgress& p) {
+    elsewhere = elsewhere || std::this_thread::get_id() != caller;
+    EXPECT_STREQ(p.unit, "analysis steps");
+    done.push_back(p.samples_done);
+    total = p.samples_planned;
+  };
+  mc::verify(s, o, run);
+  EXPECT_FALSE(elsewhere);
+  ASSERT_FALSE(done.empty());
+  EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+  EXPECT_EQ(done.back(), total);
+  EXPECT_GT(done.size(), 10u);  // 64 units a report
+}
+
 TEST(Task, MovingTheBaseJointLeavesTheFailureUnchanged) {
   json q0 = defaultJson()["arms"][0]["q"], q1 = q0;
   q1[0] = q0[0].get<double>() + 120.0;

@@ -1,0 +1,58 @@
+// The documented maxima of docs/limits.md at their limits, timed here rather than in tests: a
+// 5000-step trajectory's analysis, the design question at its least target, and the first-order
+// model's pairs of an arm and its own follower in a 3-out-of-5 system. One iteration each: they take
+// seconds.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mmrel/core/analysis/system_reliability.hpp"
+#include "mmrel/core/analysis/task_reliability.hpp"
+#include "mmrel/core/geometry/system_geometry.hpp"
+#include "mmrel/core/geometry/task_geometry.hpp"
+#include "mmrel/core/io/scenario.hpp"
+#include "mmrel/mc/verify/design.hpp"
+
+namespace {
+
+nlohmann::json example(const std::string& name) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/" + name);
+  return nlohmann::json::parse(in);
+}
+
+// examples/trajectory-transport.json with `steps` steps (5000: the limit).
+void BM_TrajectoryAnalysis(benchmark::State& state) {
+  nlohmann::json j = example("trajectory-transport.json");
+  j["leader"]["trajectory"]["steps"] = state.range(0);
+  j["arms"][0]["trajectory"]["steps"] = state.range(0);
+  const mmrel::Scenario s = mmrel::parseScenario(j.dump(), "bench");
+  const mmrel::TaskGeometry task = mmrel::computeTaskGeometry(s, mmrel::computeSystemGeometry(s));
+  for (auto _ : state) benchmark::DoNotOptimize(mmrel::analyzeTaskReliability(s, task));
+}
+BENCHMARK(BM_TrajectoryAnalysis)->Arg(1000)->Arg(5000)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The design question for every sigma at target_pf (1e-30: the least accepted).
+void BM_DesignAtTarget(benchmark::State& state) {
+  const mmrel::Scenario s = mmrel::parseScenario(example("paper-section-4.json").dump(), "bench");
+  mmrel::mc::DesignOptions o;
+  o.target_pf = state.range(0) == 30 ? 1e-30 : 1e-6;
+  o.scope = mmrel::mc::ToleranceScope::kAll;
+  o.verify = false;
+  for (auto _ : state) benchmark::DoNotOptimize(mmrel::mc::designToleranceScale(s, o));
+}
+BENCHMARK(BM_DesignAtTarget)->Arg(6)->Arg(30)->Iterations(1)->Unit(benchmark::kSecond);
+
+// Any 3 of R1, R2, R3, R2', R3': pairs of an arm and its own follower (the block-polar pair integrals).
+void BM_ThreeOfFiveWithFollowers(benchmark::State& state) {
+  nlohmann::json j = example("two-out-of-three.json");
+  j["system"] = {{"name", "3 of 5"}, {"k_out_of_n", {{"k", 3}, {"of", {"R1", "R2", "R3", "R2'", "R3'"}}}}};
+  const mmrel::Scenario s = mmrel::parseScenario(j.dump(), "bench");
+  const mmrel::SystemGeometry g = mmrel::computeSystemGeometry(s);
+  for (auto _ : state) benchmark::DoNotOptimize(mmrel::analyzeSystemReliability(s, g));
+}
+BENCHMARK(BM_ThreeOfFiveWithFollowers)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace

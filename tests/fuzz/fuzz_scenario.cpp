@@ -2,6 +2,7 @@
 // followers) and the analytic report. Accepted inputs must give finite probabilities in [0, 1].
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 #include "mmrel/core/analysis/system_reliability.hpp"
@@ -36,13 +37,10 @@ void checkAnalysis(const mmrel::Scenario& scenario, const mmrel::SystemAnalysis&
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > kMaxBytes) return -1;  // not added to the corpus
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  mmrel::Scenario scenario;
-  try {
-    scenario = mmrel::parseScenario(text, "fuzz");
-  } catch (const mmrel::InputError&) {
-    return 0;  // refused with a message: the contract for bad input
-  }
+  std::optional<mmrel::Scenario> parsed =
+      mmrel::fuzz::parsedScenario(std::string_view(reinterpret_cast<const char*>(data), size));
+  if (!parsed) return 0;  // refused with a message: the contract for bad input
+  mmrel::Scenario& scenario = *parsed;
   if (scenario.arms.size() > kMaxArms) return -1;
   try {
     const mmrel::SystemGeometry geometry = mmrel::computeSystemGeometry(scenario);

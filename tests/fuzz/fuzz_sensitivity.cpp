@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string_view>
 
 #include "mmrel/core/base/error.hpp"
@@ -39,13 +40,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 9 || size > kMaxBytes) return -1;
   const double s = scaleOf(data);
   const bool all = (data[8] & 1) != 0;
-  const std::string_view text(reinterpret_cast<const char*>(data + 9), size - 9);
-  mmrel::Scenario scenario;
-  try {
-    scenario = mmrel::parseScenario(text, "fuzz");
-  } catch (const mmrel::InputError&) {
-    return 0;
-  }
+  std::optional<mmrel::Scenario> parsed =
+      mmrel::fuzz::parsedScenario(std::string_view(reinterpret_cast<const char*>(data + 9), size - 9));
+  if (!parsed) return 0;  // refused with a message: the contract for bad input
+  mmrel::Scenario& scenario = *parsed;
   if (scenario.arms.size() > kMaxArms) return -1;
   scaleTolerances(scenario, s, all);
   try {

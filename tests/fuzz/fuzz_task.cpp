@@ -3,6 +3,7 @@
 // the task's analytic report at a small budget. Inputs without a task are not kept in the corpus.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 #include "mmrel/core/base/error.hpp"
@@ -17,13 +18,10 @@ constexpr std::size_t kMaxBytes = 16384;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > kMaxBytes) return -1;
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  mmrel::Scenario scenario;
-  try {
-    scenario = mmrel::parseScenario(text, "fuzz");
-  } catch (const mmrel::InputError&) {
-    return 0;  // refused with a message: the contract for bad input
-  }
+  std::optional<mmrel::Scenario> parsed =
+      mmrel::fuzz::parsedScenario(std::string_view(reinterpret_cast<const char*>(data), size));
+  if (!parsed) return 0;  // refused with a message: the contract for bad input
+  mmrel::Scenario& scenario = *parsed;
   if (scenario.arms.size() > kMaxArms || !scenario.hasTask()) return -1;
   try {
     if (!mmrel::fuzz::checkTask(scenario, mmrel::computeSystemGeometry(scenario))) return -1;

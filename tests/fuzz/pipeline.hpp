@@ -2,16 +2,29 @@
 // What the scenario harnesses share: the analysis at a budget that keeps a run short under the
 // sanitizers, and the contract on a task's analytic report.
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "contract.hpp"
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/analysis/task_reliability.hpp"
+#include "mmrel/core/base/error.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/geometry/task_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
 
 namespace mmrel::fuzz {
+
+// The fuzzer's bytes as a scenario, or nothing when the parser refuses them with a message (the
+// contract for bad input).
+inline std::optional<Scenario> parsedScenario(std::string_view text) {
+  try {
+    return parseScenario(text, "fuzz");
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
 
 // The first-order model's pairs and triples at the smallest budget: at the default one a coupled
 // scenario's analysis takes about 40 s under the sanitizers (their accuracy is tested on its own).

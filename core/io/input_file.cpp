@@ -6,6 +6,8 @@
 #include <system_error>
 #include <vector>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "mmrel/core/base/error.hpp"
@@ -33,6 +35,22 @@ const char* kindOf(std::filesystem::file_type type) {
     default:
       return "not a regular file";
   }
+}
+
+// The directory a new output file `path` goes to exists and takes files: checked before a run, so that
+// a mistyped directory is not found only when the report is written (after the samples, and under
+// mpirun on one rank while the others have finished).
+void checkOutputDirectory(const std::string& what, const std::string& path) {
+  std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  if (directory.empty()) directory = ".";
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(directory, error);
+  if (!std::filesystem::exists(status))
+    throw InputError(what + " " + path + ": the directory " + directory.string() + " does not exist");
+  if (!std::filesystem::is_directory(status))
+    throw InputError(what + " " + path + ": " + directory.string() + " is not a directory");
+  if (::access(directory.c_str(), W_OK | X_OK) != 0)
+    throw InputError(what + " " + path + ": the directory " + directory.string() + " is not writable");
 }
 
 }  // namespace
@@ -172,7 +190,10 @@ Eigen::MatrixXd parseMatrixJson(std::string_view text, const std::string& source
 void checkOutputPath(const std::string& what, const std::string& path, std::span<const std::string> inputs) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::symlink_status(path, error);
-  if (!std::filesystem::exists(status)) return;
+  if (!std::filesystem::exists(status)) {
+    checkOutputDirectory(what, path);
+    return;
+  }
   if (status.type() != std::filesystem::file_type::regular) {
     throw InputError(what + " " + path + ": " + kindOf(status.type()) +
                      ", which writing would replace or block on; mmrel writes only regular files");

@@ -23,10 +23,10 @@ inline constexpr int kMaxJsonDepth = 64;  ///< far beyond any scenario (about 6 
 std::string readInputFile(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
 
 /// Checks a path mmrel is about to write (what: the option that names it, "--json"): it does not exist
-/// yet, or it is a regular file (not a symbolic link, a device, a FIFO or a directory, which writing
-/// or renaming over would replace or block on), and it is not the same file as any of `inputs` (the
-/// run's own input files; those that do not exist are skipped). Throws InputError naming the option,
-/// the path and the reason.
+/// yet and its directory exists and is writable, or it is a regular file (not a symbolic link, a device, a
+/// FIFO or a directory, which writing or renaming over would replace or block on), and it is not the same
+/// file as any of `inputs` (the run's own input files; those that do not exist are skipped). Throws
+/// InputError naming the option, the path and the reason.
 void checkOutputPath(const std::string& what, const std::string& path,
                      std::span<const std::string> inputs = {});
 

@@ -1,8 +1,5 @@
 // mmrel: the command line of the verification engine. Subcommands parse options, call the library
 // and render reports; they hold no math.
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -17,30 +14,20 @@
 #include "commands/commands.hpp"
 #include "mmrel/core/base/error.hpp"
 #include "mmrel/mc/engine/process_group.hpp"
+#include "text/output.hpp"
 #ifdef MMREL_WITH_MPI
 #include "mmrel/mc/mpi/mpi.hpp"
 #endif
 
 namespace {
 
-// Whether everything written to stdout reached it: a full disk (> /dev/full) shows only when the
-// buffer is flushed, and must not end in exit 0 with the report lost.
-bool reportWritten() {
-  errno = 0;
-  std::cout.flush();
-  if (std::cout && std::fflush(stdout) == 0 && !std::ferror(stdout)) return true;
-  const int error = errno;
-  std::cerr << "mmrel: error: writing the report to standard output failed"
-            << (error != 0 ? std::string(" (") + std::strerror(error) + ")" : std::string()) << "\n";
-  return false;
-}
-
 // The subcommand, with every error reported as "mmrel: error: ..." and exit status 1.
 int runGuarded(CLI::App& app, const std::string& who, bool renders, bool& agreed) {
   try {
     const int status = mmrel::cli::runSelected(app);
-    return reportWritten() ? status : 1;
-  } catch (const mmrel::mc::SetupFailed& e) {
+    mmrel::cli::flushStandardOutput();
+    return status;
+  } catch (const mmrel::mc::AgreedFailure& e) {
     // Every rank has this error, and ends with it: rank 0 says it once.
     if (renders) std::cerr << ("mmrel: error: " + std::string(e.what()) + "\n") << std::flush;
     agreed = true;
@@ -93,7 +80,7 @@ int main(int argc, char** argv) {
   std::string who = "mmrel";
 #ifdef MMREL_WITH_MPI
   if (mpi && mpi->world()->size() > 1) who += " (rank " + std::to_string(rank) + ")";
-  bool agreed = false;  // every rank failed alike (SetupFailed): all end with status 1, no abort
+  bool agreed = false;  // every rank failed alike (AgreedFailure): all end with status 1, no abort
   const int status = runGuarded(app, who, rank == 0, agreed);
   // An error on some ranks while others may wait in a collective: end every rank's process.
   if (status == 1 && !agreed && mpi && mpi->world()->size() > 1) mpi->abort(status);

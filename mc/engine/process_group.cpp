@@ -66,14 +66,18 @@ void agreeOnSetup(const ProcessGroup* group, std::uint32_t inputs, const std::ex
     if (digest != first) other_inputs.push_back(k);
   }
   if (failures.size() == 1 && failures.begin()->second.size() == all.size())
-    throw SetupFailed(failures.begin()->first);
+    throw AgreedFailure(failures.begin()->first);
   std::string text;
   for (const auto& [message, ranks] : failures)
     text += (text.empty() ? "" : "; ") + ranksText(ranks) + ": " + message;
   if (!other_inputs.empty())
     text += (text.empty() ? "" : "; ") + ranksText(other_inputs) + " read other inputs than rank " +
             std::to_string(*reference) + " (the scenario or the --resume checkpoint differs)";
-  if (!text.empty()) throw SetupFailed(text);
+  if (!text.empty()) throw AgreedFailure(text);
+}
+
+void agreeOnOutcome(const ProcessGroup* group, const std::exception_ptr& error) {
+  agreeOnSetup(group, 0, error);  // one digest for all: only the failures count
 }
 
 }  // namespace mmrel::mc

@@ -46,18 +46,24 @@ class RankFailed : public Error {
   int rank_;
 };
 
-/// The processes of a spread run could not all set it up (one failed, or they read different inputs):
-/// every process throws it with the same text, so one of them prints it and all end alike.
-class SetupFailed : public Error {
+/// The processes of a spread run could not all set it up (one failed, or they read different inputs),
+/// or one could not write the report: every process throws it with the same text, so one of them
+/// prints it and all end alike, without MPI_Abort (which can hang while other ranks finalize).
+class AgreedFailure : public Error {
  public:
   using Error::Error;
 };
 
 /// Collective, once each process has set up a run (read its inputs, checked its options) and before
 /// any of them samples. `inputs` is a digest of what this process read, `error` its failure (null if
-/// none). If any process failed, or the digests differ, every process throws SetupFailed: the failure's
+/// none). If any process failed, or the digests differ, every process throws AgreedFailure: the failure's
 /// message if every process had it, else one line per distinct message with its ranks. A null group
 /// (this process alone) rethrows `error`.
 void agreeOnSetup(const ProcessGroup* group, std::uint32_t inputs, const std::exception_ptr& error);
+
+/// Collective, once each process has done its last part of a run (rank 0: rendered and written the
+/// report; `error`, its failure or null): if any failed, every process throws AgreedFailure, as
+/// agreeOnSetup does. A null group rethrows `error`.
+void agreeOnOutcome(const ProcessGroup* group, const std::exception_ptr& error);
 
 }  // namespace mmrel::mc

@@ -216,7 +216,17 @@ int runCommand(RunOptions& run) {
   if (checkpointing) checkpointing->save();  // also another rank's signal: this state is the one to keep
   bar.finish();
   const mc::VerificationReport& report = *verified;
-  if (renders()) renderRunReport(o, scenario, report);
+  // Rank 0 renders; a report it cannot write ends every rank alike (the others have finished).
+  std::exception_ptr report_error;
+  try {
+    if (renders()) {
+      renderRunReport(o, scenario, report);
+      flushStandardOutput();
+    }
+  } catch (...) {
+    report_error = std::current_exception();
+  }
+  mc::agreeOnOutcome(processGroup().get(), report_error);
   const mc::SamplerSummary* crude = report.crude ? &*report.crude : nullptr;
   if (checkpointing && crude && crude->stop_reason == mc::StopReason::kInterrupted) {
     return interruptedStatus(*checkpointing, "interrupted after " + std::to_string(crude->samples) + " of " +

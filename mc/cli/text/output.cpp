@@ -1,6 +1,8 @@
 #include "output.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 
@@ -61,6 +63,15 @@ void writeJson(const std::string& document, const std::string& target) {
   if (!out) throw InputError("--json: cannot open \"" + target + "\" for writing");
   out << text;
   if (!out) throw InputError("--json: failed to write \"" + target + "\"");
+}
+
+void flushStandardOutput() {
+  errno = 0;
+  std::cout.flush();
+  if (std::cout && std::fflush(stdout) == 0 && !std::ferror(stdout)) return;
+  const int error = errno;
+  throw Error("writing the report to standard output failed" +
+              (error != 0 ? std::string(" (") + std::strerror(error) + ")" : std::string()));
 }
 
 }  // namespace mmrel::cli

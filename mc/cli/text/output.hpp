@@ -21,4 +21,8 @@ std::string intervalText(const Interval& interval, int digits = 4);
 /// Writes JSON to `target`: "-" for stdout, else a file path. Throws InputError if it cannot.
 void writeJson(const std::string& document, const std::string& target);
 
+/// Flushes standard output. Throws Error if what was written did not all reach it: a full disk
+/// (> /dev/full) shows only when the buffer is flushed, and must not end in exit 0 with the report lost.
+void flushStandardOutput();
+
 }  // namespace mmrel::cli

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -21,6 +22,7 @@
 #include "mmrel/core/model/scenario.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/kernel.hpp"
+#include "mmrel/mc/engine/process_group.hpp"
 #include "mmrel/mc/estimators/sampler.hpp"
 #include "mmrel/mc/estimators/subset_simulation.hpp"
 #include "mmrel/mc/validation/default_scenario.hpp"
@@ -211,6 +213,53 @@ TEST(ProcessGroup, OneRanksAfterWaveErrorEndsEveryRankWithIt) {
     return std::string("finished");
   });
   for (const std::string& e : errors) EXPECT_EQ(e, "rank 0 failed: the disk is full");
+}
+
+// What agreeOnSetup (inputs: the digest) or, without one, agreeOnOutcome threw on each rank.
+std::vector<std::string> agreedOn(int size, const std::function<std::exception_ptr(int)>& failure,
+                                  const std::function<std::uint32_t(int)>& inputs = nullptr) {
+  return onRanks<std::string>(size, [&](const ProcessGroup& g) {
+    try {
+      if (inputs) {
+        agreeOnSetup(&g, inputs(g.rank()), failure(g.rank()));
+      } else {
+        agreeOnOutcome(&g, failure(g.rank()));
+      }
+    } catch (const AgreedFailure& e) {
+      return std::string(e.what());
+    }
+    return std::string("agreed");
+  });
+}
+
+std::exception_ptr failureOf(const std::string& what) {
+  return std::make_exception_ptr(std::runtime_error(what));
+}
+
+TEST(ProcessGroup, ASetUpErrorEveryRankHasIsOneMessage) {
+  for (const std::string& e : agreedOn(
+           3, [](int) { return failureOf("delta: must be > 0"); }, [](int) { return 7u; }))
+    EXPECT_EQ(e, "delta: must be > 0");
+  for (const std::string& e : agreedOn(
+           3, [](int) { return std::exception_ptr(); }, [](int) { return 7u; }))
+    EXPECT_EQ(e, "agreed");
+}
+
+TEST(ProcessGroup, RanksThatReadOtherInputsOrFailedAloneAreNamed) {
+  for (const std::string& e : agreedOn(
+           3, [](int) { return std::exception_ptr(); }, [](int r) { return r == 2 ? 8u : 7u; }))
+    EXPECT_NE(e.find("rank 2 read other inputs than rank 0"), std::string::npos) << e;
+  for (const std::string& e : agreedOn(
+           3, [](int r) { return r == 1 ? failureOf("no disk") : nullptr; }, [](int) { return 7u; }))
+    EXPECT_EQ(e, "rank 1: no disk");
+}
+
+TEST(ProcessGroup, AReportRankZeroCannotWriteEndsEveryRankAlike) {
+  // Only rank 0 writes the report; the others have finished and must not be left to an abort.
+  for (const std::string& e :
+       agreedOn(3, [](int r) { return r == 0 ? failureOf("--json: cannot open \"x\"") : nullptr; }))
+    EXPECT_EQ(e, "rank 0: --json: cannot open \"x\"");
+  for (const std::string& e : agreedOn(3, [](int) { return std::exception_ptr(); })) EXPECT_EQ(e, "agreed");
 }
 
 TEST(ProcessGroup, RanksWithDifferentPlansEndWithAnError) {

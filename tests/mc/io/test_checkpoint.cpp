@@ -83,7 +83,7 @@ TEST(Checkpoint, TheFileRoundTripsToTheLastBit) {
   EXPECT_EQ(back.state.tally.score_sum2, c.state.tally.score_sum2);
   // A place that cannot take the file is an error naming it and the reason, not a lost checkpoint.
   test::expectInputError([&] { writeCheckpointFile(::testing::TempDir() + "no-such-dir/x.ckpt", c); },
-                         {"no-such-dir/x.ckpt", "cannot create", "No such file or directory"});
+                         {"no-such-dir/x.ckpt", "the directory", "no-such-dir does not exist"});
 }
 
 TEST(Checkpoint, ATruncatedOrAlteredFileIsRefused) {

@@ -1,7 +1,8 @@
 // `mpirun -np N mmrel run`: the JSON report of N ranks is one process's, bit for bit (timing and
 // spread fields aside), for crude sampling with and without a target and for importance sampling; a
-// run stopped by SIGTERM on 3 ranks resumes on 1 to the uninterrupted run's report; a rank that fails
-// ends the run with its error, never a hang. Skipped where mmrel is built without MPI.
+// run stopped by SIGTERM on 3 ranks resumes on 1 to the uninterrupted run's report; an output that
+// cannot be written is refused before sampling on every rank, never a hang. Skipped where mmrel is built
+// without MPI.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -148,17 +149,21 @@ TEST(Mpi, ARunStoppedOnThreeRanksResumesOnOneToTheUninterruptedReport) {
   EXPECT_EQ(comparable(resumed).dump(), comparable(whole).dump());
 }
 
-TEST(Mpi, ARankThatFailsEndsTheRunWithItsError) {
+TEST(Mpi, AnOutputThatCannotBeWrittenStopsEveryRankBeforeSampling) {
   SKIP_WITHOUT_MPI();
-  // Rank 0 alone writes the report, so only rank 0 fails; the others end with it (MPI_Abort).
+  // The directory of --json is checked at set-up, so the run stops before its samples, on every rank
+  // alike and without MPI_Abort. (It used to fail on rank 0 alone after the samples, which then
+  // aborted the others while they finalized: a race that Open MPI can lose by hanging.)
   const std::string err = kDir + "mpi-fail.err";
   const int status =
       shellStatus(kMpirun + "-np 3 " + MMREL_CLI +
                   " run --samples 2000000 --quiet --json /nonexistent-dir/r.json > /dev/null 2> " + err);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(readAll(err).find("mmrel (rank 0): error: --json: cannot open \"/nonexistent-dir/r.json\""),
+  EXPECT_EQ(status, 1);
+  const std::string message = readAll(err);
+  EXPECT_EQ(message.find("MPI_ABORT"), std::string::npos) << message;
+  EXPECT_NE(message.find("--json /nonexistent-dir/r.json: the directory /nonexistent-dir does not exist"),
             std::string::npos)
-      << readAll(err);
+      << message;
 }
 
 // How many times `part` occurs in `text`.

@@ -35,23 +35,23 @@ struct SpreadSummary {
   double reduction_seconds = 0.0;
 };
 
-/// Another process of the group failed while the run sampled: every process ends the run with it.
-class RankFailed : public Error {
- public:
-  RankFailed(int rank, const std::string& what)
-      : Error("rank " + std::to_string(rank) + " failed: " + what), rank_(rank) {}
-  int rank() const { return rank_; }
-
- private:
-  int rank_;
-};
-
 /// The processes of a spread run could not all set it up (one failed, or they read different inputs),
 /// or one could not write the report: every process throws it with the same text, so one of them
 /// prints it and all end alike, without MPI_Abort (which can hang while other ranks finalize).
 class AgreedFailure : public Error {
  public:
   using Error::Error;
+};
+
+/// A process of the group failed while the run sampled: every process ends the run with it.
+class RankFailed : public AgreedFailure {
+ public:
+  RankFailed(int rank, const std::string& what)
+      : AgreedFailure("rank " + std::to_string(rank) + " failed: " + what), rank_(rank) {}
+  int rank() const { return rank_; }
+
+ private:
+  int rank_;
 };
 
 /// Collective, once each process has set up a run (read its inputs, checked its options) and before

@@ -166,6 +166,27 @@ TEST(Mpi, AnOutputThatCannotBeWrittenStopsEveryRankBeforeSampling) {
       << message;
 }
 
+TEST(Mpi, ACheckpointThatFailsMidRunEndsEveryRankAlike) {
+  SKIP_WITHOUT_MPI();
+  // The checkpoints' directory is removed once the first is written: rank 0's next write fails, and
+  // every rank ends with its error at that wave (RankFailed), printed once, without MPI_Abort.
+  const std::string dir = kDir + "mpi-vanishing/", err = kDir + "mpi-vanishing.err";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directory(dir);
+  const std::string run =
+      kMpirun + "-np 3 " + MMREL_CLI +
+      " run --estimator crude --samples 100663296 --seed 4 --quiet --threads 1 --checkpoint " + dir +
+      "x.ckpt --checkpoint-every 0 > /dev/null 2> " + err;
+  const int status = shellStatus("(" + run + ") & for i in $(seq 6000); do [ -e " + dir +
+                                 "x.ckpt ] && break; sleep 0.01; done; rm -rf " + dir + "; wait $!");
+  EXPECT_EQ(status, 1);
+  const std::string message = readAll(err);
+  EXPECT_EQ(message.find("MPI_ABORT"), std::string::npos) << message;
+  EXPECT_NE(message.find("mmrel: error: rank 0 failed: "), std::string::npos) << message;
+  EXPECT_NE(message.find("mpi-vanishing does not exist"), std::string::npos) << message;
+  EXPECT_EQ(message.find("(rank"), std::string::npos) << message;  // once, by rank 0
+}
+
 // How many times `part` occurs in `text`.
 std::size_t occurrences(const std::string& text, const std::string& part) {
   std::size_t n = 0;

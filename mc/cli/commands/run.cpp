@@ -212,6 +212,13 @@ int runCommand(RunOptions& run) {
     bar.finish();
     if (!checkpointing || checkpointing->path().empty()) throw;
     return interruptedStatus(*checkpointing, e.what());
+  } catch (const mc::AgreedFailure&) {  // every rank has it already (a rank failed while sampling)
+    throw;
+  } catch (...) {
+    // The analysis before the samples is the same on every rank (they read the same inputs), so its
+    // error (an unreachable follower pose) is every rank's: agreed, it is printed once.
+    bar.finish();
+    mc::agreeOnOutcome(processGroup().get(), std::current_exception());
   }
   if (checkpointing) checkpointing->save();  // also another rank's signal: this state is the one to keep
   bar.finish();

@@ -218,6 +218,23 @@ TEST(Mpi, AnErrorEveryRankHasIsPrintedOnceAndEndsEveryRankAlike) {
   EXPECT_EQ(message.find("MPI_ABORT"), std::string::npos) << message;  // no rank aborted the others
 }
 
+TEST(Mpi, AnAnalysisErrorEveryRankHasIsPrintedOnceWithoutAnAbort) {
+  SKIP_WITHOUT_MPI();
+  // The follower R2's contact 50 m away: its pose is unreachable, found by the analysis before the
+  // samples, on every rank alike (each used to print it and abort the others).
+  nlohmann::json j = json::parse(readAll(std::string(MMREL_SOURCE_DIR) + "/examples/paper-section-4.json"));
+  j["contacts"]["R2"][0] = 50000.0;
+  const std::string scenario = kDir + "mpi-unreachable.json", err = kDir + "mpi-unreachable.err";
+  std::ofstream(scenario) << j.dump();
+  const int status =
+      shellStatus(kMpirun + "-np 3 " + MMREL_CLI + " run " + scenario + " --quiet > /dev/null 2> " + err);
+  EXPECT_EQ(status, 1);
+  const std::string message = readAll(err);
+  EXPECT_EQ(occurrences(message, "mmrel: error: follower \"R2\": unreachable pose"), 1u) << message;
+  EXPECT_EQ(message.find("(rank"), std::string::npos) << message;
+  EXPECT_EQ(message.find("MPI_ABORT"), std::string::npos) << message;
+}
+
 TEST(Mpi, RanksThatReadDifferentCheckpointsStopBeforeSampling) {
   SKIP_WITHOUT_MPI();
   // A checkpoint of the run stopped after its first wave (rank 0's), and one of the finished run

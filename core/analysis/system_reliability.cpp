@@ -98,12 +98,13 @@ struct GroupExceedance {
 
 std::vector<GroupExceedance> groupExceedances(const std::vector<ComponentReliability>& components,
                                               const std::vector<std::vector<int>>& groups, double coupling,
-                                              double delta, const JointExceedanceOptions& options) {
+                                              double delta, const JointExceedanceOptions& options,
+                                              JointExceedanceMemo& memo) {
   std::vector<GroupExceedance> results(groups.size());
   detail::parallelFor(groups.size(), [&](std::size_t g) {
     try {
       results[g].value =
-          jointErrorNormExceedance(covarianceOf(components, groups[g], coupling), delta, options);
+          jointErrorNormExceedance(covarianceOf(components, groups[g], coupling), delta, options, &memo);
     } catch (const InputError& e) {
       results[g].error = e.what();
     }
@@ -113,7 +114,8 @@ std::vector<GroupExceedance> groupExceedances(const std::vector<ComponentReliabi
 
 // Every triple of the first-order model, or none (with the reason) where one is not resolved.
 void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliability>& components,
-                     double coupling, double delta, const JointExceedanceOptions& options) {
+                     double coupling, double delta, const JointExceedanceOptions& options,
+                     JointExceedanceMemo& memo) {
   const int m = static_cast<int>(components.size());
   if (m < 3) return;
   if (m > kMaxModelTripleComponents) {
@@ -125,7 +127,8 @@ void addModelTriples(FirstOrderModel& model, const std::vector<ComponentReliabil
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j)
       for (int k = j + 1; k < m; ++k) groups.push_back({i, j, k});
-  const std::vector<GroupExceedance> results = groupExceedances(components, groups, coupling, delta, options);
+  const std::vector<GroupExceedance> results =
+      groupExceedances(components, groups, coupling, delta, options, memo);
   TripleProbabilities triples;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     if (!results[g].error.empty()) throw InputError(results[g].error);
@@ -174,7 +177,9 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
   std::vector<std::vector<int>> groups;
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j) groups.push_back({i, j});
-  const std::vector<GroupExceedance> results = groupExceedances(components, groups, coupling, delta, options);
+  JointExceedanceMemo memo;  // the pairs, again in the triples that hold one
+  const std::vector<GroupExceedance> results =
+      groupExceedances(components, groups, coupling, delta, options, memo);
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const Eigen::Index i = groups[g][0], j = groups[g][1];
     if (!results[g].error.empty()) {
@@ -197,7 +202,7 @@ FirstOrderModel firstOrderModelOf(const std::vector<ComponentReliability>& compo
     if (pij < p.pf[i] * p.pf[j]) p.nonnegative_correlation = false;
     model.absolute_error += pair.relative_error * pij;
   }
-  addModelTriples(model, components, coupling, delta, options);
+  addModelTriples(model, components, coupling, delta, options, memo);
   return model;
 }
 

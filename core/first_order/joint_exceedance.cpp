@@ -367,16 +367,22 @@ std::optional<JointExceedance> inversionGroup(const detail::JointSurvivalInversi
       0, options.max_triple_evaluations, JointExceedanceMethod::kLaplaceInversion, options);
 }
 
-// One group of mutually correlated blocks: a pair with a joint density by productRulePair, three blocks
-// with one by inversionGroup, else by IsotropicSplit.
-JointExceedance correlatedGroup(const Eigen::MatrixXd& covariance, const std::vector<int>& group,
-                                double delta, const JointExceedanceOptions& options) {
+// The covariance of the blocks `group` of `covariance`.
+Eigen::MatrixXd groupCovariance(const Eigen::MatrixXd& covariance, const std::vector<int>& group) {
   const int k = static_cast<int>(group.size());
   Eigen::MatrixXd sub(3 * k, 3 * k);
   for (int a = 0; a < k; ++a)
     for (int b = 0; b < k; ++b)
       sub.block<3, 3>(3 * a, 3 * b) = covariance.block<3, 3>(3 * group[static_cast<std::size_t>(a)],
                                                              3 * group[static_cast<std::size_t>(b)]);
+  return sub;
+}
+
+// One group of mutually correlated blocks (`sub`, its covariance): a pair with a joint density by
+// productRulePair, three blocks with one by inversionGroup, else by IsotropicSplit.
+JointExceedance correlatedGroup(const Eigen::MatrixXd& sub, double delta,
+                                const JointExceedanceOptions& options) {
+  const int k = static_cast<int>(sub.rows() / 3);
   for (int a = 0; a < k; ++a)
     if (!(blockEigenvalues(sub, a)[0] > 0.0)) {
       // A rank-deficient block: its noise part would vanish. Not yet supported by the split.
@@ -448,8 +454,30 @@ void checkCovariance(const Eigen::MatrixXd& covariance) {
 
 }  // namespace
 
+std::vector<double> JointExceedanceMemo::keyOf(const Eigen::MatrixXd& covariance, double delta) {
+  std::vector<double> key(covariance.data(), covariance.data() + covariance.size());
+  key.push_back(delta);
+  return key;
+}
+
+std::optional<JointExceedance> JointExceedanceMemo::find(const Eigen::MatrixXd& covariance,
+                                                         double delta) const {
+  const std::vector<double> key = keyOf(covariance, delta);
+  const std::lock_guard lock(mutex_);
+  const auto at = results_.find(key);
+  if (at == results_.end()) return std::nullopt;
+  return at->second;
+}
+
+void JointExceedanceMemo::insert(const Eigen::MatrixXd& covariance, double delta,
+                                 const JointExceedance& result) {
+  std::vector<double> key = keyOf(covariance, delta);
+  const std::lock_guard lock(mutex_);
+  results_.emplace(std::move(key), result);
+}
+
 JointExceedance jointErrorNormExceedance(const Eigen::MatrixXd& covariance, double delta,
-                                         const JointExceedanceOptions& options) {
+                                         const JointExceedanceOptions& options, JointExceedanceMemo* memo) {
   if (const Validation e = options.validationError()) throw InputError(e->within("joint_exceedance"));
   if (!std::isfinite(delta) || !(delta > 0.0))
     throw InputError("delta: must be finite and > 0, got " + formatValue(delta));
@@ -477,7 +505,13 @@ JointExceedance jointErrorNormExceedance(const Eigen::MatrixXd& covariance, doub
       total.probability *= errorNormExceedance(blockEigenvalues(covariance, group[0]), delta);
       continue;
     }
-    const JointExceedance part = correlatedGroup(covariance, group, delta, options);
+    const Eigen::MatrixXd sub = groupCovariance(covariance, group);
+    std::optional<JointExceedance> known = memo != nullptr ? memo->find(sub, delta) : std::nullopt;
+    if (!known) {
+      known = correlatedGroup(sub, delta, options);
+      if (memo != nullptr) memo->insert(sub, delta, *known);
+    }
+    const JointExceedance& part = *known;
     total.method = part.method;
     total.probability *= part.probability;
     total.relative_error += part.relative_error;

@@ -8,6 +8,9 @@
 // product of the marginals, exactly.
 #include <array>
 #include <cstddef>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +73,21 @@ struct JointExceedance {
   JointExceedanceMethod method = JointExceedanceMethod::kProduct;
 };
 
+/// The correlated groups' results of one set of calls with the same options, by their covariance and
+/// delta (the exact bits): a system's pair is then integrated once, not again in each of its triples that
+/// holds it beside an independent third component. The results are those of a call without it, bit for
+/// bit. Safe to share between threads.
+class JointExceedanceMemo {
+ public:
+  std::optional<JointExceedance> find(const Eigen::MatrixXd& covariance, double delta) const;
+  void insert(const Eigen::MatrixXd& covariance, double delta, const JointExceedance& result);
+
+ private:
+  static std::vector<double> keyOf(const Eigen::MatrixXd& covariance, double delta);
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, JointExceedance> results_;
+};
+
 /// P(|e_b| > delta for every block b) for e ~ N(0, covariance), covariance 3k x 3k (k = 1, 2 or 3 blocks
 /// of 3; singular is fine). Blocks that are uncorrelated with all others factor out (errorNormExceedance
 /// of their own covariance's eigenvalues). A correlated group is computed at rising levels until the last
@@ -85,9 +103,11 @@ struct JointExceedance {
 /// is then, for a pair, an adaptive cubature over the directions of h (hcubature; r - 1 <= 4 dimensions)
 /// with the radius by Gauss-Kronrod, and for three blocks a randomized quasi-Monte Carlo estimate shifted to
 /// the integrand's peaks. Throws InputError for delta <= 0, a covariance that is not symmetric positive
-/// semi-definite or has a singular block, or options that fail validationError().
+/// semi-definite or has a singular block, or options that fail validationError(). `memo` (optional)
+/// holds the correlated groups computed before with these options.
 JointExceedance jointErrorNormExceedance(const Eigen::MatrixXd& covariance, double delta,
-                                         const JointExceedanceOptions& options = {});
+                                         const JointExceedanceOptions& options = {},
+                                         JointExceedanceMemo* memo = nullptr);
 
 /// The joint covariance of components' first-order errors, e_b = scaled_jacobian_b u_arm(b): blocks of
 /// the same arm share every input (A_a A_b'); blocks of different arms share c A_a A_b' over the inputs

@@ -132,6 +132,19 @@ Eigen::MatrixXd paperCovariance(const std::vector<int>& arms, double coupling,
   return jointErrorCovariance(e, arm_of.empty() ? arms : arm_of, coupling);
 }
 
+// The first-order error of the paper's arm `arm` with joints 2 and `other` moved by 0.3 and `by` rad
+// (none: at its desired configuration): the same arm at another configuration.
+FirstOrderError movedArmError(std::size_t arm, bool moved, int other = 0, double by = 0.0) {
+  const Scenario& s = test::paperScenario();
+  const RobotSpec& robot = s.robots.at(s.arms[arm].robot);
+  Eigen::VectorXd q = s.arms[arm].q;
+  if (moved) {
+    q[1] += 0.3;
+    q[other] += by;
+  }
+  return firstOrderError(robot.model(), robot.random, q);
+}
+
 // P(|e_b| > delta for every block) by sampling e ~ N(0, Sigma), or, with inflation > 1, by importance
 // sampling from N(0, inflation Sigma) with the likelihood ratio as weight. Returns {estimate, standard
 // error}.
@@ -171,6 +184,28 @@ TEST(JointExceedance, IndependentBlocksGiveTheProductOfTheMarginalsExactly) {
                                  errorNormExceedance(e[1].eigenvalues, delta) *
                                  errorNormExceedance(e[2].eigenvalues, delta));
   }
+}
+
+// A triple of one arm at two configurations (its two blocks correlated) and an independent arm: with a
+// memo that holds the pair, the triple is the call without a memo bit for bit.
+TEST(JointExceedance, AMemoOfThePairGivesTheTripleBitForBit) {
+  const FirstOrderError first = movedArmError(1, false), second = movedArmError(1, true, 2, -0.2);
+  const FirstOrderError other = paperErrors()[2];
+  const Eigen::MatrixXd pair = jointErrorCovariance({&first, &second}, {0, 0}, 0.0);
+  const Eigen::MatrixXd triple = jointErrorCovariance({&first, &second, &other}, {0, 0, 1}, 0.0);
+  const double delta = 2.5;
+  JointExceedanceMemo memo;
+  const JointExceedance alone = jointErrorNormExceedance(pair, delta, {}, &memo);
+  ASSERT_EQ(alone.method, JointExceedanceMethod::kProductRule);
+  ASSERT_TRUE(memo.find(pair, delta));
+  EXPECT_EQ(memo.find(pair, delta)->probability, alone.probability);
+  EXPECT_FALSE(memo.find(pair, 2.6));
+  const JointExceedance fresh = jointErrorNormExceedance(triple, delta);
+  const JointExceedance remembered = jointErrorNormExceedance(triple, delta, {}, &memo);
+  EXPECT_EQ(remembered.probability, fresh.probability);
+  EXPECT_EQ(remembered.relative_error, fresh.relative_error);
+  EXPECT_EQ(remembered.evaluations, fresh.evaluations);
+  EXPECT_EQ(fresh.probability, alone.probability * errorNormExceedance(other.eigenvalues, delta));
 }
 
 // Anisotropic blocks with a vanishing cross-covariance (1e-12 of the blocks' scale): still a correlated
@@ -285,13 +320,7 @@ TEST(JointExceedance, PaperTriplesReachTheToleranceFarIntoTheTailAndStateTheirEr
 
 // One arm at two configurations (shared inputs), and a coupled triple.
 TEST(JointExceedance, SharedInputsAndTriplesAgreeWithSamples) {
-  const Scenario& s = test::paperScenario();
-  const RobotSpec& robot = s.robots.at(s.arms[0].robot);
-  Eigen::VectorXd q2 = s.arms[0].q;
-  q2[1] += 0.3;
-  q2[4] -= 0.4;
-  const FirstOrderError a = firstOrderError(robot.model(), robot.random, s.arms[0].q);
-  const FirstOrderError b = firstOrderError(robot.model(), robot.random, q2);
+  const FirstOrderError a = movedArmError(0, false), b = movedArmError(0, true, 4, -0.4);
   const Eigen::MatrixXd same_arm = jointErrorCovariance({&a, &b}, {0, 0}, 0.0);
   const Eigen::MatrixXd triple = paperCovariance({0, 1, 2}, 0.5);
   for (const auto& [c, delta] :

@@ -71,7 +71,9 @@ void BM_GeneralSystemOfSixteenArms(benchmark::State& state) {
   nlohmann::json names = nlohmann::json::array();
   for (int i = 1; i <= 16; ++i) {
     nlohmann::json a = arm;
-    a["name"] = "A" + std::to_string(i);
+    char name[8];  // not "A" + std::to_string(i): GCC 12 warns of a false -Wrestrict there
+    std::snprintf(name, sizeof name, "A%d", i);
+    a["name"] = name;
     j["arms"].push_back(a);
     names.push_back(a["name"]);
   }

@@ -38,9 +38,23 @@ void requireOneTimeGrid(const Scenario& s) {
   if (s.leader) check(s.leader->trajectory, "/leader/trajectory");
 }
 
+// What a cell needs: a leader, no task yet, and every calibration from points recorded by touches.
+void requireCellInputs(const Node& root, const Scenario& s) {
+  const Node cell = root.at("cell");
+  if (!s.leader) cell.fail("the cell as built needs a /leader and its followers");
+  if (s.hasTask()) cell.fail("a task (arms with trajectories) is not analysed as a cell yet");
+  for (std::size_t i = 0; i < s.calibration.size(); ++i) {
+    const CalibrationSpec& c = s.calibration[i];
+    if (!c.pose && !c.touched())
+      throw InputError("/calibration/" + std::to_string(i) + " (" + c.first + ", " + c.second +
+                       "): under /cell the arms record the points themselves: give touch_q_first and "
+                       "touch_q_second, the joint angles of each touch");
+  }
+}
+
 Scenario parseRoot(const Node& root) {
   root.allowOnly({"name", "delta", "robots", "arms", "correlation", "calibration", "leader", "contacts",
-                  "system", "time_model"});
+                  "system", "time_model", "cell"});
   Scenario s;
   s.name = root.has("name") ? root.at("name").string() : "unnamed";
   s.delta = root.at("delta").positive();
@@ -127,6 +141,15 @@ Scenario parseRoot(const Node& root) {
     }
   } else if (!s.contacts.empty()) {
     throw InputError("/contacts: contact offsets given but no /leader");
+  }
+  if (root.has("cell")) {
+    s.cell = parseCell(root.at("cell"));
+    requireCellInputs(root, s);
+  } else {
+    for (std::size_t i = 0; i < s.calibration.size(); ++i)
+      if (s.calibration[i].pose_sigma)
+        throw InputError("/calibration/" + std::to_string(i) +
+                         "/pose_sigma: applies to the cell as built (a top-level \"cell\")");
   }
   if (root.has("system")) s.system = parseSystem(root.at("system"), s);
   if (s.system && s.system->mixesRoles() && s.hasTask())

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "mmrel/core/bounds/lp_bounds.hpp"
+#include "mmrel/core/kinematics/calibration.hpp"
 
 namespace mmrel::io_detail {
 
@@ -127,10 +129,92 @@ std::vector<Eigen::Vector3d> parsePoints(const Node& node) {
   return points;
 }
 
+// The touch configurations of one arm (degrees in, radians out), one per point.
+std::vector<Eigen::VectorXd> parseTouches(const Node& node, const RobotSpec& robot) {
+  const std::size_t n = node.arraySize();
+  std::vector<Eigen::VectorXd> touches;
+  for (std::size_t i = 0; i < n; ++i)
+    touches.push_back(degreesToRadians(node.at(i).numbers(robot.links.size())));
+  return touches;
+}
+
+// The nominal tool points of the touches of `arm`. Given points (`given`, the file's `points`) must agree
+// with them within kTouchPointTolerance.
+std::vector<Eigen::Vector3d> touchedPoints(const std::vector<Eigen::VectorXd>& touches,
+                                           const RobotSpec& robot, const Node* given,
+                                           std::vector<Eigen::Vector3d> points) {
+  const ArmModel model = robot.model();
+  std::vector<Eigen::Vector3d> nominal;
+  for (const Eigen::VectorXd& q : touches) nominal.push_back(toolPoint(model, q));
+  if (given == nullptr) return nominal;
+  if (points.size() != nominal.size())
+    given->fail("expected one point per touch configuration (" + std::to_string(nominal.size()) + ")");
+  for (std::size_t k = 0; k < nominal.size(); ++k) {
+    const double apart = (points[k] - nominal[k]).norm();
+    if (apart > kTouchPointTolerance)
+      given->at(k).fail("differs from the nominal tool point of its touch configuration, " +
+                        formatValue(nominal[k].x()) + ", " + formatValue(nominal[k].y()) + ", " +
+                        formatValue(nominal[k].z()) + ", by " + formatValue(apart) + " mm (at most " +
+                        formatValue(kTouchPointTolerance) + ")");
+  }
+  return nominal;
+}
+
+// The method from the number of point pairs and the optional `method`.
+CalibrationMethod calibrationMethod(const Node& node, std::size_t pairs) {
+  CalibrationMethod method = pairs == 2 ? CalibrationMethod::kTwoPoint : CalibrationMethod::kLeastSquares;
+  if (!node.has("method")) return method;
+  const Node given = node.at("method");
+  method = given.choice({CalibrationMethod::kGiven});
+  if (method == CalibrationMethod::kTwoPoint && pairs != 2)
+    given.fail("two-point takes exactly 2 point pairs");
+  if (method == CalibrationMethod::kUmeyama && pairs < 3) given.fail("umeyama needs at least 3 point pairs");
+  return method;
+}
+
+// The touches' nominal points are those of one rigid transform, the method's estimate from them.
+void requireRigidTouches(const Node& node, const CalibrationSpec& c) {
+  Transform t;
+  if (c.method == CalibrationMethod::kTwoPoint) {
+    t = calibrateTwoPoint(c.points_in_first, c.points_in_second).transform;
+  } else if (c.method == CalibrationMethod::kLeastSquares) {
+    t = calibrateLeastSquaresZ(c.points_in_first, c.points_in_second);
+  } else {
+    t = calibrateUmeyama(c.points_in_first, c.points_in_second);
+  }
+  double worst = 0.0;
+  for (std::size_t k = 0; k < c.points_in_first.size(); ++k)
+    worst = std::max(worst, (c.points_in_first[k] - t * c.points_in_second[k]).norm());
+  if (worst > kTouchPointTolerance)
+    node.fail("the touches' nominal points are not consistent with one rigid transform of the " +
+              std::string(toString(c.method)) + " method: a residual of " + formatValue(worst) +
+              " mm (at most " + formatValue(kTouchPointTolerance) + ")");
+}
+
+// touch_q_first and touch_q_second: the configurations, and the points they define.
+void parseTouchedPoints(const Node& node, const Scenario& s, CalibrationSpec& c) {
+  const RobotSpec& first = s.robotOf(s.arms[static_cast<std::size_t>(s.armIndex(c.first))]);
+  const RobotSpec& second = s.robotOf(s.arms[static_cast<std::size_t>(s.armIndex(c.second))]);
+  c.touch_q_first = parseTouches(node.at("touch_q_first"), first);
+  c.touch_q_second = parseTouches(node.at("touch_q_second"), second);
+  if (c.touch_q_first.size() != c.touch_q_second.size())
+    node.at("touch_q_second")
+        .fail("expected as many configurations as touch_q_first (" + std::to_string(c.touch_q_first.size()) +
+              ")");
+  const bool given = node.has("points_in_first") || node.has("points_in_second");
+  const std::optional<Node> in_first = given ? std::optional(node.at("points_in_first")) : std::nullopt;
+  const std::optional<Node> in_second = given ? std::optional(node.at("points_in_second")) : std::nullopt;
+  c.points_in_first = touchedPoints(c.touch_q_first, first, in_first ? &*in_first : nullptr,
+                                    in_first ? parsePoints(*in_first) : std::vector<Eigen::Vector3d>{});
+  c.points_in_second = touchedPoints(c.touch_q_second, second, in_second ? &*in_second : nullptr,
+                                     in_second ? parsePoints(*in_second) : std::vector<Eigen::Vector3d>{});
+}
+
 }  // namespace
 
 CalibrationSpec parseCalibration(const Node& node, const Scenario& s) {
-  node.allowOnly({"frames", "points_in_first", "points_in_second", "pose", "method"});
+  node.allowOnly({"frames", "points_in_first", "points_in_second", "pose", "method", "touch_q_first",
+                  "touch_q_second", "pose_sigma"});
   CalibrationSpec c;
   const Node frames = node.at("frames");
   frames.requireArraySize(2);
@@ -142,32 +226,76 @@ CalibrationSpec parseCalibration(const Node& node, const Scenario& s) {
   }
   if (c.first == c.second) frames.fail("expected two different arms");
   const bool has_points = node.has("points_in_first") || node.has("points_in_second");
-  if (node.has("pose") == has_points) {
-    node.fail("expected either \"pose\" or both \"points_in_first\" and \"points_in_second\"");
+  const bool has_touches = node.has("touch_q_first") || node.has("touch_q_second");
+  if (node.has("pose") == (has_points || has_touches)) {
+    node.fail(
+        "expected either \"pose\", or both \"points_in_first\" and \"points_in_second\", or both "
+        "\"touch_q_first\" and \"touch_q_second\"");
   }
   if (node.has("pose")) {
     c.pose = node.at("pose").pose();
     if (node.has("method")) node.at("method").fail("a given pose takes no method");
+    if (node.has("pose_sigma")) {
+      const Node sigma = node.at("pose_sigma");
+      c.pose_sigma = sigma.pose();
+      for (std::size_t k = 0; k < 6; ++k) sigma.at(k).nonNegative();
+    }
     return c;
   }
-  c.points_in_first = parsePoints(node.at("points_in_first"));
-  c.points_in_second = parsePoints(node.at("points_in_second"));
-  if (c.points_in_first.size() != c.points_in_second.size()) {
-    node.at("points_in_second")
-        .fail("expected as many points as points_in_first (" + std::to_string(c.points_in_first.size()) +
-              ")");
+  if (node.has("pose_sigma")) node.at("pose_sigma").fail("applies to a calibration given as a pose");
+  if (has_touches) {
+    parseTouchedPoints(node, s, c);
+  } else {
+    c.points_in_first = parsePoints(node.at("points_in_first"));
+    c.points_in_second = parsePoints(node.at("points_in_second"));
+    if (c.points_in_first.size() != c.points_in_second.size()) {
+      node.at("points_in_second")
+          .fail("expected as many points as points_in_first (" + std::to_string(c.points_in_first.size()) +
+                ")");
+    }
   }
-  if (c.points_in_first.size() < 2) node.at("points_in_first").fail("expected at least 2 points");
-  c.method = c.points_in_first.size() == 2 ? CalibrationMethod::kTwoPoint : CalibrationMethod::kLeastSquares;
-  if (node.has("method")) {
-    const Node method = node.at("method");
-    c.method = method.choice({CalibrationMethod::kGiven});
-    if (c.method == CalibrationMethod::kTwoPoint && c.points_in_first.size() != 2)
-      method.fail("two-point takes exactly 2 point pairs");
-    if (c.method == CalibrationMethod::kUmeyama && c.points_in_first.size() < 3)
-      method.fail("umeyama needs at least 3 point pairs");
+  const Node count = node.at(has_touches ? "touch_q_first" : "points_in_first");
+  if (c.points_in_first.size() < 2) count.fail("expected at least 2 points");
+  c.method = calibrationMethod(node, c.points_in_first.size());
+  if (has_touches) {
+    try {
+      requireRigidTouches(node, c);
+    } catch (const InputError& e) {  // the methods' own checks (coincident points) name no path
+      if (std::string(e.what()).find(node.path()) != std::string::npos) throw;
+      node.fail(std::string("the touches' nominal points: ") + e.what());
+    }
   }
   return c;
+}
+
+CellSpec parseCell(const Node& node) {
+  node.allowOnly({"touch", "leader"});
+  CellSpec cell;
+  if (node.has("touch")) {
+    const Node touch = node.at("touch");
+    touch.allowOnly({"noise_sigma", "clearance"});
+    if (touch.has("noise_sigma")) {
+      touch.at("noise_sigma").nonNegative();
+      cell.touch_noise_sigma = touch.at("noise_sigma").length();
+    }
+    if (touch.has("clearance")) cell.touch_clearance = touch.at("clearance").choice<TouchClearance>();
+  }
+  if (!node.has("leader")) return cell;
+  const Node leader = node.at("leader");
+  if (leader.raw().is_string()) {
+    if (leader.raw() == "sensed")
+      leader.fail(R"(a sensed leader takes its sensor's noise: {"sensed": {"sigma": mm}})");
+    cell.leader = leader.choice<LeaderPoseSource>({LeaderPoseSource::kSensed});
+    return cell;
+  }
+  if (!leader.raw().is_object()) leader.fail(R"(expected "reported" or {"sensed": {"sigma": mm}})");
+  leader.allowOnly({"sensed"});
+  const Node sensed = leader.at("sensed");
+  sensed.allowOnly({"sigma"});
+  sensed.at("sigma").nonNegative();
+  cell.leader = LeaderPoseSource::kSensed;
+  cell.sensor_sigma = sensed.at("sigma").length();
+  return cell;
 }
 
 // The general system: exactly one of cut_sets, link_sets or k_out_of_n, over arm names ("R1") or

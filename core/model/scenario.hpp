@@ -73,6 +73,13 @@ struct CalibrationSpec {
   std::string first, second;
   std::vector<Eigen::Vector3d> points_in_first, points_in_second;
   std::optional<Pose6> pose;
+  /// The cell as built (`touch_q_first`, `touch_q_second`): the joint angles (radians) at which the arms
+  /// touched each point, one configuration per point. The points are then their nominal tool points.
+  std::vector<Eigen::VectorXd> touch_q_first, touch_q_second;
+  /// `pose_sigma` (under `cell`, with a pose): independent normals on the pose's parameters, [x, y, z
+  /// (mm), rx, ry, rz (deg)]; without it a given pose is exact.
+  std::optional<Pose6> pose_sigma;
+  bool touched() const { return !touch_q_first.empty(); }
 
   /// From point pairs: the two-point method (the paper's, the default for 2 pairs), least squares
   /// (a rotation about z, the default for more pairs) or Umeyama's (full 6-DOF, >= 3 pairs); kGiven
@@ -85,6 +92,29 @@ struct LeaderSpec {
   Eigen::VectorXd q_actual;  ///< radians
   /// The leader's actual path along the task (`leader.trajectory`): the followers track it.
   std::optional<Trajectory> trajectory;
+};
+
+/// The cell's arms' clearances at the poses they visit: drawn afresh at every touch and in the task, or
+/// once per sample (a systematic offset).
+enum class TouchClearance { kFresh, kShared };
+constexpr std::array<Named<TouchClearance>, 2> nameTable(TouchClearance) {
+  return {{{TouchClearance::kFresh, "fresh"}, {TouchClearance::kShared, "shared"}}};
+}
+
+/// What the followers aim at: the leader's reported pose (its nominal forward kinematics at its actual
+/// joint angles), or its actual pose as an external sensor measures it.
+enum class LeaderPoseSource { kReported, kSensed };
+constexpr std::array<Named<LeaderPoseSource>, 2> nameTable(LeaderPoseSource) {
+  return {{{LeaderPoseSource::kReported, "reported"}, {LeaderPoseSource::kSensed, "sensed"}}};
+}
+
+/// The scenario's `cell` (docs/scenario.md): the cell as built, whose calibrations the arms record
+/// themselves by touching points, and whose followers aim at the leader's reported (or sensed) pose.
+struct CellSpec {
+  double touch_noise_sigma = 0.0;  ///< `touch.noise_sigma`, mm: the probe's contact error per axis
+  TouchClearance touch_clearance = TouchClearance::kFresh;  ///< `touch.clearance`
+  LeaderPoseSource leader = LeaderPoseSource::kReported;    ///< `leader`
+  double sensor_sigma = 0.0;  ///< `leader.sensed.sigma`, mm per axis of the sensed position
 };
 
 struct Scenario {
@@ -101,7 +131,8 @@ struct Scenario {
   /// kGeneral over arms at their desired configurations and followers (an arm may be both, "R2" and
   /// "R2'"), its components distinct and in order of first appearance.
   std::optional<System> system;
-  TimeModel time_model;  ///< how the clearances behave along a task
+  TimeModel time_model;          ///< how the clearances behave along a task
+  std::optional<CellSpec> cell;  ///< the cell as built (`cell`); without it the cell is idealized
 
   /// Whether some arm or the leader has a trajectory (the scenario describes a task).
   bool hasTask() const;

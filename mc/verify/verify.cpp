@@ -356,6 +356,10 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
                                             taskAnalysisProgress(run));
   if (const std::string note = longTaskNote(scenario, options.analysis); !note.empty())
     report.notes.push_back(note);
+  if (scenario.cell)
+    report.notes.push_back(
+        "cell: the cell as built is read and checked, but not yet sampled or modelled; every figure here "
+        "is the idealized cell's (its calibrations from the touches' nominal points, exact)");
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.rare.importance.control_variate) {

@@ -139,7 +139,14 @@ class Node {
 Eigen::VectorXd degreesToRadians(const std::vector<double>& deg);
 RobotSpec parseRobot(const Node& node, const std::string& name);
 CorrelationSpec parseCorrelation(const Node& node, std::size_t arm_count);
+/// How far a given calibration point may lie from the nominal tool point of its touch configuration,
+/// and the touches' nominal points from one rigid transform (mm).
+inline constexpr double kTouchPointTolerance = 1e-3;
+/// Point pairs (or touch configurations, which define them) or a given pose.
 CalibrationSpec parseCalibration(const Node& node, const Scenario& s);
+/// The scenario's `cell`: {"touch": {"noise_sigma", "clearance"}, "leader": "reported" | {"sensed":
+/// {"sigma"}}}.
+CellSpec parseCell(const Node& node);
 /// The general system: exactly one of cut_sets, link_sets or k_out_of_n, over arm names ("R1") or
 /// follower names ("R2'", with a leader), not both kinds.
 System parseSystem(const Node& node, const Scenario& s);

@@ -306,6 +306,23 @@ TEST(Verify, AFormValueThatIsNotANumberComesWithANote) {
   EXPECT_GE(missing, 1) << "the case no longer reaches the path it tests";
 }
 
+// A cell's scenario is read, but until the cell is sampled its report says that its figures are the
+// idealized cell's; the same scenario without `cell` has no such note.
+TEST(Verify, ACellScenarioSaysItsFiguresAreStillTheIdealizedCells) {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/cell-paper.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  VerifyOptions o;
+  o.analytic_only = true;
+  auto cellNotes = [&](const nlohmann::json& scenario) {
+    const VerificationReport report = verify(test::scenarioFrom(scenario), o, RunControl::of(1, 1));
+    return std::count_if(report.notes.begin(), report.notes.end(),
+                         [](const std::string& n) { return n.rfind("cell: ", 0) == 0; });
+  };
+  EXPECT_EQ(cellNotes(j), 1);
+  j.erase("cell");
+  EXPECT_EQ(cellNotes(j), 0);
+}
+
 TEST(Verify, SeventeenArmsInSeries) {
   mc::VerifyOptions o;
   o.estimator = mc::Estimator::kCrude;

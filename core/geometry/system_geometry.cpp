@@ -20,10 +20,8 @@ std::vector<CalibrationOutcome> computeCalibrations(const Scenario& scenario) {
         if (spec.method == CalibrationMethod::kTwoPoint) {
           c.two_point = calibrateTwoPoint(spec.points_in_first, spec.points_in_second);
           c.transform = c.two_point->transform;
-        } else if (spec.method == CalibrationMethod::kLeastSquares) {
-          c.transform = calibrateLeastSquaresZ(spec.points_in_first, spec.points_in_second);
         } else {
-          c.transform = calibrateUmeyama(spec.points_in_first, spec.points_in_second);
+          c.transform = calibrate(spec.method, spec.points_in_first, spec.points_in_second);
         }
         c.residual_rms_mm = calibrationResidual(c.transform, spec.points_in_first, spec.points_in_second);
       }

@@ -174,14 +174,7 @@ CalibrationMethod calibrationMethod(const Node& node, std::size_t pairs) {
 
 // The touches' nominal points are those of one rigid transform, the method's estimate from them.
 void requireRigidTouches(const Node& node, const CalibrationSpec& c) {
-  Transform t;
-  if (c.method == CalibrationMethod::kTwoPoint) {
-    t = calibrateTwoPoint(c.points_in_first, c.points_in_second).transform;
-  } else if (c.method == CalibrationMethod::kLeastSquares) {
-    t = calibrateLeastSquaresZ(c.points_in_first, c.points_in_second);
-  } else {
-    t = calibrateUmeyama(c.points_in_first, c.points_in_second);
-  }
+  const Transform t = calibrate(c.method, c.points_in_first, c.points_in_second);
   double worst = 0.0;
   for (std::size_t k = 0; k < c.points_in_first.size(); ++k)
     worst = std::max(worst, (c.points_in_first[k] - t * c.points_in_second[k]).norm());

@@ -191,6 +191,21 @@ Transform calibrateUmeyama(const std::vector<Eigen::Vector3d>& points_in_first,
   return t;
 }
 
+Transform calibrate(CalibrationMethod method, const std::vector<Eigen::Vector3d>& points_in_first,
+                    const std::vector<Eigen::Vector3d>& points_in_second) {
+  switch (method) {
+    case CalibrationMethod::kTwoPoint:
+      return calibrateTwoPoint(points_in_first, points_in_second).transform;
+    case CalibrationMethod::kLeastSquares:
+      return calibrateLeastSquaresZ(points_in_first, points_in_second);
+    case CalibrationMethod::kUmeyama:
+      return calibrateUmeyama(points_in_first, points_in_second);
+    case CalibrationMethod::kGiven:
+      break;
+  }
+  throw InputError("calibrate: a given pose is not estimated from points");
+}
+
 double calibrationResidual(const Transform& transform, const std::vector<Eigen::Vector3d>& points_in_first,
                            const std::vector<Eigen::Vector3d>& points_in_second) {
   double sum = 0.0;

@@ -61,6 +61,11 @@ Transform calibrateLeastSquaresZ(const std::vector<Eigen::Vector3d>& points_in_f
 Transform calibrateUmeyama(const std::vector<Eigen::Vector3d>& points_in_first,
                            const std::vector<Eigen::Vector3d>& points_in_second);
 
+/// T_first^second by `method` (not kGiven) from the point pairs: calibrateTwoPoint's transform,
+/// calibrateLeastSquaresZ or calibrateUmeyama.
+Transform calibrate(CalibrationMethod method, const std::vector<Eigen::Vector3d>& points_in_first,
+                    const std::vector<Eigen::Vector3d>& points_in_second);
+
 /// Root-mean-square distance between points_in_first and T * points_in_second (mm).
 double calibrationResidual(const Transform& transform, const std::vector<Eigen::Vector3d>& points_in_first,
                            const std::vector<Eigen::Vector3d>& points_in_second);

@@ -32,15 +32,6 @@ Eigen::Matrix3d rotX(double t) {
   return Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).toRotationMatrix();
 }
 
-// Pose error (target relative to current) as a 6-vector: position (mm) and rotation vector (rad), base frame.
-Eigen::Matrix<double, 6, 1> poseError(const Transform& target, const Transform& current) {
-  Eigen::Matrix<double, 6, 1> e;
-  e.head<3>() = target.translation() - current.translation();
-  const Eigen::AngleAxisd aa(target.linear() * current.linear().transpose());
-  e.tail<3>() = aa.angle() * aa.axis();
-  return e;
-}
-
 bool accepted(const PoseDifference& r, const IkOptions& o) {
   return r.position_mm <= o.position_tolerance_mm && r.rotation_rad <= o.orientation_tolerance_rad;
 }
@@ -117,6 +108,19 @@ bool hasClosedFormIk(const ArmModel& model) {
   return isQuarterTurn(l[0].alpha) && isZero(l[1].alpha) && isQuarterTurn(l[2].alpha) && !isZero(l[1].a) &&
          isZero(l[3].a) && isZero(l[4].a) && isZero(l[4].d) && isZero(l[5].a) && isQuarterTurn(l[3].alpha) &&
          isQuarterTurn(l[4].alpha);
+}
+
+IkBranch ikBranchOf(const ArmModel& model, const Eigen::VectorXd& q) {
+  if (!hasClosedFormIk(model)) throw InputError("ikBranchOf: the arm has no spherical-wrist closed form");
+  const auto& l = model.links();
+  ArmData data(model);
+  forwardKinematics(model, data, q);
+  const Eigen::Vector3d w = data.frames[4].translation();  // the wrist centre, o_4 = o_5
+  const double theta1 = q[0] + l[0].offset, theta3 = q[2] + l[2].offset, theta5 = q[4] + l[4].offset;
+  const double phi3 = std::atan2(sign(l[2].alpha) * l[3].d, l[2].a);  // closedFormIk's straight arm
+  auto signOf = [](double v) { return v >= 0.0 ? 1 : -1; };
+  return {signOf(std::cos(theta1) * w.x() + std::sin(theta1) * w.y()), signOf(wrapAngle(theta3 - phi3)),
+          signOf(std::sin(theta5))};
 }
 
 std::vector<IkSolution> closedFormIk(const ArmModel& model, const Transform& target,

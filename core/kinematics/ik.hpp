@@ -57,6 +57,17 @@ bool hasClosedFormIk(const ArmModel& model);
 std::vector<IkSolution> closedFormIk(const ArmModel& model, const Transform& target,
                                      const Eigen::VectorXd* q_hint = nullptr, const IkOptions& options = {});
 
+/// Which of the closed form's up to 8 solutions a configuration is: the shoulder (the wrist centre in
+/// front of axis 1 or behind it), the elbow (theta_3 above or below its straight-arm angle) and the wrist
+/// (the sign of sin theta_5), each +1 or -1.
+struct IkBranch {
+  int shoulder = 1, elbow = 1, wrist = 1;
+  friend bool operator==(const IkBranch&, const IkBranch&) = default;
+};
+
+/// The branch of configuration q (radians) of an arm with hasClosedFormIk(model).
+IkBranch ikBranchOf(const ArmModel& model, const Eigen::VectorXd& q);
+
 /// Damped least squares (Levenberg-Marquardt) from q_start; nullopt if it does not converge.
 std::optional<IkSolution> numericalIk(const ArmModel& model, const Transform& target,
                                       const Eigen::VectorXd& q_start, const IkOptions& options = {});

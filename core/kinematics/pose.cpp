@@ -54,4 +54,12 @@ PoseDifference poseDifference(const Transform& lhs, const Transform& rhs) {
   return d;
 }
 
+Eigen::Matrix<double, 6, 1> poseError(const Transform& target, const Transform& current) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = target.translation() - current.translation();
+  const Eigen::AngleAxisd turn(target.linear() * current.linear().transpose());
+  e.tail<3>() = turn.angle() * turn.axis();
+  return e;
+}
+
 }  // namespace mmrel

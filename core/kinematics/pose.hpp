@@ -49,5 +49,8 @@ struct PoseDifference {
   double rotation_rad = 0.0;
 };
 PoseDifference poseDifference(const Transform& lhs, const Transform& rhs);
+/// The error of `current` against `target` as a 6-vector, both in the base frame: the position (mm) and
+/// the rotation vector (rad) that turns current into target.
+Eigen::Matrix<double, 6, 1> poseError(const Transform& target, const Transform& current);
 
 }  // namespace mmrel

@@ -17,6 +17,12 @@ inline nlohmann::json paperScenarioJson() {
   return nlohmann::json::parse(in);
 }
 
+/// examples/cell-paper.json, parsed: the paper's example as the cell as built.
+inline nlohmann::json cellScenarioJson() {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/cell-paper.json");
+  return nlohmann::json::parse(in);
+}
+
 inline Scenario scenarioFrom(const nlohmann::json& j) {
   return parseScenario(j.dump(), "test");
 }

@@ -20,11 +20,6 @@ namespace {
 
 using nlohmann::json;
 
-json cellJson() {
-  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/cell-paper.json");
-  return json::parse(in);
-}
-
 // The message of parsing j, which must fail, contains every part.
 void expectRejected(const json& j, std::initializer_list<const char*> parts) {
   const std::string message = test::inputErrorOf([&] { test::scenarioFrom(j); });
@@ -33,7 +28,7 @@ void expectRejected(const json& j, std::initializer_list<const char*> parts) {
 }
 
 TEST(CellScenario, TouchesDefineThePointsAndReproduceThePapersTransforms) {
-  const Scenario s = test::scenarioFrom(cellJson());
+  const Scenario s = test::scenarioFrom(test::cellScenarioJson());
   ASSERT_TRUE(s.cell);
   EXPECT_EQ(s.cell->touch_clearance, TouchClearance::kFresh);
   EXPECT_EQ(s.cell->leader, LeaderPoseSource::kReported);
@@ -58,7 +53,7 @@ TEST(CellScenario, TouchesDefineThePointsAndReproduceThePapersTransforms) {
 }
 
 TEST(CellScenario, GivenPointsMustBeTheTouchesNominalPoints) {
-  json j = cellJson();
+  json j = test::cellScenarioJson();
   const Scenario s = test::scenarioFrom(j);
   json first = json::array(), second = json::array();
   for (std::size_t k = 0; k < 4; ++k) {
@@ -76,23 +71,23 @@ TEST(CellScenario, GivenPointsMustBeTheTouchesNominalPoints) {
 }
 
 TEST(CellScenario, TouchesThatNoRigidTransformFitsNameTheResidual) {
-  json j = cellJson();
+  json j = test::cellScenarioJson();
   j["calibration"][0]["touch_q_first"][0][0] = 30.0;
   expectRejected(j, {"/calibration/0", "not consistent with one rigid transform", "least-squares",
                      "a residual of 32.3"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["calibration"][1]["touch_q_second"].erase(3);
   expectRejected(j, {"/calibration/1/touch_q_second", "as many configurations as touch_q_first (4)"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["calibration"][1]["touch_q_first"][0].erase(5);
   expectRejected(j, {"/calibration/1/touch_q_first/0", "expected an array of 6 elements"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["calibration"][1]["method"] = "two-point";
   expectRejected(j, {"/calibration/1/method", "two-point takes exactly 2 point pairs"});
 }
 
 TEST(CellScenario, UnderACellEveryPointCalibrationIsTouched) {
-  json j = cellJson();
+  json j = test::cellScenarioJson();
   json& c = j["calibration"][1];
   c.erase("touch_q_first");
   c.erase("touch_q_second");
@@ -104,7 +99,7 @@ TEST(CellScenario, UnderACellEveryPointCalibrationIsTouched) {
 }
 
 TEST(CellScenario, PoseSigmaBelongsToAGivenPoseUnderACell) {
-  json j = cellJson();
+  json j = test::cellScenarioJson();
   json& c = j["calibration"][1];
   c = {{"frames", {"R1", "R3"}},
        {"pose", {95.12, 331.62, 1.56, 0, 0, -112}},
@@ -117,13 +112,13 @@ TEST(CellScenario, PoseSigmaBelongsToAGivenPoseUnderACell) {
   j["calibration"][1]["pose_sigma"][4] = 0;
   j.erase("cell");
   expectRejected(j, {"/calibration/1/pose_sigma", "applies to the cell as built"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["calibration"][0]["pose_sigma"] = {1, 1, 1, 0, 0, 0};
   expectRejected(j, {"/calibration/0/pose_sigma", "applies to a calibration given as a pose"});
 }
 
 TEST(CellScenario, TheCellsFieldsNameTheirErrors) {
-  json j = cellJson();
+  json j = test::cellScenarioJson();
   j["cell"]["leader"] = {{"sensed", {{"sigma", 0.05}}}};
   const Scenario sensed = test::scenarioFrom(j);
   EXPECT_EQ(sensed.cell->leader, LeaderPoseSource::kSensed);
@@ -134,16 +129,16 @@ TEST(CellScenario, TheCellsFieldsNameTheirErrors) {
   expectRejected(j, {"/cell/leader", "expected \"reported\""});
   j["cell"]["leader"] = {{"sensed", {{"sigma", -0.1}}}};
   expectRejected(j, {"/cell/leader/sensed/sigma", "expected a number >= 0"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["cell"]["touch"]["clearance"] = "often";
   expectRejected(j, {"/cell/touch/clearance", "expected \"fresh\" or \"shared\""});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["cell"]["touch"]["noise_sigma"] = -0.01;
   expectRejected(j, {"/cell/touch/noise_sigma", "expected a number >= 0"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j["cell"]["touches"] = 4;
   expectRejected(j, {"/cell/touches", "unknown field"});
-  j = cellJson();
+  j = test::cellScenarioJson();
   j.erase("leader");
   j.erase("contacts");
   expectRejected(j, {"/cell", "needs a /leader"});

@@ -46,6 +46,32 @@ TEST(InverseKinematics, ClosedFormReachesEveryRandomPoseOnEveryBranch) {
   for (int b = 0; b < 8; ++b) EXPECT_GT(generating_branch[b], trials / 16) << "branch " << b;
 }
 
+// The eight solutions of a pose are eight different branches (shoulder, elbow, wrist), and a branch
+// names the same solution after a small move of the pose.
+TEST(InverseKinematics, EverySolutionOfAPoseIsItsOwnBranch) {
+  const ArmModel model = paperArm();
+  std::mt19937_64 rng(7);
+  int poses = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(rng, 6);
+    const std::vector<IkSolution> solutions = closedFormIk(model, toolPose(model, q));
+    if (solutions.size() != 8) continue;
+    ++poses;
+    std::vector<IkBranch> branches;
+    for (const IkSolution& s : solutions) {
+      const IkBranch b = ikBranchOf(model, s.q);
+      for (const IkBranch& other : branches) EXPECT_FALSE(b == other) << "trial " << trial;
+      branches.push_back(b);
+    }
+    Eigen::VectorXd moved = q;
+    moved.array() += 1e-4;
+    if (std::abs(std::sin(q[4] + model.link(4).offset)) > 1e-2) {
+      EXPECT_EQ(ikBranchOf(model, moved), ikBranchOf(model, q)) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(poses, 100);
+}
+
 TEST(InverseKinematics, NearestSolutionIsChosen) {
   const ArmModel model = paperArm();
   std::mt19937_64 rng(5);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
@@ -221,9 +222,14 @@ double errorNormExceedanceCylindrical(const Eigen::Vector3d& eigenvalues, double
 ArmReliability analyzeArmReliability(const ArmModel& model, const RandomModel& random,
                                      const Eigen::VectorXd& q, double delta) {
   checkDelta(delta);
+  return reliabilityOfError(firstOrderError(model, random, q), delta);
+}
+
+ArmReliability reliabilityOfError(FirstOrderError error, double delta) {
+  checkDelta(delta);
   ArmReliability r;
   r.delta = delta;
-  r.error = firstOrderError(model, random, q);
+  r.error = std::move(error);
   r.mean_error_mm = expectedErrorNorm(r.error.eigenvalues);
   const double second_moment = r.error.eigenvalues.sum();  // E|e|^2 = trace C
   const double variance = std::max(0.0, second_moment - r.mean_error_mm * r.mean_error_mm);

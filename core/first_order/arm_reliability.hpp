@@ -98,4 +98,8 @@ struct ArmReliability {
 ArmReliability analyzeArmReliability(const ArmModel& model, const RandomModel& random,
                                      const Eigen::VectorXd& q, double delta);
 
+/// Both estimates for any first-order position error e = scaled_jacobian u (an arm's, or a cell
+/// follower's mismatch): FOSM on the exact moments of |e| and the linear-exact P(|e| > delta).
+ArmReliability reliabilityOfError(FirstOrderError error, double delta);
+
 }  // namespace mmrel

@@ -6,6 +6,7 @@ foreach(source ${MMREL_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE MMREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 target_link_libraries(bench_limits PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(bench_cell PRIVATE nlohmann_json::nlohmann_json)
 # The C++ side of the peer benchmark (bench/peers/run.py); not a Google Benchmark program.
 add_executable(bench_peer_cpp peers/peer_cpp.cpp)
 target_link_libraries(bench_peer_cpp PRIVATE mmrel_mc mmrel_validation mmrel_warnings)

@@ -11,20 +11,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cell_fixture.hpp"
 #include "mmrel/core/cell/cell_first_order.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
-#include "scenario_json.hpp"
 
 namespace mmrel {
 namespace {
 
-struct Cell {
-  explicit Cell(const nlohmann::json& j)
-      : scenario(test::scenarioFrom(j)), model(scenario, computeSystemGeometry(scenario)) {}
-  Scenario scenario;
-  CellModel model;
-};
+using Cell = test::CellOf;
 
 // At sigmas scaled by 1e-2 the cell is linear to about 1e-2 of its spread: the sample covariance of
 // m / 1e-2 over 20,000 samples matches J J' entry by entry within 4 standard errors,
@@ -63,16 +58,10 @@ TEST(CellFirstOrder, TheCovarianceIsTheSampledCellsAtSmallSigmas) {
 // calibrations and only the leader's errors, m's column is minus that times sigma_k.
 TEST(CellFirstOrder, TheLeadersClearanceColumnsFollowTheContactsLever) {
   nlohmann::json j = test::cellScenarioJson();
-  nlohmann::json quiet = j["robots"]["six-axis"];
-  quiet["sigma"] = {{"a", 0}, {"d", 0}};
-  quiet["clearance_sigma"] = 0;
-  j["robots"]["quiet"] = quiet;
+  j["robots"]["quiet"] = test::quietRobot(j);
   j["arms"][1]["robot"] = j["arms"][2]["robot"] = "quiet";
   j["cell"]["touch"]["noise_sigma"] = 0;
-  const SystemGeometry g = computeSystemGeometry(test::scenarioFrom(j));
-  for (std::size_t c = 0; c < 2; ++c)
-    j["calibration"][c] = {{"frames", j["calibration"][c]["frames"]},
-                           {"pose", poseFromTransform(g.calibrations[c].transform)}};
+  j = test::withExactCalibrations(j);
   Cell cell(j);
   const CellFirstOrderModel first = cellFirstOrderModel(cell.model, cell.scenario.delta);
   const ArmModel& leader = cell.model.arm(0);

@@ -12,41 +12,23 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cell_fixture.hpp"
 #include "mmrel/core/cell/cell_model.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
-#include "scenario_json.hpp"
 
 namespace mmrel {
 namespace {
 
 using nlohmann::json;
 
-// The paper's robot type without any error: sigmas and clearance 0.
-json quietRobot(const json& j) {
-  json quiet = j["robots"]["six-axis"];
-  quiet["sigma"] = {{"a", 0}, {"d", 0}};
-  quiet["clearance_sigma"] = 0;
-  return quiet;
-}
-
 // Only the arms in `noisy` keep the paper's errors; the touch noise is 0.
 json onlyErrorsOf(json j, const std::vector<std::string>& noisy) {
-  j["robots"]["quiet"] = quietRobot(j);
+  j["robots"]["quiet"] = test::quietRobot(j);
   for (json& arm : j["arms"])
     if (std::find(noisy.begin(), noisy.end(), arm["name"].get<std::string>()) == noisy.end())
       arm["robot"] = "quiet";
   j["cell"]["touch"]["noise_sigma"] = 0;
-  return j;
-}
-
-// The calibrations as exact poses: the paper's transforms, which the error-free touches reproduce.
-json exactCalibrations(json j) {
-  const SystemGeometry g = computeSystemGeometry(test::scenarioFrom(j));
-  for (std::size_t c = 0; c < 2; ++c) {
-    const Pose6 p = poseFromTransform(g.calibrations[c].transform);
-    j["calibration"][c] = {{"frames", j["calibration"][c]["frames"]}, {"pose", p}};
-  }
   return j;
 }
 
@@ -93,7 +75,7 @@ TEST(CellModel, WithoutErrorsEveryMismatchIsZero) {
 }
 
 TEST(CellModel, TheLeadersErrorsAloneActThroughTheContactsLever) {
-  Cell cell(exactCalibrations(onlyErrorsOf(test::cellScenarioJson(), {"R1"})));
+  Cell cell(test::withExactCalibrations(onlyErrorsOf(test::cellScenarioJson(), {"R1"})));
   const ArmModel& leader = cell.model.arm(0);
   double largest_lever = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
@@ -122,13 +104,13 @@ TEST(CellModel, TheLeadersErrorsAloneActThroughTheContactsLever) {
 }
 
 TEST(CellModel, ASensedLeaderPassesOnItsSensorsNoiseAlone) {
-  json j = exactCalibrations(onlyErrorsOf(test::cellScenarioJson(), {"R1"}));
+  json j = test::withExactCalibrations(onlyErrorsOf(test::cellScenarioJson(), {"R1"}));
   j["cell"]["leader"] = {{"sensed", {{"sigma", 0.0}}}};
   Cell perfect(j);
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
     for (const Eigen::Vector3d& m : perfect.at(normals(perfect.model.inputs().size(), seed)).mismatch)
       EXPECT_LT(m.norm(), 1e-8) << "seed " << seed;
-  j = exactCalibrations(onlyErrorsOf(test::cellScenarioJson(), {}));
+  j = test::withExactCalibrations(onlyErrorsOf(test::cellScenarioJson(), {}));
   j["cell"]["leader"] = {{"sensed", {{"sigma", 0.2}}}};
   Cell noisy(j);
   ASSERT_EQ(noisy.model.inputs().size(), 3u);
@@ -143,7 +125,7 @@ TEST(CellModel, ASensedLeaderPassesOnItsSensorsNoiseAlone) {
 TEST(CellModel, ABaseHeightErrorOfAnyArmIsCancelledByTheRecordedCalibration) {
   json j = onlyErrorsOf(test::cellScenarioJson(), {});
   for (const char* arm : {"R1", "R2", "R3"}) {
-    j["robots"][std::string("base-") + arm] = quietRobot(j);
+    j["robots"][std::string("base-") + arm] = test::quietRobot(j);
     j["robots"][std::string("base-") + arm]["sigma"]["d"] = {0.5 + (arm[1] - '1'), 0, 0, 0, 0, 0};
   }
   for (json& arm : j["arms"]) arm["robot"] = "base-" + arm["name"].get<std::string>();
@@ -152,7 +134,7 @@ TEST(CellModel, ABaseHeightErrorOfAnyArmIsCancelledByTheRecordedCalibration) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
     for (const Eigen::Vector3d& m : cell.at(normals(3, seed, 3.0)).mismatch) EXPECT_LT(m.norm(), 1e-8);
   // With exact calibrations the same errors do not cancel.
-  Cell exact(exactCalibrations(j));
+  Cell exact(test::withExactCalibrations(j));
   double largest = 0.0;
   for (const Eigen::Vector3d& m : exact.at({1.0, 1.0, 1.0}).mismatch) largest = std::max(largest, m.norm());
   EXPECT_GT(largest, 0.4);

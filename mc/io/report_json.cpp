@@ -323,6 +323,101 @@ const char* mmrelVersion() {
   return MMREL_VERSION;
 }
 
+namespace {
+
+json cellShareJson(const CellVarianceShare& s) {
+  json touches = json::object();
+  for (const auto& [frames, share] : s.touches) touches[frames] = share;
+  return {{"leader", s.leader}, {"follower", s.follower}, {"other_followers", s.other_followers},
+          {"touches", touches}, {"noise", s.noise},       {"sensor", s.sensor},
+          {"pose", s.pose}};
+}
+
+json finiteOrNull(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+// The cell's settings and calibrations as the report states them.
+json cellSetupJson(const Scenario& s, const SystemGeometry& g) {
+  const CellSpec& cell = *s.cell;
+  json j;
+  j["touch"] = {{"noise_sigma", cell.touch_noise_sigma}, {"clearance", toString(cell.touch_clearance)}};
+  j["leader"] = cell.leader == LeaderPoseSource::kReported ? json("reported")
+                                                           : json{{"sensed", {{"sigma", cell.sensor_sigma}}}};
+  j["calibrations"] = json::array();
+  for (std::size_t c = 0; c < s.calibration.size(); ++c) {
+    const CalibrationSpec& spec = s.calibration[c];
+    j["calibrations"].push_back({{"frames", {spec.first, spec.second}},
+                                 {"method", toString(g.calibrations[c].method)},
+                                 {"exact", spec.pose.has_value() && !spec.pose_sigma},
+                                 {"touches", spec.touch_q_first.size()},
+                                 {"transform", poseFromTransform(g.calibrations[c].transform)}});
+  }
+  return j;
+}
+
+// The cell as built: its setup, each follower's model and sampled values, the pairs, the parallel
+// figure beside the paper's (idealized) intervals, and the mismatches' correlation.
+json cellJson(const VerificationReport& r) {
+  const CellVerification& cell = *r.cell;
+  const CellFirstOrderModel& m = cell.model;
+  json j = cellSetupJson(r.scenario, r.geometry);
+  j["followers"] = json::array();
+  for (std::size_t i = 0; i < m.followers.size(); ++i) {
+    const ComponentId id{r.scenario.armIndex(r.geometry.followers[i].name), ComponentRole::kFollower};
+    json f = {{"name", r.scenario.componentName(id)},
+              {"pf_fosm", m.followers[i].fosm.pf},
+              {"pf_linear_exact", m.followers[i].linear_exact.pf},
+              {"mean_mismatch_mm", m.followers[i].mean_error_mm},
+              {"variance_share", cellShareJson(m.shares[i])}};
+    if (cell.sampled) {
+      f["mc"] = json_detail::briefEstimateJson(cell.sampled->followers[i]);
+      f["verdicts"] = {{"linear_exact", toString(cell.follower_verdicts[i])}};
+    }
+    j["followers"].push_back(f);
+  }
+  j["pairs"] = json::array();
+  std::size_t pair = 0;
+  for (Eigen::Index a = 0; a < m.pair_pf.rows(); ++a)
+    for (Eigen::Index b = a + 1; b < m.pair_pf.rows(); ++b, ++pair) {
+      json p = {{"components", {j["followers"][a]["name"], j["followers"][b]["name"]}},
+                {"model_pf", finiteOrNull(m.pair_pf(a, b))},
+                {"indicator_correlation", finiteOrNull(m.indicator_correlation(a, b))}};
+      if (cell.sampled) {
+        p["mc"] = json_detail::briefEstimateJson(cell.sampled->pairs[pair]);
+        p["model_verdict"] = toString(cell.pair_verdicts[pair]);
+      }
+      j["pairs"].push_back(p);
+    }
+  json parallel;
+  parallel["paper_bounds"] = json::object();
+  if (const SystemAnalysis* paper = r.analytic.find(SystemKind::kParallel))
+    for (const NamedInterval& n : paper->methods)
+      parallel["paper_bounds"][n.name()] = json_detail::intervalJson(n.interval);
+  parallel["model_pf"] = m.parallel_pf ? finiteOrNull(*m.parallel_pf) : json(nullptr);
+  parallel["model_relative_error"] = m.relative_error;
+  if (cell.sampled) {
+    parallel["mc"] = json_detail::briefEstimateJson(cell.sampled->parallel);
+    if (cell.parallel_verdict) parallel["model_verdict"] = toString(*cell.parallel_verdict);
+    j["run"] = {{"samples", cell.sampled->samples},
+                {"newton_steps", cell.sampled->newton_steps},
+                {"closed_form", cell.sampled->closed_form},
+                {"seconds", cell.sampled->seconds}};
+  }
+  j["parallel"] = parallel;
+  json correlation = json::array();
+  for (Eigen::Index a = 0; a < m.correlation.rows(); ++a) {
+    json row = json::array();
+    for (Eigen::Index b = 0; b < m.correlation.cols(); ++b) row.push_back(m.correlation(a, b));
+    correlation.push_back(row);
+  }
+  j["correlation"] = {{"mismatch", correlation}};
+  if (!m.note.empty()) j["note"] = m.note;
+  return j;
+}
+
+}  // namespace
+
 std::string toJson(const VerificationReport& r, int indent) {
   json report;
   report["mmrel_version"] = mmrelVersion();
@@ -331,6 +426,7 @@ std::string toJson(const VerificationReport& r, int indent) {
   json_detail::addReliabilityJson(report, r.scenario, r.analytic);
   json_detail::addFormJson(report, r.system, r.forms);
   if (r.task) report["trajectory"] = trajectoryJson(*r.task, r.scenario);
+  if (r.cell) report["cell"] = cellJson(r);
   if (r.options.analytic_only) return json_detail::dumpReport(report, indent);
   addFigureJson(report, r);
   if (r.crude) {

@@ -102,6 +102,7 @@ const std::vector<Setting>& settingTable() {
                     "orientation error against position error, mm per radian"),
       MMREL_SETTING("task.samples", task.samples, "a task's crude run: its samples"),
       MMREL_SETTING("task.estimator", task.estimator, "a task's first passages: crude, is or auto"),
+      MMREL_SETTING("cell.samples", cell.samples, "the cell as built: its crude run's samples"),
   };
   return table;
 }

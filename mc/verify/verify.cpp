@@ -181,6 +181,33 @@ void addEstimateChecks(VerificationReport& report) {
   }
 }
 
+// The cell as built: its first-order model, and unless analytic_only its crude run and the model's
+// verdicts. Every other figure of the report is the idealized cell's.
+CellVerification verifyCell(const VerificationReport& report, const RunControl& run) {
+  const CellModel model(report.scenario, report.geometry);
+  CellVerification cell;
+  cell.model = cellFirstOrderModel(model, report.scenario.delta, report.options.analysis.model);
+  if (report.options.analytic_only) return cell;
+  cell.sampled = sampleCell(model, report.scenario.delta, report.options.cell.samples,
+                            report.options.confidence, run.withoutHooks());
+  const double error = cell.model.relative_error;
+  auto check = [&](const Estimate& e, double p) {
+    return std::isfinite(p) ? verdictOf(e, Interval{p, p}, error * p) : Verdict::kUndecided;
+  };
+  const std::size_t k = cell.sampled->followers.size();
+  for (std::size_t i = 0; i < k; ++i)
+    cell.follower_verdicts.push_back(
+        check(cell.sampled->followers[i], cell.model.followers[i].linear_exact.pf));
+  std::size_t pair = 0;
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = a + 1; b < k; ++b)
+      cell.pair_verdicts.push_back(
+          check(cell.sampled->pairs[pair++],
+                cell.model.pair_pf(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b))));
+  if (cell.model.parallel_pf) cell.parallel_verdict = check(cell.sampled->parallel, *cell.model.parallel_pf);
+  return cell;
+}
+
 RareEventOptions rareEventOptions(const VerifyOptions& options, Estimator estimator) {
   return {options.rare, estimator, options.confidence};
 }
@@ -239,6 +266,7 @@ std::string longTaskNote(const Scenario& scenario, const AnalysisOptions& analys
 
 Validation VerifyOptions::validationError() const {
   if (Validation e = crude.validationError()) return e->within("crude");
+  if (cell.samples == 0) return ValidationError{"cell.samples", "must be >= 1", "0"};
   const bool rare_event =
       estimator == Estimator::kImportanceSampling || estimator == Estimator::kSubsetSimulation;
   if (rare_event) {
@@ -356,10 +384,13 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
                                             taskAnalysisProgress(run));
   if (const std::string note = longTaskNote(scenario, options.analysis); !note.empty())
     report.notes.push_back(note);
-  if (scenario.cell)
+  if (scenario.cell) {
+    report.cell = verifyCell(report, run);
     report.notes.push_back(
-        "cell: the cell as built is read and checked, but not yet sampled or modelled; every figure here "
-        "is the idealized cell's (its calibrations from the touches' nominal points, exact)");
+        "cell: the cell as built is in its own table; every other figure is the idealized cell's (its "
+        "calibrations exact, from the touches' nominal points)");
+    if (!report.cell->model.note.empty()) report.notes.push_back("cell: " + report.cell->model.note);
+  }
   if (options.analytic_only) return report;
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.rare.importance.control_variate) {

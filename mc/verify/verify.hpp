@@ -22,6 +22,7 @@
 #include "mmrel/core/analysis/system_reliability.hpp"
 #include "mmrel/core/analysis/task_reliability.hpp"
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/cell/cell_first_order.hpp"
 #include "mmrel/core/form/form.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
@@ -29,6 +30,7 @@
 #include "mmrel/mc/engine/process_group.hpp"
 #include "mmrel/mc/engine/run_control.hpp"
 #include "mmrel/mc/engine/system.hpp"
+#include "mmrel/mc/estimators/cell_sampler.hpp"
 #include "mmrel/mc/estimators/estimate.hpp"
 #include "mmrel/mc/estimators/rare_event.hpp"
 #include "mmrel/mc/estimators/sampler.hpp"
@@ -45,6 +47,22 @@ struct TaskSettings {
   /// Crude stays for clearances that change in time and for link-set figures beyond 16 components (the
   /// parallel task's other reading), whose mixtures are not built.
   Estimator estimator = Estimator::kCrude;
+};
+
+/// The cell as built (a scenario's `cell`): its crude run, evaluating the whole cell per sample (the
+/// touches, the estimators, the leader and every follower's IK), about 60,000 samples per second and core.
+struct CellSettings {
+  std::uint64_t samples = 200'000;
+};
+
+/// The cell's verification: its first-order model, its sampled figures and the model's verdicts.
+struct CellVerification {
+  CellFirstOrderModel model;
+  std::optional<CellSampleSummary> sampled;  ///< none with analytic_only
+  /// Each follower's, each pair's (CellSampleSummary::pairs order) and the parallel figure's: the
+  /// sampled interval against the model's value widened by its stated error (none with analytic_only).
+  std::vector<Verdict> follower_verdicts, pair_verdicts;
+  std::optional<Verdict> parallel_verdict;
 };
 
 /// Every setting of a verification; how it runs (seed, threads, processes, hooks) is RunControl's.
@@ -70,6 +88,7 @@ struct VerifyOptions {
   FormOptions form;  ///< every component's multi-point FORM / SORM
   IkOptions ik;      ///< the followers' inverse kinematics (and along a task)
   TaskSettings task;
+  CellSettings cell;
 
   /// The front ends' one sample count (--samples, samples=): crude's count and is / subset's limit per
   /// figure.
@@ -221,6 +240,8 @@ struct VerificationReport {
   std::vector<FigureVerification> figures;
   /// The scenario's task, when its arms follow trajectories (sampled by the batched crude kernel).
   std::optional<TaskVerification> task;
+  /// The cell as built, when the scenario has a `cell`.
+  std::optional<CellVerification> cell;
 
   /// Whether the sampled run is the batched crude kernel's (else is, subset or scalar crude).
   bool batched() const { return crude.has_value(); }

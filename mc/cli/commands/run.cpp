@@ -17,6 +17,7 @@
 #include "mmrel/mc/io/report_json.hpp"
 #include "mmrel/mc/verify/settings.hpp"
 #include "mmrel/mc/verify/verify.hpp"
+#include "text/cell_report.hpp"
 #include "text/geometry_report.hpp"
 #include "text/mc_report.hpp"
 #include "text/output.hpp"
@@ -165,6 +166,7 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
     }
   }
   printTask(out, report);
+  printCell(out, report);
   if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
 }
 

@@ -93,6 +93,26 @@ TEST(Cli, JsonToAFileKeepsTheTextReport) {
 }
 
 // --set reaches every setting by its path; --list-settings shows what a run would use.
+// `mmrel run examples/cell-paper.json` prints the cell as built: every follower, the pair and the
+// parallel figure beside the paper's interval, and the shares; its JSON has the `cell` object.
+TEST(Cli, ACellPrintsTheCellAsBuilt) {
+  const std::string json = ::testing::TempDir() + "cell.json";
+  const Outcome o =
+      run("run " + std::string(MMREL_SOURCE_DIR) +
+          "/examples/cell-paper.json --quiet --samples 20000 --set cell.samples=2000 --json " + json);
+  ASSERT_EQ(o.status, 0) << o.out;
+  for (const char* part : {"Cell as built", "R2'  ", "R3'  ", "P(R2' R3')", "parallel",
+                           "the paper's parallel interval", "touches R1-R2", "2000 cell samples"})
+    EXPECT_NE(o.out.find(part), std::string::npos) << part << "\n" << o.out;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains("cell"));
+  EXPECT_EQ(j["cell"]["followers"].size(), 2u);
+  EXPECT_EQ(j["cell"]["followers"][0]["mc"]["samples"], 2000);
+  EXPECT_TRUE(j["cell"]["parallel"].contains("paper_bounds"));
+  EXPECT_TRUE(j["cell"]["followers"][1]["variance_share"]["touches"].contains("R1-R3"));
+}
+
 TEST(Cli, SetReachesAnySettingAndListSettingsShowsIt) {
   const Outcome listed = run("run --samples 5000 --set form.max_design_points=3 --list-settings");
   EXPECT_EQ(listed.status, 0) << listed.out;

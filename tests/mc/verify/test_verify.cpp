@@ -306,21 +306,40 @@ TEST(Verify, AFormValueThatIsNotANumberComesWithANote) {
   EXPECT_GE(missing, 1) << "the case no longer reaches the path it tests";
 }
 
-// A cell's scenario is read, but until the cell is sampled its report says that its figures are the
-// idealized cell's; the same scenario without `cell` has no such note.
-TEST(Verify, ACellScenarioSaysItsFiguresAreStillTheIdealizedCells) {
-  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/cell-paper.json");
-  nlohmann::json j = nlohmann::json::parse(in);
+// A cell's report carries the cell as built: its first-order model, and unless analytic_only its
+// sampled figures with the model's verdicts; a note says that the other figures are the idealized
+// cell's. Without `cell`, neither.
+TEST(Verify, ACellScenarioReportsTheCellAsBuilt) {
+  nlohmann::json j = test::cellScenarioJson();
   VerifyOptions o;
-  o.analytic_only = true;
-  auto cellNotes = [&](const nlohmann::json& scenario) {
-    const VerificationReport report = verify(test::scenarioFrom(scenario), o, RunControl::of(1, 1));
+  o.setSamples(20000);
+  o.cell.samples = 4000;
+  auto cellNotes = [](const VerificationReport& report) {
     return std::count_if(report.notes.begin(), report.notes.end(),
                          [](const std::string& n) { return n.rfind("cell: ", 0) == 0; });
   };
-  EXPECT_EQ(cellNotes(j), 1);
+  const VerificationReport report = verify(test::scenarioFrom(j), o, RunControl::of(1, 2));
+  ASSERT_TRUE(report.cell);
+  ASSERT_TRUE(report.cell->sampled);
+  EXPECT_EQ(report.cell->sampled->samples, 4000u);
+  EXPECT_EQ(report.cell->follower_verdicts.size(), 2u);
+  EXPECT_EQ(report.cell->pair_verdicts.size(), 1u);
+  EXPECT_TRUE(report.cell->parallel_verdict);
+  EXPECT_EQ(cellNotes(report), 1);
+  o.analytic_only = true;
+  const VerificationReport analytic = verify(test::scenarioFrom(j), o, RunControl::of(1, 2));
+  ASSERT_TRUE(analytic.cell);
+  EXPECT_FALSE(analytic.cell->sampled);
+  EXPECT_EQ(analytic.cell->model.followers.size(), 2u);
   j.erase("cell");
-  EXPECT_EQ(cellNotes(j), 0);
+  const VerificationReport idealized = verify(test::scenarioFrom(j), o, RunControl::of(1, 2));
+  EXPECT_FALSE(idealized.cell);
+  EXPECT_EQ(cellNotes(idealized), 0);
+  o.cell.samples = 0;
+  EXPECT_NE(test::inputErrorOf([&] {
+              verify(test::scenarioFrom(j), o, RunControl::of(1, 2));
+            }).find("cell.samples"),
+            std::string::npos);
 }
 
 TEST(Verify, SeventeenArmsInSeries) {

@@ -132,6 +132,9 @@ std::vector<Eigen::Vector3d> parsePoints(const Node& node) {
 // The touch configurations of one arm (degrees in, radians out), one per point.
 std::vector<Eigen::VectorXd> parseTouches(const Node& node, const RobotSpec& robot) {
   const std::size_t n = node.arraySize();
+  if (n > kMaxTouchesPerCalibration)
+    node.fail("expected at most " + std::to_string(kMaxTouchesPerCalibration) +
+              " touch configurations (got " + std::to_string(n) + ")");
   std::vector<Eigen::VectorXd> touches;
   for (std::size_t i = 0; i < n; ++i)
     touches.push_back(degreesToRadians(node.at(i).numbers(robot.links.size())));

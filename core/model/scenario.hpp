@@ -28,6 +28,9 @@ inline constexpr double kMaxLengthMm = 1e9;
 /// The largest clearance sigma: 90 deg, the sampler's range (its exact argument reduction), checked on
 /// load so that the error names the field.
 inline constexpr double kMaxClearanceSigmaDeg = 90.0;
+/// The most touches of one calibration entry: the cell's first-order model evaluates the whole cell
+/// twice per random input, and every touch adds inputs, so its cost grows as the square of the touches.
+inline constexpr std::size_t kMaxTouchesPerCalibration = 64;
 
 /// A robot type: DH chain, random model and tool. Angles in radians, lengths in mm.
 struct RobotSpec {

@@ -82,6 +82,12 @@ TEST(CellScenario, TouchesThatNoRigidTransformFitsNameTheResidual) {
   j["calibration"][1]["touch_q_first"][0].erase(5);
   expectRejected(j, {"/calibration/1/touch_q_first/0", "expected an array of 6 elements"});
   j = test::cellScenarioJson();
+  for (int k = 0; k < 61; ++k) {  // 65 touches: beyond the limit
+    j["calibration"][1]["touch_q_first"].push_back(j["calibration"][1]["touch_q_first"][0]);
+    j["calibration"][1]["touch_q_second"].push_back(j["calibration"][1]["touch_q_second"][0]);
+  }
+  expectRejected(j, {"/calibration/1/touch_q_first", "at most 64 touch configurations (got 65)"});
+  j = test::cellScenarioJson();
   j["calibration"][1]["method"] = "two-point";
   expectRejected(j, {"/calibration/1/method", "two-point takes exactly 2 point pairs"});
 }

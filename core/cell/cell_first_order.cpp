@@ -44,9 +44,9 @@ CellVarianceShare varianceShare(const CellModel& model, const Eigen::MatrixXd& j
     switch (in.source) {
       case CellSource::kLink:
       case CellSource::kTaskClearance:
-        (in.arm == model.leader()             ? share.leader
-         : in.arm == model.followers()[f].arm ? share.follower
-                                              : share.other_followers) += part;
+        (in.arm == model.leader()                       ? share.leader
+         : in.arm == model.followers()[f].component.arm ? share.follower
+                                                        : share.other_followers) += part;
         break;
       case CellSource::kTouchClearance: {
         const CalibrationSpec& c = entries[static_cast<std::size_t>(in.calibration)];
@@ -139,6 +139,7 @@ CellFirstOrderModel cellFirstOrderModel(const CellModel& model, double delta,
     for (Eigen::Index b = 0; b < sd.size(); ++b)
       m.correlation(a, b) = sd[a] > 0.0 && sd[b] > 0.0 ? m.covariance(a, b) / (sd[a] * sd[b]) : 0.0;
   for (std::size_t f = 0; f < model.followers().size(); ++f) {
+    m.components.push_back(model.followers()[f].component);
     m.followers.push_back(reliabilityOfError(followerError(m.jacobian, f), delta));
     m.shares.push_back(varianceShare(model, m.jacobian, f));
   }

@@ -39,6 +39,7 @@ struct CellFirstOrderModel {
   Eigen::MatrixXd jacobian;     ///< 3k x inputs: d m / d z at z = 0, followers stacked in order
   Eigen::MatrixXd covariance;   ///< 3k x 3k, mm^2
   Eigen::MatrixXd correlation;  ///< of the stacked mismatch components (0 where a component has no variance)
+  std::vector<ComponentId> components;    ///< the followers, in CellModel::followers() order
   std::vector<ArmReliability> followers;  ///< FOSM and linear-exact, per follower
   std::vector<CellVarianceShare> shares;  ///< per follower
   /// P(both fail) of each follower pair, k x k (the diagonal: the linear-exact Pf), and the failure

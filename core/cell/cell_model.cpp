@@ -108,6 +108,8 @@ CellModel::CellModel(const Scenario& scenario, const SystemGeometry& geometry) :
   leader_ = scenario.armIndex(scenario.leader->arm);
   reported_leader_ = geometry.leader->tool_pose;
   for (const CalibrationOutcome& c : geometry.calibrations) true_transforms_.push_back(c.transform);
+  for (const CalibrationSpec& c : scenario.calibration)
+    calibration_arms_.push_back({scenario.armIndex(c.first), scenario.armIndex(c.second)});
   addInputs();
   addFollowers(geometry);
 }
@@ -128,14 +130,14 @@ void CellModel::addInputs() {
     const CalibrationSpec& spec = scenario_.calibration[c];
     const int entry = static_cast<int>(c);
     for (std::size_t t = 0; t < spec.touch_q_first.size(); ++t) {
-      for (const std::string* name : {&spec.first, &spec.second}) {
-        const int arm = scenario_.armIndex(*name), touch = static_cast<int>(t);
+      for (const bool first : {true, false}) {
+        const int arm = calibration_arms_[c][first ? 0 : 1], touch = static_cast<int>(t);
         const RandomModel& r = scenario_.robotOf(scenario_.arms[static_cast<std::size_t>(arm)]).random;
         if (cell.touch_clearance == TouchClearance::kFresh)
           for (int k = 0; k < r.sigma_clearance.size(); ++k)
-            add({CellSource::kTouchClearance, arm, entry, touch, k, r.sigma_clearance[k]});
+            add({CellSource::kTouchClearance, arm, entry, touch, k, r.sigma_clearance[k], first});
         for (int axis = 0; axis < 3; ++axis)
-          add({CellSource::kTouchNoise, arm, entry, touch, axis, cell.touch_noise_sigma});
+          add({CellSource::kTouchNoise, arm, entry, touch, axis, cell.touch_noise_sigma, first});
       }
     }
     if (spec.pose_sigma)
@@ -150,8 +152,7 @@ void CellModel::addFollowers(const SystemGeometry& geometry) {
   const std::string& leader = scenario_.leader->arm;
   for (const FollowerSolution& f : geometry.followers) {
     CellFollower follower;
-    follower.arm = scenario_.armIndex(f.name);
-    follower.name = f.name;
+    follower.component = {scenario_.armIndex(f.name), ComponentRole::kFollower};
     follower.q_nominal = f.ik.best().q;
     follower.path = calibrationPath(scenario_.calibration, leader, f.name);
     follower.true_transform = composed(follower.path, true_transforms_);
@@ -166,10 +167,11 @@ CellWorkspace::CellWorkspace(const CellModel& model) {
     task.push_back(zeroDeviation(model.arm(static_cast<int>(a)).dof()));
     data.emplace_back(model.arm(static_cast<int>(a)));
   }
-  for (const CalibrationSpec& c : s.calibration) {
-    const std::size_t touches = c.touch_q_first.size();
-    touch_first.emplace_back(touches, zeroDeviation(model.arm(s.armIndex(c.first)).dof()));
-    touch_second.emplace_back(touches, zeroDeviation(model.arm(s.armIndex(c.second)).dof()));
+  for (std::size_t c = 0; c < s.calibration.size(); ++c) {
+    const std::size_t touches = s.calibration[c].touch_q_first.size();
+    const auto [first, second] = model.calibrationArms(static_cast<int>(c));
+    touch_first.emplace_back(touches, zeroDeviation(model.arm(first).dof()));
+    touch_second.emplace_back(touches, zeroDeviation(model.arm(second).dof()));
     noise_first.emplace_back(touches, Eigen::Vector3d::Zero());
     noise_second.emplace_back(touches, Eigen::Vector3d::Zero());
   }
@@ -191,12 +193,11 @@ void scatterInputs(const CellModel& model, std::span<const double> z, CellWorksp
     }
   for (Pose6& p : w.pose_deviation) p.fill(0.0);
   w.sensor.setZero();
-  const std::vector<CalibrationSpec>& entries = model.scenario().calibration;
   for (std::size_t i = 0; i < model.inputs().size(); ++i) {
     const CellInput& in = model.inputs()[i];
     const double v = in.sigma * z[i];
     const auto c = static_cast<std::size_t>(in.calibration), t = static_cast<std::size_t>(in.touch);
-    const bool first = in.calibration >= 0 && model.scenario().armIndex(entries[c].first) == in.arm;
+    const bool first = in.first_arm;
     switch (in.source) {
       case CellSource::kLink:
         w.task[static_cast<std::size_t>(in.arm)].setStacked(in.index, v);
@@ -249,7 +250,7 @@ void estimateCalibrations(const CellModel& model, CellWorkspace& w) {
       w.estimated[c] = spec.pose_sigma ? transformFromPose(pose) : model.trueTransform(static_cast<int>(c));
       continue;
     }
-    const int first = s.armIndex(spec.first), second = s.armIndex(spec.second);
+    const auto [first, second] = model.calibrationArms(static_cast<int>(c));
     recordTouches(model.arm(first), spec.touch_q_first, spec.points_in_first,
                   w.task[static_cast<std::size_t>(first)], w.touch_first[c], w.noise_first[c], shared,
                   w.recorded_first);
@@ -283,11 +284,12 @@ void evaluateCell(const CellModel& model, std::span<const double> z, CellWorkspa
   out.newton_iterations = out.closed_form = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const CellFollower& f = model.followers()[i];
-    const auto arm = static_cast<std::size_t>(f.arm);
+    const auto arm = static_cast<std::size_t>(f.component.arm);
     const Transform target = composed(f.path, w.estimated).inverse() * aim * f.contact_inverse;  // Eq. 30
-    out.q[i] = solveOnBranch(model.arm(f.arm), w.data[arm], target, f.q_nominal, out.newton_iterations,
-                             out.closed_form);
-    const Eigen::Vector3d tool = f.true_transform * toolPoint(model.arm(f.arm), out.q[i], &w.task[arm]);
+    out.q[i] = solveOnBranch(model.arm(f.component.arm), w.data[arm], target, f.q_nominal,
+                             out.newton_iterations, out.closed_form);
+    const Eigen::Vector3d tool =
+        f.true_transform * toolPoint(model.arm(f.component.arm), out.q[i], &w.task[arm]);
     out.mismatch[i] = tool - (actual * f.contact_inverse).translation();
   }
 }

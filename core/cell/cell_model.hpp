@@ -49,14 +49,14 @@ struct CellInput {
   /// kLink: the stacked input [a_1..a_n, d_1..d_n]; the clearances: the joint; kTouchNoise, kSensor: the
   /// axis; kPose: the pose parameter [x, y, z, rx, ry, rz]
   int index = 0;
-  double sigma = 0.0;  ///< mm; radians for clearances; a pose parameter in the pose's own mm or degrees
+  double sigma = 0.0;      ///< mm; radians for clearances; a pose parameter in the pose's own mm or degrees
+  bool first_arm = false;  ///< kTouchClearance, kTouchNoise: the entry's first arm (else its second)
 };
 
-/// A follower of the cell: its arm, its nominal configuration (the idealized cell's IK solution) and
-/// the leader's true transform to it.
+/// A follower of the cell: the component (its arm as a follower), its nominal configuration (the
+/// idealized cell's IK solution) and the leader's true transform to it.
 struct CellFollower {
-  int arm = -1;
-  std::string name;
+  ComponentId component;
   Eigen::VectorXd q_nominal;
   Transform true_transform = Transform::Identity();   ///< T_true(L, i), Eq. 23 over the true transforms
   Transform contact_inverse = Transform::Identity();  ///< C_i^-1
@@ -81,6 +81,10 @@ class CellModel {
   const Transform& trueTransform(int calibration) const {
     return true_transforms_[static_cast<std::size_t>(calibration)];
   }
+  /// The arms of a calibration entry: its first and its second (scenario arm indices).
+  const std::array<int, 2>& calibrationArms(int calibration) const {
+    return calibration_arms_[static_cast<std::size_t>(calibration)];
+  }
 
  private:
   void addInputs();
@@ -91,6 +95,7 @@ class CellModel {
   int leader_ = -1;
   Transform reported_leader_ = Transform::Identity();  ///< R_L: nominal FK at the leader's actual angles
   std::vector<Transform> true_transforms_;
+  std::vector<std::array<int, 2>> calibration_arms_;
   std::vector<CellInput> inputs_;
   std::vector<CellFollower> followers_;
 };

@@ -364,8 +364,7 @@ json cellJson(const VerificationReport& r) {
   json j = cellSetupJson(r.scenario, r.geometry);
   j["followers"] = json::array();
   for (std::size_t i = 0; i < m.followers.size(); ++i) {
-    const ComponentId id{r.scenario.armIndex(r.geometry.followers[i].name), ComponentRole::kFollower};
-    json f = {{"name", r.scenario.componentName(id)},
+    json f = {{"name", r.scenario.componentName(m.components[i])},
               {"pf_fosm", m.followers[i].fosm.pf},
               {"pf_linear_exact", m.followers[i].linear_exact.pf},
               {"mean_mismatch_mm", m.followers[i].mean_error_mm},

@@ -53,9 +53,7 @@ void printCell(std::ostream& out, const mc::VerificationReport& report) {
   out << line;
   std::vector<std::string> names;
   for (std::size_t i = 0; i < m.followers.size(); ++i) {
-    const ComponentId id{report.scenario.armIndex(report.geometry.followers[i].name),
-                         ComponentRole::kFollower};
-    names.push_back(report.scenario.componentName(id));
+    names.push_back(report.scenario.componentName(m.components[i]));
     cellRow(out, names.back(), valueText(m.followers[i].linear_exact.pf), valueText(m.followers[i].fosm.pf),
             sampled ? &sampled->followers[i] : nullptr, sampled ? &cell.follower_verdicts[i] : nullptr);
   }

@@ -150,7 +150,7 @@ TEST(CellModel, TheCellsErrorsMoveEveryFollowerAndNewtonStaysOnTheBranch) {
     const CellOutcome& o = cell.at(normals(cell.model.inputs().size(), seed));
     for (std::size_t i = 0; i < 2; ++i) {
       EXPECT_GT(o.mismatch[i].norm(), 1e-3);
-      const ArmModel& arm = cell.model.arm(cell.model.followers()[i].arm);
+      const ArmModel& arm = cell.model.arm(cell.model.followers()[i].component.arm);
       EXPECT_EQ(ikBranchOf(arm, o.q[i]), ikBranchOf(arm, cell.model.followers()[i].q_nominal));
     }
     steps += o.newton_iterations;

@@ -11,22 +11,47 @@ namespace mmrel {
 
 namespace {
 
-// d m / d z at z = 0 by central differences, one input at a time.
-Eigen::MatrixXd cellJacobian(const CellModel& model) {
+// The pose parameters [x, y, z, a, b, c] (mm, degrees) of every calibration entry's estimate.
+void estimatedPoses(const CellWorkspace& workspace, std::vector<Pose6>& poses) {
+  poses.resize(workspace.estimated.size());
+  for (std::size_t c = 0; c < poses.size(); ++c) poses[c] = poseFromTransform(workspace.estimated[c]);
+}
+
+// d m / d z and d pose(T_c) / d z at z = 0 by central differences, one input at a time.
+struct CellJacobians {
+  Eigen::MatrixXd mismatch;                ///< 3k x inputs
+  std::vector<Eigen::MatrixXd> transform;  ///< [calibration]: 6 x inputs, mm and degrees
+};
+
+CellJacobians cellJacobians(const CellModel& model) {
   const std::size_t inputs = model.inputs().size(), followers = model.followers().size();
+  const std::size_t calibrations = model.scenario().calibration.size();
+  const auto columns = static_cast<Eigen::Index>(inputs);
   CellWorkspace workspace(model);
   CellOutcome plus, minus;
+  std::vector<Pose6> pose_plus, pose_minus;
   std::vector<double> z(inputs, 0.0);
-  Eigen::MatrixXd j(3 * static_cast<Eigen::Index>(followers), static_cast<Eigen::Index>(inputs));
+  CellJacobians j{Eigen::MatrixXd(3 * static_cast<Eigen::Index>(followers), columns),
+                  std::vector<Eigen::MatrixXd>(calibrations, Eigen::MatrixXd(6, columns))};
+  constexpr double kTwoSteps = 2.0 * kCellJacobianStep;
   for (std::size_t i = 0; i < inputs; ++i) {
+    const auto column = static_cast<Eigen::Index>(i);
     z[i] = kCellJacobianStep;
     evaluateCell(model, z, workspace, plus);
+    estimatedPoses(workspace, pose_plus);
     z[i] = -kCellJacobianStep;
     evaluateCell(model, z, workspace, minus);
+    estimatedPoses(workspace, pose_minus);
     z[i] = 0.0;
     for (std::size_t f = 0; f < followers; ++f)
-      j.block<3, 1>(3 * static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(i)) =
-          (plus.mismatch[f] - minus.mismatch[f]) / (2.0 * kCellJacobianStep);
+      j.mismatch.block<3, 1>(3 * static_cast<Eigen::Index>(f), column) =
+          (plus.mismatch[f] - minus.mismatch[f]) / kTwoSteps;
+    for (std::size_t c = 0; c < calibrations; ++c)
+      for (std::size_t k = 0; k < 6; ++k) {
+        double difference = pose_plus[c][k] - pose_minus[c][k];
+        if (k >= 3) difference = std::remainder(difference, 360.0);  // an angle across +-180 degrees
+        j.transform[c](static_cast<Eigen::Index>(k), column) = difference / kTwoSteps;
+      }
   }
   return j;
 }
@@ -119,6 +144,11 @@ void addJointProbabilities(CellFirstOrderModel& m, double delta, const JointExce
           spread > 0.0 ? (pab - pa * pb) / spread : std::numeric_limits<double>::quiet_NaN();
     }
   }
+  if (m.pair_pf.allFinite()) {
+    const ComponentProbabilities p{m.pair_pf.diagonal(), m.pair_pf,
+                                   (m.indicator_correlation.array() >= 0.0).all()};
+    m.parallel_bounds = parallelSystemBounds(p);
+  }
   if (k == 1) m.parallel_pf = m.pair_pf(0, 0);
   if (k == 2) m.parallel_pf = m.pair_pf(0, 1);
   if (k == 3) m.parallel_pf = jointProbability(m, {0, 1, 2}, delta, options, memo);
@@ -131,7 +161,9 @@ CellFirstOrderModel cellFirstOrderModel(const CellModel& model, double delta,
   if (!std::isfinite(delta) || !(delta > 0.0))
     throw InputError("delta: must be finite and > 0, got " + formatValue(delta));
   CellFirstOrderModel m;
-  m.jacobian = cellJacobian(model);
+  CellJacobians jacobians = cellJacobians(model);
+  m.jacobian = std::move(jacobians.mismatch);
+  for (const Eigen::MatrixXd& t : jacobians.transform) m.transform_covariance.push_back(t * t.transpose());
   m.covariance = m.jacobian * m.jacobian.transpose();
   const Eigen::VectorXd sd = m.covariance.diagonal().cwiseSqrt();
   m.correlation = Eigen::MatrixXd::Zero(m.covariance.rows(), m.covariance.cols());

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/bounds/bound_methods.hpp"
 #include "mmrel/core/cell/cell_model.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/first_order/joint_exceedance.hpp"
@@ -36,8 +37,11 @@ struct CellVarianceShare {
 };
 
 struct CellFirstOrderModel {
-  Eigen::MatrixXd jacobian;     ///< 3k x inputs: d m / d z at z = 0, followers stacked in order
-  Eigen::MatrixXd covariance;   ///< 3k x 3k, mm^2
+  Eigen::MatrixXd jacobian;    ///< 3k x inputs: d m / d z at z = 0, followers stacked in order
+  Eigen::MatrixXd covariance;  ///< 3k x 3k, mm^2
+  /// [calibration entry]: the covariance of its estimate's pose [x, y, z, a, b, c] (mm, degrees), 6 x 6;
+  /// zero for an exact pose.
+  std::vector<Eigen::Matrix<double, 6, 6>> transform_covariance;
   Eigen::MatrixXd correlation;  ///< of the stacked mismatch components (0 where a component has no variance)
   std::vector<ComponentId> components;    ///< the followers, in CellModel::followers() order
   std::vector<ArmReliability> followers;  ///< FOSM and linear-exact, per follower
@@ -47,6 +51,9 @@ struct CellFirstOrderModel {
   Eigen::MatrixXd pair_pf, indicator_correlation;
   /// P(every follower fails), for up to 3 followers (the joint-exceedance machinery's reach).
   std::optional<double> parallel_pf;
+  /// The parallel figure's bounds by every method from the model's marginals and pairs (the paper's
+  /// methods on the cell's own probabilities), the widest first; empty where a pair is NaN.
+  std::vector<NamedInterval> parallel_bounds;
   double relative_error = 0.0;  ///< the joint probabilities' largest stated error, relative
   /// Why a joint probability is NaN: the machinery needs a joint density, which followers driven by
   /// the leader's errors alone do not have (the rotation about the line through both grasp points moves

@@ -128,6 +128,16 @@ json intervalJson(const Interval& i) {
   return json::array({i.lower, i.upper});
 }
 
+json matrixJson(const Eigen::MatrixXd& matrix) {
+  json rows = json::array();
+  for (Eigen::Index a = 0; a < matrix.rows(); ++a) {
+    json row = json::array();
+    for (Eigen::Index b = 0; b < matrix.cols(); ++b) row.push_back(matrix(a, b));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 json poseJson(const Transform& t) {
   const Pose6 p = poseFromTransform(t);
   return json(std::vector<double>(p.begin(), p.end()));

@@ -362,6 +362,8 @@ json cellJson(const VerificationReport& r) {
   const CellVerification& cell = *r.cell;
   const CellFirstOrderModel& m = cell.model;
   json j = cellSetupJson(r.scenario, r.geometry);
+  for (std::size_t c = 0; c < m.transform_covariance.size(); ++c)
+    j["calibrations"][c]["transform_covariance"] = json_detail::matrixJson(m.transform_covariance[c]);
   j["followers"] = json::array();
   for (std::size_t i = 0; i < m.followers.size(); ++i) {
     json f = {{"name", r.scenario.componentName(m.components[i])},
@@ -394,23 +396,24 @@ json cellJson(const VerificationReport& r) {
     for (const NamedInterval& n : paper->methods)
       parallel["paper_bounds"][n.name()] = json_detail::intervalJson(n.interval);
   parallel["model_pf"] = m.parallel_pf ? finiteOrNull(*m.parallel_pf) : json(nullptr);
+  parallel["model_bounds"] = json::object();
+  for (const NamedInterval& n : m.parallel_bounds)
+    parallel["model_bounds"][n.name()] = json_detail::intervalJson(n.interval);
   parallel["model_relative_error"] = m.relative_error;
   if (cell.sampled) {
     parallel["mc"] = json_detail::briefEstimateJson(cell.sampled->parallel);
     if (cell.parallel_verdict) parallel["model_verdict"] = toString(*cell.parallel_verdict);
+    parallel["model_bound_verdicts"] = json::object();
+    for (std::size_t b = 0; b < m.parallel_bounds.size(); ++b)
+      parallel["model_bound_verdicts"][m.parallel_bounds[b].name()] =
+          toString(cell.parallel_bound_verdicts[b]);
     j["run"] = {{"samples", cell.sampled->samples},
                 {"newton_steps", cell.sampled->newton_steps},
                 {"closed_form", cell.sampled->closed_form},
                 {"seconds", cell.sampled->seconds}};
   }
   j["parallel"] = parallel;
-  json correlation = json::array();
-  for (Eigen::Index a = 0; a < m.correlation.rows(); ++a) {
-    json row = json::array();
-    for (Eigen::Index b = 0; b < m.correlation.cols(); ++b) row.push_back(m.correlation(a, b));
-    correlation.push_back(row);
-  }
-  j["correlation"] = {{"mismatch", correlation}};
+  j["correlation"] = {{"mismatch", json_detail::matrixJson(m.correlation)}};
   if (!m.note.empty()) j["note"] = m.note;
   return j;
 }
@@ -442,15 +445,10 @@ std::string toJson(const FormResult& form, int indent) {
 
 std::string toJson(const BoundsReport& r, int indent) {
   const ComponentProbabilities& p = r.probabilities;
-  json pf = json::array(), pair = json::array();
-  for (Eigen::Index i = 0; i < p.pf.size(); ++i) {
-    pf.push_back(p.pf[i]);
-    json row = json::array();
-    for (Eigen::Index j = 0; j < p.pf.size(); ++j) row.push_back(p.pf_pair(i, j));
-    pair.push_back(row);
-  }
+  json pf = json::array();
+  for (Eigen::Index i = 0; i < p.pf.size(); ++i) pf.push_back(p.pf[i]);
   json report = {{"pf", pf},
-                 {"pf_pair", pair},
+                 {"pf_pair", json_detail::matrixJson(p.pf_pair)},
                  {"series", json_detail::seriesJson(r.series)},
                  {"parallel", json_detail::parallelJson(r.parallel)},
                  {"metrics",

@@ -205,6 +205,8 @@ CellVerification verifyCell(const VerificationReport& report, const RunControl& 
           check(cell.sampled->pairs[pair++],
                 cell.model.pair_pf(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b))));
   if (cell.model.parallel_pf) cell.parallel_verdict = check(cell.sampled->parallel, *cell.model.parallel_pf);
+  for (const NamedInterval& bound : cell.model.parallel_bounds)
+    cell.parallel_bound_verdicts.push_back(verdictOf(cell.sampled->parallel, bound.interval));
   return cell;
 }
 

@@ -63,6 +63,8 @@ struct CellVerification {
   /// sampled interval against the model's value widened by its stated error (none with analytic_only).
   std::vector<Verdict> follower_verdicts, pair_verdicts;
   std::optional<Verdict> parallel_verdict;
+  /// The parallel figure's sampled interval against each of the model's bounds (model.parallel_bounds).
+  std::vector<Verdict> parallel_bound_verdicts;
 };
 
 /// Every setting of a verification; how it runs (seed, threads, processes, hooks) is RunControl's.

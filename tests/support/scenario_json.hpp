@@ -17,9 +17,10 @@ inline nlohmann::json paperScenarioJson() {
   return nlohmann::json::parse(in);
 }
 
-/// examples/cell-paper.json, parsed: the paper's example as the cell as built.
-inline nlohmann::json cellScenarioJson() {
-  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/cell-paper.json");
+/// examples/<name>.json, parsed; by default cell-paper, the paper's example as the cell as built
+/// (cell-far-touches and cell-sensed-leader are its variants).
+inline nlohmann::json cellScenarioJson(const std::string& name = "cell-paper") {
+  std::ifstream in(std::string(MMREL_SOURCE_DIR) + "/examples/" + name + ".json");
   return nlohmann::json::parse(in);
 }
 

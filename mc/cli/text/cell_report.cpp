@@ -25,15 +25,20 @@ std::string valueText(double p) {
   return std::isfinite(p) ? scientific(p, 4) : std::string("n/a");
 }
 
+// A share in percent: one decimal, or two significant digits below 0.1 % (the probe's noise).
+std::string percentText(double share) {
+  const double percent = 100.0 * share;
+  return (percent >= 0.1 ? fixed(percent, 1) : scientific(percent, 1)) + " %";
+}
+
 void printShares(std::ostream& out, const std::string& name, const CellVarianceShare& s) {
-  out << "  " << name << "  leader " << fixed(100 * s.leader, 1) << " %, itself "
-      << fixed(100 * s.follower, 1) << " %";
-  if (s.other_followers > 0.0) out << ", other followers " << fixed(100 * s.other_followers, 1) << " %";
+  out << "  " << name << "  leader " << percentText(s.leader) << ", itself " << percentText(s.follower);
+  if (s.other_followers > 0.0) out << ", other followers " << percentText(s.other_followers);
   for (const auto& [frames, share] : s.touches)
-    if (share > 0.0) out << ", touches " << frames << " " << fixed(100 * share, 1) << " %";
-  if (s.noise > 0.0) out << ", probe noise " << fixed(100 * s.noise, 2) << " %";
-  if (s.sensor > 0.0) out << ", sensor " << fixed(100 * s.sensor, 1) << " %";
-  if (s.pose > 0.0) out << ", poses " << fixed(100 * s.pose, 1) << " %";
+    if (share > 0.0) out << ", touches " << frames << " " << percentText(share);
+  if (s.noise > 0.0) out << ", probe noise " << percentText(s.noise);
+  if (s.sensor > 0.0) out << ", sensor " << percentText(s.sensor);
+  if (s.pose > 0.0) out << ", poses " << percentText(s.pose);
   out << "\n";
 }
 
@@ -70,6 +75,17 @@ void printCell(std::ostream& out, const mc::VerificationReport& report) {
     if (paper->parallel)
       out << "  the paper's parallel interval (idealized cell, Eq. 27): "
           << intervalText(paper->parallel->narrow) << "\n";
+  if (!m.parallel_bounds.empty()) {
+    std::size_t narrowest = 0;
+    for (std::size_t b = 1; b < m.parallel_bounds.size(); ++b)
+      if (m.parallel_bounds[b].interval.length() < m.parallel_bounds[narrowest].interval.length())
+        narrowest = b;
+    out << "  the model's parallel interval (the cell's own marginals and pairs, "
+        << m.parallel_bounds[narrowest].name()
+        << "): " << intervalText(m.parallel_bounds[narrowest].interval);
+    if (sampled) out << ", " << toString(cell.parallel_bound_verdicts[narrowest]);
+    out << "\n";
+  }
   out << "  what drives each follower's mismatch (shares of tr Cov(m_i)):\n";
   for (std::size_t i = 0; i < m.followers.size(); ++i) printShares(out, names[i], m.shares[i]);
   if (sampled)

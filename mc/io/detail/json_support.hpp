@@ -25,6 +25,8 @@ using nlohmann::json;
 json intervalJson(const Interval& interval);
 json poseJson(const Transform& t);
 json degreesJson(const Eigen::VectorXd& radians);
+/// A matrix as an array of its rows.
+json matrixJson(const Eigen::MatrixXd& matrix);
 
 json scenarioJson(const Scenario& scenario);
 json seriesJson(const SeriesBounds& series);

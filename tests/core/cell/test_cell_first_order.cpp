@@ -15,15 +15,29 @@
 #include "mmrel/core/cell/cell_first_order.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
+#include "mmrel/core/kinematics/pose.hpp"
 
 namespace mmrel {
 namespace {
 
 using Cell = test::CellOf;
 
+// Each entry of a sample covariance of n Gaussian draws against the model's, within 4 standard errors:
+// se(C_ab) = sqrt((C_aa C_bb + C_ab^2) / n).
+void expectCovarianceWithin4Se(const Eigen::MatrixXd& sampled, const Eigen::MatrixXd& c, int n,
+                               const std::string& what) {
+  ASSERT_EQ(sampled.rows(), c.rows());
+  for (Eigen::Index a = 0; a < c.rows(); ++a)
+    for (Eigen::Index b = a; b < c.cols(); ++b) {
+      const double se = std::sqrt((c(a, a) * c(b, b) + c(a, b) * c(a, b)) / n);
+      EXPECT_LE(std::abs(sampled(a, b) - c(a, b)), 4.0 * se)
+          << what << " entry " << a << ", " << b << ": sampled " << sampled(a, b) << ", model " << c(a, b);
+    }
+}
+
 // At sigmas scaled by 1e-2 the cell is linear to about 1e-2 of its spread: the sample covariance of
-// m / 1e-2 over 20,000 samples matches J J' entry by entry within 4 standard errors,
-// se(C_ab) = sqrt((C_aa C_bb + C_ab^2) / n) for Gaussian m.
+// m / 1e-2 over 20,000 samples matches J J' entry by entry within 4 standard errors, and so does each
+// calibration's estimated pose (its deviation from the true transform's, over 1e-2).
 TEST(CellFirstOrder, TheCovarianceIsTheSampledCellsAtSmallSigmas) {
   Cell cell(test::cellScenarioJson());
   const CellFirstOrderModel first = cellFirstOrderModel(cell.model, cell.scenario.delta);
@@ -35,22 +49,51 @@ TEST(CellFirstOrder, TheCovarianceIsTheSampledCellsAtSmallSigmas) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal;
   std::vector<double> z(inputs);
+  const std::size_t calibrations = cell.scenario.calibration.size();
+  ASSERT_EQ(first.transform_covariance.size(), calibrations);
+  std::vector<Pose6> nominal(calibrations);
+  for (std::size_t c = 0; c < calibrations; ++c)
+    nominal[c] = poseFromTransform(cell.model.trueTransform(static_cast<int>(c)));
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(6, 6);
+  std::vector<Eigen::MatrixXd> transform_sum(calibrations, Eigen::MatrixXd::Zero(6, 6));
   for (int s = 0; s < kSamples; ++s) {
     for (double& v : z) v = kScale * normal(rng);
     evaluateCell(cell.model, z, workspace, outcome);
     Eigen::Matrix<double, 6, 1> m;
     m << outcome.mismatch[0] / kScale, outcome.mismatch[1] / kScale;
     sum += m * m.transpose();
-  }
-  const Eigen::MatrixXd sampled = sum / kSamples;  // mean 0 to first order
-  const Eigen::MatrixXd& c = first.covariance;
-  for (int a = 0; a < 6; ++a)
-    for (int b = a; b < 6; ++b) {
-      const double se = std::sqrt((c(a, a) * c(b, b) + c(a, b) * c(a, b)) / kSamples);
-      EXPECT_LE(std::abs(sampled(a, b) - c(a, b)), 4.0 * se)
-          << "entry " << a << ", " << b << ": sampled " << sampled(a, b) << ", model " << c(a, b);
+    for (std::size_t c = 0; c < calibrations; ++c) {
+      const Pose6 pose = poseFromTransform(workspace.estimated[c]);
+      Eigen::Matrix<double, 6, 1> d;
+      for (int k = 0; k < 6; ++k) {
+        const double deviation = pose[k] - nominal[c][k];
+        d[k] = (k < 3 ? deviation : std::remainder(deviation, 360.0)) / kScale;  // degrees across +-180
+      }
+      transform_sum[c] += d * d.transpose();
     }
+  }
+  expectCovarianceWithin4Se(sum / kSamples, first.covariance, kSamples, "mismatch");  // mean 0 to first order
+  for (std::size_t c = 0; c < calibrations; ++c)
+    expectCovarianceWithin4Se(transform_sum[c] / kSamples, first.transform_covariance[c], kSamples,
+                              "calibration " + std::to_string(c));
+}
+
+// A calibration given as a pose with pose_sigma is that pose plus independent normals on its six
+// parameters: its estimate's covariance is diag(pose_sigma^2) in mm and degrees, exactly.
+TEST(CellFirstOrder, APoseSigmaIsTheCalibrationsCovariance) {
+  nlohmann::json j = test::withExactCalibrations(test::cellScenarioJson());
+  const std::vector<double> sigma = {0.5, 0.25, 0.125, 0.1, 0.2, 0.3};
+  j["calibration"][1]["pose_sigma"] = sigma;
+  Cell cell(j);
+  const CellFirstOrderModel first = cellFirstOrderModel(cell.model, cell.scenario.delta);
+  ASSERT_EQ(first.transform_covariance.size(), 2u);
+  EXPECT_EQ(first.transform_covariance[0], (Eigen::Matrix<double, 6, 6>::Zero()));  // an exact pose
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b)
+      EXPECT_NEAR(first.transform_covariance[1](a, b), a == b ? sigma[a] * sigma[a] : 0.0, 1e-8)
+          << a << ", " << b;
+  EXPECT_GT(first.shares[1].pose, 0.0);
+  EXPECT_EQ(first.shares[0].pose, 0.0);
 }
 
 // Leader clearance k turns the actual pose A_L about joint axis k: d pos(A_L C^-1) / d zeta_k =
@@ -112,6 +155,12 @@ TEST(CellFirstOrder, SharesAddUpAndTheProbabilitiesAreTheGaussianModels) {
   EXPECT_GT(first.pair_pf(0, 1), first.pair_pf(0, 0) * first.pair_pf(1, 1));
   EXPECT_LE(first.pair_pf(0, 1), std::min(first.pair_pf(0, 0), first.pair_pf(1, 1)));
   EXPECT_GT(first.indicator_correlation(0, 1), 0.0);
+  // The paper's bounds on the cell's own marginals and pairs hold its parallel probability.
+  ASSERT_GE(first.parallel_bounds.size(), 5u);
+  for (const NamedInterval& bound : first.parallel_bounds)
+    EXPECT_TRUE(bound.interval.lower <= *first.parallel_pf * (1 + 1e-12) &&
+                *first.parallel_pf <= bound.interval.upper * (1 + 1e-12))
+        << bound.name() << " [" << bound.interval.lower << ", " << bound.interval.upper << "]";
   EXPECT_NEAR(first.correlation(0, 0), 1.0, 1e-12);
   EXPECT_TRUE(first.note.empty()) << first.note;
 }

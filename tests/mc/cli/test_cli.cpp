@@ -92,7 +92,6 @@ TEST(Cli, JsonToAFileKeepsTheTextReport) {
   EXPECT_NEAR(j["calibration"][0]["table6"]["O1O2"].get<double>(), 618.468, 0.01);
 }
 
-// --set reaches every setting by its path; --list-settings shows what a run would use.
 // `mmrel run examples/cell-paper.json` prints the cell as built: every follower, the pair and the
 // parallel figure beside the paper's interval, and the shares; its JSON has the `cell` object.
 TEST(Cli, ACellPrintsTheCellAsBuilt) {
@@ -113,6 +112,7 @@ TEST(Cli, ACellPrintsTheCellAsBuilt) {
   EXPECT_TRUE(j["cell"]["followers"][1]["variance_share"]["touches"].contains("R1-R3"));
 }
 
+// --set reaches every setting by its path; --list-settings shows what a run would use.
 TEST(Cli, SetReachesAnySettingAndListSettingsShowsIt) {
   const Outcome listed = run("run --samples 5000 --set form.max_design_points=3 --list-settings");
   EXPECT_EQ(listed.status, 0) << listed.out;

@@ -1,7 +1,8 @@
 // Crude sampling of the cell as built (mc/estimators/cell_sampler.hpp): where the physical mismatch
 // is exactly Gaussian (a sensed leader whose sensor's noise is the only error: m_i is that noise) the
 // estimates match the exact probability within 4 standard errors; the counts are the same bits on 1
-// and 2 threads; bad requests are errors naming them.
+// and 2 threads; on the three example cells the first-order model holds the sampled values; bad
+// requests are errors naming them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cell_fixture.hpp"
+#include "mmrel/core/cell/cell_first_order.hpp"
 #include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/io/scenario.hpp"
@@ -27,6 +29,40 @@ nlohmann::json sensorOnly(double sigma) {
   j["cell"] = {{"leader", {{"sensed", {{"sigma", sigma}}}}}};
   j = test::withExactCalibrations(j);
   return j;
+}
+
+// The example cells at the paper's sigmas: every follower's and the pair's sampled probability lies
+// within 4 standard errors of the first-order model's (its linearization error, measured at 2e6 samples
+// in docs/reliability-model.md, is below 3e-4, a fifth of one standard error here). And each example
+// shows what it was made for: the far block's touches drive most of the mismatch, and the sensed
+// leader leaves the leader almost nothing (its link deviations still act at its touches).
+TEST(CellSampler, TheExampleCellsModelHoldsTheirSampledValues) {
+  constexpr std::uint64_t kSamples = 30000;
+  for (const std::string name : {"cell-paper", "cell-far-touches", "cell-sensed-leader"}) {
+    Cell cell(test::cellScenarioJson(name));
+    const double delta = cell.scenario.delta;
+    const CellFirstOrderModel model = cellFirstOrderModel(cell.model, delta);
+    const CellSampleSummary s = sampleCell(cell.model, delta, kSamples, 0.95, RunControl::of(21, 2));
+    auto expectWithin4Se = [&](const Estimate& e, double p, const std::string& what) {
+      EXPECT_LE(std::abs(e.p - p), 4.0 * std::sqrt(p * (1.0 - p) / kSamples))
+          << name << " " << what << ": sampled " << e.p << ", model " << p;
+    };
+    ASSERT_EQ(s.followers.size(), 2u) << name;
+    for (std::size_t f = 0; f < 2; ++f)
+      expectWithin4Se(s.followers[f], model.followers[f].linear_exact.pf, "follower " + std::to_string(f));
+    expectWithin4Se(s.pairs[0], model.pair_pf(0, 1), "pair");
+    for (const CellVarianceShare& share : model.shares) {
+      double touches = 0.0;
+      for (const auto& [frames, part] : share.touches) touches += part;
+      if (name == "cell-far-touches") {
+        EXPECT_GT(touches, 0.6);
+      } else if (name == "cell-sensed-leader") {
+        EXPECT_LT(share.leader, 0.02);
+      } else {
+        EXPECT_GT(share.leader, 0.2);
+      }
+    }
+  }
 }
 
 TEST(CellSampler, AGaussianMismatchGivesTheExactProbabilityWithinFourStandardErrors) {

@@ -22,7 +22,13 @@ def sampled(steps):
     return [r[0] for r in rows], [r[1] for r in rows], [r[2][0] for r in rows], [r[2][1] for r in rows]
 
 
-def draw_steps(ax, task):
+def ci_label(report):
+    """The intervals' level: per check, the report's family-wise confidence spread over its intervals."""
+    testing = report.get("run", {}).get("multiple_testing")
+    return "%.4g%% CI" % (100 * testing["per_check_confidence"]) if testing else "CI"
+
+
+def draw_steps(ax, task, ci):
     colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
     for k, c in enumerate(task["components"]):
         colour = colours[k % len(colours)]
@@ -37,7 +43,7 @@ def draw_steps(ax, task):
             continue
         steps = task[key]["steps"]
         ts, p, lo, hi = sampled(steps)
-        ax.fill_between(ts, lo, hi, color=colour, alpha=0.25, linewidth=0, label=key + ", sampled 95% CI")
+        ax.fill_between(ts, lo, hi, color=colour, alpha=0.25, linewidth=0, label=key + ", sampled " + ci)
         ax.plot(ts, p, color=colour, linewidth=0.8)
     ax.set_yscale("log")
     ax.set_xlabel("t (s)")
@@ -46,7 +52,7 @@ def draw_steps(ax, task):
     ax.legend(fontsize=6, ncol=2)
 
 
-def draw_first_passage(ax, task):
+def draw_first_passage(ax, task, ci):
     figures = task["components"] + [dict(task[k], name=k) for k in ("series", "parallel") if k in task]
     for k, f in enumerate(figures):
         passage = f["first_passage"]
@@ -64,7 +70,7 @@ def draw_first_passage(ax, task):
             lo, hi = passage["mc"]["ci"]
             ax.errorbar([k + 0.25], [passage["mc"]["pf"]], yerr=[[passage["mc"]["pf"] - lo], [hi - passage["mc"]["pf"]]],
                         color="black", marker="o", markersize=3, capsize=3,
-                        label="first passage, sampled 95% CI" if k == 0 else None)
+                        label="first passage, sampled " + ci if k == 0 else None)
     ax.set_xticks(range(len(figures)), [f["name"] for f in figures], fontsize=7)
     ax.set_yscale("log")
     ax.set_title("first passage (fails at any step)")
@@ -80,8 +86,8 @@ def main():
         sys.exit(sys.argv[1] + ": the report has no trajectory (its scenario's arms follow none)")
     task = report["trajectory"]
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [2.2, 1]})
-    draw_steps(left, task)
-    draw_first_passage(right, task)
+    draw_steps(left, task, ci_label(report))
+    draw_first_passage(right, task, ci_label(report))
     fig.suptitle("%s: %d steps, %d samples" % (report["scenario"]["name"], len(task["steps"]), task["samples"]))
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=130)

@@ -1,7 +1,9 @@
 #include "mmrel/mc/estimators/estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/special_functions/beta.hpp>
@@ -50,14 +52,15 @@ Interval wilsonInterval(std::uint64_t k, std::uint64_t n, double confidence) {
 }
 
 Estimate crudeEstimate(std::uint64_t k, std::uint64_t n, double confidence) {
+  if (n == 0) throw InputError("samples: must be > 0, got 0");
+  if (k > n) throw InputError("failures: cannot exceed the samples");
   Estimate e;
   e.estimator = Estimator::kCrude;
-  e.interval = clopperPearson(k, n, confidence);
-  e.detail = CrudeDetail{wilsonInterval(k, n, confidence)};
+  e.detail = CrudeDetail{};
   e.failures = k;
   e.samples = n;
   e.evaluations = n;
-  e.confidence = confidence;
+  setConfidence(e, confidence);
   e.p = static_cast<double>(k) / static_cast<double>(n);
   e.standard_error = std::sqrt(e.p * (1.0 - e.p) / static_cast<double>(n));
   // At p = 0 the CoV is infinite (the JSON writes it as null, like every non-finite number).
@@ -92,6 +95,61 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double err
   if (ci.lower <= widened.lower && widened.upper <= ci.upper) return Verdict::kInside;
   if (ci.upper < widened.lower || ci.lower > widened.upper) return Verdict::kOutside;
   return Verdict::kUndecided;
+}
+
+void setConfidence(Estimate& e, double confidence) {
+  checkConfidence(confidence);
+  e.confidence = confidence;
+  const double z = normalSfQuantile((1.0 - confidence) / 2.0);  // not 0.5 + c / 2, which rounds to 1
+  switch (e.estimator) {
+    case Estimator::kCrude:
+      e.interval = clopperPearson(e.failures, e.samples, confidence);
+      if (CrudeDetail* crude = std::get_if<CrudeDetail>(&e.detail))
+        crude->wilson = wilsonInterval(e.failures, e.samples, confidence);
+      return;
+    case Estimator::kImportanceSampling:
+      e.interval = {std::max(0.0, e.p - z * e.standard_error), std::min(1.0, e.p + z * e.standard_error)};
+      return;
+    case Estimator::kSubsetSimulation:
+      e.interval = e.reliable ? Interval{std::max(0.0, e.p * (1.0 - z * e.cov)),
+                                         std::min(1.0, e.p * (1.0 + z * e.cov))}
+                              : Interval{0.0, 1.0};
+      return;
+    case Estimator::kAuto:
+      break;
+  }
+  throw std::logic_error("setConfidence: an estimate of no estimator");
+}
+
+namespace {
+
+// The two-sided p-value of the single value v (verdictOf's rule for a value, inverted).
+double pValueAt(const Estimate& e, double v) {
+  if (e.estimator == Estimator::kCrude) {
+    const double k = static_cast<double>(e.failures), n = static_cast<double>(e.samples);
+    // P_v(X >= k) = I_v(k, n - k + 1) and P_v(X <= k) = 1 - I_v(k + 1, n - k), the tails whose
+    // alpha / 2 quantiles are the Clopper-Pearson ends.
+    const double upper_tail = e.failures == 0 ? 1.0 : v <= 0.0 ? 0.0 : boost::math::ibeta(k, n - k + 1.0, v);
+    const double lower_tail = e.failures == e.samples ? 1.0
+                              : v >= 1.0              ? 0.0
+                                                      : boost::math::ibetac(k + 1.0, n - k, v);
+    return std::min(1.0, 2.0 * std::min(upper_tail, lower_tail));
+  }
+  const double se = e.estimator == Estimator::kSubsetSimulation ? e.p * e.cov : e.standard_error;
+  return std::min(1.0, 2.0 * normalSf(std::abs(e.p - v) / se));
+}
+
+}  // namespace
+
+double pValueOf(const Estimate& e, const Interval& analytic, double error) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!e.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper) ||
+      analytic.lower < 0.0 || analytic.upper > 1.0 || !std::isfinite(error))
+    return nan;
+  const double widen = error > 0.0 ? error : 0.0;
+  const Interval hypothesis{std::max(0.0, analytic.lower - widen), std::min(1.0, analytic.upper + widen)};
+  if (hypothesis.contains(e.p)) return 1.0;
+  return pValueAt(e, e.p < hypothesis.lower ? hypothesis.lower : hypothesis.upper);
 }
 
 SampledSensitivity sampledSensitivity(int arm, int input, double sigma, double sum, double sum2,

@@ -171,6 +171,18 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic);
 /// v +- error is inside when the interval contains all of [v - error, v + error], outside when they are
 /// disjoint, undecided otherwise; an interval is widened by `error` on each side. error = 0 is verdictOf.
 Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double error);
+/// The p-value of the check verdictOf(estimate, analytic, error) makes: of the hypothesis that the true
+/// probability lies in the analytic value or interval (widened by `error`), the largest two-sided
+/// p-value over it, which is the p-value at its end nearest the estimate (1 when the estimate lies in it).
+/// Crude: the exact binomial test, min(1, 2 min(P_v(X <= k), P_v(X >= k))), the inversion of
+/// Clopper-Pearson; is and subset: 2 Phi(-|p - v| / se), the inversion of their normal intervals. So the
+/// verdict is outside exactly when the p-value is below 1 - estimate.confidence. NaN where the verdict
+/// is undecided for want of a reliable estimate or of a probability to check.
+double pValueOf(const Estimate& estimate, const Interval& analytic, double error = 0.0);
+/// The estimate's interval at another two-sided confidence, by its estimator's own rule (crude:
+/// Clopper-Pearson and the Wilson interval beside it; is: p +- z se, within [0, 1]; subset:
+/// p (1 +- z cov), or [0, 1] where it is not reliable). Throws InputError for a confidence outside (0, 1).
+void setConfidence(Estimate& estimate, double confidence);
 
 /// The score of one input, d log p / d sigma_k times sigma_k, at the standardized input z: z^2 - 1
 /// without coupling (c = 0); with it, z (z - shrink S) / (1 - c) - 1, where S sums z over the m arms of

@@ -277,7 +277,6 @@ Estimate estimateOf(const BlockSums& sums, const LinearControl* control, const I
   const Estimates e = estimatesOf(sums, control);
   Estimate r;
   r.estimator = Estimator::kImportanceSampling;
-  r.confidence = options.confidence;
   r.samples = r.evaluations = sums.samples;
   r.failures = sums.failures;
   ImportanceDetail d;
@@ -302,10 +301,9 @@ Estimate estimateOf(const BlockSums& sums, const LinearControl* control, const I
   r.standard_error = cv ? d.standard_error_control : d.standard_error_plain;
   r.cov = r.p > 0.0 ? r.standard_error / r.p : std::numeric_limits<double>::infinity();
   r.ess = sums.w2 > 0.0 ? sums.w * sums.w / sums.w2 : 0.0;
-  const double z = normalSfQuantile((1.0 - options.confidence) / 2.0);  // not 0.5 + c / 2, which rounds to 1
-  r.interval = {std::max(0.0, r.p - z * r.standard_error), std::min(1.0, r.p + z * r.standard_error)};
   r.reliable = r.failures >= kMinFailuresForVerdict && r.p > 0.0 && r.standard_error > 0.0 &&
                std::isfinite(r.standard_error);
+  setConfidence(r, options.confidence);
   r.detail = d;
   return r;
 }

@@ -372,16 +372,12 @@ namespace {
 Estimate subsetEstimate(SubsetDetail detail, double pf, std::uint64_t evaluations, double confidence) {
   Estimate e;
   e.estimator = Estimator::kSubsetSimulation;
-  e.confidence = confidence;
   e.p = pf;
   e.cov = detail.cov_upper;
   e.standard_error = pf * detail.cov_upper;
   e.ess = std::numeric_limits<double>::quiet_NaN();
   e.reliable = pf > 0.0 && std::isfinite(detail.cov_upper) && detail.cov_upper > 0.0;
-  const double z = normalSfQuantile((1.0 - confidence) / 2.0);  // not 0.5 + c / 2, which rounds to 1
-  e.interval = e.reliable
-                   ? Interval{std::max(0.0, pf * (1.0 - z * e.cov)), std::min(1.0, pf * (1.0 + z * e.cov))}
-                   : Interval{0.0, 1.0};
+  setConfidence(e, confidence);
   e.samples = e.evaluations = evaluations;
   e.failures = detail.levels.empty() ? 0 : detail.levels.back().failures;
   e.detail = std::move(detail);

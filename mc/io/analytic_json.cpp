@@ -128,6 +128,10 @@ json intervalJson(const Interval& i) {
   return json::array({i.lower, i.upper});
 }
 
+json finiteOrNull(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
 json matrixJson(const Eigen::MatrixXd& matrix) {
   json rows = json::array();
   for (Eigen::Index a = 0; a < matrix.rows(); ++a) {

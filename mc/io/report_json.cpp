@@ -1,5 +1,6 @@
 #include "mmrel/mc/io/report_json.hpp"
 
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -126,22 +127,36 @@ void addFigureJson(json& report, const VerificationReport& r) {
     if (entry == nullptr) continue;
     (*entry)["mc"] = estimateJson(f);
     addSampledSensitivityJson(*entry, f, r.system);
-    json verdicts = json::object(), model = json::object(), estimate = json::object(),
-         estimate_bounds = json::object();
+    // Per basis (the paper's, the model's, the estimate's): the verdicts and p-values by method.
+    std::array<json, 3> verdicts, p_values;
+    json estimate_bounds = json::object();
     for (const AnalyticCheck& c : f.checks) {
       if (c.basis == CheckBasis::kEstimate) estimate_bounds[c.name()] = json_detail::intervalJson(c.value);
-      (c.basis == CheckBasis::kFirstOrderModel ? model
-       : c.basis == CheckBasis::kEstimate      ? estimate
-                                               : verdicts)[c.name()] = toString(c.verdict);
+      const auto basis = static_cast<std::size_t>(c.basis);
+      verdicts[basis][c.name()] = toString(c.verdict);
+      p_values[basis][c.name()] = json_detail::finiteOrNull(c.p_value);
     }
-    if (!estimate.empty()) {
+    const auto paper = static_cast<std::size_t>(CheckBasis::kPaper),
+               model = static_cast<std::size_t>(CheckBasis::kFirstOrderModel),
+               estimate = static_cast<std::size_t>(CheckBasis::kEstimate);
+    if (!verdicts[estimate].is_null()) {
       (*entry)["estimate_bounds"] = estimate_bounds;
-      (*entry)["estimate_verdict"] = estimate;
+      (*entry)["estimate_verdict"] = verdicts[estimate];
+      (*entry)["estimate_p_value"] = p_values[estimate];
     }
-    // A pair has one analytic value of each basis (Eq. 28, the model's P_ij); its verdicts are single words.
+    // A pair has one analytic value of each basis (Eq. 28, the model's P_ij); its verdicts are single words
+    // and its p-values single numbers.
     const bool pair = f.figure.kind == SystemKind::kPair;
-    (*entry)["verdict"] = pair ? verdicts["eq28"] : verdicts;
-    if (!model.empty()) (*entry)["model_verdict"] = pair ? model["pf"] : model;
+    (*entry)["verdict"] = pair                        ? verdicts[paper]["eq28"]
+                          : verdicts[paper].is_null() ? json::object()
+                                                      : verdicts[paper];
+    (*entry)["p_value"] = pair                        ? p_values[paper]["eq28"]
+                          : p_values[paper].is_null() ? json::object()
+                                                      : p_values[paper];
+    if (!verdicts[model].is_null()) {
+      (*entry)["model_verdict"] = pair ? verdicts[model]["pf"] : verdicts[model];
+      (*entry)["model_p_value"] = pair ? p_values[model]["pf"] : p_values[model];
+    }
   }
 }
 
@@ -151,6 +166,22 @@ json spreadJson(const SpreadSummary& s) {
           {"bytes", s.exchanged_bytes},
           {"seconds", s.exchange_seconds},
           {"reduction_seconds", s.reduction_seconds}};
+}
+
+// How the confidence holds over the report's checks, and how many checks of each basis read what.
+json multipleTestingJson(const MultipleTestingSummary& s) {
+  json verdicts = json::object();
+  for (const Named<CheckBasis>& basis : nameTable(CheckBasis{})) {
+    json counts = json::object();
+    for (const Named<Verdict>& verdict : nameTable(Verdict{}))
+      counts[verdict.name] = s.count(basis.value, verdict.value);
+    verdicts[basis.name] = counts;
+  }
+  return {{"method", toString(s.method)},
+          {"per_check_confidence", s.per_check_confidence},
+          {"intervals", s.intervals},
+          {"checks", s.checks},
+          {"verdicts", verdicts}};
 }
 
 json runJson(const VerificationReport& r) {
@@ -216,7 +247,7 @@ json briefEstimateJson(const Estimate& e) {
              {"failures", e.failures},
              {"samples", e.samples}};
   if (e.estimator == Estimator::kImportanceSampling) {
-    mc["cov"] = std::isfinite(e.cov) ? json(e.cov) : json(nullptr);
+    mc["cov"] = json_detail::finiteOrNull(e.cov);
     mc["ess"] = e.ess;
     mc["reliable"] = e.reliable;
   }
@@ -233,7 +264,9 @@ json firstPassageJson(const FigureVerification& f) {
   if (f.crude_first_passage) j["crude"] = estimateJson(*f.crude_first_passage);
   for (const AnalyticCheck& c : f.checks) {
     j["bounds"][c.name()] = json_detail::intervalJson(c.value);
-    if (f.sampled) j["verdict"][c.name()] = toString(c.verdict);
+    if (!f.sampled) continue;
+    j["verdict"][c.name()] = toString(c.verdict);
+    j["p_value"][c.name()] = json_detail::finiteOrNull(c.p_value);
   }
   const Outcrossing& o = *f.outcrossing;
   j["outcrossing"] = {{"applies", o.applies}};
@@ -263,7 +296,9 @@ json systemStepsJson(const std::vector<double>& t, const TaskSystemReliability& 
     for (const AnalyticCheck& c : at.checks) {
       const bool paper = c.basis == CheckBasis::kPaper;
       step[paper ? "paper_bounds" : "model_bounds"][c.name()] = json_detail::intervalJson(c.value);
-      if (at.sampled) step[paper ? "paper_verdict" : "model_verdict"][c.name()] = toString(c.verdict);
+      if (!at.sampled) continue;
+      step[paper ? "paper_verdict" : "model_verdict"][c.name()] = toString(c.verdict);
+      step[paper ? "paper_p_value" : "model_p_value"][c.name()] = json_detail::finiteOrNull(c.p_value);
     }
     if (at.sampled) step["mc"] = stepMcJson(at);
     steps.push_back(step);
@@ -333,10 +368,6 @@ json cellShareJson(const CellVarianceShare& s) {
           {"pose", s.pose}};
 }
 
-json finiteOrNull(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
 // The cell's settings and calibrations as the report states them.
 json cellSetupJson(const Scenario& s, const SystemGeometry& g) {
   const CellSpec& cell = *s.cell;
@@ -358,6 +389,27 @@ json cellSetupJson(const Scenario& s, const SystemGeometry& g) {
 
 // The cell as built: its setup, each follower's model and sampled values, the pairs, the parallel
 // figure beside the paper's (idealized) intervals, and the mismatches' correlation.
+// A sampled cell figure's estimate, verdicts and p-values: a follower's `verdicts` / `p_values` by
+// method, a pair's or the parallel figure's `model_verdict` / `model_p_value` words and numbers, and the
+// parallel figure's `model_bound_verdicts` / `model_bound_p_values` by bound.
+void addCellFigureJson(json& entry, const FigureVerification& f) {
+  if (!f.sampled) return;
+  entry["mc"] = json_detail::briefEstimateJson(f.estimate);
+  for (const AnalyticCheck& c : f.checks) {
+    const json verdict = toString(c.verdict), p_value = json_detail::finiteOrNull(c.p_value);
+    if (c.method == CheckMethod::kBound) {
+      entry["model_bound_verdicts"][c.name()] = verdict;
+      entry["model_bound_p_values"][c.name()] = p_value;
+    } else if (f.figure.kind == SystemKind::kComponent) {
+      entry["verdicts"][c.name()] = verdict;
+      entry["p_values"][c.name()] = p_value;
+    } else {
+      entry["model_verdict"] = verdict;
+      entry["model_p_value"] = p_value;
+    }
+  }
+}
+
 json cellJson(const VerificationReport& r) {
   const CellVerification& cell = *r.cell;
   const CellFirstOrderModel& m = cell.model;
@@ -371,10 +423,7 @@ json cellJson(const VerificationReport& r) {
               {"pf_linear_exact", m.followers[i].linear_exact.pf},
               {"mean_mismatch_mm", m.followers[i].mean_error_mm},
               {"variance_share", cellShareJson(m.shares[i])}};
-    if (cell.sampled) {
-      f["mc"] = json_detail::briefEstimateJson(cell.sampled->followers[i]);
-      f["verdicts"] = {{"linear_exact", toString(cell.follower_verdicts[i])}};
-    }
+    addCellFigureJson(f, cell.follower(i));
     j["followers"].push_back(f);
   }
   j["pairs"] = json::array();
@@ -382,12 +431,9 @@ json cellJson(const VerificationReport& r) {
   for (Eigen::Index a = 0; a < m.pair_pf.rows(); ++a)
     for (Eigen::Index b = a + 1; b < m.pair_pf.rows(); ++b, ++pair) {
       json p = {{"components", {j["followers"][a]["name"], j["followers"][b]["name"]}},
-                {"model_pf", finiteOrNull(m.pair_pf(a, b))},
-                {"indicator_correlation", finiteOrNull(m.indicator_correlation(a, b))}};
-      if (cell.sampled) {
-        p["mc"] = json_detail::briefEstimateJson(cell.sampled->pairs[pair]);
-        p["model_verdict"] = toString(cell.pair_verdicts[pair]);
-      }
+                {"model_pf", json_detail::finiteOrNull(m.pair_pf(a, b))},
+                {"indicator_correlation", json_detail::finiteOrNull(m.indicator_correlation(a, b))}};
+      addCellFigureJson(p, cell.figures[m.components.size() + pair]);
       j["pairs"].push_back(p);
     }
   json parallel;
@@ -395,18 +441,13 @@ json cellJson(const VerificationReport& r) {
   if (const SystemAnalysis* paper = r.analytic.find(SystemKind::kParallel))
     for (const NamedInterval& n : paper->methods)
       parallel["paper_bounds"][n.name()] = json_detail::intervalJson(n.interval);
-  parallel["model_pf"] = m.parallel_pf ? finiteOrNull(*m.parallel_pf) : json(nullptr);
+  parallel["model_pf"] = m.parallel_pf ? json_detail::finiteOrNull(*m.parallel_pf) : json(nullptr);
   parallel["model_bounds"] = json::object();
   for (const NamedInterval& n : m.parallel_bounds)
     parallel["model_bounds"][n.name()] = json_detail::intervalJson(n.interval);
   parallel["model_relative_error"] = m.relative_error;
+  addCellFigureJson(parallel, cell.parallel());
   if (cell.sampled) {
-    parallel["mc"] = json_detail::briefEstimateJson(cell.sampled->parallel);
-    if (cell.parallel_verdict) parallel["model_verdict"] = toString(*cell.parallel_verdict);
-    parallel["model_bound_verdicts"] = json::object();
-    for (std::size_t b = 0; b < m.parallel_bounds.size(); ++b)
-      parallel["model_bound_verdicts"][m.parallel_bounds[b].name()] =
-          toString(cell.parallel_bound_verdicts[b]);
     j["run"] = {{"samples", cell.sampled->samples},
                 {"newton_steps", cell.sampled->newton_steps},
                 {"closed_form", cell.sampled->closed_form},
@@ -436,6 +477,7 @@ std::string toJson(const VerificationReport& r, int indent) {
     report["correlation"]["sampled_input_coupling"] = r.system.input_coupling;
   }
   report["run"] = runJson(r);
+  report["run"]["multiple_testing"] = multipleTestingJson(r.multiple_testing);
   return json_detail::dumpReport(report, indent);
 }
 

@@ -14,7 +14,8 @@ namespace {
 
 static_assert(std::is_same_v<std::size_t, std::uint64_t>, "counts are std::uint64_t and std::size_t alike");
 
-using Field = std::variant<std::uint64_t*, int*, double*, bool*, std::string*, Estimator*, SubsetProposal*>;
+using Field = std::variant<std::uint64_t*, int*, double*, bool*, std::string*, Estimator*, SubsetProposal*,
+                           MultipleTesting*>;
 
 struct Setting {
   const char* path;
@@ -30,7 +31,12 @@ struct Setting {
 const std::vector<Setting>& settingTable() {
   static const std::vector<Setting> table = {
       MMREL_SETTING("estimator", estimator, "crude, is, subset or auto"),
-      MMREL_SETTING("confidence", confidence, "of every interval and verdict, in (0, 1)"),
+      MMREL_SETTING(
+          "confidence", confidence,
+          "of the whole report's verdicts (family-wise), or of each with multiple_testing none, in (0, 1)"),
+      MMREL_SETTING(
+          "multiple_testing", multiple_testing,
+          "sidak: every interval at confidence^(1/m) over the m checked intervals; none: each at confidence"),
       MMREL_SETTING("analytic_only", analytic_only, "the geometry and the analytic values only"),
       MMREL_SETTING("crude.samples", crude.samples, "crude: the sample count (the maximum with a target)"),
       MMREL_SETTING("crude.target_rel_halfwidth", crude.target_rel_halfwidth,

@@ -14,11 +14,8 @@ namespace {
 // A figure's checks of one basis: a first passage's (the first-order model's) or one step's.
 void addChecks(FigureVerification& f, const std::vector<NamedInterval>& bounds,
                CheckBasis basis = CheckBasis::kFirstOrderModel) {
-  for (const NamedInterval& n : bounds) {
-    AnalyticCheck c = AnalyticCheck::boundOf(n, basis);
-    if (f.sampled) c.verdict = verdictOf(f.estimate, c.value);
-    f.checks.push_back(c);
-  }
+  for (const NamedInterval& n : bounds) f.checks.push_back(AnalyticCheck::boundOf(n, basis));
+  f.decide();
 }
 
 // Whether a task's first passage is importance-sampled: always with is, with auto when the crude run saw

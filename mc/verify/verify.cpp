@@ -13,6 +13,7 @@
 #include "mmrel/core/normal/normal.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/task.hpp"
+#include "mmrel/mc/verify/detail/multiple_testing.hpp"
 #include "mmrel/mc/verify/detail/task_verification.hpp"
 
 namespace mmrel::mc {
@@ -106,7 +107,7 @@ void addAnalyticValues(const VerificationReport& report, FigureVerification& f, 
     f.checks.push_back(AnalyticCheck::valueOf(CheckMethod::kFirstOrderEstimate,
                                               firstOrderEstimate(report.system, f.figure, report.forms)));
   }
-  for (AnalyticCheck& c : f.checks) c.verdict = verdictOf(f.estimate, c.value, c.error);
+  f.decide();
 }
 
 // The batched crude kernel's estimates of every figure.
@@ -174,39 +175,56 @@ void addEstimateChecks(VerificationReport& report) {
     for (std::size_t n = 0; n < at_low.size() && n < at_high.size(); ++n) {
       const Interval bounds{std::min(at_low[n].interval.lower, at_high[n].interval.lower),
                             std::max(at_low[n].interval.upper, at_high[n].interval.upper)};
-      AnalyticCheck c = AnalyticCheck::boundOf({at_low[n].method, bounds, 0.0}, CheckBasis::kEstimate);
-      c.verdict = verdictOf(f.estimate, bounds);
-      f.checks.push_back(c);
+      f.checks.push_back(AnalyticCheck::boundOf({at_low[n].method, bounds, 0.0}, CheckBasis::kEstimate));
     }
+    f.decide();
   }
 }
 
-// The cell as built: its first-order model, and unless analytic_only its crude run and the model's
-// verdicts. Every other figure of the report is the idealized cell's.
+// The cell's figures with the model's checks (each allowing for the model's stated error), the
+// estimates of its crude run where there is one.
+std::vector<FigureVerification> cellFigures(const CellVerification& cell) {
+  const CellFirstOrderModel& m = cell.model;
+  const CellSampleSummary* run = cell.sampled ? &*cell.sampled : nullptr;
+  std::vector<FigureVerification> figures;
+  auto add = [&](System figure, const Estimate* estimate, double model) {
+    FigureVerification f;
+    f.figure = std::move(figure);
+    f.sampled = estimate != nullptr;
+    if (estimate) f.estimate = *estimate;
+    const CheckMethod method =
+        f.figure.kind == SystemKind::kComponent ? CheckMethod::kLinearExact : CheckMethod::kModelPair;
+    f.checks.push_back(
+        AnalyticCheck::valueOf(method, model, CheckBasis::kFirstOrderModel, m.relative_error * model));
+    figures.push_back(std::move(f));
+  };
+  const std::size_t k = m.components.size();
+  for (std::size_t i = 0; i < k; ++i)
+    add(System::component(m.components[i], ""), run ? &run->followers[i] : nullptr,
+        m.followers[i].linear_exact.pf);
+  std::size_t pair = 0;
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = a + 1; b < k; ++b, ++pair)
+      add(System::pair(m.components[a], m.components[b], ""), run ? &run->pairs[pair] : nullptr,
+          m.pair_pf(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)));
+  add(System::parallel(m.components), run ? &run->parallel : nullptr,
+      m.parallel_pf.value_or(std::numeric_limits<double>::quiet_NaN()));
+  for (const NamedInterval& bound : m.parallel_bounds)
+    figures.back().checks.push_back(AnalyticCheck::boundOf(bound, CheckBasis::kFirstOrderModel));
+  for (FigureVerification& f : figures) f.decide();
+  return figures;
+}
+
+// The cell as built: its first-order model, unless analytic_only its crude run, and its figures. Every
+// other figure of the report is the idealized cell's.
 CellVerification verifyCell(const VerificationReport& report, const RunControl& run) {
   const CellModel model(report.scenario, report.geometry);
   CellVerification cell;
   cell.model = cellFirstOrderModel(model, report.scenario.delta, report.options.analysis.model);
-  if (report.options.analytic_only) return cell;
-  cell.sampled = sampleCell(model, report.scenario.delta, report.options.cell.samples,
-                            report.options.confidence, run.withoutHooks());
-  const double error = cell.model.relative_error;
-  auto check = [&](const Estimate& e, double p) {
-    return std::isfinite(p) ? verdictOf(e, Interval{p, p}, error * p) : Verdict::kUndecided;
-  };
-  const std::size_t k = cell.sampled->followers.size();
-  for (std::size_t i = 0; i < k; ++i)
-    cell.follower_verdicts.push_back(
-        check(cell.sampled->followers[i], cell.model.followers[i].linear_exact.pf));
-  std::size_t pair = 0;
-  for (std::size_t a = 0; a < k; ++a)
-    for (std::size_t b = a + 1; b < k; ++b)
-      cell.pair_verdicts.push_back(
-          check(cell.sampled->pairs[pair++],
-                cell.model.pair_pf(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b))));
-  if (cell.model.parallel_pf) cell.parallel_verdict = check(cell.sampled->parallel, *cell.model.parallel_pf);
-  for (const NamedInterval& bound : cell.model.parallel_bounds)
-    cell.parallel_bound_verdicts.push_back(verdictOf(cell.sampled->parallel, bound.interval));
+  if (!report.options.analytic_only)
+    cell.sampled = sampleCell(model, report.scenario.delta, report.options.cell.samples,
+                              report.options.confidence, run.withoutHooks());
+  cell.figures = cellFigures(cell);
   return cell;
 }
 
@@ -245,7 +263,6 @@ void verifyRareEvent(VerificationReport& report, const RunControl& run) {
     // The rare-event estimators stop each figure at its target CoV, so figures are the unit of progress.
     if (run.progress) run.progress({report.figures.size(), figures.size(), seconds(), "figures"});
   }
-  addEstimateChecks(report);
   report.rare_seconds = seconds();
 }
 
@@ -285,6 +302,14 @@ Validation VerifyOptions::validationError() const {
   if (task.estimator == Estimator::kSubsetSimulation)
     return ValidationError{"task.estimator", "must be crude, is or auto", "subset"};
   return std::nullopt;
+}
+
+void FigureVerification::decide() {
+  if (!sampled) return;
+  for (AnalyticCheck& c : checks) {
+    c.verdict = verdictOf(estimate, c.value, c.error);
+    c.p_value = pValueOf(estimate, c.value, c.error);
+  }
 }
 
 const AnalyticCheck* FigureVerification::check(CheckMethod method, CheckBasis basis) const {
@@ -393,10 +418,14 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
         "calibrations exact, from the touches' nominal points)");
     if (!report.cell->model.note.empty()) report.notes.push_back("cell: " + report.cell->model.note);
   }
-  if (options.analytic_only) return report;
+  if (options.analytic_only) {
+    verify_detail::applyMultipleTesting(report);
+    return report;
+  }
   // Crude with the control variate runs on the scalar path, which evaluates the linearized failure too.
   if (report.estimator == Estimator::kCrude && !options.rare.importance.control_variate) {
     verifyCrude(report, run);
+    verify_detail::applyMultipleTesting(report);
     return report;
   }
   if (run.resume || run.checkpoint) {
@@ -407,6 +436,10 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   }
   throwIfInvalid(rareEventSamplesError(options, report.estimator));  // also where auto chose is
   verifyRareEvent(report, run);
+  verify_detail::applyMultipleTesting(report);
+  // The estimate's bounds rest on the marginals' intervals, at the per-check level now.
+  addEstimateChecks(report);
+  verify_detail::countDecidableChecks(report);
   return report;
 }
 

@@ -55,24 +55,23 @@ struct CellSettings {
   std::uint64_t samples = 200'000;
 };
 
-/// The cell's verification: its first-order model, its sampled figures and the model's verdicts.
-struct CellVerification {
-  CellFirstOrderModel model;
-  std::optional<CellSampleSummary> sampled;  ///< none with analytic_only
-  /// Each follower's, each pair's (CellSampleSummary::pairs order) and the parallel figure's: the
-  /// sampled interval against the model's value widened by its stated error (none with analytic_only).
-  std::vector<Verdict> follower_verdicts, pair_verdicts;
-  std::optional<Verdict> parallel_verdict;
-  /// The parallel figure's sampled interval against each of the model's bounds (model.parallel_bounds).
-  std::vector<Verdict> parallel_bound_verdicts;
-};
+/// How the report's confidence holds over its many checks. kSidak (the default): it is family-wise, the
+/// chance that any check of a correct analytic value reads `outside` anywhere in the report is at most
+/// 1 - confidence, because every interval that carries a check is taken at Sidak's per-check level
+/// (docs/monte-carlo.md). kNone: each interval at the confidence itself (the per-check reading).
+enum class MultipleTesting { kSidak, kNone };
+constexpr std::array<Named<MultipleTesting>, 2> nameTable(MultipleTesting) {
+  return {{{MultipleTesting::kSidak, "sidak"}, {MultipleTesting::kNone, "none"}}};
+}
 
 /// Every setting of a verification; how it runs (seed, threads, processes, hooks) is RunControl's.
 struct VerifyOptions {
   /// auto: crude unless the smallest first-order probability of a figure is below
   /// kCrudeFloorProbability (rare_event.hpp), then importance sampling.
   Estimator estimator = Estimator::kAuto;
-  double confidence = 0.95;    ///< of every interval and verdict
+  /// Of the whole report's verdicts (multiple_testing sidak), or of each (none).
+  double confidence = 0.95;
+  MultipleTesting multiple_testing = MultipleTesting::kSidak;
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
   /// The batched crude kernel: the sample count, the relative half-width target and its figure, the
   /// block size, and the score-function dPf/dsigma of every figure from the same samples
@@ -154,6 +153,9 @@ struct AnalyticCheck {
   /// The value's stated numerical error (the first-order model's: its pairs' level differences and its
   /// triples' QMC errors, summed for a bound); the verdict allows for it (verdictOf with an error).
   double error = 0.0;
+  /// The check's p-value (pValueOf): outside exactly when it is below 1 - the estimate's confidence;
+  /// NaN where the check cannot be decided (no reliable estimate, no probability to check).
+  double p_value = std::numeric_limits<double>::quiet_NaN();
   /// A single value of a component or pair method.
   static AnalyticCheck valueOf(CheckMethod method, double value, CheckBasis basis = CheckBasis::kPaper,
                                double error = 0.0) {
@@ -192,6 +194,8 @@ struct FigureVerification {
   /// A first passage: Rice's outcrossing estimate (an estimate, not a bound: no verdict).
   std::optional<Outcrossing> outcrossing;
 
+  /// Every check's verdict and p-value against `estimate` (none where nothing was sampled).
+  void decide();
   /// The check of that method (on that basis), or nullptr.
   const AnalyticCheck* check(CheckMethod method, CheckBasis basis = CheckBasis::kPaper) const;
   const AnalyticCheck* check(BoundMethod bound, CheckBasis basis = CheckBasis::kPaper) const;
@@ -221,6 +225,39 @@ struct TaskVerification {
   const FigureVerification* component(const ComponentId& path) const;
 };
 
+/// The cell's verification: its first-order model, its crude run, and its figures: each follower
+/// (checked against its linear-exact Pf), each pair (the model's P_ij) and the parallel figure (the
+/// model's value and its bounds), all on the first-order model's basis, each check allowing for the
+/// model's stated error. Without a run (analytic_only) the figures are not sampled.
+struct CellVerification {
+  CellFirstOrderModel model;
+  std::optional<CellSampleSummary> sampled;  ///< none with analytic_only
+  /// The followers (CellModel order), the pairs (CellSampleSummary::pairs order), then the parallel.
+  std::vector<FigureVerification> figures;
+  const FigureVerification& follower(std::size_t i) const { return figures[i]; }
+  const FigureVerification& parallel() const { return figures.back(); }
+};
+
+/// How the report's confidence was spread over its checks (VerifyOptions::multiple_testing).
+struct MultipleTestingSummary {
+  MultipleTesting method = MultipleTesting::kSidak;
+  double confidence = 0.95;            ///< as asked: of the whole report (sidak) or of each check (none)
+  double per_check_confidence = 0.95;  ///< of every interval and verdict: confidence^(1/intervals) (sidak)
+  std::size_t intervals = 0;           ///< the estimates whose intervals carry a check that can be decided
+  std::size_t checks = 0;              ///< the checks that can be decided (a finite p-value)
+  /// Every check of the report by basis (CheckBasis order: the paper's, the model's, the estimate's)
+  /// and verdict (Verdict order: inside, outside, undecided).
+  std::array<std::array<std::size_t, 3>, 3> verdicts{};
+  std::size_t count(CheckBasis basis, Verdict verdict) const {
+    return verdicts[static_cast<std::size_t>(basis)][static_cast<std::size_t>(verdict)];
+  }
+};
+
+/// The level of each interval that gives `confidence` over `intervals` intervals: Sidak's
+/// confidence^(1/intervals) (computed as 1 - alpha_m without cancellation), or confidence itself with
+/// kNone or at most one interval.
+double perCheckConfidence(MultipleTesting method, double confidence, std::size_t intervals);
+
 struct VerificationReport {
   VerifyOptions options;   ///< as asked
   std::uint64_t seed = 1;  ///< RunControl::seed
@@ -244,6 +281,8 @@ struct VerificationReport {
   std::optional<TaskVerification> task;
   /// The cell as built, when the scenario has a `cell`.
   std::optional<CellVerification> cell;
+  /// The confidence of every interval and verdict above, and the family it holds over.
+  MultipleTestingSummary multiple_testing;
 
   /// Whether the sampled run is the batched crude kernel's (else is, subset or scalar crude).
   bool batched() const { return crude.has_value(); }

@@ -81,7 +81,7 @@ class _TextProgress:
 def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_cov=None,
            confidence=0.95, progress=None, target_rel_halfwidth=0.0, target="",
            control_variate=False, analytic_only=False, task_samples=1000000, task_estimator="crude",
-           sampled_sensitivities=False, settings=None):
+           sampled_sensitivities=False, settings=None, per_check_confidence=False):
     """Verify every analytic interval of the scenario by sampling; returns a Report.
 
     The options are the command line's (``mmrel run``): samples (crude: the sample count, default
@@ -94,6 +94,8 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
     its steps, "auto": is where the crude run saw fewer than 100 failures), and
     sampled_sensitivities (crude: also every figure's score-function dPf/dsigma from the same
     samples, as importance sampling always gives; to_dict()["arms"][i]["sensitivity"][k]["sampled"]).
+    confidence holds for the whole report (family-wise: every interval at Sidak's per-check level,
+    to_dict()["run"]["multiple_testing"]); per_check_confidence=True takes it for each check instead.
     settings: any setting of the run by its path, applied after the keywords, as the command line's
     ``--set PATH=VALUE``: ``{"rare.importance.block_size": 8192, "form.compute_sorm": False}``
     (verify_settings() lists every path with its type and default).
@@ -108,6 +110,8 @@ def verify(scenario, samples=None, seed=1, threads=0, estimator="auto", target_c
         progress = None
     elif progress is not None and not callable(progress):
         raise TypeError("progress: expected None, True or a callable (done, planned, seconds)")
+    if _a.flag("per_check_confidence", per_check_confidence) and (settings is None or isinstance(settings, dict)):
+        settings = {"multiple_testing": "none", **(settings or {})}
     return _mmrel._verify(
         _a.scenario(scenario, load_scenario), _a.count("samples", samples, 1, optional=True), _a.seed(seed),
         _a.threads(threads), _a.text("estimator", estimator), _a.real("target_cov", target_cov, optional=True),

@@ -150,6 +150,26 @@ def test_settings_reach_every_option_as_the_cli_set_does():
     assert report.figures[0].estimate.p != plain.figures[0].estimate.p  # another proposal, other samples
 
 
+def test_the_confidence_is_family_wise_unless_asked_per_check():
+    family = mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=100000, seed=5, threads=2)
+    run = family.to_dict()["run"]
+    assert run["confidence"] == 0.95
+    testing = run["multiple_testing"]
+    assert testing["method"] == "sidak" and testing["intervals"] == 11
+    assert testing["per_check_confidence"] ** 11 == pytest.approx(0.95, abs=1e-14)
+    arm = family.to_dict()["arms"][0]
+    assert arm["mc"]["confidence"] == testing["per_check_confidence"]
+    assert set(arm["p_value"]) == set(arm["verdict"]) == {"fosm", "linear_exact"}
+    each = mmrel.verify(mmrel.default_scenario(), estimator="crude", samples=100000, seed=5, threads=2,
+                        per_check_confidence=True)
+    expected = cli_json("run", "--estimator", "crude", "--samples", "100000", "--seed", "5", "--threads", "2",
+                        "--per-check-confidence", "--quiet")
+    assert without_timing(each.to_dict()) == without_timing(expected)
+    assert each.to_dict()["run"]["multiple_testing"]["per_check_confidence"] == 0.95
+    with pytest.raises(TypeError, match="per_check_confidence: expected True or False"):
+        mmrel.verify(mmrel.default_scenario(), analytic_only=True, per_check_confidence="yes")
+
+
 def test_settings_errors_name_the_path_and_the_value():
     paths = [s["path"] for s in mmrel.verify_settings()]
     assert "rare.subset.first_run.proposal" in paths and "ik.extra_starts" in paths

@@ -43,6 +43,7 @@ struct RunOptions {
   std::string resume_path;            // --resume; empty: from the start
   std::vector<std::string> settings;  // --set PATH=VALUE, after the flags
   bool list_settings = false;
+  bool per_check_confidence = false;  // --per-check-confidence: multiple_testing none
 };
 
 // --set PATH=VALUE, in order, after the flags they may override.
@@ -167,6 +168,7 @@ void renderRunReport(const CommonOptions& o, const Scenario& scenario, const mc:
   }
   printTask(out, report);
   printCell(out, report);
+  printVerdictSummary(out, report);
   if (!o.json_target.empty()) writeJson(mc::toJson(report), o.json_target);
 }
 
@@ -174,6 +176,7 @@ int runCommand(RunOptions& run) {
   const CommonOptions& o = run.common;
   run.verify.estimator = *parseName<mc::Estimator>(run.estimator);  // CLI11 checked the names
   run.verify.task.estimator = *parseName<mc::Estimator>(run.task_estimator);
+  if (run.per_check_confidence) run.verify.multiple_testing = mc::MultipleTesting::kNone;
   if (run.target_cov) run.verify.setTargetCov(*run.target_cov);
   applySettings(run);
   if (run.list_settings) {
@@ -267,8 +270,11 @@ void registerRun(CLI::App& app) {
   run->add_option("--threads", run_options.control.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
       ->check(threadCount());
+  run->add_flag("--per-check-confidence", run_options.per_check_confidence,
+                "Take --confidence for each check, not for the whole report (no Sidak correction)");
   run->add_option("--confidence", run_options.verify.confidence,
-                  "Confidence level of the intervals, in (0, 1)")
+                  "Confidence of the report's verdicts, family-wise (Sidak over its checked intervals), in "
+                  "(0, 1)")
       ->capture_default_str()
       ->check(CLI::Validator(
           [](std::string& text) {

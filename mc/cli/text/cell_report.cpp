@@ -10,14 +10,18 @@ namespace mmrel::cli {
 
 namespace {
 
-// One figure: the model's value (and FOSM for a follower), the sampled estimate and the verdict.
-void cellRow(std::ostream& out, const std::string& figure, const std::string& model, const std::string& fosm,
-             const mc::Estimate* sampled, const mc::Verdict* verdict) {
+// One figure: the model's value (and FOSM for a follower), the sampled estimate and the verdict of its
+// first check (the model's value).
+void cellRow(std::ostream& out, const std::string& name, const std::string& fosm,
+             const mc::FigureVerification& f) {
+  const mc::AnalyticCheck& value = f.checks.front();
   char line[400];
-  std::snprintf(line, sizeof line, "  %-14s %-13s %-13s %-11s %-24s %s\n", figure.c_str(), model.c_str(),
-                fosm.c_str(), sampled ? scientific(sampled->p, 4).c_str() : "-",
-                sampled ? intervalText(sampled->interval, 3).c_str() : "-",
-                verdict ? mc::toString(*verdict) : "-");
+  std::snprintf(
+      line, sizeof line, "  %-14s %-13s %-13s %-11s %-24s %s\n", name.c_str(),
+      (std::isfinite(value.value.lower) ? scientific(value.value.lower, 4) : std::string("n/a")).c_str(),
+      fosm.c_str(), f.sampled ? scientific(f.estimate.p, 4).c_str() : "-",
+      f.sampled ? intervalText(f.estimate.interval, 3).c_str() : "-",
+      f.sampled ? mc::toString(value.verdict) : "-");
   out << line;
 }
 
@@ -54,36 +58,31 @@ void printCell(std::ostream& out, const mc::VerificationReport& report) {
   char line[400];
   std::snprintf(line, sizeof line, "  %-14s %-13s %-13s %-11s %-24s %s\n", "figure", "model (lin.)",
                 "model (fosm)", "sampled",
-                sampled ? (fixed(report.options.confidence * 100, 0) + "% CI").c_str() : "", "verdict");
+                sampled ? (confidenceText(report.multiple_testing.per_check_confidence) + " CI").c_str() : "",
+                "verdict");
   out << line;
   std::vector<std::string> names;
   for (std::size_t i = 0; i < m.followers.size(); ++i) {
     names.push_back(report.scenario.componentName(m.components[i]));
-    cellRow(out, names.back(), valueText(m.followers[i].linear_exact.pf), valueText(m.followers[i].fosm.pf),
-            sampled ? &sampled->followers[i] : nullptr, sampled ? &cell.follower_verdicts[i] : nullptr);
+    cellRow(out, names.back(), valueText(m.followers[i].fosm.pf), cell.follower(i));
   }
-  std::size_t pair = 0;
-  for (Eigen::Index a = 0; a < m.pair_pf.rows(); ++a)
-    for (Eigen::Index b = a + 1; b < m.pair_pf.rows(); ++b, ++pair)
-      cellRow(out, "P(" + names[static_cast<std::size_t>(a)] + " " + names[static_cast<std::size_t>(b)] + ")",
-              valueText(m.pair_pf(a, b)), "", sampled ? &sampled->pairs[pair] : nullptr,
-              sampled ? &cell.pair_verdicts[pair] : nullptr);
-  cellRow(out, "parallel", m.parallel_pf ? valueText(*m.parallel_pf) : "n/a", "",
-          sampled ? &sampled->parallel : nullptr,
-          sampled && cell.parallel_verdict ? &*cell.parallel_verdict : nullptr);
+  std::size_t figure = m.followers.size();
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = a + 1; b < names.size(); ++b)
+      cellRow(out, "P(" + names[a] + " " + names[b] + ")", "", cell.figures[figure++]);
+  cellRow(out, "parallel", "", cell.parallel());
   if (const SystemAnalysis* paper = report.analytic.find(SystemKind::kParallel))
     if (paper->parallel)
       out << "  the paper's parallel interval (idealized cell, Eq. 27): "
           << intervalText(paper->parallel->narrow) << "\n";
-  if (!m.parallel_bounds.empty()) {
-    std::size_t narrowest = 0;
-    for (std::size_t b = 1; b < m.parallel_bounds.size(); ++b)
-      if (m.parallel_bounds[b].interval.length() < m.parallel_bounds[narrowest].interval.length())
-        narrowest = b;
-    out << "  the model's parallel interval (the cell's own marginals and pairs, "
-        << m.parallel_bounds[narrowest].name()
-        << "): " << intervalText(m.parallel_bounds[narrowest].interval);
-    if (sampled) out << ", " << toString(cell.parallel_bound_verdicts[narrowest]);
+  const mc::AnalyticCheck* narrowest = nullptr;
+  for (const mc::AnalyticCheck& c : cell.parallel().checks)
+    if (c.method == mc::CheckMethod::kBound && (!narrowest || c.value.length() < narrowest->value.length()))
+      narrowest = &c;
+  if (narrowest) {
+    out << "  the model's parallel interval (the cell's own marginals and pairs, " << narrowest->name()
+        << "): " << intervalText(narrowest->value);
+    if (cell.parallel().sampled) out << ", " << mc::toString(narrowest->verdict);
     out << "\n";
   }
   out << "  what drives each follower's mismatch (shares of tr Cov(m_i)):\n";

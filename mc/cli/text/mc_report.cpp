@@ -25,7 +25,7 @@ void row(std::ostream& out, const std::string& quantity, const std::string& anal
 void header(std::ostream& out, double confidence) {
   char line[300];
   std::snprintf(line, sizeof line, "  %-32s %-28s %-11s %-24s %s\n", "quantity", "analytic", "sampled",
-                (fixed(confidence * 100, 0) + "% CI (Clopper-Pearson)").c_str(), "verdict");
+                (confidenceText(confidence) + " CI").c_str(), "verdict");
   out << line;
 }
 
@@ -69,7 +69,7 @@ void figureRows(std::ostream& out, const mc::VerificationReport& r, const Figure
 // parallel system (the followers), or the general system.
 void table(std::ostream& out, const mc::VerificationReport& r, bool followers, SystemKind system_kind,
            const std::string& system_label) {
-  header(out, r.options.confidence);
+  header(out, r.multiple_testing.per_check_confidence);
   for (const FigureVerification& f : r.figures) {
     const bool member = f.figure.kind == SystemKind::kComponent || f.figure.kind == SystemKind::kPair;
     if (member && system_kind != SystemKind::kGeneral && f.figure.components[0].follower() == followers)
@@ -78,6 +78,21 @@ void table(std::ostream& out, const mc::VerificationReport& r, bool followers, S
   for (const FigureVerification& f : r.figures) {
     if (f.figure.kind == system_kind) figureRows(out, r, f, system_label);
   }
+}
+
+void printVerdictLegend(std::ostream& out, const mc::VerificationReport& r) {
+  const mc::MultipleTestingSummary& m = r.multiple_testing;
+  out << "  verdicts at " << confidenceText(m.confidence)
+      << (m.method == mc::MultipleTesting::kSidak
+              ? " for the whole report (Sidak over its " + std::to_string(m.intervals) +
+                    " checked intervals, each at " + confidenceText(m.per_check_confidence) + ")"
+              : " for each check (--per-check-confidence: of the report's " + std::to_string(m.intervals) +
+                    " checked intervals, about " +
+                    fixed((1.0 - m.confidence) * static_cast<double>(m.intervals), 1) + " miss by chance)")
+      << ":\n"
+         "  outside = the interval excludes the analytic value or interval; inside = it contains the\n"
+         "  value, or lies within the interval; undecided = it overlaps an end of the interval (more\n"
+         "  samples narrow it), or there is no reliable estimate\n";
 }
 
 }  // namespace
@@ -93,10 +108,9 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
                                                                 : "")
       << "\n";
   out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling
-      << "; the bounds assume rho: " << toString(r.analytic.rho_source) << "\n";
-  out << "  verdicts: inside = the confidence interval lies within the analytic interval (for a single "
-         "value: the\n"
-         "  interval contains it), outside = disjoint, undecided = overlapping\n";
+      << "; the bounds assume rho: " << toString(r.analytic.rho_source)
+      << "; intervals: Clopper-Pearson (exact)\n";
+  printVerdictLegend(out, r);
   out << "\nSeries system\n";
   table(out, r, /*followers=*/false, SystemKind::kSeries, "series");
   if (r.analytic.find(SystemKind::kParallel) != nullptr && r.system.find(SystemKind::kParallel) != nullptr) {
@@ -108,6 +122,27 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
     out << "\nSystem \"" << general->system.name << "\" (" << general->system.structure.kindName() << ")\n";
     table(out, r, /*followers=*/false, SystemKind::kGeneral, "system");
   }
+}
+
+void printVerdictSummary(std::ostream& out, const mc::VerificationReport& r) {
+  const mc::MultipleTestingSummary& m = r.multiple_testing;
+  if (r.options.analytic_only) return;
+  out << "\nVerdicts (" << confidenceText(m.confidence)
+      << (m.method == mc::MultipleTesting::kSidak ? " family-wise" : " per check") << "):";
+  const char* separator = " ";
+  for (const Named<mc::CheckBasis>& basis : nameTable(mc::CheckBasis{})) {
+    const std::size_t inside = m.count(basis.value, mc::Verdict::kInside),
+                      outside = m.count(basis.value, mc::Verdict::kOutside),
+                      undecided = m.count(basis.value, mc::Verdict::kUndecided);
+    if (inside + outside + undecided == 0) continue;
+    out << separator
+        << (basis.value == mc::CheckBasis::kPaper             ? "the paper's"
+            : basis.value == mc::CheckBasis::kFirstOrderModel ? "the model's"
+                                                              : "the estimate's")
+        << " " << inside << " inside, " << outside << " outside, " << undecided << " undecided";
+    separator = "; ";
+  }
+  out << "\n";
 }
 
 void printForm(std::ostream& out, const mc::VerificationReport& r) {
@@ -152,11 +187,13 @@ void printRareEvent(std::ostream& out, const mc::VerificationReport& r) {
   out << "\nRare-event verification: " << name << ", target CoV "
       << (subset ? options.subset.target_cov : options.importance.target_cov) << ", seed " << r.seed << ", "
       << fixed(r.rare_seconds, 2) << " s\n";
-  out << "  exact nonlinear forward kinematics; CI: " << fixed(options.confidence * 100, 0)
+  out << "  exact nonlinear forward kinematics; CI: "
+      << confidenceText(r.multiple_testing.per_check_confidence)
       << (options.estimator != mc::Estimator::kSubsetSimulation
-              ? "% normal interval of the estimate"
-              : "% interval p (1 +- z cov), cov = Au-Beck's bound with correlated levels")
+              ? " normal interval of the estimate"
+              : " interval p (1 +- z cov), cov = Au-Beck's bound with correlated levels")
       << "\n";
+  printVerdictLegend(out, r);
   char line[400];
   std::snprintf(line, sizeof line, "  %-16s %-7s %-11s %-24s %-7s %-8s %-9s %-7s  %s\n", "quantity", "estim.",
                 "estimate", "CI", "CoV", "ESS", "evals", "s", "verdicts (analytic value: verdict)");

@@ -12,6 +12,9 @@ namespace mmrel::cli {
 
 void printMonteCarlo(std::ostream& out, const mc::VerificationReport& report);
 void printRareEvent(std::ostream& out, const mc::VerificationReport& report);
+/// The report's last line: how many checks of each basis read inside, outside and undecided, at the
+/// report's (family-wise) confidence.
+void printVerdictSummary(std::ostream& out, const mc::VerificationReport& report);
 /// Every component's FORM / SORM values.
 void printForm(std::ostream& out, const mc::VerificationReport& report);
 /// `mmrel run --list-settings`: every setting's path, type, value and description.

@@ -1,6 +1,8 @@
 #include "output.hpp"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -21,6 +23,13 @@ std::string scientific(double v, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*e", digits, v);
   return buffer;
+}
+
+std::string confidenceText(double confidence) {
+  // One significant digit of 1 - c past the leading nines: 0.95 -> 95, 0.99766 -> 99.8.
+  const double miss = 1.0 - confidence;
+  const int decimals = miss > 0.0 ? std::max(0, static_cast<int>(std::floor(-std::log10(miss))) - 1) : 0;
+  return fixed(100.0 * confidence, std::min(decimals, 15)) + " %";
 }
 
 std::string intervalText(const Interval& interval, int digits) {

@@ -15,6 +15,8 @@ std::string poseText(const Transform& t, int decimals = 2);
 std::string degreesText(const Eigen::VectorXd& radians, int decimals = 2);
 std::string fixed(double v, int decimals);
 std::string scientific(double v, int digits = 4);
+/// A confidence as a percentage with the decimals it needs ("95 %", "99.8 %", "99.9999 %").
+std::string confidenceText(double confidence);
 /// "[lower, upper]" in scientific notation.
 std::string intervalText(const Interval& interval, int digits = 4);
 

@@ -85,7 +85,7 @@ void printTask(std::ostream& out, const mc::VerificationReport& report) {
   out << "\n";
   char line[300];
   std::snprintf(line, sizeof line, "  %-44s %-26s %-11s %-24s %s\n", "quantity", "bounds", "sampled",
-                (fixed(report.options.confidence * 100, 0) + "% CI").c_str(), "verdict");
+                (confidenceText(report.multiple_testing.per_check_confidence) + " CI").c_str(), "verdict");
   out << line;
   for (const mc::FigureVerification& f : task.figures) firstPassageRows(out, f);
   const mc::FigureVerification* series = task.find(SystemKind::kSeries);

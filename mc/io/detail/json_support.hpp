@@ -23,6 +23,8 @@ namespace mmrel::mc::json_detail {
 using nlohmann::json;
 
 json intervalJson(const Interval& interval);
+/// A number, or null where it is not finite (a p-value of a check that cannot be decided).
+json finiteOrNull(double v);
 json poseJson(const Transform& t);
 json degreesJson(const Eigen::VectorXd& radians);
 /// A matrix as an array of its rows.

@@ -322,9 +322,17 @@ TEST(Verify, ACellScenarioReportsTheCellAsBuilt) {
   ASSERT_TRUE(report.cell);
   ASSERT_TRUE(report.cell->sampled);
   EXPECT_EQ(report.cell->sampled->samples, 4000u);
-  EXPECT_EQ(report.cell->follower_verdicts.size(), 2u);
-  EXPECT_EQ(report.cell->pair_verdicts.size(), 1u);
-  EXPECT_TRUE(report.cell->parallel_verdict);
+  // Two followers, their pair and the parallel figure, each sampled and checked against the model.
+  ASSERT_EQ(report.cell->figures.size(), 4u);
+  for (const FigureVerification& f : report.cell->figures) {
+    EXPECT_TRUE(f.sampled);
+    EXPECT_EQ(f.estimate.samples, 4000u);
+    ASSERT_FALSE(f.checks.empty());
+    EXPECT_EQ(f.checks.front().basis, CheckBasis::kFirstOrderModel);
+    EXPECT_TRUE(std::isfinite(f.checks.front().p_value));
+  }
+  EXPECT_EQ(report.cell->parallel().figure.kind, SystemKind::kParallel);
+  EXPECT_GE(report.cell->parallel().checks.size(), 6u);  // its value and the model's bounds
   EXPECT_EQ(cellNotes(report), 1);
   o.analytic_only = true;
   const VerificationReport analytic = verify(test::scenarioFrom(j), o, RunControl::of(1, 2));
@@ -349,6 +357,57 @@ TEST(Verify, SeventeenArmsInSeries) {
   const mc::VerificationReport r = mc::verify(scenarioFrom(repeatedSeries(17)), o);
   ASSERT_NE(r.figure("series"), nullptr);
   EXPECT_EQ(r.figure("series")->figure.components.size(), 17u);
+}
+
+// The confidence holds for the whole report: every sampled figure's interval is at Sidak's level over
+// the figures that carry a decidable check, its checks are decided at it, and the summary counts them.
+// --per-check-confidence (multiple_testing none) leaves each interval at the confidence itself. The
+// counts of the crude run are the same either way: only the intervals and verdicts move.
+TEST(Verify, TheConfidenceIsFamilyWiseOverTheCheckedIntervals) {
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.setSamples(200000);
+  const VerificationReport family = verify(defaultScenario(), o, RunControl::of(1, 2));
+  const MultipleTestingSummary& m = family.multiple_testing;
+  EXPECT_EQ(m.method, MultipleTesting::kSidak);
+  EXPECT_EQ(m.confidence, 0.95);
+  EXPECT_EQ(m.intervals,
+            family.figures.size());  // R1-R3, their pairs, series; R2', R3', their pair, parallel
+  EXPECT_EQ(m.intervals, 11u);
+  EXPECT_NEAR(std::pow(m.per_check_confidence, 11.0), 0.95, 1e-14);
+  std::size_t checks = 0, counted = 0;
+  for (const FigureVerification& f : family.figures) {
+    EXPECT_EQ(f.estimate.confidence, m.per_check_confidence) << f.figure.name;
+    const Interval exact = clopperPearson(f.estimate.failures, f.estimate.samples, m.per_check_confidence);
+    EXPECT_EQ(f.estimate.interval.lower, exact.lower) << f.figure.name;
+    for (const AnalyticCheck& c : f.checks) {
+      checks += std::isfinite(c.p_value);
+      EXPECT_EQ(c.verdict, verdictOf(f.estimate, c.value, c.error)) << f.figure.name << " " << c.label();
+    }
+  }
+  for (const auto& basis : m.verdicts)
+    for (std::size_t n : basis) counted += n;
+  EXPECT_EQ(m.checks, checks);
+  EXPECT_EQ(counted, checks);
+  EXPECT_GT(m.count(CheckBasis::kPaper, Verdict::kOutside), 0u);  // FOSM and Eq. 28 with rho 0.8
+
+  o.multiple_testing = MultipleTesting::kNone;
+  const VerificationReport each = verify(defaultScenario(), o, RunControl::of(1, 2));
+  EXPECT_EQ(each.multiple_testing.per_check_confidence, 0.95);
+  EXPECT_EQ(each.multiple_testing.intervals, 11u);
+  ASSERT_EQ(each.figures.size(), family.figures.size());
+  for (std::size_t i = 0; i < each.figures.size(); ++i) {
+    const Estimate &a = each.figures[i].estimate, &b = family.figures[i].estimate;
+    EXPECT_EQ(a.failures, b.failures);
+    EXPECT_EQ(a.confidence, 0.95);
+    EXPECT_LE(b.interval.lower, a.interval.lower);  // the family's intervals are the wider
+    EXPECT_GE(b.interval.upper, a.interval.upper);
+  }
+  // A report without samples has no family.
+  o.analytic_only = true;
+  const VerificationReport analytic = verify(defaultScenario(), o, RunControl::of(1, 2));
+  EXPECT_EQ(analytic.multiple_testing.intervals, 0u);
+  EXPECT_EQ(analytic.multiple_testing.checks, 0u);
 }
 
 // --threads above 65536 crashed inside TBB with is and subset; the workers are capped by the machine.

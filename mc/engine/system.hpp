@@ -5,6 +5,7 @@
 // configurations after the leader-follower conversion) and the scenario's general system; along a
 // task, every path at every step and the systems over them (task.hpp). The figures a verification
 // estimates are systems too: each component, each counted pair, and these systems (figuresOf).
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "mmrel/core/base/names.hpp"
 #include "mmrel/core/bounds/system_structure.hpp"
 #include "mmrel/core/geometry/system_geometry.hpp"
 #include "mmrel/core/kinematics/arm.hpp"
@@ -33,8 +35,18 @@ struct SampledArm {
 /// 2^n entries).
 inline constexpr std::size_t kMaxGeneralComponents = 16;
 
+/// What the batched kernel samples: the exact nonlinear kinematics, or the first-order error model
+/// e = J diag(sigma) u of each component (J = randomInputJacobian at its configuration), under which every
+/// value of the first-order model (linear-exact, the model's pairs, triples and bounds) is exact: the
+/// linearization's error apart from a bound's.
+enum class SampledModel { kExact, kLinear };
+constexpr std::array<Named<SampledModel>, 2> nameTable(SampledModel) {
+  return {{{SampledModel::kExact, "exact"}, {SampledModel::kLinear, "linear"}}};
+}
+
 struct VerificationSystem {
-  double delta = 0.0;           ///< mm
+  double delta = 0.0;  ///< mm
+  SampledModel sampled_model = SampledModel::kExact;
   double input_coupling = 0.0;  ///< c: input k of every arm is sqrt(c) Z_k + sqrt(1 - c) Z_ik
   /// A task's clearances in time, index k >= 1: the correlation r_k of a clearance at step k with its
   /// value at step k - 1, zeta_k = r_k zeta_(k-1) + sqrt(1 - r_k^2) sigma Z_k (a stationary AR(1); 0:

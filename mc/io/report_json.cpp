@@ -478,6 +478,7 @@ std::string toJson(const VerificationReport& r, int indent) {
   }
   report["run"] = runJson(r);
   report["run"]["multiple_testing"] = multipleTestingJson(r.multiple_testing);
+  report["run"]["sampled_model"] = toString(r.system.sampled_model);
   return json_detail::dumpReport(report, indent);
 }
 

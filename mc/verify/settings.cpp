@@ -15,7 +15,7 @@ namespace {
 static_assert(std::is_same_v<std::size_t, std::uint64_t>, "counts are std::uint64_t and std::size_t alike");
 
 using Field = std::variant<std::uint64_t*, int*, double*, bool*, std::string*, Estimator*, SubsetProposal*,
-                           MultipleTesting*>;
+                           MultipleTesting*, SampledModel*>;
 
 struct Setting {
   const char* path;
@@ -34,6 +34,9 @@ const std::vector<Setting>& settingTable() {
       MMREL_SETTING(
           "confidence", confidence,
           "of the whole report's verdicts (family-wise), or of each with multiple_testing none, in (0, 1)"),
+      MMREL_SETTING(
+          "sampled_model", sampled_model,
+          "exact: the nonlinear kinematics; linear: the first-order error model e = J u (crude only)"),
       MMREL_SETTING(
           "multiple_testing", multiple_testing,
           "sidak: every interval at confidence^(1/m) over the m checked intervals; none: each at confidence"),

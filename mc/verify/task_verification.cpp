@@ -134,6 +134,7 @@ TaskVerification verifyTask(const Scenario& scenario, const SystemGeometry& geom
     o.block_size = options.crude.block_size;
     o.confidence = options.confidence;
     run.system = makeTaskSystem(scenario, task.geometry);
+    run.system->sampled_model = options.sampled_model;
     run.summary = runSampler(*run.system, o, control);
     task.samples = run.summary->samples;
     task.threads_used = run.summary->threads_used;

@@ -30,6 +30,21 @@ Validation rareEventSamplesError(const VerifyOptions& options, Estimator estimat
       std::to_string(samples)};
 }
 
+// The first-order error model is sampled by the batched crude kernel only (the scalar and rare-event
+// paths evaluate the exact limit state).
+Validation linearModelError(const VerifyOptions& options, Estimator resolved, const Scenario& scenario) {
+  if (options.sampled_model != SampledModel::kLinear || options.analytic_only) return std::nullopt;
+  const std::string only = "linear is sampled by the batched crude kernel only, not with ";
+  if (resolved != Estimator::kCrude || options.rare.importance.control_variate)
+    return ValidationError{"sampled_model",
+                           only + "estimator " + toString(resolved) +
+                               (options.rare.importance.control_variate ? " and the control variate" : ""),
+                           ""};
+  if (scenario.hasTask() && options.task.estimator != Estimator::kCrude)
+    return ValidationError{"sampled_model", only + "task.estimator " + toString(options.task.estimator), ""};
+  return std::nullopt;
+}
+
 std::string scientificText(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.4e", v);
@@ -400,11 +415,17 @@ VerificationReport verify(const Scenario& scenario, const VerifyOptions& options
   report.analytic =
       arena.execute([&] { return analyzeSystemReliability(scenario, report.geometry, options.analysis); });
   report.system = makeVerificationSystem(scenario, report.geometry);
+  report.system.sampled_model = options.sampled_model;
   report.forms = analyzeComponentForms(report.system, options.form);
   for (const System& f : figuresOf(report.system))
     report.smallest_first_order_pf =
         std::min(report.smallest_first_order_pf, firstOrderEstimate(report.system, f, report.forms));
   report.estimator = resolveEstimator(options.estimator, report.smallest_first_order_pf);
+  throwIfInvalid(linearModelError(options, report.estimator, scenario));
+  if (options.sampled_model == SampledModel::kLinear && scenario.cell)
+    report.notes.push_back(
+        "sampled_model linear: the idealized figures sample the first-order error model; the "
+        "cell as built is sampled exactly");
   // The task's run reports no progress: the caller's progress counts the main run's samples.
   if (scenario.hasTask())
     report.task = verify_detail::verifyTask(scenario, report.geometry, options, run.withoutHooks(),

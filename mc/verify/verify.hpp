@@ -72,6 +72,9 @@ struct VerifyOptions {
   /// Of the whole report's verdicts (multiple_testing sidak), or of each (none).
   double confidence = 0.95;
   MultipleTesting multiple_testing = MultipleTesting::kSidak;
+  /// What the crude kernel samples: the exact kinematics, or the first-order error model, under which
+  /// every value of the first-order model is exact (crude sampling only; a cell is sampled exactly).
+  SampledModel sampled_model = SampledModel::kExact;
   bool analytic_only = false;  ///< the geometry and the analytic values only, no sampling
   /// The batched crude kernel: the sample count, the relative half-width target and its figure, the
   /// block size, and the score-function dPf/dsigma of every figure from the same samples

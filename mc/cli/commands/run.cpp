@@ -43,7 +43,8 @@ struct RunOptions {
   std::string resume_path;            // --resume; empty: from the start
   std::vector<std::string> settings;  // --set PATH=VALUE, after the flags
   bool list_settings = false;
-  bool per_check_confidence = false;  // --per-check-confidence: multiple_testing none
+  bool per_check_confidence = false;    // --per-check-confidence: multiple_testing none
+  std::string sampled_model = "exact";  // --sampled-model exact | linear
 };
 
 // --set PATH=VALUE, in order, after the flags they may override.
@@ -177,6 +178,7 @@ int runCommand(RunOptions& run) {
   run.verify.estimator = *parseName<mc::Estimator>(run.estimator);  // CLI11 checked the names
   run.verify.task.estimator = *parseName<mc::Estimator>(run.task_estimator);
   if (run.per_check_confidence) run.verify.multiple_testing = mc::MultipleTesting::kNone;
+  run.verify.sampled_model = *parseName<mc::SampledModel>(run.sampled_model);
   if (run.target_cov) run.verify.setTargetCov(*run.target_cov);
   applySettings(run);
   if (run.list_settings) {
@@ -270,6 +272,11 @@ void registerRun(CLI::App& app) {
   run->add_option("--threads", run_options.control.threads, "Worker threads (0: all cores)")
       ->capture_default_str()
       ->check(threadCount());
+  run->add_option("--sampled-model", run_options.sampled_model,
+                  "exact: the nonlinear kinematics; linear: the first-order error model e = J u, under which "
+                  "every value of the first-order model is exact (crude only)")
+      ->check(CLI::IsMember(namesOf<mc::SampledModel>()))
+      ->capture_default_str();
   run->add_flag("--per-check-confidence", run_options.per_check_confidence,
                 "Take --confidence for each check, not for the whole report (no Sidak correction)");
   run->add_option("--confidence", run_options.verify.confidence,

@@ -107,7 +107,11 @@ void printMonteCarlo(std::ostream& out, const mc::VerificationReport& r) {
           : summary.stop_reason == mc::StopReason::kInterrupted ? ", interrupted: a partial report"
                                                                 : "")
       << "\n";
-  out << "  sampled model: exact nonlinear forward kinematics; input coupling c = " << r.system.input_coupling
+  out << "  sampled model: "
+      << (r.system.sampled_model == mc::SampledModel::kLinear
+              ? "the first-order error model e = J u (--sampled-model linear)"
+              : "exact nonlinear forward kinematics")
+      << "; input coupling c = " << r.system.input_coupling
       << "; the bounds assume rho: " << toString(r.analytic.rho_source)
       << "; intervals: Clopper-Pearson (exact)\n";
   printVerdictLegend(out, r);

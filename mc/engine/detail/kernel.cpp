@@ -12,6 +12,7 @@
 #include <string>
 
 #include "mmrel/core/base/error.hpp"
+#include "mmrel/core/first_order/arm_reliability.hpp"
 #include "mmrel/mc/engine/detail/block_runner.hpp"
 #include "mmrel/mc/engine/detail/kernel_math.hpp"
 #include "mmrel/mc/engine/detail/stream.hpp"
@@ -69,6 +70,13 @@ BatchedKernel::PreparedComponent prepareComponent(const Component& c, const Samp
   }
   const Eigen::Vector3d t = arm.model.tool().translation();
   for (int k = 0; k < 3; ++k) p.tool[k] = t[k];
+  // The first-order model's columns come from the core's Jacobian (one build, the same numbers for
+  // every clone of the kernel).
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> j =
+      firstOrderError(arm.model, arm.random, c.q).scaled_jacobian;
+  for (int k = 0; k < 3 * n; ++k)
+    if (slots[static_cast<std::size_t>(k)] >= 0)
+      p.linear.push_back({slots[static_cast<std::size_t>(k)], j(0, k), j(1, k), j(2, k)});
   return p;
 }
 
@@ -198,13 +206,43 @@ struct KernelAccess {
                                                     const double* inputs, double* __restrict g,
                                                     std::uint8_t* __restrict fail) {
     alignas(64) double x[B], y[B], z[B];
-    toolPoints(p, inputs, x, y, z);
+    samplePoints(k, p, inputs, x, y, z);
     const double delta = k.delta_, delta2 = k.delta2_;
     for (int s = 0; s < B; ++s) {
       const double eps2 = squaredError(p, x[s], y[s], z[s]);
       fail[s] = eps2 > delta2 ? 1 : 0;  // Eq. 6: failure when eps > delta
       g[s] = delta - std::sqrt(eps2);
     }
+  }
+
+  // The first-order model's tool points for the batch: nominal + sum_k column_k u_k, in stacked order.
+  MMREL_ALWAYS_INLINE static void linearPoints(const BatchedKernel::PreparedComponent& p,
+                                               const double* inputs, double* __restrict x,
+                                               double* __restrict y, double* __restrict z) {
+    alignas(64) double ex[B] = {}, ey[B] = {}, ez[B] = {};
+    for (const BatchedKernel::LinearColumn& c : p.linear) {
+      const double* u = inputs + static_cast<std::size_t>(c.slot) * B;
+      for (int s = 0; s < B; ++s) {
+        ex[s] += c.x * u[s];
+        ey[s] += c.y * u[s];
+        ez[s] += c.z * u[s];
+      }
+    }
+    for (int s = 0; s < B; ++s) {
+      x[s] = p.nominal[0] + ex[s];
+      y[s] = p.nominal[1] + ey[s];
+      z[s] = p.nominal[2] + ez[s];
+    }
+  }
+
+  // The sampled tool points of the model the kernel samples (SampledModel).
+  MMREL_ALWAYS_INLINE static void samplePoints(const BatchedKernel& k,
+                                               const BatchedKernel::PreparedComponent& p,
+                                               const double* inputs, double* x, double* y, double* z) {
+    if (k.linear_)
+      linearPoints(p, inputs, x, y, z);
+    else
+      toolPoints(p, inputs, x, y, z);
   }
 
   // |e|^2 of a sampled tool point: the one expression evaluateComponent and errorNormBatch share.
@@ -220,7 +258,7 @@ struct KernelAccess {
     const BatchedKernel::PreparedComponent& p = k.components_[component];
     alignas(64) double x[B], y[B], z[B];
     const double* inputs = batchInputs(k, first, w);
-    toolPoints(p, inputs, x, y, z);
+    samplePoints(k, p, inputs, x, y, z);
     for (int s = 0; s < count; ++s) out[s] = std::sqrt(squaredError(p, x[s], y[s], z[s]));
     if (deviations == nullptr) return;
     const std::size_t n = p.joints.size();

@@ -114,8 +114,14 @@ class BatchedKernel {
   };
   /// How a DH twist alpha is handled: 0 and +-90 degrees exactly, any other value in general.
   static Joint::Twist twistOf(double alpha);
+  /// A column of the first-order model: e += (x, y, z) u_slot (SampledModel::kLinear).
+  struct LinearColumn {
+    int slot = 0;
+    double x = 0.0, y = 0.0, z = 0.0;
+  };
   struct PreparedComponent {
     std::vector<Joint> joints;
+    std::vector<LinearColumn> linear;  ///< the scaled Jacobian's columns of active inputs, in stacked order
     double tool[3] = {0, 0, 0};
     double nominal[3] = {0, 0, 0};
   };
@@ -173,6 +179,7 @@ class BatchedKernel {
   std::uint64_t dimensions_ = 0;
   std::uint64_t stream_offset_ = 0;
   double delta_ = 0.0, delta2_ = 0.0, coupling_ = 0.0;
+  bool linear_ = false;  ///< SampledModel::kLinear
 
   friend struct KernelAccess;
 };

@@ -39,6 +39,7 @@ BatchedKernel::BatchedKernel(const VerificationSystem& system, std::uint64_t see
   system.validate();
   delta_ = system.delta;
   coupling_ = system.input_coupling;
+  linear_ = system.sampled_model == SampledModel::kLinear;
   pairs_ = system.pairs;
   const std::vector<std::vector<int>> indices = system.systemIndices();
   for (std::size_t y = 0; y < system.systems.size(); ++y) {

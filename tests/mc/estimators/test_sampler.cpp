@@ -174,6 +174,32 @@ TEST(Sampler, LargeClearancesStayExactSampleBySample) {
   }
 }
 
+// SampledModel::kLinear: each sampled error is the first-order model's J d of the same sample's
+// deviations d (the paper's arms and followers at its sigmas), and its failure rate the linear-exact Pf
+// within 4 standard errors.
+TEST(Sampler, TheLinearModelSamplesTheFirstOrderError) {
+  const Scenario& scenario = test::paperScenario();
+  VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));
+  s.sampled_model = SampledModel::kLinear;
+  const std::size_t n = 20000;
+  for (std::size_t c = 0; c < s.components.size(); ++c) {
+    const Component& component = s.components[c];
+    const SampledArm& arm = s.arms[static_cast<std::size_t>(component.id.arm)];
+    const FirstOrderError first = firstOrderError(arm.model, arm.random, component.q);
+    const auto row = static_cast<std::size_t>(3 * arm.model.dof());
+    std::vector<double> eps(n), deviations(n * row);
+    sampleErrorNorms(s, static_cast<int>(c), eps, RunControl::of(4, 2), deviations);
+    for (std::size_t i = 0; i < n; i += 97) {
+      const Eigen::Map<const Eigen::VectorXd> d(deviations.data() + i * row, static_cast<Eigen::Index>(row));
+      EXPECT_NEAR((first.jacobian * d).norm(), eps[i], 1e-9) << s.nameOf(component.id) << " sample " << i;
+    }
+    const double pf = reliabilityOfError(first, s.delta).linear_exact.pf;
+    const auto failures = std::count_if(eps.begin(), eps.end(), [&](double e) { return e > s.delta; });
+    EXPECT_NEAR(static_cast<double>(failures) / n, pf, 4.0 * std::sqrt(pf * (1.0 - pf) / n))
+        << s.nameOf(component.id);
+  }
+}
+
 TEST(Sampler, ErrorNormsAreTheNumbersTheSamplerCounts) {
   const Scenario& scenario = test::paperScenario();
   VerificationSystem s = makeVerificationSystem(scenario, computeSystemGeometry(scenario));

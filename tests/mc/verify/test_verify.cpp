@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -408,6 +409,42 @@ TEST(Verify, TheConfidenceIsFamilyWiseOverTheCheckedIntervals) {
   const VerificationReport analytic = verify(defaultScenario(), o, RunControl::of(1, 2));
   EXPECT_EQ(analytic.multiple_testing.intervals, 0u);
   EXPECT_EQ(analytic.multiple_testing.checks, 0u);
+}
+
+// The verdicts' own calibration. Under --sampled-model linear every linear-exact value and every value
+// of the first-order model is exact (up to its stated error, which the verdicts allow for), so an
+// `outside` among them is false. Over 200 seeds of the default scenario (11 checked intervals, 2e4
+// samples each) the fraction of reports with any false `outside` stays at or below 1 - confidence
+// within 3 binomial standard errors; with per-check confidence it is far above that.
+TEST(Verify, TheFamilyWiseConfidenceBoundsTheFalseOutsidesOfAReport) {
+  constexpr int kSeeds = 200;
+  const double alpha = 0.05, se = std::sqrt(alpha * (1.0 - alpha) / kSeeds);
+  auto falseOutside = [](const VerificationReport& r) {
+    for (const FigureVerification& f : r.figures)
+      for (const AnalyticCheck& c : f.checks)
+        if ((c.method == CheckMethod::kLinearExact || c.basis == CheckBasis::kFirstOrderModel) &&
+            c.verdict == Verdict::kOutside)
+          return true;
+    return false;
+  };
+  VerifyOptions o;
+  o.estimator = Estimator::kCrude;
+  o.sampled_model = SampledModel::kLinear;
+  o.setSamples(20000);
+  VerifyOptions each = o;
+  each.multiple_testing = MultipleTesting::kNone;
+  int family_wise = 0, per_check = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    family_wise +=
+        falseOutside(verify(defaultScenario(), o, RunControl::of(static_cast<std::uint64_t>(seed), 2)));
+    per_check +=
+        falseOutside(verify(defaultScenario(), each, RunControl::of(static_cast<std::uint64_t>(seed), 2)));
+  }
+  const double family_rate = double(family_wise) / kSeeds, per_check_rate = double(per_check) / kSeeds;
+  EXPECT_LE(family_rate, alpha + 3.0 * se) << family_wise << " of " << kSeeds;
+  EXPECT_GT(per_check_rate, alpha + 3.0 * se) << per_check << " of " << kSeeds;
+  std::printf("reports with a false outside: family-wise %d of %d, per check %d of %d\n", family_wise, kSeeds,
+              per_check, kSeeds);
 }
 
 // --threads above 65536 crashed inside TBB with is and subset; the workers are capped by the machine.

@@ -198,7 +198,7 @@ void addEstimateChecks(VerificationReport& report) {
 
 // The cell's figures with the model's checks (each allowing for the model's stated error), the
 // estimates of its crude run where there is one.
-std::vector<FigureVerification> cellFigures(const CellVerification& cell) {
+std::vector<FigureVerification> cellFigures(const CellVerification& cell, const Scenario& scenario) {
   const CellFirstOrderModel& m = cell.model;
   const CellSampleSummary* run = cell.sampled ? &*cell.sampled : nullptr;
   std::vector<FigureVerification> figures;
@@ -215,12 +215,15 @@ std::vector<FigureVerification> cellFigures(const CellVerification& cell) {
   };
   const std::size_t k = m.components.size();
   for (std::size_t i = 0; i < k; ++i)
-    add(System::component(m.components[i], ""), run ? &run->followers[i] : nullptr,
-        m.followers[i].linear_exact.pf);
+    add(System::component(m.components[i], scenario.componentName(m.components[i])),
+        run ? &run->followers[i] : nullptr, m.followers[i].linear_exact.pf);
   std::size_t pair = 0;
   for (std::size_t a = 0; a < k; ++a)
     for (std::size_t b = a + 1; b < k; ++b, ++pair)
-      add(System::pair(m.components[a], m.components[b], ""), run ? &run->pairs[pair] : nullptr,
+      add(System::pair(m.components[a], m.components[b],
+                       "P(" + scenario.componentName(m.components[a]) + " " +
+                           scenario.componentName(m.components[b]) + ")"),
+          run ? &run->pairs[pair] : nullptr,
           m.pair_pf(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)));
   add(System::parallel(m.components), run ? &run->parallel : nullptr,
       m.parallel_pf.value_or(std::numeric_limits<double>::quiet_NaN()));
@@ -239,7 +242,7 @@ CellVerification verifyCell(const VerificationReport& report, const RunControl& 
   if (!report.options.analytic_only)
     cell.sampled = sampleCell(model, report.scenario.delta, report.options.cell.samples,
                               report.options.confidence, run.withoutHooks());
-  cell.figures = cellFigures(cell);
+  cell.figures = cellFigures(cell, report.scenario);
   return cell;
 }
 

@@ -333,6 +333,9 @@ TEST(Verify, ACellScenarioReportsTheCellAsBuilt) {
     EXPECT_TRUE(std::isfinite(f.checks.front().p_value));
   }
   EXPECT_EQ(report.cell->parallel().figure.kind, SystemKind::kParallel);
+  EXPECT_EQ(report.cell->follower(0).figure.name, "R2'");
+  EXPECT_EQ(report.cell->figures[2].figure.name, "P(R2' R3')");
+  EXPECT_EQ(report.cell->parallel().figure.name, "parallel");
   EXPECT_GE(report.cell->parallel().checks.size(), 6u);  // its value and the model's bounds
   EXPECT_EQ(cellNotes(report), 1);
   o.analytic_only = true;

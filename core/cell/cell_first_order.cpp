@@ -145,8 +145,10 @@ void addJointProbabilities(CellFirstOrderModel& m, double delta, const JointExce
     }
   }
   if (m.pair_pf.allFinite()) {
+    // P_ij >= P_i P_j where the indicators' correlation is >= 0; the product bounds over three or more
+    // followers need more than that (norm exceedances are not orthants), so they are not claimed.
     const ComponentProbabilities p{m.pair_pf.diagonal(), m.pair_pf,
-                                   (m.indicator_correlation.array() >= 0.0).all()};
+                                   k <= 2 && (m.indicator_correlation.array() >= 0.0).all()};
     m.parallel_bounds = parallelSystemBounds(p);
   }
   if (k == 1) m.parallel_pf = m.pair_pf(0, 0);

@@ -97,35 +97,48 @@ Verdict verdictOf(const Estimate& estimate, const Interval& analytic, double err
   return Verdict::kUndecided;
 }
 
+namespace {
+
+// Which interval an estimate carries, by what made it: a count's exact binomial interval (crude), the
+// normal interval of a weighted mean (importance sampling, and crude on the scalar path with the
+// control variate, which is the same estimator with every weight 1), or subset simulation's.
+enum class IntervalRule { kBinomial, kNormal, kSubset };
+IntervalRule intervalRule(const Estimate& e) {
+  if (e.subset() != nullptr || e.estimator == Estimator::kSubsetSimulation) return IntervalRule::kSubset;
+  if (e.importance() != nullptr || e.estimator == Estimator::kImportanceSampling)
+    return IntervalRule::kNormal;
+  return IntervalRule::kBinomial;
+}
+
+}  // namespace
+
 void setConfidence(Estimate& e, double confidence) {
   checkConfidence(confidence);
   e.confidence = confidence;
   const double z = normalSfQuantile((1.0 - confidence) / 2.0);  // not 0.5 + c / 2, which rounds to 1
-  switch (e.estimator) {
-    case Estimator::kCrude:
+  switch (intervalRule(e)) {
+    case IntervalRule::kBinomial:
       e.interval = clopperPearson(e.failures, e.samples, confidence);
       if (CrudeDetail* crude = std::get_if<CrudeDetail>(&e.detail))
         crude->wilson = wilsonInterval(e.failures, e.samples, confidence);
       return;
-    case Estimator::kImportanceSampling:
+    case IntervalRule::kNormal:
       e.interval = {std::max(0.0, e.p - z * e.standard_error), std::min(1.0, e.p + z * e.standard_error)};
       return;
-    case Estimator::kSubsetSimulation:
+    case IntervalRule::kSubset:
       e.interval = e.reliable ? Interval{std::max(0.0, e.p * (1.0 - z * e.cov)),
                                          std::min(1.0, e.p * (1.0 + z * e.cov))}
                               : Interval{0.0, 1.0};
       return;
-    case Estimator::kAuto:
-      break;
   }
-  throw std::logic_error("setConfidence: an estimate of no estimator");
 }
 
 namespace {
 
 // The two-sided p-value of the single value v (verdictOf's rule for a value, inverted).
 double pValueAt(const Estimate& e, double v) {
-  if (e.estimator == Estimator::kCrude) {
+  const IntervalRule rule = intervalRule(e);
+  if (rule == IntervalRule::kBinomial) {
     const double k = static_cast<double>(e.failures), n = static_cast<double>(e.samples);
     // P_v(X >= k) = I_v(k, n - k + 1) and P_v(X <= k) = 1 - I_v(k + 1, n - k), the tails whose
     // alpha / 2 quantiles are the Clopper-Pearson ends.
@@ -135,19 +148,24 @@ double pValueAt(const Estimate& e, double v) {
                                                       : boost::math::ibetac(k + 1.0, n - k, v);
     return std::min(1.0, 2.0 * std::min(upper_tail, lower_tail));
   }
-  const double se = e.estimator == Estimator::kSubsetSimulation ? e.p * e.cov : e.standard_error;
+  const double se = rule == IntervalRule::kSubset ? e.p * e.cov : e.standard_error;
   return std::min(1.0, 2.0 * normalSf(std::abs(e.p - v) / se));
 }
 
 }  // namespace
 
 double pValueOf(const Estimate& e, const Interval& analytic, double error) {
+  // The guards of verdictOf: with a stated error the value or interval widened by it (an infinite error
+  // decides nothing); without one, only a probability in [0, 1] is checked.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!e.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper) ||
-      analytic.lower < 0.0 || analytic.upper > 1.0 || !std::isfinite(error))
+  if (!e.reliable || !std::isfinite(analytic.lower) || !std::isfinite(analytic.upper)) return nan;
+  Interval hypothesis = analytic;
+  if (error > 0.0) {
+    if (!std::isfinite(error)) return nan;
+    hypothesis = {std::max(0.0, analytic.lower - error), std::min(1.0, analytic.upper + error)};
+  } else if (analytic.lower < 0.0 || analytic.upper > 1.0) {
     return nan;
-  const double widen = error > 0.0 ? error : 0.0;
-  const Interval hypothesis{std::max(0.0, analytic.lower - widen), std::min(1.0, analytic.upper + widen)};
+  }
   if (hypothesis.contains(e.p)) return 1.0;
   return pValueAt(e, e.p < hypothesis.lower ? hypothesis.lower : hypothesis.upper);
 }

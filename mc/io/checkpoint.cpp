@@ -113,7 +113,8 @@ json contentOf(const CheckpointFile& c) {
             {"block_size", r.block_size},
             {"target", r.target},
             {"target_rel_halfwidth_bits", std::bit_cast<std::uint64_t>(r.target_rel_halfwidth)},
-            {"confidence_bits", std::bit_cast<std::uint64_t>(r.confidence)}}},
+            {"confidence_bits", std::bit_cast<std::uint64_t>(r.confidence)},
+            {"sampled_model", toString(r.sampled_model)}}},
           {"next_block", c.state.next_block},
           {"tally",
            {{"samples", t.samples},
@@ -131,7 +132,7 @@ RunIdentity runOf(const json& j) {
   const json& r = fieldOf(j, "", "run");
   allowOnly(r, "run.",
             {"scenario_crc32", "program_version", "estimator", "seed", "samples", "block_size", "target",
-             "target_rel_halfwidth_bits", "confidence_bits"});
+             "target_rel_halfwidth_bits", "confidence_bits", "sampled_model"});
   RunIdentity run;
   const std::uint64_t crc = unsignedAt(r, "run.", "scenario_crc32");
   if (crc > 0xffffffffu) throw InputError("run.scenario_crc32: not a CRC-32: " + std::to_string(crc));
@@ -149,6 +150,13 @@ RunIdentity runOf(const json& j) {
   run.target = textAt(r, "run.", "target");
   run.target_rel_halfwidth = std::bit_cast<double>(unsignedAt(r, "run.", "target_rel_halfwidth_bits"));
   run.confidence = std::bit_cast<double>(unsignedAt(r, "run.", "confidence_bits"));
+  if (r.contains("sampled_model")) {  // absent from the checkpoints written before --sampled-model: exact
+    const std::string model = textAt(r, "run.", "sampled_model");
+    const std::optional<SampledModel> parsed_model = parseName<SampledModel>(model);
+    if (!parsed_model)
+      throw InputError("run.sampled_model: must be " + nameList<SampledModel>() + ", got \"" + model + "\"");
+    run.sampled_model = *parsed_model;
+  }
   return run;
 }
 
@@ -266,14 +274,17 @@ std::string RunIdentity::differenceFrom(const RunIdentity& run) const {
         differs("samples", samples, run.samples), differs("block_size", block_size, run.block_size),
         differs("target", target, run.target),
         differs("target_rel_halfwidth", target_rel_halfwidth, run.target_rel_halfwidth),
-        differs("confidence", confidence, run.confidence)}) {
+        differs("confidence", confidence, run.confidence),
+        differs("sampled_model", sampled_model, run.sampled_model)}) {
     if (!d.empty()) return d;
   }
   return "";
 }
 
-RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options, std::uint64_t seed) {
+RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options, std::uint64_t seed,
+                          SampledModel sampled_model) {
   RunIdentity r;
+  r.sampled_model = sampled_model;
   r.scenario_crc32 = crc32(scenario_text);
   r.program_version = MMREL_VERSION;
   r.seed = seed;

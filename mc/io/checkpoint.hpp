@@ -21,6 +21,8 @@ struct RunIdentity {
   std::string target;  ///< the stopping rule's quantity ("" without one)
   double target_rel_halfwidth = 0.0;
   double confidence = 0.0;
+  /// What was sampled (--sampled-model): counts of the exact and the linear model must not be mixed.
+  SampledModel sampled_model = SampledModel::kExact;
 
   /// "" when the two runs agree, else the first field that differs, as "seed: the checkpoint's 7, this
   /// run's 8".
@@ -29,7 +31,8 @@ struct RunIdentity {
 
 /// The identity of a crude run of `scenario_text` with these sampler options (as runSampler uses them)
 /// and seed.
-RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options, std::uint64_t seed);
+RunIdentity runIdentityOf(std::string_view scenario_text, const SamplerOptions& options, std::uint64_t seed,
+                          SampledModel sampled_model = SampledModel::kExact);
 
 struct CheckpointFile {
   RunIdentity run;

@@ -63,6 +63,8 @@ void applyMultipleTesting(VerificationReport& report) {
   forEachFigure(report, [&](FigureVerification& f) {
     if (!f.sampled) return;
     setConfidence(f.estimate, s.per_check_confidence);
+    // A first passage's crude estimate kept beside its importance-sampled one: no check, the same level.
+    if (f.crude_first_passage) setConfidence(*f.crude_first_passage, s.per_check_confidence);
     f.decide();
   });
   countDecidableChecks(report);

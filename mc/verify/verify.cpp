@@ -173,8 +173,9 @@ void addEstimateChecks(VerificationReport& report) {
     for (Eigen::Index i = 0; i < m && usable; ++i) {
       const ComponentId& id = f.figure.components[static_cast<std::size_t>(i)];
       const FigureVerification* member = report.componentFigure(id);
-      usable =
-          member != nullptr && member->estimate.interval.lower > 0.0 && member->estimate.interval.upper < 1.0;
+      // A member's interval enters only where it is reliable: the family-wise level covers those.
+      usable = member != nullptr && member->estimate.reliable && member->estimate.interval.lower > 0.0 &&
+               member->estimate.interval.upper < 1.0;
       if (!usable) break;
       low[i] = member->estimate.interval.lower;
       high[i] = member->estimate.interval.upper;
@@ -227,8 +228,10 @@ std::vector<FigureVerification> cellFigures(const CellVerification& cell, const 
           m.pair_pf(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)));
   add(System::parallel(m.components), run ? &run->parallel : nullptr,
       m.parallel_pf.value_or(std::numeric_limits<double>::quiet_NaN()));
+  // The bounds rest on the model's pairs, each within its stated relative error.
   for (const NamedInterval& bound : m.parallel_bounds)
-    figures.back().checks.push_back(AnalyticCheck::boundOf(bound, CheckBasis::kFirstOrderModel));
+    figures.back().checks.push_back(
+        AnalyticCheck::boundOf(bound, CheckBasis::kFirstOrderModel, m.relative_error * bound.interval.upper));
   for (FigureVerification& f : figures) f.decide();
   return figures;
 }

@@ -35,6 +35,7 @@ class Check:
     basis: str  # "paper", "first_order_model" or "estimate" (is / subset: the run's marginals, the model's copula)
     value: Tuple[float, float]
     verdict: str
+    p_value: Optional[float]  # None where the check cannot be decided
 
 class Figure:
     name: str

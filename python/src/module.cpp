@@ -423,6 +423,11 @@ void bindReport(py::module_& m) {
       .def_property_readonly("basis", [](const mc::AnalyticCheck& c) { return mc::toString(c.basis); })
       .def_property_readonly("value", [](const mc::AnalyticCheck& c) { return intervalTuple(c.value); })
       .def_property_readonly("verdict", [](const mc::AnalyticCheck& c) { return mc::toString(c.verdict); })
+      .def_property_readonly("p_value",
+                             [](const mc::AnalyticCheck& c) -> py::object {
+                               return std::isfinite(c.p_value) ? py::object(py::float_(c.p_value))
+                                                               : py::none();
+                             })
       .def("__repr__", [](const mc::AnalyticCheck& c) {
         return "Check(" + c.label() + ", [" + formatValue(c.value.lower) + ", " + formatValue(c.value.upper) +
                "], " + mc::toString(c.verdict) + ")";

@@ -201,8 +201,8 @@ int runCommand(RunOptions& run) {
       mc::checkCheckpointPath("--checkpoint", run.checkpoint_path, scenario_inputs);
     }
     if (!run.checkpoint_path.empty() || !run.resume_path.empty())
-      checkpointing.emplace(run,
-                            mc::runIdentityOf(text, mc::crudeSamplerOptions(run.verify), run.control.seed));
+      checkpointing.emplace(run, mc::runIdentityOf(text, mc::crudeSamplerOptions(run.verify),
+                                                   run.control.seed, run.verify.sampled_model));
   } catch (...) {
     setup_error = std::current_exception();
   }

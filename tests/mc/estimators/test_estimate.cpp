@@ -97,6 +97,14 @@ TEST(Estimate, SetConfidenceIsEachEstimatorsOwnInterval) {
   const Estimate subset = normalEstimate(Estimator::kSubsetSimulation, 1e-4, 2e-5, 0.95);
   EXPECT_NEAR(subset.interval.lower, 1e-4 * (1.0 - 1.959963984540054 * 0.2), 1e-17);
   EXPECT_THROW(setConfidence(crude, 1.0), InputError);
+  // Crude on the scalar path with the control variate: importance sampling's weighted mean with every
+  // weight 1, its normal interval kept (not Clopper-Pearson on the raw count).
+  Estimate control = normalEstimate(Estimator::kImportanceSampling, 0.3, 0.01, 0.95);
+  control.estimator = Estimator::kCrude;
+  control.detail = ImportanceDetail{};
+  setConfidence(control, 0.99);
+  EXPECT_NEAR(control.interval.lower, 0.3 - 2.5758293035489 * 0.01, 1e-14);
+  EXPECT_NEAR(pValueOf(control, {0.28, 0.28}), 2.0 * 0.022750131948179, 1e-12);  // 2 Phi(-2)
 }
 
 TEST(Estimate, SidaksLevelMakesTheConfidenceFamilyWise) {

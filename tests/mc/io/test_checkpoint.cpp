@@ -194,6 +194,11 @@ TEST(Checkpoint, TheFirstDifferingFieldOfTheRunIsNamed) {
   b = a;
   b.block_size = 1 << 12;
   EXPECT_EQ(a.differenceFrom(b), "block_size: the checkpoint's 65536, this run's 4096");
+  b = a;
+  b.sampled_model = SampledModel::kLinear;  // the counts of the two models must not be mixed
+  EXPECT_EQ(a.differenceFrom(b), "sampled_model: the checkpoint's \"exact\", this run's \"linear\"");
+  EXPECT_EQ(parseCheckpoint(checkpointText({b, someCheckpoint().state}), "f").run.sampled_model,
+            SampledModel::kLinear);
   SamplerOptions o;
   o.samples = 1 << 22;
   EXPECT_NE(a.differenceFrom(runIdentityOf(std::string(defaultScenarioText()) + " ", o, 9)).find("scenario"),
